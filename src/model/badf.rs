@@ -1,0 +1,132 @@
+//! The layered BADF (Eqs. 1–2): a background colour C0 and a stack of layers, composited
+//! bottom to top; and the f64 reference evaluator `eval(n, v, …)`.
+
+use bevy::math::{DQuat, DVec3};
+use bevy::reflect::Reflect;
+use serde::{Deserialize, Serialize};
+
+use super::MAX_LAYERS;
+use super::color::Rgba;
+use super::error::{BadfError, ErrorKind};
+use super::frame::{EvalContext, FrameSpace, normalize_or};
+use super::layer::{Layer, ShadingType};
+
+/// A layered Bidirectional Appearance Distribution Function: `ρ_A(n, v) = C_L(n, v)` with
+/// `C_i = (ρ_i c_i) ⊙_i C_{i−1}` over the background `C_0` (Eq. 2).
+#[derive(Clone, Debug, PartialEq, Reflect, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Badf {
+    /// Background colour C_0 (display-referred sRGB, straight alpha).
+    #[serde(default = "default_background")]
+    pub background: Rgba,
+    /// Layers, bottom first; at most [`MAX_LAYERS`].
+    #[serde(default)]
+    pub layers: Vec<Layer>,
+}
+
+fn default_background() -> Rgba {
+    Rgba::BLACK
+}
+
+impl Default for Badf {
+    fn default() -> Self {
+        Self {
+            background: Rgba::BLACK,
+            layers: Vec::new(),
+        }
+    }
+}
+
+impl Badf {
+    /// A validated BADF; see [`Badf::validate`].
+    pub fn new(background: Rgba, layers: Vec<Layer>) -> Result<Self, BadfError> {
+        let badf = Self { background, layers };
+        badf.validate()?;
+        Ok(badf)
+    }
+
+    /// Checks the background, the layer count (≤ [`MAX_LAYERS`]) and every layer. Error paths
+    /// read `background.r`, `layers`, `layers[2].profile.cut_off`, ….
+    pub fn validate(&self) -> Result<(), BadfError> {
+        self.background
+            .validate()
+            .map_err(|e| e.within("background"))?;
+        if self.layers.len() > MAX_LAYERS {
+            return Err(BadfError::new(
+                "layers",
+                ErrorKind::TooManyLayers {
+                    count: self.layers.len(),
+                    max: MAX_LAYERS,
+                },
+            ));
+        }
+        for (i, layer) in self.layers.iter().enumerate() {
+            layer
+                .validate()
+                .map_err(|e| e.within(&format!("layers[{i}]")))?;
+        }
+        Ok(())
+    }
+
+    /// The reference BADF value: RGBA (display-referred sRGB, straight alpha, each in [0, 1])
+    /// for world-space normal `n` and view direction `v` (surface → eye). Neither needs unit
+    /// length; a zero `v` falls back to the camera's backward axis and a zero `n` to `v`,
+    /// exactly as the shader does. Evaluated in f64: the oracle the GPU is tested against.
+    pub fn eval(&self, n: DVec3, v: DVec3, ctx: &EvalContext) -> [f64; 4] {
+        let geo = Geometry::new(n, v, ctx);
+        let mut c = self.background.to_array();
+        for layer in &self.layers {
+            let rho = layer.profile.eval(geo.angle(layer, ctx));
+            c = layer.blend.apply(c, layer.color, rho);
+        }
+        c
+    }
+}
+
+/// Normal and view of one shading point, in world and in view space.
+struct Geometry {
+    n: DVec3,
+    v: DVec3,
+    view_from_world: DQuat,
+}
+
+impl Geometry {
+    fn new(n: DVec3, v: DVec3, ctx: &EvalContext) -> Self {
+        let world_from_view = ctx.world_from_view.normalize();
+        let v = normalize_or(v, world_from_view * DVec3::Z);
+        let n = normalize_or(n, v);
+        Self {
+            n,
+            v,
+            view_from_world: world_from_view.inverse(),
+        }
+    }
+
+    /// u = angle(d_i, l_i) ∈ [0, π] of Eq. 4 for `layer`.
+    fn angle(&self, layer: &Layer, ctx: &EvalContext) -> f64 {
+        let (d_world, light, space) = match layer.shading {
+            ShadingType::Diffuse => (
+                self.n,
+                ctx.frame.to_space(layer.light_dir()),
+                ctx.frame.space,
+            ),
+            ShadingType::Specular => (
+                2.0 * self.n.dot(self.v) * self.n - self.v,
+                ctx.frame.to_space(layer.light_dir()),
+                ctx.frame.space,
+            ),
+            ShadingType::Screen => (self.n, layer.light_dir(), FrameSpace::View),
+        };
+        let d = match space {
+            FrameSpace::World => d_world,
+            FrameSpace::View => self.view_from_world * d_world,
+        };
+        angle_between(d, light)
+    }
+}
+
+/// The angle between two directions, `atan2(|a × b|, a · b)` ∈ [0, π]: accurate everywhere,
+/// unlike `acos` near 0 and π. Zero when either vector is zero.
+pub fn angle_between(a: DVec3, b: DVec3) -> f64 {
+    a.cross(b).length().atan2(a.dot(b))
+}

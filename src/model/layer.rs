@@ -1,0 +1,152 @@
+//! One layer of a BADF (Section 3.1–3.2): a light direction, a shading type (the
+//! parametrization d of Eq. 4), a profile (Eq. 5), a colour and a blend (Eq. 2).
+
+use bevy::math::DVec3;
+use bevy::reflect::Reflect;
+use serde::{Deserialize, Serialize};
+
+use super::color::Rgba;
+use super::error::{BadfError, ErrorKind, check_range};
+use super::profile::Profile;
+
+/// The parametrization d of Eq. 4: which direction is compared with the layer's light.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Reflect, Serialize, Deserialize)]
+pub enum ShadingType {
+    /// d = n, the surface normal: shading stays fixed on the surface (diffuse behaviour).
+    #[default]
+    Diffuse,
+    /// d = r, the view direction mirrored about n: shading slides with the view (highlights).
+    Specular,
+    /// d = n̄, the normal in view (screen) space; the light is given in view space and the
+    /// illumination frame is ignored (the LitSphere case: rim and contour effects).
+    Screen,
+}
+
+impl ShadingType {
+    /// Every shading type, in declaration order.
+    pub const ALL: [ShadingType; 3] = [Self::Diffuse, Self::Specular, Self::Screen];
+}
+
+/// The blending function ⊙ of Eq. 2 that puts a layer over the layers below it.
+///
+/// With the layer's colour `c` (straight, not premultiplied), its profile value `ρ` and the
+/// composite below `C'`, and `w = ρ · c.a`:
+/// * `Add`: `C.rgb = C'.rgb + w c.rgb`
+/// * `Subtract`: `C.rgb = C'.rgb − w c.rgb`
+/// * `Multiply`: `C.rgb = C'.rgb · mix(1, ρ c.rgb, c.a)` (Eq. 2 literally when `c.a = 1`)
+/// * `Alpha`: `C.rgb = mix(C'.rgb, c.rgb, w)`, `C.a = w + C'.a (1 − w)`
+///
+/// The other blends keep `C'.a`. Every result is clamped to `[0, 1]`, as an image editor does
+/// after each layer.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Reflect, Serialize, Deserialize)]
+pub enum Blend {
+    /// Additive.
+    #[default]
+    Add,
+    /// Multiplicative.
+    Multiply,
+    /// Subtractive.
+    Subtract,
+    /// Alpha ("normal") blending: the layer's colour over the composite, with coverage ρ·a.
+    Alpha,
+}
+
+impl Blend {
+    /// Every blend, in declaration order.
+    pub const ALL: [Blend; 4] = [Self::Add, Self::Multiply, Self::Subtract, Self::Alpha];
+
+    /// `C_i = (ρ c) ⊙ C_{i−1}` for profile value `rho` ∈ [0, 1]; see [`Blend`].
+    pub fn apply(self, below: [f64; 4], color: Rgba, rho: f64) -> [f64; 4] {
+        let c = color.to_array();
+        let w = rho * c[3];
+        let mut out = below;
+        match self {
+            Blend::Add => (0..3).for_each(|k| out[k] = below[k] + w * c[k]),
+            Blend::Subtract => (0..3).for_each(|k| out[k] = below[k] - w * c[k]),
+            Blend::Multiply => {
+                (0..3).for_each(|k| out[k] = below[k] * (1.0 + (rho * c[k] - 1.0) * c[3]))
+            }
+            Blend::Alpha => {
+                (0..3).for_each(|k| out[k] = below[k] + (c[k] - below[k]) * w);
+                out[3] = w + below[3] * (1.0 - w);
+            }
+        }
+        out.map(|x| x.clamp(0.0, 1.0))
+    }
+}
+
+/// One BADF layer: a directional light with its own shading function and colour.
+#[derive(Clone, Debug, PartialEq, Reflect, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Layer {
+    /// Direction *towards* the light l_i: in the illumination frame for diffuse and specular
+    /// layers, in view space (+Z towards the viewer, +Y up) for screen layers. Any non-zero
+    /// length; it is normalized when used.
+    #[serde(with = "super::serde_vec3")]
+    pub light: DVec3,
+    /// Parametrization d (Eq. 4).
+    pub shading: ShadingType,
+    /// Offset, fall-off and cut-off (Eq. 5).
+    pub profile: Profile,
+    /// The layer's colour c_i, display-referred sRGB, straight alpha, each channel in [0, 1].
+    pub color: Rgba,
+    /// How the layer combines with the layers below (Eq. 2).
+    pub blend: Blend,
+}
+
+impl Layer {
+    /// A validated layer; see [`Layer::validate`].
+    pub fn new(
+        light: DVec3,
+        shading: ShadingType,
+        profile: Profile,
+        color: Rgba,
+        blend: Blend,
+    ) -> Result<Self, BadfError> {
+        let layer = Self {
+            light,
+            shading,
+            profile,
+            color,
+            blend,
+        };
+        layer.validate()?;
+        Ok(layer)
+    }
+
+    /// A fill-in layer (τ = π): `color` everywhere, alpha-blended.
+    pub fn fill(color: Rgba) -> Self {
+        Self {
+            light: DVec3::Z,
+            shading: ShadingType::Diffuse,
+            profile: Profile::FILL,
+            color,
+            blend: Blend::Alpha,
+        }
+    }
+
+    /// Checks the light direction (finite, non-zero), the profile and the colour. Error paths
+    /// are relative to the layer (`light`, `profile.cut_off`, `color.g`, …).
+    pub fn validate(&self) -> Result<(), BadfError> {
+        let l = self.light;
+        for (k, name) in ["light.x", "light.y", "light.z"].iter().enumerate() {
+            check_range(name, l[k], f64::MIN, f64::MAX, String::new)?;
+        }
+        if l.length_squared() < 1e-24 || !l.length_squared().is_finite() {
+            return Err(BadfError::new(
+                "light",
+                ErrorKind::ZeroVector {
+                    value: l.to_array(),
+                },
+            ));
+        }
+        self.profile.validate().map_err(|e| e.within("profile"))?;
+        self.color.validate().map_err(|e| e.within("color"))?;
+        Ok(())
+    }
+
+    /// The unit light direction.
+    pub fn light_dir(&self) -> DVec3 {
+        self.light.normalize_or(DVec3::Z)
+    }
+}

@@ -1,0 +1,28 @@
+//! The paper's math, with no render types: profiles (Eq. 5, 10, 11), layers and blends
+//! (Eq. 2, 4), the illumination frame, the f64 reference evaluator [`Badf::eval`], and the f32
+//! preparation the GPU consumes ([`prepare`]).
+
+mod badf;
+mod color;
+mod error;
+mod frame;
+mod layer;
+mod prepare;
+mod profile;
+mod serde_glam;
+
+pub(crate) use serde_glam::{serde_quat, serde_vec3};
+
+pub use badf::{Badf, angle_between};
+pub use color::{Rgba, linear_to_srgb, srgb_to_linear};
+pub use error::{BadfError, ErrorKind};
+pub use frame::{EvalContext, FrameSpace, IlluminationFrame, normalize_or};
+pub use layer::{Blend, Layer, ShadingType};
+pub use prepare::{
+    MAX_EXPONENT, PreparedBadf, PreparedLayer, STEP_WIDTH, blend_code, eval_prepared, prepare,
+    safe_normalize, shading_code,
+};
+pub use profile::{Profile, ProfileConstants, bias, exponent};
+
+/// The most layers one BADF may have: the size of the GPU layer array.
+pub const MAX_LAYERS: usize = 16;

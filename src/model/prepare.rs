@@ -1,0 +1,223 @@
+//! The f32 preparation the GPU consumes: per-layer constants (β, γ, widths, the light in its
+//! evaluation space) computed once on the CPU, and [`eval_prepared`], an f32 evaluator that
+//! mirrors the WGSL library operation for operation (`profile.wgsl`, `layer.wgsl`,
+//! `badf.wgsl`), so f32 precision is tested against the f64 reference without a GPU.
+
+use bevy::math::{Quat, Vec3};
+
+use super::MAX_LAYERS;
+use super::badf::Badf;
+use super::frame::{FrameSpace, IlluminationFrame};
+use super::layer::{Blend, ShadingType};
+
+/// Widths (rad) below which a profile is evaluated as its limit, a hard step at the offset:
+/// below it `sin²(C/2)` and γ leave f32's useful range. The f64 reference has no such
+/// threshold; the difference is confined to an angular band of this width.
+pub const STEP_WIDTH: f64 = 1e-6;
+
+/// Largest exponent handed to the GPU; finite, so `exp2(γ · log2 b)` never forms `∞ · 0`.
+pub const MAX_EXPONENT: f64 = 1e30;
+
+/// `PreparedLayer::mode[1]` values: the blend.
+pub mod blend_code {
+    /// Additive.
+    pub const ADD: u32 = 0;
+    /// Multiplicative.
+    pub const MULTIPLY: u32 = 1;
+    /// Subtractive.
+    pub const SUBTRACT: u32 = 2;
+    /// Alpha.
+    pub const ALPHA: u32 = 3;
+}
+
+/// `PreparedLayer::mode[0]` values: the shading type.
+pub mod shading_code {
+    /// d = n.
+    pub const DIFFUSE: u32 = 0;
+    /// d = r.
+    pub const SPECULAR: u32 = 1;
+    /// d = n̄ (view space).
+    pub const SCREEN: u32 = 2;
+}
+
+/// One layer, ready for the GPU (five 16-byte rows).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct PreparedLayer {
+    /// xyz: unit direction towards the light in the layer's evaluation space (`mode[2]`).
+    pub light: [f32; 4],
+    /// (offset τ, cut-off width C, 1/sin²(C/2), exponent γ).
+    pub profile: [f32; 4],
+    /// Layer colour (display-referred sRGB, straight alpha).
+    pub color: [f32; 4],
+    /// (shading code, blend code, space: 0 world / 1 view, 1 if the profile is a hard step).
+    pub mode: [u32; 4],
+}
+
+/// A whole BADF, ready for the GPU.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PreparedBadf {
+    /// Background colour C_0.
+    pub background: [f32; 4],
+    /// Number of layers in use, `≤ MAX_LAYERS`.
+    pub layer_count: u32,
+    /// Layers, bottom first; entries past `layer_count` are zero.
+    pub layers: [PreparedLayer; MAX_LAYERS],
+}
+
+/// Prepares `badf` under `frame` for the GPU. An invalid BADF (see [`Badf::validate`]) is
+/// sanitised rather than trusted: ranges are clamped, a zero light becomes +Z, and only the
+/// first [`MAX_LAYERS`] layers are kept, so no NaN ever reaches a shader.
+pub fn prepare(badf: &Badf, frame: &IlluminationFrame) -> PreparedBadf {
+    let mut layers = [PreparedLayer::default(); MAX_LAYERS];
+    let count = badf.layers.len().min(MAX_LAYERS);
+    for (out, layer) in layers.iter_mut().zip(&badf.layers) {
+        let (light, space) = match layer.shading {
+            ShadingType::Screen => (layer.light_dir(), FrameSpace::View),
+            _ => (frame.to_space(layer.light_dir()), frame.space),
+        };
+        let light = super::frame::normalize_or(light, bevy::math::DVec3::Z);
+        let p = sanitize_profile(layer.profile).constants();
+        let step = p.cut_width < STEP_WIDTH || p.fall_width < STEP_WIDTH;
+        let half = (p.cut_width * 0.5).sin();
+        let inv_sin2 = if step { 0.0 } else { 1.0 / (half * half) };
+        *out = PreparedLayer {
+            light: [light.x as f32, light.y as f32, light.z as f32, 0.0],
+            profile: [
+                p.offset as f32,
+                p.cut_width as f32,
+                inv_sin2 as f32,
+                if step {
+                    0.0
+                } else {
+                    p.exponent.min(MAX_EXPONENT) as f32
+                },
+            ],
+            color: layer.color.to_array().map(clamp01),
+            mode: [
+                match layer.shading {
+                    ShadingType::Diffuse => shading_code::DIFFUSE,
+                    ShadingType::Specular => shading_code::SPECULAR,
+                    ShadingType::Screen => shading_code::SCREEN,
+                },
+                match layer.blend {
+                    Blend::Add => blend_code::ADD,
+                    Blend::Multiply => blend_code::MULTIPLY,
+                    Blend::Subtract => blend_code::SUBTRACT,
+                    Blend::Alpha => blend_code::ALPHA,
+                },
+                (space == FrameSpace::View) as u32,
+                step as u32,
+            ],
+        };
+    }
+    PreparedBadf {
+        background: badf.background.to_array().map(clamp01),
+        layer_count: count as u32,
+        layers,
+    }
+}
+
+fn clamp01(x: f64) -> f32 {
+    if x.is_nan() {
+        0.0
+    } else {
+        x.clamp(0.0, 1.0) as f32
+    }
+}
+
+fn sanitize_profile(p: super::profile::Profile) -> super::profile::Profile {
+    let fin = |x: f64| if x.is_finite() { x } else { 0.0 };
+    let offset = fin(p.offset).clamp(0.0, core::f64::consts::PI);
+    let fall_off = fin(p.fall_off).clamp(offset, core::f64::consts::PI);
+    let cut_off = fin(p.cut_off).clamp(fall_off, core::f64::consts::PI);
+    super::profile::Profile {
+        offset,
+        fall_off,
+        cut_off,
+    }
+}
+
+/// The f32 mirror of `badf.wgsl`: the composite for world-space `n`, `v` seen by a camera of
+/// rotation `world_from_view`, computed with exactly the shader's operations.
+pub fn eval_prepared(p: &PreparedBadf, n: Vec3, v: Vec3, world_from_view: Quat) -> [f32; 4] {
+    let v = safe_normalize(v, world_from_view * Vec3::Z);
+    let n = safe_normalize(n, v);
+    let view_from_world = world_from_view.inverse();
+    let n_view = view_from_world * n;
+    let mut c = p.background;
+    for layer in &p.layers[..p.layer_count as usize] {
+        let rho = profile(layer_angle(layer, n, v, n_view, view_from_world), layer);
+        c = blend(c, layer, rho);
+    }
+    c
+}
+
+/// Mirror of `safe_normalize` in `badf.wgsl`.
+pub fn safe_normalize(v: Vec3, fallback: Vec3) -> Vec3 {
+    let len2 = v.dot(v);
+    if len2 > 1e-20 && len2.is_finite() {
+        v * (1.0 / len2.sqrt())
+    } else {
+        fallback
+    }
+}
+
+/// Mirror of `layer_angle` in `layer.wgsl`.
+fn layer_angle(l: &PreparedLayer, n: Vec3, v: Vec3, n_view: Vec3, view_from_world: Quat) -> f32 {
+    let d = match l.mode[0] {
+        shading_code::SPECULAR => {
+            let r = 2.0 * n.dot(v) * n - v;
+            if l.mode[2] == 1 {
+                view_from_world * r
+            } else {
+                r
+            }
+        }
+        shading_code::SCREEN => n_view,
+        _ => {
+            if l.mode[2] == 1 {
+                n_view
+            } else {
+                n
+            }
+        }
+    };
+    let light = Vec3::from_slice(&l.light[..3]);
+    d.cross(light).length().atan2(d.dot(light))
+}
+
+/// Mirror of `profile` in `profile.wgsl`.
+fn profile(u: f32, l: &PreparedLayer) -> f32 {
+    let [offset, cut_width, inv_sin2, exponent] = l.profile;
+    let x = u - offset;
+    if x <= 0.0 {
+        return 1.0;
+    }
+    if x >= cut_width || l.mode[3] != 0 {
+        return 0.0;
+    }
+    let base = ((cut_width + x) * 0.5).sin() * ((cut_width - x) * 0.5).sin() * inv_sin2;
+    if base <= 0.0 {
+        return 0.0;
+    }
+    (exponent * base.min(1.0).log2()).exp2()
+}
+
+/// Mirror of `blend` in `layer.wgsl`.
+fn blend(below: [f32; 4], l: &PreparedLayer, rho: f32) -> [f32; 4] {
+    let c = l.color;
+    let w = rho * c[3];
+    let mut out = below;
+    match l.mode[1] {
+        blend_code::ADD => (0..3).for_each(|k| out[k] = below[k] + w * c[k]),
+        blend_code::SUBTRACT => (0..3).for_each(|k| out[k] = below[k] - w * c[k]),
+        blend_code::MULTIPLY => {
+            (0..3).for_each(|k| out[k] = below[k] * (1.0 + (rho * c[k] - 1.0) * c[3]))
+        }
+        _ => {
+            (0..3).for_each(|k| out[k] = below[k] + (c[k] - below[k]) * w);
+            out[3] = w + below[3] * (1.0 - w);
+        }
+    }
+    out.map(|x| x.clamp(0.0, 1.0))
+}
