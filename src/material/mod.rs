@@ -1,0 +1,136 @@
+//! [`BadfMaterial`]: a BADF as a Bevy [`Material`], with WGSL libraries that mirror the model
+//! module for module (`frame.wgsl` ↔ `model/frame.rs`, `profile.wgsl` ↔ `model/profile.rs`,
+//! `layer.wgsl` ↔ `model/layer.rs`, `color.wgsl` ↔ `model/color.rs`, `badf.wgsl` ↔
+//! `model/badf.rs`; the f32 mirror of all of them is `model::eval_prepared`).
+
+pub mod key;
+mod uniform;
+mod validate;
+
+use bevy::asset::{embedded_asset, embedded_path};
+use bevy::mesh::MeshVertexBufferLayoutRef;
+use bevy::pbr::{MaterialPipeline, MaterialPipelineKey};
+use bevy::prelude::*;
+use bevy::render::render_asset::RenderAssets;
+use bevy::render::render_resource::{
+    AsBindGroup, AsBindGroupShaderType, Face, RenderPipelineDescriptor,
+    SpecializedMeshPipelineError,
+};
+use bevy::render::texture::GpuImage;
+use bevy::shader::{ShaderRef, load_shader_library};
+
+pub use key::BadfKey;
+pub use uniform::{BadfLayerUniform, BadfUniform};
+pub(crate) use validate::{LastGoodBadfs, keep_last_good_badf};
+
+use crate::model::{Badf, BadfError, IlluminationFrame, prepare};
+
+/// A mesh material that shades with a layered BADF.
+///
+/// Colours are display-referred sRGB and composited in that space (like an image editor); the
+/// shader converts the composite to linear light once at the end. With `Tonemapping::None`
+/// (and no dithering) on an sRGB target, a pixel stores the composite's value to within the
+/// target's rounding.
+///
+/// Works with any mesh Bevy's default mesh pipeline draws (skinned, morphed, instanced): only
+/// the fragment shader is replaced. Only the normal is read from the mesh.
+#[derive(Asset, AsBindGroup, Reflect, Debug, Clone, PartialEq)]
+#[uniform(0, BadfUniform)]
+#[bind_group_data(BadfKey)]
+#[reflect(Debug, Clone)]
+pub struct BadfMaterial {
+    /// The BADF. Edits are validated every time the asset changes: an invalid BADF is logged
+    /// and replaced by the last valid one this material had.
+    pub badf: Badf,
+    /// The illumination frame. Written each frame by an entity's
+    /// [`IlluminationFrameSource`](crate::frame::IlluminationFrameSource) if it has one.
+    pub frame: IlluminationFrame,
+    /// Opaque (default) or blended by the composite's alpha ([`AlphaMode::Blend`], …).
+    pub alpha_mode: AlphaMode,
+    /// Draw back faces too (their normal is flipped towards the viewer).
+    pub double_sided: bool,
+}
+
+impl BadfMaterial {
+    /// A material for a validated `badf`, in the world illumination frame.
+    pub fn new(badf: Badf) -> Result<Self, BadfError> {
+        badf.validate()?;
+        Ok(Self::from_valid(badf))
+    }
+
+    fn from_valid(badf: Badf) -> Self {
+        Self {
+            badf,
+            frame: IlluminationFrame::WORLD,
+            alpha_mode: AlphaMode::Opaque,
+            double_sided: false,
+        }
+    }
+
+    /// The same material with another illumination frame.
+    pub fn with_frame(mut self, frame: IlluminationFrame) -> Self {
+        self.frame = frame;
+        self
+    }
+}
+
+impl From<Badf> for BadfMaterial {
+    /// Wraps a BADF without validating it here; the material is validated when added.
+    fn from(badf: Badf) -> Self {
+        Self::from_valid(badf)
+    }
+}
+
+impl AsBindGroupShaderType<BadfUniform> for BadfMaterial {
+    fn as_bind_group_shader_type(&self, _images: &RenderAssets<GpuImage>) -> BadfUniform {
+        BadfUniform::from(&prepare(&self.badf, &self.frame))
+    }
+}
+
+impl From<&BadfMaterial> for BadfKey {
+    fn from(material: &BadfMaterial) -> Self {
+        BadfKey::new(&material.badf, &material.frame).with_double_sided(material.double_sided)
+    }
+}
+
+impl Material for BadfMaterial {
+    fn fragment_shader() -> ShaderRef {
+        ShaderRef::Path(
+            bevy::asset::AssetPath::from_path_buf(embedded_path!("shaders/badf_material.wgsl"))
+                .with_source("embedded"),
+        )
+    }
+
+    fn alpha_mode(&self) -> AlphaMode {
+        self.alpha_mode
+    }
+
+    fn specialize(
+        _pipeline: &MaterialPipeline,
+        descriptor: &mut RenderPipelineDescriptor,
+        _layout: &MeshVertexBufferLayoutRef,
+        key: MaterialPipelineKey<Self>,
+    ) -> Result<(), SpecializedMeshPipelineError> {
+        if let Some(fragment) = descriptor.fragment.as_mut() {
+            fragment
+                .shader_defs
+                .extend(key.bind_group_data.shader_defs());
+        }
+        descriptor.primitive.cull_mode = if key.bind_group_data.double_sided() {
+            None
+        } else {
+            Some(Face::Back)
+        };
+        Ok(())
+    }
+}
+
+/// Registers the WGSL libraries and the material shader as embedded assets.
+pub(crate) fn register_shaders(app: &mut App) {
+    load_shader_library!(app, "shaders/frame.wgsl");
+    load_shader_library!(app, "shaders/color.wgsl");
+    load_shader_library!(app, "shaders/profile.wgsl");
+    load_shader_library!(app, "shaders/layer.wgsl");
+    load_shader_library!(app, "shaders/badf.wgsl");
+    embedded_asset!(app, "shaders/badf_material.wgsl");
+}

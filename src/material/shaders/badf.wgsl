@@ -1,0 +1,28 @@
+// Mirrors src/model/badf.rs: the layered composite of Eq. 2 over the background.
+#define_import_path bevy_badf::badf
+
+#import bevy_badf::layer::{BadfLayer, Geometry, layer_angle, blend}
+#import bevy_badf::profile::profile
+
+// The material's uniform; see material::BadfUniform.
+struct BadfUniform {
+    background: vec4<f32>,
+    layer_count: u32,
+    layers: array<BadfLayer, #{BADF_MAX_LAYERS}>,
+}
+
+@group(#{MATERIAL_BIND_GROUP}) @binding(0) var<uniform> badf: BadfUniform;
+
+// ρ_A(n, v) = C_L: display-referred sRGB, straight alpha.
+fn composite(g: Geometry) -> vec4<f32> {
+    var c = badf.background;
+#ifdef BADF_HAS_LAYERS
+    let count = min(badf.layer_count, #{BADF_MAX_LAYERS}u);
+    for (var i = 0u; i < count; i += 1u) {
+        let layer = badf.layers[i];
+        let rho = profile(layer_angle(layer, g), layer.profile, layer.mode.w);
+        c = blend(c, layer, rho);
+    }
+#endif
+    return c;
+}

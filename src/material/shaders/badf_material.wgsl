@@ -1,0 +1,39 @@
+// The fragment shader of BadfMaterial: builds the shading geometry (mirrors
+// model::eval_prepared) and writes the BADF composite in linear light.
+
+#import bevy_pbr::forward_io::VertexOutput
+#import bevy_pbr::mesh_view_bindings::view
+#import bevy_badf::badf::composite
+#import bevy_badf::color::srgb_to_linear
+#import bevy_badf::frame::safe_normalize
+#import bevy_badf::layer::Geometry
+
+@fragment
+fn fragment(in: VertexOutput, @builtin(front_facing) is_front: bool) -> @location(0) vec4<f32> {
+    // The camera's backward axis (+Z of view space) in world space.
+    let back = safe_normalize(view.world_from_view[2].xyz, vec3<f32>(0.0, 0.0, 1.0));
+    var to_eye = back;
+    if view.clip_from_view[3][3] != 1.0 {
+        // Perspective: towards the camera's position.
+        to_eye = view.world_position - in.world_position.xyz;
+    }
+    let v = safe_normalize(to_eye, back);
+    var n = safe_normalize(in.world_normal, v);
+    if !is_front {
+        n = -n;
+    }
+    var g: Geometry;
+    g.n = n;
+    g.v = v;
+#ifdef BADF_VIEW_SPACE
+    let view_from_world = mat3x3<f32>(
+        view.view_from_world[0].xyz,
+        view.view_from_world[1].xyz,
+        view.view_from_world[2].xyz,
+    );
+    g.view_from_world = view_from_world;
+    g.n_view = view_from_world * n;
+#endif
+    let c = composite(g);
+    return vec4<f32>(srgb_to_linear(c.rgb), c.a);
+}
