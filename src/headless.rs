@@ -1,0 +1,254 @@
+//! Rendering without a window: an [`App`] with Bevy's renderer on whatever adapter wgpu finds
+//! (a GPU, or lavapipe's software Vulkan), frames stepped by hand, and images read back. Used
+//! by the `render` example and the GPU tests.
+
+use std::sync::{Arc, Mutex};
+
+use bevy::camera::{RenderTarget, ScalingMode};
+use bevy::core_pipeline::tonemapping::{DebandDither, Tonemapping};
+use bevy::math::DVec3;
+use bevy::prelude::*;
+use bevy::render::RenderApp;
+use bevy::render::pipelined_rendering::PipelinedRenderingPlugin;
+use bevy::render::render_resource::{
+    CachedPipelineState, PipelineCache, TextureFormat, TextureUsages,
+};
+use bevy::render::view::screenshot::{Screenshot, ScreenshotCaptured};
+use bevy::render::{RenderPlugin, settings::WgpuSettings};
+use bevy::window::ExitCondition;
+
+use crate::BadfPlugin;
+use crate::material::BadfMaterial;
+
+/// Why a headless render failed.
+#[derive(Debug, thiserror::Error)]
+pub enum HeadlessError {
+    /// A pipeline failed to compile or validate.
+    #[error("pipeline error: {0}")]
+    Pipeline(String),
+    /// The frame never became ready or was never captured.
+    #[error("{0}")]
+    Timeout(String),
+}
+
+/// A Bevy app with the renderer and [`BadfPlugin`], no window, stepped frame by frame.
+pub struct Headless {
+    app: App,
+}
+
+impl Default for Headless {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl Headless {
+    /// Builds the app: default plugins without a window or pipelined rendering, synchronous
+    /// pipeline compilation, and [`BadfPlugin`].
+    pub fn new() -> Self {
+        let mut app = App::new();
+        app.add_plugins(
+            DefaultPlugins
+                .set(WindowPlugin {
+                    primary_window: None,
+                    exit_condition: ExitCondition::DontExit,
+                    ..default()
+                })
+                .set(RenderPlugin {
+                    render_creation: WgpuSettings::default().into(),
+                    synchronous_pipeline_compilation: true,
+                    ..default()
+                })
+                .disable::<PipelinedRenderingPlugin>(),
+        )
+        .add_plugins(BadfPlugin);
+        app.finish();
+        app.cleanup();
+        Self { app }
+    }
+
+    /// The app, to spawn a scene or change it between renders.
+    pub fn app_mut(&mut self) -> &mut App {
+        &mut self.app
+    }
+
+    /// The main world.
+    pub fn world_mut(&mut self) -> &mut World {
+        self.app.world_mut()
+    }
+
+    /// Runs one frame.
+    pub fn update(&mut self) {
+        self.app.update();
+    }
+
+    /// Runs frames until every queued pipeline is compiled (at least `min_frames`), then
+    /// captures `target` and returns it as an image. Fails on a pipeline error.
+    pub fn capture(&mut self, target: &Handle<Image>) -> Result<Image, HeadlessError> {
+        self.settle(4)?;
+        let slot: Arc<Mutex<Option<Image>>> = Arc::default();
+        let out = slot.clone();
+        self.app
+            .world_mut()
+            .spawn(Screenshot::image(target.clone()))
+            .observe(move |captured: On<ScreenshotCaptured>| {
+                *out.lock().expect("screenshot slot") = Some(captured.image.clone());
+            });
+        for _ in 0..30 {
+            self.app.update();
+            if let Some(image) = slot.lock().expect("screenshot slot").take() {
+                return Ok(image);
+            }
+        }
+        Err(HeadlessError::Timeout(
+            "the screenshot was not captured within 30 frames".into(),
+        ))
+    }
+
+    /// Runs at least `min_frames` frames, and more until no pipeline is waiting to compile.
+    pub fn settle(&mut self, min_frames: u32) -> Result<(), HeadlessError> {
+        let mut quiet = 0;
+        for frame in 0..600 {
+            self.app.update();
+            let cache = self
+                .app
+                .sub_app(RenderApp)
+                .world()
+                .resource::<PipelineCache>();
+            for p in cache.pipelines() {
+                if let CachedPipelineState::Err(err) = &p.state {
+                    return Err(HeadlessError::Pipeline(format!("{err}")));
+                }
+            }
+            quiet = if cache.waiting_pipelines().next().is_none() {
+                quiet + 1
+            } else {
+                0
+            };
+            if frame + 1 >= min_frames && quiet >= 2 {
+                return Ok(());
+            }
+        }
+        Err(HeadlessError::Timeout(
+            "pipelines still compiling after 600 frames".into(),
+        ))
+    }
+}
+
+/// An sRGB render-target image of `width` × `height` that can be read back.
+pub fn target_image(width: u32, height: u32) -> Image {
+    let mut image = Image::new_target_texture(width, height, TextureFormat::Rgba8UnormSrgb, None);
+    image.texture_descriptor.usage |= TextureUsages::COPY_SRC;
+    image
+}
+
+/// A grid of swatches: unit spheres, each seen by an orthographic camera looking down −Z so
+/// that its silhouette exactly fills a `cell` × `cell` pixel square, illumination frame =
+/// world. The pixel whose centre is at (x, y) ∈ [−1, 1]² of a cell (y up) shows the normal
+/// (x, y, √(1 − x² − y²)).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct SwatchSheet {
+    /// Swatches per row.
+    pub cols: u32,
+    /// Rows.
+    pub rows: u32,
+    /// Side of one swatch, pixels.
+    pub cell: u32,
+}
+
+impl SwatchSheet {
+    /// A single swatch of `size` × `size` pixels.
+    pub fn single(size: u32) -> Self {
+        Self {
+            cols: 1,
+            rows: 1,
+            cell: size,
+        }
+    }
+
+    /// A sheet with room for `count` swatches, about square.
+    pub fn for_count(count: usize, cell: u32) -> Self {
+        let cols = (count as f64).sqrt().ceil().max(1.0) as u32;
+        let rows = (count as u32).div_ceil(cols).max(1);
+        Self { cols, rows, cell }
+    }
+
+    /// Image width and height, pixels.
+    pub fn size(&self) -> (u32, u32) {
+        (self.cols * self.cell, self.rows * self.cell)
+    }
+
+    /// Sphere tessellation fine enough for this cell size (normals within a fraction of a
+    /// pixel's normal step).
+    pub fn tessellation(&self) -> (u32, u32) {
+        let sectors = (self.cell * 2).clamp(64, 512);
+        (sectors, sectors / 2)
+    }
+
+    /// Spawns one swatch per material (row-major, from the top left), the camera and the
+    /// target image; returns the target to [`Headless::capture`].
+    pub fn spawn(&self, world: &mut World, materials: Vec<BadfMaterial>) -> Handle<Image> {
+        let (w, h) = self.size();
+        let target = world
+            .resource_mut::<Assets<Image>>()
+            .add(target_image(w, h));
+        let (sectors, stacks) = self.tessellation();
+        let mesh = world
+            .resource_mut::<Assets<Mesh>>()
+            .add(crate::meshes::sphere(sectors, stacks));
+        for (i, material) in materials.into_iter().enumerate() {
+            let handle = world.resource_mut::<Assets<BadfMaterial>>().add(material);
+            let center = self.center(i as u32);
+            world.spawn((
+                Mesh3d(mesh.clone()),
+                MeshMaterial3d(handle),
+                Transform::from_xyz(center.x, center.y, 0.0),
+            ));
+        }
+        world.spawn((
+            Camera3d::default(),
+            Camera {
+                clear_color: ClearColorConfig::Custom(Color::BLACK),
+                ..default()
+            },
+            RenderTarget::Image(target.clone().into()),
+            Projection::from(OrthographicProjection {
+                scaling_mode: ScalingMode::Fixed {
+                    width: 2.0 * self.cols as f32,
+                    height: 2.0 * self.rows as f32,
+                },
+                near: 0.0,
+                far: 10.0,
+                ..OrthographicProjection::default_3d()
+            }),
+            Transform::from_xyz(0.0, 0.0, 5.0),
+            Tonemapping::None,
+            DebandDither::Disabled,
+            Msaa::Off,
+        ));
+        target
+    }
+
+    /// World-space centre of swatch `i` (the camera looks at the sheet's centre).
+    pub fn center(&self, i: u32) -> Vec2 {
+        let (col, row) = (i % self.cols, i / self.cols);
+        Vec2::new(
+            2.0 * col as f32 + 1.0 - self.cols as f32,
+            self.rows as f32 - 1.0 - 2.0 * row as f32,
+        )
+    }
+
+    /// For pixel (px, py) of the image (y down): the swatch index and the analytic normal at
+    /// the pixel's centre, if the centre lies within radius `max_r` of its swatch's centre.
+    pub fn normal_at(&self, px: u32, py: u32, max_r: f64) -> Option<(u32, DVec3)> {
+        let (col, row) = (px / self.cell, py / self.cell);
+        if col >= self.cols || row >= self.rows {
+            return None;
+        }
+        let c = self.cell as f64;
+        let x = ((px % self.cell) as f64 + 0.5) / c * 2.0 - 1.0;
+        let y = 1.0 - ((py % self.cell) as f64 + 0.5) / c * 2.0;
+        let r2 = x * x + y * y;
+        (r2 <= max_r * max_r).then(|| (row * self.cols + col, DVec3::new(x, y, (1.0 - r2).sqrt())))
+    }
+}

@@ -1,0 +1,90 @@
+//! # bevy_badf
+//!
+//! Bidirectional Appearance Distribution Functions (Vanderhaeghe, Vergne, Barla, Baxter,
+//! *Bidirectional Appearance Distribution Function for Stylized Shading*, INRIA RR-7195, 2010)
+//! for Bevy: stylized shading designed directly, as a stack of layers over a background —
+//! toon bands, half-Lambert fills, exaggerated highlights, rim light — instead of physically
+//! based lights and materials.
+//!
+//! ```no_run
+//! use bevy::prelude::*;
+//! use bevy_badf::prelude::*;
+//!
+//! fn setup(
+//!     mut commands: Commands,
+//!     mut meshes: ResMut<Assets<Mesh>>,
+//!     mut materials: ResMut<Assets<BadfMaterial>>,
+//! ) -> Result {
+//!     let badf = Badf::new(
+//!         Rgba::rgb(0.1, 0.1, 0.2),
+//!         vec![Layer::new(
+//!             DVec3::new(-1.0, 1.0, 1.0),
+//!             ShadingType::Diffuse,
+//!             Profile::cartoon(0.9)?,
+//!             Rgba::rgb(1.0, 0.6, 0.3),
+//!             Blend::Alpha,
+//!         )?],
+//!     )?;
+//!     commands.spawn((
+//!         Mesh3d(meshes.add(Sphere::new(1.0).mesh().uv(64, 32))),
+//!         MeshMaterial3d(materials.add(BadfMaterial::new(badf)?)),
+//!     ));
+//!     Ok(())
+//! }
+//!
+//! App::new()
+//!     .add_plugins((DefaultPlugins, BadfPlugin))
+//!     .add_systems(Startup, setup)
+//!     .run();
+//! ```
+//!
+//! Modules: [`model`] is the paper's math with no render types (and the f64 reference
+//! evaluator); [`material`] the Bevy material and its WGSL; [`frame`] the illumination frame's
+//! ECS face; [`headless`] rendering to images without a window; [`meshes`] the generated test
+//! meshes.
+
+pub mod frame;
+pub mod headless;
+pub mod material;
+pub mod meshes;
+pub mod model;
+
+use bevy::asset::AssetEventSystems;
+use bevy::prelude::*;
+use bevy::transform::TransformSystems;
+
+/// Everything an app needs to use BADFs.
+pub mod prelude {
+    pub use crate::BadfPlugin;
+    pub use crate::frame::IlluminationFrameSource;
+    pub use crate::material::BadfMaterial;
+    pub use crate::model::{
+        Badf, BadfError, Blend, FrameSpace, IlluminationFrame, Layer, Profile, Rgba, ShadingType,
+    };
+    pub use bevy::math::{DQuat, DVec3};
+}
+
+/// Adds [`material::BadfMaterial`] (its pipeline and WGSL libraries), the validation that keeps
+/// each material's last good BADF, and the [`frame::IlluminationFrameSource`] systems.
+pub struct BadfPlugin;
+
+impl Plugin for BadfPlugin {
+    fn build(&self, app: &mut App) {
+        material::register_shaders(app);
+        app.add_plugins(MaterialPlugin::<material::BadfMaterial>::default())
+            .init_resource::<material::LastGoodBadfs>()
+            .register_type::<material::BadfMaterial>()
+            .register_type::<frame::IlluminationFrameSource>()
+            .add_systems(
+                PostUpdate,
+                (
+                    frame::apply_frame_sources
+                        .after(TransformSystems::Propagate)
+                        .before(AssetEventSystems),
+                    // After this frame's asset events: an invalid edit is undone before the
+                    // render world extracts the material.
+                    material::keep_last_good_badf.after(AssetEventSystems),
+                ),
+            );
+    }
+}
