@@ -1,0 +1,223 @@
+//! Renders one BADF headless to a PNG.
+//!
+//! ```text
+//! cargo run --release --example render -- --preset FILE --out FILE.png [--size N]
+//!     [--mesh sphere|torus|blob|PATH.gltf] [--swatch]
+//! ```
+//!
+//! `--preset` reads a RON file of the model's own types ([`bevy_badf::model::Badf`]: angles in
+//! radians). `--swatch` is the material-preview view: an orthographic camera looking down −Z at
+//! a unit sphere whose silhouette fills the square image, illumination frame = world, so the
+//! pixel centred at (x, y) ∈ [−1, 1]² (y up) shows the normal (x, y, √(1 − x² − y²)) seen from
+//! +Z. Otherwise the mesh is seen in perspective from +Z.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use bevy::camera::RenderTarget;
+use bevy::camera::primitives::MeshAabb;
+use bevy::mesh::VertexAttributeValues;
+use bevy::core_pipeline::tonemapping::{DebandDither, Tonemapping};
+use bevy::prelude::*;
+use bevy_badf::headless::{Headless, SwatchSheet, target_image};
+use bevy_badf::material::BadfMaterial;
+use bevy_badf::model::Badf;
+
+struct Args {
+    preset: PathBuf,
+    out: PathBuf,
+    size: u32,
+    mesh: String,
+    swatch: bool,
+}
+
+const USAGE: &str = "usage: render --preset FILE --out FILE.png [--size N] \
+                     [--mesh sphere|torus|blob|PATH.gltf] [--swatch]";
+
+fn parse_args() -> Result<Args, String> {
+    let mut preset = None;
+    let mut out = None;
+    let mut size = 512;
+    let mut mesh = "sphere".to_string();
+    let mut swatch = false;
+    let mut it = std::env::args().skip(1);
+    while let Some(arg) = it.next() {
+        let mut value = |name: &str| it.next().ok_or(format!("{name} needs a value\n{USAGE}"));
+        match arg.as_str() {
+            "--preset" => preset = Some(PathBuf::from(value("--preset")?)),
+            "--out" => out = Some(PathBuf::from(value("--out")?)),
+            "--size" => {
+                let v = value("--size")?;
+                size = v
+                    .parse()
+                    .ok()
+                    .filter(|s| (16..=8192).contains(s))
+                    .ok_or(format!("--size: `{v}` is not a whole number in 16..=8192"))?;
+            }
+            "--mesh" => mesh = value("--mesh")?,
+            "--swatch" => swatch = true,
+            "-h" | "--help" => return Err(USAGE.into()),
+            other => return Err(format!("unknown argument `{other}`\n{USAGE}")),
+        }
+    }
+    Ok(Args {
+        preset: preset.ok_or(format!("--preset is required\n{USAGE}"))?,
+        out: out.ok_or(format!("--out is required\n{USAGE}"))?,
+        size,
+        mesh,
+        swatch,
+    })
+}
+
+/// Reads and validates a BADF; errors say `FILE:line:column: …` or `FILE: field: …`.
+fn read_badf(path: &Path) -> Result<Badf, String> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let badf: Badf = ron::from_str(&text).map_err(|e| {
+        format!(
+            "{}:{}:{}: {}",
+            path.display(),
+            e.span.start.line,
+            e.span.start.col,
+            e.code
+        )
+    })?;
+    badf.validate()
+        .map_err(|e| format!("{}: {e}", path.display()))?;
+    Ok(badf)
+}
+
+fn main() -> ExitCode {
+    match run() {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn run() -> Result<(), String> {
+    let args = parse_args()?;
+    let badf = read_badf(&args.preset)?;
+    let material = BadfMaterial::new(badf).map_err(|e| e.to_string())?;
+    let mut app = Headless::new();
+    let target = if args.swatch {
+        SwatchSheet::single(args.size).spawn(app.world_mut(), vec![material])
+    } else {
+        spawn_mesh_view(&mut app, &args, material)?
+    };
+    let image = app.capture(&target).map_err(|e| e.to_string())?;
+    let image = image
+        .try_into_dynamic()
+        .map_err(|e| format!("converting the capture: {e}"))?
+        .to_rgba8();
+    image
+        .save(&args.out)
+        .map_err(|e| format!("{}: {e}", args.out.display()))?;
+    println!("wrote {} ({}×{})", args.out.display(), args.size, args.size);
+    Ok(())
+}
+
+/// The mesh seen in perspective from +Z, framed by its bounding sphere.
+fn spawn_mesh_view(
+    app: &mut Headless,
+    args: &Args,
+    material: BadfMaterial,
+) -> Result<Handle<Image>, String> {
+    let mesh = load_mesh(app, &args.mesh)?;
+    let world = app.world_mut();
+    let (center, radius) = bounding_sphere(world.resource::<Assets<Mesh>>().get(&mesh));
+    let target = world
+        .resource_mut::<Assets<Image>>()
+        .add(target_image(args.size, args.size));
+    let material = world.resource_mut::<Assets<BadfMaterial>>().add(material);
+    world.spawn((
+        Mesh3d(mesh),
+        MeshMaterial3d(material),
+        Transform::from_rotation(if args.mesh == "torus" {
+            Quat::from_rotation_x(0.9)
+        } else {
+            Quat::IDENTITY
+        }),
+    ));
+    let fov = 30f32.to_radians();
+    let distance = radius / (fov * 0.5).sin() * 1.05;
+    world.spawn((
+        Camera3d::default(),
+        Camera {
+            clear_color: ClearColorConfig::Custom(Color::srgb(0.08, 0.08, 0.1)),
+            ..default()
+        },
+        RenderTarget::Image(target.clone().into()),
+        Projection::from(PerspectiveProjection {
+            fov,
+            ..default()
+        }),
+        Transform::from_translation(center + Vec3::Z * distance).looking_at(center, Vec3::Y),
+        Tonemapping::None,
+        DebandDither::Disabled,
+        Msaa::Sample4,
+    ));
+    Ok(target)
+}
+
+/// Centre (of the bounding box) and radius (farthest vertex) of a mesh.
+fn bounding_sphere(mesh: Option<&Mesh>) -> (Vec3, f32) {
+    let Some(mesh) = mesh else {
+        return (Vec3::ZERO, 1.0);
+    };
+    let center = mesh.compute_aabb().map_or(Vec3::ZERO, |b| Vec3::from(b.center));
+    let radius = match mesh.attribute(Mesh::ATTRIBUTE_POSITION) {
+        Some(VertexAttributeValues::Float32x3(ps)) => ps
+            .iter()
+            .map(|p| Vec3::from(*p).distance(center))
+            .fold(0.0, f32::max),
+        _ => 1.0,
+    };
+    (center, radius.max(1e-3))
+}
+
+fn load_mesh(app: &mut Headless, name: &str) -> Result<Handle<Mesh>, String> {
+    let mesh = match name {
+        "sphere" => bevy_badf::meshes::sphere(256, 128),
+        "torus" => bevy_badf::meshes::torus(),
+        "blob" => bevy_badf::meshes::blob(256, 128),
+        path => return load_gltf(app, path),
+    };
+    Ok(app.world_mut().resource_mut::<Assets<Mesh>>().add(mesh))
+}
+
+#[cfg(feature = "gltf")]
+fn load_gltf(app: &mut Headless, path: &str) -> Result<Handle<Mesh>, String> {
+    use bevy::asset::LoadState;
+    use bevy::gltf::GltfAssetLabel;
+    if !(path.ends_with(".gltf") || path.ends_with(".glb")) {
+        return Err(format!(
+            "--mesh: `{path}` is not sphere, torus, blob or a .gltf/.glb file"
+        ));
+    }
+    let abs = std::fs::canonicalize(path).map_err(|e| format!("{path}: {e}"))?;
+    let handle: Handle<Mesh> = app.world_mut().resource::<AssetServer>().load(
+        GltfAssetLabel::Primitive {
+            mesh: 0,
+            primitive: 0,
+        }
+        .from_asset(abs),
+    );
+    for _ in 0..2000 {
+        app.update();
+        match app.world_mut().resource::<AssetServer>().load_state(&handle) {
+            LoadState::Loaded => return Ok(handle),
+            LoadState::Failed(e) => return Err(format!("{path}: {e}")),
+            _ => std::thread::sleep(std::time::Duration::from_millis(5)),
+        }
+    }
+    Err(format!("{path}: still loading after 2000 frames"))
+}
+
+#[cfg(not(feature = "gltf"))]
+fn load_gltf(_app: &mut Headless, path: &str) -> Result<Handle<Mesh>, String> {
+    Err(format!(
+        "--mesh: `{path}`: glTF needs the crate's `gltf` feature (on by default)"
+    ))
+}
