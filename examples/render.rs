@@ -16,8 +16,8 @@ use std::process::ExitCode;
 
 use bevy::camera::RenderTarget;
 use bevy::camera::primitives::MeshAabb;
-use bevy::mesh::VertexAttributeValues;
 use bevy::core_pipeline::tonemapping::{DebandDither, Tonemapping};
+use bevy::mesh::VertexAttributeValues;
 use bevy::prelude::*;
 use bevy_badf::headless::{Headless, SwatchSheet, target_image};
 use bevy_badf::material::BadfMaterial;
@@ -102,7 +102,9 @@ fn run() -> Result<(), String> {
     let material = BadfMaterial::new(badf).map_err(|e| e.to_string())?;
     let mut app = Headless::new();
     let target = if args.swatch {
-        SwatchSheet::single(args.size).spawn(app.world_mut(), vec![material])
+        SwatchSheet::single(args.size)
+            .spawn(app.world_mut(), vec![material])
+            .target
     } else {
         spawn_mesh_view(&mut app, &args, material)?
     };
@@ -149,10 +151,7 @@ fn spawn_mesh_view(
             ..default()
         },
         RenderTarget::Image(target.clone().into()),
-        Projection::from(PerspectiveProjection {
-            fov,
-            ..default()
-        }),
+        Projection::from(PerspectiveProjection { fov, ..default() }),
         Transform::from_translation(center + Vec3::Z * distance).looking_at(center, Vec3::Y),
         Tonemapping::None,
         DebandDither::Disabled,
@@ -166,7 +165,9 @@ fn bounding_sphere(mesh: Option<&Mesh>) -> (Vec3, f32) {
     let Some(mesh) = mesh else {
         return (Vec3::ZERO, 1.0);
     };
-    let center = mesh.compute_aabb().map_or(Vec3::ZERO, |b| Vec3::from(b.center));
+    let center = mesh
+        .compute_aabb()
+        .map_or(Vec3::ZERO, |b| Vec3::from(b.center));
     let radius = match mesh.attribute(Mesh::ATTRIBUTE_POSITION) {
         Some(VertexAttributeValues::Float32x3(ps)) => ps
             .iter()
@@ -206,7 +207,11 @@ fn load_gltf(app: &mut Headless, path: &str) -> Result<Handle<Mesh>, String> {
     );
     for _ in 0..2000 {
         app.update();
-        match app.world_mut().resource::<AssetServer>().load_state(&handle) {
+        match app
+            .world_mut()
+            .resource::<AssetServer>()
+            .load_state(&handle)
+        {
             LoadState::Loaded => return Ok(handle),
             LoadState::Failed(e) => return Err(format!("{path}: {e}")),
             _ => std::thread::sleep(std::time::Duration::from_millis(5)),

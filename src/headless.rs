@@ -46,22 +46,33 @@ impl Headless {
     /// Builds the app: default plugins without a window or pipelined rendering, synchronous
     /// pipeline compilation, and [`BadfPlugin`].
     pub fn new() -> Self {
+        Self::build(true)
+    }
+
+    /// As [`Headless::new`] without Bevy's `LogPlugin`: for tests, which build many apps in
+    /// one process (only the first could install the global logger).
+    pub fn quiet() -> Self {
+        Self::build(false)
+    }
+
+    fn build(log: bool) -> Self {
         let mut app = App::new();
-        app.add_plugins(
-            DefaultPlugins
-                .set(WindowPlugin {
-                    primary_window: None,
-                    exit_condition: ExitCondition::DontExit,
-                    ..default()
-                })
-                .set(RenderPlugin {
-                    render_creation: WgpuSettings::default().into(),
-                    synchronous_pipeline_compilation: true,
-                    ..default()
-                })
-                .disable::<PipelinedRenderingPlugin>(),
-        )
-        .add_plugins(BadfPlugin);
+        let mut plugins = DefaultPlugins
+            .set(WindowPlugin {
+                primary_window: None,
+                exit_condition: ExitCondition::DontExit,
+                ..default()
+            })
+            .set(RenderPlugin {
+                render_creation: WgpuSettings::default().into(),
+                synchronous_pipeline_compilation: true,
+                ..default()
+            })
+            .disable::<PipelinedRenderingPlugin>();
+        if !log {
+            plugins = plugins.disable::<bevy::log::LogPlugin>();
+        }
+        app.add_plugins(plugins).add_plugins(BadfPlugin);
         app.finish();
         app.cleanup();
         Self { app }
@@ -142,6 +153,19 @@ pub fn target_image(width: u32, height: u32) -> Image {
     image
 }
 
+/// What [`SwatchSheet::spawn`] made.
+#[derive(Clone, Debug)]
+pub struct SwatchScene {
+    /// The render target to capture.
+    pub target: Handle<Image>,
+    /// The sphere mesh all swatches share.
+    pub mesh: Handle<Mesh>,
+    /// The swatch entities, in sheet order.
+    pub swatches: Vec<Entity>,
+    /// The camera entity.
+    pub camera: Entity,
+}
+
 /// A grid of swatches: unit spheres, each seen by an orthographic camera looking down −Z so
 /// that its silhouette exactly fills a `cell` × `cell` pixel square, illumination frame =
 /// world. The pixel whose centre is at (x, y) ∈ [−1, 1]² of a cell (y up) shows the normal
@@ -186,8 +210,22 @@ impl SwatchSheet {
     }
 
     /// Spawns one swatch per material (row-major, from the top left), the camera and the
-    /// target image; returns the target to [`Headless::capture`].
-    pub fn spawn(&self, world: &mut World, materials: Vec<BadfMaterial>) -> Handle<Image> {
+    /// target image; returns them to [`Headless::capture`] or to change the scene.
+    pub fn spawn(&self, world: &mut World, materials: Vec<BadfMaterial>) -> SwatchScene {
+        let handles = materials
+            .into_iter()
+            .map(|m| world.resource_mut::<Assets<BadfMaterial>>().add(m))
+            .collect();
+        self.spawn_handles(world, handles)
+    }
+
+    /// As [`SwatchSheet::spawn`], with material handles (repeat a handle to share — and so
+    /// instance — one material across swatches).
+    pub fn spawn_handles(
+        &self,
+        world: &mut World,
+        materials: Vec<Handle<BadfMaterial>>,
+    ) -> SwatchScene {
         let (w, h) = self.size();
         let target = world
             .resource_mut::<Assets<Image>>()
@@ -196,28 +234,45 @@ impl SwatchSheet {
         let mesh = world
             .resource_mut::<Assets<Mesh>>()
             .add(crate::meshes::sphere(sectors, stacks));
-        for (i, material) in materials.into_iter().enumerate() {
-            let handle = world.resource_mut::<Assets<BadfMaterial>>().add(material);
-            let center = self.center(i as u32);
-            world.spawn((
-                Mesh3d(mesh.clone()),
-                MeshMaterial3d(handle),
-                Transform::from_xyz(center.x, center.y, 0.0),
-            ));
+        let swatches = materials
+            .into_iter()
+            .enumerate()
+            .map(|(i, material)| {
+                let center = self.center(i as u32);
+                world
+                    .spawn((
+                        Mesh3d(mesh.clone()),
+                        MeshMaterial3d(material),
+                        Transform::from_xyz(center.x, center.y, 0.0),
+                    ))
+                    .id()
+            })
+            .collect();
+        let camera = world.spawn(self.camera(target.clone())).id();
+        SwatchScene {
+            target,
+            mesh,
+            swatches,
+            camera,
         }
-        world.spawn((
+    }
+
+    /// The sheet's orthographic camera (at +Z looking down −Z), rendering into `target` with
+    /// no tonemapping, dithering or MSAA.
+    pub fn camera(&self, target: Handle<Image>) -> impl Bundle {
+        (
             Camera3d::default(),
             Camera {
                 clear_color: ClearColorConfig::Custom(Color::BLACK),
                 ..default()
             },
-            RenderTarget::Image(target.clone().into()),
+            RenderTarget::Image(target.into()),
             Projection::from(OrthographicProjection {
                 scaling_mode: ScalingMode::Fixed {
                     width: 2.0 * self.cols as f32,
                     height: 2.0 * self.rows as f32,
                 },
-                near: 0.0,
+                near: -10.0,
                 far: 10.0,
                 ..OrthographicProjection::default_3d()
             }),
@@ -225,8 +280,7 @@ impl SwatchSheet {
             Tonemapping::None,
             DebandDither::Disabled,
             Msaa::Off,
-        ));
-        target
+        )
     }
 
     /// World-space centre of swatch `i` (the camera looks at the sheet's centre).

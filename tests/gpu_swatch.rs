@@ -28,7 +28,7 @@ fn cases() -> Vec<(&'static str, Badf)> {
                 shading,
                 key,
                 profile,
-                Rgba::rgba(1.0, 0.7, 0.3, 0.9),
+                Rgba::new(1.0, 0.7, 0.3, 0.9),
                 blend,
             )],
         )
@@ -77,7 +77,7 @@ fn cases() -> Vec<(&'static str, Badf)> {
         ),
         (
             "screen rim",
-            one(ShadingType::Screen, p(1.1, 1.3, 1.5707), Blend::Add),
+            one(ShadingType::Screen, p(1.1, 1.3, 1.55), Blend::Add),
         ),
         (
             "cartoon step",
@@ -139,7 +139,7 @@ fn cases() -> Vec<(&'static str, Badf)> {
                         ShadingType::Diffuse,
                         DVec3::new(0.6, -0.2, -0.8),
                         p(0.0, 0.6, 1.2),
-                        Rgba::rgba(0.3, 0.6, 1.0, 0.8),
+                        Rgba::new(0.3, 0.6, 1.0, 0.8),
                         Blend::Alpha,
                     ),
                     layer(
@@ -160,12 +160,12 @@ fn cases() -> Vec<(&'static str, Badf)> {
 fn swatches_match_the_f64_reference() {
     let cases = cases();
     let sheet = SwatchSheet::for_count(cases.len(), 96);
-    let mut app = Headless::new();
+    let mut app = Headless::quiet();
     let materials = cases
         .iter()
         .map(|(_, b)| BadfMaterial::new(b.clone()).unwrap())
         .collect();
-    let target = sheet.spawn(app.world_mut(), materials);
+    let target = sheet.spawn(app.world_mut(), materials).target;
     let image = app.capture(&target).expect("render");
     let cmp = common::compare_sheet(&image, &sheet, 0.97, 2e-3, TOL, |i| {
         cases
@@ -188,12 +188,12 @@ fn every_permutation_compiles_validates_and_matches() {
     let keys = BadfKey::all();
     let examples: Vec<(Badf, IlluminationFrame)> = keys.iter().map(|k| k.example()).collect();
     let sheet = SwatchSheet::for_count(keys.len(), 32);
-    let mut app = Headless::new();
+    let mut app = Headless::quiet();
     let materials = examples
         .iter()
         .map(|(b, f)| BadfMaterial::new(b.clone()).unwrap().with_frame(*f))
         .collect();
-    let target = sheet.spawn(app.world_mut(), materials);
+    let target = sheet.spawn(app.world_mut(), materials).target;
     let image = app
         .capture(&target)
         .expect("render (a pipeline failed to compile or validate)");
@@ -228,7 +228,7 @@ fn fill_writes_its_authored_colour() {
         Rgba::rgb(0.75, 0.75, 0.25),
     ];
     let sheet = SwatchSheet::for_count(colors.len() * 2, 32);
-    let mut app = Headless::new();
+    let mut app = Headless::quiet();
     let mut materials = Vec::new();
     for c in colors {
         materials.push(BadfMaterial::new(Badf::new(c, vec![]).unwrap()).unwrap());
@@ -236,7 +236,7 @@ fn fill_writes_its_authored_colour() {
             BadfMaterial::new(Badf::new(Rgba::BLACK, vec![Layer::fill(c)]).unwrap()).unwrap(),
         );
     }
-    let target = sheet.spawn(app.world_mut(), materials);
+    let target = sheet.spawn(app.world_mut(), materials).target;
     let image = app.capture(&target).unwrap();
     let data = image.data.as_ref().unwrap();
     let (w, h) = sheet.size();

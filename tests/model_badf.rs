@@ -3,7 +3,7 @@
 
 use core::f64::consts::PI;
 
-use bevy::math::{DQuat, DVec3, Quat, Vec3};
+use bevy::math::{DQuat, DVec3, Quat};
 use bevy_badf::model::*;
 
 /// A small deterministic generator (no test depends on the OS's randomness).
@@ -37,7 +37,7 @@ impl Lcg {
         Profile::new(x[0], x[1], x[2]).unwrap()
     }
     fn color(&mut self) -> Rgba {
-        Rgba::rgba(self.next(), self.next(), self.next(), self.next())
+        Rgba::new(self.next(), self.next(), self.next(), self.next())
     }
     fn badf(&mut self) -> Badf {
         let n = 1 + (self.next() * 6.0) as usize;
@@ -56,7 +56,7 @@ impl Lcg {
 
 fn one_layer(shading: ShadingType, light: DVec3, profile: Profile, blend: Blend) -> Badf {
     Badf::new(
-        Rgba::rgba(0.2, 0.4, 0.6, 0.5),
+        Rgba::new(0.2, 0.4, 0.6, 0.5),
         vec![Layer::new(light, shading, profile, Rgba::rgb(0.5, 0.25, 1.0), blend).unwrap()],
     )
     .unwrap()
@@ -64,7 +64,7 @@ fn one_layer(shading: ShadingType, light: DVec3, profile: Profile, blend: Blend)
 
 #[test]
 fn empty_badf_is_its_background() {
-    let badf = Badf::new(Rgba::rgba(0.1, 0.2, 0.3, 0.4), vec![]).unwrap();
+    let badf = Badf::new(Rgba::new(0.1, 0.2, 0.3, 0.4), vec![]).unwrap();
     let c = badf.eval(DVec3::Z, DVec3::Z, &EvalContext::default());
     assert_eq!(c, [0.1, 0.2, 0.3, 0.4]);
 }

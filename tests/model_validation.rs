@@ -1,8 +1,6 @@
 //! Out-of-range input is rejected by the validating constructors with an error that names the
 //! field, the value and the allowed range; nothing panics.
 
-use core::f64::consts::PI;
-
 use bevy::math::DVec3;
 use bevy_badf::model::*;
 
@@ -96,9 +94,9 @@ fn preparing_an_invalid_badf_never_makes_nan() {
         cut_off: 9.0,
     });
     bad.light = DVec3::ZERO;
-    bad.color = Rgba::rgba(f64::NAN, 2.0, -1.0, f64::INFINITY);
+    bad.color = Rgba::new(f64::NAN, 2.0, -1.0, f64::INFINITY);
     let badf = Badf {
-        background: Rgba::rgba(f64::NAN, 0.5, 0.5, 1.0),
+        background: Rgba::new(f64::NAN, 0.5, 0.5, 1.0),
         layers: vec![bad; MAX_LAYERS + 3],
     };
     let p = prepare(&badf, &IlluminationFrame::WORLD);
@@ -119,5 +117,4 @@ fn preparing_an_invalid_badf_never_makes_nan() {
         Default::default(),
     );
     assert!(c.iter().all(|x| x.is_finite()));
-    let _ = PI;
 }

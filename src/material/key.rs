@@ -178,9 +178,9 @@ impl BadfKey {
         };
         let palette = [
             Rgba::rgb(0.9, 0.5, 0.2),
-            Rgba::rgba(0.3, 0.8, 0.6, 0.8),
+            Rgba::new(0.3, 0.8, 0.6, 0.8),
             Rgba::rgb(0.2, 0.3, 0.9),
-            Rgba::rgba(1.0, 0.9, 0.7, 0.6),
+            Rgba::new(1.0, 0.9, 0.7, 0.6),
         ];
         let lights = [
             DVec3::new(-0.5, 0.6, 0.6),

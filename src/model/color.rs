@@ -42,7 +42,7 @@ impl Rgba {
     }
 
     /// A colour from sRGB-encoded channels and alpha in [0, 1].
-    pub const fn rgba(r: f64, g: f64, b: f64, a: f64) -> Self {
+    pub const fn new(r: f64, g: f64, b: f64, a: f64) -> Self {
         Self { r, g, b, a }
     }
 
@@ -63,7 +63,7 @@ impl Rgba {
 impl From<Color> for Rgba {
     fn from(color: Color) -> Self {
         let c: Srgba = color.into();
-        Self::rgba(c.red as f64, c.green as f64, c.blue as f64, c.alpha as f64)
+        Self::new(c.red as f64, c.green as f64, c.blue as f64, c.alpha as f64)
     }
 }
 
