@@ -1,42 +1,4 @@
-//! # bevy_badf
-//!
-//! Bidirectional Appearance Distribution Functions (Vanderhaeghe, Vergne, Barla, Baxter,
-//! *Bidirectional Appearance Distribution Function for Stylized Shading*, INRIA RR-7195, 2010)
-//! for Bevy: stylized shading designed directly, as a stack of layers over a background —
-//! toon bands, half-Lambert fills, exaggerated highlights, rim light — instead of physically
-//! based lights and materials.
-//!
-//! ```no_run
-//! use bevy::prelude::*;
-//! use bevy_badf::prelude::*;
-//!
-//! fn setup(
-//!     mut commands: Commands,
-//!     mut meshes: ResMut<Assets<Mesh>>,
-//!     mut materials: ResMut<Assets<BadfMaterial>>,
-//! ) -> Result {
-//!     let badf = Badf::new(
-//!         Rgba::rgb(0.1, 0.1, 0.2),
-//!         vec![Layer::new(
-//!             DVec3::new(-1.0, 1.0, 1.0),
-//!             ShadingType::Diffuse,
-//!             Profile::cartoon(0.9)?,
-//!             Rgba::rgb(1.0, 0.6, 0.3),
-//!             Blend::Alpha,
-//!         )?],
-//!     )?;
-//!     commands.spawn((
-//!         Mesh3d(meshes.add(Sphere::new(1.0).mesh().uv(64, 32))),
-//!         MeshMaterial3d(materials.add(BadfMaterial::new(badf)?)),
-//!     ));
-//!     Ok(())
-//! }
-//!
-//! App::new()
-//!     .add_plugins((DefaultPlugins, BadfPlugin))
-//!     .add_systems(Startup, setup)
-//!     .run();
-//! ```
+#![doc = include_str!("../README.md")]
 //!
 //! Modules: [`model`] is the paper's math with no render types (and the f64 reference
 //! evaluator); [`material`] the Bevy material and its WGSL; [`frame`] the illumination frame's

@@ -64,21 +64,24 @@ pub fn blob(sectors: u32, stacks: u32) -> Mesh {
     .with_inserted_indices(Indices::U32(indices))
 }
 
-/// r(u) and its gradient in R³ (evaluated at the unit direction u).
+/// r(u) and its gradient in R³ (evaluated at the unit direction u): Gaussian bumps and dents
+/// `Σ a_k exp(s_k (u·d_k − 1))` on the unit sphere.
 fn blob_radius(u: Vec3) -> (f32, Vec3) {
-    let (a, b, c) = (0.18, 0.12, 0.25);
-    let f1 = (3.0 * u.x).sin() * (2.0 * u.y).sin();
-    let g1 = Vec3::new(
-        3.0 * (3.0 * u.x).cos() * (2.0 * u.y).sin(),
-        2.0 * (3.0 * u.x).sin() * (2.0 * u.y).cos(),
-        0.0,
-    );
-    let f2 = (4.0 * u.z).cos() * u.y;
-    let g2 = Vec3::new(0.0, (4.0 * u.z).cos(), -4.0 * (4.0 * u.z).sin() * u.y);
-    // A dent around the direction d.
-    let d = Vec3::new(0.5, 0.5, 0.707).normalize();
-    let s = u.dot(d);
-    let f3 = -(8.0 * (s - 1.0)).exp();
-    let g3 = -8.0 * (8.0 * (s - 1.0)).exp() * d;
-    (1.0 + a * f1 + b * f2 + c * f3, a * g1 + b * g2 + c * g3)
+    const FEATURES: [([f32; 3], f32, f32); 6] = [
+        ([0.0, 1.0, 0.2], 0.35, 3.0),
+        ([0.9, -0.3, 0.3], 0.30, 4.0),
+        ([-0.8, -0.5, 0.4], 0.25, 5.0),
+        ([0.2, 0.1, 1.0], -0.18, 9.0),
+        ([-0.4, 0.6, 0.7], 0.12, 14.0),
+        ([0.3, -0.9, -0.3], 0.20, 4.0),
+    ];
+    let mut r = 1.0;
+    let mut grad = Vec3::ZERO;
+    for (d, a, s) in FEATURES {
+        let d = Vec3::from(d).normalize();
+        let e = a * (s * (u.dot(d) - 1.0)).exp();
+        r += e;
+        grad += s * e * d;
+    }
+    (r, grad)
 }
