@@ -7,6 +7,7 @@
 
 pub mod frame;
 pub mod headless;
+pub mod keys;
 pub mod material;
 pub mod meshes;
 pub mod model;
@@ -35,7 +36,7 @@ impl Plugin for BadfPlugin {
         material::register_shaders(app);
         app.add_plugins(MaterialPlugin::<material::BadfMaterial>::default())
             .init_resource::<material::LastGoodBadfs>()
-            .register_type::<material::BadfMaterial>()
+            .register_asset_reflect::<material::BadfMaterial>()
             .register_type::<frame::IlluminationFrameSource>()
             .add_systems(
                 PostUpdate,

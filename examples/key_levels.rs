@@ -1,0 +1,201 @@
+//! Error against run time of the biharmonic key weights, per sphere level: prints a markdown
+//! table and writes an SVG plot.
+//!
+//! ```text
+//! cargo run --release --example key_levels -- [--max-level 7] [--svg docs/images/key-levels.svg]
+//! ```
+//!
+//! Keys: 8 generic directions (the documented maximum). Error: the largest |w − w_finest| of
+//! the raw weights over a 96 × 48 longitude/latitude grid, against the finest level computed.
+//! Times: assembling + factoring M, and the K solves, in milliseconds, best of 3.
+
+use std::fmt::Write as _;
+
+use bevy::math::DVec3;
+use bevy_badf::keys::{KeyWeights, MAX_LEVEL};
+
+fn dir(lon_deg: f64, lat_deg: f64) -> DVec3 {
+    let (lon, lat) = (lon_deg.to_radians(), lat_deg.to_radians());
+    DVec3::new(lat.cos() * lon.sin(), lat.sin(), lat.cos() * lon.cos())
+}
+
+struct Row {
+    level: u32,
+    vertices: usize,
+    factor_ms: f64,
+    solve_ms: f64,
+    max_err: f64,
+    rms_err: f64,
+}
+
+fn main() -> Result<(), String> {
+    let mut max_level = 7;
+    let mut svg = Some("docs/images/key-levels.svg".to_string());
+    let mut it = std::env::args().skip(1);
+    while let Some(a) = it.next() {
+        match a.as_str() {
+            "--max-level" => {
+                max_level = it
+                    .next()
+                    .and_then(|v| v.parse().ok())
+                    .filter(|l| (2..=MAX_LEVEL).contains(l))
+                    .ok_or(format!("--max-level needs a level in 2..={MAX_LEVEL}"))?
+            }
+            "--svg" => svg = it.next(),
+            "--no-svg" => svg = None,
+            other => return Err(format!("unknown argument `{other}`")),
+        }
+    }
+    let keys = [
+        dir(10.0, 20.0),
+        dir(-100.0, 5.0),
+        dir(150.0, -40.0),
+        dir(60.0, 70.0),
+        dir(-30.0, -60.0),
+        dir(100.0, -10.0),
+        dir(-150.0, 45.0),
+        dir(40.0, -35.0),
+    ];
+    let probes: Vec<DVec3> = (0..48)
+        .flat_map(|j| (0..96).map(move |i| (i, j)))
+        .map(|(i, j)| {
+            dir(
+                -180.0 + (i as f64 + 0.5) * 3.75,
+                90.0 - (j as f64 + 0.5) * 3.75,
+            )
+        })
+        .collect();
+    let solve = |level: u32| -> Result<(KeyWeights, f64, f64), String> {
+        let mut best: Option<(KeyWeights, f64, f64)> = None;
+        for _ in 0..if level >= 7 { 1 } else { 3 } {
+            let w = KeyWeights::new(&keys, level).map_err(|e| e.to_string())?;
+            let (f, s) = (w.raw().factor_seconds * 1e3, w.raw().solve_seconds * 1e3);
+            if best.as_ref().is_none_or(|b| f + s < b.1 + b.2) {
+                best = Some((w, f, s));
+            }
+        }
+        Ok(best.expect("at least one run"))
+    };
+    let (finest, ff, fs) = solve(max_level)?;
+    let reference: Vec<Vec<f64>> = probes.iter().map(|d| finest.eval_raw(*d)).collect();
+    let mut rows = Vec::new();
+    for level in 1..max_level {
+        let (w, factor_ms, solve_ms) = solve(level)?;
+        let (mut max_err, mut sum2, mut n) = (0.0f64, 0.0, 0usize);
+        for (d, r) in probes.iter().zip(&reference) {
+            for (a, b) in w.eval_raw(*d).iter().zip(r) {
+                max_err = max_err.max((a - b).abs());
+                sum2 += (a - b) * (a - b);
+                n += 1;
+            }
+        }
+        rows.push(Row {
+            level,
+            vertices: w.sphere().vertices.len(),
+            factor_ms,
+            solve_ms,
+            max_err,
+            rms_err: (sum2 / n as f64).sqrt(),
+        });
+    }
+    rows.push(Row {
+        level: max_level,
+        vertices: finest.sphere().vertices.len(),
+        factor_ms: ff,
+        solve_ms: fs,
+        max_err: 0.0,
+        rms_err: 0.0,
+    });
+    println!("| level | vertices | factor (ms) | solve, 8 keys (ms) | max error | RMS error |");
+    println!("| ---: | ---: | ---: | ---: | ---: | ---: |");
+    for r in &rows {
+        println!(
+            "| {} | {} | {:.1} | {:.2} | {:.2e} | {:.2e} |",
+            r.level, r.vertices, r.factor_ms, r.solve_ms, r.max_err, r.rms_err
+        );
+    }
+    if let Some(path) = svg {
+        std::fs::write(&path, plot(&rows[..rows.len() - 1])).map_err(|e| format!("{path}: {e}"))?;
+        println!("\nwrote {path}");
+    }
+    Ok(())
+}
+
+/// A log–log plot of max error against factor + solve time, one labelled point per level.
+fn plot(rows: &[Row]) -> String {
+    let (w, h, m) = (560.0, 360.0, 60.0);
+    let xs: Vec<f64> = rows
+        .iter()
+        .map(|r| (r.factor_ms + r.solve_ms).max(1e-3).log10())
+        .collect();
+    let ys: Vec<f64> = rows.iter().map(|r| r.max_err.max(1e-12).log10()).collect();
+    let (x0, x1) = (
+        xs.iter().cloned().fold(f64::MAX, f64::min).floor(),
+        xs.iter().cloned().fold(f64::MIN, f64::max).ceil(),
+    );
+    let (y0, y1) = (
+        ys.iter().cloned().fold(f64::MAX, f64::min).floor(),
+        ys.iter().cloned().fold(f64::MIN, f64::max).ceil(),
+    );
+    let px = |x: f64| m + (x - x0) / (x1 - x0).max(1e-9) * (w - 2.0 * m);
+    let py = |y: f64| h - m - (y - y0) / (y1 - y0).max(1e-9) * (h - 2.0 * m);
+    let mut s = String::new();
+    writeln!(s, r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" font-family="sans-serif" font-size="12">"#).unwrap();
+    writeln!(s, r#"<rect width="100%" height="100%" fill="white"/>"#).unwrap();
+    writeln!(
+        s,
+        r#"<line x1="{m}" y1="{}" x2="{}" y2="{}" stroke="black"/>"#,
+        h - m,
+        w - m,
+        h - m
+    )
+    .unwrap();
+    writeln!(
+        s,
+        r#"<line x1="{m}" y1="{m}" x2="{m}" y2="{}" stroke="black"/>"#,
+        h - m
+    )
+    .unwrap();
+    for e in x0 as i32..=x1 as i32 {
+        let x = px(e as f64);
+        writeln!(
+            s,
+            r#"<text x="{x}" y="{}" text-anchor="middle">1e{e} ms</text>"#,
+            h - m + 18.0
+        )
+        .unwrap();
+    }
+    for e in y0 as i32..=y1 as i32 {
+        let y = py(e as f64);
+        writeln!(
+            s,
+            r#"<text x="{}" y="{y}" text-anchor="end">1e{e}</text>"#,
+            m - 6.0
+        )
+        .unwrap();
+    }
+    writeln!(
+        s,
+        r#"<text x="{}" y="{}" text-anchor="middle">factor + solve time (8 keys)</text>"#,
+        w / 2.0,
+        h - 12.0
+    )
+    .unwrap();
+    writeln!(s, r#"<text x="14" y="{}" transform="rotate(-90 14 {})" text-anchor="middle">max weight error vs finest level</text>"#, h / 2.0, h / 2.0).unwrap();
+    let pts: Vec<String> = xs
+        .iter()
+        .zip(&ys)
+        .map(|(x, y)| format!("{:.1},{:.1}", px(*x), py(*y)))
+        .collect();
+    writeln!(
+        s,
+        r#"<polyline points="{}" fill="none" stroke="steelblue" stroke-width="2"/>"#,
+        pts.join(" ")
+    )
+    .unwrap();
+    for (r, (x, y)) in rows.iter().zip(xs.iter().zip(&ys)) {
+        writeln!(s, r#"<circle cx="{:.1}" cy="{:.1}" r="4" fill="steelblue"/><text x="{:.1}" y="{:.1}">level {}</text>"#, px(*x), py(*y), px(*x) + 6.0, py(*y) - 6.0, r.level).unwrap();
+    }
+    s.push_str("</svg>\n");
+    s
+}

@@ -1,0 +1,199 @@
+//! Writes the biharmonic weights of a key set on a 128 × 64 equirectangular grid, and a
+//! picture of which key dominates where.
+//!
+//! ```text
+//! cargo run --release --example key_weights -- --keys "x,y,z;x,y,z;…" --level N [--raw]
+//!     --csv FILE --png FILE
+//! ```
+//!
+//! Directions: longitude λ, latitude φ (degrees) ↦ (cos φ sin λ, sin φ, cos φ cos λ): +Y up,
+//! λ = 0 towards +Z. CSV rows: longitude, latitude, x, y, z, w_1 … w_K (`--raw`: before the
+//! smooth step and renormalisation). The PNG (512 × 256, same projection) colours each
+//! direction by the weighted mix of the keys' colours, darkens where the dominant key changes,
+//! and marks each key with a white dot.
+
+use std::fmt::Write as _;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use bevy::math::DVec3;
+use bevy_badf::keys::{KeyWeights, MAX_LEVEL};
+
+const USAGE: &str =
+    "usage: key_weights --keys \"x,y,z;x,y,z;…\" --level N [--raw] --csv FILE --png FILE";
+
+struct Args {
+    keys: Vec<DVec3>,
+    level: u32,
+    raw: bool,
+    csv: PathBuf,
+    png: PathBuf,
+}
+
+fn parse_keys(s: &str) -> Result<Vec<DVec3>, String> {
+    s.split(';')
+        .filter(|k| !k.trim().is_empty())
+        .enumerate()
+        .map(|(i, k)| {
+            let c: Vec<f64> = k
+                .split(',')
+                .map(|x| x.trim().parse::<f64>())
+                .collect::<Result<_, _>>()
+                .map_err(|e| format!("--keys: key {i} `{k}`: {e}"))?;
+            match c[..] {
+                [x, y, z] => Ok(DVec3::new(x, y, z)),
+                _ => Err(format!("--keys: key {i} `{k}` needs three numbers x,y,z")),
+            }
+        })
+        .collect()
+}
+
+fn parse_args() -> Result<Args, String> {
+    let (mut keys, mut level, mut raw, mut csv, mut png) = (None, None, false, None, None);
+    let mut it = std::env::args().skip(1);
+    while let Some(arg) = it.next() {
+        let mut value = |name: &str| it.next().ok_or(format!("{name} needs a value\n{USAGE}"));
+        match arg.as_str() {
+            "--keys" => keys = Some(parse_keys(&value("--keys")?)?),
+            "--level" => {
+                let v = value("--level")?;
+                level = Some(
+                    v.parse::<u32>()
+                        .ok()
+                        .filter(|l| *l <= MAX_LEVEL)
+                        .ok_or(format!("--level: `{v}` is not a level in 0..={MAX_LEVEL}"))?,
+                )
+            }
+            "--raw" => raw = true,
+            "--csv" => csv = Some(PathBuf::from(value("--csv")?)),
+            "--png" => png = Some(PathBuf::from(value("--png")?)),
+            "-h" | "--help" => return Err(USAGE.into()),
+            other => return Err(format!("unknown argument `{other}`\n{USAGE}")),
+        }
+    }
+    Ok(Args {
+        keys: keys.ok_or(format!("--keys is required\n{USAGE}"))?,
+        level: level.ok_or(format!("--level is required\n{USAGE}"))?,
+        raw,
+        csv: csv.ok_or(format!("--csv is required\n{USAGE}"))?,
+        png: png.ok_or(format!("--png is required\n{USAGE}"))?,
+    })
+}
+
+fn direction(lon: f64, lat: f64) -> DVec3 {
+    let (lon, lat) = (lon.to_radians(), lat.to_radians());
+    DVec3::new(lat.cos() * lon.sin(), lat.sin(), lat.cos() * lon.cos())
+}
+
+/// A colour per key, well apart in hue.
+fn key_color(k: usize) -> [f64; 3] {
+    const PALETTE: [[f64; 3]; 8] = [
+        [0.90, 0.30, 0.25],
+        [0.25, 0.55, 0.90],
+        [0.30, 0.75, 0.35],
+        [0.95, 0.75, 0.20],
+        [0.65, 0.35, 0.80],
+        [0.20, 0.80, 0.80],
+        [0.95, 0.50, 0.70],
+        [0.55, 0.45, 0.30],
+    ];
+    PALETTE[k % PALETTE.len()]
+}
+
+fn main() -> ExitCode {
+    match run() {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn run() -> Result<(), String> {
+    let args = parse_args()?;
+    let weights = KeyWeights::new(&args.keys, args.level).map_err(|e| e.to_string())?;
+    let k = args.keys.len();
+    let eval = |d: DVec3| {
+        if args.raw {
+            weights.eval_raw(d)
+        } else {
+            weights.eval(d)
+        }
+    };
+    let mut csv = String::from("longitude,latitude,x,y,z");
+    (1..=k).for_each(|i| write!(csv, ",w_{i}").unwrap());
+    csv.push('\n');
+    let (w, h) = (128, 64);
+    for j in 0..h {
+        for i in 0..w {
+            let lon = -180.0 + (i as f64 + 0.5) * 360.0 / w as f64;
+            let lat = 90.0 - (j as f64 + 0.5) * 180.0 / h as f64;
+            let d = direction(lon, lat);
+            write!(csv, "{lon},{lat},{},{},{}", d.x, d.y, d.z).unwrap();
+            for x in eval(d) {
+                write!(csv, ",{x}").unwrap();
+            }
+            csv.push('\n');
+        }
+    }
+    std::fs::write(&args.csv, csv).map_err(|e| format!("{}: {e}", args.csv.display()))?;
+
+    let (pw, ph) = (512u32, 256u32);
+    let dominant = |lon: f64, lat: f64| {
+        let ws = weights.eval(direction(lon, lat));
+        let best = (0..k).max_by(|a, b| ws[*a].total_cmp(&ws[*b])).unwrap_or(0);
+        (ws, best)
+    };
+    let mut img = image::RgbImage::new(pw, ph);
+    for y in 0..ph {
+        for x in 0..pw {
+            let lon = -180.0 + (x as f64 + 0.5) * 360.0 / pw as f64;
+            let lat = 90.0 - (y as f64 + 0.5) * 180.0 / ph as f64;
+            let (ws, best) = dominant(lon, lat);
+            let mut c = [0.0; 3];
+            for (kk, wk) in ws.iter().enumerate() {
+                let kc = key_color(kk);
+                (0..3).for_each(|i| c[i] += wk * kc[i]);
+            }
+            let step = 360.0 / pw as f64;
+            let border = dominant(lon + step, lat).1 != best || dominant(lon, lat - step).1 != best;
+            let shade = if border { 0.35 } else { 1.0 };
+            img.put_pixel(
+                x,
+                y,
+                image::Rgb(c.map(|v| (v * shade * 255.0).round() as u8)),
+            );
+        }
+    }
+    for key in weights.keys() {
+        let lon = key.x.atan2(key.z).to_degrees();
+        let lat = key.y.clamp(-1.0, 1.0).asin().to_degrees();
+        let cx = ((lon + 180.0) / 360.0 * pw as f64) as i64;
+        let cy = ((90.0 - lat) / 180.0 * ph as f64) as i64;
+        for dy in -3i64..=3 {
+            for dx in -3i64..=3 {
+                if dx * dx + dy * dy <= 9 {
+                    let (x, y) = (
+                        (cx + dx).rem_euclid(pw as i64),
+                        (cy + dy).clamp(0, ph as i64 - 1),
+                    );
+                    img.put_pixel(x as u32, y as u32, image::Rgb([255, 255, 255]));
+                }
+            }
+        }
+    }
+    img.save(&args.png)
+        .map_err(|e| format!("{}: {e}", args.png.display()))?;
+    let raw = weights.raw();
+    println!(
+        "{k} keys, level {} ({} vertices): factor {:.1} ms, solve {:.1} ms; wrote {} and {}",
+        args.level,
+        weights.sphere().vertices.len(),
+        raw.factor_seconds * 1e3,
+        raw.solve_seconds * 1e3,
+        args.csv.display(),
+        args.png.display()
+    );
+    Ok(())
+}

@@ -1,0 +1,21 @@
+//! Directional control (Section 3.4, Appendix B): key directions ω_k and the biharmonic
+//! weights w_k(ω) that interpolate layer parameters between them, p(ω) = Σ_k w_k(ω) p^k.
+//!
+//! [`sphere`]: the tessellated sphere and O(1) point location; [`biharmonic`]: the
+//! least-squares solve; [`weights`]: clamping, renormalisation and evaluation.
+
+pub mod biharmonic;
+mod error;
+pub mod sphere;
+pub mod weights;
+
+pub use error::KeyError;
+pub use sphere::{KeySphere, Location, MAX_LEVEL};
+pub use weights::{KeyWeights, smooth_step};
+
+/// The most key directions one key set may have.
+pub const MAX_KEYS: usize = 8;
+
+/// The default sphere level: 10 242 vertices, edge ≈ 2.2°; see `docs/keys.md` for the
+/// error-against-time table that motivates it.
+pub const DEFAULT_LEVEL: u32 = 5;
