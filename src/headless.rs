@@ -93,10 +93,16 @@ impl Headless {
         self.app.update();
     }
 
-    /// Runs frames until every queued pipeline is compiled (at least `min_frames`), then
-    /// captures `target` and returns it as an image. Fails on a pipeline error.
+    /// Runs frames until every queued pipeline is compiled (at least 4), then captures
+    /// `target` and returns it as an image. Fails on a pipeline error.
     pub fn capture(&mut self, target: &Handle<Image>) -> Result<Image, HeadlessError> {
         self.settle(4)?;
+        self.capture_next(target)
+    }
+
+    /// Captures the very next frame rendered into `target`, without waiting for pipelines:
+    /// what a change made before this call looks like one frame later.
+    pub fn capture_next(&mut self, target: &Handle<Image>) -> Result<Image, HeadlessError> {
         let slot: Arc<Mutex<Option<Image>>> = Arc::default();
         let out = slot.clone();
         self.app

@@ -332,3 +332,60 @@ fn invalid_edits_keep_the_last_good_look() {
         Some((recolored.clone(), EvalContext::default()))
     });
 }
+
+/// Edits to the asset and to the frame's light show in the very next rendered frame.
+#[test]
+fn changes_show_on_the_next_frame() {
+    let sheet = SwatchSheet::single(64);
+    let mut app = Headless::quiet();
+    let scene = sheet.spawn(app.world_mut(), vec![BadfMaterial::new(toon()).unwrap()]);
+    let q1 = Quat::from_rotation_y(-0.5);
+    let sun = app
+        .world_mut()
+        .spawn((DirectionalLight::default(), Transform::from_rotation(q1)))
+        .id();
+    app.world_mut()
+        .entity_mut(scene.swatches[0])
+        .insert(IlluminationFrameSource::light(sun));
+    app.capture(&scene.target).unwrap();
+    let ctx = |q: Quat| EvalContext {
+        frame: IlluminationFrame::world(q.as_dquat()),
+        ..Default::default()
+    };
+    // Edit the asset: one frame later the new colour is on screen.
+    let handle = app
+        .world_mut()
+        .get::<MeshMaterial3d<BadfMaterial>>(scene.swatches[0])
+        .unwrap()
+        .0
+        .clone();
+    let mut edited = toon();
+    edited.layers[0].color = Rgba::rgb(0.3, 0.8, 0.5);
+    app.world_mut()
+        .resource_mut::<Assets<BadfMaterial>>()
+        .get_mut(&handle)
+        .unwrap()
+        .badf = edited.clone();
+    let image = app.capture_next(&scene.target).unwrap();
+    assert_matches(&image, &sheet, |_| Some((edited.clone(), ctx(q1))));
+    // Turn the sun: one frame later the shading has turned.
+    let q2 = Quat::from_rotation_x(0.6);
+    app.world_mut()
+        .entity_mut(sun)
+        .insert(Transform::from_rotation(q2));
+    let image = app.capture_next(&scene.target).unwrap();
+    assert_matches(&image, &sheet, |_| Some((edited.clone(), ctx(q2))));
+}
+
+/// An HDR camera writes the same authored colours (linear HDR target, no tonemapping).
+#[test]
+fn hdr_cameras_keep_authored_colours() {
+    let sheet = SwatchSheet::single(64);
+    let mut app = Headless::quiet();
+    let scene = sheet.spawn(app.world_mut(), vec![BadfMaterial::new(toon()).unwrap()]);
+    app.world_mut()
+        .entity_mut(scene.camera)
+        .insert(bevy::camera::Hdr);
+    let image = app.capture(&scene.target).unwrap();
+    assert_matches(&image, &sheet, |_| Some((toon(), EvalContext::default())));
+}
