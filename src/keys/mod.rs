@@ -6,15 +6,16 @@
 
 pub mod biharmonic;
 mod error;
+mod keyed;
 pub mod sphere;
 pub mod weights;
 
 pub use error::KeyError;
+pub use keyed::{KeyedBadf, key_direction};
 pub use sphere::{KeySphere, Location, MAX_LEVEL};
 pub use weights::{KeyWeights, smooth_step};
 
-/// The most key directions one key set may have.
-pub const MAX_KEYS: usize = 8;
+pub use crate::model::MAX_KEYS;
 
 /// The default sphere level: 10 242 vertices, edge ≈ 2.2°; see `docs/keys.md` for the
 /// error-against-time table that motivates it.

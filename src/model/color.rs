@@ -46,6 +46,11 @@ impl Rgba {
         Self { r, g, b, a }
     }
 
+    /// Applies `f` to every channel.
+    pub fn map(self, f: impl Fn(f64) -> f64) -> Self {
+        Self::new(f(self.r), f(self.g), f(self.b), f(self.a))
+    }
+
     /// `[r, g, b, a]`.
     pub fn to_array(self) -> [f64; 4] {
         [self.r, self.g, self.b, self.a]

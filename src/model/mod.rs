@@ -6,6 +6,7 @@ mod badf;
 mod color;
 mod error;
 mod frame;
+mod keys;
 mod layer;
 mod prepare;
 mod profile;
@@ -17,6 +18,7 @@ pub use badf::{Badf, angle_between};
 pub use color::{Rgba, linear_to_srgb, srgb_to_linear};
 pub use error::{BadfError, ErrorKind};
 pub use frame::{EvalContext, FrameSpace, IlluminationFrame, normalize_or};
+pub use keys::{Key, KeySource, Keys, LayerKey, MAX_KEYS};
 pub use layer::{Blend, Layer, ShadingType};
 pub use prepare::{
     MAX_EXPONENT, PreparedBadf, PreparedLayer, STEP_WIDTH, blend_code, eval_prepared, prepare,

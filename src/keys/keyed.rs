@@ -1,0 +1,68 @@
+//! A BADF with key directions, evaluated in f64: the reference for keyed materials.
+
+use bevy::math::{DQuat, DVec3};
+
+use super::KeyWeights;
+use crate::model::{Badf, EvalContext, FrameSpace, KeySource, Keys, normalize_or};
+
+/// The direction ω that selects the key weights at one shading point.
+///
+/// `v` is the world-space view direction (surface → eye), `object_rotation` the object's
+/// world rotation (local → world).
+pub fn key_direction(
+    source: KeySource,
+    v: DVec3,
+    ctx: &EvalContext,
+    object_rotation: DQuat,
+) -> DVec3 {
+    let view = ctx.world_from_view.normalize();
+    let v = normalize_or(v, view * DVec3::Z);
+    match source {
+        KeySource::LightInView => {
+            let main = ctx.frame.to_space(DVec3::Z);
+            match ctx.frame.space {
+                FrameSpace::World => view.inverse() * main,
+                FrameSpace::View => main,
+            }
+        }
+        KeySource::ViewInWorld => v,
+        KeySource::ViewInObject => object_rotation.normalize().inverse() * v,
+    }
+}
+
+/// A BADF, its keys and their solved weights.
+#[derive(Clone, Debug)]
+pub struct KeyedBadf {
+    /// The base BADF.
+    pub badf: Badf,
+    /// Its keys.
+    pub keys: Keys,
+    /// Weights of the keys' directions.
+    pub weights: KeyWeights,
+}
+
+impl KeyedBadf {
+    /// Validates `keys` against `badf` and solves their weights at `level`.
+    pub fn new(badf: Badf, keys: Keys, level: u32) -> Result<Self, String> {
+        badf.validate().map_err(|e| e.to_string())?;
+        keys.validate(&badf).map_err(|e| e.to_string())?;
+        let weights = KeyWeights::new(&keys.directions(), level).map_err(|e| e.to_string())?;
+        Ok(Self {
+            badf,
+            keys,
+            weights,
+        })
+    }
+
+    /// The BADF in effect at key direction `omega`.
+    pub fn at(&self, omega: DVec3) -> Badf {
+        self.keys.interpolate(&self.badf, &self.weights.eval(omega))
+    }
+
+    /// The reference value at normal `n`, view `v` (world space), for an object of rotation
+    /// `object_rotation`.
+    pub fn eval(&self, n: DVec3, v: DVec3, ctx: &EvalContext, object_rotation: DQuat) -> [f64; 4] {
+        let omega = key_direction(self.keys.source, v, ctx, object_rotation);
+        self.at(omega).eval(n, v, ctx)
+    }
+}

@@ -1,0 +1,199 @@
+//! Directional control in the model (Section 3.4): the values a BADF's layers take at key
+//! directions, and the interpolated BADF p(ω) = Σ_k w_k(ω) p^k for given weights.
+//!
+//! Every layer parameter of Table 1 except blend and shading type may be keyed: light
+//! direction, offset, fall-off, cut-off and colour (the shape features' slope, shape offset
+//! and convex/concave colours join them with the curvature issue). A parameter a key leaves out
+//! takes the layer's base value at that key, so unkeyed parameters keep their base value
+//! everywhere.
+
+use bevy::math::DVec3;
+use bevy::reflect::Reflect;
+use serde::{Deserialize, Serialize};
+
+use super::badf::Badf;
+use super::color::Rgba;
+use super::error::{BadfError, ErrorKind};
+use super::layer::Layer;
+
+/// The most key directions per BADF (the size of the GPU key table).
+pub const MAX_KEYS: usize = 8;
+
+/// Which direction ω selects the key weights.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Reflect, Serialize, Deserialize)]
+pub enum KeySource {
+    /// The illumination frame's main light (its +Z axis) in view space, per camera: the
+    /// artistic use, e.g. a different look when lit from behind.
+    #[default]
+    LightInView,
+    /// The view direction (surface → eye) in world space: the scientific use, the look depends
+    /// on the part of the object revealed.
+    ViewInWorld,
+    /// The view direction in the object's own space: a moving object keeps its look.
+    ViewInObject,
+}
+
+/// One layer's values at one key; `None` takes the layer's base value.
+#[derive(Clone, Debug, Default, PartialEq, Reflect, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LayerKey {
+    /// Direction towards the light (any non-zero length).
+    #[serde(default, with = "option_vec3", skip_serializing_if = "Option::is_none")]
+    pub light: Option<DVec3>,
+    /// Offset τ (rad).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub offset: Option<f64>,
+    /// Fall-off f (rad).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fall_off: Option<f64>,
+    /// Cut-off c (rad).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cut_off: Option<f64>,
+    /// Colour.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub color: Option<Rgba>,
+}
+
+/// A key direction ω_k and the layers' values there.
+#[derive(Clone, Debug, PartialEq, Reflect, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Key {
+    /// The key direction ω_k (any non-zero length), in the space of the [`KeySource`].
+    #[serde(with = "super::serde_vec3")]
+    pub direction: DVec3,
+    /// Values per layer, in layer order; missing trailing layers take their base values.
+    #[serde(default)]
+    pub layers: Vec<LayerKey>,
+}
+
+impl Key {
+    /// The layer at this key: `base` with this key's values for layer `index` put in.
+    pub fn layer(&self, index: usize, base: &Layer) -> Layer {
+        let mut layer = base.clone();
+        if let Some(k) = self.layers.get(index) {
+            layer.light = k.light.unwrap_or(base.light);
+            layer.profile.offset = k.offset.unwrap_or(base.profile.offset);
+            layer.profile.fall_off = k.fall_off.unwrap_or(base.profile.fall_off);
+            layer.profile.cut_off = k.cut_off.unwrap_or(base.profile.cut_off);
+            layer.color = k.color.unwrap_or(base.color);
+        }
+        layer
+    }
+}
+
+/// Key directions of a BADF.
+#[derive(Clone, Debug, Default, PartialEq, Reflect, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Keys {
+    /// Which direction selects the weights.
+    #[serde(default)]
+    pub source: KeySource,
+    /// The keys, 1 ..= [`MAX_KEYS`] (an empty list means no directional control).
+    #[serde(default)]
+    pub keys: Vec<Key>,
+}
+
+impl Keys {
+    /// Checks the key count, each direction, that no key names more layers than `badf` has, and
+    /// that every layer at every key is valid (so any convex combination is valid too). Paths
+    /// read `keys[1].direction`, `keys[0].layers[2].cut_off`, ….
+    pub fn validate(&self, badf: &Badf) -> Result<(), BadfError> {
+        if self.keys.len() > MAX_KEYS {
+            return Err(BadfError::new(
+                "keys",
+                ErrorKind::OutOfRange {
+                    value: self.keys.len() as f64,
+                    allowed: format!("at most {MAX_KEYS} key directions"),
+                },
+            ));
+        }
+        for (k, key) in self.keys.iter().enumerate() {
+            let path = format!("keys[{k}]");
+            let d = key.direction;
+            if !d.is_finite() || d.length_squared() < 1e-24 {
+                return Err(BadfError::new(
+                    format!("{path}.direction"),
+                    ErrorKind::ZeroVector {
+                        value: d.to_array(),
+                    },
+                ));
+            }
+            if key.layers.len() > badf.layers.len() {
+                return Err(BadfError::new(
+                    format!("{path}.layers"),
+                    ErrorKind::OutOfRange {
+                        value: key.layers.len() as f64,
+                        allowed: format!("at most one entry per layer ({})", badf.layers.len()),
+                    },
+                ));
+            }
+            for (i, base) in badf.layers.iter().enumerate().take(key.layers.len()) {
+                key.layer(i, base).validate().map_err(|e| {
+                    // Report the key's own field names (`cut_off`, not `profile.cut_off`).
+                    let field = e
+                        .path
+                        .strip_prefix("profile.")
+                        .unwrap_or(&e.path)
+                        .to_string();
+                    BadfError::new(format!("{path}.layers[{i}].{field}"), e.kind)
+                })?;
+            }
+        }
+        Ok(())
+    }
+
+    /// Whether any key is set.
+    pub fn is_empty(&self) -> bool {
+        self.keys.is_empty()
+    }
+
+    /// The key directions.
+    pub fn directions(&self) -> Vec<DVec3> {
+        self.keys.iter().map(|k| k.direction).collect()
+    }
+
+    /// The BADF at weights `w` (one per key, summing to 1): every keyed parameter is
+    /// `Σ_k w_k p^k` (Eq. 9); light directions are blended as unit vectors and renormalised
+    /// (the base light if the blend cancels out). With no keys, `badf` itself.
+    pub fn interpolate(&self, badf: &Badf, w: &[f64]) -> Badf {
+        if self.keys.is_empty() {
+            return badf.clone();
+        }
+        let mut out = badf.clone();
+        for (i, (layer, base)) in out.layers.iter_mut().zip(&badf.layers).enumerate() {
+            let (mut light, mut t, mut f, mut c, mut color) =
+                (DVec3::ZERO, 0.0, 0.0, 0.0, [0.0; 4]);
+            for (key, &wk) in self.keys.iter().zip(w) {
+                let at = key.layer(i, base);
+                light += wk * at.light_dir();
+                t += wk * at.profile.offset;
+                f += wk * at.profile.fall_off;
+                c += wk * at.profile.cut_off;
+                for (o, x) in color.iter_mut().zip(at.color.to_array()) {
+                    *o += wk * x;
+                }
+            }
+            layer.light = super::frame::normalize_or(light, base.light_dir());
+            // Convex combinations keep 0 ≤ τ ≤ f ≤ c ≤ π up to round-off; clamp that away.
+            layer.profile.offset = t.clamp(0.0, core::f64::consts::PI);
+            layer.profile.fall_off = f.clamp(layer.profile.offset, core::f64::consts::PI);
+            layer.profile.cut_off = c.clamp(layer.profile.fall_off, core::f64::consts::PI);
+            layer.color =
+                Rgba::new(color[0], color[1], color[2], color[3]).map(|x| x.clamp(0.0, 1.0));
+        }
+        out
+    }
+}
+
+mod option_vec3 {
+    use bevy::math::DVec3;
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    pub fn serialize<S: Serializer>(v: &Option<DVec3>, s: S) -> Result<S::Ok, S::Error> {
+        v.map(|v| (v.x, v.y, v.z)).serialize(s)
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Option<DVec3>, D::Error> {
+        Ok(Option::<(f64, f64, f64)>::deserialize(d)?.map(|(x, y, z)| DVec3::new(x, y, z)))
+    }
+}

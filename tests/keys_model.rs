@@ -1,0 +1,162 @@
+//! Keyed BADFs in the model: validation with field paths, exact values at the keys, convex
+//! blends in between, and the key direction for each source.
+
+use core::f64::consts::PI;
+
+use bevy::math::{DQuat, DVec3};
+use bevy_badf::keys::{KeyedBadf, key_direction};
+use bevy_badf::model::*;
+
+fn base() -> Badf {
+    Badf::new(
+        Rgba::rgb(0.1, 0.1, 0.15),
+        vec![
+            Layer::new(
+                DVec3::new(-1.0, 1.0, 1.0),
+                ShadingType::Diffuse,
+                Profile::HALF_LAMBERT,
+                Rgba::rgb(0.8, 0.5, 0.3),
+                Blend::Add,
+            )
+            .unwrap(),
+            Layer::new(
+                DVec3::new(1.0, 0.0, -1.0),
+                ShadingType::Diffuse,
+                Profile::new(0.2, 0.4, 0.8).unwrap(),
+                Rgba::rgb(0.3, 0.6, 1.0),
+                Blend::Alpha,
+            )
+            .unwrap(),
+        ],
+    )
+    .unwrap()
+}
+
+/// Front and back keys: from behind the back-light is darker and wider.
+fn front_back() -> Keys {
+    Keys {
+        source: KeySource::LightInView,
+        keys: vec![
+            Key {
+                direction: DVec3::Z,
+                layers: vec![],
+            },
+            Key {
+                direction: -DVec3::Z,
+                layers: vec![
+                    LayerKey {
+                        fall_off: Some(1.2),
+                        cut_off: Some(2.0),
+                        ..Default::default()
+                    },
+                    LayerKey {
+                        color: Some(Rgba::rgb(0.1, 0.2, 0.4)),
+                        offset: Some(0.5),
+                        fall_off: Some(0.9),
+                        cut_off: Some(1.4),
+                        ..Default::default()
+                    },
+                ],
+            },
+        ],
+    }
+}
+
+#[test]
+fn keys_validate_with_field_paths() {
+    let b = base();
+    assert!(front_back().validate(&b).is_ok());
+    let mut k = front_back();
+    k.keys[1].layers[1].cut_off = Some(0.7); // below its fall-off 0.9
+    let err = k.validate(&b).unwrap_err();
+    assert_eq!(err.path, "keys[1].layers[1].cut_off");
+    let mut k = front_back();
+    k.keys[0].direction = DVec3::ZERO;
+    assert_eq!(k.validate(&b).unwrap_err().path, "keys[0].direction");
+    let mut k = front_back();
+    k.keys[1].layers.push(LayerKey::default());
+    k.keys[1].layers.push(LayerKey::default());
+    assert_eq!(k.validate(&b).unwrap_err().path, "keys[1].layers");
+    let mut k = front_back();
+    k.keys[1].layers[0].color = Some(Rgba::rgb(f64::NAN, 0.0, 0.0));
+    assert_eq!(
+        k.validate(&b).unwrap_err().path,
+        "keys[1].layers[0].color.r"
+    );
+    let mut k = front_back();
+    k.keys = (0..MAX_KEYS + 1)
+        .map(|i| Key {
+            direction: DQuat::from_rotation_y(i as f64) * DVec3::Z,
+            layers: vec![],
+        })
+        .collect();
+    assert_eq!(k.validate(&b).unwrap_err().path, "keys");
+}
+
+#[test]
+fn keyed_badf_is_exact_at_keys_and_blends_between() {
+    let keyed = KeyedBadf::new(base(), front_back(), 5).unwrap();
+    // At the front key: the base BADF; at the back key: the key's values (≤ 1e-5).
+    let mut back_want = base();
+    back_want.layers[0].profile = Profile::new(0.0, 1.2, 2.0).unwrap();
+    back_want.layers[1].profile = Profile::new(0.5, 0.9, 1.4).unwrap();
+    back_want.layers[1].color = Rgba::rgb(0.1, 0.2, 0.4);
+    for (omega, want) in [(DVec3::Z, base()), (-DVec3::Z, back_want)] {
+        let got = keyed.at(omega);
+        for (g, w) in got.layers.iter().zip(&want.layers) {
+            assert!((g.light - w.light_dir()).length() < 1e-5);
+            assert!((g.profile.offset - w.profile.offset).abs() < 1e-5);
+            assert!((g.profile.fall_off - w.profile.fall_off).abs() < 1e-5);
+            assert!((g.profile.cut_off - w.profile.cut_off).abs() < 1e-5);
+            assert!(
+                g.color
+                    .to_array()
+                    .iter()
+                    .zip(w.color.to_array())
+                    .all(|(a, b)| (a - b).abs() < 1e-5)
+            );
+        }
+    }
+    // From the side: each keyed parameter strictly between its key values, and valid.
+    let side = keyed.at(DVec3::X);
+    side.validate().unwrap();
+    let f = side.layers[0].profile.fall_off;
+    assert!(f > PI / 2.0 - 1e-12 || f > 1.2, "{f}");
+    assert!(f < 1.2_f64.max(PI / 2.0) + 1e-12 && f > 1.2_f64.min(PI / 2.0) - 1e-12);
+    let g = side.layers[1].color.g;
+    assert!(g > 0.2 && g < 0.6, "{g}");
+}
+
+#[test]
+fn key_direction_per_source() {
+    let cam = DQuat::from_rotation_y(PI); // camera looking down +Z from −Z
+    let ctx = EvalContext {
+        frame: IlluminationFrame::WORLD,
+        world_from_view: cam,
+    };
+    // The frame's main light (+Z in world) is behind the scene for this camera.
+    let w = key_direction(KeySource::LightInView, DVec3::Z, &ctx, DQuat::IDENTITY);
+    assert!((w - -DVec3::Z).length() < 1e-12, "{w}");
+    // A camera-attached frame: the main light is fixed in view space.
+    let ctx_view = EvalContext {
+        frame: IlluminationFrame::view(DQuat::IDENTITY),
+        world_from_view: cam,
+    };
+    assert!(
+        (key_direction(KeySource::LightInView, DVec3::Z, &ctx_view, DQuat::IDENTITY) - DVec3::Z)
+            .length()
+            < 1e-12
+    );
+    // View in world, and in a rotated object's space.
+    let v = DVec3::new(0.0, 0.6, 0.8);
+    assert!((key_direction(KeySource::ViewInWorld, v, &ctx, DQuat::IDENTITY) - v).length() < 1e-12);
+    let obj = DQuat::from_rotation_x(0.5);
+    let o = key_direction(KeySource::ViewInObject, v, &ctx, obj);
+    assert!((obj * o - v).length() < 1e-12);
+}
+
+#[test]
+fn no_keys_is_the_base_badf() {
+    let b = base();
+    assert_eq!(Keys::default().interpolate(&b, &[]), b);
+}
