@@ -122,7 +122,9 @@ impl Headless {
         ))
     }
 
-    /// Runs at least `min_frames` frames, and more until no pipeline is waiting to compile.
+    /// Runs at least `min_frames` frames, and more until no pipeline is waiting to compile and
+    /// no key weights are being solved (then three more frames, for the solved materials to
+    /// be prepared and specialized).
     pub fn settle(&mut self, min_frames: u32) -> Result<(), HeadlessError> {
         let mut quiet = 0;
         for frame in 0..600 {
@@ -137,17 +139,25 @@ impl Headless {
                     return Err(HeadlessError::Pipeline(format!("{err}")));
                 }
             }
-            quiet = if cache.waiting_pipelines().next().is_none() {
+            let solving = self
+                .app
+                .world()
+                .resource::<crate::material::KeyWeightCache>()
+                .is_solving();
+            quiet = if cache.waiting_pipelines().next().is_none() && !solving {
                 quiet + 1
             } else {
                 0
             };
-            if frame + 1 >= min_frames && quiet >= 2 {
+            if solving {
+                std::thread::sleep(std::time::Duration::from_millis(2));
+            }
+            if frame + 1 >= min_frames && quiet >= 3 {
                 return Ok(());
             }
         }
         Err(HeadlessError::Timeout(
-            "pipelines still compiling after 600 frames".into(),
+            "pipelines still compiling or key weights still solving after 600 frames".into(),
         ))
     }
 }

@@ -12,17 +12,19 @@ pub mod material;
 pub mod meshes;
 pub mod model;
 
-use bevy::asset::AssetEventSystems;
+use bevy::asset::{AssetEventSystems, RenderAssetUsages};
 use bevy::prelude::*;
+use bevy::render::storage::ShaderBuffer;
 use bevy::transform::TransformSystems;
 
 /// Everything an app needs to use BADFs.
 pub mod prelude {
     pub use crate::BadfPlugin;
     pub use crate::frame::IlluminationFrameSource;
-    pub use crate::material::BadfMaterial;
+    pub use crate::material::{BadfKeys, BadfMaterial};
     pub use crate::model::{
-        Badf, BadfError, Blend, FrameSpace, IlluminationFrame, Layer, Profile, Rgba, ShadingType,
+        Badf, BadfError, Blend, FrameSpace, IlluminationFrame, Key, KeySource, Keys, Layer,
+        LayerKey, Profile, Rgba, ShadingType,
     };
     pub use bevy::math::{DQuat, DVec3};
 }
@@ -34,19 +36,30 @@ pub struct BadfPlugin;
 impl Plugin for BadfPlugin {
     fn build(&self, app: &mut App) {
         material::register_shaders(app);
-        app.add_plugins(MaterialPlugin::<material::BadfMaterial>::default())
-            .init_resource::<material::LastGoodBadfs>()
+        app.add_plugins(MaterialPlugin::<material::BadfMaterial>::default());
+        app.world_mut()
+            .resource_mut::<Assets<ShaderBuffer>>()
+            .insert(
+                &material::NO_KEY_WEIGHTS,
+                ShaderBuffer::new(&[0; 16], RenderAssetUsages::RENDER_WORLD),
+            )
+            .expect("a uuid handle can always be inserted");
+        app.init_resource::<material::LastGoodBadfs>()
+            .init_resource::<material::KeyWeightCache>()
             .register_asset_reflect::<material::BadfMaterial>()
             .register_type::<frame::IlluminationFrameSource>()
+            .register_type::<material::BadfKeys>()
             .add_systems(
                 PostUpdate,
                 (
-                    frame::apply_frame_sources
+                    (frame::apply_frame_sources, material::apply_key_components)
                         .after(TransformSystems::Propagate)
                         .before(AssetEventSystems),
                     // After this frame's asset events: an invalid edit is undone before the
-                    // render world extracts the material.
-                    material::keep_last_good_badf.after(AssetEventSystems),
+                    // render world extracts the material, and only valid keys are solved.
+                    (material::keep_last_good_badf, material::update_key_weights)
+                        .chain()
+                        .after(AssetEventSystems),
                 ),
             );
     }

@@ -186,27 +186,43 @@ fn swatches_match_the_f64_reference() {
 #[test]
 fn every_permutation_compiles_validates_and_matches() {
     let keys = BadfKey::all();
-    let examples: Vec<(Badf, IlluminationFrame)> = keys.iter().map(|k| k.example()).collect();
+    let examples: Vec<(Badf, IlluminationFrame, Keys)> = keys.iter().map(|k| k.example()).collect();
     let sheet = SwatchSheet::for_count(keys.len(), 32);
     let mut app = Headless::quiet();
     let materials = examples
         .iter()
-        .map(|(b, f)| BadfMaterial::new(b.clone()).unwrap().with_frame(*f))
+        .map(|(b, f, k)| {
+            BadfMaterial::new(b.clone())
+                .unwrap()
+                .with_frame(*f)
+                .with_keys(k.clone())
+                .unwrap()
+        })
         .collect();
     let target = sheet.spawn(app.world_mut(), materials).target;
     let image = app
         .capture(&target)
         .expect("render (a pipeline failed to compile or validate)");
-    let cmp = common::compare_sheet(&image, &sheet, 0.9, 6e-3, TOL, |i| {
-        examples.get(i as usize).map(|(b, f)| {
-            (
-                b.clone(),
-                EvalContext {
-                    frame: *f,
-                    ..Default::default()
-                },
-            )
+    // Keyed examples: the reference BADF is the keyed one at ω (light in view, constant here).
+    let references: Vec<(Badf, EvalContext)> = examples
+        .iter()
+        .map(|(b, f, k)| {
+            let ctx = EvalContext {
+                frame: *f,
+                ..Default::default()
+            };
+            if k.is_empty() {
+                (b.clone(), ctx)
+            } else {
+                let keyed = bevy_badf::keys::KeyedBadf::new(b.clone(), k.clone()).unwrap();
+                let omega =
+                    bevy_badf::keys::key_direction(k.source, DVec3::Z, &ctx, Default::default());
+                (keyed.at(omega), ctx)
+            }
         })
+        .collect();
+    let cmp = common::compare_sheet(&image, &sheet, 0.9, 6e-3, TOL, |i| {
+        references.get(i as usize).cloned()
     });
     println!(
         "permutations: {} rendered, {} pixels compared, max error {:.3}/255",

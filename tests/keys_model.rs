@@ -36,6 +36,7 @@ fn base() -> Badf {
 fn front_back() -> Keys {
     Keys {
         source: KeySource::LightInView,
+        level: 5,
         keys: vec![
             Key {
                 direction: DVec3::Z,
@@ -95,7 +96,7 @@ fn keys_validate_with_field_paths() {
 
 #[test]
 fn keyed_badf_is_exact_at_keys_and_blends_between() {
-    let keyed = KeyedBadf::new(base(), front_back(), 5).unwrap();
+    let keyed = KeyedBadf::new(base(), front_back()).unwrap();
     // At the front key: the base BADF; at the back key: the key's values (≤ 1e-5).
     let mut back_want = base();
     back_want.layers[0].profile = Profile::new(0.0, 1.2, 2.0).unwrap();

@@ -36,6 +36,14 @@ fn keys() -> Vec<DVec3> {
 }
 
 #[test]
+fn edge_angle_table_matches_the_spheres() {
+    for level in 0..=6 {
+        let s = KeySphere::new(level);
+        assert!((s.max_edge_angle() - MAX_EDGE_ANGLE[level as usize]).abs() < 1e-12);
+    }
+}
+
+#[test]
 fn location_is_o1_and_correct() {
     let sphere = KeySphere::new(4);
     assert_eq!(sphere.vertices.len(), 10 * 16 * 16 + 2);

@@ -308,10 +308,11 @@ fn reference_range(
 fn key_of_every_permutation_example_is_that_permutation() {
     use bevy_badf::material::BadfKey;
     let keys = BadfKey::all();
-    assert_eq!(keys.len(), 151);
+    assert_eq!(keys.len(), 301);
     for key in &keys {
-        let (badf, frame) = key.example();
+        let (badf, frame, k) = key.example();
         badf.validate().unwrap();
-        assert_eq!(BadfKey::new(&badf, &frame), *key);
+        k.validate(&badf).unwrap();
+        assert_eq!(BadfKey::new(&badf, &frame).with_keys(!k.is_empty()), *key);
     }
 }

@@ -42,8 +42,9 @@ pub struct KeyedBadf {
 }
 
 impl KeyedBadf {
-    /// Validates `keys` against `badf` and solves their weights at `level`.
-    pub fn new(badf: Badf, keys: Keys, level: u32) -> Result<Self, String> {
+    /// Validates `keys` against `badf` and solves their weights at `keys.level`.
+    pub fn new(badf: Badf, keys: Keys) -> Result<Self, String> {
+        let level = keys.level;
         badf.validate().map_err(|e| e.to_string())?;
         keys.validate(&badf).map_err(|e| e.to_string())?;
         let weights = KeyWeights::new(&keys.directions(), level).map_err(|e| e.to_string())?;

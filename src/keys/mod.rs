@@ -6,14 +6,16 @@
 
 pub mod biharmonic;
 mod error;
+mod gpu;
 mod keyed;
 pub mod sphere;
 pub mod weights;
 
 pub use error::KeyError;
+pub use gpu::pack_weights;
 pub use keyed::{KeyedBadf, key_direction};
-pub use sphere::{KeySphere, Location, MAX_LEVEL};
-pub use weights::{KeyWeights, smooth_step};
+pub use sphere::{KeySphere, Location, MAX_EDGE_ANGLE, MAX_LEVEL};
+pub use weights::{KeyWeights, check_keys, check_spacing, smooth_step};
 
 pub use crate::model::MAX_KEYS;
 

@@ -9,6 +9,20 @@ use bevy::platform::collections::HashMap;
 /// The finest level: 10·4⁸ + 2 = 655 362 vertices.
 pub const MAX_LEVEL: u32 = 8;
 
+/// [`KeySphere::max_edge_angle`] of each level (rad), so the key spacing can be checked
+/// without building the sphere.
+pub const MAX_EDGE_ANGLE: [f64; 9] = [
+    1.107_148_717_794_090_4,
+    6.283_185_307_179_586e-1,
+    3.263_662_218_066_085_7e-1,
+    1.648_337_032_140_17e-1,
+    8.262_746_962_887_21e-2,
+    4.134_019_969_865_432e-2,
+    2.067_341_228_850_838e-2,
+    1.033_712_033_463_994_6e-2,
+    5.168_611_945_353_929e-3,
+];
+
 /// Where a direction falls on the sphere: a triangle and barycentric coordinates in it.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Location {
@@ -163,6 +177,12 @@ impl KeySphere {
             .flat_map(|t| [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])])
             .map(|(a, b)| crate::model::angle_between(self.vertex(a), self.vertex(b)))
             .fold(0.0, f64::max)
+    }
+
+    /// Per icosahedron face, the global vertex index of each grid point (i, j), row-major in
+    /// i with rows of n + 1 − i points: the table `keys.wgsl` locates directions with.
+    pub fn grid(&self) -> &[u32] {
+        &self.grid
     }
 
     /// Vertex `i`.

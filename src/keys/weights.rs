@@ -6,7 +6,7 @@ use bevy::math::DVec3;
 use super::MAX_KEYS;
 use super::biharmonic::{self, BiharmonicWeights};
 use super::error::KeyError;
-use super::sphere::{KeySphere, MAX_LEVEL};
+use super::sphere::{KeySphere, MAX_EDGE_ANGLE, MAX_LEVEL};
 
 /// The weights of a key set on a sphere of a given level, ready for O(1) evaluation.
 #[derive(Clone, Debug)]
@@ -27,29 +27,8 @@ impl KeyWeights {
     /// apart than the sphere's edge length) and solves for their weights at `level`
     /// (≤ [`MAX_LEVEL`]). Directions need not be unit length.
     pub fn new(keys: &[DVec3], level: u32) -> Result<Self, KeyError> {
-        if level > MAX_LEVEL {
-            return Err(KeyError::Level {
-                level,
-                max: MAX_LEVEL,
-            });
-        }
-        let keys = check_keys(keys)?;
+        let keys = check_spacing(keys, level)?;
         let sphere = KeySphere::new(level);
-        let resolution = sphere.max_edge_angle();
-        for a in 0..keys.len() {
-            for b in a + 1..keys.len() {
-                let angle = crate::model::angle_between(keys[a], keys[b]);
-                if angle < resolution {
-                    return Err(KeyError::TooClose {
-                        a,
-                        b,
-                        angle_deg: angle.to_degrees(),
-                        resolution_deg: resolution.to_degrees(),
-                        level,
-                    });
-                }
-            }
-        }
         let raw = biharmonic::solve(&sphere, &keys)?;
         Ok(Self { sphere, keys, raw })
     }
@@ -108,6 +87,34 @@ impl KeyWeights {
         self.eval_raw_into(dir, &mut out);
         out
     }
+}
+
+/// [`check_keys`], and that no two keys are closer than the largest edge of the sphere at
+/// `level` (which could not tell them apart); returns the unit directions.
+pub fn check_spacing(keys: &[DVec3], level: u32) -> Result<Vec<DVec3>, KeyError> {
+    if level > MAX_LEVEL {
+        return Err(KeyError::Level {
+            level,
+            max: MAX_LEVEL,
+        });
+    }
+    let keys = check_keys(keys)?;
+    let resolution = MAX_EDGE_ANGLE[level as usize];
+    for a in 0..keys.len() {
+        for b in a + 1..keys.len() {
+            let angle = crate::model::angle_between(keys[a], keys[b]);
+            if angle < resolution {
+                return Err(KeyError::TooClose {
+                    a,
+                    b,
+                    angle_deg: angle.to_degrees(),
+                    resolution_deg: resolution.to_degrees(),
+                    level,
+                });
+            }
+        }
+    }
+    Ok(keys)
 }
 
 /// Normalizes the key directions, rejecting an empty or too long list and zero, non-finite

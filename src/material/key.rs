@@ -44,8 +44,11 @@ pub const BLEND_SUBTRACT: Feature = feature(1 << 7, "BADF_BLEND_SUBTRACT");
 /// An alpha-blended layer.
 pub const BLEND_ALPHA: Feature = feature(1 << 8, "BADF_BLEND_ALPHA");
 
+/// Directional control: the material has keys and their weights are solved.
+pub const KEYS: Feature = feature(1 << 9, "BADF_KEYS");
+
 /// Every feature, in bit order.
-pub const FEATURES: [Feature; 9] = [
+pub const FEATURES: [Feature; 10] = [
     HAS_LAYERS,
     DIFFUSE,
     SPECULAR,
@@ -55,10 +58,19 @@ pub const FEATURES: [Feature; 9] = [
     BLEND_MULTIPLY,
     BLEND_SUBTRACT,
     BLEND_ALPHA,
+    KEYS,
 ];
 
 impl BadfKey {
-    /// The key of `badf` under `frame`.
+    /// The same key with directional control on (when `keyed` and the key has layers).
+    pub fn with_keys(mut self, keyed: bool) -> Self {
+        if keyed && self.has(HAS_LAYERS) {
+            self.set(KEYS);
+        }
+        self
+    }
+
+    /// The key of `badf` under `frame` (without keys; see [`BadfKey::with_keys`]).
     pub fn new(badf: &Badf, frame: &IlluminationFrame) -> Self {
         let mut key = Self::default();
         for layer in badf.layers.iter().take(MAX_LAYERS) {
@@ -117,7 +129,8 @@ impl BadfKey {
 
     /// Every key a BADF can produce: the background-only key, and for layered BADFs each
     /// non-empty set of shading types × each non-empty set of blends × (view space or not,
-    /// where a screen layer does not force it): 1 + (3·2 + 4)·15 = 151 permutations.
+    /// where a screen layer does not force it) × (keys or not): 1 + (3·2 + 4)·15·2 = 301
+    /// permutations.
     pub fn all() -> Vec<BadfKey> {
         let mut keys = vec![BadfKey::default()];
         let shadings = [DIFFUSE, SPECULAR, SCREEN];
@@ -141,15 +154,17 @@ impl BadfKey {
                         key.set(VIEW_SPACE);
                     }
                     keys.push(key);
+                    keys.push(key.with_keys(true));
                 }
             }
         }
         keys
     }
 
-    /// A BADF (and frame) whose key is `self`: one layer per used shading type and blend.
-    /// Used to exercise every permutation.
-    pub fn example(&self) -> (Badf, IlluminationFrame) {
+    /// A BADF, frame and keys whose key is `self`: one layer per used shading type and blend,
+    /// and with [`KEYS`] a front and a back key that change the first layer. Used to exercise
+    /// every permutation.
+    pub fn example(&self) -> (Badf, IlluminationFrame, crate::model::Keys) {
         use crate::model::{Layer, Profile, Rgba};
         use bevy::math::DVec3;
         let shadings: Vec<ShadingType> = [
@@ -212,6 +227,26 @@ impl BadfKey {
         } else {
             IlluminationFrame::world(bevy::math::DQuat::from_rotation_x(-0.2))
         };
-        (badf, frame)
+        let mut keys = crate::model::Keys::default();
+        if self.has(KEYS) {
+            keys.level = 3;
+            keys.keys = vec![
+                crate::model::Key {
+                    direction: DVec3::Z,
+                    layers: vec![],
+                },
+                crate::model::Key {
+                    direction: DVec3::new(0.3, 0.2, -1.0),
+                    layers: vec![crate::model::LayerKey {
+                        offset: Some(0.0),
+                        fall_off: Some(0.8),
+                        cut_off: Some(2.2),
+                        color: Some(Rgba::rgb(0.2, 0.9, 0.4)),
+                        ..Default::default()
+                    }],
+                },
+            ];
+        }
+        (badf, frame, keys)
     }
 }

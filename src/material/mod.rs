@@ -4,6 +4,7 @@
 //! `model/badf.rs`; the f32 mirror of all of them is `model::eval_prepared`).
 
 pub mod key;
+mod keyed;
 mod uniform;
 mod validate;
 
@@ -20,10 +21,15 @@ use bevy::render::texture::GpuImage;
 use bevy::shader::{ShaderRef, load_shader_library};
 
 pub use key::BadfKey;
-pub use uniform::{BadfLayerUniform, BadfUniform};
+pub use keyed::{BadfKeys, NO_KEY_WEIGHTS};
+pub(crate) use keyed::{KeyWeightCache, apply_key_components, update_key_weights};
+pub use uniform::{BadfKeysUniform, BadfLayerUniform, BadfUniform, KeyLayerUniform};
+pub use validate::validate_material;
 pub(crate) use validate::{LastGoodBadfs, keep_last_good_badf};
 
-use crate::model::{Badf, BadfError, IlluminationFrame, prepare};
+use bevy::render::storage::ShaderBuffer;
+
+use crate::model::{Badf, BadfError, IlluminationFrame, Keys, prepare, prepare_keys};
 
 /// A mesh material that shades with a layered BADF.
 ///
@@ -36,6 +42,7 @@ use crate::model::{Badf, BadfError, IlluminationFrame, prepare};
 /// the fragment shader is replaced. Only the normal is read from the mesh.
 #[derive(Asset, AsBindGroup, Reflect, Debug, Clone, PartialEq)]
 #[uniform(0, BadfUniform)]
+#[uniform(1, BadfKeysUniform)]
 #[bind_group_data(BadfKey)]
 #[reflect(Debug, Clone)]
 pub struct BadfMaterial {
@@ -49,10 +56,19 @@ pub struct BadfMaterial {
     pub alpha_mode: AlphaMode,
     /// Draw back faces too (their normal is flipped towards the viewer).
     pub double_sided: bool,
+    /// Key directions (Section 3.4): the layers' values at a few directions, interpolated in
+    /// between by biharmonic weights. Empty: no directional control. Written by an entity's
+    /// [`BadfKeys`] if it has one.
+    pub keys: Keys,
+    /// The solved weights of [`BadfMaterial::keys`], managed by the plugin: the weights are
+    /// solved off the frame and cached per key set; until they are ready (and for materials
+    /// without keys) this is [`NO_KEY_WEIGHTS`] and the base values are drawn.
+    #[storage(2, read_only)]
+    pub key_weights: Handle<ShaderBuffer>,
 }
 
 impl BadfMaterial {
-    /// A material for a validated `badf`, in the world illumination frame.
+    /// A material for a validated `badf`, in the world illumination frame, without keys.
     pub fn new(badf: Badf) -> Result<Self, BadfError> {
         badf.validate()?;
         Ok(Self::from_valid(badf))
@@ -64,7 +80,22 @@ impl BadfMaterial {
             frame: IlluminationFrame::WORLD,
             alpha_mode: AlphaMode::Opaque,
             double_sided: false,
+            keys: Keys::default(),
+            key_weights: NO_KEY_WEIGHTS,
         }
+    }
+
+    /// The same material with key directions, validated against its BADF (the weights are
+    /// solved once the material is added).
+    pub fn with_keys(mut self, keys: Keys) -> Result<Self, BadfError> {
+        keys.validate(&self.badf)?;
+        self.keys = keys;
+        Ok(self)
+    }
+
+    /// Whether the key weights are solved and bound (so the keyed shader runs).
+    pub fn keys_ready(&self) -> bool {
+        !self.keys.is_empty() && self.key_weights != NO_KEY_WEIGHTS
     }
 
     /// The same material with another illumination frame.
@@ -87,9 +118,17 @@ impl AsBindGroupShaderType<BadfUniform> for BadfMaterial {
     }
 }
 
+impl AsBindGroupShaderType<BadfKeysUniform> for BadfMaterial {
+    fn as_bind_group_shader_type(&self, _images: &RenderAssets<GpuImage>) -> BadfKeysUniform {
+        BadfKeysUniform::from(&prepare_keys(&self.badf, &self.keys, &self.frame))
+    }
+}
+
 impl From<&BadfMaterial> for BadfKey {
     fn from(material: &BadfMaterial) -> Self {
-        BadfKey::new(&material.badf, &material.frame).with_double_sided(material.double_sided)
+        BadfKey::new(&material.badf, &material.frame)
+            .with_keys(material.keys_ready())
+            .with_double_sided(material.double_sided)
     }
 }
 
@@ -131,6 +170,7 @@ pub(crate) fn register_shaders(app: &mut App) {
     load_shader_library!(app, "shaders/color.wgsl");
     load_shader_library!(app, "shaders/profile.wgsl");
     load_shader_library!(app, "shaders/layer.wgsl");
+    load_shader_library!(app, "shaders/keys.wgsl");
     load_shader_library!(app, "shaders/badf.wgsl");
     embedded_asset!(app, "shaders/badf_material.wgsl");
 }

@@ -4,7 +4,7 @@
 use bevy::math::{UVec4, Vec4};
 use bevy::render::render_resource::ShaderType;
 
-use crate::model::{MAX_LAYERS, PreparedBadf, PreparedLayer};
+use crate::model::{MAX_KEYS, MAX_LAYERS, PreparedBadf, PreparedKeys, PreparedLayer};
 
 /// One layer on the GPU (64 bytes); see [`PreparedLayer`] for the meaning of each row.
 #[derive(Clone, Copy, Debug, Default, ShaderType)]
@@ -47,6 +47,48 @@ impl From<&PreparedBadf> for BadfUniform {
             background: Vec4::from_array(p.background),
             layer_count: p.layer_count,
             layers: p.layers.each_ref().map(BadfLayerUniform::from),
+        }
+    }
+}
+
+/// One layer at one key on the GPU (48 bytes); see [`PreparedKeyLayer`].
+#[derive(Clone, Copy, Debug, Default, ShaderType)]
+pub struct KeyLayerUniform {
+    /// xyz: unit light direction in the layer's evaluation space.
+    pub light: Vec4,
+    /// (τ, f, c, 0), radians.
+    pub profile: Vec4,
+    /// Colour.
+    pub color: Vec4,
+}
+
+/// The material's key table at `@binding(1)`; see [`PreparedKeys`].
+#[derive(Clone, Copy, Debug, ShaderType)]
+pub struct BadfKeysUniform {
+    /// The frame's main light; w = 1 when given in view space.
+    pub main_light: Vec4,
+    /// Number of keys.
+    pub count: u32,
+    /// Key source code.
+    pub source: u32,
+    /// Bit i: layer i has keyed values.
+    pub keyed_layers: u32,
+    /// `layers[k * MAX_LAYERS + i]`.
+    pub layers: [KeyLayerUniform; MAX_KEYS * MAX_LAYERS],
+}
+
+impl From<&PreparedKeys> for BadfKeysUniform {
+    fn from(p: &PreparedKeys) -> Self {
+        Self {
+            main_light: Vec4::from_array(p.main_light),
+            count: p.count,
+            source: p.source,
+            keyed_layers: p.keyed_layers,
+            layers: p.layers.each_ref().map(|l| KeyLayerUniform {
+                light: Vec4::from_array(l.light),
+                profile: Vec4::from_array(l.profile),
+                color: Vec4::from_array(l.color),
+            }),
         }
     }
 }

@@ -7,11 +7,26 @@ use bevy::platform::collections::HashMap;
 use bevy::prelude::*;
 
 use super::BadfMaterial;
-use crate::model::Badf;
+use crate::model::{Badf, Keys};
 
-/// The last valid BADF of each material.
+/// The last valid BADF and keys of each material.
 #[derive(Resource, Default)]
-pub(crate) struct LastGoodBadfs(HashMap<AssetId<BadfMaterial>, Badf>);
+pub(crate) struct LastGoodBadfs(HashMap<AssetId<BadfMaterial>, (Badf, Keys)>);
+
+/// Validates a material's BADF and keys (count, directions, spacing at the sphere level, and
+/// every layer at every key).
+pub fn validate_material(material: &BadfMaterial) -> Result<(), String> {
+    material.badf.validate().map_err(|e| e.to_string())?;
+    material
+        .keys
+        .validate(&material.badf)
+        .map_err(|e| e.to_string())?;
+    if !material.keys.is_empty() {
+        crate::keys::check_spacing(&material.keys.directions(), material.keys.level)
+            .map_err(|e| e.to_string())?;
+    }
+    Ok(())
+}
 
 /// Validates added and changed materials; see the module docs.
 pub(crate) fn keep_last_good_badf(
@@ -25,17 +40,19 @@ pub(crate) fn keep_last_good_badf(
                 let Some(material) = materials.get(id) else {
                     continue;
                 };
-                match material.badf.validate() {
+                match validate_material(material) {
                     Ok(()) => {
-                        if last_good.0.get(&id) != Some(&material.badf) {
-                            last_good.0.insert(id, material.badf.clone());
+                        let state = (material.badf.clone(), material.keys.clone());
+                        if last_good.0.get(&id) != Some(&state) {
+                            last_good.0.insert(id, state);
                         }
                     }
                     Err(err) => {
-                        if let Some(good) = last_good.0.get(&id).cloned() {
+                        if let Some((badf, keys)) = last_good.0.get(&id).cloned() {
                             error!("BadfMaterial {id}: {err}; keeping its last valid BADF");
                             if let Some(mut m) = materials.get_mut(id) {
-                                m.badf = good;
+                                m.badf = badf;
+                                m.keys = keys;
                             }
                         } else {
                             error!(

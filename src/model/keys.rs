@@ -82,7 +82,7 @@ impl Key {
 }
 
 /// Key directions of a BADF.
-#[derive(Clone, Debug, Default, PartialEq, Reflect, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Reflect, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Keys {
     /// Which direction selects the weights.
@@ -91,6 +91,24 @@ pub struct Keys {
     /// The keys, 1 ..= [`MAX_KEYS`] (an empty list means no directional control).
     #[serde(default)]
     pub keys: Vec<Key>,
+    /// Level of the sphere the weights are solved on (`keys::DEFAULT_LEVEL` = 5 by default,
+    /// at most `keys::MAX_LEVEL` = 8).
+    #[serde(default = "default_level")]
+    pub level: u32,
+}
+
+fn default_level() -> u32 {
+    5
+}
+
+impl Default for Keys {
+    fn default() -> Self {
+        Self {
+            source: KeySource::default(),
+            keys: Vec::new(),
+            level: default_level(),
+        }
+    }
 }
 
 impl Keys {

@@ -21,8 +21,8 @@ pub use frame::{EvalContext, FrameSpace, IlluminationFrame, normalize_or};
 pub use keys::{Key, KeySource, Keys, LayerKey, MAX_KEYS};
 pub use layer::{Blend, Layer, ShadingType};
 pub use prepare::{
-    MAX_EXPONENT, PreparedBadf, PreparedLayer, STEP_WIDTH, blend_code, eval_prepared, prepare,
-    safe_normalize, shading_code,
+    MAX_EXPONENT, PreparedBadf, PreparedKeyLayer, PreparedKeys, PreparedLayer, STEP_WIDTH,
+    blend_code, eval_prepared, prepare, prepare_keys, safe_normalize, shading_code,
 };
 pub use profile::{Profile, ProfileConstants, bias, exponent};
 

@@ -221,3 +221,77 @@ fn blend(below: [f32; 4], l: &PreparedLayer, rho: f32) -> [f32; 4] {
     }
     out.map(|x| x.clamp(0.0, 1.0))
 }
+
+/// One layer's values at one key, ready for the GPU: the light in the layer's evaluation
+/// space (the frame applied, as for the base layer) and the raw (τ, f, c), from which the
+/// shader derives the profile constants after blending (Eq. 9 blends τ, f, c, not β, γ).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct PreparedKeyLayer {
+    /// xyz: unit light direction in the layer's evaluation space.
+    pub light: [f32; 4],
+    /// (offset τ, fall-off f, cut-off c, 0), radians.
+    pub profile: [f32; 4],
+    /// Colour, display-referred sRGB, straight alpha.
+    pub color: [f32; 4],
+}
+
+/// Key values of a whole BADF for the GPU: `layers[k * MAX_LAYERS + i]` is layer i at key k.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PreparedKeys {
+    /// xyz: the frame's main light (+Z of the frame) in its space; w: 1 if that is view space.
+    pub main_light: [f32; 4],
+    /// Number of keys (0: no directional control).
+    pub count: u32,
+    /// The key source: 0 light in view, 1 view in world, 2 view in object.
+    pub source: u32,
+    /// Bit i set when some key gives layer i a value of its own.
+    pub keyed_layers: u32,
+    /// Layer values per key.
+    pub layers: [PreparedKeyLayer; super::MAX_KEYS * MAX_LAYERS],
+}
+
+/// Prepares `keys` of `badf` under `frame` for the GPU; like [`prepare`], sanitises instead
+/// of trusting (at most `MAX_KEYS` keys and `MAX_LAYERS` layers).
+pub fn prepare_keys(badf: &Badf, keys: &super::Keys, frame: &IlluminationFrame) -> PreparedKeys {
+    let main = frame.to_space(bevy::math::DVec3::Z);
+    let mut out = PreparedKeys {
+        main_light: [
+            main.x as f32,
+            main.y as f32,
+            main.z as f32,
+            (frame.space == FrameSpace::View) as u32 as f32,
+        ],
+        count: keys.keys.len().min(super::MAX_KEYS) as u32,
+        source: match keys.source {
+            super::KeySource::LightInView => 0,
+            super::KeySource::ViewInWorld => 1,
+            super::KeySource::ViewInObject => 2,
+        },
+        keyed_layers: 0,
+        layers: [PreparedKeyLayer::default(); super::MAX_KEYS * MAX_LAYERS],
+    };
+    for (k, key) in keys.keys.iter().take(super::MAX_KEYS).enumerate() {
+        for (i, base) in badf.layers.iter().take(MAX_LAYERS).enumerate() {
+            if key
+                .layers
+                .get(i)
+                .is_some_and(|l| *l != super::LayerKey::default())
+            {
+                out.keyed_layers |= 1 << i;
+            }
+            let at = key.layer(i, base);
+            let light = match at.shading {
+                ShadingType::Screen => at.light_dir(),
+                _ => frame.to_space(at.light_dir()),
+            };
+            let light = super::frame::normalize_or(light, bevy::math::DVec3::Z);
+            let p = sanitize_profile(at.profile);
+            out.layers[k * MAX_LAYERS + i] = PreparedKeyLayer {
+                light: [light.x as f32, light.y as f32, light.z as f32, 0.0],
+                profile: [p.offset as f32, p.fall_off as f32, p.cut_off as f32, 0.0],
+                color: at.color.to_array().map(clamp01),
+            };
+        }
+    }
+    out
+}

@@ -3,6 +3,9 @@
 
 #import bevy_badf::layer::{BadfLayer, Geometry, layer_angle, blend}
 #import bevy_badf::profile::profile
+#ifdef BADF_KEYS
+#import bevy_badf::keys::{key_weights_at, keyed_layer}
+#endif
 
 // The material's uniform; see material::BadfUniform.
 struct BadfUniform {
@@ -18,8 +21,15 @@ fn composite(g: Geometry) -> vec4<f32> {
     var c = badf.background;
 #ifdef BADF_HAS_LAYERS
     let count = min(badf.layer_count, #{BADF_MAX_LAYERS}u);
+#ifdef BADF_KEYS
+    let w = key_weights_at(g.omega);
+#endif
     for (var i = 0u; i < count; i += 1u) {
+#ifdef BADF_KEYS
+        let layer = keyed_layer(badf.layers[i], i, w);
+#else
         let layer = badf.layers[i];
+#endif
         let rho = profile(layer_angle(layer, g), layer.profile, layer.mode.w);
         c = blend(c, layer, rho);
     }

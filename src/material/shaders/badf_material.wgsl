@@ -7,6 +7,10 @@
 #import bevy_badf::color::srgb_to_linear
 #import bevy_badf::frame::safe_normalize
 #import bevy_badf::layer::Geometry
+#ifdef BADF_KEYS
+#import bevy_badf::keys::badf_keys
+#import bevy_pbr::mesh_functions::get_local_from_world
+#endif
 
 @fragment
 fn fragment(in: VertexOutput, @builtin(front_facing) is_front: bool) -> @location(0) vec4<f32> {
@@ -33,6 +37,27 @@ fn fragment(in: VertexOutput, @builtin(front_facing) is_front: bool) -> @locatio
     );
     g.view_from_world = view_from_world;
     g.n_view = view_from_world * n;
+#endif
+#ifdef BADF_KEYS
+    // ω per the key source, per camera (and per object).
+    switch badf_keys.source {
+        case 0u: {
+            // The frame's main light in view space.
+            let m = badf_keys.main_light;
+            if m.w == 1.0 {
+                g.omega = m.xyz;
+            } else {
+                g.omega = (view.view_from_world * vec4<f32>(m.xyz, 0.0)).xyz;
+            }
+        }
+        case 1u: {
+            g.omega = v;
+        }
+        default: {
+            let local_from_world = get_local_from_world(in.instance_index);
+            g.omega = safe_normalize((local_from_world * vec4<f32>(v, 0.0)).xyz, v);
+        }
+    }
 #endif
     let c = composite(g);
     return vec4<f32>(srgb_to_linear(c.rgb), c.a);

@@ -21,6 +21,8 @@ struct Geometry {
     v: vec3<f32>,
     n_view: vec3<f32>,
     view_from_world: mat3x3<f32>,
+    // The key direction ω (only with BADF_KEYS).
+    omega: vec3<f32>,
 }
 
 // u ∈ [0, π]: the angle between the layer's d and its light, atan2(|d × l|, d · l).

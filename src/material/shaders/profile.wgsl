@@ -20,3 +20,32 @@ fn profile(u: f32, p: vec4<f32>, step: u32) -> f32 {
     // base ∈ (0, 1] and γ ≤ 1e30, so the product is finite: no ∞ · 0.
     return exp2(p.w * log2(min(base, 1.0)));
 }
+
+const PI: f32 = 3.141592653589793;
+// model::STEP_WIDTH and model::MAX_EXPONENT.
+const STEP_WIDTH: f32 = 1e-6;
+const MAX_EXPONENT: f32 = 1e30;
+
+// The per-layer constants (τ, C, 1/sin²(C/2), γ) and the step flag from offset, fall-off and
+// cut-off (rad, 0 ≤ τ ≤ f ≤ c ≤ π): what model::prepare computes on the CPU, here for keyed
+// layers whose (τ, f, c) are blended per draw (Eq. 9 blends the parameters, not β and γ).
+fn profile_constants(t: f32, f: f32, c: f32) -> vec4<f32> {
+    let cut = clamp(c - t, 0.0, PI);
+    let fall = clamp(f - t, 0.0, cut);
+    if cut < STEP_WIDTH || fall < STEP_WIDTH {
+        return vec4<f32>(t, cut, 0.0, -1.0);
+    }
+    let h = sin(cut * 0.5);
+    var gamma: f32;
+    if PI - fall < STEP_WIDTH {
+        // F = C = π: the limit along c = π, 1/(2 sin²(F/2)).
+        let s = sin(fall * 0.5);
+        gamma = 1.0 / (2.0 * s * s);
+    } else {
+        let a = sin((cut - fall) * 0.5);
+        let b = sin((cut + fall) * 0.5);
+        let s = sin(fall);
+        gamma = (a * a + b * b) / (s * s);
+    }
+    return vec4<f32>(t, cut, 1.0 / (h * h), min(gamma, MAX_EXPONENT));
+}

@@ -1,0 +1,159 @@
+//! Directional control on the GPU side: the [`BadfKeys`] component, and the off-frame solve and
+//! cache of key weights, bound to each keyed material as a storage buffer.
+//!
+//! The weights depend only on the key directions and the sphere level, so they are solved once
+//! per key set (on the async compute pool, never in a frame) and shared by every material with
+//! that key set. The per-frame work is in the shader: ω from the view (per camera, per object),
+//! its triangle found in O(1), the weights blended there. Materials without keys run none of it
+//! (no `BADF_KEYS` shader def) and cost nothing in these systems unless they change.
+
+use bevy::asset::uuid_handle;
+use bevy::platform::collections::{HashMap, HashSet};
+use bevy::prelude::*;
+use bevy::render::storage::ShaderBuffer;
+use bevy::tasks::{AsyncComputeTaskPool, Task, block_on, futures_lite::future};
+
+use super::BadfMaterial;
+use crate::keys::{KeyError, KeyWeights, pack_weights};
+use crate::model::Keys;
+
+/// The storage buffer bound by materials without (solved) keys: 16 bytes, never read.
+pub const NO_KEY_WEIGHTS: Handle<ShaderBuffer> =
+    uuid_handle!("6b1f6a3e-4a63-4b0e-9c55-2f3f6f0a7d21");
+
+/// Key directions of this entity's [`BadfMaterial`]: written into the material when they
+/// differ (entities sharing a material share its keys; the first one's win).
+#[derive(Component, Reflect, Clone, Debug, Default, PartialEq)]
+#[reflect(Component, Debug, Clone, Default)]
+pub struct BadfKeys(pub Keys);
+
+/// Identity of a key set: its level and unit directions (bit patterns).
+type KeySetId = (u32, Vec<[u64; 3]>);
+
+fn key_set_id(keys: &Keys) -> KeySetId {
+    let dirs = keys
+        .keys
+        .iter()
+        .map(|k| k.direction.normalize_or_zero().to_array().map(f64::to_bits))
+        .collect();
+    (keys.level, dirs)
+}
+
+/// Solved and pending key sets.
+#[derive(Resource, Default)]
+pub struct KeyWeightCache {
+    ready: HashMap<KeySetId, Handle<ShaderBuffer>>,
+    pending: HashMap<KeySetId, Task<Result<Vec<u32>, KeyError>>>,
+    waiting: HashMap<KeySetId, HashSet<AssetId<BadfMaterial>>>,
+}
+
+impl KeyWeightCache {
+    /// Whether a solve is still running.
+    pub fn is_solving(&self) -> bool {
+        !self.pending.is_empty()
+    }
+}
+
+/// The most solved key sets kept; past it, sets no material uses are dropped.
+const CACHE_SIZE: usize = 64;
+
+/// Writes each entity's [`BadfKeys`] into its material.
+pub(crate) fn apply_key_components(
+    sources: Query<(&BadfKeys, &MeshMaterial3d<BadfMaterial>), Changed<BadfKeys>>,
+    mut materials: ResMut<Assets<BadfMaterial>>,
+) {
+    for (keys, material) in &sources {
+        if materials
+            .get(material.id())
+            .is_some_and(|m| m.keys != keys.0)
+            && let Some(mut m) = materials.get_mut(material.id())
+        {
+            m.keys = keys.0.clone();
+        }
+    }
+}
+
+/// Starts a solve for every changed material whose key set is new, binds solved weights, and
+/// binds [`NO_KEY_WEIGHTS`] while a material's key set is unsolved.
+pub(crate) fn update_key_weights(
+    mut events: MessageReader<AssetEvent<BadfMaterial>>,
+    mut materials: ResMut<Assets<BadfMaterial>>,
+    mut buffers: ResMut<Assets<ShaderBuffer>>,
+    mut cache: ResMut<KeyWeightCache>,
+) {
+    for event in events.read() {
+        let (AssetEvent::Added { id } | AssetEvent::Modified { id }) = *event else {
+            continue;
+        };
+        let Some(material) = materials.get(id) else {
+            continue;
+        };
+        let wanted = if material.keys.is_empty() {
+            NO_KEY_WEIGHTS
+        } else {
+            let set = key_set_id(&material.keys);
+            match cache.ready.get(&set) {
+                Some(handle) => handle.clone(),
+                None => {
+                    cache.waiting.entry(set.clone()).or_default().insert(id);
+                    if !cache.pending.contains_key(&set) {
+                        let dirs = material.keys.directions();
+                        let level = material.keys.level;
+                        let task = AsyncComputeTaskPool::get().spawn(async move {
+                            KeyWeights::new(&dirs, level).map(|w| pack_weights(&w))
+                        });
+                        cache.pending.insert(set, task);
+                    }
+                    NO_KEY_WEIGHTS
+                }
+            }
+        };
+        if material.key_weights != wanted
+            && let Some(mut m) = materials.get_mut(id)
+        {
+            m.key_weights = wanted;
+        }
+    }
+    if !cache.is_solving() {
+        return;
+    }
+    let done: Vec<KeySetId> = cache
+        .pending
+        .iter_mut()
+        .filter_map(|(set, task)| task.is_finished().then(|| set.clone()))
+        .collect();
+    for set in done {
+        let Some(task) = cache.pending.remove(&set) else {
+            continue;
+        };
+        let waiting = cache.waiting.remove(&set).unwrap_or_default();
+        match block_on(future::poll_once(task)).expect("finished task") {
+            Ok(data) => {
+                let bytes: Vec<u8> = data.iter().flat_map(|x| x.to_le_bytes()).collect();
+                let handle = buffers.add(ShaderBuffer::new(
+                    &bytes,
+                    bevy::asset::RenderAssetUsages::RENDER_WORLD,
+                ));
+                for id in waiting {
+                    let still = materials
+                        .get(id)
+                        .is_some_and(|m| !m.keys.is_empty() && key_set_id(&m.keys) == set);
+                    if still && let Some(mut m) = materials.get_mut(id) {
+                        m.key_weights = handle.clone();
+                    }
+                }
+                if cache.ready.len() >= CACHE_SIZE {
+                    let used: HashSet<AssetId<ShaderBuffer>> =
+                        materials.iter().map(|(_, m)| m.key_weights.id()).collect();
+                    cache.ready.retain(|_, h| used.contains(&h.id()));
+                }
+                cache.ready.insert(set, handle);
+            }
+            Err(err) => {
+                for id in waiting {
+                    error!("BadfMaterial {id}: {err}; drawing its base values");
+                }
+            }
+        }
+    }
+}

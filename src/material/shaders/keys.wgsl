@@ -1,0 +1,153 @@
+// Mirrors src/keys (sphere.rs: O(1) location; weights.rs: smooth step and renormalisation) and
+// src/model/keys.rs (Eq. 9: keyed parameters blended by the weights).
+#define_import_path bevy_badf::keys
+
+#import bevy_badf::frame::safe_normalize
+#import bevy_badf::layer::BadfLayer
+#import bevy_badf::profile::profile_constants
+
+// model::MAX_KEYS; the layers of key k start at k * BADF_MAX_LAYERS.
+const MAX_KEYS: u32 = 8u;
+
+struct KeyLayer {
+    light: vec4<f32>,
+    profile: vec4<f32>,
+    color: vec4<f32>,
+}
+
+struct BadfKeys {
+    main_light: vec4<f32>,
+    count: u32,
+    source: u32,
+    keyed_layers: u32,
+    layers: array<KeyLayer, 128>,
+}
+
+@group(#{MATERIAL_BIND_GROUP}) @binding(1) var<uniform> badf_keys: BadfKeys;
+// [n, K, points per face, V], grid table (20 × points per face), V × K weights (f32 bits).
+@group(#{MATERIAL_BIND_GROUP}) @binding(2) var<storage, read> key_weights: array<u32>;
+
+const ICO_T: f32 = 1.618033988749895;
+
+fn ico_vertex(i: u32) -> vec3<f32> {
+    var v = array<vec3<f32>, 12>(
+        vec3(-1.0, ICO_T, 0.0), vec3(1.0, ICO_T, 0.0), vec3(-1.0, -ICO_T, 0.0), vec3(1.0, -ICO_T, 0.0),
+        vec3(0.0, -1.0, ICO_T), vec3(0.0, 1.0, ICO_T), vec3(0.0, -1.0, -ICO_T), vec3(0.0, 1.0, -ICO_T),
+        vec3(ICO_T, 0.0, -1.0), vec3(ICO_T, 0.0, 1.0), vec3(-ICO_T, 0.0, -1.0), vec3(-ICO_T, 0.0, 1.0),
+    );
+    return normalize(v[i]);
+}
+
+fn ico_face(f: u32) -> vec3<u32> {
+    var faces = array<vec3<u32>, 20>(
+        vec3(0u, 11u, 5u), vec3(0u, 5u, 1u), vec3(0u, 1u, 7u), vec3(0u, 7u, 10u), vec3(0u, 10u, 11u),
+        vec3(1u, 5u, 9u), vec3(5u, 11u, 4u), vec3(11u, 10u, 2u), vec3(10u, 7u, 6u), vec3(7u, 1u, 8u),
+        vec3(3u, 9u, 4u), vec3(3u, 4u, 2u), vec3(3u, 2u, 6u), vec3(3u, 6u, 8u), vec3(3u, 8u, 9u),
+        vec3(4u, 9u, 5u), vec3(2u, 4u, 11u), vec3(6u, 2u, 10u), vec3(8u, 6u, 7u), vec3(9u, 8u, 1u),
+    );
+    return faces[f];
+}
+
+fn grid_vertex(face: u32, i: u32, j: u32, n: u32, per_face: u32) -> u32 {
+    return key_weights[4u + face * per_face + i * (n + 1u) - (i * i - i) / 2u + j];
+}
+
+// The key weights w_k(ω), k < count: located in O(1), smooth-stepped, renormalised.
+fn key_weights_at(omega_in: vec3<f32>) -> array<f32, 8> {
+    let omega = safe_normalize(omega_in, vec3<f32>(0.0, 0.0, 1.0));
+    let n = key_weights[0];
+    let k_count = min(key_weights[1], MAX_KEYS);
+    let per_face = key_weights[2];
+    // The nearest face centre.
+    var face = 0u;
+    var best = -4.0;
+    for (var f = 0u; f < 20u; f += 1u) {
+        let t = ico_face(f);
+        let d = dot(ico_vertex(t.x) + ico_vertex(t.y) + ico_vertex(t.z), omega);
+        if d > best {
+            best = d;
+            face = f;
+        }
+    }
+    let t = ico_face(face);
+    let a = ico_vertex(t.x);
+    let b = ico_vertex(t.y);
+    let c = ico_vertex(t.z);
+    let normal = cross(b - a, c - a);
+    let p = omega * (dot(normal, a) / dot(normal, omega));
+    let e1 = b - a;
+    let e2 = c - a;
+    let r = p - a;
+    let d11 = dot(e1, e1);
+    let d12 = dot(e1, e2);
+    let d22 = dot(e2, e2);
+    let r1 = dot(r, e1);
+    let r2 = dot(r, e2);
+    let det = d11 * d22 - d12 * d12;
+    let nf = f32(n);
+    let x = clamp((d22 * r1 - d12 * r2) / det * nf, 0.0, nf);
+    let y = clamp((d11 * r2 - d12 * r1) / det * nf, 0.0, nf - x);
+    let i = min(u32(floor(x)), n - 1u);
+    let j = min(u32(floor(y)), n - 1u - i);
+    let fx = x - f32(i);
+    let fy = y - f32(j);
+    var v: vec3<u32>;
+    var bary: vec3<f32>;
+    if fx + fy > 1.0 && i + j + 1u < n {
+        v = vec3(grid_vertex(face, i + 1u, j, n, per_face), grid_vertex(face, i + 1u, j + 1u, n, per_face), grid_vertex(face, i, j + 1u, n, per_face));
+        bary = vec3(1.0 - fy, fx + fy - 1.0, 1.0 - fx);
+    } else {
+        let s = max(fx + fy, 1.0);
+        v = vec3(grid_vertex(face, i, j, n, per_face), grid_vertex(face, i + 1u, j, n, per_face), grid_vertex(face, i, j + 1u, n, per_face));
+        bary = vec3(1.0 - (fx + fy) / s, fx / s, fy / s);
+    }
+    bary = max(bary, vec3(0.0));
+    bary = bary / (bary.x + bary.y + bary.z);
+    let base = 4u + 20u * per_face;
+    var w: array<f32, 8>;
+    var sum = 0.0;
+    for (var k = 0u; k < k_count; k += 1u) {
+        let raw = bary.x * bitcast<f32>(key_weights[base + v.x * k_count + k])
+            + bary.y * bitcast<f32>(key_weights[base + v.y * k_count + k])
+            + bary.z * bitcast<f32>(key_weights[base + v.z * k_count + k]);
+        let s = clamp(raw, 0.0, 1.0);
+        w[k] = s * s * (3.0 - 2.0 * s);
+        sum += w[k];
+    }
+    for (var k = 0u; k < k_count; k += 1u) {
+        if sum > 0.0 {
+            w[k] = w[k] / sum;
+        } else {
+            w[k] = 1.0 / f32(k_count);
+        }
+    }
+    return w;
+}
+
+// Layer `i` at the key weights `w`: keyed parameters blended (Eq. 9), the profile constants
+// derived from the blended (τ, f, c).
+fn keyed_layer(base: BadfLayer, i: u32, w: array<f32, 8>) -> BadfLayer {
+    if (badf_keys.keyed_layers & (1u << i)) == 0u {
+        return base;
+    }
+    var light = vec3<f32>(0.0);
+    var p = vec3<f32>(0.0);
+    var color = vec4<f32>(0.0);
+    let count = min(badf_keys.count, MAX_KEYS);
+    for (var k = 0u; k < count; k += 1u) {
+        let e = badf_keys.layers[k * #{BADF_MAX_LAYERS}u + i];
+        light += w[k] * e.light.xyz;
+        p += w[k] * e.profile.xyz;
+        color += w[k] * e.color;
+    }
+    var out = base;
+    out.light = vec4<f32>(safe_normalize(light, base.light.xyz), 0.0);
+    out.color = clamp(color, vec4<f32>(0.0), vec4<f32>(1.0));
+    let t = clamp(p.x, 0.0, 3.141592653589793);
+    let f = clamp(p.y, t, 3.141592653589793);
+    let c = clamp(p.z, f, 3.141592653589793);
+    let k = profile_constants(t, f, c);
+    out.profile = vec4<f32>(k.x, k.y, max(k.z, 0.0), max(k.w, 0.0));
+    out.mode.w = select(0u, 1u, k.w < 0.0);
+    return out;
+}
