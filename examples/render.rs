@@ -100,7 +100,18 @@ fn run() -> Result<(), String> {
     let args = parse_args()?;
     let badf = read_badf(&args.preset)?;
     let material = BadfMaterial::new(badf).map_err(|e| e.to_string())?;
-    let mut app = Headless::new();
+    // A glTF mesh loads through the asset server, rooted at the file's folder.
+    let gltf = !args.swatch && !matches!(args.mesh.as_str(), "sphere" | "torus" | "blob");
+    let mut app = if gltf {
+        let dir = std::fs::canonicalize(&args.mesh)
+            .map_err(|e| format!("--mesh: {}: {e}", args.mesh))?
+            .parent()
+            .map(|p| p.to_string_lossy().into_owned())
+            .unwrap_or_else(|| ".".into());
+        Headless::with_asset_root(dir)
+    } else {
+        Headless::new()
+    };
     let target = if args.swatch {
         SwatchSheet::single(args.size)
             .spawn(app.world_mut(), vec![material])
@@ -197,13 +208,17 @@ fn load_gltf(app: &mut Headless, path: &str) -> Result<Handle<Mesh>, String> {
             "--mesh: `{path}` is not sphere, torus, blob or a .gltf/.glb file"
         ));
     }
-    let abs = std::fs::canonicalize(path).map_err(|e| format!("{path}: {e}"))?;
+    // The app's asset root is the file's folder (see `run`).
+    let file = std::path::Path::new(path)
+        .file_name()
+        .map(|f| f.to_string_lossy().into_owned())
+        .ok_or(format!("--mesh: `{path}` has no file name"))?;
     let handle: Handle<Mesh> = app.world_mut().resource::<AssetServer>().load(
         GltfAssetLabel::Primitive {
             mesh: 0,
             primitive: 0,
         }
-        .from_asset(abs),
+        .from_asset(file),
     );
     for _ in 0..2000 {
         app.update();
@@ -217,7 +232,9 @@ fn load_gltf(app: &mut Headless, path: &str) -> Result<Handle<Mesh>, String> {
             _ => std::thread::sleep(std::time::Duration::from_millis(5)),
         }
     }
-    Err(format!("{path}: still loading after 2000 frames"))
+    Err(format!(
+        "{path}: not loaded after 2000 frames (see the log above)"
+    ))
 }
 
 #[cfg(not(feature = "gltf"))]

@@ -46,16 +46,22 @@ impl Headless {
     /// Builds the app: default plugins without a window or pipelined rendering, synchronous
     /// pipeline compilation, and [`BadfPlugin`].
     pub fn new() -> Self {
-        Self::build(true)
+        Self::build(true, None)
     }
 
     /// As [`Headless::new`] without Bevy's `LogPlugin`: for tests, which build many apps in
     /// one process (only the first could install the global logger).
     pub fn quiet() -> Self {
-        Self::build(false)
+        Self::build(false, None)
     }
 
-    fn build(log: bool) -> Self {
+    /// As [`Headless::new`], with the default asset source rooted at `root` (a folder), so
+    /// files there load by their relative path.
+    pub fn with_asset_root(root: impl Into<String>) -> Self {
+        Self::build(true, Some(root.into()))
+    }
+
+    fn build(log: bool, asset_root: Option<String>) -> Self {
         let mut app = App::new();
         let mut plugins = DefaultPlugins
             .set(WindowPlugin {
@@ -69,6 +75,12 @@ impl Headless {
                 ..default()
             })
             .disable::<PipelinedRenderingPlugin>();
+        if let Some(root) = asset_root {
+            plugins = plugins.set(AssetPlugin {
+                file_path: root,
+                ..default()
+            });
+        }
         if !log {
             plugins = plugins.disable::<bevy::log::LogPlugin>();
         }
