@@ -7,84 +7,31 @@ use bevy::math::{DQuat, DVec3};
 use bevy_badf::keys::{KeyedBadf, key_direction};
 use bevy_badf::model::*;
 
-fn base() -> Badf {
-    Badf::new(
-        Rgba::rgb(0.1, 0.1, 0.15),
-        vec![
-            Layer::new(
-                DVec3::new(-1.0, 1.0, 1.0),
-                ShadingType::Diffuse,
-                Profile::HALF_LAMBERT,
-                Rgba::rgb(0.8, 0.5, 0.3),
-                Blend::Add,
-            )
-            .unwrap(),
-            Layer::new(
-                DVec3::new(1.0, 0.0, -1.0),
-                ShadingType::Diffuse,
-                Profile::new(0.2, 0.4, 0.8).unwrap(),
-                Rgba::rgb(0.3, 0.6, 1.0),
-                Blend::Alpha,
-            )
-            .unwrap(),
-        ],
-    )
-    .unwrap()
-}
-
-/// Front and back keys: from behind the back-light is darker and wider.
-fn front_back() -> Keys {
-    Keys {
-        source: KeySource::LightInView,
-        level: 5,
-        keys: vec![
-            Key {
-                direction: DVec3::Z,
-                layers: vec![],
-            },
-            Key {
-                direction: -DVec3::Z,
-                layers: vec![
-                    LayerKey {
-                        fall_off: Some(1.2),
-                        cut_off: Some(2.0),
-                        ..Default::default()
-                    },
-                    LayerKey {
-                        color: Some(Rgba::rgb(0.1, 0.2, 0.4)),
-                        offset: Some(0.5),
-                        fall_off: Some(0.9),
-                        cut_off: Some(1.4),
-                        ..Default::default()
-                    },
-                ],
-            },
-        ],
-    }
-}
+mod common;
+use common::{base, front_back};
 
 #[test]
 fn keys_validate_with_field_paths() {
     let b = base();
-    assert!(front_back().validate(&b).is_ok());
-    let mut k = front_back();
+    assert!(front_back(KeySource::LightInView).validate(&b).is_ok());
+    let mut k = front_back(KeySource::LightInView);
     k.keys[1].layers[1].cut_off = Some(0.7); // below its fall-off 0.9
     let err = k.validate(&b).unwrap_err();
     assert_eq!(err.path, "keys[1].layers[1].cut_off");
-    let mut k = front_back();
+    let mut k = front_back(KeySource::LightInView);
     k.keys[0].direction = DVec3::ZERO;
     assert_eq!(k.validate(&b).unwrap_err().path, "keys[0].direction");
-    let mut k = front_back();
+    let mut k = front_back(KeySource::LightInView);
     k.keys[1].layers.push(LayerKey::default());
     k.keys[1].layers.push(LayerKey::default());
     assert_eq!(k.validate(&b).unwrap_err().path, "keys[1].layers");
-    let mut k = front_back();
+    let mut k = front_back(KeySource::LightInView);
     k.keys[1].layers[0].color = Some(Rgba::rgb(f64::NAN, 0.0, 0.0));
     assert_eq!(
         k.validate(&b).unwrap_err().path,
         "keys[1].layers[0].color.r"
     );
-    let mut k = front_back();
+    let mut k = front_back(KeySource::LightInView);
     k.keys = (0..MAX_KEYS + 1)
         .map(|i| Key {
             direction: DQuat::from_rotation_y(i as f64) * DVec3::Z,
@@ -96,12 +43,13 @@ fn keys_validate_with_field_paths() {
 
 #[test]
 fn keyed_badf_is_exact_at_keys_and_blends_between() {
-    let keyed = KeyedBadf::new(base(), front_back()).unwrap();
+    let keyed = KeyedBadf::new(base(), front_back(KeySource::LightInView)).unwrap();
     // At the front key: the base BADF; at the back key: the key's values (≤ 1e-5).
     let mut back_want = base();
     back_want.layers[0].profile = Profile::new(0.0, 1.2, 2.0).unwrap();
     back_want.layers[1].profile = Profile::new(0.5, 0.9, 1.4).unwrap();
     back_want.layers[1].color = Rgba::rgb(0.1, 0.2, 0.4);
+    back_want.layers[1].light = DVec3::new(0.5, 0.5, 0.5);
     for (omega, want) in [(DVec3::Z, base()), (-DVec3::Z, back_want)] {
         let got = keyed.at(omega);
         for (g, w) in got.layers.iter().zip(&want.layers) {

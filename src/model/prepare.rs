@@ -71,11 +71,7 @@ pub fn prepare(badf: &Badf, frame: &IlluminationFrame) -> PreparedBadf {
     let mut layers = [PreparedLayer::default(); MAX_LAYERS];
     let count = badf.layers.len().min(MAX_LAYERS);
     for (out, layer) in layers.iter_mut().zip(&badf.layers) {
-        let (light, space) = match layer.shading {
-            ShadingType::Screen => (layer.light_dir(), FrameSpace::View),
-            _ => (frame.to_space(layer.light_dir()), frame.space),
-        };
-        let light = super::frame::normalize_or(light, bevy::math::DVec3::Z);
+        let (light, space) = eval_space_light(layer, frame);
         let p = sanitize_profile(layer.profile).constants();
         let step = p.cut_width < STEP_WIDTH || p.fall_width < STEP_WIDTH;
         let half = (p.cut_width * 0.5).sin();
@@ -115,6 +111,22 @@ pub fn prepare(badf: &Badf, frame: &IlluminationFrame) -> PreparedBadf {
         layer_count: count as u32,
         layers,
     }
+}
+
+/// A layer's unit light direction in the space it is evaluated in: view space for screen
+/// layers (the frame is ignored), the frame's space otherwise, with the frame applied.
+fn eval_space_light(
+    layer: &super::layer::Layer,
+    frame: &IlluminationFrame,
+) -> (bevy::math::DVec3, FrameSpace) {
+    let (light, space) = match layer.shading {
+        ShadingType::Screen => (layer.light_dir(), FrameSpace::View),
+        _ => (frame.to_space(layer.light_dir()), frame.space),
+    };
+    (
+        super::frame::normalize_or(light, bevy::math::DVec3::Z),
+        space,
+    )
 }
 
 fn clamp01(x: f64) -> f32 {
@@ -280,11 +292,7 @@ pub fn prepare_keys(badf: &Badf, keys: &super::Keys, frame: &IlluminationFrame) 
                 out.keyed_layers |= 1 << i;
             }
             let at = key.layer(i, base);
-            let light = match at.shading {
-                ShadingType::Screen => at.light_dir(),
-                _ => frame.to_space(at.light_dir()),
-            };
-            let light = super::frame::normalize_or(light, bevy::math::DVec3::Z);
+            let (light, _) = eval_space_light(&at, frame);
             let p = sanitize_profile(at.profile);
             out.layers[k * MAX_LAYERS + i] = PreparedKeyLayer {
                 light: [light.x as f32, light.y as f32, light.z as f32, 0.0],

@@ -5,7 +5,7 @@
 use bevy::image::Image;
 use bevy::math::DVec3;
 use bevy_badf::headless::SwatchSheet;
-use bevy_badf::model::{Badf, EvalContext};
+use bevy_badf::model::*;
 
 /// The result of comparing an image with the reference.
 #[derive(Debug, Default)]
@@ -96,4 +96,61 @@ fn range(badf: &Badf, n: DVec3, ctx: &EvalContext, delta: f64) -> ([f64; 3], [f6
         }
     }
     (lo, hi)
+}
+
+/// A two-layer BADF for the key tests: a half-Lambert diffuse and an alpha back-light.
+pub fn base() -> Badf {
+    Badf::new(
+        Rgba::rgb(0.1, 0.1, 0.15),
+        vec![
+            Layer::new(
+                DVec3::new(-1.0, 1.0, 1.0),
+                ShadingType::Diffuse,
+                Profile::HALF_LAMBERT,
+                Rgba::rgb(0.8, 0.5, 0.3),
+                Blend::Add,
+            )
+            .unwrap(),
+            Layer::new(
+                DVec3::new(1.0, 0.0, 0.3),
+                ShadingType::Diffuse,
+                Profile::new(0.2, 0.4, 0.8).unwrap(),
+                Rgba::rgb(0.3, 0.6, 1.0),
+                Blend::Alpha,
+            )
+            .unwrap(),
+        ],
+    )
+    .unwrap()
+}
+
+/// Keyed at the front and back: from behind, the diffuse is wider and the back-light darker.
+pub fn front_back(source: KeySource) -> Keys {
+    Keys {
+        source,
+        level: 5,
+        keys: vec![
+            Key {
+                direction: DVec3::Z,
+                layers: vec![],
+            },
+            Key {
+                direction: -DVec3::Z,
+                layers: vec![
+                    LayerKey {
+                        fall_off: Some(1.2),
+                        cut_off: Some(2.0),
+                        ..Default::default()
+                    },
+                    LayerKey {
+                        color: Some(Rgba::rgb(0.1, 0.2, 0.4)),
+                        offset: Some(0.5),
+                        fall_off: Some(0.9),
+                        cut_off: Some(1.4),
+                        light: Some(DVec3::new(0.5, 0.5, 0.5)),
+                    },
+                ],
+            },
+        ],
+    }
 }

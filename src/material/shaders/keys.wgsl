@@ -27,15 +27,17 @@ struct BadfKeys {
 // [n, K, points per face, V], grid table (20 × points per face), V × K weights (f32 bits).
 @group(#{MATERIAL_BIND_GROUP}) @binding(2) var<storage, read> key_weights: array<u32>;
 
-const ICO_T: f32 = 1.618033988749895;
+// The unit icosahedron of sphere.rs: (±1, ±φ, 0) and its cyclic permutations over √(1 + φ²).
+const ICO_A: f32 = 0.5257311121191336;
+const ICO_B: f32 = 0.8506508083520399;
 
 fn ico_vertex(i: u32) -> vec3<f32> {
     var v = array<vec3<f32>, 12>(
-        vec3(-1.0, ICO_T, 0.0), vec3(1.0, ICO_T, 0.0), vec3(-1.0, -ICO_T, 0.0), vec3(1.0, -ICO_T, 0.0),
-        vec3(0.0, -1.0, ICO_T), vec3(0.0, 1.0, ICO_T), vec3(0.0, -1.0, -ICO_T), vec3(0.0, 1.0, -ICO_T),
-        vec3(ICO_T, 0.0, -1.0), vec3(ICO_T, 0.0, 1.0), vec3(-ICO_T, 0.0, -1.0), vec3(-ICO_T, 0.0, 1.0),
+        vec3(-ICO_A, ICO_B, 0.0), vec3(ICO_A, ICO_B, 0.0), vec3(-ICO_A, -ICO_B, 0.0), vec3(ICO_A, -ICO_B, 0.0),
+        vec3(0.0, -ICO_A, ICO_B), vec3(0.0, ICO_A, ICO_B), vec3(0.0, -ICO_A, -ICO_B), vec3(0.0, ICO_A, -ICO_B),
+        vec3(ICO_B, 0.0, -ICO_A), vec3(ICO_B, 0.0, ICO_A), vec3(-ICO_B, 0.0, -ICO_A), vec3(-ICO_B, 0.0, ICO_A),
     );
-    return normalize(v[i]);
+    return v[i];
 }
 
 fn ico_face(f: u32) -> vec3<u32> {
