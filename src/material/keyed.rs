@@ -59,7 +59,10 @@ const CACHE_SIZE: usize = 64;
 
 /// Writes each entity's [`BadfKeys`] into its material.
 pub(crate) fn apply_key_components(
-    sources: Query<(&BadfKeys, &MeshMaterial3d<BadfMaterial>), Changed<BadfKeys>>,
+    sources: Query<
+        (&BadfKeys, &MeshMaterial3d<BadfMaterial>),
+        Or<(Changed<BadfKeys>, Changed<MeshMaterial3d<BadfMaterial>>)>,
+    >,
     mut materials: ResMut<Assets<BadfMaterial>>,
 ) {
     for (keys, material) in &sources {

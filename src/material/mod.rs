@@ -1,7 +1,8 @@
 //! [`BadfMaterial`]: a BADF as a Bevy [`Material`], with WGSL libraries that mirror the model
 //! module for module (`frame.wgsl` ↔ `model/frame.rs`, `profile.wgsl` ↔ `model/profile.rs`,
 //! `layer.wgsl` ↔ `model/layer.rs`, `color.wgsl` ↔ `model/color.rs`, `badf.wgsl` ↔
-//! `model/badf.rs`; the f32 mirror of all of them is `model::eval_prepared`).
+//! `model/badf.rs`, `keys.wgsl` ↔ `keys/sphere.rs`, `keys/weights.rs` and `model/keys.rs`; the
+//! f32 mirror of the unkeyed path is `model::eval_prepared`).
 
 pub mod key;
 mod keyed;
