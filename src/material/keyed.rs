@@ -57,12 +57,12 @@ impl KeyWeightCache {
 /// The most solved key sets kept; past it, sets no material uses are dropped.
 const CACHE_SIZE: usize = 64;
 
+/// Entities whose keys or material changed.
+type KeysOrMaterialChanged = Or<(Changed<BadfKeys>, Changed<MeshMaterial3d<BadfMaterial>>)>;
+
 /// Writes each entity's [`BadfKeys`] into its material.
 pub(crate) fn apply_key_components(
-    sources: Query<
-        (&BadfKeys, &MeshMaterial3d<BadfMaterial>),
-        Or<(Changed<BadfKeys>, Changed<MeshMaterial3d<BadfMaterial>>)>,
-    >,
+    sources: Query<(&BadfKeys, &MeshMaterial3d<BadfMaterial>), KeysOrMaterialChanged>,
     mut materials: ResMut<Assets<BadfMaterial>>,
 ) {
     for (keys, material) in &sources {
