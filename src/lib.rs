@@ -11,6 +11,7 @@ pub mod keys;
 pub mod material;
 pub mod meshes;
 pub mod model;
+pub mod preset;
 
 use bevy::asset::{AssetEventSystems, RenderAssetUsages};
 use bevy::prelude::*;
@@ -44,6 +45,8 @@ impl Plugin for BadfPlugin {
                 ShaderBuffer::new(&[0; 16], RenderAssetUsages::RENDER_WORLD),
             )
             .expect("a uuid handle can always be inserted");
+        app.init_asset::<preset::BadfPreset>()
+            .init_asset_loader::<preset::BadfPresetLoader>();
         app.init_resource::<material::LastGoodBadfs>()
             .init_resource::<material::KeyWeightCache>()
             .register_asset_reflect::<material::BadfMaterial>()

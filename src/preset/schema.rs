@@ -1,0 +1,208 @@
+//! The `*.badf.ron` document: what artists write and version. Angles are in degrees, colours
+//! are display-referred sRGB as `(r, g, b)`, `(r, g, b, a)` or `"#rrggbb[aa]"`, and everything
+//! but `version` is optional.
+
+use core::fmt;
+
+use serde::de::{self, SeqAccess, Visitor};
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+use crate::model::{Blend, FrameSpace, KeySource, ShadingType};
+
+/// The format version this build reads and writes.
+pub const FORMAT_VERSION: u32 = 1;
+
+/// A preset file.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PresetFile {
+    /// Format version; must be [`FORMAT_VERSION`].
+    pub version: u32,
+    /// Display name (the gallery's label); defaults to the file name.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub name: Option<String>,
+    /// Background colour C0; black by default.
+    #[serde(default = "black", skip_serializing_if = "is_black")]
+    pub background: Color,
+    /// The illumination frame's defaults.
+    #[serde(default, skip_serializing_if = "is_default")]
+    pub frame: FrameDef,
+    /// Layers, bottom first (at most 16).
+    #[serde(default)]
+    pub layers: Vec<LayerDef>,
+    /// Directional control.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub keys: Option<KeysDef>,
+}
+
+/// The illumination frame: `rotation` = (yaw about +Y, pitch about +X, roll about +Z),
+/// degrees, applied yaw first.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FrameDef {
+    /// World (default) or View (lights follow the camera).
+    #[serde(default)]
+    pub space: FrameSpace,
+    /// (yaw, pitch, roll) in degrees.
+    #[serde(default)]
+    pub rotation: (f64, f64, f64),
+}
+
+/// One layer; defaults make a Lambert layer lit from the viewer, white, alpha-blended.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LayerDef {
+    /// Shading type (default Diffuse).
+    #[serde(default)]
+    pub shading: ShadingType,
+    /// Direction towards the light (default (0, 0, 1)).
+    #[serde(default = "towards_viewer")]
+    pub light: (f64, f64, f64),
+    /// Offset τ, degrees (default 0).
+    #[serde(default)]
+    pub offset: f64,
+    /// Fall-off f, degrees (default 90).
+    #[serde(default = "right_angle")]
+    pub fall_off: f64,
+    /// Cut-off c, degrees (default 90).
+    #[serde(default = "right_angle")]
+    pub cut_off: f64,
+    /// Colour (default white).
+    #[serde(default = "white")]
+    pub color: Color,
+    /// Blend (default Alpha, an image editor's "normal" layer).
+    #[serde(default = "alpha")]
+    pub blend: Blend,
+}
+
+/// Key directions.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct KeysDef {
+    /// What selects the weights (default LightInView).
+    #[serde(default)]
+    pub source: KeySource,
+    /// Sphere level of the weights (default 5).
+    #[serde(default = "default_level")]
+    pub level: u32,
+    /// The keys.
+    #[serde(default)]
+    pub keys: Vec<KeyDef>,
+}
+
+/// One key direction and the layers' values there.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct KeyDef {
+    /// The key direction.
+    pub direction: (f64, f64, f64),
+    /// Values per layer, in layer order; `()` keeps a layer's base values.
+    #[serde(default)]
+    pub layers: Vec<LayerKeyDef>,
+}
+
+/// A layer's values at a key; omitted fields keep the layer's base value.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LayerKeyDef {
+    /// Direction towards the light.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub light: Option<(f64, f64, f64)>,
+    /// Offset, degrees.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub offset: Option<f64>,
+    /// Fall-off, degrees.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fall_off: Option<f64>,
+    /// Cut-off, degrees.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cut_off: Option<f64>,
+    /// Colour.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub color: Option<Color>,
+}
+
+/// An sRGB colour with alpha, channels in [0, 1].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Color(pub [f64; 4]);
+
+fn black() -> Color {
+    Color([0.0, 0.0, 0.0, 1.0])
+}
+fn white() -> Color {
+    Color([1.0; 4])
+}
+fn is_black(c: &Color) -> bool {
+    *c == black()
+}
+fn is_default<T: Default + PartialEq>(v: &T) -> bool {
+    *v == T::default()
+}
+fn towards_viewer() -> (f64, f64, f64) {
+    (0.0, 0.0, 1.0)
+}
+fn right_angle() -> f64 {
+    90.0
+}
+fn alpha() -> Blend {
+    Blend::Alpha
+}
+fn default_level() -> u32 {
+    crate::keys::DEFAULT_LEVEL
+}
+
+impl Serialize for Color {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let [r, g, b, a] = self.0;
+        if a == 1.0 {
+            (r, g, b).serialize(s)
+        } else {
+            (r, g, b, a).serialize(s)
+        }
+    }
+}
+
+impl<'de> Deserialize<'de> for Color {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        d.deserialize_any(ColorVisitor)
+    }
+}
+
+struct ColorVisitor;
+
+impl<'de> Visitor<'de> for ColorVisitor {
+    type Value = Color;
+
+    fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        f.write_str("a colour: (r, g, b), (r, g, b, a) with channels in [0, 1], or \"#rrggbb[aa]\"")
+    }
+
+    fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Color, A::Error> {
+        let mut c = [1.0; 4];
+        let mut n = 0;
+        while let Some(x) = seq.next_element::<f64>()? {
+            if n == 4 {
+                return Err(de::Error::invalid_length(5, &self));
+            }
+            c[n] = x;
+            n += 1;
+        }
+        if n < 3 {
+            return Err(de::Error::invalid_length(n, &self));
+        }
+        Ok(Color(c))
+    }
+
+    fn visit_str<E: de::Error>(self, v: &str) -> Result<Color, E> {
+        let hex = v
+            .strip_prefix('#')
+            .filter(|h| (h.len() == 6 || h.len() == 8) && h.chars().all(|c| c.is_ascii_hexdigit()))
+            .ok_or_else(|| E::invalid_value(de::Unexpected::Str(v), &self))?;
+        let byte = |i: usize| u8::from_str_radix(&hex[i..i + 2], 16).map(|b| b as f64 / 255.0);
+        let mut c = [1.0; 4];
+        for (k, ch) in c.iter_mut().enumerate().take(hex.len() / 2) {
+            *ch = byte(2 * k).map_err(|_| E::invalid_value(de::Unexpected::Str(v), &self))?;
+        }
+        Ok(Color(c))
+    }
+}
