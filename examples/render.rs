@@ -5,8 +5,8 @@
 //!     [--mesh sphere|torus|blob|PATH.gltf] [--swatch]
 //! ```
 //!
-//! `--preset` reads a RON file of the model's own types ([`bevy_badf::model::Badf`]: angles in
-//! radians). `--swatch` is the material-preview view: an orthographic camera looking down −Z at
+//! `--preset` reads a `*.badf.ron` preset (`assets/presets/`; angles in degrees) and draws it
+//! with its illumination frame and keys. `--swatch` is the material-preview view: an orthographic camera looking down −Z at
 //! a unit sphere whose silhouette fills the square image, illumination frame = world, so the
 //! pixel centred at (x, y) ∈ [−1, 1]² (y up) shows the normal (x, y, √(1 − x² − y²)) seen from
 //! +Z. Otherwise the mesh is seen in perspective from +Z.
@@ -21,7 +21,7 @@ use bevy::mesh::VertexAttributeValues;
 use bevy::prelude::*;
 use bevy_badf::headless::{Headless, SwatchSheet, target_image};
 use bevy_badf::material::BadfMaterial;
-use bevy_badf::model::Badf;
+use bevy_badf::preset::{Preset, parse_preset};
 
 struct Args {
     preset: PathBuf,
@@ -69,21 +69,10 @@ fn parse_args() -> Result<Args, String> {
     })
 }
 
-/// Reads and validates a BADF; errors say `FILE:line:column: …` or `FILE: field: …`.
-fn read_badf(path: &Path) -> Result<Badf, String> {
+/// Reads and validates a preset; errors say `FILE:line:column: field: …`.
+fn read_preset(path: &Path) -> Result<Preset, String> {
     let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    let badf: Badf = ron::from_str(&text).map_err(|e| {
-        format!(
-            "{}:{}:{}: {}",
-            path.display(),
-            e.span.start.line,
-            e.span.start.col,
-            e.code
-        )
-    })?;
-    badf.validate()
-        .map_err(|e| format!("{}: {e}", path.display()))?;
-    Ok(badf)
+    parse_preset(&text, &path.display().to_string()).map_err(|e| e.to_string())
 }
 
 fn main() -> ExitCode {
@@ -98,8 +87,10 @@ fn main() -> ExitCode {
 
 fn run() -> Result<(), String> {
     let args = parse_args()?;
-    let badf = read_badf(&args.preset)?;
-    let material = BadfMaterial::new(badf).map_err(|e| e.to_string())?;
+    let preset = read_preset(&args.preset)?;
+    let material = BadfMaterial::new(preset.badf)
+        .and_then(|m| m.with_frame(preset.frame).with_keys(preset.keys))
+        .map_err(|e| e.to_string())?;
     // A glTF mesh loads through the asset server, rooted at the file's folder.
     let gltf = !args.swatch && !matches!(args.mesh.as_str(), "sphere" | "torus" | "blob");
     let mut app = if gltf {

@@ -51,7 +51,8 @@ pub fn blob(sectors: u32, stacks: u32) -> Mesh {
     for j in 0..stacks {
         for i in 0..sectors {
             let (a, b) = (j * row + i, (j + 1) * row + i);
-            indices.extend_from_slice(&[a, b, a + 1, a + 1, b, b + 1]);
+            // Counter-clockwise seen from outside (b is one stack further south).
+            indices.extend_from_slice(&[a, a + 1, b, a + 1, b + 1, b]);
         }
     }
     Mesh::new(
