@@ -46,22 +46,28 @@ impl Headless {
     /// Builds the app: default plugins without a window or pipelined rendering, synchronous
     /// pipeline compilation, and [`BadfPlugin`].
     pub fn new() -> Self {
-        Self::build(true, None)
+        Self::build(true, None, false)
     }
 
     /// As [`Headless::new`] without Bevy's `LogPlugin`: for tests, which build many apps in
     /// one process (only the first could install the global logger).
     pub fn quiet() -> Self {
-        Self::build(false, None)
+        Self::build(false, None, false)
     }
 
     /// As [`Headless::new`], with the default asset source rooted at `root` (a folder), so
     /// files there load by their relative path.
     pub fn with_asset_root(root: impl Into<String>) -> Self {
-        Self::build(true, Some(root.into()))
+        Self::build(true, Some(root.into()), false)
     }
 
-    fn build(log: bool, asset_root: Option<String>) -> Self {
+    /// A quiet app whose assets load from `root` and reload when their files change (needs
+    /// Bevy's `file_watcher` feature): for hot-reload tests and tools.
+    pub fn watching(root: impl Into<String>) -> Self {
+        Self::build(false, Some(root.into()), true)
+    }
+
+    fn build(log: bool, asset_root: Option<String>, watch: bool) -> Self {
         let mut app = App::new();
         let mut plugins = DefaultPlugins
             .set(WindowPlugin {
@@ -78,6 +84,7 @@ impl Headless {
         if let Some(root) = asset_root {
             plugins = plugins.set(AssetPlugin {
                 file_path: root,
+                watch_for_changes_override: watch.then_some(true),
                 ..default()
             });
         }

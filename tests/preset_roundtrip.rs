@@ -1,0 +1,137 @@
+//! Property test: random valid preset files serialise to RON and load back equal, bit for bit,
+//! and load into the model.
+
+use bevy_badf::model::{Blend, FrameSpace, KeySource, ShadingType};
+use bevy_badf::preset::schema::*;
+use bevy_badf::preset::{PresetFile, parse_preset};
+use proptest::prelude::*;
+
+fn color() -> impl Strategy<Value = Color> {
+    (
+        0.0..=1.0f64,
+        0.0..=1.0f64,
+        0.0..=1.0f64,
+        prop_oneof![Just(1.0), 0.0..=1.0f64],
+    )
+        .prop_map(|(r, g, b, a)| Color([r, g, b, a]))
+}
+
+fn direction() -> impl Strategy<Value = (f64, f64, f64)> {
+    (-10.0..10.0f64, -10.0..10.0f64, 0.5..10.0f64)
+        .prop_flat_map(|(x, y, z)| prop_oneof![Just((x, y, z)), Just((x, y, -z))])
+}
+
+/// 0 ≤ offset ≤ fall-off ≤ cut-off ≤ 180, with ties and the ends on purpose.
+fn angles() -> impl Strategy<Value = (f64, f64, f64)> {
+    let a = prop_oneof![Just(0.0), Just(180.0), 0.0..=180.0f64];
+    (a.clone(), a.clone(), a).prop_map(|(x, y, z)| {
+        let mut v = [x, y, z];
+        v.sort_by(f64::total_cmp);
+        (v[0], v[1], v[2])
+    })
+}
+
+fn layer() -> impl Strategy<Value = LayerDef> {
+    (0..3usize, direction(), angles(), color(), 0..4usize).prop_map(
+        |(s, light, (offset, fall_off, cut_off), color, b)| LayerDef {
+            shading: ShadingType::ALL[s],
+            light,
+            offset,
+            fall_off,
+            cut_off,
+            color,
+            blend: Blend::ALL[b],
+        },
+    )
+}
+
+fn keys(layers: usize) -> impl Strategy<Value = Option<KeysDef>> {
+    // Well-separated directions, so every generated key set is valid.
+    let dirs = [
+        (0.0, 0.0, 1.0),
+        (0.0, 0.0, -1.0),
+        (1.0, 0.0, 0.0),
+        (-1.0, 0.0, 0.0),
+        (0.0, 1.0, 0.0),
+        (0.0, -1.0, 0.0),
+    ];
+    let key_layer = (
+        proptest::option::of(0.0..=1.0f64),
+        proptest::option::of(color()),
+    )
+        .prop_map(|(c, color)| LayerKeyDef {
+            cut_off: c.map(|_| 180.0),
+            color,
+            ..Default::default()
+        });
+    proptest::option::of((
+        1..=dirs.len(),
+        proptest::collection::vec(key_layer, 0..=layers),
+        0..3usize,
+        0..=5u32,
+    ))
+    .prop_map(move |opt| {
+        opt.map(|(k, layer_keys, source, level)| KeysDef {
+            source: [
+                KeySource::LightInView,
+                KeySource::ViewInWorld,
+                KeySource::ViewInObject,
+            ][source],
+            level: level.max(1),
+            keys: dirs[..k]
+                .iter()
+                .map(|d| KeyDef {
+                    direction: *d,
+                    layers: layer_keys.clone(),
+                })
+                .collect(),
+        })
+    })
+}
+
+fn preset() -> impl Strategy<Value = PresetFile> {
+    (
+        proptest::option::of("[a-zA-Z0-9 ()\\-:\"\\\\]{0,24}"),
+        color(),
+        (
+            prop_oneof![Just(FrameSpace::World), Just(FrameSpace::View)],
+            -180.0..180.0f64,
+            -89.0..89.0f64,
+            -180.0..180.0f64,
+        ),
+        proptest::collection::vec(layer(), 0..=16),
+    )
+        .prop_flat_map(|(name, background, (space, yaw, pitch, roll), layers)| {
+            let n = layers.len();
+            keys(n).prop_map(move |keys| PresetFile {
+                version: FORMAT_VERSION,
+                name: name.clone(),
+                background,
+                frame: FrameDef {
+                    space,
+                    rotation: (yaw, pitch, roll),
+                },
+                layers: layers.clone(),
+                keys,
+            })
+        })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig {
+        cases: 256,
+        failure_persistence: Some(Box::new(proptest::test_runner::FileFailurePersistence::Direct(
+            "tests/preset_roundtrip.proptest-regressions",
+        ))),
+        ..ProptestConfig::default()
+    })]
+
+    #[test]
+    fn random_valid_presets_round_trip_exactly(file in preset()) {
+        let text = file.to_ron();
+        let again = PresetFile::from_ron(&text).map_err(|e| TestCaseError::fail(format!("{e}\n{text}")))?;
+        prop_assert_eq!(&again, &file);
+        let loaded = parse_preset(&text, "random.badf.ron").map_err(|e| TestCaseError::fail(format!("{e}\n{text}")))?;
+        prop_assert_eq!(loaded, file.to_preset("random").map_err(|e| TestCaseError::fail(format!("{e:?}")))?);
+    }
+}
