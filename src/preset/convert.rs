@@ -8,9 +8,7 @@ use bevy::math::{DQuat, DVec3, EulerRot};
 use super::error::PresetError;
 use super::locate::{locate, offset_of, path_at};
 use super::schema::*;
-use crate::model::{
-    Badf, Blend, ErrorKind, IlluminationFrame, Key, Keys, Layer, LayerKey, Profile, Rgba,
-};
+use crate::model::{Badf, ErrorKind, IlluminationFrame, Key, Keys, Layer, LayerKey, Profile, Rgba};
 
 /// RON as presets use it: `implicit_some`, so `name: "Toon"` needs no `Some(…)`.
 fn ron_options() -> ron::Options {
@@ -340,18 +338,4 @@ pub fn parse_preset(text: &str, file: &str) -> Result<Preset, PresetError> {
             message,
         }
     })
-}
-
-impl Default for LayerDef {
-    fn default() -> Self {
-        Self {
-            shading: Default::default(),
-            light: (0.0, 0.0, 1.0),
-            offset: 0.0,
-            fall_off: 90.0,
-            cut_off: 90.0,
-            color: Color([1.0; 4]),
-            blend: Blend::Alpha,
-        }
-    }
 }
