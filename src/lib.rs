@@ -27,11 +27,14 @@ pub mod prelude {
         Badf, BadfError, Blend, FrameSpace, IlluminationFrame, Key, KeySource, Keys, Layer,
         LayerKey, Profile, Rgba, ShadingType,
     };
+    pub use crate::preset::BadfPreset;
     pub use bevy::math::{DQuat, DVec3};
 }
 
 /// Adds [`material::BadfMaterial`] (its pipeline and WGSL libraries), the validation that keeps
-/// each material's last good BADF, and the [`frame::IlluminationFrameSource`] systems.
+/// each material's last good BADF, the [`frame::IlluminationFrameSource`] and
+/// [`material::BadfKeys`] systems, the off-frame solve of key weights, and the `*.badf.ron`
+/// preset loader ([`preset::BadfPreset`]).
 pub struct BadfPlugin;
 
 impl Plugin for BadfPlugin {
