@@ -39,7 +39,7 @@ struct Parser<'a> {
 impl Parser<'_> {
     fn skip(&mut self) {
         loop {
-            while self.i < self.s.len() && (self.s[self.i] as char).is_whitespace() {
+            while self.i < self.s.len() && self.s[self.i].is_ascii_whitespace() {
                 self.i += 1;
             }
             if self.s[self.i..].starts_with(b"//") {
@@ -183,7 +183,7 @@ impl Parser<'_> {
             _ => {
                 while self.i < self.s.len()
                     && !matches!(self.s[self.i], b',' | b')' | b']' | b'}' | b':')
-                    && !(self.s[self.i] as char).is_whitespace()
+                    && !self.s[self.i].is_ascii_whitespace()
                 {
                     self.i += 1;
                 }
@@ -323,7 +323,11 @@ fn split_path(path: &str) -> Vec<Segment<'_>> {
 
 /// Line and column (1-based, in characters) of byte `offset`.
 pub fn position(text: &str, offset: usize) -> Position {
-    let before = &text[..offset.min(text.len())];
+    let mut offset = offset.min(text.len());
+    while !text.is_char_boundary(offset) {
+        offset -= 1;
+    }
+    let before = &text[..offset];
     let line = before.matches('\n').count() + 1;
     let col = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
     Position { line, col }
