@@ -130,15 +130,21 @@ impl Headless {
             .observe(move |captured: On<ScreenshotCaptured>| {
                 *out.lock().expect("screenshot slot") = Some(captured.image.clone());
             });
-        for _ in 0..30 {
+        // Read-back completes when the device has finished the frame: on a busy software
+        // renderer that can take more frames than usual, so wait by time, not by count.
+        let start = std::time::Instant::now();
+        loop {
             self.app.update();
             if let Some(image) = slot.lock().expect("screenshot slot").take() {
                 return Ok(image);
             }
+            if start.elapsed() > std::time::Duration::from_secs(60) {
+                return Err(HeadlessError::Timeout(
+                    "the screenshot was not captured within 60 s".into(),
+                ));
+            }
+            std::thread::sleep(std::time::Duration::from_millis(1));
         }
-        Err(HeadlessError::Timeout(
-            "the screenshot was not captured within 30 frames".into(),
-        ))
     }
 
     /// Runs at least `min_frames` frames, and more until no pipeline is waiting to compile and

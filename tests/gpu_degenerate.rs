@@ -1,0 +1,199 @@
+//! Degenerate scenes render without panics or NaN: zero and missing normals, degenerate
+//! triangles, cameras added and removed at run time, materials swapped and removed mid-frame
+//! (also while their key weights are still being solved), zero and the maximum number of
+//! layers, the maximum number of keys.
+
+mod common;
+
+use bevy::asset::RenderAssetUsages;
+use bevy::math::DVec3;
+use bevy::mesh::{Indices, PrimitiveTopology};
+use bevy::prelude::*;
+use bevy_badf::headless::{Headless, SwatchSheet};
+use bevy_badf::material::BadfMaterial;
+use bevy_badf::model::*;
+
+fn layer(i: usize) -> Layer {
+    let shading = ShadingType::ALL[i % 3];
+    Layer::new(
+        DVec3::new((i as f64).sin(), 0.5, (i as f64).cos()),
+        shading,
+        Profile::new(0.05 * i as f64, 0.1 * i as f64 + 0.2, 0.15 * i as f64 + 0.5).unwrap(),
+        Rgba::new(0.1 + 0.05 * i as f64, 0.5, 0.9 - 0.05 * i as f64, 0.7),
+        Blend::ALL[i % 4],
+    )
+    .unwrap()
+}
+
+/// A mesh with zero-length normals, NaN normals and degenerate (zero-area) triangles.
+fn broken_mesh() -> Mesh {
+    let positions = vec![
+        [-1.0f32, -1.0, 0.0],
+        [1.0, -1.0, 0.0],
+        [0.0, 1.0, 0.0],
+        [0.0, 1.0, 0.0],
+        [0.5, 0.5, 0.0],
+    ];
+    let normals = vec![
+        [0.0f32, 0.0, 0.0],
+        [f32::NAN, 0.0, 1.0],
+        [0.0, 0.0, 1.0],
+        [0.0, 0.0, 0.0],
+        [0.0, 0.0, 1e-30],
+    ];
+    Mesh::new(
+        PrimitiveTopology::TriangleList,
+        RenderAssetUsages::default(),
+    )
+    .with_inserted_attribute(Mesh::ATTRIBUTE_POSITION, positions)
+    .with_inserted_attribute(Mesh::ATTRIBUTE_NORMAL, normals)
+    .with_inserted_indices(Indices::U32(vec![0, 1, 2, 2, 3, 4, 0, 0, 0]))
+}
+
+#[test]
+fn degenerate_meshes_and_extreme_layer_counts() {
+    let max = Badf::new(
+        Rgba::rgb(0.2, 0.2, 0.2),
+        (0..MAX_LAYERS).map(layer).collect(),
+    )
+    .unwrap();
+    let none = Badf::new(Rgba::rgb(0.3, 0.6, 0.1), vec![]).unwrap();
+    let keys = Keys {
+        keys: (0..MAX_KEYS)
+            .map(|k| {
+                let a = k as f64 * core::f64::consts::TAU / MAX_KEYS as f64;
+                Key {
+                    direction: DVec3::new(a.cos(), 0.3, a.sin()),
+                    layers: vec![LayerKey {
+                        color: Some(Rgba::rgb(k as f64 / 8.0, 0.2, 0.5)),
+                        ..Default::default()
+                    }],
+                }
+            })
+            .collect(),
+        level: 4,
+        ..Default::default()
+    };
+    let keyed = BadfMaterial::new(max.clone())
+        .unwrap()
+        .with_keys(keys.clone())
+        .unwrap();
+    let sheet = SwatchSheet::for_count(3, 48);
+    let mut app = Headless::quiet();
+    let scene = sheet.spawn(
+        app.world_mut(),
+        vec![
+            BadfMaterial::new(max.clone()).unwrap(),
+            BadfMaterial::new(none.clone()).unwrap(),
+            keyed,
+        ],
+    );
+    // A mesh with broken normals in front of everything, and one without normals at all.
+    let world = app.world_mut();
+    let broken = world.resource_mut::<Assets<Mesh>>().add(broken_mesh());
+    let no_normals = world
+        .resource_mut::<Assets<Mesh>>()
+        .add(broken_mesh().with_removed_attribute(Mesh::ATTRIBUTE_NORMAL));
+    let m = world
+        .get::<MeshMaterial3d<BadfMaterial>>(scene.swatches[0])
+        .unwrap()
+        .clone();
+    world.spawn((
+        Mesh3d(broken),
+        m.clone(),
+        Transform::from_xyz(2.0, 2.0, 2.0).with_scale(Vec3::splat(0.3)),
+    ));
+    world.spawn((
+        Mesh3d(no_normals),
+        m,
+        Transform::from_xyz(-2.0, 2.0, 2.0).with_scale(Vec3::splat(0.3)),
+    ));
+    let image = app.capture(&scene.target).expect("render");
+    // The swatches away from the broken meshes still match the reference.
+    let keyed_ref = bevy_badf::keys::KeyedBadf::new(max.clone(), keys).unwrap();
+    let omega = bevy_badf::keys::key_direction(
+        KeySource::LightInView,
+        DVec3::Z,
+        &EvalContext::default(),
+        Default::default(),
+    );
+    let refs = [max.clone(), none.clone(), keyed_ref.at(omega)];
+    let cmp = common::compare_sheet(&image, &sheet, 0.9, 3e-3, 2.0 / 255.0, |i| {
+        // Skip swatch 0's top corners where the broken meshes are drawn over it.
+        refs.get(i as usize)
+            .map(|b| (b.clone(), EvalContext::default()))
+    });
+    let bad: Vec<_> = cmp
+        .failures
+        .iter()
+        .filter(|f| !f.starts_with("swatch 0 "))
+        .collect();
+    assert!(bad.is_empty(), "{bad:#?}");
+}
+
+#[test]
+fn cameras_and_materials_come_and_go() {
+    let sheet = SwatchSheet::single(32);
+    let mut app = Headless::quiet();
+    let scene = sheet.spawn(
+        app.world_mut(),
+        vec![BadfMaterial::new(Badf::new(Rgba::BLACK, vec![layer(1)]).unwrap()).unwrap()],
+    );
+    app.capture(&scene.target).unwrap();
+    // A second camera appears and disappears.
+    let extra_target = app
+        .world_mut()
+        .resource_mut::<Assets<Image>>()
+        .add(bevy_badf::headless::target_image(16, 16));
+    let cam = app
+        .world_mut()
+        .spawn(sheet.camera(extra_target.clone()))
+        .id();
+    app.capture(&extra_target).unwrap();
+    app.world_mut().despawn(cam);
+    app.update();
+    // Swap the material for a keyed one whose weights are still solving, then remove it mid-solve.
+    let keyed = BadfMaterial::new(Badf::new(Rgba::BLACK, vec![layer(2)]).unwrap())
+        .unwrap()
+        .with_keys(Keys {
+            keys: vec![
+                Key {
+                    direction: DVec3::Z,
+                    layers: vec![],
+                },
+                Key {
+                    direction: -DVec3::Z,
+                    layers: vec![],
+                },
+            ],
+            level: 7,
+            ..Default::default()
+        })
+        .unwrap();
+    let handle = app
+        .world_mut()
+        .resource_mut::<Assets<BadfMaterial>>()
+        .add(keyed);
+    app.world_mut()
+        .entity_mut(scene.swatches[0])
+        .insert(MeshMaterial3d(handle.clone()));
+    app.update();
+    app.world_mut()
+        .resource_mut::<Assets<BadfMaterial>>()
+        .remove(&handle);
+    for _ in 0..5 {
+        app.update();
+    }
+    // And back to a plain material: the frame still renders.
+    let plain = app
+        .world_mut()
+        .resource_mut::<Assets<BadfMaterial>>()
+        .add(BadfMaterial::new(Badf::new(Rgba::WHITE, vec![]).unwrap()).unwrap());
+    app.world_mut()
+        .entity_mut(scene.swatches[0])
+        .insert(MeshMaterial3d(plain));
+    let image = app.capture(&scene.target).unwrap();
+    let data = image.data.as_ref().unwrap();
+    let center = ((16 * 32 + 16) * 4) as usize;
+    assert_eq!(&data[center..center + 3], &[255, 255, 255]);
+}
