@@ -248,39 +248,30 @@ pub fn path_at(text: &str, offset: usize) -> String {
     let within = |start: usize, end: usize| offset >= start && (offset < end || end >= len);
     let mut path = String::new();
     let mut node = &root;
-    'descend: loop {
-        match &node.node {
-            Node::Group { fields, items } => {
-                for (name, key, v) in fields {
-                    if within(*key, v.end.max(*key + 1)) {
-                        if !path.is_empty() {
-                            path.push('.');
-                        }
-                        path.push_str(name);
-                        node = v;
-                        continue 'descend;
-                    }
-                }
-                for (i, v) in items.iter().enumerate() {
-                    if within(v.start, v.end) {
-                        path.push_str(&format!("[{i}]"));
-                        node = v;
-                        continue 'descend;
-                    }
-                }
-                return path;
-            }
-            Node::List(items) => {
-                for (i, v) in items.iter().enumerate() {
-                    if within(v.start, v.end) {
-                        path.push_str(&format!("[{i}]"));
-                        node = v;
-                        continue 'descend;
-                    }
-                }
-                return path;
-            }
+    loop {
+        let (fields, items): (&[(String, usize, Spanned)], &[Spanned]) = match &node.node {
+            Node::Group { fields, items } => (fields, items),
+            Node::List(items) => (&[], items),
             Node::Scalar => return path,
+        };
+        if let Some((name, _, v)) = fields
+            .iter()
+            .find(|(_, key, v)| within(*key, v.end.max(*key + 1)))
+        {
+            if !path.is_empty() {
+                path.push('.');
+            }
+            path.push_str(name);
+            node = v;
+        } else if let Some((i, v)) = items
+            .iter()
+            .enumerate()
+            .find(|(_, v)| within(v.start, v.end))
+        {
+            path.push_str(&format!("[{i}]"));
+            node = v;
+        } else {
+            return path;
         }
     }
 }
