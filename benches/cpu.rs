@@ -1,0 +1,126 @@
+//! CPU benchmarks: profile evaluation (f64 reference and the f32 shader mirror), layer
+//! preparation, the biharmonic factor + solve per sphere level, key-weight lookup and Eq. 9
+//! interpolation per keyed material, and preset parsing.
+//!
+//! `cargo bench --bench cpu` measures; `cargo test --release` runs each once.
+
+use std::hint::black_box;
+
+use bevy::math::{DVec3, Quat, Vec3};
+use bevy_badf::keys::KeyWeights;
+use bevy_badf::model::*;
+use bevy_badf::preset::parse_preset;
+use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
+
+fn badf(layers: usize) -> Badf {
+    Badf::new(
+        Rgba::rgb(0.1, 0.1, 0.1),
+        (0..layers)
+            .map(|i| {
+                Layer::new(
+                    DVec3::new((i as f64).cos(), 0.5, (i as f64).sin()),
+                    ShadingType::ALL[i % 3],
+                    Profile::new(0.02 * i as f64, 0.3 + 0.05 * i as f64, 1.0 + 0.1 * i as f64)
+                        .unwrap(),
+                    Rgba::new(0.5, 0.4, 0.3, 0.8),
+                    Blend::ALL[i % 4],
+                )
+                .unwrap()
+            })
+            .collect(),
+    )
+    .unwrap()
+}
+
+fn keys8() -> Vec<DVec3> {
+    (0..8)
+        .map(|k| {
+            let a = k as f64 * 0.785;
+            DVec3::new(a.cos(), 0.4 * (k as f64 - 3.5) / 3.5, a.sin())
+        })
+        .collect()
+}
+
+fn profiles(c: &mut Criterion) {
+    let p = Profile::new(0.2, 0.7, 1.6).unwrap();
+    c.bench_function("profile f64, 1000 u", |b| {
+        b.iter(|| {
+            (0..1000)
+                .map(|i| p.eval(black_box(i as f64 * 0.00314)))
+                .sum::<f64>()
+        })
+    });
+    let four = badf(4);
+    let prepared = prepare(&four, &IlluminationFrame::WORLD);
+    let n = Vec3::new(0.3, 0.4, 0.866);
+    c.bench_function("BADF f64 eval, 4 layers", |b| {
+        b.iter(|| four.eval(black_box(n.as_dvec3()), DVec3::Z, &EvalContext::default()))
+    });
+    c.bench_function("BADF f32 mirror eval, 4 layers", |b| {
+        b.iter(|| eval_prepared(&prepared, black_box(n), Vec3::Z, Quat::IDENTITY))
+    });
+    let sixteen = badf(16);
+    c.bench_function("prepare 16 layers", |b| {
+        b.iter(|| prepare(black_box(&sixteen), &IlluminationFrame::WORLD))
+    });
+}
+
+fn biharmonic(c: &mut Criterion) {
+    let keys = keys8();
+    let mut group = c.benchmark_group("biharmonic factor + solve, 8 keys");
+    group.sample_size(10);
+    for level in [3, 4, 5] {
+        group.bench_with_input(BenchmarkId::from_parameter(level), &level, |b, &level| {
+            b.iter(|| KeyWeights::new(black_box(&keys), level).unwrap())
+        });
+    }
+    group.finish();
+}
+
+fn key_interpolation(c: &mut Criterion) {
+    let base = badf(4);
+    let dirs = keys8();
+    let keys = Keys {
+        keys: dirs
+            .iter()
+            .enumerate()
+            .map(|(k, d)| Key {
+                direction: *d,
+                layers: vec![
+                    LayerKey {
+                        cut_off: Some(1.2 + 0.1 * k as f64),
+                        color: Some(Rgba::rgb(0.1 * k as f64, 0.5, 0.5)),
+                        ..Default::default()
+                    };
+                    4
+                ],
+            })
+            .collect(),
+        ..Default::default()
+    };
+    let weights = KeyWeights::new(&dirs, 5).unwrap();
+    let mut group = c.benchmark_group("weights + Eq. 9 per keyed material");
+    for count in [1usize, 100, 10_000] {
+        group.bench_with_input(BenchmarkId::from_parameter(count), &count, |b, &count| {
+            let mut w = vec![0.0; dirs.len()];
+            b.iter(|| {
+                for i in 0..count {
+                    let omega = DVec3::new((i as f64 * 0.37).cos(), 0.2, (i as f64 * 0.37).sin());
+                    weights.eval_into(omega, &mut w);
+                    black_box(keys.interpolate(&base, &w));
+                }
+            })
+        });
+    }
+    group.finish();
+}
+
+fn presets(c: &mut Criterion) {
+    let text = std::fs::read_to_string("assets/presets/figure1.badf.ron").unwrap();
+    c.bench_function("parse + validate figure1.badf.ron", |b| {
+        b.iter(|| parse_preset(black_box(&text), "figure1.badf.ron").unwrap())
+    });
+}
+
+criterion_group!(benches, profiles, biharmonic, key_interpolation, presets);
+criterion_main!(benches);
