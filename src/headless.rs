@@ -246,7 +246,7 @@ impl SwatchSheet {
     /// Sphere tessellation fine enough for this cell size (normals within a fraction of a
     /// pixel's normal step).
     pub fn tessellation(&self) -> (u32, u32) {
-        let sectors = (self.cell * 2).clamp(64, 512);
+        let sectors = (self.cell * 8).clamp(128, 512);
         (sectors, sectors / 2)
     }
 
