@@ -12,11 +12,8 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
 
-use bevy::camera::RenderTarget;
-use bevy::camera::ScalingMode;
-use bevy::core_pipeline::tonemapping::{DebandDither, Tonemapping};
 use bevy::prelude::*;
-use bevy_badf::headless::{Headless, target_image};
+use bevy_badf::headless::{Headless, SwatchSheet, target_image};
 use bevy_badf::material::BadfMaterial;
 use bevy_badf::preset::{Preset, parse_preset};
 use font8x8::UnicodeFonts;
@@ -131,30 +128,39 @@ fn render_row(
     preset: &Preset,
     cell: u32,
 ) -> Result<image::RgbaImage, String> {
-    let mut material = BadfMaterial::new(preset.badf.clone())
+    let material = BadfMaterial::new(preset.badf.clone())
         .map_err(|e| e.to_string())?
         .with_frame(preset.frame)
         .with_keys(preset.keys.clone())
         .map_err(|e| e.to_string())?;
-    material.double_sided = false;
+    // The swatch sheet's layout and camera (three 2-unit cells seen from +Z), with a grey
+    // background and MSAA for the picture.
+    let sheet = SwatchSheet {
+        cols: 3,
+        rows: 1,
+        cell,
+    };
+    let (w, h) = sheet.size();
     let world = app.world_mut();
     let target = world
         .resource_mut::<Assets<Image>>()
-        .add(target_image(3 * cell, cell));
+        .add(target_image(w, h));
     let material = world.resource_mut::<Assets<BadfMaterial>>().add(material);
     let mut spawned = Vec::new();
     for (k, mesh) in meshes.iter().enumerate() {
+        // Each mesh inside its cell: the blob reaches radius ~1.4, the torus 1.
         let (rotation, scale) = match k {
-            1 => (Quat::from_rotation_x(0.9), 1.0),
-            2 => (Quat::IDENTITY, 0.72),
-            _ => (Quat::IDENTITY, 1.0),
+            1 => (Quat::from_rotation_x(0.9), 0.83),
+            2 => (Quat::IDENTITY, 0.6),
+            _ => (Quat::IDENTITY, 0.83),
         };
+        let center = sheet.center(k as u32);
         spawned.push(
             world
                 .spawn((
                     Mesh3d(mesh.clone()),
                     MeshMaterial3d(material.clone()),
-                    Transform::from_xyz(-2.4 + 2.4 * k as f32, 0.0, 0.0)
+                    Transform::from_xyz(center.x, center.y, 0.0)
                         .with_rotation(rotation)
                         .with_scale(Vec3::splat(scale)),
                 ))
@@ -163,25 +169,12 @@ fn render_row(
     }
     spawned.push(
         world
-            .spawn((
-                Camera3d::default(),
+            .spawn(sheet.camera(target.clone()))
+            .insert((
                 Camera {
                     clear_color: ClearColorConfig::Custom(Color::srgb(0.12, 0.12, 0.14)),
                     ..default()
                 },
-                RenderTarget::Image(target.clone().into()),
-                Projection::from(OrthographicProjection {
-                    scaling_mode: ScalingMode::Fixed {
-                        width: 7.2,
-                        height: 2.4,
-                    },
-                    near: -10.0,
-                    far: 10.0,
-                    ..OrthographicProjection::default_3d()
-                }),
-                Transform::from_xyz(0.0, 0.0, 5.0),
-                Tonemapping::None,
-                DebandDither::Disabled,
                 Msaa::Sample4,
             ))
             .id(),
