@@ -203,6 +203,8 @@ pub struct SwatchScene {
     pub mesh: Handle<Mesh>,
     /// The swatch entities, in sheet order.
     pub swatches: Vec<Entity>,
+    /// Each swatch's material, in sheet order.
+    pub materials: Vec<Handle<BadfMaterial>>,
     /// The camera entity.
     pub camera: Entity,
 }
@@ -276,7 +278,8 @@ impl SwatchSheet {
             .resource_mut::<Assets<Mesh>>()
             .add(crate::meshes::sphere(sectors, stacks));
         let swatches = materials
-            .into_iter()
+            .iter()
+            .cloned()
             .enumerate()
             .map(|(i, material)| {
                 let center = self.center(i as u32);
@@ -294,6 +297,7 @@ impl SwatchSheet {
             target,
             mesh,
             swatches,
+            materials,
             camera,
         }
     }

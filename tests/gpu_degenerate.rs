@@ -94,10 +94,7 @@ fn degenerate_meshes_and_extreme_layer_counts() {
     let no_normals = world
         .resource_mut::<Assets<Mesh>>()
         .add(broken_mesh().with_removed_attribute(Mesh::ATTRIBUTE_NORMAL));
-    let m = world
-        .get::<MeshMaterial3d<BadfMaterial>>(scene.swatches[0])
-        .unwrap()
-        .clone();
+    let m = MeshMaterial3d(scene.materials[0].clone());
     world.spawn((
         Mesh3d(broken),
         m.clone(),

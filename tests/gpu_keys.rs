@@ -121,12 +121,7 @@ fn invalid_keys_keep_the_last_good_state() {
         ],
     );
     app.capture(&scene.target).unwrap();
-    let handle = app
-        .world_mut()
-        .get::<MeshMaterial3d<BadfMaterial>>(scene.swatches[0])
-        .unwrap()
-        .0
-        .clone();
+    let handle = scene.materials[0].clone();
     assert!(
         app.world_mut()
             .resource::<Assets<BadfMaterial>>()

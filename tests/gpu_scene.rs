@@ -216,11 +216,7 @@ fn skinned_and_morphed_meshes() {
     };
     let mut app = Headless::quiet();
     let scene = sheet.spawn(app.world_mut(), vec![BadfMaterial::new(toon()).unwrap()]);
-    let material = app
-        .world_mut()
-        .get::<MeshMaterial3d<BadfMaterial>>(scene.swatches[0])
-        .unwrap()
-        .clone();
+    let material = MeshMaterial3d(scene.materials[0].clone());
     let (sectors, stacks) = sheet.tessellation();
     let base = bevy_badf::meshes::sphere(sectors, stacks);
     let count = base.count_vertices();
@@ -288,12 +284,7 @@ fn invalid_edits_keep_the_last_good_look() {
     let mut app = Headless::quiet();
     let scene = sheet.spawn(app.world_mut(), vec![BadfMaterial::new(toon()).unwrap()]);
     let before = app.capture(&scene.target).unwrap();
-    let handle = app
-        .world_mut()
-        .get::<MeshMaterial3d<BadfMaterial>>(scene.swatches[0])
-        .unwrap()
-        .0
-        .clone();
+    let handle = scene.materials[0].clone();
     let edits: [fn(&mut Badf); 3] = [
         |b| b.layers[0].profile.cut_off = f64::NAN,
         |b| b.layers[1].profile.fall_off = 3.0,
@@ -353,12 +344,7 @@ fn changes_show_on_the_next_frame() {
         ..Default::default()
     };
     // Edit the asset: one frame later the new colour is on screen.
-    let handle = app
-        .world_mut()
-        .get::<MeshMaterial3d<BadfMaterial>>(scene.swatches[0])
-        .unwrap()
-        .0
-        .clone();
+    let handle = scene.materials[0].clone();
     let mut edited = toon();
     edited.layers[0].color = Rgba::rgb(0.3, 0.8, 0.5);
     app.world_mut()
