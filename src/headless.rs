@@ -15,6 +15,7 @@ use bevy::render::render_resource::{
 };
 use bevy::render::view::screenshot::{Screenshot, ScreenshotCaptured};
 use bevy::render::{RenderPlugin, settings::WgpuSettings};
+use bevy::shader::ShaderCacheError;
 use bevy::window::ExitCondition;
 
 use crate::BadfPlugin;
@@ -147,6 +148,59 @@ impl Headless {
         }
     }
 
+    /// Reads back the GPU copy of `image` (which needs `COPY_SRC`, as
+    /// [`aov_image`](crate::curvature::aov_image)s have) as it is after the next frame: one
+    /// `f32` per channel, rows top to bottom, no padding. For `R32Float` and `Rgba32Float`
+    /// images such as [`CurvatureAov`](crate::curvature::CurvatureAov)'s.
+    pub fn read_f32(&mut self, image: &Handle<Image>) -> Result<Vec<f32>, HeadlessError> {
+        use bevy::render::gpu_readback::{Readback, ReadbackComplete};
+        let (width, height, texel) = {
+            let images = self.app.world().resource::<Assets<Image>>();
+            let d = &images
+                .get(image)
+                .ok_or_else(|| HeadlessError::Timeout("no such image to read back".into()))?
+                .texture_descriptor;
+            let texel = d.format.block_copy_size(None).unwrap_or(4) as usize;
+            (d.size.width as usize, d.size.height as usize, texel)
+        };
+        let slot: Arc<Mutex<Option<Vec<u8>>>> = Arc::default();
+        let out = slot.clone();
+        let reader = self
+            .app
+            .world_mut()
+            .spawn(Readback::texture(image.clone()))
+            .observe(move |done: On<ReadbackComplete>| {
+                *out.lock().expect("readback slot") = Some(done.data.clone());
+            })
+            .id();
+        let start = std::time::Instant::now();
+        let data = loop {
+            self.app.update();
+            if let Some(data) = slot.lock().expect("readback slot").take() {
+                break data;
+            }
+            if start.elapsed() > std::time::Duration::from_secs(60) {
+                return Err(HeadlessError::Timeout(
+                    "the image was not read back within 60 s".into(),
+                ));
+            }
+            std::thread::sleep(std::time::Duration::from_millis(1));
+        };
+        self.app.world_mut().despawn(reader);
+        let row = width * texel;
+        let padded = row.div_ceil(256) * 256;
+        let mut floats = Vec::with_capacity(width * height * texel / 4);
+        for y in 0..height {
+            let bytes = &data[y * padded..y * padded + row];
+            floats.extend(
+                bytes
+                    .chunks_exact(4)
+                    .map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]])),
+            );
+        }
+        Ok(floats)
+    }
+
     /// Runs at least `min_frames` frames, and more until no pipeline is waiting to compile and
     /// no key weights are being solved (then three more frames, for the solved materials to
     /// be prepared and specialized).
@@ -161,7 +215,14 @@ impl Headless {
                 .resource::<PipelineCache>();
             for p in cache.pipelines() {
                 if let CachedPipelineState::Err(err) = &p.state {
-                    return Err(HeadlessError::Pipeline(format!("{err}")));
+                    // A shader still loading is retried by the cache; anything else is final.
+                    if !matches!(
+                        err,
+                        ShaderCacheError::ShaderNotLoaded(_)
+                            | ShaderCacheError::ShaderImportNotYetAvailable
+                    ) {
+                        return Err(HeadlessError::Pipeline(format!("{err}")));
+                    }
                 }
             }
             let solving = self

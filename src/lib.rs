@@ -1,10 +1,12 @@
 #![doc = include_str!("../README.md")]
 //!
 //! Modules: [`model`] is the paper's math with no render types (and the f64 reference
-//! evaluator); [`material`] the Bevy material and its WGSL; [`frame`] the illumination frame's
+//! evaluator); [`material`] the Bevy material and its WGSL; [`curvature`] the pass that measures
+//! κ for shape features; [`frame`] the illumination frame's
 //! ECS face; [`headless`] rendering to images without a window; [`meshes`] the generated test
 //! meshes.
 
+pub mod curvature;
 pub mod frame;
 pub mod headless;
 pub mod keys;
@@ -21,11 +23,12 @@ use bevy::transform::TransformSystems;
 /// Everything an app needs to use BADFs.
 pub mod prelude {
     pub use crate::BadfPlugin;
+    pub use crate::curvature::{CurvatureAov, CurvatureSettings};
     pub use crate::frame::IlluminationFrameSource;
-    pub use crate::material::{BadfKeys, BadfMaterial};
+    pub use crate::material::{BadfDebugView, BadfKeys, BadfMaterial};
     pub use crate::model::{
         Badf, BadfError, Blend, FrameSpace, IlluminationFrame, Key, KeySource, Keys, Layer,
-        LayerKey, Profile, Rgba, ShadingType,
+        LayerKey, Profile, Rgba, ShadingType, Shape,
     };
     pub use crate::preset::BadfPreset;
     pub use bevy::math::{DQuat, DVec3};
@@ -40,7 +43,10 @@ pub struct BadfPlugin;
 impl Plugin for BadfPlugin {
     fn build(&self, app: &mut App) {
         material::register_shaders(app);
-        app.add_plugins(MaterialPlugin::<material::BadfMaterial>::default());
+        app.add_plugins((
+            MaterialPlugin::<material::BadfMaterial>::default(),
+            curvature::CurvaturePlugin,
+        ));
         app.world_mut()
             .resource_mut::<Assets<ShaderBuffer>>()
             .insert(

@@ -86,3 +86,30 @@ fn blob_radius(u: Vec3) -> (f32, Vec3) {
     }
     (r, grad)
 }
+
+/// The inside of a unit sphere: normals point to its centre and the winding is reversed, so a
+/// camera outside sees the far half's inner surface, a concave spherical bowl of radius 1
+/// (principal curvatures −1, −1 seen from the camera). For curvature tests and previews.
+pub fn bowl(sectors: u32, stacks: u32) -> Mesh {
+    let mut mesh = sphere(sectors, stacks);
+    if let Some(bevy::mesh::VertexAttributeValues::Float32x3(normals)) =
+        mesh.attribute_mut(Mesh::ATTRIBUTE_NORMAL)
+    {
+        normals.iter_mut().for_each(|n| *n = n.map(|x| -x));
+    }
+    if let Some(Indices::U32(indices)) = mesh.indices_mut() {
+        indices.chunks_exact_mut(3).for_each(|t| t.swap(1, 2));
+    } else if let Some(Indices::U16(indices)) = mesh.indices_mut() {
+        indices.chunks_exact_mut(3).for_each(|t| t.swap(1, 2));
+    }
+    mesh
+}
+
+/// A cylinder of radius 1 and height 2 along +Y with smooth side normals and `resolution`
+/// sides: principal curvatures 1 and 0 on its side.
+pub fn cylinder(resolution: u32) -> Mesh {
+    Cylinder::new(1.0, 2.0)
+        .mesh()
+        .resolution(resolution.max(3))
+        .build()
+}

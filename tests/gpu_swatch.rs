@@ -6,6 +6,8 @@ mod common;
 use core::f64::consts::PI;
 
 use bevy::math::DVec3;
+use bevy::prelude::{Assets, Image};
+use bevy_badf::curvature::{CurvatureAov, CurvatureSettings};
 use bevy_badf::headless::{Headless, SwatchSheet};
 use bevy_badf::material::{BadfKey, BadfMaterial};
 use bevy_badf::model::*;
@@ -199,10 +201,22 @@ fn every_permutation_compiles_validates_and_matches() {
                 .unwrap()
         })
         .collect();
-    let target = sheet.spawn(app.world_mut(), materials).target;
+    let scene = sheet.spawn(app.world_mut(), materials);
+    // κ = 2 · rows per viewport height on these swatches; scaled to ~1, where λ varies.
+    let (w, h) = sheet.size();
+    let world = app.world_mut();
+    let aov = CurvatureAov::new(&mut world.resource_mut::<Assets<Image>>(), w, h);
+    world.entity_mut(scene.camera).insert((
+        aov.clone(),
+        CurvatureSettings {
+            scale: 0.5 / sheet.rows as f32,
+            ..Default::default()
+        },
+    ));
     let image = app
-        .capture(&target)
+        .capture(&scene.target)
         .expect("render (a pipeline failed to compile or validate)");
+    let kappa = app.read_f32(&aov.curvature).unwrap();
     // Keyed examples: the reference BADF is the keyed one at ω (light in view, constant here).
     let references: Vec<(Badf, EvalContext)> = examples
         .iter()
@@ -221,11 +235,11 @@ fn every_permutation_compiles_validates_and_matches() {
             }
         })
         .collect();
-    let cmp = common::compare_sheet(&image, &sheet, 0.9, 6e-3, TOL, |i| {
+    let cmp = common::compare_sheet_with_curvature(&image, &sheet, 0.9, 6e-3, TOL, &kappa, |i| {
         references.get(i as usize).cloned()
     });
     println!(
-        "permutations: {} rendered, {} pixels compared, max error {:.3}/255",
+        "permutations: {} rendered (shape features at κ ≈ 1), {} pixels compared, max error {:.3}/255",
         keys.len(),
         cmp.pixels,
         cmp.max_err

@@ -65,6 +65,7 @@ fn layer() -> impl Strategy<Value = Layer> {
             profile,
             color,
             blend: Blend::ALL[b],
+            shape: None,
         }
     })
 }

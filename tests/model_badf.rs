@@ -39,6 +39,27 @@ impl Lcg {
     fn color(&mut self) -> Rgba {
         Rgba::new(self.next(), self.next(), self.next(), self.next())
     }
+    /// Shape features on about half the layers, with edge slopes and offsets.
+    fn shape(&mut self) -> Option<Shape> {
+        if self.next() < 0.5 {
+            return None;
+        }
+        let slope = [0.0, 1e-3, 1.0, 30.0, MAX_SLOPE][(self.next() * 5.0) as usize % 5];
+        Some(Shape {
+            slope: slope * self.next(),
+            offset: (self.next() * 2.0 - 1.0) * PI,
+            convex: self.color(),
+            concave: self.color(),
+        })
+    }
+    /// A curvature: mostly moderate, sometimes 0 or huge.
+    fn kappa(&mut self) -> f64 {
+        match (self.next() * 6.0) as usize {
+            0 => 0.0,
+            1 => (self.next() * 2.0 - 1.0) * 1e6,
+            _ => (self.next() * 2.0 - 1.0) * 8.0,
+        }
+    }
     fn badf(&mut self) -> Badf {
         let n = 1 + (self.next() * 6.0) as usize;
         let layers = (0..n)
@@ -48,6 +69,7 @@ impl Lcg {
                 profile: self.profile(),
                 color: self.color(),
                 blend: Blend::ALL[(self.next() * 4.0) as usize % 4],
+                shape: self.shape(),
             })
             .collect();
         Badf::new(self.color(), layers).unwrap()
@@ -249,9 +271,16 @@ fn f32_preparation_matches_the_f64_reference() {
         for _ in 0..100 {
             let n = rng.dir();
             let v = rng.dir();
-            let want = badf.eval(n, v, &ctx);
-            let got = eval_prepared(&prepared, n.as_vec3(), v.as_vec3(), cam.as_quat());
-            let (lo, hi) = reference_range(&badf, n, v, &ctx, 1e-3);
+            let kappa = rng.kappa();
+            let want = badf.eval_with_curvature(n, v, kappa, &ctx);
+            let got = eval_prepared_with_curvature(
+                &prepared,
+                n.as_vec3(),
+                v.as_vec3(),
+                kappa as f32,
+                cam.as_quat(),
+            );
+            let (lo, hi) = reference_range(&badf, n, v, kappa, &ctx, 1e-3);
             for k in 0..4 {
                 let g = got[k] as f64;
                 let err = (g - want[k]).abs();
@@ -278,6 +307,7 @@ fn reference_range(
     badf: &Badf,
     n: DVec3,
     v: DVec3,
+    kappa: f64,
     ctx: &EvalContext,
     delta: f64,
 ) -> ([f64; 4], [f64; 4]) {
@@ -294,7 +324,7 @@ fn reference_range(
     ];
     for dn in offsets {
         for dv in offsets {
-            let c = badf.eval(n + dn * delta, v + dv * delta, ctx);
+            let c = badf.eval_with_curvature(n + dn * delta, v + dv * delta, kappa, ctx);
             for k in 0..4 {
                 lo[k] = lo[k].min(c[k]);
                 hi[k] = hi[k].max(c[k]);
@@ -308,11 +338,20 @@ fn reference_range(
 fn key_of_every_permutation_example_is_that_permutation() {
     use bevy_badf::material::BadfKey;
     let keys = BadfKey::all();
-    assert_eq!(keys.len(), 301);
+    assert_eq!(keys.len(), 601);
     for key in &keys {
         let (badf, frame, k) = key.example();
         badf.validate().unwrap();
         k.validate(&badf).unwrap();
-        assert_eq!(BadfKey::new(&badf, &frame).with_keys(!k.is_empty()), *key);
+        let shaped = badf.uses_shape()
+            || k.keys
+                .iter()
+                .any(|k| k.layers.iter().any(|l| l.keys_shape()));
+        assert_eq!(
+            BadfKey::new(&badf, &frame)
+                .with_shape(shaped)
+                .with_keys(!k.is_empty()),
+            *key
+        );
     }
 }

@@ -11,6 +11,7 @@ fn layer(profile: Profile) -> Layer {
         profile,
         color: Rgba::WHITE,
         blend: Blend::Add,
+        shape: None,
     }
 }
 

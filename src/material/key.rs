@@ -46,9 +46,13 @@ pub const BLEND_ALPHA: Feature = feature(1 << 8, "BADF_BLEND_ALPHA");
 
 /// Directional control: the material has keys and their weights are solved.
 pub const KEYS: Feature = feature(1 << 9, "BADF_KEYS");
+/// Shape features (Eqs. 7–8): the shader reads κ from the curvature pass.
+pub const SHAPE: Feature = feature(1 << 10, "BADF_SHAPE");
+/// Debug view: κ as a diverging colour map instead of the BADF (reads the curvature pass).
+pub const DEBUG_CURVATURE: Feature = feature(1 << 11, "BADF_DEBUG_CURVATURE");
 
 /// Every feature, in bit order.
-pub const FEATURES: [Feature; 10] = [
+pub const FEATURES: [Feature; 12] = [
     HAS_LAYERS,
     DIFFUSE,
     SPECULAR,
@@ -59,6 +63,8 @@ pub const FEATURES: [Feature; 10] = [
     BLEND_SUBTRACT,
     BLEND_ALPHA,
     KEYS,
+    SHAPE,
+    DEBUG_CURVATURE,
 ];
 
 impl BadfKey {
@@ -68,6 +74,27 @@ impl BadfKey {
             self.set(KEYS);
         }
         self
+    }
+
+    /// The same key with shape features on (when `shaped` and the key has layers).
+    pub fn with_shape(mut self, shaped: bool) -> Self {
+        if shaped && self.has(HAS_LAYERS) {
+            self.set(SHAPE);
+        }
+        self
+    }
+
+    /// The same key drawing the curvature debug view (when `debug`).
+    pub fn with_debug_curvature(mut self, debug: bool) -> Self {
+        if debug {
+            self.set(DEBUG_CURVATURE);
+        }
+        self
+    }
+
+    /// Whether the material reads the curvature pass (shape features or the debug view).
+    pub fn reads_curvature(&self) -> bool {
+        self.has(SHAPE) || self.has(DEBUG_CURVATURE)
     }
 
     /// The key of `badf` under `frame` (without keys; see [`BadfKey::with_keys`]).
@@ -90,7 +117,7 @@ impl BadfKey {
                 Blend::Alpha => BLEND_ALPHA,
             });
         }
-        key
+        key.with_shape(badf.uses_shape())
     }
 
     /// The same key for a double-sided material (no culling; not a shader def).
@@ -113,13 +140,17 @@ impl BadfKey {
         self.bits & f.bit != 0
     }
 
-    /// The shader defs of this key, plus `BADF_MAX_LAYERS`.
+    /// The shader defs of this key, plus `BADF_READS_CURVATURE` (shape or curvature debug
+    /// view) and `BADF_MAX_LAYERS`.
     pub fn shader_defs(&self) -> Vec<ShaderDefVal> {
         let mut defs: Vec<ShaderDefVal> = FEATURES
             .iter()
             .filter(|f| self.has(**f))
             .map(|f| f.shader_def.into())
             .collect();
+        if self.reads_curvature() {
+            defs.push("BADF_READS_CURVATURE".into());
+        }
         defs.push(ShaderDefVal::UInt(
             "BADF_MAX_LAYERS".into(),
             MAX_LAYERS as u32,
@@ -129,8 +160,8 @@ impl BadfKey {
 
     /// Every key a BADF can produce: the background-only key, and for layered BADFs each
     /// non-empty set of shading types × each non-empty set of blends × (view space or not,
-    /// where a screen layer does not force it) × (keys or not): 1 + (3·2 + 4)·15·2 = 301
-    /// permutations.
+    /// where a screen layer does not force it) × (keys or not) × (shape features or not):
+    /// 1 + (3·2 + 4)·15·2·2 = 601 permutations (the curvature debug view is not counted).
     pub fn all() -> Vec<BadfKey> {
         let mut keys = vec![BadfKey::default()];
         let shadings = [DIFFUSE, SPECULAR, SCREEN];
@@ -153,8 +184,11 @@ impl BadfKey {
                     if view {
                         key.set(VIEW_SPACE);
                     }
-                    keys.push(key);
-                    keys.push(key.with_keys(true));
+                    for shaped in [false, true] {
+                        let key = key.with_shape(shaped);
+                        keys.push(key);
+                        keys.push(key.with_keys(true));
+                    }
                 }
             }
         }
@@ -162,8 +196,9 @@ impl BadfKey {
     }
 
     /// A BADF, frame and keys whose key is `self`: one layer per used shading type and blend,
-    /// and with [`KEYS`] a front and a back key that change the first layer. Used to exercise
-    /// every permutation.
+    /// with [`SHAPE`] shape features on every layer, and with [`KEYS`] a front and a back key
+    /// that change the first layer (and its shape features). Used to exercise every
+    /// permutation.
     pub fn example(&self) -> (Badf, IlluminationFrame, crate::model::Keys) {
         use crate::model::{Layer, Profile, Rgba};
         use bevy::math::DVec3;
@@ -216,6 +251,12 @@ impl BadfKey {
                 profile: profiles[i % 4],
                 color: palette[i % 4],
                 blend: blends[i % blends.len()],
+                shape: self.has(SHAPE).then(|| crate::model::Shape {
+                    slope: [0.8, 2.0, 0.3, 5.0][i % 4],
+                    offset: [0.5, -0.3, 0.8, 0.2][i % 4],
+                    convex: palette[(i + 1) % 4],
+                    concave: palette[(i + 3) % 4].map(|x| x * 0.5),
+                }),
             })
             .collect();
         let badf = Badf {
@@ -242,6 +283,9 @@ impl BadfKey {
                         fall_off: Some(0.8),
                         cut_off: Some(2.2),
                         color: Some(Rgba::rgb(0.2, 0.9, 0.4)),
+                        slope: self.has(SHAPE).then_some(3.0),
+                        shape_offset: self.has(SHAPE).then_some(-0.6),
+                        concave: self.has(SHAPE).then_some(Rgba::rgb(0.1, 0.1, 0.4)),
                         ..Default::default()
                     }],
                 },

@@ -30,6 +30,7 @@ pub(crate) use validate::{LastGoodBadfs, keep_last_good_badf};
 
 use bevy::render::storage::ShaderBuffer;
 
+use crate::curvature::CURVATURE_TEXTURE;
 use crate::model::{Badf, BadfError, IlluminationFrame, Keys, prepare, prepare_keys};
 
 /// A mesh material that shades with a layered BADF.
@@ -66,6 +67,23 @@ pub struct BadfMaterial {
     /// without keys) this is [`NO_KEY_WEIGHTS`] and the base values are drawn.
     #[storage(2, read_only)]
     pub key_weights: Handle<ShaderBuffer>,
+    /// The κ texture of the curvature pass, managed by the plugin: bound
+    /// ([`CURVATURE_TEXTURE`]) while the material reads κ, `None` (a 1×1 fallback) otherwise.
+    #[texture(3, sample_type = "float", filterable = false)]
+    pub curvature: Option<Handle<Image>>,
+    /// Draw a debug view instead of the BADF.
+    pub debug_view: BadfDebugView,
+}
+
+/// What a [`BadfMaterial`] draws instead of its BADF, for debugging.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Reflect)]
+pub enum BadfDebugView {
+    /// The BADF (no debug view).
+    #[default]
+    Off,
+    /// κ from the curvature pass as a diverging colour map
+    /// ([`debug_color`](crate::curvature::debug_color): white flat, red convex, blue concave).
+    Curvature,
 }
 
 impl BadfMaterial {
@@ -77,13 +95,38 @@ impl BadfMaterial {
 
     fn from_valid(badf: Badf) -> Self {
         Self {
+            curvature: badf.uses_shape().then_some(CURVATURE_TEXTURE),
             badf,
             frame: IlluminationFrame::WORLD,
             alpha_mode: AlphaMode::Opaque,
             double_sided: false,
             keys: Keys::default(),
             key_weights: NO_KEY_WEIGHTS,
+            debug_view: BadfDebugView::Off,
         }
+    }
+
+    /// Whether a layer has shape features, or a key gives it some.
+    pub fn uses_shape(&self) -> bool {
+        self.badf.uses_shape()
+            || self
+                .keys
+                .keys
+                .iter()
+                .any(|k| k.layers.iter().any(|l| l.keys_shape()))
+    }
+
+    /// Whether the material reads κ from the curvature pass (shape features or the curvature
+    /// debug view), so the cameras that see it run the pass.
+    pub fn reads_curvature(&self) -> bool {
+        self.uses_shape() || self.debug_view == BadfDebugView::Curvature
+    }
+
+    /// The same material drawing `view` instead of the BADF.
+    pub fn with_debug_view(mut self, view: BadfDebugView) -> Self {
+        self.debug_view = view;
+        self.curvature = self.reads_curvature().then_some(CURVATURE_TEXTURE);
+        self
     }
 
     /// The same material with key directions, validated against its BADF (the weights are
@@ -91,6 +134,7 @@ impl BadfMaterial {
     pub fn with_keys(mut self, keys: Keys) -> Result<Self, BadfError> {
         keys.validate(&self.badf)?;
         self.keys = keys;
+        self.curvature = self.reads_curvature().then_some(CURVATURE_TEXTURE);
         Ok(self)
     }
 
@@ -128,7 +172,9 @@ impl AsBindGroupShaderType<BadfKeysUniform> for BadfMaterial {
 impl From<&BadfMaterial> for BadfKey {
     fn from(material: &BadfMaterial) -> Self {
         BadfKey::new(&material.badf, &material.frame)
+            .with_shape(material.uses_shape())
             .with_keys(material.keys_ready())
+            .with_debug_curvature(material.debug_view == BadfDebugView::Curvature)
             .with_double_sided(material.double_sided)
     }
 }

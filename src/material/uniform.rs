@@ -6,20 +6,24 @@ use bevy::render::render_resource::ShaderType;
 
 use crate::model::{MAX_KEYS, MAX_LAYERS, PreparedBadf, PreparedKeys, PreparedLayer};
 
-/// One layer on the GPU (64 bytes); see [`PreparedLayer`] for the meaning of each row.
+/// One layer on the GPU (96 bytes); see [`PreparedLayer`] for the meaning of each row.
 #[derive(Clone, Copy, Debug, Default, ShaderType)]
 pub struct BadfLayerUniform {
     /// xyz: unit direction towards the light, in the layer's evaluation space.
     pub light: Vec4,
     /// (offset τ, cut-off width C, 1/sin²(C/2), exponent γ).
     pub profile: Vec4,
-    /// Colour, display-referred sRGB, straight alpha.
+    /// Convex colour (the colour without shape features), display-referred sRGB.
     pub color: Vec4,
     /// (shading code, blend code, space 0 world / 1 view, hard step flag).
     pub mode: UVec4,
+    /// Concave colour (the colour without shape features).
+    pub concave: Vec4,
+    /// (shape slope s, shape offset t, 0, 0).
+    pub shape: Vec4,
 }
 
-/// The material's uniform at `@binding(0)` of the material bind group (1056 bytes).
+/// The material's uniform at `@binding(0)` of the material bind group (1568 bytes).
 #[derive(Clone, Copy, Debug, ShaderType)]
 pub struct BadfUniform {
     /// Background colour C_0.
@@ -37,6 +41,8 @@ impl From<&PreparedLayer> for BadfLayerUniform {
             profile: Vec4::from_array(l.profile),
             color: Vec4::from_array(l.color),
             mode: UVec4::from_array(l.mode),
+            concave: Vec4::from_array(l.concave),
+            shape: Vec4::from_array(l.shape),
         }
     }
 }
@@ -51,15 +57,19 @@ impl From<&PreparedBadf> for BadfUniform {
     }
 }
 
-/// One layer at one key on the GPU (48 bytes); see [`PreparedKeyLayer`].
+/// One layer at one key on the GPU (80 bytes); see [`PreparedKeyLayer`].
 #[derive(Clone, Copy, Debug, Default, ShaderType)]
 pub struct KeyLayerUniform {
     /// xyz: unit light direction in the layer's evaluation space.
     pub light: Vec4,
     /// (τ, f, c, 0), radians.
     pub profile: Vec4,
-    /// Colour.
+    /// Convex colour (the colour without shape features).
     pub color: Vec4,
+    /// Concave colour (the colour without shape features).
+    pub concave: Vec4,
+    /// (shape slope s, shape offset t, 0, 0).
+    pub shape: Vec4,
 }
 
 /// The material's key table at `@binding(1)`; see [`PreparedKeys`].
@@ -88,6 +98,8 @@ impl From<&PreparedKeys> for BadfKeysUniform {
                 light: Vec4::from_array(l.light),
                 profile: Vec4::from_array(l.profile),
                 color: Vec4::from_array(l.color),
+                concave: Vec4::from_array(l.concave),
+                shape: Vec4::from_array(l.shape),
             }),
         }
     }

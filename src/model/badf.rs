@@ -72,14 +72,35 @@ impl Badf {
     /// for world-space normal `n` and view direction `v` (surface → eye). Neither needs unit
     /// length; a zero `v` falls back to the camera's backward axis and a zero `n` to `v`,
     /// exactly as the shader does. Evaluated in f64: the oracle the GPU is tested against.
+    ///
+    /// This is the value at curvature κ = 0 (a flat surface); see
+    /// [`Badf::eval_with_curvature`].
     pub fn eval(&self, n: DVec3, v: DVec3, ctx: &EvalContext) -> [f64; 4] {
+        self.eval_with_curvature(n, v, 0.0, ctx)
+    }
+
+    /// The reference value of the 5D BADF of Eq. 6 at view-centred mean curvature `kappa`
+    /// (convex positive, the units of `crate::curvature`; any value, ±∞ included). Layers
+    /// without shape features do not depend on κ.
+    pub fn eval_with_curvature(
+        &self,
+        n: DVec3,
+        v: DVec3,
+        kappa: f64,
+        ctx: &EvalContext,
+    ) -> [f64; 4] {
         let geo = Geometry::new(n, v, ctx);
         let mut c = self.background.to_array();
         for layer in &self.layers {
-            let rho = layer.profile.eval(geo.angle(layer, ctx));
-            c = layer.blend.apply(c, layer.color, rho);
+            let rho = layer.rho(geo.angle(layer, ctx), kappa);
+            c = layer.blend.apply(c, layer.color_at(kappa), rho);
         }
         c
+    }
+
+    /// Whether some layer has shape features (so the BADF needs the curvature pass).
+    pub fn uses_shape(&self) -> bool {
+        self.layers.iter().any(|l| l.shape.is_some())
     }
 }
 

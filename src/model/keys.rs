@@ -2,8 +2,8 @@
 //! directions, and the interpolated BADF p(ω) = Σ_k w_k(ω) p^k for given weights.
 //!
 //! Every layer parameter of Table 1 except blend and shading type may be keyed: light
-//! direction, offset, fall-off, cut-off and colour (the shape features' slope, shape offset
-//! and convex/concave colours join them with the curvature issue). A parameter a key leaves out
+//! direction, offset, fall-off, cut-off, colour, and the shape features' slope, shape offset
+//! and convex/concave colours. A parameter a key leaves out
 //! takes the layer's base value at that key, so unkeyed parameters keep their base value
 //! everywhere.
 
@@ -52,6 +52,28 @@ pub struct LayerKey {
     /// Colour.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub color: Option<Rgba>,
+    /// Shape slope s (units of 1/κ); keying any shape value gives the layer shape features.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub slope: Option<f64>,
+    /// Shape offset t (rad).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shape_offset: Option<f64>,
+    /// Convex colour ĉ.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub convex: Option<Rgba>,
+    /// Concave colour č.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub concave: Option<Rgba>,
+}
+
+impl LayerKey {
+    /// Whether this key sets any shape value.
+    pub fn keys_shape(&self) -> bool {
+        self.slope.is_some()
+            || self.shape_offset.is_some()
+            || self.convex.is_some()
+            || self.concave.is_some()
+    }
 }
 
 /// A key direction ω_k and the layers' values there.
@@ -76,6 +98,17 @@ impl Key {
             layer.profile.fall_off = k.fall_off.unwrap_or(base.profile.fall_off);
             layer.profile.cut_off = k.cut_off.unwrap_or(base.profile.cut_off);
             layer.color = k.color.unwrap_or(base.color);
+            if base.shape.is_some() || k.keys_shape() {
+                // A layer without shape features keys them from the flat shape of its colour
+                // at this key.
+                let s = base.shape.unwrap_or(super::Shape::flat(layer.color));
+                layer.shape = Some(super::Shape {
+                    slope: k.slope.unwrap_or(s.slope),
+                    offset: k.shape_offset.unwrap_or(s.offset),
+                    convex: k.convex.unwrap_or(s.convex),
+                    concave: k.concave.unwrap_or(s.concave),
+                });
+            }
         }
         layer
     }
@@ -148,11 +181,12 @@ impl Keys {
             for (i, base) in badf.layers.iter().enumerate().take(key.layers.len()) {
                 key.layer(i, base).validate().map_err(|e| {
                     // Report the key's own field names (`cut_off`, not `profile.cut_off`).
-                    let field = e
-                        .path
-                        .strip_prefix("profile.")
-                        .unwrap_or(&e.path)
-                        .to_string();
+                    let field = e.path.strip_prefix("profile.").unwrap_or(&e.path);
+                    let field = match field.strip_prefix("shape.") {
+                        Some("offset") => "shape_offset".to_string(),
+                        Some(f) => f.to_string(),
+                        None => field.to_string(),
+                    };
                     BadfError::new(format!("{path}.layers[{i}].{field}"), e.kind)
                 })?;
             }
@@ -181,25 +215,45 @@ impl Keys {
         for (i, (layer, base)) in out.layers.iter_mut().zip(&badf.layers).enumerate() {
             let (mut light, mut t, mut f, mut c, mut color) =
                 (DVec3::ZERO, 0.0, 0.0, 0.0, [0.0; 4]);
+            let (mut slope, mut shape_offset, mut convex, mut concave) =
+                (0.0, 0.0, [0.0; 4], [0.0; 4]);
+            let mut shaped = false;
             for (key, &wk) in self.keys.iter().zip(w) {
                 let at = key.layer(i, base);
                 light += wk * at.light_dir();
                 t += wk * at.profile.offset;
                 f += wk * at.profile.fall_off;
                 c += wk * at.profile.cut_off;
-                for (o, x) in color.iter_mut().zip(at.color.to_array()) {
-                    *o += wk * x;
-                }
+                add(&mut color, wk, at.color);
+                let s = at.effective_shape();
+                shaped |= at.shape.is_some();
+                slope += wk * s.slope;
+                shape_offset += wk * s.offset;
+                add(&mut convex, wk, s.convex);
+                add(&mut concave, wk, s.concave);
             }
+            let rgba = |c: [f64; 4]| Rgba::new(c[0], c[1], c[2], c[3]).map(|x| x.clamp(0.0, 1.0));
+            layer.shape = shaped.then(|| super::Shape {
+                slope: slope.clamp(0.0, super::MAX_SLOPE),
+                offset: shape_offset.clamp(-core::f64::consts::PI, core::f64::consts::PI),
+                convex: rgba(convex),
+                concave: rgba(concave),
+            });
             layer.light = super::frame::normalize_or(light, base.light_dir());
             // Convex combinations keep 0 ≤ τ ≤ f ≤ c ≤ π up to round-off; clamp that away.
             layer.profile.offset = t.clamp(0.0, core::f64::consts::PI);
             layer.profile.fall_off = f.clamp(layer.profile.offset, core::f64::consts::PI);
             layer.profile.cut_off = c.clamp(layer.profile.fall_off, core::f64::consts::PI);
-            layer.color =
-                Rgba::new(color[0], color[1], color[2], color[3]).map(|x| x.clamp(0.0, 1.0));
+            layer.color = rgba(color);
         }
         out
+    }
+}
+
+/// `acc += w · c`, per channel.
+fn add(acc: &mut [f64; 4], w: f64, c: Rgba) {
+    for (o, x) in acc.iter_mut().zip(c.to_array()) {
+        *o += w * x;
     }
 }
 

@@ -1,5 +1,6 @@
 //! One layer of a BADF (Section 3.1–3.2): a light direction, a shading type (the
-//! parametrization d of Eq. 4), a profile (Eq. 5), a colour and a blend (Eq. 2).
+//! parametrization d of Eq. 4), a profile (Eq. 5), a colour and a blend (Eq. 2), and optional
+//! shape features (Eqs. 7–8).
 
 use bevy::math::DVec3;
 use bevy::reflect::Reflect;
@@ -8,6 +9,7 @@ use serde::{Deserialize, Serialize};
 use super::color::Rgba;
 use super::error::{BadfError, ErrorKind, check_range};
 use super::profile::Profile;
+use super::shape::Shape;
 
 /// The parametrization d of Eq. 4: which direction is compared with the layer's light.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Reflect, Serialize, Deserialize)]
@@ -92,6 +94,10 @@ pub struct Layer {
     pub color: Rgba,
     /// How the layer combines with the layers below (Eq. 2).
     pub blend: Blend,
+    /// Shape features (Eqs. 7–8): with them the layer's colour is `shape.color(κ)` (and
+    /// [`Layer::color`] is not used) and its profile is shifted by `shape.warp(κ)`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shape: Option<Shape>,
 }
 
 impl Layer {
@@ -109,6 +115,7 @@ impl Layer {
             profile,
             color,
             blend,
+            shape: None,
         };
         layer.validate()?;
         Ok(layer)
@@ -122,7 +129,30 @@ impl Layer {
             profile: Profile::FILL,
             color,
             blend: Blend::Alpha,
+            shape: None,
         }
+    }
+
+    /// The same layer with shape features.
+    pub fn with_shape(mut self, shape: Shape) -> Self {
+        self.shape = Some(shape);
+        self
+    }
+
+    /// The shape features in effect: [`Layer::shape`], or [`Shape::flat`] of the colour.
+    pub fn effective_shape(&self) -> Shape {
+        self.shape.unwrap_or(Shape::flat(self.color))
+    }
+
+    /// The colour c_i(κ) at curvature `kappa` (Eq. 7); the plain colour without shape features.
+    pub fn color_at(&self, kappa: f64) -> Rgba {
+        self.shape.map_or(self.color, |s| s.color(kappa))
+    }
+
+    /// ρ_i = α_i(u − T_i(κ)) for the unwarped parametrization `u` (rad) (Eq. 8).
+    pub fn rho(&self, u: f64, kappa: f64) -> f64 {
+        let warp = self.shape.map_or(0.0, |s| s.warp(kappa));
+        self.profile.eval(u - warp)
     }
 
     /// Checks the light direction (finite, non-zero), the profile and the colour. Error paths
@@ -142,6 +172,9 @@ impl Layer {
         }
         self.profile.validate().map_err(|e| e.within("profile"))?;
         self.color.validate().map_err(|e| e.within("color"))?;
+        if let Some(shape) = &self.shape {
+            shape.validate().map_err(|e| e.within("shape"))?;
+        }
         Ok(())
     }
 

@@ -40,18 +40,27 @@ pub mod shading_code {
     pub const SCREEN: u32 = 2;
 }
 
-/// One layer, ready for the GPU (five 16-byte rows).
+/// One layer, ready for the GPU (six 16-byte rows).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct PreparedLayer {
     /// xyz: unit direction towards the light in the layer's evaluation space (`mode[2]`).
     pub light: [f32; 4],
     /// (offset τ, cut-off width C, 1/sin²(C/2), exponent γ).
     pub profile: [f32; 4],
-    /// Layer colour (display-referred sRGB, straight alpha).
+    /// Convex colour ĉ (display-referred sRGB, straight alpha): the layer colour when it has
+    /// no shape features.
     pub color: [f32; 4],
     /// (shading code, blend code, space: 0 world / 1 view, 1 if the profile is a hard step).
     pub mode: [u32; 4],
+    /// Concave colour č (the layer colour when it has no shape features).
+    pub concave: [f32; 4],
+    /// (shape slope s, shape offset t (rad), 0, 0); zero without shape features.
+    pub shape: [f32; 4],
 }
+
+/// The largest |κ s| the GPU evaluates; λ is 0 or 1 to f32 precision well before it, and
+/// `exp(2 · 40)` stays finite in f32.
+pub const MAX_TRANSITION_ARGUMENT: f32 = 40.0;
 
 /// A whole BADF, ready for the GPU.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -72,6 +81,7 @@ pub fn prepare(badf: &Badf, frame: &IlluminationFrame) -> PreparedBadf {
     let count = badf.layers.len().min(MAX_LAYERS);
     for (out, layer) in layers.iter_mut().zip(&badf.layers) {
         let (light, space) = eval_space_light(layer, frame);
+        let shape = sanitize_shape(layer.effective_shape());
         let p = sanitize_profile(layer.profile).constants();
         let step = p.cut_width < STEP_WIDTH || p.fall_width < STEP_WIDTH;
         let half = (p.cut_width * 0.5).sin();
@@ -88,7 +98,9 @@ pub fn prepare(badf: &Badf, frame: &IlluminationFrame) -> PreparedBadf {
                     p.exponent.min(MAX_EXPONENT) as f32
                 },
             ],
-            color: layer.color.to_array().map(clamp01),
+            color: shape.convex.to_array().map(clamp01),
+            concave: shape.concave.to_array().map(clamp01),
+            shape: [shape.slope as f32, shape.offset as f32, 0.0, 0.0],
             mode: [
                 match layer.shading {
                     ShadingType::Diffuse => shading_code::DIFFUSE,
@@ -137,6 +149,15 @@ fn clamp01(x: f64) -> f32 {
     }
 }
 
+fn sanitize_shape(s: super::Shape) -> super::Shape {
+    let fin = |x: f64| if x.is_finite() { x } else { 0.0 };
+    super::Shape {
+        slope: fin(s.slope).clamp(0.0, super::MAX_SLOPE),
+        offset: fin(s.offset).clamp(-core::f64::consts::PI, core::f64::consts::PI),
+        ..s
+    }
+}
+
 fn sanitize_profile(p: super::profile::Profile) -> super::profile::Profile {
     let fin = |x: f64| if x.is_finite() { x } else { 0.0 };
     let offset = fin(p.offset).clamp(0.0, core::f64::consts::PI);
@@ -150,18 +171,45 @@ fn sanitize_profile(p: super::profile::Profile) -> super::profile::Profile {
 }
 
 /// The f32 mirror of `badf.wgsl`: the composite for world-space `n`, `v` seen by a camera of
-/// rotation `world_from_view`, computed with exactly the shader's operations.
+/// rotation `world_from_view`, computed with exactly the shader's operations, at κ = 0.
 pub fn eval_prepared(p: &PreparedBadf, n: Vec3, v: Vec3, world_from_view: Quat) -> [f32; 4] {
+    eval_prepared_with_curvature(p, n, v, 0.0, world_from_view)
+}
+
+/// [`eval_prepared`] at view-centred mean curvature `kappa` (what the shader reads from the
+/// curvature pass: always finite there; ±∞ is handled here too).
+pub fn eval_prepared_with_curvature(
+    p: &PreparedBadf,
+    n: Vec3,
+    v: Vec3,
+    kappa: f32,
+    world_from_view: Quat,
+) -> [f32; 4] {
     let v = safe_normalize(v, world_from_view * Vec3::Z);
     let n = safe_normalize(n, v);
     let view_from_world = world_from_view.inverse();
     let n_view = view_from_world * n;
     let mut c = p.background;
     for layer in &p.layers[..p.layer_count as usize] {
-        let rho = profile(layer_angle(layer, n, v, n_view, view_from_world), layer);
-        c = blend(c, layer, rho);
+        let (color, warp) = shape_at(layer, kappa);
+        let u = layer_angle(layer, n, v, n_view, view_from_world) - warp;
+        c = blend(c, color, layer.mode[1], profile(u, layer));
     }
     c
+}
+
+/// Mirror of `shape_at` in `layer.wgsl`: the colour c(κ) and the warp T(κ) of Eqs. 7–8, with
+/// λ = 1/(1 + e^(−2x)) (= ½ + ½ tanh x) for x = κ s clamped to ±[`MAX_TRANSITION_ARGUMENT`].
+fn shape_at(l: &PreparedLayer, kappa: f32) -> ([f32; 4], f32) {
+    let [slope, offset, ..] = l.shape;
+    let x = if slope == 0.0 {
+        0.0
+    } else {
+        (kappa * slope).clamp(-MAX_TRANSITION_ARGUMENT, MAX_TRANSITION_ARGUMENT)
+    };
+    let lambda = 1.0 / (1.0 + (-2.0 * x).exp());
+    let color = core::array::from_fn(|k| l.concave[k] + (l.color[k] - l.concave[k]) * lambda);
+    (color, (2.0 * lambda - 1.0) * offset)
 }
 
 /// Mirror of `safe_normalize` in `badf.wgsl`.
@@ -216,11 +264,10 @@ fn profile(u: f32, l: &PreparedLayer) -> f32 {
 }
 
 /// Mirror of `blend` in `layer.wgsl`.
-fn blend(below: [f32; 4], l: &PreparedLayer, rho: f32) -> [f32; 4] {
-    let c = l.color;
+fn blend(below: [f32; 4], c: [f32; 4], mode: u32, rho: f32) -> [f32; 4] {
     let w = rho * c[3];
     let mut out = below;
-    match l.mode[1] {
+    match mode {
         blend_code::ADD => (0..3).for_each(|k| out[k] = below[k] + w * c[k]),
         blend_code::SUBTRACT => (0..3).for_each(|k| out[k] = below[k] - w * c[k]),
         blend_code::MULTIPLY => {
@@ -243,8 +290,12 @@ pub struct PreparedKeyLayer {
     pub light: [f32; 4],
     /// (offset τ, fall-off f, cut-off c, 0), radians.
     pub profile: [f32; 4],
-    /// Colour, display-referred sRGB, straight alpha.
+    /// Convex colour (the colour without shape features), display-referred sRGB.
     pub color: [f32; 4],
+    /// Concave colour (the colour without shape features).
+    pub concave: [f32; 4],
+    /// (shape slope s, shape offset t (rad), 0, 0).
+    pub shape: [f32; 4],
 }
 
 /// Key values of a whole BADF for the GPU: `layers[k * MAX_LAYERS + i]` is layer i at key k.
@@ -294,10 +345,13 @@ pub fn prepare_keys(badf: &Badf, keys: &super::Keys, frame: &IlluminationFrame) 
             let at = key.layer(i, base);
             let (light, _) = eval_space_light(&at, frame);
             let p = sanitize_profile(at.profile);
+            let shape = sanitize_shape(at.effective_shape());
             out.layers[k * MAX_LAYERS + i] = PreparedKeyLayer {
                 light: [light.x as f32, light.y as f32, light.z as f32, 0.0],
                 profile: [p.offset as f32, p.fall_off as f32, p.cut_off as f32, 0.0],
-                color: at.color.to_array().map(clamp01),
+                color: shape.convex.to_array().map(clamp01),
+                concave: shape.concave.to_array().map(clamp01),
+                shape: [shape.slope as f32, shape.offset as f32, 0.0, 0.0],
             };
         }
     }

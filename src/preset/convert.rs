@@ -8,7 +8,9 @@ use bevy::math::{DQuat, DVec3, EulerRot};
 use super::error::PresetError;
 use super::locate::{locate, offset_of, path_at};
 use super::schema::*;
-use crate::model::{Badf, ErrorKind, IlluminationFrame, Key, Keys, Layer, LayerKey, Profile, Rgba};
+use crate::model::{
+    Badf, ErrorKind, IlluminationFrame, Key, Keys, Layer, LayerKey, Profile, Rgba, Shape,
+};
 
 /// RON as presets use it: `implicit_some`, so `name: "Toon"` needs no `Some(…)`.
 fn ron_options() -> ron::Options {
@@ -33,6 +35,25 @@ type Invalid = (String, String);
 
 fn rad(deg: f64) -> f64 {
     (deg * (PI / 180.0)).clamp(0.0, PI)
+}
+
+/// A signed angle (shape offset), degrees → radians in `[−π, π]`.
+fn signed_rad(deg: f64) -> f64 {
+    (deg * (PI / 180.0)).clamp(-PI, PI)
+}
+
+/// Checks a shape offset in degrees, `[−180°, 180°]`.
+fn shape_angle(path: String, v: f64) -> Result<(), Invalid> {
+    if !v.is_finite() {
+        return Err((path, format!("{v} is not a finite number")));
+    }
+    if !(-180.0..=180.0).contains(&v) {
+        return Err((
+            path,
+            format!("{v}° is out of range (allowed: −180° ≤ value ≤ 180°)"),
+        ));
+    }
+    Ok(())
 }
 
 fn deg(rad: f64) -> f64 {
@@ -112,6 +133,9 @@ impl PresetFile {
         }
         for (i, l) in self.layers.iter().enumerate() {
             profile(&format!("layers[{i}]."), l.offset, l.fall_off, l.cut_off)?;
+            if let Some(shape) = &l.shape {
+                shape_angle(format!("layers[{i}].shape.offset"), shape.offset)?;
+            }
         }
         let layers: Vec<Layer> = self
             .layers
@@ -126,6 +150,12 @@ impl PresetFile {
                 },
                 color: rgba(l.color),
                 blend: l.blend,
+                shape: l.shape.as_ref().map(|s| Shape {
+                    slope: s.slope,
+                    offset: signed_rad(s.offset),
+                    convex: rgba(s.convex.unwrap_or(l.color)),
+                    concave: rgba(s.concave.unwrap_or(l.color)),
+                }),
             })
             .collect();
         let badf = Badf {
@@ -174,6 +204,9 @@ impl PresetFile {
                 let f = lk.fall_off.unwrap_or(base.fall_off);
                 let c = lk.cut_off.unwrap_or(base.cut_off);
                 profile(&format!("keys.keys[{ki}].layers[{i}]."), t, f, c)?;
+                if let Some(t) = lk.shape_offset {
+                    shape_angle(format!("keys.keys[{ki}].layers[{i}].shape_offset"), t)?;
+                }
             }
         }
         let keys = Keys {
@@ -193,6 +226,10 @@ impl PresetFile {
                             fall_off: l.fall_off.map(rad),
                             cut_off: l.cut_off.map(rad),
                             color: l.color.map(rgba),
+                            slope: l.slope,
+                            shape_offset: l.shape_offset.map(signed_rad),
+                            convex: l.convex.map(rgba),
+                            concave: l.concave.map(rgba),
                         })
                         .collect(),
                 })
@@ -247,6 +284,12 @@ impl PresetFile {
                 cut_off: deg(l.profile.cut_off),
                 color: color(l.color),
                 blend: l.blend,
+                shape: l.shape.map(|s| ShapeDef {
+                    slope: s.slope,
+                    offset: deg(s.offset),
+                    convex: Some(color(s.convex)),
+                    concave: Some(color(s.concave)),
+                }),
             })
             .collect();
         let keys = (!p.keys.is_empty()).then(|| KeysDef {
@@ -267,6 +310,10 @@ impl PresetFile {
                             fall_off: l.fall_off.map(deg),
                             cut_off: l.cut_off.map(deg),
                             color: l.color.map(color),
+                            slope: l.slope,
+                            shape_offset: l.shape_offset.map(deg),
+                            convex: l.convex.map(color),
+                            concave: l.concave.map(color),
                         })
                         .collect(),
                 })

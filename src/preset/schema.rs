@@ -73,6 +73,28 @@ pub struct LayerDef {
     /// Blend (default Alpha, an image editor's "normal" layer).
     #[serde(default = "alpha")]
     pub blend: Blend,
+    /// Shape features (Section 3.3); none by default.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shape: Option<ShapeDef>,
+}
+
+/// A layer's shape features (Eqs. 7–8): colour and shading extent follow the curvature κ.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ShapeDef {
+    /// Slope s of the concave-to-convex transition, units of 1/κ (`[0, 1e6]`, default 1).
+    #[serde(default = "one")]
+    pub slope: f64,
+    /// Shape offset t, degrees (`[−180, 180]`, default 0): how far the lit region moves into
+    /// convexities (and out of concavities).
+    #[serde(default)]
+    pub offset: f64,
+    /// Convex colour (default: the layer's colour).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub convex: Option<Color>,
+    /// Concave colour (default: the layer's colour).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub concave: Option<Color>,
 }
 
 /// Key directions.
@@ -120,6 +142,18 @@ pub struct LayerKeyDef {
     /// Colour.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub color: Option<Color>,
+    /// Shape slope s (units of 1/κ).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub slope: Option<f64>,
+    /// Shape offset t, degrees.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shape_offset: Option<f64>,
+    /// Convex colour.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub convex: Option<Color>,
+    /// Concave colour.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub concave: Option<Color>,
 }
 
 /// An sRGB colour with alpha, channels in [0, 1].
@@ -140,6 +174,9 @@ fn is_default<T: Default + PartialEq>(v: &T) -> bool {
 }
 fn towards_viewer() -> (f64, f64, f64) {
     (0.0, 0.0, 1.0)
+}
+fn one() -> f64 {
+    1.0
 }
 fn right_angle() -> f64 {
     90.0

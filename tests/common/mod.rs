@@ -32,6 +32,20 @@ pub fn compare_sheet(
     tol: f64,
     reference: impl Fn(u32) -> Option<(Badf, EvalContext)>,
 ) -> Comparison {
+    compare_sheet_with_curvature(image, sheet, max_r, delta, tol, &[], reference)
+}
+
+/// As [`compare_sheet`], with the reference evaluated at each pixel's κ from `kappa` (the
+/// curvature pass's output, row-major like the image; empty: κ = 0 everywhere).
+pub fn compare_sheet_with_curvature(
+    image: &Image,
+    sheet: &SwatchSheet,
+    max_r: f64,
+    delta: f64,
+    tol: f64,
+    kappa: &[f32],
+    reference: impl Fn(u32) -> Option<(Badf, EvalContext)>,
+) -> Comparison {
     let (w, h) = sheet.size();
     let data = image.data.as_ref().expect("image data");
     assert_eq!(data.len(), (w * h * 4) as usize, "unexpected image layout");
@@ -48,8 +62,9 @@ pub fn compare_sheet(
             };
             let o = ((py * w + px) * 4) as usize;
             let got = [data[o], data[o + 1], data[o + 2]].map(|b| b as f64 / 255.0);
-            let want = badf.eval(n, DVec3::Z, ctx);
-            let (lo, hi) = range(badf, n, ctx, delta);
+            let k = kappa.get((py * w + px) as usize).map_or(0.0, |&k| k as f64);
+            let want = badf.eval_with_curvature(n, DVec3::Z, k, ctx);
+            let (lo, hi) = range(badf, n, k, ctx, delta);
             cmp.pixels += 1;
             let smooth = (0..3).all(|k| hi[k] - lo[k] < 1.0 / 255.0);
             if smooth {
@@ -76,8 +91,8 @@ pub fn compare_sheet(
     cmp
 }
 
-/// The reference's range over normals within `delta` rad of `n`.
-fn range(badf: &Badf, n: DVec3, ctx: &EvalContext, delta: f64) -> ([f64; 3], [f64; 3]) {
+/// The reference's range over normals within `delta` rad of `n`, at curvature `k`.
+fn range(badf: &Badf, n: DVec3, kappa: f64, ctx: &EvalContext, delta: f64) -> ([f64; 3], [f64; 3]) {
     let mut lo = [f64::MAX; 3];
     let mut hi = [f64::MIN; 3];
     let t1 = n.any_orthonormal_vector();
@@ -89,7 +104,7 @@ fn range(badf: &Badf, n: DVec3, ctx: &EvalContext, delta: f64) -> ([f64; 3], [f6
             let a = core::f64::consts::TAU * (k - 1) as f64 / 8.0;
             n + delta * (a.cos() * t1 + a.sin() * t2)
         };
-        let c = badf.eval(m, DVec3::Z, ctx);
+        let c = badf.eval_with_curvature(m, DVec3::Z, kappa, ctx);
         for j in 0..3 {
             lo[j] = lo[j].min(c[j]);
             hi[j] = hi[j].max(c[j]);
@@ -148,6 +163,7 @@ pub fn front_back(source: KeySource) -> Keys {
                         fall_off: Some(0.9),
                         cut_off: Some(1.4),
                         light: Some(DVec3::new(0.5, 0.5, 0.5)),
+                        ..Default::default()
                     },
                 ],
             },

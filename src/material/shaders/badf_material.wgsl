@@ -11,6 +11,15 @@
 #import bevy_badf::keys::badf_keys
 #import bevy_pbr::mesh_functions::get_local_from_world
 #endif
+#ifdef BADF_DEBUG_CURVATURE
+#import bevy_badf::curvature::colormap::debug_color
+#endif
+
+// BADF_READS_CURVATURE: BADF_SHAPE or BADF_DEBUG_CURVATURE (material::key).
+#ifdef BADF_READS_CURVATURE
+// κ per pixel from this camera's curvature pass (crate::curvature).
+@group(#{MATERIAL_BIND_GROUP}) @binding(3) var curvature_texture: texture_2d<f32>;
+#endif
 
 @fragment
 fn fragment(in: VertexOutput, @builtin(front_facing) is_front: bool) -> @location(0) vec4<f32> {
@@ -59,6 +68,13 @@ fn fragment(in: VertexOutput, @builtin(front_facing) is_front: bool) -> @locatio
         }
     }
 #endif
+#ifdef BADF_READS_CURVATURE
+    g.kappa = textureLoad(curvature_texture, vec2<i32>(floor(in.position.xy)), 0).r;
+#endif
+#ifdef BADF_DEBUG_CURVATURE
+    return vec4<f32>(srgb_to_linear(debug_color(g.kappa)), 1.0);
+#else
     let c = composite(g);
     return vec4<f32>(srgb_to_linear(c.rgb), c.a);
+#endif
 }

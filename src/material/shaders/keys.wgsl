@@ -13,6 +13,8 @@ struct KeyLayer {
     light: vec4<f32>,
     profile: vec4<f32>,
     color: vec4<f32>,
+    concave: vec4<f32>,
+    shape: vec4<f32>,
 }
 
 struct BadfKeys {
@@ -135,16 +137,22 @@ fn keyed_layer(base: BadfLayer, i: u32, w: array<f32, 8>) -> BadfLayer {
     var light = vec3<f32>(0.0);
     var p = vec3<f32>(0.0);
     var color = vec4<f32>(0.0);
+    var concave = vec4<f32>(0.0);
+    var shape = vec2<f32>(0.0);
     let count = min(badf_keys.count, MAX_KEYS);
     for (var k = 0u; k < count; k += 1u) {
         let e = badf_keys.layers[k * #{BADF_MAX_LAYERS}u + i];
         light += w[k] * e.light.xyz;
         p += w[k] * e.profile.xyz;
         color += w[k] * e.color;
+        concave += w[k] * e.concave;
+        shape += w[k] * e.shape.xy;
     }
     var out = base;
     out.light = vec4<f32>(safe_normalize(light, base.light.xyz), 0.0);
     out.color = clamp(color, vec4<f32>(0.0), vec4<f32>(1.0));
+    out.concave = clamp(concave, vec4<f32>(0.0), vec4<f32>(1.0));
+    out.shape = vec4<f32>(max(shape.x, 0.0), clamp(shape.y, -3.141592653589793, 3.141592653589793), 0.0, 0.0);
     let t = clamp(p.x, 0.0, 3.141592653589793);
     let f = clamp(p.y, t, 3.141592653589793);
     let c = clamp(p.z, f, 3.141592653589793);

@@ -1,5 +1,5 @@
-// Mirrors src/model/layer.rs: the parametrization u = angle(d, l) of Eq. 4 and the blends of
-// Eq. 2.
+// Mirrors src/model/layer.rs and src/model/shape.rs: the parametrization u = angle(d, l) of
+// Eq. 4, the shape features of Eqs. 7–8 and the blends of Eq. 2.
 #define_import_path bevy_badf::layer
 
 // One layer; see model::PreparedLayer.
@@ -8,11 +8,35 @@ struct BadfLayer {
     light: vec4<f32>,
     // (offset τ, cut-off width C, 1/sin²(C/2), exponent γ).
     profile: vec4<f32>,
-    // Colour, display-referred sRGB, straight alpha.
+    // Convex colour (the colour without shape features), display-referred sRGB, straight alpha.
     color: vec4<f32>,
     // (shading: 0 diffuse / 1 specular / 2 screen, blend: 0 add / 1 multiply / 2 subtract /
     //  3 alpha, space: 0 world / 1 view, hard step flag).
     mode: vec4<u32>,
+    // Concave colour (the colour without shape features).
+    concave: vec4<f32>,
+    // (shape slope s, shape offset t (rad), 0, 0).
+    shape: vec4<f32>,
+}
+
+// model::MAX_TRANSITION_ARGUMENT: the largest |κ s| evaluated.
+const MAX_TRANSITION_ARGUMENT: f32 = 40.0;
+
+// A layer's colour c(κ) and warp T(κ) at curvature κ (Eqs. 7–8).
+struct ShapeAt {
+    color: vec4<f32>,
+    warp: f32,
+}
+
+// λ = 1/(1 + e^(−2x)) = ½ + ½ tanh(x) for x = κ s clamped: never NaN (κ is finite).
+fn shape_at(layer: BadfLayer, kappa: f32) -> ShapeAt {
+    let s = layer.shape.x;
+    let x = select(clamp(kappa * s, -MAX_TRANSITION_ARGUMENT, MAX_TRANSITION_ARGUMENT), 0.0, s == 0.0);
+    let lambda = 1.0 / (1.0 + exp(-2.0 * x));
+    var out: ShapeAt;
+    out.color = layer.concave + (layer.color - layer.concave) * lambda;
+    out.warp = (2.0 * lambda - 1.0) * layer.shape.y;
+    return out;
 }
 
 // Normal, view and reflected view of a shading point, in world and (if needed) view space.
@@ -23,6 +47,8 @@ struct Geometry {
     view_from_world: mat3x3<f32>,
     // The key direction ω (only with BADF_KEYS).
     omega: vec3<f32>,
+    // The view-centred mean curvature κ from the curvature pass (only with BADF_SHAPE).
+    kappa: f32,
 }
 
 // u ∈ [0, π]: the angle between the layer's d and its light, atan2(|d × l|, d · l).
@@ -53,12 +79,11 @@ fn layer_angle(layer: BadfLayer, g: Geometry) -> f32 {
     return atan2(length(cross(d, l)), dot(d, l));
 }
 
-// C_i = (ρ c) ⊙ C_{i−1}, clamped to [0, 1]; see model::Blend.
-fn blend(below: vec4<f32>, layer: BadfLayer, rho: f32) -> vec4<f32> {
-    let c = layer.color;
+// C_i = (ρ c) ⊙ C_{i−1}, clamped to [0, 1], for blend code `mode`; see model::Blend.
+fn blend(below: vec4<f32>, c: vec4<f32>, mode: u32, rho: f32) -> vec4<f32> {
     let w = rho * c.a;
     var out = below;
-    switch layer.mode.y {
+    switch mode {
 #ifdef BADF_BLEND_ADD
         case 0u: {
             out = vec4<f32>(below.rgb + w * c.rgb, below.a);

@@ -1,0 +1,239 @@
+//! Only when needed: which cameras run the curvature pass, the prepasses it needs, the shared
+//! κ texture, and which materials bind it. All main-world systems in `PostUpdate`.
+
+use std::any::TypeId;
+
+use bevy::asset::{RenderAssetUsages, uuid_handle};
+use bevy::camera::visibility::VisibleEntities;
+use bevy::core_pipeline::prepass::{DepthPrepass, NormalPrepass};
+use bevy::platform::collections::HashSet;
+use bevy::prelude::*;
+use bevy::render::extract_component::ExtractComponent;
+use bevy::render::render_resource::{Extent3d, TextureDimension, TextureFormat, TextureUsages};
+use bevy::render::sync_component::SyncComponent;
+
+use super::pass::{CurvatureBindGroup, CurvaturePipelineId};
+use super::settings::{CurvatureAov, CurvatureSettings};
+use crate::material::BadfMaterial;
+
+/// The κ texture every material with shape features binds (`R32Float`). The pass of each
+/// camera rewrites the camera's viewport of it just before that camera's main pass; it is
+/// created when some camera first needs κ and removed when none does.
+pub const CURVATURE_TEXTURE: Handle<Image> = uuid_handle!("0f5c8e0e-5d7a-4c38-9f57-6c2b1d3e8a41");
+
+/// The κ texture grows in steps of this many pixels (so resizing a window does not recreate
+/// it every frame).
+const SIZE_STEP: u32 = 256;
+
+/// On a camera that sees a BADF material reading κ: the pass runs for it, with these settings
+/// (the camera's [`CurvatureSettings`], or the last valid ones if an edit is invalid).
+/// Inserted and removed by the plugin; read it to see whether the pass runs.
+#[derive(Component, Clone, Copy, Debug, PartialEq)]
+pub struct CurvaturePass {
+    /// The settings in effect.
+    pub settings: CurvatureSettings,
+}
+
+/// The prepass components the plugin added to a camera, so that it removes only those.
+#[derive(Component, Clone, Copy, Debug, Default)]
+pub(crate) struct ManagedPrepass {
+    normal: bool,
+    depth: bool,
+}
+
+/// The render world's copy of a camera's [`CurvaturePass`] and [`CurvatureAov`].
+#[derive(Component, Clone, Debug)]
+pub struct ExtractedCurvature {
+    /// The settings in effect.
+    pub settings: CurvatureSettings,
+    /// Output images (κ, normal), if the camera asked for them.
+    pub aov: Option<(AssetId<Image>, AssetId<Image>)>,
+}
+
+impl SyncComponent for CurvaturePass {
+    type Target = (ExtractedCurvature, CurvaturePipelineId, CurvatureBindGroup);
+}
+
+impl ExtractComponent for CurvaturePass {
+    type QueryData = (&'static CurvaturePass, Option<&'static CurvatureAov>);
+    type QueryFilter = ();
+    type Out = ExtractedCurvature;
+
+    fn extract_component(
+        (pass, aov): bevy::ecs::query::QueryItem<'_, '_, Self::QueryData>,
+    ) -> Option<Self::Out> {
+        Some(ExtractedCurvature {
+            settings: pass.settings,
+            aov: aov.map(|a| (a.curvature.id(), a.normal.id())),
+        })
+    }
+}
+
+/// State of the shared κ texture.
+#[derive(Resource, Default, Debug)]
+pub struct CurvatureTexture {
+    /// Its size (zero while it does not exist).
+    pub size: UVec2,
+    /// Set when it was recreated: the next frame rebinds every material that reads it (one
+    /// frame later, so the new texture is on the GPU before the materials are prepared).
+    rebind: bool,
+}
+
+/// Inserts or removes [`CurvaturePass`] (and the normal and depth prepasses it needs) on
+/// every 3D camera, from what the camera sees; sizes the shared κ texture.
+#[allow(clippy::type_complexity)]
+pub(crate) fn update_curvature_passes(
+    mut commands: Commands,
+    cameras: Query<
+        (
+            Entity,
+            &Camera,
+            &VisibleEntities,
+            Option<Ref<CurvatureSettings>>,
+            Option<&CurvaturePass>,
+            Option<&ManagedPrepass>,
+            Has<NormalPrepass>,
+            Has<DepthPrepass>,
+        ),
+        With<Camera3d>,
+    >,
+    meshes: Query<&MeshMaterial3d<BadfMaterial>>,
+    materials: Res<Assets<BadfMaterial>>,
+    mut images: ResMut<Assets<Image>>,
+    mut texture: ResMut<CurvatureTexture>,
+) {
+    let reading: HashSet<AssetId<BadfMaterial>> = materials
+        .iter()
+        .filter(|(_, m)| m.reads_curvature())
+        .map(|(id, _)| id)
+        .collect();
+    let mut needed_size = UVec2::ZERO;
+    for (camera, cam, visible, settings, pass, managed, has_normal, has_depth) in &cameras {
+        let needed = cam.is_active
+            && !reading.is_empty()
+            && visible
+                .get(TypeId::of::<Mesh3d>())
+                .iter()
+                .any(|e| meshes.get(*e).is_ok_and(|m| reading.contains(&m.0.id())));
+        if !needed {
+            if pass.is_some() {
+                commands.entity(camera).remove::<CurvaturePass>();
+                if let Some(m) = managed {
+                    if m.normal {
+                        commands.entity(camera).remove::<NormalPrepass>();
+                    }
+                    if m.depth {
+                        commands.entity(camera).remove::<DepthPrepass>();
+                    }
+                    commands.entity(camera).remove::<ManagedPrepass>();
+                }
+            }
+            continue;
+        }
+        if let Some(size) = cam.physical_target_size() {
+            needed_size = needed_size.max(size);
+        }
+        let wanted = settings.as_deref().copied().unwrap_or_default();
+        let effective = match wanted.validate() {
+            Ok(()) => wanted,
+            Err(err) => {
+                if settings.as_ref().is_some_and(|s| s.is_changed()) {
+                    error!(
+                        "CurvatureSettings of camera {camera}: {err}; keeping the last valid settings"
+                    );
+                }
+                pass.map_or_else(CurvatureSettings::default, |p| p.settings)
+            }
+        };
+        if pass.is_none_or(|p| p.settings != effective) {
+            commands.entity(camera).insert(CurvaturePass {
+                settings: effective,
+            });
+        }
+        if managed.is_none() && (!has_normal || !has_depth) {
+            let mut e = commands.entity(camera);
+            e.insert(ManagedPrepass {
+                normal: !has_normal,
+                depth: !has_depth,
+            });
+            if !has_normal {
+                e.insert(NormalPrepass);
+            }
+            if !has_depth {
+                e.insert(DepthPrepass);
+            }
+        }
+    }
+    resize_texture(needed_size, &mut images, &mut texture);
+}
+
+/// Creates, grows or removes the shared κ texture for the largest target that needs it.
+fn resize_texture(needed: UVec2, images: &mut Assets<Image>, texture: &mut CurvatureTexture) {
+    if needed == UVec2::ZERO {
+        if texture.size != UVec2::ZERO {
+            images.remove(&CURVATURE_TEXTURE);
+            texture.size = UVec2::ZERO;
+        }
+        return;
+    }
+    if needed.x <= texture.size.x && needed.y <= texture.size.y {
+        return;
+    }
+    let size = needed
+        .max(texture.size)
+        .map(|x| x.div_ceil(SIZE_STEP) * SIZE_STEP);
+    let mut image = Image::new_uninit(
+        Extent3d {
+            width: size.x,
+            height: size.y,
+            depth_or_array_layers: 1,
+        },
+        TextureDimension::D2,
+        TextureFormat::R32Float,
+        RenderAssetUsages::RENDER_WORLD,
+    );
+    image.texture_descriptor.usage =
+        TextureUsages::STORAGE_BINDING | TextureUsages::TEXTURE_BINDING;
+    images
+        .insert(&CURVATURE_TEXTURE, image)
+        .expect("a uuid handle can always be inserted");
+    texture.size = size;
+    texture.rebind = true;
+}
+
+/// Binds the κ texture to the materials that read it (and unbinds it from the others) when
+/// they are added or change, and rebinds all of them the frame after the texture was
+/// recreated.
+pub(crate) fn bind_curvature_texture(
+    mut events: MessageReader<AssetEvent<BadfMaterial>>,
+    mut materials: ResMut<Assets<BadfMaterial>>,
+    mut texture: ResMut<CurvatureTexture>,
+) {
+    let mut ids: HashSet<AssetId<BadfMaterial>> = events
+        .read()
+        .filter_map(|e| match e {
+            AssetEvent::Added { id } | AssetEvent::Modified { id } => Some(*id),
+            _ => None,
+        })
+        .collect();
+    let rebind = std::mem::take(&mut texture.rebind);
+    if rebind {
+        ids.extend(
+            materials
+                .iter()
+                .filter(|(_, m)| m.reads_curvature())
+                .map(|(id, _)| id),
+        );
+    }
+    for id in ids {
+        let Some(m) = materials.get(id) else {
+            continue;
+        };
+        let wanted = m.reads_curvature().then_some(CURVATURE_TEXTURE);
+        if m.curvature != wanted || (rebind && wanted.is_some()) {
+            if let Some(mut m) = materials.get_mut(id) {
+                m.curvature = wanted;
+            }
+        }
+    }
+}

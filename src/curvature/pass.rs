@@ -1,0 +1,274 @@
+//! The render-world half of the curvature pass: a compute pipeline per (MSAA, AOV, radius),
+//! a bind group per camera, and the `Core3d` system that dispatches it between the prepass and
+//! the main pass.
+
+use bevy::asset::{Handle, load_embedded_asset};
+use bevy::core_pipeline::prepass::ViewPrepassTextures;
+use bevy::math::UVec2;
+use bevy::prelude::*;
+use bevy::render::render_asset::RenderAssets;
+use bevy::render::render_resource::binding_types::{
+    texture_2d, texture_2d_multisampled, texture_depth_2d, texture_depth_2d_multisampled,
+    texture_storage_2d, uniform_buffer,
+};
+use bevy::render::render_resource::encase::UniformBuffer;
+use bevy::render::render_resource::*;
+use bevy::render::renderer::{RenderContext, RenderDevice, ViewQuery};
+use bevy::render::texture::GpuImage;
+use bevy::render::view::{ExtractedView, Msaa, ViewUniform, ViewUniformOffset, ViewUniforms};
+use bevy::shader::{Shader, ShaderDefVal};
+
+use super::need::{CURVATURE_TEXTURE, ExtractedCurvature};
+use super::settings::MAX_CURVATURE;
+
+/// The pass's per-camera constants (`CurvatureParams` in `curvature.wgsl`).
+#[derive(Clone, Copy, Debug, ShaderType)]
+struct CurvatureParams {
+    /// Top-left pixel of the viewport in the target.
+    origin: UVec2,
+    /// Viewport size, pixels.
+    size: UVec2,
+    /// κ per unit of ½ div n̄ measured per pixel: settings.scale × viewport height.
+    scale: f32,
+    /// Relative depth jump per pixel that separates two surfaces.
+    depth_threshold: f32,
+    /// [`MAX_CURVATURE`].
+    max_curvature: f32,
+}
+
+/// Pipeline layouts and the shader of the curvature pass.
+#[derive(Resource)]
+pub(crate) struct CurvaturePipeline {
+    /// Indexed by `msaa as usize * 2 + aov as usize`.
+    layouts: [BindGroupLayoutDescriptor; 4],
+    shader: Handle<Shader>,
+}
+
+impl FromWorld for CurvaturePipeline {
+    fn from_world(world: &mut World) -> Self {
+        let layouts = core::array::from_fn(|i| layout(i >= 2, i % 2 == 1));
+        Self {
+            layouts,
+            shader: load_embedded_asset!(world, "shaders/curvature.wgsl"),
+        }
+    }
+}
+
+fn layout(msaa: bool, aov: bool) -> BindGroupLayoutDescriptor {
+    let float = TextureSampleType::Float { filterable: false };
+    let (normal, depth) = if msaa {
+        (
+            texture_2d_multisampled(float),
+            texture_depth_2d_multisampled(),
+        )
+    } else {
+        (texture_2d(float), texture_depth_2d())
+    };
+    let kappa = texture_storage_2d(TextureFormat::R32Float, StorageTextureAccess::WriteOnly);
+    let common = (
+        normal,
+        depth,
+        kappa,
+        uniform_buffer::<CurvatureParams>(false),
+        uniform_buffer::<ViewUniform>(true),
+    );
+    let entries = if aov {
+        BindGroupLayoutEntries::sequential(
+            ShaderStages::COMPUTE,
+            (
+                common.0,
+                common.1,
+                common.2,
+                common.3,
+                common.4,
+                kappa,
+                texture_storage_2d(TextureFormat::Rgba32Float, StorageTextureAccess::WriteOnly),
+            ),
+        )
+        .to_vec()
+    } else {
+        BindGroupLayoutEntries::sequential(ShaderStages::COMPUTE, common).to_vec()
+    };
+    BindGroupLayoutDescriptor::new(
+        if aov {
+            "badf_curvature_aov_layout"
+        } else {
+            "badf_curvature_layout"
+        },
+        &entries,
+    )
+}
+
+/// What a curvature pipeline is specialized on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub(crate) struct CurvaturePipelineKey {
+    msaa: bool,
+    aov: bool,
+    radius: u32,
+}
+
+impl SpecializedComputePipeline for CurvaturePipeline {
+    type Key = CurvaturePipelineKey;
+
+    fn specialize(&self, key: Self::Key) -> ComputePipelineDescriptor {
+        let mut shader_defs = vec![ShaderDefVal::Int("RADIUS".into(), key.radius as i32)];
+        if key.msaa {
+            shader_defs.push("MULTISAMPLED".into());
+        }
+        if key.aov {
+            shader_defs.push("AOV".into());
+        }
+        ComputePipelineDescriptor {
+            label: Some("badf_curvature_pipeline".into()),
+            layout: vec![self.layouts[key.msaa as usize * 2 + key.aov as usize].clone()],
+            shader: self.shader.clone(),
+            shader_defs,
+            entry_point: Some("curvature".into()),
+            ..default()
+        }
+    }
+}
+
+/// The pipeline of a camera's curvature pass.
+#[derive(Component)]
+pub struct CurvaturePipelineId(CachedComputePipelineId, CurvaturePipelineKey);
+
+/// The bind group of a camera's curvature pass, and the viewport it covers.
+#[derive(Component)]
+pub struct CurvatureBindGroup {
+    bind_group: BindGroup,
+    size: UVec2,
+}
+
+pub(crate) fn prepare_curvature_pipelines(
+    mut commands: Commands,
+    cache: Res<PipelineCache>,
+    mut pipelines: ResMut<SpecializedComputePipelines<CurvaturePipeline>>,
+    pipeline: Res<CurvaturePipeline>,
+    views: Query<(Entity, &ExtractedCurvature, &Msaa)>,
+) {
+    for (entity, curvature, msaa) in &views {
+        let key = CurvaturePipelineKey {
+            msaa: msaa.samples() > 1,
+            aov: curvature.aov.is_some(),
+            radius: curvature.settings.radius,
+        };
+        let id = pipelines.specialize(&cache, &pipeline, key);
+        commands.entity(entity).insert(CurvaturePipelineId(id, key));
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn prepare_curvature_bind_groups(
+    mut commands: Commands,
+    device: Res<RenderDevice>,
+    cache: Res<PipelineCache>,
+    pipeline: Res<CurvaturePipeline>,
+    view_uniforms: Res<ViewUniforms>,
+    images: Res<RenderAssets<GpuImage>>,
+    views: Query<(
+        Entity,
+        &ExtractedView,
+        &ExtractedCurvature,
+        &CurvaturePipelineId,
+        &ViewPrepassTextures,
+    )>,
+) {
+    let Some(view_binding) = view_uniforms.uniforms.binding() else {
+        return;
+    };
+    let Some(kappa) = images.get(&CURVATURE_TEXTURE) else {
+        return;
+    };
+    for (entity, view, curvature, id, prepass) in &views {
+        let (Some(normal), Some(depth)) = (prepass.normal_view(), prepass.depth_view()) else {
+            commands.entity(entity).remove::<CurvatureBindGroup>();
+            continue;
+        };
+        let vp = view.viewport;
+        let params = CurvatureParams {
+            origin: vp.xy(),
+            size: vp.zw().min(kappa.size_2d().saturating_sub(vp.xy())),
+            scale: curvature.settings.scale * vp.w as f32,
+            depth_threshold: curvature.settings.depth_threshold,
+            max_curvature: MAX_CURVATURE,
+        };
+        let mut bytes = UniformBuffer::new(Vec::<u8>::new());
+        bytes
+            .write(&params)
+            .expect("CurvatureParams fits its buffer");
+        let buffer = device.create_buffer_with_data(&BufferInitDescriptor {
+            label: Some("badf_curvature_params"),
+            contents: bytes.as_ref(),
+            usage: BufferUsages::UNIFORM,
+        });
+        let key = id.1;
+        let layout = cache
+            .get_bind_group_layout(&pipeline.layouts[key.msaa as usize * 2 + key.aov as usize]);
+        let base = (
+            normal,
+            depth,
+            &kappa.texture_view,
+            buffer.as_entire_binding(),
+            view_binding.clone(),
+        );
+        let bind_group = match curvature.aov {
+            Some((k, n)) => {
+                let (Some(k), Some(n)) = (images.get(k), images.get(n)) else {
+                    commands.entity(entity).remove::<CurvatureBindGroup>();
+                    continue;
+                };
+                device.create_bind_group(
+                    "badf_curvature_aov_bind_group",
+                    &layout,
+                    &BindGroupEntries::sequential((
+                        base.0,
+                        base.1,
+                        base.2,
+                        base.3,
+                        base.4,
+                        &k.texture_view,
+                        &n.texture_view,
+                    )),
+                )
+            }
+            None => device.create_bind_group(
+                "badf_curvature_bind_group",
+                &layout,
+                &BindGroupEntries::sequential(base),
+            ),
+        };
+        commands.entity(entity).insert(CurvatureBindGroup {
+            bind_group,
+            size: params.size,
+        });
+    }
+}
+
+/// The pass: one thread per viewport pixel, between the prepass and the main pass.
+pub(crate) fn curvature_pass(
+    view: ViewQuery<(
+        &CurvaturePipelineId,
+        &CurvatureBindGroup,
+        &ViewUniformOffset,
+    )>,
+    cache: Res<PipelineCache>,
+    mut ctx: RenderContext,
+) {
+    let (id, bind_group, offset) = view.into_inner();
+    let Some(pipeline) = cache.get_compute_pipeline(id.0) else {
+        return;
+    };
+    let encoder = ctx.command_encoder();
+    let mut pass = encoder.begin_compute_pass(&ComputePassDescriptor {
+        label: Some("badf_curvature"),
+        timestamp_writes: None,
+    });
+    pass.set_pipeline(pipeline);
+    pass.set_bind_group(0, &bind_group.bind_group, &[offset.offset]);
+    pass.dispatch_workgroups(
+        bind_group.size.x.div_ceil(8),
+        bind_group.size.y.div_ceil(8),
+        1,
+    );
+}
