@@ -9,7 +9,8 @@
 //! the raw weights over a 96 × 48 longitude/latitude grid, against the finest level computed.
 //! Times: assembling + factoring M, and the K solves, in milliseconds, best of 3.
 
-use std::fmt::Write as _;
+#[path = "support/plot.rs"]
+mod plot;
 
 use bevy::math::DVec3;
 use bevy_badf::keys::{KeyWeights, MAX_LEVEL};
@@ -123,79 +124,23 @@ fn main() -> Result<(), String> {
 
 /// A log–log plot of max error against factor + solve time, one labelled point per level.
 fn plot(rows: &[Row]) -> String {
-    let (w, h, m) = (560.0, 360.0, 60.0);
-    let xs: Vec<f64> = rows
-        .iter()
-        .map(|r| (r.factor_ms + r.solve_ms).max(1e-3).log10())
-        .collect();
-    let ys: Vec<f64> = rows.iter().map(|r| r.max_err.max(1e-12).log10()).collect();
-    let (x0, x1) = (
-        xs.iter().cloned().fold(f64::MAX, f64::min).floor(),
-        xs.iter().cloned().fold(f64::MIN, f64::max).ceil(),
-    );
-    let (y0, y1) = (
-        ys.iter().cloned().fold(f64::MAX, f64::min).floor(),
-        ys.iter().cloned().fold(f64::MIN, f64::max).ceil(),
-    );
-    let px = |x: f64| m + (x - x0) / (x1 - x0).max(1e-9) * (w - 2.0 * m);
-    let py = |y: f64| h - m - (y - y0) / (y1 - y0).max(1e-9) * (h - 2.0 * m);
-    let mut s = String::new();
-    writeln!(s, r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" font-family="sans-serif" font-size="12">"#).unwrap();
-    writeln!(s, r#"<rect width="100%" height="100%" fill="white"/>"#).unwrap();
-    writeln!(
-        s,
-        r#"<line x1="{m}" y1="{}" x2="{}" y2="{}" stroke="black"/>"#,
-        h - m,
-        w - m,
-        h - m
+    plot::log_log(
+        &[plot::Series {
+            name: "8 keys".into(),
+            color: "steelblue",
+            points: rows
+                .iter()
+                .map(|r| {
+                    (
+                        r.factor_ms + r.solve_ms,
+                        r.max_err,
+                        format!("level {}", r.level),
+                    )
+                })
+                .collect(),
+        }],
+        "factor + solve time (8 keys)",
+        "ms",
+        "max weight error vs finest level",
     )
-    .unwrap();
-    writeln!(
-        s,
-        r#"<line x1="{m}" y1="{m}" x2="{m}" y2="{}" stroke="black"/>"#,
-        h - m
-    )
-    .unwrap();
-    for e in x0 as i32..=x1 as i32 {
-        let x = px(e as f64);
-        writeln!(
-            s,
-            r#"<text x="{x}" y="{}" text-anchor="middle">1e{e} ms</text>"#,
-            h - m + 18.0
-        )
-        .unwrap();
-    }
-    for e in y0 as i32..=y1 as i32 {
-        let y = py(e as f64);
-        writeln!(
-            s,
-            r#"<text x="{}" y="{y}" text-anchor="end">1e{e}</text>"#,
-            m - 6.0
-        )
-        .unwrap();
-    }
-    writeln!(
-        s,
-        r#"<text x="{}" y="{}" text-anchor="middle">factor + solve time (8 keys)</text>"#,
-        w / 2.0,
-        h - 12.0
-    )
-    .unwrap();
-    writeln!(s, r#"<text x="14" y="{}" transform="rotate(-90 14 {})" text-anchor="middle">max weight error vs finest level</text>"#, h / 2.0, h / 2.0).unwrap();
-    let pts: Vec<String> = xs
-        .iter()
-        .zip(&ys)
-        .map(|(x, y)| format!("{:.1},{:.1}", px(*x), py(*y)))
-        .collect();
-    writeln!(
-        s,
-        r#"<polyline points="{}" fill="none" stroke="steelblue" stroke-width="2"/>"#,
-        pts.join(" ")
-    )
-    .unwrap();
-    for (r, (x, y)) in rows.iter().zip(xs.iter().zip(&ys)) {
-        writeln!(s, r#"<circle cx="{:.1}" cy="{:.1}" r="4" fill="steelblue"/><text x="{:.1}" y="{:.1}">level {}</text>"#, px(*x), py(*y), px(*x) + 6.0, py(*y) - 6.0, r.level).unwrap();
-    }
-    s.push_str("</svg>\n");
-    s
 }

@@ -2,8 +2,15 @@
 //!
 //! ```text
 //! cargo run --release --example render -- --preset FILE --out FILE.png [--size N]
-//!     [--mesh sphere|torus|blob|PATH.gltf] [--swatch]
+//!     [--mesh sphere|torus|blob|bowl|PATH.gltf] [--swatch]
+//!     [--aov curvature|normal] [--debug-view curvature] [--kappa-scale S] [--radius R]
 //! ```
+//!
+//! `--aov curvature --out FILE.exr` writes the curvature pass's κ (one 32-bit float channel
+//! `Y`, units of 1/viewport height, convex positive) instead of the colour; `--aov normal` the
+//! view-space normals it used (32-bit float `R`, `G`, `B`; 0 on the background).
+//! `--debug-view curvature` draws κ as a diverging colour map (white flat, red convex, blue
+//! concave). `--kappa-scale` and `--radius` set the camera's `CurvatureSettings`.
 //!
 //! `--preset` reads a `*.badf.ron` preset (`assets/presets/`; angles in degrees) and draws it
 //! with its illumination frame and keys. `--swatch` is the material-preview view: an orthographic camera looking down −Z at
@@ -19,8 +26,9 @@ use bevy::camera::primitives::MeshAabb;
 use bevy::core_pipeline::tonemapping::{DebandDither, Tonemapping};
 use bevy::mesh::VertexAttributeValues;
 use bevy::prelude::*;
+use bevy_badf::curvature::{CurvatureAov, CurvatureSettings};
 use bevy_badf::headless::{Headless, SwatchSheet, target_image};
-use bevy_badf::material::BadfMaterial;
+use bevy_badf::material::{BadfDebugView, BadfMaterial};
 use bevy_badf::preset::{Preset, parse_preset};
 
 struct Args {
@@ -29,10 +37,20 @@ struct Args {
     size: u32,
     mesh: String,
     swatch: bool,
+    aov: Option<Aov>,
+    debug_view: BadfDebugView,
+    settings: CurvatureSettings,
+}
+
+#[derive(Clone, Copy, PartialEq)]
+enum Aov {
+    Curvature,
+    Normal,
 }
 
 const USAGE: &str = "usage: render --preset FILE --out FILE.png [--size N] \
-                     [--mesh sphere|torus|blob|PATH.gltf] [--swatch]";
+                     [--mesh sphere|torus|blob|bowl|PATH.gltf] [--swatch] \
+                     [--aov curvature|normal] [--debug-view curvature] [--kappa-scale S] [--radius R]";
 
 fn parse_args() -> Result<Args, String> {
     let mut preset = None;
@@ -40,6 +58,9 @@ fn parse_args() -> Result<Args, String> {
     let mut size = 512;
     let mut mesh = "sphere".to_string();
     let mut swatch = false;
+    let mut aov = None;
+    let mut debug_view = BadfDebugView::Off;
+    let mut settings = CurvatureSettings::default();
     let mut it = std::env::args().skip(1);
     while let Some(arg) = it.next() {
         let mut value = |name: &str| it.next().ok_or(format!("{name} needs a value\n{USAGE}"));
@@ -56,16 +77,54 @@ fn parse_args() -> Result<Args, String> {
             }
             "--mesh" => mesh = value("--mesh")?,
             "--swatch" => swatch = true,
+            "--aov" => {
+                aov = Some(match value("--aov")?.as_str() {
+                    "curvature" => Aov::Curvature,
+                    "normal" => Aov::Normal,
+                    v => return Err(format!("--aov: `{v}` is not curvature or normal")),
+                })
+            }
+            "--debug-view" => {
+                debug_view = match value("--debug-view")?.as_str() {
+                    "curvature" => BadfDebugView::Curvature,
+                    v => return Err(format!("--debug-view: `{v}` is not curvature")),
+                }
+            }
+            "--kappa-scale" => {
+                let v = value("--kappa-scale")?;
+                settings.scale = v
+                    .parse()
+                    .map_err(|_| format!("--kappa-scale: `{v}` is not a number"))?;
+            }
+            "--radius" => {
+                let v = value("--radius")?;
+                settings.radius = v
+                    .parse()
+                    .map_err(|_| format!("--radius: `{v}` is not a whole number"))?;
+            }
             "-h" | "--help" => return Err(USAGE.into()),
             other => return Err(format!("unknown argument `{other}`\n{USAGE}")),
         }
     }
+    settings
+        .validate()
+        .map_err(|e| format!("curvature settings: {e}"))?;
+    let out: PathBuf = out.ok_or(format!("--out is required\n{USAGE}"))?;
+    if aov.is_some() != (out.extension().is_some_and(|e| e == "exr")) {
+        return Err(format!(
+            "--out {}: an AOV is written as .exr, a colour image as .png",
+            out.display()
+        ));
+    }
     Ok(Args {
         preset: preset.ok_or(format!("--preset is required\n{USAGE}"))?,
-        out: out.ok_or(format!("--out is required\n{USAGE}"))?,
+        out,
         size,
         mesh,
         swatch,
+        aov,
+        debug_view,
+        settings,
     })
 }
 
@@ -90,9 +149,10 @@ fn run() -> Result<(), String> {
     let preset = read_preset(&args.preset)?;
     let material = BadfMaterial::new(preset.badf)
         .and_then(|m| m.with_frame(preset.frame).with_keys(preset.keys))
-        .map_err(|e| e.to_string())?;
+        .map_err(|e| e.to_string())?
+        .with_debug_view(args.debug_view);
     // A glTF mesh loads through the asset server, rooted at the file's folder.
-    let gltf = !args.swatch && !matches!(args.mesh.as_str(), "sphere" | "torus" | "blob");
+    let gltf = !args.swatch && !matches!(args.mesh.as_str(), "sphere" | "torus" | "blob" | "bowl");
     let mut app = if gltf {
         let dir = std::fs::canonicalize(&args.mesh)
             .map_err(|e| format!("--mesh: {}: {e}", args.mesh))?
@@ -103,13 +163,24 @@ fn run() -> Result<(), String> {
     } else {
         Headless::new()
     };
-    let target = if args.swatch {
-        SwatchSheet::single(args.size)
-            .spawn(app.world_mut(), vec![material])
-            .target
+    let (target, camera) = if args.swatch {
+        let scene = SwatchSheet::single(args.size).spawn(app.world_mut(), vec![material]);
+        (scene.target, scene.camera)
     } else {
         spawn_mesh_view(&mut app, &args, material)?
     };
+    let world = app.world_mut();
+    world.entity_mut(camera).insert(args.settings);
+    if let Some(aov) = args.aov {
+        let images = CurvatureAov::new(
+            &mut world.resource_mut::<Assets<Image>>(),
+            args.size,
+            args.size,
+        );
+        world.entity_mut(camera).insert(images.clone());
+        app.settle(4).map_err(|e| e.to_string())?;
+        return write_aov(&mut app, &images, aov, &args);
+    }
     let image = app.capture(&target).map_err(|e| e.to_string())?;
     let image = image
         .try_into_dynamic()
@@ -122,12 +193,52 @@ fn run() -> Result<(), String> {
     Ok(())
 }
 
-/// The mesh seen in perspective from +Z, framed by its bounding sphere.
+/// Writes the curvature pass's κ or normals as a 32-bit float OpenEXR file.
+fn write_aov(
+    app: &mut Headless,
+    images: &CurvatureAov,
+    aov: Aov,
+    args: &Args,
+) -> Result<(), String> {
+    use exr::prelude::*;
+    let n = args.size as usize;
+    let path = &args.out;
+    let result = match aov {
+        Aov::Curvature => {
+            let kappa = app.read_f32(&images.curvature).map_err(|e| e.to_string())?;
+            let (lo, hi) = kappa
+                .iter()
+                .fold((f32::MAX, f32::MIN), |(a, b), &k| (a.min(k), b.max(k)));
+            println!("κ ∈ [{lo}, {hi}] (1/viewport height)");
+            let channel = AnyChannel::new("Y", FlatSamples::F32(kappa));
+            let layer = Layer::new(
+                (n, n),
+                LayerAttributes::named("curvature"),
+                Encoding::FAST_LOSSLESS,
+                AnyChannels::sort(vec![channel].into()),
+            );
+            Image::from_layer(layer).write().to_file(path)
+        }
+        Aov::Normal => {
+            let normal = app.read_f32(&images.normal).map_err(|e| e.to_string())?;
+            write_rgb_file(path, n, n, |x, y| {
+                let i = 4 * (y * n + x);
+                (normal[i], normal[i + 1], normal[i + 2])
+            })
+        }
+    };
+    result.map_err(|e| format!("{}: {e}", path.display()))?;
+    println!("wrote {} ({n}×{n}, 32-bit float)", path.display());
+    Ok(())
+}
+
+/// The mesh seen in perspective from +Z, framed by its bounding sphere; returns the target
+/// and the camera.
 fn spawn_mesh_view(
     app: &mut Headless,
     args: &Args,
     material: BadfMaterial,
-) -> Result<Handle<Image>, String> {
+) -> Result<(Handle<Image>, Entity), String> {
     let mesh = load_mesh(app, &args.mesh)?;
     let world = app.world_mut();
     let (center, radius) = bounding_sphere(world.resource::<Assets<Mesh>>().get(&mesh));
@@ -146,20 +257,22 @@ fn spawn_mesh_view(
     ));
     let fov = 30f32.to_radians();
     let distance = radius / (fov * 0.5).sin() * 1.05;
-    world.spawn((
-        Camera3d::default(),
-        Camera {
-            clear_color: ClearColorConfig::Custom(Color::srgb(0.08, 0.08, 0.1)),
-            ..default()
-        },
-        RenderTarget::Image(target.clone().into()),
-        Projection::from(PerspectiveProjection { fov, ..default() }),
-        Transform::from_translation(center + Vec3::Z * distance).looking_at(center, Vec3::Y),
-        Tonemapping::None,
-        DebandDither::Disabled,
-        Msaa::Sample4,
-    ));
-    Ok(target)
+    let camera = world
+        .spawn((
+            Camera3d::default(),
+            Camera {
+                clear_color: ClearColorConfig::Custom(Color::srgb(0.08, 0.08, 0.1)),
+                ..default()
+            },
+            RenderTarget::Image(target.clone().into()),
+            Projection::from(PerspectiveProjection { fov, ..default() }),
+            Transform::from_translation(center + Vec3::Z * distance).looking_at(center, Vec3::Y),
+            Tonemapping::None,
+            DebandDither::Disabled,
+            Msaa::Sample4,
+        ))
+        .id();
+    Ok((target, camera))
 }
 
 /// Centre (of the bounding box) and radius (farthest vertex) of a mesh.
@@ -185,6 +298,7 @@ fn load_mesh(app: &mut Headless, name: &str) -> Result<Handle<Mesh>, String> {
         "sphere" => bevy_badf::meshes::sphere(256, 128),
         "torus" => bevy_badf::meshes::torus(),
         "blob" => bevy_badf::meshes::blob(256, 128),
+        "bowl" => bevy_badf::meshes::bowl(256, 128),
         path => return load_gltf(app, path),
     };
     Ok(app.world_mut().resource_mut::<Assets<Mesh>>().add(mesh))
@@ -196,7 +310,7 @@ fn load_gltf(app: &mut Headless, path: &str) -> Result<Handle<Mesh>, String> {
     use bevy::gltf::GltfAssetLabel;
     if !(path.ends_with(".gltf") || path.ends_with(".glb")) {
         return Err(format!(
-            "--mesh: `{path}` is not sphere, torus, blob or a .gltf/.glb file"
+            "--mesh: `{path}` is not sphere, torus, blob, bowl or a .gltf/.glb file"
         ));
     }
     // The app's asset root is the file's folder (see `run`).

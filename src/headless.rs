@@ -148,6 +148,17 @@ impl Headless {
         }
     }
 
+    /// Blocks until the GPU has finished every submitted frame (for timing frames).
+    pub fn finish_gpu(&mut self) {
+        let device = self
+            .app
+            .sub_app(RenderApp)
+            .world()
+            .resource::<bevy::render::renderer::RenderDevice>();
+        // An error here means a lost device, which the next frame reports itself.
+        let _ = device.poll(bevy::render::render_resource::PollType::wait_indefinitely());
+    }
+
     /// Reads back the GPU copy of `image` (which needs `COPY_SRC`, as
     /// [`aov_image`](crate::curvature::aov_image)s have) as it is after the next frame: one
     /// `f32` per channel, rows top to bottom, no padding. For `R32Float` and `Rgba32Float`

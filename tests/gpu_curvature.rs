@@ -71,7 +71,6 @@ fn ortho_camera(target: Handle<Image>, size: f32) -> impl Bundle {
 
 struct Scene {
     h: Headless,
-    target: Handle<Image>,
     aov: CurvatureAov,
     camera: Entity,
 }
@@ -94,12 +93,7 @@ fn scene<B: Bundle>(
         world.spawn((Mesh3d(mesh), MeshMaterial3d(material.clone()), transform));
     }
     let camera = world.spawn((camera(target.clone()), aov.clone())).id();
-    Scene {
-        h,
-        target,
-        aov,
-        camera,
-    }
+    Scene { h, aov, camera }
 }
 
 fn shaped_material() -> BadfMaterial {
@@ -298,6 +292,10 @@ fn only_cameras_that_see_shape_features_run_the_pass() {
     let mut s = scene(vec![(sphere_mesh(), Transform::default())], plain, |t| {
         ortho_camera(t, 2.0)
     });
+    // Asking for the pass's output would run it regardless: not here.
+    s.h.world_mut()
+        .entity_mut(s.camera)
+        .remove::<CurvatureAov>();
     s.h.settle(4).unwrap();
     let has = |s: &mut Scene| {
         let w = s.h.world_mut();
@@ -328,8 +326,13 @@ fn only_cameras_that_see_shape_features_run_the_pass() {
         .badf = shaped();
     s.h.settle(4).unwrap();
     assert_eq!(has(&mut s), (true, true, true));
+    s.h.world_mut().entity_mut(s.camera).insert(s.aov.clone());
+    s.h.settle(4).unwrap();
     let k = s.h.read_f32(&s.aov.curvature.clone()).unwrap();
     assert_close("after enabling", &k, 2.0, 0.5, 0.05);
+    s.h.world_mut()
+        .entity_mut(s.camera)
+        .remove::<CurvatureAov>();
     // And back.
     s.h.world_mut()
         .resource_mut::<Assets<BadfMaterial>>()
@@ -375,4 +378,15 @@ fn msaa_and_hdr_cameras_measure_the_same_kappa() {
         let k = kappa(&mut s);
         assert_close(name, &k, 2.0, 0.9, 0.05);
     }
+}
+
+#[test]
+fn asking_for_the_output_runs_the_pass() {
+    let plain = BadfMaterial::new(common::base()).unwrap();
+    let mut s = scene(vec![(sphere_mesh(), Transform::default())], plain, |t| {
+        ortho_camera(t, 2.0)
+    });
+    let k = kappa(&mut s);
+    assert!(s.h.world_mut().entity(s.camera).contains::<CurvaturePass>());
+    assert_close("plain material, κ requested", &k, 2.0, 0.9, 0.05);
 }

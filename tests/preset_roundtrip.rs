@@ -31,18 +31,45 @@ fn angles() -> impl Strategy<Value = (f64, f64, f64)> {
     })
 }
 
-fn layer() -> impl Strategy<Value = LayerDef> {
-    (0..3usize, direction(), angles(), color(), 0..4usize).prop_map(
-        |(s, light, (offset, fall_off, cut_off), color, b)| LayerDef {
-            shading: ShadingType::ALL[s],
-            light,
+/// Shape features: slopes and offsets at their ends on purpose, colours given or defaulted.
+fn shape() -> impl Strategy<Value = Option<ShapeDef>> {
+    proptest::option::of((
+        prop_oneof![Just(0.0), Just(1e6), 0.0..=50.0f64],
+        prop_oneof![Just(-180.0), Just(180.0), -180.0..=180.0f64],
+        proptest::option::of(color()),
+        proptest::option::of(color()),
+    ))
+    .prop_map(|s| {
+        s.map(|(slope, offset, convex, concave)| ShapeDef {
+            slope,
             offset,
-            fall_off,
-            cut_off,
-            color,
-            blend: Blend::ALL[b],
-        },
+            convex,
+            concave,
+        })
+    })
+}
+
+fn layer() -> impl Strategy<Value = LayerDef> {
+    (
+        0..3usize,
+        direction(),
+        angles(),
+        color(),
+        0..4usize,
+        shape(),
     )
+        .prop_map(
+            |(s, light, (offset, fall_off, cut_off), color, b, shape)| LayerDef {
+                shading: ShadingType::ALL[s],
+                light,
+                offset,
+                fall_off,
+                cut_off,
+                color,
+                blend: Blend::ALL[b],
+                shape,
+            },
+        )
 }
 
 fn keys(layers: usize) -> impl Strategy<Value = Option<KeysDef>> {
@@ -58,10 +85,16 @@ fn keys(layers: usize) -> impl Strategy<Value = Option<KeysDef>> {
     let key_layer = (
         proptest::option::of(0.0..=1.0f64),
         proptest::option::of(color()),
+        proptest::option::of(0.0..=10.0f64),
+        proptest::option::of(-180.0..=180.0f64),
+        proptest::option::of(color()),
     )
-        .prop_map(|(c, color)| LayerKeyDef {
+        .prop_map(|(c, color, slope, shape_offset, concave)| LayerKeyDef {
             cut_off: c.map(|_| 180.0),
             color,
+            slope,
+            shape_offset,
+            concave,
             ..Default::default()
         });
     proptest::option::of((

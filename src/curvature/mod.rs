@@ -31,7 +31,8 @@
 //!
 //! # When it runs
 //! Only for a 3D camera that sees (after culling and render layers) a [`BadfMaterial`] with
-//! shape features or the curvature debug view. For such a camera the plugin adds
+//! shape features or the curvature debug view, or that asks for the pass's output with a
+//! [`CurvatureAov`]. For such a camera the plugin adds
 //! [`NormalPrepass`](bevy::core_pipeline::prepass::NormalPrepass) and
 //! [`DepthPrepass`](bevy::core_pipeline::prepass::DepthPrepass) if it lacks them (and removes
 //! them again when no longer needed) and marks it with [`CurvaturePass`]; other cameras run

@@ -80,7 +80,8 @@ pub struct CurvatureTexture {
 }
 
 /// Inserts or removes [`CurvaturePass`] (and the normal and depth prepasses it needs) on
-/// every 3D camera, from what the camera sees; sizes the shared κ texture.
+/// every 3D camera, from what the camera sees (or whether it asks for a [`CurvatureAov`]);
+/// sizes the shared κ texture.
 #[allow(clippy::type_complexity)]
 pub(crate) fn update_curvature_passes(
     mut commands: Commands,
@@ -94,6 +95,7 @@ pub(crate) fn update_curvature_passes(
             Option<&ManagedPrepass>,
             Has<NormalPrepass>,
             Has<DepthPrepass>,
+            Has<CurvatureAov>,
         ),
         With<Camera3d>,
     >,
@@ -108,13 +110,13 @@ pub(crate) fn update_curvature_passes(
         .map(|(id, _)| id)
         .collect();
     let mut needed_size = UVec2::ZERO;
-    for (camera, cam, visible, settings, pass, managed, has_normal, has_depth) in &cameras {
-        let needed = cam.is_active
-            && !reading.is_empty()
+    for (camera, cam, visible, settings, pass, managed, has_normal, has_depth, aov) in &cameras {
+        let sees_shape = !reading.is_empty()
             && visible
                 .get(TypeId::of::<Mesh3d>())
                 .iter()
                 .any(|e| meshes.get(*e).is_ok_and(|m| reading.contains(&m.0.id())));
+        let needed = cam.is_active && (sees_shape || aov);
         if !needed {
             if pass.is_some() {
                 commands.entity(camera).remove::<CurvaturePass>();

@@ -88,8 +88,8 @@ impl CurvatureSettings {
     }
 }
 
-/// Put on a camera to also get the curvature pass's output as images ("arbitrary output
-/// variables"): κ as one `R32Float` channel and the view-space normal the pass used as
+/// Put on a camera to get the curvature pass's output as images ("arbitrary output
+/// variables"); the pass then runs for that camera whatever it sees: κ as one `R32Float` channel and the view-space normal the pass used as
 /// `Rgba32Float` (xyz, w = 1 where there is geometry, 0 on the background). Pixels outside
 /// the camera's viewport, and every pixel of a frame where the pass does not run, are left
 /// as they were.
