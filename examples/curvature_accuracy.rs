@@ -4,7 +4,7 @@
 //! SVG plot.
 //!
 //! ```text
-//! cargo run --release --example curvature_accuracy -- [--size 480] [--frames 20]
+//! cargo run --release --example curvature_accuracy -- [--size 480] [--frames 30]
 //!     [--svg docs/images/curvature-accuracy.svg]
 //! ```
 //!
@@ -12,10 +12,11 @@
 //! height): a sphere of r = ½ (κ = 2) and of r = ¼ (κ = 4), a concave bowl of r = ½ (κ = −2),
 //! a cylinder of r = ½ (κ = 1) and a plane (κ = 0). Errors are relative (absolute for the
 //! plane), over the disc of 90 % of the shape's radius (the cylinder: |x|, |y| ≤ 0.8).
-//! Times: wall time per frame (update + waiting for the GPU), mean of `--frames` frames after
+//! Times: wall time per frame (update + waiting for the GPU), median of `--frames` frames after
 //! the pipelines are ready, for the r = ½ sphere at `--size`², against the same frame drawn by
-//! a material without shape features in the same run. On a software renderer (lavapipe) only
-//! the ratio means anything.
+//! a material without shape features (no prepass, no pass) and by that material with the depth
+//! and normal prepasses forced on (so "pass alone" is the curvature pass's own cost), all in
+//! the same run. On a software renderer (lavapipe) only the ratios mean anything.
 
 #[path = "support/plot.rs"]
 mod plot;
@@ -23,6 +24,7 @@ mod plot;
 use std::time::Instant;
 
 use bevy::camera::{RenderTarget, ScalingMode};
+use bevy::core_pipeline::prepass::{DepthPrepass, NormalPrepass};
 use bevy::core_pipeline::tonemapping::{DebandDither, Tonemapping};
 use bevy::prelude::*;
 use bevy_badf::curvature::{CurvatureAov, CurvatureSettings, MAX_RADIUS};
@@ -198,24 +200,28 @@ fn measure(size: u32, shape: &Shape_, radius: u32) -> Result<(f64, f64), String>
     Ok((max, (sum2 / n.max(1) as f64).sqrt()))
 }
 
-/// Mean wall time of a frame, ms (update + wait for the GPU).
+/// Median wall time of a frame, ms (update + wait for the GPU).
 fn frame_ms(h: &mut Headless, frames: u32) -> Result<f64, String> {
     h.settle(4).map_err(|e| e.to_string())?;
     for _ in 0..3 {
         h.update();
         h.finish_gpu();
     }
-    let start = Instant::now();
-    for _ in 0..frames {
-        h.update();
-        h.finish_gpu();
-    }
-    Ok(start.elapsed().as_secs_f64() * 1e3 / frames as f64)
+    let mut times: Vec<f64> = (0..frames)
+        .map(|_| {
+            let start = Instant::now();
+            h.update();
+            h.finish_gpu();
+            start.elapsed().as_secs_f64() * 1e3
+        })
+        .collect();
+    times.sort_by(f64::total_cmp);
+    Ok(times[times.len() / 2])
 }
 
 fn main() -> Result<(), String> {
     let mut size = 480;
-    let mut frames = 20;
+    let mut frames = 30;
     let mut svg = Some("docs/images/curvature-accuracy.svg".to_string());
     let mut it = std::env::args().skip(1);
     while let Some(a) = it.next() {
@@ -237,8 +243,18 @@ fn main() -> Result<(), String> {
     let (mut base, _) = app(size, meshes::sphere(512, 256), 1.0, plain());
     let base_ms = frame_ms(&mut base, frames)?;
     drop(base);
-    println!("frame without shape features (no prepass, no pass): {base_ms:.2} ms at {size}²\n");
-    print!("| radius | window | frame ms | × baseline |");
+    let (mut pre, camera) = app(size, meshes::sphere(512, 256), 1.0, plain());
+    pre.world_mut()
+        .entity_mut(camera)
+        .insert((NormalPrepass, DepthPrepass));
+    let prepass_ms = frame_ms(&mut pre, frames)?;
+    drop(pre);
+    println!("frame without shape features (no prepass, no pass): {base_ms:.2} ms at {size}²");
+    println!(
+        "the same with the depth + normal prepass the pass needs: {prepass_ms:.2} ms ({:.2} ×)\n",
+        prepass_ms / base_ms
+    );
+    print!("| radius | window | frame ms | × baseline | pass alone ms |");
     for s in &shapes {
         print!(" {} max / RMS |", s.name);
     }
@@ -266,8 +282,9 @@ fn main() -> Result<(), String> {
         drop(h);
         let side = 2 * radius + 1;
         print!(
-            "| {radius} | {side}×{side} | {ms:.2} | {:.2} |",
-            ms / base_ms
+            "| {radius} | {side}×{side} | {ms:.2} | {:.2} | {:.2} |",
+            ms / base_ms,
+            ms - prepass_ms
         );
         for (s, ser) in shapes.iter().zip(&mut series) {
             let (max, rms) = measure(size, s, radius)?;

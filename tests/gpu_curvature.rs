@@ -390,3 +390,53 @@ fn asking_for_the_output_runs_the_pass() {
     assert!(s.h.world_mut().entity(s.camera).contains::<CurvaturePass>());
     assert_close("plain material, κ requested", &k, 2.0, 0.9, 0.05);
 }
+
+#[test]
+fn the_debug_view_shows_kappa_as_a_diverging_colour_map() {
+    let material = BadfMaterial::new(common::base())
+        .unwrap()
+        .with_debug_view(bevy_badf::material::BadfDebugView::Curvature);
+    let mut s = scene(
+        vec![
+            (
+                sphere_mesh(),
+                Transform::from_xyz(-0.5, 0.0, 0.0).with_scale(Vec3::splat(0.45)),
+            ),
+            (
+                meshes::bowl(512, 256),
+                Transform::from_xyz(0.5, 0.0, 0.0).with_scale(Vec3::splat(0.45)),
+            ),
+        ],
+        material,
+        |t| ortho_camera(t, 2.0),
+    );
+    s.h.settle(4).unwrap();
+    let target =
+        s.h.world_mut()
+            .query::<&RenderTarget>()
+            .single(s.h.world_mut())
+            .unwrap()
+            .as_image()
+            .unwrap()
+            .clone();
+    let image = s.h.capture(&target).unwrap();
+    let k = s.h.read_f32(&s.aov.curvature.clone()).unwrap();
+    let data = image.data.as_ref().unwrap();
+    let (mut checked, mut max_err, mut convex, mut concave) = (0, 0.0f64, 0, 0);
+    for (i, &kappa) in k.iter().enumerate() {
+        if kappa == 0.0 {
+            continue; // background
+        }
+        let want = bevy_badf::curvature::debug_color(kappa as f64);
+        for c in 0..3 {
+            let got = data[4 * i + c] as f64 / 255.0;
+            max_err = max_err.max((got - want[c]).abs() * 255.0);
+        }
+        checked += 1;
+        convex += (kappa > 3.0) as usize;
+        concave += (kappa < -3.0) as usize;
+    }
+    println!("debug view: {checked} pixels, max error {max_err:.3}/255");
+    assert!(checked > 10_000 && convex > 5_000 && concave > 5_000);
+    assert!(max_err <= 2.0, "{max_err}/255");
+}

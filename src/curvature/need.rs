@@ -232,10 +232,10 @@ pub(crate) fn bind_curvature_texture(
             continue;
         };
         let wanted = m.reads_curvature().then_some(CURVATURE_TEXTURE);
-        if m.curvature != wanted || (rebind && wanted.is_some()) {
-            if let Some(mut m) = materials.get_mut(id) {
-                m.curvature = wanted;
-            }
+        if (m.curvature != wanted || (rebind && wanted.is_some()))
+            && let Some(mut m) = materials.get_mut(id)
+        {
+            m.curvature = wanted;
         }
     }
 }

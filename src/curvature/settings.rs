@@ -27,7 +27,7 @@ pub struct CurvatureSettings {
     /// this scales every layer's view of the surface at once (negative flips convex and
     /// concave).
     pub scale: f32,
-    /// Half-width of the least-squares window, pixels (`1 ..= MAX_RADIUS`; default 2): the
+    /// Half-width of the least-squares window, pixels (`1 ..= MAX_RADIUS`; default 3): the
     /// normals of a (2r+1)² window are fitted by a plane. Larger windows average the 10-bit
     /// quantisation of the normal prepass away (more accurate κ on smooth shapes) and blur
     /// features smaller than the window (a coarser level of detail); cost grows as (2r+1)².
@@ -43,7 +43,7 @@ impl Default for CurvatureSettings {
     fn default() -> Self {
         Self {
             scale: 1.0,
-            radius: 2,
+            radius: 3,
             depth_threshold: 0.05,
         }
     }
