@@ -9,20 +9,32 @@ use bevy::asset::RenderAssetUsages;
 use bevy::math::DVec3;
 use bevy::mesh::{Indices, PrimitiveTopology};
 use bevy::prelude::*;
+use bevy_badf::curvature::CurvatureAov;
 use bevy_badf::headless::{Headless, SwatchSheet};
 use bevy_badf::material::BadfMaterial;
 use bevy_badf::model::*;
 
 fn layer(i: usize) -> Layer {
     let shading = ShadingType::ALL[i % 3];
-    Layer::new(
+    let layer = Layer::new(
         DVec3::new((i as f64).sin(), 0.5, (i as f64).cos()),
         shading,
         Profile::new(0.05 * i as f64, 0.1 * i as f64 + 0.2, 0.15 * i as f64 + 0.5).unwrap(),
         Rgba::new(0.1 + 0.05 * i as f64, 0.5, 0.9 - 0.05 * i as f64, 0.7),
         Blend::ALL[i % 4],
     )
-    .unwrap()
+    .unwrap();
+    // Every other layer has shape features, so the curvature pass sees the broken meshes too.
+    if i % 2 == 1 {
+        layer.with_shape(Shape {
+            slope: 0.5 * i as f64,
+            offset: 0.3,
+            convex: Rgba::rgb(0.9, 0.8, 0.2),
+            concave: Rgba::new(0.1, 0.2, 0.7, 0.8),
+        })
+    } else {
+        layer
+    }
 }
 
 /// A mesh with zero-length normals, NaN normals and degenerate (zero-area) triangles.
@@ -105,7 +117,15 @@ fn degenerate_meshes_and_extreme_layer_counts() {
         m,
         Transform::from_xyz(-2.0, 2.0, 2.0).with_scale(Vec3::splat(0.3)),
     ));
+    let (w, h) = sheet.size();
+    let aov = CurvatureAov::new(&mut world.resource_mut::<Assets<Image>>(), w, h);
+    world.entity_mut(scene.camera).insert(aov.clone());
     let image = app.capture(&scene.target).expect("render");
+    let kappa = app.read_f32(&aov.curvature).unwrap();
+    assert!(
+        kappa.iter().all(|k| k.is_finite()),
+        "non-finite κ near broken normals"
+    );
     // The swatches away from the broken meshes still match the reference.
     let keyed_ref = bevy_badf::keys::KeyedBadf::new(max.clone(), keys).unwrap();
     let omega = bevy_badf::keys::key_direction(
@@ -115,11 +135,12 @@ fn degenerate_meshes_and_extreme_layer_counts() {
         Default::default(),
     );
     let refs = [max.clone(), none.clone(), keyed_ref.at(omega)];
-    let cmp = common::compare_sheet(&image, &sheet, 0.9, 3e-3, 2.0 / 255.0, |i| {
-        // Skip swatch 0's top corners where the broken meshes are drawn over it.
-        refs.get(i as usize)
-            .map(|b| (b.clone(), EvalContext::default()))
-    });
+    let cmp =
+        common::compare_sheet_with_curvature(&image, &sheet, 0.9, 3e-3, 2.0 / 255.0, &kappa, |i| {
+            // Skip swatch 0's top corners where the broken meshes are drawn over it.
+            refs.get(i as usize)
+                .map(|b| (b.clone(), EvalContext::default()))
+        });
     let bad: Vec<_> = cmp
         .failures
         .iter()

@@ -1,13 +1,17 @@
 //! Sweep: random valid BADFs biased to the edges of every range (zero and π widths, f = c,
 //! τ at π, lights along the view, grazing and back-facing normals at the swatch rim, 0 to 16
-//! layers, transparent and opaque colours) rendered on the Vulkan device and compared per pixel
-//! with the f64 reference. Deterministic (a fixed seed), so CI is repeatable.
+//! layers, transparent and opaque colours, shape features with zero and huge slopes and ±π
+//! offsets under tiny, moderate and huge curvature) rendered on the Vulkan device and compared
+//! per pixel with the f64 reference at the κ the curvature pass measured. Deterministic (a
+//! fixed seed), so CI is repeatable.
 
 mod common;
 
 use core::f64::consts::PI;
 
 use bevy::math::DVec3;
+use bevy::prelude::{Assets, Image};
+use bevy_badf::curvature::{CurvatureAov, CurvatureSettings};
 use bevy_badf::headless::{Headless, SwatchSheet};
 use bevy_badf::material::BadfMaterial;
 use bevy_badf::model::*;
@@ -57,17 +61,41 @@ fn color() -> impl Strategy<Value = Rgba> {
     (ch.clone(), ch.clone(), ch.clone(), ch).prop_map(|(r, g, b, a)| Rgba::new(r, g, b, a))
 }
 
+/// Shape features on about half the layers: slopes from 0 to `MAX_SLOPE`, offsets to ±π.
+fn shape() -> impl Strategy<Value = Option<Shape>> {
+    let slope = prop_oneof![
+        Just(0.0),
+        Just(1e-3),
+        Just(1.0),
+        Just(1e3),
+        Just(MAX_SLOPE),
+        0.0..=5.0f64
+    ];
+    let offset = prop_oneof![Just(-PI), Just(PI), Just(0.0), -PI..=PI];
+    prop_oneof![
+        Just(None),
+        (slope, offset, color(), color()).prop_map(|(slope, offset, convex, concave)| Some(
+            Shape {
+                slope,
+                offset,
+                convex,
+                concave,
+            }
+        )),
+    ]
+}
+
 fn layer() -> impl Strategy<Value = Layer> {
-    (light(), 0..3usize, profile(), color(), 0..4usize).prop_map(|(light, s, profile, color, b)| {
-        Layer {
+    (light(), 0..3usize, profile(), color(), 0..4usize, shape()).prop_map(
+        |(light, s, profile, color, b, shape)| Layer {
             light,
             shading: ShadingType::ALL[s],
             profile,
             color,
             blend: Blend::ALL[b],
-            shape: None,
-        }
-    })
+            shape,
+        },
+    )
 }
 
 fn badf() -> impl Strategy<Value = Badf> {
@@ -88,7 +116,8 @@ fn random_edge_biased_badfs_match_the_reference() {
     let mut runner = TestRunner::deterministic();
     let mut worst = 0.0f64;
     let mut pixels = 0;
-    for sheet_index in 0..3 {
+    // κ on these swatches is 2 · rows per viewport height; scaled to tiny, moderate and huge.
+    for (sheet_index, kappa_scale) in [1e-5f32, 0.2, 1e4].into_iter().enumerate() {
         let badfs: Vec<Badf> = (0..40)
             .map(|_| badf().new_tree(&mut runner).expect("a value").current())
             .collect();
@@ -104,13 +133,33 @@ fn random_edge_biased_badfs_match_the_reference() {
                 .map(|b| BadfMaterial::new(b.clone()).unwrap())
                 .collect(),
         );
+        let (w, h) = sheet.size();
+        let world = app.world_mut();
+        let aov = CurvatureAov::new(&mut world.resource_mut::<Assets<Image>>(), w, h);
+        world.entity_mut(scene.camera).insert((
+            aov.clone(),
+            CurvatureSettings {
+                scale: kappa_scale,
+                ..Default::default()
+            },
+        ));
         let image = app.capture(&scene.target).unwrap();
+        let kappa = app.read_f32(&aov.curvature).unwrap();
+        assert!(kappa.iter().all(|k| k.is_finite()), "non-finite κ");
         // Interior pixels up to r = 0.97: normals down to 14° from grazing.
-        let cmp = common::compare_sheet(&image, &sheet, 0.97, 6e-3, 2.0 / 255.0, |i| {
-            badfs
-                .get(i as usize)
-                .map(|b| (b.clone(), EvalContext::default()))
-        });
+        let cmp = common::compare_sheet_with_curvature(
+            &image,
+            &sheet,
+            0.97,
+            6e-3,
+            2.0 / 255.0,
+            &kappa,
+            |i| {
+                badfs
+                    .get(i as usize)
+                    .map(|b| (b.clone(), EvalContext::default()))
+            },
+        );
         assert!(
             cmp.failures.is_empty(),
             "sheet {sheet_index}: {:#?}\n{:#?}",
@@ -120,5 +169,7 @@ fn random_edge_biased_badfs_match_the_reference() {
         worst = worst.max(cmp.max_err);
         pixels += cmp.pixels;
     }
-    println!("sweep: 120 random BADFs, {pixels} pixels, max error {worst:.3}/255");
+    println!(
+        "sweep: 120 random BADFs (shape features under κ ≈ 1e-4, 1 and 1e5), {pixels} pixels, max error {worst:.3}/255"
+    );
 }

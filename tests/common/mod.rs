@@ -21,7 +21,8 @@ pub struct Comparison {
 }
 
 /// Compares every interior pixel (centre within `max_r` of its swatch's centre) of `image`
-/// with `reference(swatch)` at the pixel's analytic normal, seen from +Z. Where the reference
+/// with `reference(swatch)` at the pixel's analytic normal, seen from +Z of view space (which
+/// the reference's `EvalContext::world_from_view` turns into world space). Where the reference
 /// jumps within `delta` rad of that normal (a hard step, the rasterised normal being off by
 /// that much), the GPU value must lie within the reference's range there, ± `tol`.
 pub fn compare_sheet(
@@ -63,8 +64,10 @@ pub fn compare_sheet_with_curvature(
             let o = ((py * w + px) * 4) as usize;
             let got = [data[o], data[o + 1], data[o + 2]].map(|b| b as f64 / 255.0);
             let k = kappa.get((py * w + px) as usize).map_or(0.0, |&k| k as f64);
-            let want = badf.eval_with_curvature(n, DVec3::Z, k, ctx);
-            let (lo, hi) = range(badf, n, k, ctx, delta);
+            // The sheet's normal is in view space: into world space by the camera's rotation.
+            let (n, v) = (ctx.world_from_view * n, ctx.world_from_view * DVec3::Z);
+            let want = badf.eval_with_curvature(n, v, k, ctx);
+            let (lo, hi) = range(badf, n, v, k, ctx, delta);
             cmp.pixels += 1;
             let smooth = (0..3).all(|k| hi[k] - lo[k] < 1.0 / 255.0);
             if smooth {
@@ -92,7 +95,14 @@ pub fn compare_sheet_with_curvature(
 }
 
 /// The reference's range over normals within `delta` rad of `n`, at curvature `k`.
-fn range(badf: &Badf, n: DVec3, kappa: f64, ctx: &EvalContext, delta: f64) -> ([f64; 3], [f64; 3]) {
+fn range(
+    badf: &Badf,
+    n: DVec3,
+    v: DVec3,
+    kappa: f64,
+    ctx: &EvalContext,
+    delta: f64,
+) -> ([f64; 3], [f64; 3]) {
     let mut lo = [f64::MAX; 3];
     let mut hi = [f64::MIN; 3];
     let t1 = n.any_orthonormal_vector();
@@ -104,7 +114,7 @@ fn range(badf: &Badf, n: DVec3, kappa: f64, ctx: &EvalContext, delta: f64) -> ([
             let a = core::f64::consts::TAU * (k - 1) as f64 / 8.0;
             n + delta * (a.cos() * t1 + a.sin() * t2)
         };
-        let c = badf.eval_with_curvature(m, DVec3::Z, kappa, ctx);
+        let c = badf.eval_with_curvature(m, v, kappa, ctx);
         for j in 0..3 {
             lo[j] = lo[j].min(c[j]);
             hi[j] = hi[j].max(c[j]);

@@ -1,0 +1,350 @@
+//! Frame benchmark: the same scene drawn with Bevy's `StandardMaterial` (one directional light,
+//! the baseline a user would pick) and with BADFs of 1–16 layers, with and without shape
+//! features (the curvature pass) and keys, at several resolutions. Prints a markdown table and
+//! writes a CSV of median frame times, their spread and the ratio to the baseline; lists for
+//! each variant the shader defs and passes that ran.
+//!
+//! ```text
+//! cargo run --release --example bench_frame -- [--sizes 800x600,1600x1200,3200x2400]
+//!     [--meshes 16] [--warmup 5] [--frames 20] [--csv docs/bench-frame.csv] [--smoke]
+//! ```
+//!
+//! Frame time = wall time of one `App::update` plus waiting for the device to finish it, so on a
+//! software renderer (lavapipe) it is the whole cost of the frame; only ratios within one run
+//! mean anything there. `--smoke` (CI) runs one small size for two frames.
+
+use std::fmt::Write as _;
+use std::time::Instant;
+
+use bevy::camera::RenderTarget;
+use bevy::core_pipeline::prepass::NormalPrepass;
+use bevy::core_pipeline::tonemapping::{DebandDither, Tonemapping};
+use bevy::prelude::*;
+use bevy_badf::curvature::CurvaturePass;
+use bevy_badf::headless::{Headless, target_image};
+use bevy_badf::material::{BadfKey, BadfMaterial};
+use bevy_badf::model::*;
+
+#[derive(Clone, Copy, Debug)]
+enum Variant {
+    Standard,
+    Badf {
+        layers: usize,
+        shape: bool,
+        keys: bool,
+    },
+}
+
+impl Variant {
+    fn name(&self) -> String {
+        match self {
+            Variant::Standard => "StandardMaterial + 1 directional light".into(),
+            Variant::Badf {
+                layers,
+                shape,
+                keys,
+            } => format!(
+                "BADF {layers} layer{}{}{}",
+                if *layers == 1 { "" } else { "s" },
+                if *shape { " + shape" } else { "" },
+                if *keys { " + keys" } else { "" }
+            ),
+        }
+    }
+}
+
+fn variants() -> Vec<Variant> {
+    let mut v = vec![Variant::Standard];
+    for layers in [1, 2, 4, 8, 16] {
+        v.push(Variant::Badf {
+            layers,
+            shape: false,
+            keys: false,
+        });
+    }
+    v.push(Variant::Badf {
+        layers: 4,
+        shape: true,
+        keys: false,
+    });
+    v.push(Variant::Badf {
+        layers: 4,
+        shape: false,
+        keys: true,
+    });
+    v.push(Variant::Badf {
+        layers: 4,
+        shape: true,
+        keys: true,
+    });
+    v
+}
+
+/// `n` layers cycling through the shading types and blends (a realistic mix).
+fn badf(n: usize, shape: bool) -> Badf {
+    let layers = (0..n)
+        .map(|i| {
+            let k = i as f64;
+            let layer = Layer::new(
+                bevy::math::DVec3::new(k.sin(), 0.6, k.cos()),
+                ShadingType::ALL[i % 3],
+                Profile::new(0.05 * (i % 4) as f64, 0.6, 1.2 + 0.1 * (i % 5) as f64)
+                    .expect("valid profile"),
+                Rgba::new(0.2 + 0.05 * (i % 10) as f64, 0.5, 0.8, 0.6),
+                Blend::ALL[i % 4],
+            )
+            .expect("valid layer");
+            if shape {
+                layer.with_shape(Shape {
+                    slope: 1.0,
+                    offset: 0.3,
+                    convex: Rgba::rgb(1.0, 0.9, 0.7),
+                    concave: Rgba::rgb(0.2, 0.2, 0.5),
+                })
+            } else {
+                layer
+            }
+        })
+        .collect();
+    Badf::new(Rgba::rgb(0.1, 0.1, 0.12), layers).expect("valid BADF")
+}
+
+fn keys() -> Keys {
+    Keys {
+        keys: vec![
+            Key {
+                direction: bevy::math::DVec3::Z,
+                layers: vec![],
+            },
+            Key {
+                direction: -bevy::math::DVec3::Z,
+                layers: vec![LayerKey {
+                    cut_off: Some(2.0),
+                    color: Some(Rgba::rgb(0.3, 0.3, 0.3)),
+                    ..default()
+                }],
+            },
+        ],
+        ..default()
+    }
+}
+
+struct Measured {
+    median: f64,
+    p10: f64,
+    p90: f64,
+    defs: String,
+    passes: String,
+}
+
+fn run(
+    variant: Variant,
+    (w, h): (u32, u32),
+    meshes: u32,
+    warmup: u32,
+    frames: u32,
+) -> Result<Measured, String> {
+    let mut app = Headless::quiet();
+    let world = app.world_mut();
+    let target = world
+        .resource_mut::<Assets<Image>>()
+        .add(target_image(w, h));
+    let mesh = world
+        .resource_mut::<Assets<Mesh>>()
+        .add(Sphere::new(0.45).mesh().uv(64, 32));
+    let cols = (meshes as f32).sqrt().ceil() as u32;
+    let mut defs = String::from("PBR (bevy_pbr::pbr)");
+    let spawn_at = |i: u32| {
+        let (c, r) = (i % cols, i / cols);
+        Transform::from_xyz(
+            c as f32 - (cols - 1) as f32 / 2.0,
+            (cols - 1) as f32 / 2.0 - r as f32,
+            0.0,
+        )
+    };
+    match variant {
+        Variant::Standard => {
+            let material = world
+                .resource_mut::<Assets<StandardMaterial>>()
+                .add(StandardMaterial {
+                    base_color: Color::srgb(0.8, 0.5, 0.3),
+                    perceptual_roughness: 0.5,
+                    ..default()
+                });
+            for i in 0..meshes {
+                world.spawn((
+                    Mesh3d(mesh.clone()),
+                    MeshMaterial3d(material.clone()),
+                    spawn_at(i),
+                ));
+            }
+        }
+        Variant::Badf {
+            layers,
+            shape,
+            keys: keyed,
+        } => {
+            let mut m = BadfMaterial::new(badf(layers, shape)).map_err(|e| e.to_string())?;
+            if keyed {
+                m = m.with_keys(keys()).map_err(|e| e.to_string())?;
+            }
+            let material = world.resource_mut::<Assets<BadfMaterial>>().add(m);
+            for i in 0..meshes {
+                world.spawn((
+                    Mesh3d(mesh.clone()),
+                    MeshMaterial3d(material.clone()),
+                    spawn_at(i),
+                ));
+            }
+            defs.clear();
+        }
+    }
+    world.spawn((
+        DirectionalLight::default(),
+        Transform::from_xyz(-1.0, 2.0, 3.0).looking_at(Vec3::ZERO, Vec3::Y),
+    ));
+    let camera = world
+        .spawn((
+            Camera3d::default(),
+            RenderTarget::Image(target.into()),
+            Transform::from_xyz(0.0, 0.0, cols as f32 * 1.4 + 1.0).looking_at(Vec3::ZERO, Vec3::Y),
+            Tonemapping::None,
+            DebandDither::Disabled,
+        ))
+        .id();
+    app.settle(4).map_err(|e| e.to_string())?;
+    for _ in 0..warmup {
+        app.update();
+        app.finish_gpu();
+    }
+    let mut times: Vec<f64> = (0..frames)
+        .map(|_| {
+            let start = Instant::now();
+            app.update();
+            app.finish_gpu();
+            start.elapsed().as_secs_f64() * 1e3
+        })
+        .collect();
+    times.sort_by(f64::total_cmp);
+    let q = |f: f64| times[((times.len() - 1) as f64 * f).round() as usize];
+    let world = app.world_mut();
+    if defs.is_empty() {
+        let m = world
+            .resource::<Assets<BadfMaterial>>()
+            .iter()
+            .next()
+            .map(|(_, m)| m.clone());
+        if let Some(m) = m {
+            let key = BadfKey::from(&m);
+            defs = key
+                .shader_defs()
+                .iter()
+                .filter_map(|d| match d {
+                    bevy::shader::ShaderDefVal::Bool(name, true) => {
+                        Some(name.trim_start_matches("BADF_").to_string())
+                    }
+                    _ => None,
+                })
+                .collect::<Vec<_>>()
+                .join(" ");
+        }
+    }
+    let e = world.entity(camera);
+    let mut passes = vec!["main"];
+    if e.contains::<NormalPrepass>() {
+        passes.insert(0, "prepass");
+    }
+    if e.contains::<CurvaturePass>() {
+        passes.insert(1, "curvature");
+    }
+    Ok(Measured {
+        median: q(0.5),
+        p10: q(0.1),
+        p90: q(0.9),
+        defs,
+        passes: passes.join(" → "),
+    })
+}
+
+fn main() -> Result<(), String> {
+    let mut sizes = vec![(800, 600), (1600, 1200), (3200, 2400)];
+    let (mut meshes, mut warmup, mut frames) = (16u32, 5u32, 20u32);
+    let mut csv_path = Some("docs/bench-frame.csv".to_string());
+    let mut it = std::env::args().skip(1);
+    while let Some(a) = it.next() {
+        let mut num = |name: &str| {
+            it.next()
+                .and_then(|v| v.parse::<u32>().ok())
+                .ok_or(format!("{name} needs a whole number"))
+        };
+        match a.as_str() {
+            "--meshes" => meshes = num("--meshes")?.clamp(1, 4096),
+            "--warmup" => warmup = num("--warmup")?,
+            "--frames" => frames = num("--frames")?.max(1),
+            "--sizes" => {
+                let v = it.next().ok_or("--sizes needs WxH[,WxH…]")?;
+                sizes = v
+                    .split(',')
+                    .map(|s| {
+                        let (w, h) = s
+                            .split_once('x')
+                            .ok_or(format!("--sizes: `{s}` is not WxH"))?;
+                        Ok((
+                            w.parse().map_err(|_| format!("--sizes: `{w}`"))?,
+                            h.parse().map_err(|_| format!("--sizes: `{h}`"))?,
+                        ))
+                    })
+                    .collect::<Result<_, String>>()?;
+            }
+            "--csv" => csv_path = it.next(),
+            "--no-csv" => csv_path = None,
+            "--smoke" => {
+                sizes = vec![(320, 240)];
+                (meshes, warmup, frames) = (4, 1, 2);
+                csv_path = None;
+            }
+            other => return Err(format!("unknown argument `{other}`")),
+        }
+    }
+    let mut csv = String::from(
+        "width,height,variant,median_ms,p10_ms,p90_ms,ratio_to_standard,shader_defs,passes\n",
+    );
+    for &(w, h) in &sizes {
+        println!("\n### {w}×{h}, {meshes} spheres, {warmup} warm-up + {frames} measured frames\n");
+        println!(
+            "| variant | median ms | p10–p90 ms | × StandardMaterial | shader defs | passes |"
+        );
+        println!("| --- | ---: | ---: | ---: | --- | --- |");
+        let mut base = None;
+        for v in variants() {
+            let m = run(v, (w, h), meshes, warmup, frames)?;
+            let b = *base.get_or_insert(m.median);
+            let ratio = m.median / b;
+            println!(
+                "| {} | {:.2} | {:.2}–{:.2} | {ratio:.2} | {} | {} |",
+                v.name(),
+                m.median,
+                m.p10,
+                m.p90,
+                m.defs,
+                m.passes
+            );
+            writeln!(
+                csv,
+                "{w},{h},{},{:.3},{:.3},{:.3},{ratio:.4},{},{}",
+                v.name(),
+                m.median,
+                m.p10,
+                m.p90,
+                m.defs,
+                m.passes
+            )
+            .expect("write to a String");
+        }
+    }
+    if let Some(path) = csv_path {
+        std::fs::write(&path, csv).map_err(|e| format!("{path}: {e}"))?;
+        println!("\nwrote {path}");
+    }
+    Ok(())
+}
