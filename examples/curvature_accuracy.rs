@@ -5,8 +5,10 @@
 //!
 //! ```text
 //! cargo run --release --example curvature_accuracy -- [--size 480] [--frames 30]
-//!     [--svg docs/images/curvature-accuracy.svg]
+//!     [--svg docs/images/curvature-accuracy.svg] [--smoke]
 //! ```
+//!
+//! `--smoke` (CI) measures radii 1 and 2 on a 96² view for two frames and writes no plot.
 //!
 //! Shapes (orthographic, the viewport is [−1, 1]², so r = ½ is a radius of half the viewport
 //! height): a sphere of r = ½ (κ = 2) and of r = ¼ (κ = 4), a concave bowl of r = ½ (κ = −2),
@@ -222,6 +224,7 @@ fn frame_ms(h: &mut Headless, frames: u32) -> Result<f64, String> {
 fn main() -> Result<(), String> {
     let mut size = 480;
     let mut frames = 30;
+    let mut max_radius = MAX_RADIUS;
     let mut svg = Some("docs/images/curvature-accuracy.svg".to_string());
     let mut it = std::env::args().skip(1);
     while let Some(a) = it.next() {
@@ -236,6 +239,10 @@ fn main() -> Result<(), String> {
             "--frames" => frames = num("--frames")?,
             "--svg" => svg = it.next(),
             "--no-svg" => svg = None,
+            "--smoke" => {
+                (size, frames, max_radius) = (96, 2, 2);
+                svg = None;
+            }
             other => return Err(format!("unknown argument `{other}`")),
         }
     }
@@ -272,7 +279,7 @@ fn main() -> Result<(), String> {
             points: vec![],
         })
         .collect();
-    for radius in 1..=MAX_RADIUS {
+    for radius in 1..=max_radius {
         let (mut h, camera) = app(size, meshes::sphere(512, 256), 1.0, shaped());
         h.world_mut().entity_mut(camera).insert(CurvatureSettings {
             radius,

@@ -62,7 +62,8 @@ fn animated(t: f64) -> Badf {
     .expect("valid BADF")
 }
 
-/// Counts of what could leak: pipelines, GPU images, render-world entities, main-world assets.
+/// Counts of what could leak: pipelines, GPU images, spawned render-world entities, main-world
+/// assets.
 fn resources(h: &mut Headless) -> [usize; 4] {
     let render = h.app_mut().sub_app_mut(RenderApp).world_mut();
     let pipelines = render.resource::<PipelineCache>().pipelines().count();
@@ -70,7 +71,7 @@ fn resources(h: &mut Headless) -> [usize; 4] {
         .resource::<bevy::render::render_asset::RenderAssets<bevy::render::texture::GpuImage>>()
         .iter()
         .count();
-    let entities = render.entities().len() as usize;
+    let entities = render.entities().count_spawned() as usize;
     let world = h.world_mut();
     let assets = world.resource::<Assets<Image>>().len()
         + world.resource::<Assets<BadfMaterial>>().len()
