@@ -215,3 +215,45 @@ fn cameras_and_materials_come_and_go() {
     let center = ((16 * 32 + 16) * 4) as usize;
     assert_eq!(&data[center..center + 3], &[255, 255, 255]);
 }
+
+#[test]
+fn tiny_targets_and_viewports_with_shape_features() {
+    // A 1×1 target, and a 1×1 viewport inside a larger target (the smallest a minimised window
+    // leaves): the curvature pass and the materials neither panic nor fail validation. (A
+    // zero-size `Camera::viewport` is a wgpu validation error in Bevy 0.19's own main pass,
+    // with any material; see the README's troubleshooting.)
+    use bevy::camera::Viewport;
+    let sheet = SwatchSheet::single(1);
+    let mut app = Headless::quiet();
+    let scene = sheet.spawn(
+        app.world_mut(),
+        vec![
+            BadfMaterial::new(Badf::new(Rgba::rgb(0.6, 0.6, 0.6), vec![layer(1)]).unwrap())
+                .unwrap(),
+        ],
+    );
+    let world = app.world_mut();
+    let target = world
+        .resource_mut::<Assets<Image>>()
+        .add(bevy_badf::headless::target_image(64, 64));
+    let camera = world
+        .spawn(SwatchSheet::single(64).camera(target.clone()))
+        .id();
+    world.get_mut::<Camera>(camera).unwrap().viewport = Some(Viewport {
+        physical_position: UVec2::new(10, 10),
+        physical_size: UVec2::ONE,
+        ..default()
+    });
+    let tiny = app.capture(&scene.target).expect("1×1 target");
+    assert_eq!(tiny.data.as_ref().unwrap().len(), 4);
+    app.capture(&target).expect("1×1 viewport");
+    // The viewport grows back to the whole target: it renders normally.
+    app.world_mut().get_mut::<Camera>(camera).unwrap().viewport = None;
+    let image = app.capture(&target).expect("full viewport");
+    let data = image.data.as_ref().unwrap();
+    let centre = ((32 * 64 + 32) * 4) as usize;
+    assert!(
+        data[centre..centre + 3].iter().any(|&b| b > 0),
+        "the swatch is drawn"
+    );
+}
