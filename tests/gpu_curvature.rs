@@ -440,3 +440,43 @@ fn the_debug_view_shows_kappa_as_a_diverging_colour_map() {
     assert!(checked > 10_000 && convex > 5_000 && concave > 5_000);
     assert!(max_err <= 2.0, "{max_err}/255");
 }
+
+#[test]
+fn invalid_settings_keep_the_last_valid_ones() {
+    let mut s = make(vec![(sphere_mesh(), Transform::default())]);
+    let good = CurvatureSettings {
+        scale: 0.5,
+        ..default()
+    };
+    s.h.world_mut().entity_mut(s.camera).insert(good);
+    s.h.settle(4).unwrap();
+    for bad in [
+        CurvatureSettings { radius: 0, ..good },
+        CurvatureSettings { radius: 9, ..good },
+        CurvatureSettings {
+            scale: f32::NAN,
+            ..good
+        },
+        CurvatureSettings {
+            depth_threshold: 0.0,
+            ..good
+        },
+    ] {
+        assert!(bad.validate().is_err());
+        s.h.world_mut().entity_mut(s.camera).insert(bad);
+        s.h.settle(4).unwrap();
+        let pass =
+            *s.h.world_mut()
+                .entity(s.camera)
+                .get::<CurvaturePass>()
+                .unwrap();
+        assert_eq!(pass.settings, good, "{bad:?} was applied");
+    }
+    let k = kappa(&mut s);
+    assert_close("after invalid edits", &k, 1.0, 0.9, 0.05);
+    let e = CurvatureSettings { radius: 0, ..good }
+        .validate()
+        .unwrap_err();
+    assert_eq!(e.path, "radius");
+    assert!(e.to_string().contains("1 ..= 8"), "{e}");
+}
