@@ -11,7 +11,9 @@
 //!
 //! Frame time = wall time of one `App::update` plus waiting for the device to finish it, so on a
 //! software renderer (lavapipe) it is the whole cost of the frame; only ratios within one run
-//! mean anything there. `--smoke` (CI) runs one small size for two frames.
+//! mean anything there. GPU time per pass comes from timestamp queries (Bevy's
+//! `RenderDiagnosticsPlugin`) where the adapter has them. `--smoke` (CI) runs one small size
+//! for two frames.
 
 use std::fmt::Write as _;
 use std::time::Instant;
@@ -130,6 +132,8 @@ fn keys() -> Keys {
 }
 
 struct Measured {
+    /// Median GPU ms per render pass (timestamp queries), if the adapter has them.
+    gpu: Vec<(String, f64)>,
     median: f64,
     p10: f64,
     p90: f64,
@@ -144,7 +148,9 @@ fn run(
     warmup: u32,
     frames: u32,
 ) -> Result<Measured, String> {
-    let mut app = Headless::quiet();
+    let mut app = Headless::quiet_with(|app| {
+        app.add_plugins(bevy::render::diagnostic::RenderDiagnosticsPlugin);
+    });
     let world = app.world_mut();
     let target = world
         .resource_mut::<Assets<Image>>()
@@ -217,12 +223,33 @@ fn run(
         app.update();
         app.finish_gpu();
     }
+    let mut gpu_samples: std::collections::BTreeMap<String, Vec<f64>> = Default::default();
     let mut times: Vec<f64> = (0..frames)
         .map(|_| {
             let start = Instant::now();
             app.update();
             app.finish_gpu();
-            start.elapsed().as_secs_f64() * 1e3
+            let ms = start.elapsed().as_secs_f64() * 1e3;
+            let store = app
+                .world_mut()
+                .resource::<bevy::diagnostic::DiagnosticsStore>();
+            for d in store.iter() {
+                let path = d.path().as_str();
+                let pass = path
+                    .strip_prefix("render/")
+                    .and_then(|p| p.strip_suffix("/elapsed_gpu"));
+                if let (Some(pass), Some(v)) = (pass, d.value()) {
+                    gpu_samples.entry(pass.to_string()).or_default().push(v);
+                }
+            }
+            ms
+        })
+        .collect();
+    let gpu = gpu_samples
+        .into_iter()
+        .map(|(pass, mut v)| {
+            v.sort_by(f64::total_cmp);
+            (pass, v[v.len() / 2])
         })
         .collect();
     times.sort_by(f64::total_cmp);
@@ -258,6 +285,7 @@ fn run(
         passes.insert(1, "curvature");
     }
     Ok(Measured {
+        gpu,
         median: q(0.5),
         p10: q(0.1),
         p90: q(0.9),
@@ -307,21 +335,30 @@ fn main() -> Result<(), String> {
         }
     }
     let mut csv = String::from(
-        "width,height,variant,median_ms,p10_ms,p90_ms,ratio_to_standard,shader_defs,passes\n",
+        "width,height,variant,median_ms,p10_ms,p90_ms,ratio_to_standard,gpu_ms_per_pass,shader_defs,passes\n",
     );
     for &(w, h) in &sizes {
         println!("\n### {w}×{h}, {meshes} spheres, {warmup} warm-up + {frames} measured frames\n");
         println!(
-            "| variant | median ms | p10–p90 ms | × StandardMaterial | shader defs | passes |"
+            "| variant | median ms | p10–p90 ms | × StandardMaterial | GPU ms per pass | shader defs | passes |"
         );
-        println!("| --- | ---: | ---: | ---: | --- | --- |");
+        println!("| --- | ---: | ---: | ---: | --- | --- | --- |");
         let mut base = None;
         for v in variants() {
             let m = run(v, (w, h), meshes, warmup, frames)?;
             let b = *base.get_or_insert(m.median);
             let ratio = m.median / b;
+            let gpu = if m.gpu.is_empty() {
+                "(no timestamps)".to_string()
+            } else {
+                m.gpu
+                    .iter()
+                    .map(|(p, ms)| format!("{p} {ms:.2}"))
+                    .collect::<Vec<_>>()
+                    .join("; ")
+            };
             println!(
-                "| {} | {:.2} | {:.2}–{:.2} | {ratio:.2} | {} | {} |",
+                "| {} | {:.2} | {:.2}–{:.2} | {ratio:.2} | {gpu} | {} | {} |",
                 v.name(),
                 m.median,
                 m.p10,
@@ -331,7 +368,7 @@ fn main() -> Result<(), String> {
             );
             writeln!(
                 csv,
-                "{w},{h},{},{:.3},{:.3},{:.3},{ratio:.4},{},{}",
+                "{w},{h},{},{:.3},{:.3},{:.3},{ratio:.4},{gpu},{},{}",
                 v.name(),
                 m.median,
                 m.p10,

@@ -56,6 +56,12 @@ impl Headless {
         Self::build(false, None, false)
     }
 
+    /// As [`Headless::quiet`], with `setup` run on the app before its plugins are finished
+    /// (to add plugins such as Bevy's `RenderDiagnosticsPlugin`).
+    pub fn quiet_with(setup: impl FnOnce(&mut App)) -> Self {
+        Self::build_with(false, None, false, setup)
+    }
+
     /// As [`Headless::new`], with the default asset source rooted at `root` (a folder), so
     /// files there load by their relative path.
     pub fn with_asset_root(root: impl Into<String>) -> Self {
@@ -69,6 +75,15 @@ impl Headless {
     }
 
     fn build(log: bool, asset_root: Option<String>, watch: bool) -> Self {
+        Self::build_with(log, asset_root, watch, |_| {})
+    }
+
+    fn build_with(
+        log: bool,
+        asset_root: Option<String>,
+        watch: bool,
+        setup: impl FnOnce(&mut App),
+    ) -> Self {
         let mut app = App::new();
         let mut plugins = DefaultPlugins
             .set(WindowPlugin {
@@ -93,6 +108,7 @@ impl Headless {
             plugins = plugins.disable::<bevy::log::LogPlugin>();
         }
         app.add_plugins(plugins).add_plugins(BadfPlugin);
+        setup(&mut app);
         app.finish();
         app.cleanup();
         Self { app }

@@ -6,6 +6,7 @@ use bevy::asset::{Handle, load_embedded_asset};
 use bevy::core_pipeline::prepass::ViewPrepassTextures;
 use bevy::math::UVec2;
 use bevy::prelude::*;
+use bevy::render::diagnostic::RecordDiagnostics;
 use bevy::render::render_asset::RenderAssets;
 use bevy::render::render_resource::binding_types::{
     texture_2d, texture_2d_multisampled, texture_depth_2d, texture_depth_2d_multisampled,
@@ -259,16 +260,25 @@ pub(crate) fn curvature_pass(
     let Some(pipeline) = cache.get_compute_pipeline(id.0) else {
         return;
     };
-    let encoder = ctx.command_encoder();
-    let mut pass = encoder.begin_compute_pass(&ComputePassDescriptor {
-        label: Some("badf_curvature"),
-        timestamp_writes: None,
-    });
-    pass.set_pipeline(pipeline);
-    pass.set_bind_group(0, &bind_group.bind_group, &[offset.offset]);
-    pass.dispatch_workgroups(
-        bind_group.size.x.div_ceil(8),
-        bind_group.size.y.div_ceil(8),
-        1,
-    );
+    // GPU and CPU time as `render/badf_curvature/elapsed_{gpu,cpu}` with Bevy's
+    // RenderDiagnosticsPlugin (nothing without it).
+    let diagnostics = ctx.diagnostic_recorder();
+    let diagnostics = diagnostics.as_deref();
+    let time_span = diagnostics.time_span(ctx.command_encoder(), "badf_curvature");
+    {
+        let mut pass = ctx
+            .command_encoder()
+            .begin_compute_pass(&ComputePassDescriptor {
+                label: Some("badf_curvature"),
+                timestamp_writes: None,
+            });
+        pass.set_pipeline(pipeline);
+        pass.set_bind_group(0, &bind_group.bind_group, &[offset.offset]);
+        pass.dispatch_workgroups(
+            bind_group.size.x.div_ceil(8),
+            bind_group.size.y.div_ceil(8),
+            1,
+        );
+    }
+    time_span.end(ctx.command_encoder());
 }
