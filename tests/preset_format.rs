@@ -173,6 +173,38 @@ const MALFORMED: &[(&str, &str, usize, usize, &str, &str)] = &[
         "keys.keys[0].layers[0].cut_off",
         "100° is out of range",
     ),
+    (
+        "shape offset out of range",
+        "(\n    version: 1,\n    layers: [(cut_off: 120.0, shape: (slope: 1.0, offset: 200.0))],\n)",
+        3,
+        51,
+        "layers[0].shape.offset",
+        "200° is out of range (allowed: −180° ≤ value ≤ 180°)",
+    ),
+    (
+        "negative shape slope",
+        "(\n    version: 1,\n    layers: [(cut_off: 120.0, shape: (slope: -1.0))],\n)",
+        3,
+        39,
+        "layers[0].shape.slope",
+        "-1 is out of range (allowed: [0, 1000000]",
+    ),
+    (
+        "unknown shape field",
+        "(version: 1, layers: [(shape: (slope: 1.0, convexx: (1.0, 1.0, 1.0)))])",
+        1,
+        44,
+        "layers[0].shape.convexx",
+        "Unexpected field named `convexx`",
+    ),
+    (
+        "keyed shape offset",
+        "(version: 1, layers: [()], keys: (keys: [(direction: (0.0, 0.0, 1.0), layers: [(shape_offset: -190.0)])]))",
+        1,
+        81,
+        "keys.keys[0].layers[0].shape_offset",
+        "-190° is out of range",
+    ),
 ];
 
 #[test]
