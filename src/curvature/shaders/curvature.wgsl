@@ -2,7 +2,8 @@
 // Vergne et al. 2009, κ = scale · ½ (∂n̄x/∂x + ∂n̄y/∂y), from the normal prepass. n̄ is the
 // view-space unit normal, x and y are pixels (y up); the derivatives are the slopes of a
 // least-squares plane fitted to each normal component over a (2·RADIUS + 1)² window, leaving
-// out the background and neighbours across a depth discontinuity.
+// out the background and neighbours across a depth discontinuity. Each workgroup converts its
+// pixels and their apron once into workgroup memory, and every window is read from there.
 
 #import bevy_render::view::View
 
@@ -57,20 +58,50 @@ fn view_distance(p: vec2<i32>, d: f32) -> f32 {
     return abs(v.z / v.w);
 }
 
+// The workgroup's pixels and their RADIUS-wide apron, converted once: (n̄.x, n̄.y, view
+// distance, 1) where there is geometry inside the viewport, 0 elsewhere.
+const GROUP: i32 = 8;
+const TILE: i32 = GROUP + 2 * RADIUS;
+var<workgroup> tile: array<vec4<f32>, TILE * TILE>;
+
+// The pixel's view-space normal and view distance, or 0 off the viewport or on the background.
+fn sample(q: vec2<i32>, lo: vec2<i32>, hi: vec2<i32>) -> vec4<f32> {
+    if any(q < lo) || any(q > hi) {
+        return vec4<f32>(0.0);
+    }
+    let d = load_depth(q);
+    if d <= 0.0 {
+        return vec4<f32>(0.0);
+    }
+    let n = load_normal(q);
+    return vec4<f32>(n.x, n.y, view_distance(q, d), 1.0);
+}
+
 @compute @workgroup_size(8, 8, 1)
-fn curvature(@builtin(global_invocation_id) id: vec3<u32>) {
+fn curvature(
+    @builtin(global_invocation_id) id: vec3<u32>,
+    @builtin(local_invocation_index) local: u32,
+    @builtin(workgroup_id) group: vec3<u32>,
+) {
+    let lo = vec2<i32>(params.origin);
+    let hi = lo + vec2<i32>(params.size) - 1;
+    // Fill the tile (every invocation takes part, also those past the viewport's edge).
+    let corner = lo + vec2<i32>(group.xy) * GROUP - RADIUS;
+    for (var k = i32(local); k < TILE * TILE; k += GROUP * GROUP) {
+        tile[k] = sample(corner + vec2<i32>(k % TILE, k / TILE), lo, hi);
+    }
+    workgroupBarrier();
     if id.x >= params.size.x || id.y >= params.size.y {
         return;
     }
-    let lo = vec2<i32>(params.origin);
-    let hi = lo + vec2<i32>(params.size) - 1;
     let p = lo + vec2<i32>(id.xy);
-    let d0 = load_depth(p);
+    let tc = vec2<i32>(id.xy % vec2<u32>(u32(GROUP))) + RADIUS;
+    let centre = tile[tc.y * TILE + tc.x];
     var kappa = 0.0;
     var n0 = vec4<f32>(0.0);
-    if d0 > 0.0 {
+    if centre.w > 0.0 {
         n0 = vec4<f32>(load_normal(p), 1.0);
-        let z0 = view_distance(p, d0);
+        let z0 = centre.z;
         // Sums of the normal equations: 1, x, y, x², xy, y², and n̄x, n̄y times 1, x, y.
         var s = 0.0;
         var sx = 0.0;
@@ -82,19 +113,14 @@ fn curvature(@builtin(global_invocation_id) id: vec3<u32>) {
         var ny = vec3<f32>(0.0);
         for (var j = -RADIUS; j <= RADIUS; j += 1) {
             for (var i = -RADIUS; i <= RADIUS; i += 1) {
-                let q = p + vec2<i32>(i, j);
-                if any(q < lo) || any(q > hi) {
-                    continue;
-                }
-                let dq = load_depth(q);
-                if dq <= 0.0 {
+                let t = tile[(tc.y + j) * TILE + tc.x + i];
+                if t.w <= 0.0 {
                     continue;
                 }
                 let dist = f32(max(abs(i), abs(j)));
-                if abs(view_distance(q, dq) - z0) > params.depth_threshold * z0 * dist {
+                if abs(t.z - z0) > params.depth_threshold * z0 * dist {
                     continue;
                 }
-                let n = load_normal(q);
                 // Pixel rows grow downwards; y grows upwards, as in view space.
                 let x = f32(i);
                 let y = f32(-j);
@@ -104,8 +130,8 @@ fn curvature(@builtin(global_invocation_id) id: vec3<u32>) {
                 sxx += x * x;
                 sxy += x * y;
                 syy += y * y;
-                nx += n.x * vec3<f32>(1.0, x, y);
-                ny += n.y * vec3<f32>(1.0, x, y);
+                nx += t.x * vec3<f32>(1.0, x, y);
+                ny += t.y * vec3<f32>(1.0, x, y);
             }
         }
         // Cramer's rule on [[s, sx, sy], [sx, sxx, sxy], [sy, sxy, syy]] · (a, b, c) = r:
