@@ -25,12 +25,10 @@ mod plot;
 
 use std::time::Instant;
 
-use bevy::camera::{RenderTarget, ScalingMode};
 use bevy::core_pipeline::prepass::{DepthPrepass, NormalPrepass};
-use bevy::core_pipeline::tonemapping::{DebandDither, Tonemapping};
 use bevy::prelude::*;
 use bevy_badf::curvature::{CurvatureAov, CurvatureSettings, MAX_RADIUS};
-use bevy_badf::headless::{Headless, target_image};
+use bevy_badf::headless::{Headless, SwatchSheet, target_image};
 use bevy_badf::material::BadfMaterial;
 use bevy_badf::meshes;
 use bevy_badf::model::*;
@@ -120,30 +118,6 @@ fn shapes() -> Vec<Shape_> {
     ]
 }
 
-fn camera(target: Handle<Image>) -> impl Bundle {
-    (
-        Camera3d::default(),
-        Camera {
-            clear_color: ClearColorConfig::Custom(Color::BLACK),
-            ..default()
-        },
-        RenderTarget::Image(target.into()),
-        Projection::from(OrthographicProjection {
-            scaling_mode: ScalingMode::Fixed {
-                width: 2.0,
-                height: 2.0,
-            },
-            near: -10.0,
-            far: 10.0,
-            ..OrthographicProjection::default_3d()
-        }),
-        Transform::from_xyz(0.0, 0.0, 5.0),
-        Tonemapping::None,
-        DebandDither::Disabled,
-        Msaa::Off,
-    )
-}
-
 /// An app drawing `mesh` at `scale` with `badf` into a `size`² target; returns it and the
 /// camera.
 fn app(size: u32, mesh: Mesh, scale: f32, badf: Badf) -> (Headless, Entity) {
@@ -161,7 +135,8 @@ fn app(size: u32, mesh: Mesh, scale: f32, badf: Badf) -> (Headless, Entity) {
         MeshMaterial3d(material),
         Transform::from_scale(Vec3::splat(scale)),
     ));
-    let camera = world.spawn(camera(target)).id();
+    // The swatch camera: orthographic over [−1, 1]², no tonemapping or MSAA.
+    let camera = world.spawn(SwatchSheet::single(size).camera(target)).id();
     (h, camera)
 }
 

@@ -2,6 +2,8 @@
 
 #![allow(dead_code)]
 
+pub mod curvature;
+
 use bevy::image::Image;
 use bevy::math::DVec3;
 use bevy_badf::headless::SwatchSheet;
