@@ -133,7 +133,7 @@ fn the_debug_view_shows_kappa_as_a_diverging_colour_map() {
             ),
         ],
         material,
-        |t| ortho_camera(t),
+        ortho_camera,
     );
     s.h.settle(4).unwrap();
     let target =

@@ -113,7 +113,7 @@ pub fn sphere_mesh() -> Mesh {
 
 /// `meshes` under the orthographic camera seeing [−1, 1]².
 pub fn make(meshes: Vec<(Mesh, Transform)>) -> Scene {
-    scene(meshes, shaped_material(), |t| ortho_camera(t))
+    scene(meshes, shaped_material(), ortho_camera)
 }
 
 pub fn perspective_camera(target: Handle<Image>, distance: f32, fov: f32) -> impl Bundle {
