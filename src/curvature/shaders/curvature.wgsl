@@ -98,9 +98,7 @@ fn curvature(
     let tc = vec2<i32>(id.xy % vec2<u32>(u32(GROUP))) + RADIUS;
     let centre = tile[tc.y * TILE + tc.x];
     var kappa = 0.0;
-    var n0 = vec4<f32>(0.0);
     if centre.w > 0.0 {
-        n0 = vec4<f32>(load_normal(p), 1.0);
         let z0 = centre.z;
         // Sums of the normal equations: 1, x, y, x², xy, y², and n̄x, n̄y times 1, x, y.
         var s = 0.0;
@@ -149,6 +147,11 @@ fn curvature(
     }
     textureStore(curvature_out, p, vec4<f32>(kappa, 0.0, 0.0, 0.0));
 #ifdef AOV
+    // The full normal (the tile keeps only x and y), for the debug output only.
+    var n0 = vec4<f32>(0.0);
+    if centre.w > 0.0 {
+        n0 = vec4<f32>(load_normal(p), 1.0);
+    }
     textureStore(aov_curvature, p, vec4<f32>(kappa, 0.0, 0.0, 0.0));
     textureStore(aov_normal, p, n0);
 #endif
