@@ -9,7 +9,7 @@ use bevy::asset::RenderAssetUsages;
 use bevy::math::DVec3;
 use bevy::mesh::{Indices, PrimitiveTopology};
 use bevy::prelude::*;
-use bevy_badf::curvature::CurvatureAov;
+use bevy_badf::curvature::CurvatureSettings;
 use bevy_badf::headless::{Headless, SwatchSheet};
 use bevy_badf::material::BadfMaterial;
 use bevy_badf::model::*;
@@ -117,11 +117,8 @@ fn degenerate_meshes_and_extreme_layer_counts() {
         m,
         Transform::from_xyz(-2.0, 2.0, 2.0).with_scale(Vec3::splat(0.3)),
     ));
-    let (w, h) = sheet.size();
-    let aov = CurvatureAov::new(&mut world.resource_mut::<Assets<Image>>(), w, h);
-    world.entity_mut(scene.camera).insert(aov.clone());
-    let image = app.capture(&scene.target).expect("render");
-    let kappa = app.read_f32(&aov.curvature).unwrap();
+    let (image, kappa) =
+        common::capture_with_curvature(&mut app, &sheet, &scene, CurvatureSettings::default());
     assert!(
         kappa.iter().all(|k| k.is_finite()),
         "non-finite κ near broken normals"

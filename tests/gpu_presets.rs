@@ -4,8 +4,7 @@
 mod common;
 
 use bevy::math::DVec3;
-use bevy::prelude::{Assets, Image};
-use bevy_badf::curvature::{CurvatureAov, CurvatureSettings};
+use bevy_badf::curvature::CurvatureSettings;
 use bevy_badf::headless::{Headless, SwatchSheet};
 use bevy_badf::keys::{KeyedBadf, key_direction};
 use bevy_badf::material::BadfMaterial;
@@ -48,18 +47,15 @@ fn every_preset_renders_like_the_reference_and_all_differ() {
         .collect();
     let scene = sheet.spawn(app.world_mut(), materials);
     // κ as on a full-frame sphere (2 per viewport height), whatever the sheet's rows.
-    let (w, h) = sheet.size();
-    let world = app.world_mut();
-    let aov = CurvatureAov::new(&mut world.resource_mut::<Assets<Image>>(), w, h);
-    world.entity_mut(scene.camera).insert((
-        aov.clone(),
+    let (image, kappa) = common::capture_with_curvature(
+        &mut app,
+        &sheet,
+        &scene,
         CurvatureSettings {
             scale: 1.0 / sheet.rows as f32,
             ..Default::default()
         },
-    ));
-    let image = app.capture(&scene.target).unwrap();
-    let kappa = app.read_f32(&aov.curvature).unwrap();
+    );
     let refs: Vec<(Badf, EvalContext)> = presets
         .iter()
         .map(|(_, p)| {

@@ -109,14 +109,7 @@ fn render_and_compare(settings: CurvatureSettings) -> (f64, f32, f32) {
         .map(|b| BadfMaterial::new(b.clone()).unwrap())
         .collect();
     let scene = sheet.spawn(h.world_mut(), materials);
-    let (w, hh) = sheet.size();
-    let world = h.world_mut();
-    let aov = CurvatureAov::new(&mut world.resource_mut::<Assets<Image>>(), w, hh);
-    world
-        .entity_mut(scene.camera)
-        .insert((aov.clone(), settings));
-    let image = h.capture(&scene.target).unwrap();
-    let kappa = h.read_f32(&aov.curvature).unwrap();
+    let (image, kappa) = common::capture_with_curvature(&mut h, &sheet, &scene, settings);
     let cmp = common::compare_sheet_with_curvature(&image, &sheet, 0.9, 6e-3, TOL, &kappa, |i| {
         cases
             .get(i as usize)

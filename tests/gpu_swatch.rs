@@ -6,8 +6,7 @@ mod common;
 use core::f64::consts::PI;
 
 use bevy::math::DVec3;
-use bevy::prelude::{Assets, Image};
-use bevy_badf::curvature::{CurvatureAov, CurvatureSettings};
+use bevy_badf::curvature::CurvatureSettings;
 use bevy_badf::headless::{Headless, SwatchSheet};
 use bevy_badf::material::{BadfKey, BadfMaterial};
 use bevy_badf::model::*;
@@ -203,20 +202,15 @@ fn every_permutation_compiles_validates_and_matches() {
         .collect();
     let scene = sheet.spawn(app.world_mut(), materials);
     // κ = 2 · rows per viewport height on these swatches; scaled to ~1, where λ varies.
-    let (w, h) = sheet.size();
-    let world = app.world_mut();
-    let aov = CurvatureAov::new(&mut world.resource_mut::<Assets<Image>>(), w, h);
-    world.entity_mut(scene.camera).insert((
-        aov.clone(),
+    let (image, kappa) = common::capture_with_curvature(
+        &mut app,
+        &sheet,
+        &scene,
         CurvatureSettings {
             scale: 0.5 / sheet.rows as f32,
             ..Default::default()
         },
-    ));
-    let image = app
-        .capture(&scene.target)
-        .expect("render (a pipeline failed to compile or validate)");
-    let kappa = app.read_f32(&aov.curvature).unwrap();
+    );
     // Keyed examples: the reference BADF is the keyed one at ω (light in view, constant here).
     let references: Vec<(Badf, EvalContext)> = examples
         .iter()

@@ -10,8 +10,7 @@ mod common;
 use core::f64::consts::PI;
 
 use bevy::math::DVec3;
-use bevy::prelude::{Assets, Image};
-use bevy_badf::curvature::{CurvatureAov, CurvatureSettings};
+use bevy_badf::curvature::CurvatureSettings;
 use bevy_badf::headless::{Headless, SwatchSheet};
 use bevy_badf::material::BadfMaterial;
 use bevy_badf::model::*;
@@ -133,18 +132,15 @@ fn random_edge_biased_badfs_match_the_reference() {
                 .map(|b| BadfMaterial::new(b.clone()).unwrap())
                 .collect(),
         );
-        let (w, h) = sheet.size();
-        let world = app.world_mut();
-        let aov = CurvatureAov::new(&mut world.resource_mut::<Assets<Image>>(), w, h);
-        world.entity_mut(scene.camera).insert((
-            aov.clone(),
+        let (image, kappa) = common::capture_with_curvature(
+            &mut app,
+            &sheet,
+            &scene,
             CurvatureSettings {
                 scale: kappa_scale,
                 ..Default::default()
             },
-        ));
-        let image = app.capture(&scene.target).unwrap();
-        let kappa = app.read_f32(&aov.curvature).unwrap();
+        );
         assert!(kappa.iter().all(|k| k.is_finite()), "non-finite κ");
         // Interior pixels up to r = 0.97: normals down to 14° from grazing.
         let cmp = common::compare_sheet_with_curvature(

@@ -6,7 +6,9 @@ pub mod curvature;
 
 use bevy::image::Image;
 use bevy::math::DVec3;
-use bevy_badf::headless::SwatchSheet;
+use bevy::prelude::Assets;
+use bevy_badf::curvature::{CurvatureAov, CurvatureSettings};
+use bevy_badf::headless::{Headless, SwatchScene, SwatchSheet};
 use bevy_badf::model::*;
 
 /// The result of comparing an image with the reference.
@@ -94,6 +96,27 @@ pub fn compare_sheet_with_curvature(
         }
     }
     cmp
+}
+
+/// Captures `scene` with its camera asking for the curvature pass's output under `settings`:
+/// the image and the κ the pass measured per pixel, for [`compare_sheet_with_curvature`].
+pub fn capture_with_curvature(
+    app: &mut Headless,
+    sheet: &SwatchSheet,
+    scene: &SwatchScene,
+    settings: CurvatureSettings,
+) -> (Image, Vec<f32>) {
+    let (w, h) = sheet.size();
+    let world = app.world_mut();
+    let aov = CurvatureAov::new(&mut world.resource_mut::<Assets<Image>>(), w, h);
+    world
+        .entity_mut(scene.camera)
+        .insert((aov.clone(), settings));
+    let image = app
+        .capture(&scene.target)
+        .expect("render (a pipeline failed to compile or validate)");
+    let kappa = app.read_f32(&aov.curvature).expect("κ read-back");
+    (image, kappa)
 }
 
 /// The reference's range over normals within `delta` rad of `n`, at curvature `k`.
