@@ -5,7 +5,7 @@
 //! each variant the shader defs and passes that ran.
 //!
 //! ```text
-//! cargo run --release --example bench_frame -- [--sizes 800x600,1600x1200,3200x2400]
+//! cargo run --release --all-features --example bench_frame -- [--sizes 800x600,1600x1200,3200x2400]
 //!     [--meshes 16] [--warmup 5] [--frames 20] [--csv docs/bench-frame.csv] [--smoke]
 //! ```
 //!
@@ -16,7 +16,6 @@
 //! for two frames.
 
 use std::fmt::Write as _;
-use std::time::Instant;
 
 use bevy::camera::RenderTarget;
 use bevy::core_pipeline::prepass::NormalPrepass;
@@ -226,10 +225,7 @@ fn run(
     let mut gpu_samples: std::collections::BTreeMap<String, Vec<f64>> = Default::default();
     let mut times: Vec<f64> = (0..frames)
         .map(|_| {
-            let start = Instant::now();
-            app.update();
-            app.finish_gpu();
-            let ms = start.elapsed().as_secs_f64() * 1e3;
+            let ms = app.timed_frame();
             let store = app
                 .world_mut()
                 .resource::<bevy::diagnostic::DiagnosticsStore>();

@@ -17,7 +17,9 @@ use bevy::window::ExitCondition;
 
 use crate::BadfPlugin;
 
+mod compare;
 mod swatch;
+pub use compare::{Comparison, compare_sheet, compare_sheet_with_curvature};
 pub use swatch::{SwatchScene, SwatchSheet};
 
 /// Why a headless render failed.
@@ -96,6 +98,12 @@ impl Headless {
                 ..default()
             })
             .disable::<PipelinedRenderingPlugin>();
+        // With the `windowed` feature Bevy's default plugins include winit, which wants the
+        // main thread and a display; a headless app has neither need.
+        #[cfg(feature = "windowed")]
+        {
+            plugins = plugins.disable::<bevy::winit::WinitPlugin>();
+        }
         if let Some(root) = asset_root {
             plugins = plugins.set(AssetPlugin {
                 file_path: root,
@@ -116,6 +124,11 @@ impl Headless {
     /// The app, to spawn a scene or change it between renders.
     pub fn app_mut(&mut self) -> &mut App {
         &mut self.app
+    }
+
+    /// The main world, to read.
+    pub fn world(&self) -> &World {
+        self.app.world()
     }
 
     /// The main world.
@@ -161,6 +174,27 @@ impl Headless {
             }
             std::thread::sleep(std::time::Duration::from_millis(1));
         }
+    }
+
+    /// Runs one frame and waits for the GPU to finish it: its wall time in milliseconds (on a
+    /// software renderer, the whole frame's CPU cost). For benchmarks.
+    pub fn timed_frame(&mut self) -> f64 {
+        let start = std::time::Instant::now();
+        self.app.update();
+        self.finish_gpu();
+        start.elapsed().as_secs_f64() * 1e3
+    }
+
+    /// The median of `frames` [`Headless::timed_frame`]s (ms), after every pipeline is ready
+    /// and 3 warm-up frames. Fails on a pipeline error.
+    pub fn median_frame_ms(&mut self, frames: u32) -> Result<f64, HeadlessError> {
+        self.settle(4)?;
+        for _ in 0..3 {
+            self.timed_frame();
+        }
+        let mut times: Vec<f64> = (0..frames.max(1)).map(|_| self.timed_frame()).collect();
+        times.sort_by(f64::total_cmp);
+        Ok(times[times.len() / 2])
     }
 
     /// Blocks until the GPU has finished every submitted frame (for timing frames).
