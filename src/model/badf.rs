@@ -98,6 +98,22 @@ impl Badf {
         c
     }
 
+    /// The parametrization u_i = angle(d_i, l_i) ∈ [0, π] (rad, Eq. 4) of layer `index` at
+    /// world-space normal `n` and view direction `v`, with the same fall-backs as
+    /// [`Badf::eval`]; `None` when there is no such layer. The profile's offset, fall-off and
+    /// cut-off are values of u, so the isocurves u = τ, f, c of Figure 3 are where this
+    /// equals them.
+    pub fn layer_parameter(
+        &self,
+        index: usize,
+        n: DVec3,
+        v: DVec3,
+        ctx: &EvalContext,
+    ) -> Option<f64> {
+        let layer = self.layers.get(index)?;
+        Some(Geometry::new(n, v, ctx).angle(layer, ctx))
+    }
+
     /// Whether some layer has shape features (so the BADF needs the curvature pass).
     pub fn uses_shape(&self) -> bool {
         self.layers.iter().any(|l| l.shape.is_some())

@@ -1,0 +1,353 @@
+//! What an editor UI (or a test, or a script) asks for: [`EditorAction`] messages, applied to
+//! the [`BadfEditor`] resource once per frame, with unsaved-change protection for the actions
+//! that would lose edits.
+
+use std::path::PathBuf;
+
+use bevy::math::{DQuat, DVec3};
+use bevy::prelude::*;
+
+use super::document::{EditError, EditorDocument, ProfileParam};
+use crate::keys::key_direction;
+use crate::model::{EvalContext, KeySource, Layer, Rgba};
+
+/// One change to the edited preset or to the editor's view of it. Send it as a Bevy message;
+/// [`BadfEditor::status`] says how it went.
+#[derive(Message, Clone, Debug, PartialEq)]
+pub enum EditorAction {
+    /// Inserts a layer at `index` (bottom first; `None`: on top) and selects it.
+    AddLayer {
+        /// Where (`None`: on top).
+        index: Option<usize>,
+        /// The new layer.
+        layer: Layer,
+    },
+    /// Removes a layer.
+    RemoveLayer(usize),
+    /// Moves a layer from one position to another.
+    MoveLayer {
+        /// Its index now.
+        from: usize,
+        /// Its index after the move.
+        to: usize,
+    },
+    /// Mutes or unmutes a layer (view only; still saved).
+    SetMuted {
+        /// The layer.
+        layer: usize,
+        /// Muted or not.
+        muted: bool,
+    },
+    /// Solos a layer, or ends solo with `None` (view only).
+    SetSolo(Option<usize>),
+    /// Selects the layer the panels and isocurves show.
+    SelectLayer(Option<usize>),
+    /// Selects the key that layer edits write to (`None`: the base values).
+    SelectKey(Option<usize>),
+    /// Replaces a layer as the editor shows it (the base values, or the selected key's).
+    SetLayer {
+        /// The layer.
+        index: usize,
+        /// Its new values.
+        layer: Layer,
+    },
+    /// Sets one profile parameter (rad), pushing the others along: an isocurve dragged to the
+    /// surface point where u = `value`.
+    DragIsocurve {
+        /// The layer.
+        layer: usize,
+        /// Which isocurve.
+        param: ProfileParam,
+        /// The new value of u there (rad, clamped to [0, π]).
+        value: f64,
+    },
+    /// Turns the illumination frame by a rotation (applied after the current one).
+    RotateFrame(DQuat),
+    /// Adds a key at the current key direction ω (the illumination frame's main light in view
+    /// space, or the view direction, as the keys' source says) seen by the editor's camera.
+    AddKeyHere,
+    /// Adds a key at a given direction (in the source's space).
+    AddKey(DVec3),
+    /// Removes a key.
+    RemoveKey(usize),
+    /// Chooses what selects the key weights.
+    SetKeySource(KeySource),
+    /// Shows the measured curvature instead of the shading.
+    SetCurvatureView(bool),
+    /// Renames the preset.
+    Rename(String),
+    /// Sets the background colour C₀ (sRGB, straight alpha, each channel in [0, 1]).
+    SetBackground(Rgba),
+    /// Saves to `path`, or to the document's own file with `None`.
+    Save(Option<PathBuf>),
+    /// Opens a preset file. With unsaved changes and `discard: false` this waits for
+    /// [`EditorAction::Confirm`] (see [`BadfEditor::pending`]).
+    Load {
+        /// The file.
+        path: PathBuf,
+        /// Drop unsaved changes without asking.
+        discard: bool,
+    },
+    /// Starts a new document from the one-layer starting point (asks first, as `Load`).
+    New {
+        /// Drop unsaved changes without asking.
+        discard: bool,
+    },
+    /// Exits the app (asks first, as `Load`).
+    Quit {
+        /// Drop unsaved changes without asking.
+        discard: bool,
+    },
+    /// Carries out the pending action, dropping the unsaved changes.
+    Confirm,
+    /// Forgets the pending action; the changes stay.
+    Cancel,
+}
+
+/// The outcome of the last action.
+#[derive(Clone, Debug, PartialEq)]
+pub enum EditorStatus {
+    /// Done, with what to tell the user.
+    Done(String),
+    /// Refused or failed; the document is unchanged. What and where.
+    Failed(String),
+}
+
+/// The editor's state: the document, the last action's outcome, an action waiting for the user
+/// to confirm that unsaved changes may go, and the view toggles.
+#[derive(Resource, Clone, Debug)]
+pub struct BadfEditor {
+    /// The preset being edited.
+    pub document: EditorDocument,
+    /// How the last action went (`None` before the first).
+    pub status: Option<EditorStatus>,
+    /// `Load`, `New` or `Quit` asked for with unsaved changes: carried out on
+    /// [`EditorAction::Confirm`], dropped on [`EditorAction::Cancel`].
+    pub pending: Option<EditorAction>,
+    /// Draw the measured curvature ([`crate::material::BadfDebugView::Curvature`]) instead of
+    /// the shading.
+    pub curvature_view: bool,
+}
+
+impl BadfEditor {
+    /// An editor on `document`.
+    pub fn new(document: EditorDocument) -> Self {
+        Self {
+            document,
+            status: None,
+            pending: None,
+            curvature_view: false,
+        }
+    }
+}
+
+impl Default for BadfEditor {
+    fn default() -> Self {
+        Self::new(EditorDocument::starter())
+    }
+}
+
+/// Marks the mesh entities whose [`BadfMaterial`](crate::material::BadfMaterial) shows the
+/// document; the first one is also the object keys are measured against.
+#[derive(Component, Clone, Copy, Debug, Default)]
+pub struct EditorTarget;
+
+/// Marks the camera the editor works with (key directions, isocurves). Without one, the first
+/// 3D camera.
+#[derive(Component, Clone, Copy, Debug, Default)]
+pub struct EditorCamera;
+
+/// The current key direction ω for the document's key source, seen from `camera` looking at an
+/// object with `object` transform.
+pub fn current_key_direction(
+    editor: &BadfEditor,
+    camera: &GlobalTransform,
+    object: &GlobalTransform,
+) -> DVec3 {
+    let preset = editor.document.preset();
+    let (_, cam_rot, cam_pos) = camera.to_scale_rotation_translation();
+    let (_, obj_rot, obj_pos) = object.to_scale_rotation_translation();
+    let ctx = EvalContext {
+        frame: preset.frame,
+        world_from_view: cam_rot.as_dquat(),
+    };
+    let v = (cam_pos - obj_pos).as_dvec3();
+    key_direction(preset.keys.source, v, &ctx, obj_rot.as_dquat())
+}
+
+fn needs_confirmation(editor: &BadfEditor, discard: bool) -> bool {
+    !discard && editor.document.is_dirty()
+}
+
+/// Applies this frame's [`EditorAction`]s in order.
+pub(crate) fn apply_editor_actions(
+    mut actions: MessageReader<EditorAction>,
+    mut editor: ResMut<BadfEditor>,
+    cameras: Query<(&GlobalTransform, Has<EditorCamera>), With<Camera3d>>,
+    targets: Query<&GlobalTransform, With<EditorTarget>>,
+    mut exit: MessageWriter<AppExit>,
+) {
+    for action in actions.read() {
+        let result = apply(action.clone(), &mut editor, &cameras, &targets, &mut exit);
+        editor.status = Some(match result {
+            Ok(message) => EditorStatus::Done(message),
+            Err(e) => {
+                warn!("badf editor: {e}");
+                EditorStatus::Failed(e.to_string())
+            }
+        });
+    }
+}
+
+fn apply(
+    action: EditorAction,
+    editor: &mut BadfEditor,
+    cameras: &Query<(&GlobalTransform, Has<EditorCamera>), With<Camera3d>>,
+    targets: &Query<&GlobalTransform, With<EditorTarget>>,
+    exit: &mut MessageWriter<AppExit>,
+) -> Result<String, EditError> {
+    let doc = &mut editor.document;
+    Ok(match action {
+        EditorAction::AddLayer { index, layer } => {
+            let i = doc.add_layer(index.unwrap_or(usize::MAX), layer)?;
+            format!("added layer {i}")
+        }
+        EditorAction::RemoveLayer(i) => {
+            doc.remove_layer(i)?;
+            format!("removed layer {i}")
+        }
+        EditorAction::MoveLayer { from, to } => {
+            doc.move_layer(from, to)?;
+            format!("moved layer {from} to {to}")
+        }
+        EditorAction::SetMuted { layer, muted } => {
+            doc.set_muted(layer, muted)?;
+            format!("layer {layer} {}", if muted { "muted" } else { "unmuted" })
+        }
+        EditorAction::SetSolo(solo) => {
+            doc.set_solo(solo)?;
+            solo.map_or("solo off".into(), |i| format!("layer {i} soloed"))
+        }
+        EditorAction::SelectLayer(i) => {
+            if let Some(i) = i
+                && i >= doc.preset().badf.layers.len()
+            {
+                return Err(EditError::NoSuch {
+                    what: "layer",
+                    index: i,
+                    count: doc.preset().badf.layers.len(),
+                });
+            }
+            doc.selected_layer = i;
+            String::new()
+        }
+        EditorAction::SelectKey(k) => {
+            if let Some(k) = k
+                && k >= doc.preset().keys.keys.len()
+            {
+                return Err(EditError::NoSuch {
+                    what: "key",
+                    index: k,
+                    count: doc.preset().keys.keys.len(),
+                });
+            }
+            doc.selected_key = k;
+            k.map_or("editing the base values".into(), |k| {
+                format!("editing key {k}")
+            })
+        }
+        EditorAction::SetLayer { index, layer } => {
+            doc.set_layer(index, layer)?;
+            String::new()
+        }
+        EditorAction::DragIsocurve {
+            layer,
+            param,
+            value,
+        } => {
+            doc.set_profile_param(layer, param, value)?;
+            format!("{} = {:.1}°", param.name(), value.to_degrees())
+        }
+        EditorAction::RotateFrame(q) => {
+            doc.rotate_frame(q)?;
+            String::new()
+        }
+        EditorAction::AddKeyHere => {
+            let camera = cameras
+                .iter()
+                .max_by_key(|(_, marked)| *marked)
+                .map(|(t, _)| *t)
+                .unwrap_or_default();
+            let object = targets.iter().next().copied().unwrap_or_default();
+            let omega = current_key_direction(editor, &camera, &object);
+            let k = editor.document.add_key(omega)?;
+            format!(
+                "added key {k} at ({:.2}, {:.2}, {:.2})",
+                omega.x, omega.y, omega.z
+            )
+        }
+        EditorAction::AddKey(dir) => {
+            let k = doc.add_key(dir)?;
+            format!("added key {k}")
+        }
+        EditorAction::RemoveKey(k) => {
+            doc.remove_key(k)?;
+            format!("removed key {k}")
+        }
+        EditorAction::SetKeySource(source) => {
+            doc.edit(|p| p.keys.source = source)?;
+            format!("keys follow {source:?}")
+        }
+        EditorAction::SetCurvatureView(on) => {
+            editor.curvature_view = on;
+            String::new()
+        }
+        EditorAction::Rename(name) => {
+            doc.rename(name)?;
+            String::new()
+        }
+        EditorAction::SetBackground(c) => {
+            doc.edit(|p| p.badf.background = c)?;
+            String::new()
+        }
+        EditorAction::Save(path) => {
+            let path = doc.save(path.as_deref())?;
+            format!("saved {}", path.display())
+        }
+        EditorAction::Load { path, discard } => {
+            if needs_confirmation(editor, discard) {
+                editor.pending = Some(EditorAction::Load {
+                    path,
+                    discard: true,
+                });
+                return Ok("unsaved changes: confirm to discard them".into());
+            }
+            editor.document = EditorDocument::open(&path)?;
+            format!("opened {}", path.display())
+        }
+        EditorAction::New { discard } => {
+            if needs_confirmation(editor, discard) {
+                editor.pending = Some(EditorAction::New { discard: true });
+                return Ok("unsaved changes: confirm to discard them".into());
+            }
+            editor.document = EditorDocument::starter();
+            "new document".into()
+        }
+        EditorAction::Quit { discard } => {
+            if needs_confirmation(editor, discard) {
+                editor.pending = Some(EditorAction::Quit { discard: true });
+                return Ok("unsaved changes: confirm to discard them".into());
+            }
+            exit.write(AppExit::Success);
+            "quitting".into()
+        }
+        EditorAction::Confirm => match editor.pending.take() {
+            Some(pending) => apply(pending, editor, cameras, targets, exit)?,
+            None => String::new(),
+        },
+        EditorAction::Cancel => {
+            editor.pending = None;
+            "kept the changes".into()
+        }
+    })
+}

@@ -1,0 +1,533 @@
+//! The document an editor works on: one preset, where it lives on disk, whether it has unsaved
+//! changes, and the view-only state (muted and soloed layers, the selected layer and key) that
+//! is not part of the file.
+
+use std::path::{Path, PathBuf};
+
+use bevy::math::{DQuat, DVec3};
+
+use crate::model::{Badf, Blend, Key, LayerKey, MAX_KEYS, MAX_LAYERS, Profile, ShadingType};
+use crate::model::{Layer, Rgba};
+use crate::preset::{Preset, PresetError, PresetFile, parse_preset};
+
+/// One of the three profile parameters of Eq. 5, each a value of u (rad) and each drawn on the
+/// surface as an isocurve (Figure 3).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum ProfileParam {
+    /// Offset τ: where the profile starts falling (ρ = 1 for u ≤ τ).
+    Offset,
+    /// Fall-off f: where the profile has its inflection point.
+    FallOff,
+    /// Cut-off c: where the profile reaches 0.
+    CutOff,
+}
+
+impl ProfileParam {
+    /// All three, in the order offset ≤ fall-off ≤ cut-off.
+    pub const ALL: [ProfileParam; 3] = [Self::Offset, Self::FallOff, Self::CutOff];
+
+    /// The parameter's value in `profile` (rad).
+    pub fn get(self, profile: &Profile) -> f64 {
+        match self {
+            Self::Offset => profile.offset,
+            Self::FallOff => profile.fall_off,
+            Self::CutOff => profile.cut_off,
+        }
+    }
+
+    /// The parameter's name as the preset file spells it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Offset => "offset",
+            Self::FallOff => "fall_off",
+            Self::CutOff => "cut_off",
+        }
+    }
+
+    /// `profile` with this parameter set to `value` (rad, clamped to [0, π]); the other two
+    /// are pushed along so that offset ≤ fall-off ≤ cut-off still holds, as dragging one
+    /// isocurve across another pushes it.
+    pub fn set(self, profile: Profile, value: f64) -> Profile {
+        let v = if value.is_finite() {
+            value.clamp(0.0, core::f64::consts::PI)
+        } else {
+            self.get(&profile)
+        };
+        let mut p = profile;
+        match self {
+            Self::Offset => {
+                p.offset = v;
+                p.fall_off = p.fall_off.max(v);
+                p.cut_off = p.cut_off.max(v);
+            }
+            Self::FallOff => {
+                p.fall_off = v;
+                p.offset = p.offset.min(v);
+                p.cut_off = p.cut_off.max(v);
+            }
+            Self::CutOff => {
+                p.cut_off = v;
+                p.fall_off = p.fall_off.min(v);
+                p.offset = p.offset.min(v);
+            }
+        }
+        p
+    }
+}
+
+/// Why an edit was refused; the document is unchanged.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum EditError {
+    /// The edit would make the preset invalid: the field path in file terms (`layers[1].cut_off`)
+    /// and what is allowed.
+    #[error("{path}: {message}")]
+    Invalid {
+        /// Field path, as in the preset file.
+        path: String,
+        /// What was found and what is allowed.
+        message: String,
+    },
+    /// A layer or key index past the end.
+    #[error("there is no {what} {index} (the document has {count})")]
+    NoSuch {
+        /// `"layer"` or `"key"`.
+        what: &'static str,
+        /// The index asked for.
+        index: usize,
+        /// How many there are.
+        count: usize,
+    },
+    /// The preset already has the most layers or keys the format allows.
+    #[error("at most {max} {what} are allowed")]
+    Full {
+        /// `"layers"` or `"keys"`.
+        what: &'static str,
+        /// The limit.
+        max: usize,
+    },
+    /// Reading or writing a file failed.
+    #[error("{path}: {message}")]
+    Io {
+        /// The file.
+        path: String,
+        /// The system's message.
+        message: String,
+    },
+    /// The file is not a valid preset (file, line:column, field and message).
+    #[error("{0}")]
+    Preset(PresetError),
+    /// Save was asked for with no file name and the document never had one.
+    #[error("the document has no file yet: save it under a name")]
+    NoPath,
+}
+
+/// The preset being edited and the editor's view of it.
+///
+/// Every edit goes through [`EditorDocument::edit`] (or a method built on it), which validates
+/// the whole preset as the loader would and refuses an invalid result: the document always holds
+/// a preset that saves and loads back. Muting and solo change only what is drawn
+/// ([`EditorDocument::displayed`]), never the file.
+#[derive(Clone, Debug)]
+pub struct EditorDocument {
+    preset: Preset,
+    /// The preset as last saved or loaded (`None`: never saved).
+    saved: Option<Preset>,
+    path: Option<PathBuf>,
+    muted: Vec<bool>,
+    solo: Option<usize>,
+    /// The layer the panels and isocurves show.
+    pub selected_layer: Option<usize>,
+    /// The key whose values layer edits write (`None`: the base values).
+    pub selected_key: Option<usize>,
+}
+
+impl EditorDocument {
+    /// A document for `preset`, not yet saved anywhere (so it counts as changed).
+    pub fn new(preset: Preset) -> Self {
+        let n = preset.badf.layers.len();
+        Self {
+            preset,
+            saved: None,
+            path: None,
+            muted: vec![false; n],
+            solo: None,
+            selected_layer: (n > 0).then_some(0),
+            selected_key: None,
+        }
+    }
+
+    /// The paper's starting point for an artist: one diffuse Lambert layer over black, which
+    /// the artist then refines (a new, unnamed document).
+    pub fn starter() -> Self {
+        let layer = Layer {
+            light: DVec3::new(0.3, 0.5, 1.0),
+            shading: ShadingType::Diffuse,
+            profile: Profile::LAMBERT,
+            color: Rgba::new(0.85, 0.55, 0.35, 1.0),
+            blend: Blend::Add,
+            shape: None,
+        };
+        Self::new(Preset {
+            name: "Untitled".into(),
+            badf: Badf {
+                background: Rgba::new(0.08, 0.08, 0.1, 1.0),
+                layers: vec![layer],
+            },
+            frame: Default::default(),
+            keys: Default::default(),
+        })
+    }
+
+    /// Reads and validates the preset file at `path`; its errors carry file, line:column and
+    /// field.
+    pub fn open(path: impl AsRef<Path>) -> Result<Self, EditError> {
+        let path = path.as_ref();
+        let text = std::fs::read_to_string(path).map_err(|e| EditError::Io {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        })?;
+        let preset = parse_preset(&text, &path.display().to_string()).map_err(EditError::Preset)?;
+        let mut doc = Self::new(preset.clone());
+        doc.saved = Some(preset);
+        doc.path = Some(path.to_path_buf());
+        Ok(doc)
+    }
+
+    /// The preset as edited.
+    pub fn preset(&self) -> &Preset {
+        &self.preset
+    }
+
+    /// The file the document was loaded from or last saved to.
+    pub fn path(&self) -> Option<&Path> {
+        self.path.as_deref()
+    }
+
+    /// Whether the preset differs from the file (always true for a document never saved).
+    pub fn is_dirty(&self) -> bool {
+        self.saved.as_ref() != Some(&self.preset)
+    }
+
+    /// The preset file's text for the document.
+    pub fn to_ron(&self) -> String {
+        PresetFile::from_preset(&self.preset).to_ron()
+    }
+
+    /// Writes the document to `path` (or to its own file with `None`) and remembers it as saved.
+    /// The text is written to a temporary file beside the target and renamed over it, so a
+    /// failed save never leaves a half-written preset.
+    pub fn save(&mut self, path: Option<&Path>) -> Result<PathBuf, EditError> {
+        let path = path
+            .map(Path::to_path_buf)
+            .or_else(|| self.path.clone())
+            .ok_or(EditError::NoPath)?;
+        let io = |e: std::io::Error| EditError::Io {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        };
+        let tmp = path.with_extension("ron.tmp");
+        std::fs::write(&tmp, self.to_ron()).map_err(io)?;
+        std::fs::rename(&tmp, &path).map_err(io)?;
+        self.saved = Some(self.preset.clone());
+        self.path = Some(path.clone());
+        Ok(path)
+    }
+
+    /// Applies `change` to a copy of the preset and keeps the result only if it is a valid
+    /// preset (the loader's own checks, messages in the file's units); otherwise the document is
+    /// unchanged and the error names the field.
+    ///
+    /// An edit that changes the number of layers unmutes them all and ends solo (the editor's
+    /// own layer operations keep both in step instead).
+    pub fn edit(&mut self, change: impl FnOnce(&mut Preset)) -> Result<(), EditError> {
+        let before = self.preset.badf.layers.len();
+        self.apply(change)?;
+        let n = self.preset.badf.layers.len();
+        if n != before {
+            self.muted = vec![false; n];
+            self.solo = None;
+            self.selected_layer = self.selected_layer.filter(|&i| i < n);
+        }
+        Ok(())
+    }
+
+    /// [`EditorDocument::edit`] without the view-state bookkeeping.
+    fn apply(&mut self, change: impl FnOnce(&mut Preset)) -> Result<(), EditError> {
+        let mut next = self.preset.clone();
+        change(&mut next);
+        PresetFile::from_preset(&next)
+            .to_preset(&next.name)
+            .map_err(|(path, message)| EditError::Invalid { path, message })?;
+        self.preset = next;
+        Ok(())
+    }
+
+    fn check_layer(&self, index: usize) -> Result<(), EditError> {
+        let count = self.preset.badf.layers.len();
+        if index < count {
+            Ok(())
+        } else {
+            Err(EditError::NoSuch {
+                what: "layer",
+                index,
+                count,
+            })
+        }
+    }
+
+    fn check_key(&self, index: usize) -> Result<(), EditError> {
+        let count = self.preset.keys.keys.len();
+        if index < count {
+            Ok(())
+        } else {
+            Err(EditError::NoSuch {
+                what: "key",
+                index,
+                count,
+            })
+        }
+    }
+
+    /// Inserts `layer` at `index` (clamped to the top), selects it, and returns its index.
+    pub fn add_layer(&mut self, index: usize, layer: Layer) -> Result<usize, EditError> {
+        if self.preset.badf.layers.len() >= MAX_LAYERS {
+            return Err(EditError::Full {
+                what: "layers",
+                max: MAX_LAYERS,
+            });
+        }
+        let index = index.min(self.preset.badf.layers.len());
+        self.apply(|p| {
+            p.badf.layers.insert(index, layer);
+            for key in &mut p.keys.keys {
+                if index < key.layers.len() {
+                    key.layers.insert(index, LayerKey::default());
+                }
+            }
+        })?;
+        self.muted.insert(index, false);
+        self.solo = self.solo.map(|s| if s >= index { s + 1 } else { s });
+        self.selected_layer = Some(index);
+        Ok(index)
+    }
+
+    /// Removes layer `index` (and its values at every key).
+    pub fn remove_layer(&mut self, index: usize) -> Result<Layer, EditError> {
+        self.check_layer(index)?;
+        let removed = self.preset.badf.layers[index].clone();
+        self.apply(|p| {
+            p.badf.layers.remove(index);
+            for key in &mut p.keys.keys {
+                if index < key.layers.len() {
+                    key.layers.remove(index);
+                }
+            }
+        })?;
+        self.muted.remove(index);
+        self.solo = match self.solo {
+            Some(s) if s == index => None,
+            Some(s) if s > index => Some(s - 1),
+            s => s,
+        };
+        let n = self.preset.badf.layers.len();
+        self.selected_layer = (n > 0).then(|| index.min(n - 1));
+        Ok(removed)
+    }
+
+    /// Moves layer `from` to position `to` (both layer indices, bottom first); its key values,
+    /// mute state and the selection move with it.
+    pub fn move_layer(&mut self, from: usize, to: usize) -> Result<(), EditError> {
+        self.check_layer(from)?;
+        self.check_layer(to)?;
+        self.apply(|p| {
+            let layer = p.badf.layers.remove(from);
+            p.badf.layers.insert(to, layer);
+            let n = p.badf.layers.len();
+            for key in &mut p.keys.keys {
+                key.layers.resize(n, LayerKey::default());
+                let k = key.layers.remove(from);
+                key.layers.insert(to, k);
+                while key.layers.last() == Some(&LayerKey::default()) {
+                    key.layers.pop();
+                }
+            }
+        })?;
+        let m = self.muted.remove(from);
+        self.muted.insert(to, m);
+        let moved = |i: usize| {
+            if i == from {
+                to
+            } else if from < i && i <= to {
+                i - 1
+            } else if to <= i && i < from {
+                i + 1
+            } else {
+                i
+            }
+        };
+        self.solo = self.solo.map(moved);
+        self.selected_layer = self.selected_layer.map(moved);
+        Ok(())
+    }
+
+    /// Mutes or unmutes layer `index` (drawn as if absent; still saved).
+    pub fn set_muted(&mut self, index: usize, muted: bool) -> Result<(), EditError> {
+        self.check_layer(index)?;
+        self.muted[index] = muted;
+        Ok(())
+    }
+
+    /// Whether layer `index` is muted.
+    pub fn is_muted(&self, index: usize) -> bool {
+        self.muted.get(index).copied().unwrap_or(false)
+    }
+
+    /// Solos layer `index` (only it is drawn, over the background), or ends solo with `None`.
+    pub fn set_solo(&mut self, index: Option<usize>) -> Result<(), EditError> {
+        if let Some(i) = index {
+            self.check_layer(i)?;
+        }
+        self.solo = index;
+        Ok(())
+    }
+
+    /// The soloed layer.
+    pub fn solo(&self) -> Option<usize> {
+        self.solo
+    }
+
+    /// The BADF to draw: the preset's, less muted layers, or only the soloed one. Keys are
+    /// carried over for the layers that remain.
+    pub fn displayed(&self) -> Preset {
+        let keep: Vec<bool> = (0..self.preset.badf.layers.len())
+            .map(|i| match self.solo {
+                Some(s) => i == s,
+                None => !self.is_muted(i),
+            })
+            .collect();
+        let mut p = self.preset.clone();
+        let filter = |layers: &mut Vec<LayerKey>| {
+            let mut i = 0;
+            layers.retain(|_| {
+                i += 1;
+                keep.get(i - 1).copied().unwrap_or(true)
+            });
+        };
+        let mut i = 0;
+        p.badf.layers.retain(|_| {
+            i += 1;
+            keep[i - 1]
+        });
+        for key in &mut p.keys.keys {
+            filter(&mut key.layers);
+        }
+        p
+    }
+
+    /// The layer as the editor shows it: with the selected key's values when a key is
+    /// selected, the base values otherwise.
+    pub fn layer_view(&self, index: usize) -> Option<Layer> {
+        let base = self.preset.badf.layers.get(index)?;
+        Some(
+            match self.selected_key.and_then(|k| self.preset.keys.keys.get(k)) {
+                Some(key) => key.layer(index, base),
+                None => base.clone(),
+            },
+        )
+    }
+
+    /// Replaces layer `index` as the editor shows it: the base layer, or — with a key selected
+    /// — that key's values for the layer (only the values that differ from the base are
+    /// written to the key; shading type and blend always go to the base).
+    pub fn set_layer(&mut self, index: usize, layer: Layer) -> Result<(), EditError> {
+        self.check_layer(index)?;
+        match self.selected_key {
+            None => self.edit(|p| p.badf.layers[index] = layer),
+            Some(k) => {
+                self.check_key(k)?;
+                self.edit(|p| {
+                    let base = p.badf.layers[index].clone();
+                    p.badf.layers[index].shading = layer.shading;
+                    p.badf.layers[index].blend = layer.blend;
+                    let key = &mut p.keys.keys[k];
+                    if key.layers.len() <= index {
+                        key.layers.resize(index + 1, LayerKey::default());
+                    }
+                    let differs = |a: f64, b: f64| (a != b).then_some(a);
+                    let lk = &mut key.layers[index];
+                    lk.light = (layer.light != base.light).then_some(layer.light);
+                    lk.offset = differs(layer.profile.offset, base.profile.offset);
+                    lk.fall_off = differs(layer.profile.fall_off, base.profile.fall_off);
+                    lk.cut_off = differs(layer.profile.cut_off, base.profile.cut_off);
+                    lk.color = (layer.color != base.color).then_some(layer.color);
+                    let (s, b) = (layer.effective_shape(), base.effective_shape());
+                    let keyed_shape = layer.shape.is_some();
+                    lk.slope = (keyed_shape && s.slope != b.slope).then_some(s.slope);
+                    lk.shape_offset = (keyed_shape && s.offset != b.offset).then_some(s.offset);
+                    lk.convex = (keyed_shape && s.convex != b.convex).then_some(s.convex);
+                    lk.concave = (keyed_shape && s.concave != b.concave).then_some(s.concave);
+                })
+            }
+        }
+    }
+
+    /// Sets one profile parameter of layer `index` to `value` (rad), pushing the other two to
+    /// keep offset ≤ fall-off ≤ cut-off: what dragging an isocurve does.
+    pub fn set_profile_param(
+        &mut self,
+        index: usize,
+        param: ProfileParam,
+        value: f64,
+    ) -> Result<(), EditError> {
+        let mut layer = self.layer_view(index).ok_or(EditError::NoSuch {
+            what: "layer",
+            index,
+            count: self.preset.badf.layers.len(),
+        })?;
+        layer.profile = param.set(layer.profile, value);
+        self.set_layer(index, layer)
+    }
+
+    /// Turns the illumination frame by `rotation` (applied after the current rotation, in the
+    /// frame's space): what dragging on the viewport does.
+    pub fn rotate_frame(&mut self, rotation: DQuat) -> Result<(), EditError> {
+        self.edit(|p| p.frame.rotation = (rotation * p.frame.rotation).normalize())
+    }
+
+    /// Adds a key at `direction` (in the space of the keys' source: the current light or view
+    /// direction), selects it, and returns its index. The key starts with no values of its own,
+    /// so the look does not change until a layer is edited with it selected.
+    pub fn add_key(&mut self, direction: DVec3) -> Result<usize, EditError> {
+        if self.preset.keys.keys.len() >= MAX_KEYS {
+            return Err(EditError::Full {
+                what: "keys",
+                max: MAX_KEYS,
+            });
+        }
+        self.edit(|p| {
+            p.keys.keys.push(Key {
+                direction,
+                layers: Vec::new(),
+            })
+        })?;
+        let k = self.preset.keys.keys.len() - 1;
+        self.selected_key = Some(k);
+        Ok(k)
+    }
+
+    /// Removes key `index`; the selection returns to the base values.
+    pub fn remove_key(&mut self, index: usize) -> Result<(), EditError> {
+        self.check_key(index)?;
+        self.edit(|p| {
+            p.keys.keys.remove(index);
+        })?;
+        self.selected_key = None;
+        Ok(())
+    }
+
+    /// Renames the preset.
+    pub fn rename(&mut self, name: impl Into<String>) -> Result<(), EditError> {
+        let name = name.into();
+        self.edit(|p| p.name = name)
+    }
+}

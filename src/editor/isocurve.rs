@@ -1,0 +1,222 @@
+//! The isocurve widgets of Figure 3 on a mesh: where a layer's parametrization u equals its
+//! offset, fall-off or cut-off, as world-space line segments (marching triangles over the
+//! mesh's vertex normals), and the surface point under a pointer ray, so a drag can read u there.
+
+use bevy::math::{DVec3, Vec2, Vec3};
+use bevy::mesh::{Indices, Mesh, VertexAttributeValues};
+use bevy::transform::components::GlobalTransform;
+
+use super::document::ProfileParam;
+use crate::model::{Badf, EvalContext};
+
+/// A mesh's triangles in world space, with vertex normals: what the isocurves and the picking
+/// work on. Build it once per mesh and transform change.
+#[derive(Clone, Debug, Default)]
+pub struct SurfaceMesh {
+    /// World-space vertex positions.
+    pub positions: Vec<Vec3>,
+    /// World-space unit vertex normals.
+    pub normals: Vec<Vec3>,
+    /// Triangles, three vertex indices each.
+    pub triangles: Vec<[u32; 3]>,
+}
+
+/// Why a mesh cannot be used for isocurves.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum SurfaceMeshError {
+    /// The mesh lacks positions or normals as `Float32x3`.
+    #[error("the mesh has no {0} attribute as Float32x3 (isocurves need positions and normals)")]
+    Missing(&'static str),
+    /// Not a triangle list.
+    #[error("the mesh is not a triangle list")]
+    NotTriangles,
+}
+
+fn float3(mesh: &Mesh, id: bevy::mesh::MeshVertexAttribute) -> Option<&[[f32; 3]]> {
+    match mesh.attribute(id)? {
+        VertexAttributeValues::Float32x3(v) => Some(v),
+        _ => None,
+    }
+}
+
+impl SurfaceMesh {
+    /// The triangles of `mesh` placed by `transform` (normals by its inverse transpose).
+    pub fn new(mesh: &Mesh, transform: &GlobalTransform) -> Result<Self, SurfaceMeshError> {
+        if mesh.primitive_topology() != bevy::mesh::PrimitiveTopology::TriangleList {
+            return Err(SurfaceMeshError::NotTriangles);
+        }
+        let p =
+            float3(mesh, Mesh::ATTRIBUTE_POSITION).ok_or(SurfaceMeshError::Missing("position"))?;
+        let n = float3(mesh, Mesh::ATTRIBUTE_NORMAL).ok_or(SurfaceMeshError::Missing("normal"))?;
+        let affine = transform.affine();
+        let normal_matrix = affine.matrix3.inverse().transpose();
+        let positions = p
+            .iter()
+            .map(|&x| affine.transform_point3(Vec3::from(x)))
+            .collect();
+        let normals = n
+            .iter()
+            .map(|&x| {
+                (normal_matrix * bevy::math::Vec3A::from(Vec3::from(x)))
+                    .normalize_or_zero()
+                    .into()
+            })
+            .collect();
+        let flat: Vec<u32> = match mesh.indices() {
+            Some(Indices::U16(i)) => i.iter().map(|&x| x as u32).collect(),
+            Some(Indices::U32(i)) => i.clone(),
+            None => (0..p.len() as u32).collect(),
+        };
+        let triangles = flat
+            .chunks_exact(3)
+            .map(|t| [t[0], t[1], t[2]])
+            .filter(|t| t.iter().all(|&i| (i as usize) < p.len()))
+            .collect();
+        Ok(Self {
+            positions,
+            normals,
+            triangles,
+        })
+    }
+
+    /// u (rad) of layer `layer` at every vertex, seen from `eye` (world position of the camera;
+    /// the view direction at a vertex is towards it). `None` when there is no such layer.
+    pub fn parameter(
+        &self,
+        badf: &Badf,
+        layer: usize,
+        eye: Vec3,
+        ctx: &EvalContext,
+    ) -> Option<Vec<f64>> {
+        self.positions
+            .iter()
+            .zip(&self.normals)
+            .map(|(&p, &n)| badf.layer_parameter(layer, n.as_dvec3(), (eye - p).as_dvec3(), ctx))
+            .collect()
+    }
+
+    /// Line segments (world space) where `values` (one per vertex) crosses `level`, lifted by
+    /// `lift` along the normal so they draw over the surface.
+    pub fn isoline(&self, values: &[f64], level: f64, lift: f32) -> Vec<[Vec3; 2]> {
+        let mut segments = Vec::new();
+        for tri in &self.triangles {
+            let idx = tri.map(|i| i as usize);
+            let d = idx.map(|i| values[i] - level);
+            let mut points = [Vec3::ZERO; 2];
+            let mut found = 0;
+            for (a, b) in [(0, 1), (1, 2), (2, 0)] {
+                // A crossing on the half-open edge: each vertex exactly on the level counts once.
+                if (d[a] < 0.0) != (d[b] < 0.0) && found < 2 {
+                    let t = (d[a] / (d[a] - d[b])) as f32;
+                    let (ia, ib) = (idx[a], idx[b]);
+                    let p = self.positions[ia].lerp(self.positions[ib], t);
+                    let n = self.normals[ia]
+                        .lerp(self.normals[ib], t)
+                        .normalize_or_zero();
+                    points[found] = p + n * lift;
+                    found += 1;
+                }
+            }
+            if found == 2 {
+                segments.push(points);
+            }
+        }
+        segments
+    }
+
+    /// The isocurves u = τ, f, c of layer `layer` (see [`SurfaceMesh::isoline`]).
+    pub fn isocurves(
+        &self,
+        badf: &Badf,
+        layer: usize,
+        eye: Vec3,
+        ctx: &EvalContext,
+        lift: f32,
+    ) -> Vec<(ProfileParam, Vec<[Vec3; 2]>)> {
+        let (Some(values), Some(l)) = (
+            self.parameter(badf, layer, eye, ctx),
+            badf.layers.get(layer),
+        ) else {
+            return Vec::new();
+        };
+        ProfileParam::ALL
+            .iter()
+            .map(|&param| (param, self.isoline(&values, param.get(&l.profile), lift)))
+            .collect()
+    }
+
+    /// The nearest surface point hit by the ray from `origin` along `dir` (world space): its
+    /// position and the interpolated unit normal there. `None` when the ray misses.
+    pub fn ray_hit(&self, origin: Vec3, dir: Vec3) -> Option<(Vec3, Vec3)> {
+        let dir = dir.normalize_or_zero();
+        if dir == Vec3::ZERO {
+            return None;
+        }
+        let mut best: Option<(f32, [u32; 3], f32, f32)> = None;
+        for tri in &self.triangles {
+            let [a, b, c] = tri.map(|i| self.positions[i as usize]);
+            // Möller–Trumbore, both faces.
+            let (e1, e2) = (b - a, c - a);
+            let h = dir.cross(e2);
+            let det = e1.dot(h);
+            if det.abs() < 1e-12 {
+                continue;
+            }
+            let s = origin - a;
+            let u = s.dot(h) / det;
+            if !(0.0..=1.0).contains(&u) {
+                continue;
+            }
+            let q = s.cross(e1);
+            let v = dir.dot(q) / det;
+            if v < 0.0 || u + v > 1.0 {
+                continue;
+            }
+            let t = e2.dot(q) / det;
+            if t > 0.0 && best.is_none_or(|(bt, ..)| t < bt) {
+                best = Some((t, *tri, u, v));
+            }
+        }
+        let (t, tri, u, v) = best?;
+        let [na, nb, nc] = tri.map(|i| self.normals[i as usize]);
+        let n = (na * (1.0 - u - v) + nb * u + nc * v).normalize_or_zero();
+        Some((origin + dir * t, n))
+    }
+}
+
+/// The isocurve nearest to `cursor` (viewport pixels) and its distance in pixels, with
+/// `project` mapping a world point to the viewport (`None` when behind the camera).
+pub fn nearest_isocurve(
+    curves: &[(ProfileParam, Vec<[Vec3; 2]>)],
+    cursor: Vec2,
+    project: impl Fn(Vec3) -> Option<Vec2>,
+) -> Option<(ProfileParam, f32)> {
+    let mut best: Option<(ProfileParam, f32)> = None;
+    for (param, segments) in curves {
+        for [a, b] in segments {
+            let (Some(a), Some(b)) = (project(*a), project(*b)) else {
+                continue;
+            };
+            let ab = b - a;
+            let t = ((cursor - a).dot(ab) / ab.length_squared().max(1e-12)).clamp(0.0, 1.0);
+            let d = cursor.distance(a + ab * t);
+            if best.is_none_or(|(_, bd)| d < bd) {
+                best = Some((*param, d));
+            }
+        }
+    }
+    best
+}
+
+/// The value u (rad) of layer `layer` at a surface point with world normal `normal`, seen from
+/// `eye`: what an isocurve dragged onto that point is set to.
+pub fn parameter_at(
+    badf: &Badf,
+    layer: usize,
+    point: Vec3,
+    normal: Vec3,
+    eye: Vec3,
+    ctx: &EvalContext,
+) -> Option<f64> {
+    badf.layer_parameter(layer, normal.as_dvec3(), DVec3::from(eye - point), ctx)
+}

@@ -1,0 +1,104 @@
+//! Interactive editing of a BADF, UI-free: the document (a preset, its file, unsaved changes,
+//! mute and solo), the [`EditorAction`] messages that change it, the isocurve widgets of
+//! Figure 3 on a mesh, and the system that shows the document on [`EditorTarget`] entities.
+//!
+//! The `editor` example puts an egui UI on top; tests and tools drive the same state by writing
+//! [`EditorAction`]s:
+//!
+//! ```no_run
+//! use bevy::prelude::*;
+//! use bevy_badf::editor::{BadfEditorPlugin, EditorAction, ProfileParam};
+//! # let mut app = App::new();
+//! app.add_plugins(BadfEditorPlugin);
+//! app.world_mut().write_message(EditorAction::DragIsocurve {
+//!     layer: 0,
+//!     param: ProfileParam::Offset,
+//!     value: 20f64.to_radians(),
+//! });
+//! ```
+
+mod action;
+mod document;
+mod isocurve;
+
+pub use action::{
+    BadfEditor, EditorAction, EditorCamera, EditorStatus, EditorTarget, current_key_direction,
+};
+pub use document::{EditError, EditorDocument, ProfileParam};
+pub use isocurve::{SurfaceMesh, SurfaceMeshError, nearest_isocurve, parameter_at};
+
+use bevy::prelude::*;
+use bevy::window::WindowCloseRequested;
+
+use crate::material::{BadfDebugView, BadfMaterial};
+
+/// Adds the [`BadfEditor`] resource (a one-layer starting document unless one is inserted
+/// first), the [`EditorAction`] message, and the systems that apply actions and show the
+/// document on every [`EditorTarget`]. Needs [`crate::BadfPlugin`].
+///
+/// A window close request becomes [`EditorAction::Quit`] (which asks first when there are
+/// unsaved changes) if the app turned off `WindowPlugin::close_when_requested`.
+pub struct BadfEditorPlugin;
+
+/// The editor's systems, in `Update`: actions are applied, then the document is shown.
+#[derive(SystemSet, Clone, Debug, PartialEq, Eq, Hash)]
+pub struct BadfEditorSystems;
+
+impl Plugin for BadfEditorPlugin {
+    fn build(&self, app: &mut App) {
+        app.init_resource::<BadfEditor>()
+            .add_message::<EditorAction>()
+            .add_systems(
+                Update,
+                (close_requests, action::apply_editor_actions, show_document)
+                    .chain()
+                    .in_set(BadfEditorSystems),
+            );
+    }
+}
+
+fn close_requests(
+    mut requests: MessageReader<WindowCloseRequested>,
+    mut actions: MessageWriter<EditorAction>,
+) {
+    if requests.read().count() > 0 {
+        actions.write(EditorAction::Quit { discard: false });
+    }
+}
+
+/// Writes the displayed preset (muted layers left out, or the soloed one alone) into the
+/// materials of [`EditorTarget`]s when the editor changed or a target appeared.
+fn show_document(
+    editor: Res<BadfEditor>,
+    targets: Query<&MeshMaterial3d<BadfMaterial>, With<EditorTarget>>,
+    added: Query<(), Added<EditorTarget>>,
+    mut materials: ResMut<Assets<BadfMaterial>>,
+) {
+    if !editor.is_changed() && added.is_empty() {
+        return;
+    }
+    let shown = editor.document.displayed();
+    let debug_view = if editor.curvature_view {
+        BadfDebugView::Curvature
+    } else {
+        BadfDebugView::Off
+    };
+    for handle in &targets {
+        let Some(m) = materials.get(&handle.0) else {
+            continue;
+        };
+        if m.badf == shown.badf
+            && m.frame == shown.frame
+            && m.keys == shown.keys
+            && m.debug_view == debug_view
+        {
+            continue;
+        }
+        if let Some(mut m) = materials.get_mut(&handle.0) {
+            m.badf = shown.badf.clone();
+            m.frame = shown.frame;
+            m.keys = shown.keys.clone();
+            m.debug_view = debug_view;
+        }
+    }
+}

@@ -1,0 +1,550 @@
+//! The editor's state, driven through its ECS API (`EditorAction` messages) as the `editor`
+//! example's UI drives it: layers added, removed, reordered, muted and soloed; an isocurve
+//! dragged over the rendered surface to a given τ; keys added at the current direction; save,
+//! reload, and the unsaved-change protection. The GPU image of the edited swatch is compared
+//! with the f64 reference of the document.
+
+mod common;
+
+use core::f64::consts::PI;
+
+use bevy::math::{DQuat, DVec3, Vec3};
+use bevy::prelude::*;
+use bevy_badf::editor::*;
+use bevy_badf::headless::{Headless, SwatchScene, SwatchSheet};
+use bevy_badf::material::BadfMaterial;
+use bevy_badf::meshes;
+use bevy_badf::model::*;
+use bevy_badf::preset::{PresetFile, parse_preset};
+
+fn temp_dir(tag: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("bevy_badf_editor_{tag}_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn highlight() -> Layer {
+    Layer {
+        light: DVec3::new(0.0, 0.5, 1.0),
+        shading: ShadingType::Specular,
+        profile: Profile {
+            offset: 0.0,
+            fall_off: 0.2,
+            cut_off: 0.5,
+        },
+        color: Rgba::new(1.0, 1.0, 1.0, 1.0),
+        blend: Blend::Add,
+        shape: None,
+    }
+}
+
+#[test]
+fn layers_are_added_removed_reordered_muted_and_soloed() {
+    let mut doc = EditorDocument::starter();
+    let base = doc.preset().badf.layers[0].clone();
+    assert_eq!(doc.add_layer(usize::MAX, highlight()).unwrap(), 1);
+    assert_eq!(doc.selected_layer, Some(1));
+    doc.add_layer(0, Layer::fill(Rgba::new(0.1, 0.2, 0.3, 1.0)))
+        .unwrap();
+    let shading = |d: &EditorDocument| -> Vec<ShadingType> {
+        d.preset().badf.layers.iter().map(|l| l.shading).collect()
+    };
+    use ShadingType::*;
+    assert_eq!(shading(&doc), [Diffuse, Diffuse, Specular]);
+    assert_eq!(doc.preset().badf.layers[1], base);
+
+    doc.move_layer(2, 0).unwrap();
+    assert_eq!(shading(&doc), [Specular, Diffuse, Diffuse]);
+    assert_eq!(doc.preset().badf.layers[2], base);
+
+    doc.set_muted(2, true).unwrap();
+    let shown = doc.displayed();
+    assert_eq!(shown.badf.layers.len(), 2);
+    assert!(!shown.badf.layers.contains(&base));
+    assert_eq!(
+        doc.preset().badf.layers.len(),
+        3,
+        "muting does not edit the file"
+    );
+
+    doc.set_solo(Some(0)).unwrap();
+    assert_eq!(doc.displayed().badf.layers, [highlight()]);
+    doc.set_solo(None).unwrap();
+
+    // Removing a layer below the muted one keeps the mute on the same layer.
+    doc.remove_layer(0).unwrap();
+    assert_eq!(doc.preset().badf.layers[1], base);
+    assert!(doc.is_muted(1) && !doc.is_muted(0));
+
+    assert!(matches!(
+        doc.remove_layer(7),
+        Err(EditError::NoSuch {
+            what: "layer",
+            index: 7,
+            count: 2
+        })
+    ));
+    for _ in 0..MAX_LAYERS - 2 {
+        doc.add_layer(0, highlight()).unwrap();
+    }
+    assert!(matches!(
+        doc.add_layer(0, highlight()),
+        Err(EditError::Full { max: 16, .. })
+    ));
+}
+
+#[test]
+fn an_invalid_edit_is_refused_with_its_field_and_range_and_changes_nothing() {
+    let mut doc = EditorDocument::starter();
+    let before = doc.preset().clone();
+    let mut bad = before.badf.layers[0].clone();
+    bad.light = DVec3::ZERO;
+    let err = doc.set_layer(0, bad).unwrap_err().to_string();
+    assert!(err.contains("layers[0].light"), "{err}");
+    let mut bad = before.badf.layers[0].clone();
+    bad.color.g = f64::NAN;
+    let err = doc.set_layer(0, bad).unwrap_err().to_string();
+    assert!(err.contains("layers[0].color"), "{err}");
+    let mut bad = before.badf.layers[0].clone();
+    bad.profile.fall_off = 3.5;
+    let err = doc.set_layer(0, bad).unwrap_err().to_string();
+    assert!(
+        err.contains("layers[0].fall_off") && err.contains("180"),
+        "{err}"
+    );
+    assert_eq!(doc.preset(), &before);
+}
+
+#[test]
+fn dragging_one_isocurve_pushes_the_others_to_keep_their_order() {
+    let p = Profile {
+        offset: 0.2,
+        fall_off: 0.6,
+        cut_off: 1.0,
+    };
+    let moved = ProfileParam::Offset.set(p, 1.2);
+    assert_eq!(
+        (moved.offset, moved.fall_off, moved.cut_off),
+        (1.2, 1.2, 1.2)
+    );
+    let moved = ProfileParam::CutOff.set(p, 0.1);
+    assert_eq!(
+        (moved.offset, moved.fall_off, moved.cut_off),
+        (0.1, 0.1, 0.1)
+    );
+    let moved = ProfileParam::FallOff.set(p, 9.0);
+    assert_eq!((moved.offset, moved.fall_off, moved.cut_off), (0.2, PI, PI));
+    assert_eq!(ProfileParam::FallOff.set(p, f64::NAN), p, "NaN is ignored");
+}
+
+#[test]
+fn isocurves_on_a_sphere_lie_where_u_equals_the_parameter() {
+    let mesh = meshes::sphere(128, 64);
+    let surface = SurfaceMesh::new(&mesh, &GlobalTransform::IDENTITY).unwrap();
+    let light = DVec3::new(0.3, 0.4, 1.0).normalize();
+    let badf = Badf {
+        background: Rgba::BLACK,
+        layers: vec![Layer {
+            light,
+            shading: ShadingType::Diffuse,
+            profile: Profile {
+                offset: 0.4,
+                fall_off: 0.9,
+                cut_off: 1.6,
+            },
+            color: Rgba::WHITE,
+            blend: Blend::Add,
+            shape: None,
+        }],
+    };
+    let ctx = EvalContext::default();
+    let curves = surface.isocurves(&badf, 0, Vec3::new(0.0, 0.0, 5.0), &ctx, 0.0);
+    assert_eq!(curves.len(), 3);
+    for (param, segments) in &curves {
+        let want = param.get(&badf.layers[0].profile);
+        // A full circle on the sphere: its length is 2π sin(u).
+        let length: f32 = segments.iter().map(|[a, b]| a.distance(*b)).sum();
+        let circle = 2.0 * PI * want.sin();
+        assert!(
+            ((length as f64) - circle).abs() < 0.01 * circle,
+            "{param:?}: length {length} vs {circle}"
+        );
+        for p in segments.iter().flatten() {
+            let u = angle_between(p.as_dvec3().normalize(), light);
+            assert!((u - want).abs() < 2e-3, "{param:?}: u = {u} vs {want}");
+        }
+    }
+}
+
+#[test]
+fn a_ray_hits_the_surface_at_the_interpolated_normal() {
+    let mesh = meshes::sphere(128, 64);
+    let t = GlobalTransform::from(Transform::from_xyz(1.0, 0.0, 0.0).with_scale(Vec3::splat(2.0)));
+    let surface = SurfaceMesh::new(&mesh, &t).unwrap();
+    let (p, n) = surface
+        .ray_hit(Vec3::new(1.6, 0.8, 10.0), -Vec3::Z)
+        .unwrap();
+    let want = Vec3::new(0.3, 0.4, (1.0f32 - 0.25).sqrt());
+    assert!(n.distance(want) < 2e-3, "{n} vs {want}");
+    assert!(
+        p.distance(Vec3::new(1.0, 0.0, 0.0) + 2.0 * want) < 5e-3,
+        "{p}"
+    );
+    assert!(
+        surface
+            .ray_hit(Vec3::new(4.0, 0.0, 10.0), -Vec3::Z)
+            .is_none()
+    );
+    assert!(
+        surface.ray_hit(Vec3::ZERO, Vec3::ZERO).is_none(),
+        "a zero direction"
+    );
+}
+
+/// A headless app with the editor, a 128-px swatch showing the document, and the swatch camera
+/// as the editor's camera.
+fn editor_app(doc: EditorDocument) -> (Headless, SwatchSheet, SwatchScene) {
+    let mut app = Headless::quiet_with(|app| {
+        app.add_plugins(BadfEditorPlugin);
+    });
+    let sheet = SwatchSheet::single(128);
+    let material = BadfMaterial::new(doc.preset().badf.clone()).unwrap();
+    app.world_mut().insert_resource(BadfEditor::new(doc));
+    let scene = sheet.spawn(app.world_mut(), vec![material]);
+    app.world_mut()
+        .entity_mut(scene.swatches[0])
+        .insert(EditorTarget);
+    app.world_mut()
+        .entity_mut(scene.camera)
+        .insert(EditorCamera);
+    (app, sheet, scene)
+}
+
+fn act(app: &mut Headless, action: EditorAction) -> EditorStatus {
+    app.world_mut().write_message(action);
+    app.update();
+    app.world()
+        .resource::<BadfEditor>()
+        .status
+        .clone()
+        .expect("a status")
+}
+
+fn editor(app: &Headless) -> &BadfEditor {
+    app.world().resource::<BadfEditor>()
+}
+
+/// The GPU image of the swatch against the f64 reference of what the editor displays.
+fn assert_renders_the_document(app: &mut Headless, sheet: &SwatchSheet, scene: &SwatchScene) {
+    let image = app.capture(&scene.target).unwrap();
+    let shown = editor(app).document.displayed();
+    let cmp = common::compare_sheet(&image, sheet, 0.97, 0.02, 2.5 / 255.0, |_| {
+        Some((
+            shown.badf.clone(),
+            EvalContext {
+                frame: shown.frame,
+                world_from_view: DQuat::IDENTITY,
+            },
+        ))
+    });
+    assert!(cmp.pixels > 10_000, "{}", cmp.pixels);
+    assert!(
+        cmp.failures.is_empty(),
+        "{:?}",
+        &cmp.failures[..cmp.failures.len().min(8)]
+    );
+}
+
+#[test]
+fn the_editor_drags_an_isocurve_saves_and_reloads() {
+    let dir = temp_dir("drag");
+    let (mut app, sheet, scene) = editor_app(EditorDocument::starter());
+
+    // Add a highlight on top, then turn the frame a little, as a drag on the viewport does.
+    let status = act(
+        &mut app,
+        EditorAction::AddLayer {
+            index: None,
+            layer: highlight(),
+        },
+    );
+    assert_eq!(status, EditorStatus::Done("added layer 1".into()));
+    act(
+        &mut app,
+        EditorAction::RotateFrame(DQuat::from_rotation_y(0.3)),
+    );
+    act(&mut app, EditorAction::SelectLayer(Some(0)));
+    assert_renders_the_document(&mut app, &sheet, &scene);
+
+    // Drag the base layer's offset isocurve onto the surface point under pixel (88, 40): the
+    // editor reads u there by casting the pixel's ray onto the mesh.
+    let mesh = app
+        .world()
+        .resource::<Assets<Mesh>>()
+        .get(&scene.mesh)
+        .unwrap()
+        .clone();
+    let transform = *app
+        .world()
+        .get::<GlobalTransform>(scene.swatches[0])
+        .unwrap();
+    let surface = SurfaceMesh::new(&mesh, &transform).unwrap();
+    let (px, py) = (88u32, 40u32);
+    let origin = Vec3::new(
+        (px as f32 + 0.5) / 64.0 - 1.0,
+        1.0 - (py as f32 + 0.5) / 64.0,
+        5.0,
+    );
+    let (point, normal) = surface.ray_hit(origin, -Vec3::Z).unwrap();
+    let (_, analytic) = sheet.normal_at(px, py, 1.0).unwrap();
+    assert!(normal.as_dvec3().distance(analytic) < 2e-3);
+    let doc = &editor(&app).document;
+    let ctx = EvalContext {
+        frame: doc.preset().frame,
+        world_from_view: DQuat::IDENTITY,
+    };
+    let one = Badf {
+        background: Rgba::BLACK,
+        layers: vec![doc.layer_view(0).unwrap()],
+    };
+    let tau = parameter_at(
+        &one,
+        0,
+        point,
+        normal,
+        Vec3::new(point.x, point.y, 5.0),
+        &ctx,
+    )
+    .unwrap();
+    let want_tau = angle_between(analytic, ctx.frame.to_space(one.layers[0].light_dir()));
+    assert!((tau - want_tau).abs() < 2e-3, "{tau} vs {want_tau}");
+    act(
+        &mut app,
+        EditorAction::DragIsocurve {
+            layer: 0,
+            param: ProfileParam::Offset,
+            value: tau,
+        },
+    );
+    let layer = &editor(&app).document.preset().badf.layers[0];
+    assert_eq!(layer.profile.offset, tau);
+    assert!(layer.profile.fall_off >= tau && layer.profile.cut_off >= layer.profile.fall_off);
+    assert_renders_the_document(&mut app, &sheet, &scene);
+
+    // Save, then check the file: the dragged offset in degrees, both layers, the frame.
+    let path = dir.join("dragged.badf.ron");
+    assert!(editor(&app).document.is_dirty());
+    let status = act(&mut app, EditorAction::Save(Some(path.clone())));
+    assert_eq!(
+        status,
+        EditorStatus::Done(format!("saved {}", path.display()))
+    );
+    assert!(!editor(&app).document.is_dirty());
+    let text = std::fs::read_to_string(&path).unwrap();
+    let file = PresetFile::from_ron(&text).unwrap();
+    assert_eq!(file.layers.len(), 2);
+    assert!(
+        (file.layers[0].offset - tau.to_degrees()).abs() < 1e-9,
+        "{text}"
+    );
+    assert_eq!(file.layers[1].shading, ShadingType::Specular);
+    let reloaded = parse_preset(&text, "dragged.badf.ron").unwrap();
+    assert!((reloaded.badf.layers[0].profile.offset - tau).abs() < 1e-12);
+    // (Compared by the dot product: `angle_between` is an acos, good to only ~1e-8 near 0.)
+    let dot = reloaded
+        .frame
+        .rotation
+        .dot(DQuat::from_rotation_y(0.3))
+        .abs();
+    assert!(1.0 - dot < 1e-12, "{:?}", reloaded.frame.rotation);
+
+    // Reload through the editor: same preset, no unsaved changes.
+    act(
+        &mut app,
+        EditorAction::Load {
+            path: path.clone(),
+            discard: false,
+        },
+    );
+    assert!(!editor(&app).document.is_dirty());
+    assert_eq!(editor(&app).document.preset().badf.layers.len(), 2);
+    assert_renders_the_document(&mut app, &sheet, &scene);
+    std::fs::remove_dir_all(dir).ok();
+}
+
+#[test]
+fn muted_and_soloed_layers_change_the_render_not_the_file() {
+    let (mut app, sheet, scene) = editor_app(EditorDocument::starter());
+    act(
+        &mut app,
+        EditorAction::AddLayer {
+            index: None,
+            layer: highlight(),
+        },
+    );
+    act(
+        &mut app,
+        EditorAction::SetMuted {
+            layer: 0,
+            muted: true,
+        },
+    );
+    assert_renders_the_document(&mut app, &sheet, &scene);
+    let m = app.world().resource::<Assets<BadfMaterial>>();
+    let m = m.get(&scene.materials[0]).unwrap();
+    assert_eq!(m.badf.layers, [highlight()]);
+    act(
+        &mut app,
+        EditorAction::SetMuted {
+            layer: 0,
+            muted: false,
+        },
+    );
+    act(&mut app, EditorAction::SetSolo(Some(0)));
+    assert_renders_the_document(&mut app, &sheet, &scene);
+    assert_eq!(editor(&app).document.preset().badf.layers.len(), 2);
+    assert!(editor(&app).document.to_ron().contains("Specular"));
+}
+
+#[test]
+fn unsaved_changes_are_kept_until_the_user_confirms() {
+    let dir = temp_dir("confirm");
+    let other = dir.join("other.badf.ron");
+    std::fs::copy("assets/presets/cartoon.badf.ron", &other).unwrap();
+    let (mut app, _, _) = editor_app(EditorDocument::starter());
+    act(
+        &mut app,
+        EditorAction::AddLayer {
+            index: None,
+            layer: highlight(),
+        },
+    );
+
+    act(
+        &mut app,
+        EditorAction::Load {
+            path: other.clone(),
+            discard: false,
+        },
+    );
+    assert_eq!(
+        editor(&app).document.preset().badf.layers.len(),
+        2,
+        "not loaded yet"
+    );
+    assert!(editor(&app).pending.is_some());
+    act(&mut app, EditorAction::Cancel);
+    assert!(editor(&app).pending.is_none());
+    assert_eq!(editor(&app).document.preset().badf.layers.len(), 2);
+
+    act(&mut app, EditorAction::Quit { discard: false });
+    assert!(
+        editor(&app).pending.is_some(),
+        "quit waits for confirmation"
+    );
+    act(&mut app, EditorAction::Cancel);
+
+    act(
+        &mut app,
+        EditorAction::Load {
+            path: other.clone(),
+            discard: false,
+        },
+    );
+    act(&mut app, EditorAction::Confirm);
+    assert_eq!(editor(&app).document.preset().name, "Cartoon");
+    assert!(!editor(&app).document.is_dirty());
+
+    // A broken file is reported with its position, and the document stays.
+    let broken = dir.join("broken.badf.ron");
+    std::fs::write(&broken, "(version: 1, layers: [(offset: 500.0)])").unwrap();
+    let status = act(
+        &mut app,
+        EditorAction::Load {
+            path: broken.clone(),
+            discard: true,
+        },
+    );
+    let EditorStatus::Failed(message) = status else {
+        panic!("{status:?}")
+    };
+    assert!(
+        message.contains("broken.badf.ron:1:") && message.contains("offset"),
+        "{message}"
+    );
+    assert_eq!(editor(&app).document.preset().name, "Cartoon");
+    std::fs::remove_dir_all(dir).ok();
+}
+
+#[test]
+fn a_key_is_added_at_the_current_direction_and_edited_there() {
+    let (mut app, sheet, scene) = editor_app(EditorDocument::starter());
+    // The swatch camera looks down −Z with +Y up; the frame's main light is +Z: ω = +Z.
+    let status = act(&mut app, EditorAction::AddKeyHere);
+    assert!(
+        matches!(&status, EditorStatus::Done(m) if m.starts_with("added key 0")),
+        "{status:?}"
+    );
+    let key = &editor(&app).document.preset().keys.keys[0];
+    assert!(
+        key.direction.distance(DVec3::Z) < 1e-9,
+        "{:?}",
+        key.direction
+    );
+    // A second key from behind, then edit the layer's colour at key 0 only.
+    act(&mut app, EditorAction::AddKey(-DVec3::Z));
+    act(&mut app, EditorAction::SelectKey(Some(0)));
+    let mut layer = editor(&app).document.layer_view(0).unwrap();
+    layer.color = Rgba::new(0.2, 0.9, 0.3, 1.0);
+    act(&mut app, EditorAction::SetLayer { index: 0, layer });
+    let doc = &editor(&app).document;
+    assert_eq!(
+        doc.preset().keys.keys[0].layers[0].color,
+        Some(Rgba::new(0.2, 0.9, 0.3, 1.0))
+    );
+    assert_eq!(
+        doc.preset().keys.keys[0].layers[0].offset,
+        None,
+        "only what changed is keyed"
+    );
+    assert_ne!(
+        doc.preset().badf.layers[0].color,
+        Rgba::new(0.2, 0.9, 0.3, 1.0)
+    );
+    // At ω = key 0 the keyed material draws key 0's colour (weights solved off-frame).
+    let text = doc.to_ron();
+    assert!(text.contains("keys"), "{text}");
+    let mut image = None;
+    for _ in 0..200 {
+        let m = app.world().resource::<Assets<BadfMaterial>>();
+        if m.get(&scene.materials[0]).unwrap().keys_ready() {
+            image = Some(app.capture(&scene.target).unwrap());
+            break;
+        }
+        app.update();
+    }
+    let image = image.expect("key weights solved");
+    let centre = ((64 * 128 + 64) * 4) as usize;
+    let data = image.data.as_ref().unwrap();
+    let keyed = doc_color_at_centre(&app);
+    for k in 0..3 {
+        let got = data[centre + k] as f64 / 255.0;
+        assert!(
+            (got - keyed[k]).abs() < 3.0 / 255.0,
+            "channel {k}: {got} vs {}",
+            keyed[k]
+        );
+    }
+    let _ = sheet;
+}
+
+/// The reference colour at the swatch centre (n = v = +Z) of the keyed document at ω = +Z.
+fn doc_color_at_centre(app: &Headless) -> [f64; 4] {
+    let p = editor(app).document.preset().clone();
+    let keyed = bevy_badf::keys::KeyedBadf::new(p.badf.clone(), p.keys.clone()).unwrap();
+    let ctx = EvalContext {
+        frame: p.frame,
+        world_from_view: DQuat::IDENTITY,
+    };
+    keyed.eval(DVec3::Z, DVec3::Z, &ctx, DQuat::IDENTITY)
+}
