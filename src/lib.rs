@@ -3,10 +3,12 @@
 //! Modules: [`model`] is the paper's math with no render types (and the f64 reference
 //! evaluator); [`material`] the Bevy material and its WGSL; [`curvature`] the pass that measures
 //! κ for shape features; [`frame`] the illumination frame's
-//! ECS face; [`headless`] rendering to images without a window; [`meshes`] the generated test
-//! meshes.
+//! ECS face; [`scene`] BADF materials for glTF scenes and other hierarchies; [`editor`] the
+//! UI-free editing state the `editor` example drives; [`headless`] rendering to images without
+//! a window; [`meshes`] the generated test meshes.
 
 pub mod curvature;
+pub mod editor;
 pub mod frame;
 pub mod headless;
 pub mod keys;
@@ -14,6 +16,7 @@ pub mod material;
 pub mod meshes;
 pub mod model;
 pub mod preset;
+pub mod scene;
 
 use bevy::asset::{AssetEventSystems, RenderAssetUsages};
 use bevy::prelude::*;
@@ -31,13 +34,14 @@ pub mod prelude {
         LayerKey, Profile, Rgba, ShadingType, Shape,
     };
     pub use crate::preset::BadfPreset;
+    pub use crate::scene::{BadfScene, BaseColorLayers};
     pub use bevy::math::{DQuat, DVec3};
 }
 
 /// Adds [`material::BadfMaterial`] (its pipeline and WGSL libraries), the validation that keeps
 /// each material's last good BADF, the [`frame::IlluminationFrameSource`] and
-/// [`material::BadfKeys`] systems, the off-frame solve of key weights, and the `*.badf.ron`
-/// preset loader ([`preset::BadfPreset`]).
+/// [`material::BadfKeys`] systems, the off-frame solve of key weights, the `*.badf.ron`
+/// preset loader ([`preset::BadfPreset`]) and the [`scene::BadfScene`] conversion.
 pub struct BadfPlugin;
 
 impl Plugin for BadfPlugin {
@@ -54,6 +58,7 @@ impl Plugin for BadfPlugin {
                 ShaderBuffer::new(&[0; 16], RenderAssetUsages::RENDER_WORLD),
             )
             .expect("a uuid handle can always be inserted");
+        scene::build(app);
         app.init_asset::<preset::BadfPreset>()
             .init_asset_loader::<preset::BadfPresetLoader>();
         app.init_resource::<material::LastGoodBadfs>()

@@ -1,0 +1,169 @@
+//! The BADF editor: build a look from a simple shading in a few minutes, as the paper's artists
+//! did (Section 4), and save it as a `*.badf.ron` preset.
+//!
+//! ```sh
+//! cargo run --release --all-features --example editor -- \
+//!     [--preset assets/presets/figure1.badf.ron] [--mesh sphere|torus|blob|PATH.gltf] \
+//!     [--frames N --screenshot editor.png]
+//! ```
+//!
+//! * Left panel: file (new, open, save, save as), the layer list (add, remove, move up/down,
+//!   mute, solo), key directions (add one at the current light/view direction, select it to
+//!   edit the layers there), the curvature view.
+//! * Right panel: the selected layer, every parameter with its unit, and a live plot of the
+//!   profile α(u) with offset τ, fall-off f and cut-off c marked (drag them in the plot).
+//! * Viewport: the isocurves u = τ (yellow), u = f (orange), u = c (red) of the selected layer
+//!   are drawn on the surface; drag one to move it; drag anywhere else to turn the illumination
+//!   frame; right-drag to orbit, scroll to zoom. Ctrl+S saves.
+//! * Closing the window, opening or starting a new document with unsaved changes asks first.
+//!
+//! Every change goes through `bevy_badf::editor` (the `EditorAction` messages), which the tests
+//! drive directly.
+
+#[path = "../support/windowed.rs"]
+mod windowed;
+
+mod panels;
+mod viewport;
+
+use std::path::PathBuf;
+
+use bevy::core_pipeline::tonemapping::Tonemapping;
+use bevy::prelude::*;
+use bevy::window::WindowResolution;
+use bevy_badf::BadfPlugin;
+use bevy_badf::editor::{BadfEditor, BadfEditorPlugin, EditorCamera, EditorDocument, EditorTarget};
+use bevy_badf::material::BadfMaterial;
+use bevy_egui::{EguiPlugin, EguiPrimaryContextPass};
+
+use windowed::{AutoExit, Orbit};
+
+const USAGE: &str = "usage: editor [--preset FILE.badf.ron] [--mesh sphere|torus|blob|PATH.gltf] \
+                     [--frames N] [--screenshot FILE.png]";
+
+struct Args {
+    preset: Option<PathBuf>,
+    mesh: String,
+    auto: AutoExit,
+}
+
+fn parse_args() -> Result<Args, String> {
+    let mut raw: Vec<String> = std::env::args().skip(1).collect();
+    let auto = AutoExit::from_args(&mut raw)?;
+    let mut args = Args {
+        preset: None,
+        mesh: "sphere".into(),
+        auto,
+    };
+    let mut it = raw.into_iter();
+    while let Some(a) = it.next() {
+        let mut value = || it.next().ok_or(format!("{a} needs a value\n{USAGE}"));
+        match a.as_str() {
+            "--preset" => args.preset = Some(PathBuf::from(value()?)),
+            "--mesh" => args.mesh = value()?,
+            "--help" | "-h" => return Err(USAGE.into()),
+            other => return Err(format!("unknown argument `{other}`\n{USAGE}")),
+        }
+    }
+    Ok(args)
+}
+
+fn main() -> AppExit {
+    let args = match parse_args() {
+        Ok(a) => a,
+        Err(e) => {
+            eprintln!("{e}");
+            return AppExit::error();
+        }
+    };
+    let document = match &args.preset {
+        Some(path) => match EditorDocument::open(path) {
+            Ok(doc) => doc,
+            Err(e) => {
+                eprintln!("{e}");
+                return AppExit::error();
+            }
+        },
+        None => EditorDocument::starter(),
+    };
+    let (asset_root, mesh_source) = match viewport::MeshSource::parse(&args.mesh) {
+        Ok(v) => v,
+        Err(e) => {
+            eprintln!("{e}");
+            return AppExit::error();
+        }
+    };
+
+    App::new()
+        .add_plugins(
+            DefaultPlugins
+                .set(WindowPlugin {
+                    primary_window: Some(Window {
+                        title: "bevy_badf editor".into(),
+                        resolution: WindowResolution::new(1440, 900),
+                        ..default()
+                    }),
+                    // The editor asks before closing with unsaved changes.
+                    close_when_requested: false,
+                    ..default()
+                })
+                .set(AssetPlugin {
+                    file_path: asset_root,
+                    ..default()
+                }),
+        )
+        .add_plugins((BadfPlugin, BadfEditorPlugin, EguiPlugin::default()))
+        .insert_resource(BadfEditor::new(document))
+        .insert_resource(args.auto)
+        .insert_resource(mesh_source)
+        .init_resource::<panels::UiState>()
+        .init_resource::<viewport::ViewportState>()
+        .add_systems(Startup, setup)
+        .add_systems(EguiPrimaryContextPass, panels::panels)
+        .add_systems(
+            Update,
+            (
+                viewport::rebuild_surface,
+                viewport::pointer,
+                viewport::draw_isocurves,
+                viewport::shortcuts,
+                windowed::orbit,
+                windowed::auto_exit,
+            )
+                .chain(),
+        )
+        .run()
+}
+
+fn setup(
+    mut commands: Commands,
+    mut materials: ResMut<Assets<BadfMaterial>>,
+    source: Res<viewport::MeshSource>,
+    mut meshes: ResMut<Assets<Mesh>>,
+    assets: Res<AssetServer>,
+    editor: Res<BadfEditor>,
+) {
+    let orbit = Orbit {
+        focus: Vec3::ZERO,
+        distance: 4.2,
+        yaw: 0.0,
+        pitch: 0.15,
+        spin: 0.0,
+    };
+    commands.spawn((
+        Camera3d::default(),
+        // The BADF's colours are display-referred: no tone mapping, so a pixel is the composite.
+        Tonemapping::None,
+        orbit.transform(),
+        orbit,
+        EditorCamera,
+    ));
+    commands.insert_resource(ClearColor(Color::srgb(0.16, 0.16, 0.18)));
+    let material = materials.add(BadfMaterial::from(editor.document.preset().badf.clone()));
+    commands.spawn((
+        Mesh3d(source.load(&mut meshes, &assets)),
+        MeshMaterial3d(material),
+        Transform::IDENTITY,
+        EditorTarget,
+    ));
+}

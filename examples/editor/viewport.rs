@@ -1,0 +1,251 @@
+//! The editor's viewport: the model, its isocurves (Figure 3) drawn with gizmos, and the
+//! pointer: drag an isocurve to move it, drag elsewhere to turn the illumination frame.
+
+use std::path::Path;
+
+use bevy::input::mouse::AccumulatedMouseMotion;
+use bevy::prelude::*;
+use bevy::window::PrimaryWindow;
+use bevy_badf::editor::{
+    BadfEditor, EditorAction, EditorCamera, EditorTarget, ProfileParam, SurfaceMesh,
+    nearest_isocurve, parameter_at,
+};
+use bevy_badf::meshes;
+use bevy_badf::model::{Badf, EvalContext, FrameSpace};
+use bevy_egui::input::EguiWantsInput;
+
+/// The model to edit on.
+#[derive(Resource, Clone, Debug)]
+pub enum MeshSource {
+    /// One of the generated meshes.
+    Builtin(String),
+    /// The first primitive of a glTF file's first mesh (path relative to the asset root).
+    Gltf(String),
+}
+
+impl MeshSource {
+    /// `--mesh`'s value: the asset root to use and the mesh.
+    pub fn parse(arg: &str) -> Result<(String, Self), String> {
+        match arg {
+            "sphere" | "torus" | "blob" => Ok((
+                concat!(env!("CARGO_MANIFEST_DIR"), "/assets").into(),
+                Self::Builtin(arg.into()),
+            )),
+            path if path.ends_with(".gltf") || path.ends_with(".glb") => {
+                // The asset server is rooted at the file's folder (absolute, so the binary
+                // may start anywhere).
+                let p = Path::new(path)
+                    .canonicalize()
+                    .map_err(|e| format!("--mesh: `{path}`: {e}"))?;
+                let dir = p.parent().unwrap_or(Path::new("/")).display().to_string();
+                let name = p
+                    .file_name()
+                    .expect("a file")
+                    .to_string_lossy()
+                    .into_owned();
+                Ok((dir, Self::Gltf(name)))
+            }
+            other => Err(format!(
+                "--mesh: `{other}` is not sphere, torus, blob or a .gltf/.glb file"
+            )),
+        }
+    }
+
+    /// A handle to the mesh.
+    pub fn load(&self, meshes: &mut Assets<Mesh>, assets: &AssetServer) -> Handle<Mesh> {
+        match self {
+            Self::Builtin(name) => meshes.add(match name.as_str() {
+                "torus" => meshes::torus(),
+                "blob" => meshes::blob(96, 64),
+                _ => meshes::sphere(96, 64),
+            }),
+            Self::Gltf(file) => assets.load(
+                GltfAssetLabel::Primitive {
+                    mesh: 0,
+                    primitive: 0,
+                }
+                .from_asset(file.clone()),
+            ),
+        }
+    }
+}
+
+/// What the left mouse button is doing in the viewport.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Drag {
+    /// Moving an isocurve of the selected layer.
+    Isocurve(ProfileParam),
+    /// Turning the illumination frame.
+    Frame,
+}
+
+/// The viewport's state: the model's triangles, the isocurves drawn last, the drag under way.
+#[derive(Resource, Default)]
+pub struct ViewportState {
+    surface: Option<(AssetId<Mesh>, GlobalTransform, SurfaceMesh)>,
+    curves: Vec<(ProfileParam, Vec<[Vec3; 2]>)>,
+    /// The drag under way.
+    pub drag: Option<Drag>,
+    /// The isocurve under the pointer.
+    pub hover: Option<ProfileParam>,
+}
+
+/// The selected layer alone as a BADF (u does not depend on the others).
+fn selected(editor: &BadfEditor) -> Option<Badf> {
+    let doc = &editor.document;
+    let layer = doc.layer_view(doc.selected_layer?)?;
+    Some(Badf {
+        background: doc.preset().badf.background,
+        layers: vec![layer],
+    })
+}
+
+/// Rebuilds the model's world-space triangles when its mesh loads or changes.
+pub fn rebuild_surface(
+    mut state: ResMut<ViewportState>,
+    target: Query<(&Mesh3d, &GlobalTransform), With<EditorTarget>>,
+    meshes: Res<Assets<Mesh>>,
+) {
+    let Ok((mesh, transform)) = target.single() else {
+        return;
+    };
+    if state
+        .surface
+        .as_ref()
+        .is_some_and(|(id, t, _)| *id == mesh.id() && t == transform)
+    {
+        return;
+    }
+    let Some(m) = meshes.get(&mesh.0) else {
+        return;
+    };
+    match SurfaceMesh::new(m, transform) {
+        Ok(surface) => state.surface = Some((mesh.id(), *transform, surface)),
+        Err(e) => {
+            warn!("no isocurves on this mesh: {e}");
+            state.surface = Some((mesh.id(), *transform, SurfaceMesh::default()));
+        }
+    }
+}
+
+/// Left drag in the viewport: an isocurve within 10 px is grabbed and follows the pointer over
+/// the surface (its value becomes u at the surface point under the pointer); elsewhere the drag
+/// turns the illumination frame.
+#[allow(clippy::too_many_arguments)]
+pub fn pointer(
+    window: Single<&Window, With<PrimaryWindow>>,
+    buttons: Res<ButtonInput<MouseButton>>,
+    motion: Res<AccumulatedMouseMotion>,
+    egui: Res<EguiWantsInput>,
+    camera: Single<(&Camera, &GlobalTransform), With<EditorCamera>>,
+    editor: Res<BadfEditor>,
+    mut state: ResMut<ViewportState>,
+    mut actions: MessageWriter<EditorAction>,
+) {
+    let (camera, cam_t) = *camera;
+    let cursor = window.cursor_position();
+    let project = |p: Vec3| camera.world_to_viewport(cam_t, p).ok();
+    state.hover = match (cursor, state.drag) {
+        (_, Some(Drag::Isocurve(p))) => Some(p),
+        (Some(c), None) if !egui.wants_any_pointer_input() => {
+            nearest_isocurve(&state.curves, c, project)
+                .filter(|(_, d)| *d < 10.0)
+                .map(|(p, _)| p)
+        }
+        _ => None,
+    };
+    if buttons.just_pressed(MouseButton::Left) && !egui.wants_any_pointer_input() {
+        state.drag = Some(state.hover.map_or(Drag::Frame, Drag::Isocurve));
+    }
+    if !buttons.pressed(MouseButton::Left) {
+        state.drag = None;
+        return;
+    }
+    match state.drag {
+        Some(Drag::Isocurve(param)) => {
+            let (Some(c), Some(layer), Some(badf)) =
+                (cursor, editor.document.selected_layer, selected(&editor))
+            else {
+                return;
+            };
+            let Ok(ray) = camera.viewport_to_world(cam_t, c) else {
+                return;
+            };
+            let Some((_, _, surface)) = &state.surface else {
+                return;
+            };
+            let Some((point, normal)) = surface.ray_hit(ray.origin, *ray.direction) else {
+                return;
+            };
+            let ctx = context(&editor, cam_t);
+            if let Some(value) = parameter_at(&badf, 0, point, normal, cam_t.translation(), &ctx) {
+                actions.write(EditorAction::DragIsocurve {
+                    layer,
+                    param,
+                    value,
+                });
+            }
+        }
+        Some(Drag::Frame) if motion.delta != Vec2::ZERO => {
+            let d = motion.delta * 0.008;
+            let (up, right) = match editor.document.preset().frame.space {
+                FrameSpace::World => (cam_t.up().as_vec3(), cam_t.right().as_vec3()),
+                FrameSpace::View => (Vec3::Y, Vec3::X),
+            };
+            let q = Quat::from_axis_angle(up, d.x) * Quat::from_axis_angle(right, d.y);
+            actions.write(EditorAction::RotateFrame(q.as_dquat()));
+        }
+        _ => {}
+    }
+}
+
+fn context(editor: &BadfEditor, cam_t: &GlobalTransform) -> EvalContext {
+    EvalContext {
+        frame: editor.document.preset().frame,
+        world_from_view: cam_t.rotation().as_dquat(),
+    }
+}
+
+/// Draws the selected layer's isocurves u = τ, f, c on the model.
+pub fn draw_isocurves(
+    mut gizmos: Gizmos,
+    editor: Res<BadfEditor>,
+    camera: Single<&GlobalTransform, With<EditorCamera>>,
+    mut state: ResMut<ViewportState>,
+) {
+    let curves = match (selected(&editor), &state.surface) {
+        (Some(badf), Some((_, _, surface))) if !editor.curvature_view => {
+            let ctx = context(&editor, &camera);
+            surface.isocurves(&badf, 0, camera.translation(), &ctx, 0.004)
+        }
+        _ => Vec::new(),
+    };
+    for (param, segments) in &curves {
+        let base = match param {
+            ProfileParam::Offset => Color::srgb(1.0, 0.9, 0.2),
+            ProfileParam::FallOff => Color::srgb(1.0, 0.55, 0.1),
+            ProfileParam::CutOff => Color::srgb(0.95, 0.15, 0.15),
+        };
+        let color = if state.hover == Some(*param) {
+            Color::WHITE
+        } else {
+            base
+        };
+        for [a, b] in segments {
+            gizmos.line(*a, *b, color);
+        }
+    }
+    state.curves = curves;
+}
+
+/// Ctrl+S saves to the document's file.
+pub fn shortcuts(
+    keys: Res<ButtonInput<KeyCode>>,
+    egui: Res<EguiWantsInput>,
+    mut actions: MessageWriter<EditorAction>,
+) {
+    let ctrl = keys.any_pressed([KeyCode::ControlLeft, KeyCode::ControlRight]);
+    if ctrl && keys.just_pressed(KeyCode::KeyS) && !egui.wants_any_keyboard_input() {
+        actions.write(EditorAction::Save(None));
+    }
+}
