@@ -491,9 +491,15 @@ fn a_key_is_added_at_the_current_direction_and_edited_there() {
         "{:?}",
         key.direction
     );
-    // A second key from behind, then edit the layer's colour at key 0 only.
+    // A second key from behind: selecting it turns the frame so that its direction is the
+    // current one; back to key 0, then edit the layer's colour there only.
     act(&mut app, EditorAction::AddKey(-DVec3::Z));
+    act(&mut app, EditorAction::SelectKey(Some(1)));
+    let frame = editor(&app).document.preset().frame;
+    assert!((frame.rotation * DVec3::Z).distance(-DVec3::Z) < 1e-9);
     act(&mut app, EditorAction::SelectKey(Some(0)));
+    let frame = editor(&app).document.preset().frame;
+    assert!((frame.rotation * DVec3::Z).distance(DVec3::Z) < 1e-9);
     let mut layer = editor(&app).document.layer_view(0).unwrap();
     layer.color = Rgba::new(0.2, 0.9, 0.3, 1.0);
     act(&mut app, EditorAction::SetLayer { index: 0, layer });

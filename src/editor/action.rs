@@ -9,7 +9,7 @@ use bevy::prelude::*;
 
 use super::document::{EditError, EditorDocument, ProfileParam};
 use crate::keys::key_direction;
-use crate::model::{EvalContext, KeySource, Layer, Rgba};
+use crate::model::{EvalContext, FrameSpace, KeySource, Layer, Rgba};
 
 /// One change to the edited preset or to the editor's view of it. Send it as a Bevy message;
 /// [`BadfEditor::status`] says how it went.
@@ -42,7 +42,10 @@ pub enum EditorAction {
     SetSolo(Option<usize>),
     /// Selects the layer the panels and isocurves show.
     SelectLayer(Option<usize>),
-    /// Selects the key that layer edits write to (`None`: the base values).
+    /// Selects the key that layer edits write to (`None`: the base values). With keys on the
+    /// light (`KeySource::LightInView`) the illumination frame is also turned so that the key
+    /// direction is the current one: the key is edited where it applies in full. (With keys on
+    /// the view, orbit the camera there.)
     SelectKey(Option<usize>),
     /// Replaces a layer as the editor shows it (the base values, or the selected key's).
     SetLayer {
@@ -175,6 +178,17 @@ pub fn current_key_direction(
     key_direction(preset.keys.source, v, &ctx, obj_rot.as_dquat())
 }
 
+/// The [`EditorCamera`], else the first 3D camera, else the identity.
+fn editor_camera(
+    cameras: &Query<(&GlobalTransform, Has<EditorCamera>), With<Camera3d>>,
+) -> GlobalTransform {
+    cameras
+        .iter()
+        .max_by_key(|(_, marked)| *marked)
+        .map(|(t, _)| *t)
+        .unwrap_or_default()
+}
+
 fn needs_confirmation(editor: &BadfEditor, discard: bool) -> bool {
     !discard && editor.document.is_dirty()
 }
@@ -252,9 +266,26 @@ fn apply(
                 });
             }
             doc.selected_key = k;
-            k.map_or("editing the base values".into(), |k| {
-                format!("editing key {k}")
-            })
+            let Some(k) = k else {
+                return Ok("editing the base values".into());
+            };
+            if doc.preset().keys.source == KeySource::LightInView {
+                let camera = editor_camera(cameras);
+                let world_from_view = camera.rotation().as_dquat();
+                let doc = &mut editor.document;
+                let target = doc.preset().keys.keys[k].direction.normalize_or(DVec3::Z);
+                doc.edit(|p| {
+                    let main = p.frame.rotation * DVec3::Z;
+                    let want = match p.frame.space {
+                        FrameSpace::World => world_from_view * target,
+                        FrameSpace::View => target,
+                    };
+                    p.frame.rotation = (DQuat::from_rotation_arc(main.normalize(), want)
+                        * p.frame.rotation)
+                        .normalize();
+                })?;
+            }
+            format!("editing key {k}")
         }
         EditorAction::SetLayer { index, layer } => {
             doc.set_layer(index, layer)?;
@@ -273,11 +304,7 @@ fn apply(
             String::new()
         }
         EditorAction::AddKeyHere => {
-            let camera = cameras
-                .iter()
-                .max_by_key(|(_, marked)| *marked)
-                .map(|(t, _)| *t)
-                .unwrap_or_default();
+            let camera = editor_camera(cameras);
             let object = targets.iter().next().copied().unwrap_or_default();
             let omega = current_key_direction(editor, &camera, &object);
             let k = editor.document.add_key(omega)?;
