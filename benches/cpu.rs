@@ -2,7 +2,7 @@
 //! preparation, the biharmonic factor + solve per sphere level, key-weight lookup and Eq. 9
 //! interpolation per keyed material, and preset parsing.
 //!
-//! `cargo bench --bench cpu` measures; `cargo test --release` runs each once.
+//! `cargo bench --all-features --bench cpu` measures; `cargo test --release --all-features` runs each once.
 
 use std::hint::black_box;
 
@@ -115,6 +115,61 @@ fn key_interpolation(c: &mut Criterion) {
     group.finish();
 }
 
+/// The key systems of a frame in a scene with no keys: 10 000 entities with unkeyed
+/// materials, steady state (after the materials' `Added` events were handled), against an
+/// empty schedule: the difference is what the key systems cost.
+fn key_systems_without_keys(c: &mut Criterion) {
+    use bevy::asset::AssetEvent;
+    use bevy::ecs::message::Messages;
+    use bevy::ecs::schedule::Schedule;
+    use bevy::prelude::*;
+    use bevy::render::storage::ShaderBuffer;
+    use bevy_badf::material::{
+        BadfMaterial, KeyWeightCache, apply_key_components, update_key_weights,
+    };
+
+    let mut world = World::new();
+    world.init_resource::<Assets<BadfMaterial>>();
+    world.init_resource::<Assets<ShaderBuffer>>();
+    world.init_resource::<KeyWeightCache>();
+    world.init_resource::<Messages<AssetEvent<BadfMaterial>>>();
+    for _ in 0..10_000 {
+        let m = world
+            .resource_mut::<Assets<BadfMaterial>>()
+            .add(BadfMaterial::from(badf(4)));
+        world.spawn(MeshMaterial3d(m));
+    }
+    let mut keys = Schedule::default();
+    keys.add_systems((apply_key_components, update_key_weights).chain());
+    // The first frame sees every entity and material as new; later frames see nothing.
+    keys.run(&mut world);
+    world
+        .resource_mut::<Messages<AssetEvent<BadfMaterial>>>()
+        .update();
+    world
+        .resource_mut::<Messages<AssetEvent<BadfMaterial>>>()
+        .update();
+    world.clear_trackers();
+    keys.run(&mut world);
+    let mut empty = Schedule::default();
+    empty.add_systems(|| {});
+    empty.run(&mut world);
+    let mut group = c.benchmark_group("key systems per frame, 10 000 unkeyed materials");
+    group.bench_function("empty schedule (baseline)", |b| {
+        b.iter(|| {
+            empty.run(&mut world);
+            world.clear_trackers();
+        })
+    });
+    group.bench_function("apply_key_components + update_key_weights", |b| {
+        b.iter(|| {
+            keys.run(&mut world);
+            world.clear_trackers();
+        })
+    });
+    group.finish();
+}
+
 fn presets(c: &mut Criterion) {
     let text = std::fs::read_to_string("assets/presets/figure1.badf.ron").unwrap();
     c.bench_function("parse + validate figure1.badf.ron", |b| {
@@ -122,5 +177,12 @@ fn presets(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, profiles, biharmonic, key_interpolation, presets);
+criterion_group!(
+    benches,
+    profiles,
+    biharmonic,
+    key_interpolation,
+    key_systems_without_keys,
+    presets
+);
 criterion_main!(benches);

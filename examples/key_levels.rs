@@ -1,33 +1,17 @@
 //! Error against run time of the biharmonic key weights, per sphere level: prints a markdown
-//! table and writes an SVG plot.
+//! table and writes an SVG plot (part (b) of `docs/error-vs-runtime.md`, which the
+//! `error_report` example regenerates whole).
 //!
 //! ```text
-//! cargo run --release --example key_levels -- [--max-level 7] [--svg docs/images/key-levels.svg]
+//! cargo run --release --all-features --example key_levels -- [--max-level 7] [--svg docs/images/key-levels.svg]
 //! ```
-//!
-//! Keys: 8 generic directions (the documented maximum). Error: the largest |w − w_finest| of
-//! the raw weights over a 96 × 48 longitude/latitude grid, against the finest level computed.
-//! Times: assembling + factoring M, and the K solves, in milliseconds, best of 3.
 
 #[path = "support/plot.rs"]
 mod plot;
+#[path = "support/key_levels.rs"]
+mod report;
 
-use bevy::math::DVec3;
-use bevy_badf::keys::{KeyWeights, MAX_LEVEL};
-
-fn dir(lon_deg: f64, lat_deg: f64) -> DVec3 {
-    let (lon, lat) = (lon_deg.to_radians(), lat_deg.to_radians());
-    DVec3::new(lat.cos() * lon.sin(), lat.sin(), lat.cos() * lon.cos())
-}
-
-struct Row {
-    level: u32,
-    vertices: usize,
-    factor_ms: f64,
-    solve_ms: f64,
-    max_err: f64,
-    rms_err: f64,
-}
+use bevy_badf::keys::MAX_LEVEL;
 
 fn main() -> Result<(), String> {
     let mut max_level = 7;
@@ -47,100 +31,11 @@ fn main() -> Result<(), String> {
             other => return Err(format!("unknown argument `{other}`")),
         }
     }
-    let keys = [
-        dir(10.0, 20.0),
-        dir(-100.0, 5.0),
-        dir(150.0, -40.0),
-        dir(60.0, 70.0),
-        dir(-30.0, -60.0),
-        dir(100.0, -10.0),
-        dir(-150.0, 45.0),
-        dir(40.0, -35.0),
-    ];
-    let probes: Vec<DVec3> = (0..48)
-        .flat_map(|j| (0..96).map(move |i| (i, j)))
-        .map(|(i, j)| {
-            dir(
-                -180.0 + (i as f64 + 0.5) * 3.75,
-                90.0 - (j as f64 + 0.5) * 3.75,
-            )
-        })
-        .collect();
-    let solve = |level: u32| -> Result<(KeyWeights, f64, f64), String> {
-        let mut best: Option<(KeyWeights, f64, f64)> = None;
-        for _ in 0..if level >= 7 { 1 } else { 3 } {
-            let w = KeyWeights::new(&keys, level).map_err(|e| e.to_string())?;
-            let (f, s) = (w.raw().factor_seconds * 1e3, w.raw().solve_seconds * 1e3);
-            if best.as_ref().is_none_or(|b| f + s < b.1 + b.2) {
-                best = Some((w, f, s));
-            }
-        }
-        Ok(best.expect("at least one run"))
-    };
-    let (finest, ff, fs) = solve(max_level)?;
-    let reference: Vec<Vec<f64>> = probes.iter().map(|d| finest.eval_raw(*d)).collect();
-    let mut rows = Vec::new();
-    for level in 1..max_level {
-        let (w, factor_ms, solve_ms) = solve(level)?;
-        let (mut max_err, mut sum2, mut n) = (0.0f64, 0.0, 0usize);
-        for (d, r) in probes.iter().zip(&reference) {
-            for (a, b) in w.eval_raw(*d).iter().zip(r) {
-                max_err = max_err.max((a - b).abs());
-                sum2 += (a - b) * (a - b);
-                n += 1;
-            }
-        }
-        rows.push(Row {
-            level,
-            vertices: w.sphere().vertices.len(),
-            factor_ms,
-            solve_ms,
-            max_err,
-            rms_err: (sum2 / n as f64).sqrt(),
-        });
-    }
-    rows.push(Row {
-        level: max_level,
-        vertices: finest.sphere().vertices.len(),
-        factor_ms: ff,
-        solve_ms: fs,
-        max_err: 0.0,
-        rms_err: 0.0,
-    });
-    println!("| level | vertices | factor (ms) | solve, 8 keys (ms) | max error | RMS error |");
-    println!("| ---: | ---: | ---: | ---: | ---: | ---: |");
-    for r in &rows {
-        println!(
-            "| {} | {} | {:.1} | {:.2} | {:.2e} | {:.2e} |",
-            r.level, r.vertices, r.factor_ms, r.solve_ms, r.max_err, r.rms_err
-        );
-    }
+    let rows = report::measure(max_level)?;
+    print!("{}", report::table(&rows));
     if let Some(path) = svg {
-        std::fs::write(&path, plot(&rows[..rows.len() - 1])).map_err(|e| format!("{path}: {e}"))?;
+        std::fs::write(&path, report::figure(&rows)).map_err(|e| format!("{path}: {e}"))?;
         println!("\nwrote {path}");
     }
     Ok(())
-}
-
-/// A log–log plot of max error against factor + solve time, one labelled point per level.
-fn plot(rows: &[Row]) -> String {
-    plot::log_log(
-        &[plot::Series {
-            name: "8 keys".into(),
-            color: "steelblue",
-            points: rows
-                .iter()
-                .map(|r| {
-                    (
-                        r.factor_ms + r.solve_ms,
-                        r.max_err,
-                        format!("level {}", r.level),
-                    )
-                })
-                .collect(),
-        }],
-        "factor + solve time (8 keys)",
-        "ms",
-        "max weight error vs finest level",
-    )
 }

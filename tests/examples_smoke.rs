@@ -83,3 +83,94 @@ fn render_writes_the_curvature_as_openexr() {
     }
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn error_report_smoke_writes_every_section_and_plot() {
+    let dir = std::env::temp_dir().join(format!("bevy_badf_report_smoke_{}", std::process::id()));
+    let out = dir.join("report.md");
+    let out_s = out.to_string_lossy().into_owned();
+    let stdout = run("error_report", &["--smoke", "--out", &out_s]);
+    let text = std::fs::read_to_string(&out).unwrap();
+    for section in [
+        "## (a)",
+        "## (b)",
+        "## (c)",
+        "## (d)",
+        "| 16 | ",
+        "cartoon step",
+    ] {
+        assert!(text.contains(section), "{section} missing:\n{text}");
+    }
+    for svg in [
+        "error-shading.svg",
+        "key-levels.svg",
+        "curvature-accuracy.svg",
+        "error-fast-path.svg",
+    ] {
+        let figure = std::fs::read_to_string(dir.join("images").join(svg)).unwrap();
+        assert!(
+            figure.starts_with("<svg") && figure.contains("<polyline"),
+            "{svg}"
+        );
+    }
+    assert!(stdout.contains("wrote"), "{stdout}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// Runs a windowed example for a few frames on a display: the session's own, or a virtual X
+/// server from `xvfb-run` (which `.ci/run` installs), and checks its screenshot.
+#[cfg(feature = "windowed")]
+fn run_windowed(name: &str, args: &[&str]) {
+    let dir = std::env::temp_dir().join(format!("bevy_badf_{name}_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let shot = dir.join("shot.png");
+    let shot_s = shot.to_string_lossy().into_owned();
+    let mut all: Vec<&str> = args.to_vec();
+    all.extend(["--frames", "30", "--screenshot", &shot_s]);
+    let exe = example(name);
+    let display = std::env::var_os("DISPLAY").is_some_and(|d| !d.is_empty());
+    let mut cmd = if display {
+        Command::new(&exe)
+    } else {
+        let mut c = Command::new("xvfb-run");
+        c.args(["-a", "-s", "-screen 0 1600x1000x24"]).arg(&exe);
+        c
+    };
+    let out = cmd
+        .args(&all)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap_or_else(|e| {
+            panic!("{name}: {e} (no DISPLAY: install xvfb so `xvfb-run` can give it one)")
+        });
+    assert!(
+        out.status.success(),
+        "{name} failed:\n{}\n{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let image = image::open(&shot).expect("a PNG screenshot").to_rgb8();
+    assert!(
+        image.width() >= 640 && image.height() >= 360,
+        "{:?}",
+        image.dimensions()
+    );
+    // Not a blank frame: the scene and the UI give many distinct colours.
+    let mut colors: Vec<[u8; 3]> = image.pixels().step_by(97).map(|p| p.0).collect();
+    colors.sort();
+    colors.dedup();
+    assert!(colors.len() > 50, "{name}: only {} colours", colors.len());
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[cfg(feature = "windowed")]
+#[test]
+fn the_editor_starts_renders_and_exits() {
+    run_windowed("editor", &["--preset", "assets/presets/figure1.badf.ron"]);
+}
+
+#[cfg(feature = "windowed")]
+#[test]
+fn the_showcase_starts_renders_and_exits() {
+    run_windowed("showcase", &[]);
+}

@@ -60,8 +60,10 @@ const CACHE_SIZE: usize = 64;
 /// Entities whose keys or material changed.
 type KeysOrMaterialChanged = Or<(Changed<BadfKeys>, Changed<MeshMaterial3d<BadfMaterial>>)>;
 
-/// Writes each entity's [`BadfKeys`] into its material.
-pub(crate) fn apply_key_components(
+/// Writes each entity's [`BadfKeys`] into its material (a [`crate::BadfPlugin`] system, in
+/// `PostUpdate`; public for custom schedules and the benchmarks). It visits only entities whose
+/// keys or material changed: a frame with no such entity costs no work.
+pub fn apply_key_components(
     sources: Query<(&BadfKeys, &MeshMaterial3d<BadfMaterial>), KeysOrMaterialChanged>,
     mut materials: ResMut<Assets<BadfMaterial>>,
 ) {
@@ -77,8 +79,10 @@ pub(crate) fn apply_key_components(
 }
 
 /// Starts a solve for every changed material whose key set is new, binds solved weights, and
-/// binds [`NO_KEY_WEIGHTS`] while a material's key set is unsolved.
-pub(crate) fn update_key_weights(
+/// binds [`NO_KEY_WEIGHTS`] while a material's key set is unsolved (a [`crate::BadfPlugin`]
+/// system, in `PostUpdate`). It reads only this frame's material asset events and polls running
+/// solves: a frame with neither costs no work.
+pub fn update_key_weights(
     mut events: MessageReader<AssetEvent<BadfMaterial>>,
     mut materials: ResMut<Assets<BadfMaterial>>,
     mut buffers: ResMut<Assets<ShaderBuffer>>,

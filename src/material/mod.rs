@@ -22,8 +22,9 @@ use bevy::render::texture::GpuImage;
 use bevy::shader::{ShaderRef, load_shader_library};
 
 pub use key::BadfKey;
-pub use keyed::{BadfKeys, NO_KEY_WEIGHTS};
-pub(crate) use keyed::{KeyWeightCache, apply_key_components, update_key_weights};
+pub use keyed::{
+    BadfKeys, KeyWeightCache, NO_KEY_WEIGHTS, apply_key_components, update_key_weights,
+};
 pub use uniform::{BadfKeysUniform, BadfLayerUniform, BadfUniform, KeyLayerUniform};
 pub use validate::validate_material;
 pub(crate) use validate::{LastGoodBadfs, keep_last_good_badf};
