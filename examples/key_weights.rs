@@ -2,7 +2,7 @@
 //! picture of which key dominates where.
 //!
 //! ```text
-//! cargo run --release --example key_weights -- --keys "x,y,z;x,y,z;…" --level N [--raw]
+//! cargo run --release --all-features --example key_weights -- --keys "x,y,z;x,y,z;…" --level N [--raw]
 //!     --csv FILE --png FILE
 //! ```
 //!

@@ -1,7 +1,7 @@
 //! Renders one BADF headless to a PNG.
 //!
 //! ```text
-//! cargo run --release --example render -- --preset FILE --out FILE.png [--size N]
+//! cargo run --release --all-features --example render -- --preset FILE --out FILE.png [--size N]
 //!     [--mesh sphere|torus|blob|bowl|PATH.gltf] [--swatch]
 //!     [--aov curvature|normal] [--debug-view curvature] [--kappa-scale S] [--radius R]
 //! ```

@@ -4,7 +4,7 @@
 //! and the frame time stays steady.
 //!
 //! CI runs a smoke version (`BADF_SOAK_FRAMES`, default 600); the full soak is
-//! `BADF_SOAK_FRAMES=10000 cargo test --release --test soak -- --nocapture`.
+//! `BADF_SOAK_FRAMES=10000 cargo test --release --all-features --test soak -- --nocapture`.
 
 mod common;
 
