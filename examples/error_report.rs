@@ -127,7 +127,9 @@ BADFs of 1–16 layers from an edge-biased generator with a fixed seed (angles a
 across the view, every shading type and blend, colours with 0/1 channels and alpha), rendered
 as swatches and compared per pixel (normals to 14° from grazing). *Max error* is over pixels
 where the reference is smooth; *outside* counts pixels out of the reference's range ± 2/255
-near hard steps. The cost is the frame of one swatch less the frame of a BADF with no layers.
+near hard steps. The cost is the frame of one swatch of the first BADF of each size (its mix of
+shading types and blends picks the shader permutation) less the frame of a BADF with no layers;
+the frame benchmark in `docs/performance.md` measures cost per layer on a fixed layer mix.
 
 {a_table}
 ![max error against shader cost](images/error-shading.svg)

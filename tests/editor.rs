@@ -412,6 +412,8 @@ fn unsaved_changes_are_kept_until_the_user_confirms() {
     let other = dir.join("other.badf.ron");
     std::fs::copy("assets/presets/cartoon.badf.ron", &other).unwrap();
     let (mut app, _, _) = editor_app(EditorDocument::starter());
+    // Untouched, the starting document opens another without asking.
+    assert!(!editor(&app).document.is_dirty());
     act(
         &mut app,
         EditorAction::AddLayer {

@@ -32,6 +32,8 @@ fn decades(values: impl Iterator<Item = f64>) -> std::ops::Range<f64> {
     let (lo, hi) = if lo > hi { (1.0, 10.0) } else { (lo, hi) };
     let lo = 10f64.powf(lo.log10().floor());
     let hi = 10f64.powf(hi.log10().ceil()).max(lo * 10.0);
+    // At least two decades, so each axis has labelled decades at both ends.
+    let lo = if hi / lo < 100.0 { lo / 10.0 } else { lo };
     lo..hi
 }
 

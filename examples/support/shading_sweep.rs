@@ -387,12 +387,18 @@ pub fn cpu_paths(materials: usize, samples: usize) -> Vec<FastPathRow> {
             let points: Vec<(DVec3, DVec3)> = (0..samples)
                 .map(|_| (unit_vector(&mut rng), unit_vector(&mut rng)))
                 .collect();
-            let start = Instant::now();
-            let prepared: Vec<PreparedBadf> = badfs
-                .iter()
-                .map(|b| black_box(prepare(b, &ctx.frame)))
-                .collect();
-            let prepare_ns = start.elapsed().as_secs_f64() * 1e9 / materials as f64;
+            // `prepare` is timed as the best of 10 rounds over the materials (one round is
+            // short enough for a cold cache to dominate).
+            let mut prepared: Vec<PreparedBadf> = Vec::new();
+            let mut prepare_ns = f64::MAX;
+            for _ in 0..10 {
+                let start = Instant::now();
+                prepared = badfs
+                    .iter()
+                    .map(|b| black_box(prepare(b, &ctx.frame)))
+                    .collect();
+                prepare_ns = prepare_ns.min(start.elapsed().as_secs_f64() * 1e9 / materials as f64);
+            }
             let evals = (materials * samples) as f64;
             let start = Instant::now();
             for b in &badfs {

@@ -156,8 +156,9 @@ impl EditorDocument {
         }
     }
 
-    /// The paper's starting point for an artist: one diffuse Lambert layer over black, which
-    /// the artist then refines (a new, unnamed document).
+    /// The paper's starting point for an artist: one diffuse Lambert layer over a dark
+    /// background, which the artist then refines (a new document with no file; untouched, it
+    /// has no unsaved changes, so closing it does not ask).
     pub fn starter() -> Self {
         let layer = Layer {
             light: DVec3::new(0.3, 0.5, 1.0),
@@ -167,7 +168,7 @@ impl EditorDocument {
             blend: Blend::Add,
             shape: None,
         };
-        Self::new(Preset {
+        let mut doc = Self::new(Preset {
             name: "Untitled".into(),
             badf: Badf {
                 background: Rgba::new(0.08, 0.08, 0.1, 1.0),
@@ -175,7 +176,9 @@ impl EditorDocument {
             },
             frame: Default::default(),
             keys: Default::default(),
-        })
+        });
+        doc.saved = Some(doc.preset.clone());
+        doc
     }
 
     /// Reads and validates the preset file at `path`; its errors carry file, line:column and
@@ -203,7 +206,9 @@ impl EditorDocument {
         self.path.as_deref()
     }
 
-    /// Whether the preset differs from the file (always true for a document never saved).
+    /// Whether the preset differs from the file (or, for [`EditorDocument::starter`], from
+    /// how it started). A document made with [`EditorDocument::new`] counts as changed until
+    /// saved.
     pub fn is_dirty(&self) -> bool {
         self.saved.as_ref() != Some(&self.preset)
     }
