@@ -13,12 +13,16 @@
 
 #[path = "support/curvature_accuracy.rs"]
 mod curvature;
+#[path = "support/fast_path.rs"]
+mod fast_path;
 #[path = "support/key_levels.rs"]
 mod key_levels;
 #[path = "support/plot.rs"]
 mod plot;
 #[path = "support/shading_sweep.rs"]
 mod shading;
+#[path = "support/sweep.rs"]
+mod sweep;
 
 use std::path::{Path, PathBuf};
 
@@ -97,16 +101,16 @@ fn main() -> Result<(), String> {
     })?;
     eprintln!("(d) fast path …");
     let d = if smoke {
-        shading::cpu_paths(4, 64)
+        fast_path::cpu_paths(4, 64)
     } else {
-        shading::cpu_paths(64, 2048)
+        fast_path::cpu_paths(64, 2048)
     };
 
     let figures = [
         ("error-shading.svg", shading::figure(&a)),
         ("key-levels.svg", key_levels::figure(&b)),
         ("curvature-accuracy.svg", curvature::figure(&c)),
-        ("error-fast-path.svg", shading::fast_path_figure(&d)),
+        ("error-fast-path.svg", fast_path::figure(&d)),
     ];
     for (name, svg) in &figures {
         write(&images.join(name), svg)?;
@@ -169,7 +173,7 @@ edge-biased BADFs.
         a_table = shading::table(&a),
         b_table = key_levels::table(&b),
         c_table = curvature::table(&c),
-        d_table = shading::fast_path_table(&d),
+        d_table = fast_path::table(&d),
     );
     write(&out, &report)?;
     println!("{report}");

@@ -23,6 +23,7 @@
 #[path = "../support/windowed.rs"]
 mod windowed;
 
+mod layer_panel;
 mod panels;
 mod viewport;
 

@@ -1,12 +1,12 @@
 //! The editor's egui panels. They only read [`BadfEditor`] and write [`EditorAction`]s.
 
-use core::f64::consts::PI;
-
 use bevy::math::DVec3;
 use bevy::prelude::*;
-use bevy_badf::editor::{BadfEditor, EditorAction, EditorStatus, ProfileParam};
-use bevy_badf::model::{Blend, KeySource, Layer, Profile, Rgba, ShadingType, Shape};
+use bevy_badf::editor::{BadfEditor, EditorAction, EditorStatus};
+use bevy_badf::model::{Blend, KeySource, Layer, Profile, Rgba, ShadingType};
 use bevy_egui::{EguiContexts, egui};
+
+use super::layer_panel;
 
 /// Text fields and choices that live only in the UI.
 #[derive(Resource)]
@@ -104,11 +104,13 @@ fn templates() -> [(&'static str, Layer); 6] {
     ]
 }
 
-fn rgba_f32(c: Rgba) -> [f32; 4] {
+/// A model colour for egui's colour editors.
+pub fn rgba_f32(c: Rgba) -> [f32; 4] {
     c.to_array().map(|x| x as f32)
 }
 
-fn rgba_f64(c: [f32; 4]) -> Rgba {
+/// An egui colour back as a model colour.
+pub fn rgba_f64(c: [f32; 4]) -> Rgba {
     Rgba::new(c[0] as f64, c[1] as f64, c[2] as f64, c[3] as f64)
 }
 
@@ -138,7 +140,8 @@ pub fn panels(
     egui::Panel::right("layer")
         .default_size(330.0)
         .show(&mut root, |ui| {
-            egui::ScrollArea::vertical().show(ui, |ui| layer_panel(ui, &editor, &mut out));
+            egui::ScrollArea::vertical()
+                .show(ui, |ui| layer_panel::layer_panel(ui, &editor, &mut out));
         });
     if let Some(pending) = &editor.pending {
         let what = match pending {
@@ -335,181 +338,4 @@ fn document_panel(
         out.push(EditorAction::SetCurvatureView(curvature));
     }
     ui.label("Drag an isocurve to move it; drag elsewhere to turn the illumination frame; right-drag to orbit.");
-}
-
-fn degrees(ui: &mut egui::Ui, label: &str, rad: f64) -> Option<f64> {
-    let mut d = rad.to_degrees();
-    let changed = ui
-        .add(
-            egui::Slider::new(&mut d, 0.0..=180.0)
-                .suffix("°")
-                .text(label),
-        )
-        .changed();
-    changed.then(|| d.to_radians())
-}
-
-fn layer_panel(ui: &mut egui::Ui, editor: &BadfEditor, out: &mut Vec<EditorAction>) {
-    let doc = &editor.document;
-    let Some(index) = doc.selected_layer else {
-        ui.label("Select a layer.");
-        return;
-    };
-    let Some(layer) = doc.layer_view(index) else {
-        return;
-    };
-    ui.heading(match doc.selected_key {
-        Some(k) => format!("Layer {index} at key {k}"),
-        None => format!("Layer {index}"),
-    });
-    let mut l = layer.clone();
-    egui::ComboBox::from_label("shading d")
-        .selected_text(format!("{:?}", l.shading))
-        .show_ui(ui, |ui| {
-            for s in ShadingType::ALL {
-                ui.selectable_value(&mut l.shading, s, format!("{s:?}"));
-            }
-        });
-    egui::ComboBox::from_label("blend")
-        .selected_text(format!("{:?}", l.blend))
-        .show_ui(ui, |ui| {
-            for b in Blend::ALL {
-                ui.selectable_value(&mut l.blend, b, format!("{b:?}"));
-            }
-        });
-    ui.label(if l.shading == ShadingType::Screen {
-        "light l (view space, any length)"
-    } else {
-        "light l (illumination frame, any length)"
-    });
-    ui.horizontal(|ui| {
-        for c in 0..3 {
-            ui.add(
-                egui::DragValue::new(&mut l.light[c])
-                    .speed(0.01)
-                    .range(-1.0..=1.0),
-            );
-        }
-    });
-    ui.label("profile (angles of u, 0° – 180°)");
-    for param in ProfileParam::ALL {
-        if let Some(v) = degrees(ui, param.name(), param.get(&l.profile)) {
-            l.profile = param.set(l.profile, v);
-        }
-    }
-    profile_plot(ui, index, &l, out);
-    let mut color = rgba_f32(l.color);
-    ui.horizontal(|ui| {
-        ui.label("colour c (sRGB, straight alpha)");
-        if ui.color_edit_button_rgba_unmultiplied(&mut color).changed() {
-            l.color = rgba_f64(color);
-        }
-    });
-    let mut shaped = l.shape.is_some();
-    if ui
-        .checkbox(&mut shaped, "shape features (curvature)")
-        .changed()
-    {
-        l.shape = shaped.then(|| Shape::flat(l.color));
-    }
-    if let Some(s) = &mut l.shape {
-        ui.add(
-            egui::Slider::new(&mut s.slope, -50.0..=50.0)
-                .text("slope s (1/κ)")
-                .clamping(egui::SliderClamping::Never),
-        );
-        let mut t = s.offset.to_degrees();
-        if ui
-            .add(
-                egui::Slider::new(&mut t, -180.0..=180.0)
-                    .suffix("°")
-                    .text("shape offset t"),
-            )
-            .changed()
-        {
-            s.offset = t.to_radians();
-        }
-        for (label, c) in [("convex ĉ", &mut s.convex), ("concave č", &mut s.concave)] {
-            let mut v = rgba_f32(*c);
-            ui.horizontal(|ui| {
-                ui.label(label);
-                if ui.color_edit_button_rgba_unmultiplied(&mut v).changed() {
-                    *c = rgba_f64(v);
-                }
-            });
-        }
-    }
-    if l != layer {
-        out.push(EditorAction::SetLayer { index, layer: l });
-    }
-}
-
-/// α(u) over u ∈ [0°, 180°] with τ, f and c marked; dragging in the plot moves the nearest mark.
-fn profile_plot(ui: &mut egui::Ui, index: usize, layer: &Layer, out: &mut Vec<EditorAction>) {
-    let size = egui::vec2(ui.available_width().min(300.0), 120.0);
-    let (rect, response) = ui.allocate_exact_size(size, egui::Sense::click_and_drag());
-    let painter = ui.painter_at(rect);
-    painter.rect_filled(rect, 2.0, egui::Color32::from_gray(24));
-    let to_x = |u: f64| rect.left() + (u / PI) as f32 * rect.width();
-    let to_y = |a: f64| rect.bottom() - a as f32 * (rect.height() - 8.0) - 4.0;
-    let points: Vec<egui::Pos2> = (0..=180)
-        .map(|k| {
-            let u = PI * k as f64 / 180.0;
-            egui::pos2(to_x(u), to_y(layer.profile.eval(u)))
-        })
-        .collect();
-    painter.add(egui::Shape::line(
-        points,
-        egui::Stroke::new(2.0, egui::Color32::LIGHT_GRAY),
-    ));
-    let marks = [
-        (
-            ProfileParam::Offset,
-            egui::Color32::from_rgb(255, 230, 50),
-            "τ",
-        ),
-        (
-            ProfileParam::FallOff,
-            egui::Color32::from_rgb(255, 140, 25),
-            "f",
-        ),
-        (
-            ProfileParam::CutOff,
-            egui::Color32::from_rgb(240, 40, 40),
-            "c",
-        ),
-    ];
-    for (param, color, name) in marks {
-        let x = to_x(param.get(&layer.profile));
-        painter.line_segment(
-            [egui::pos2(x, rect.top()), egui::pos2(x, rect.bottom())],
-            egui::Stroke::new(1.5, color),
-        );
-        painter.text(
-            egui::pos2(x + 2.0, rect.top() + 2.0),
-            egui::Align2::LEFT_TOP,
-            name,
-            egui::FontId::proportional(13.0),
-            color,
-        );
-    }
-    if let Some(pos) = response.interact_pointer_pos()
-        && (response.dragged() || response.clicked())
-    {
-        let u = (((pos.x - rect.left()) / rect.width()) as f64 * PI).clamp(0.0, PI);
-        let nearest = ProfileParam::ALL
-            .into_iter()
-            .min_by(|a, b| {
-                let da = (a.get(&layer.profile) - u).abs();
-                let db = (b.get(&layer.profile) - u).abs();
-                da.total_cmp(&db)
-            })
-            .expect("three params");
-        out.push(EditorAction::DragIsocurve {
-            layer: index,
-            param: nearest,
-            value: u,
-        });
-    }
-    ui.label("α(u): drag in the plot to move the nearest of τ, f, c");
 }

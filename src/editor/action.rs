@@ -7,7 +7,9 @@ use std::path::PathBuf;
 use bevy::math::{DQuat, DVec3};
 use bevy::prelude::*;
 
-use super::document::{EditError, EditorDocument, ProfileParam};
+use super::document::EditorDocument;
+use super::error::EditError;
+use super::param::ProfileParam;
 use crate::keys::key_direction;
 use crate::model::{EvalContext, FrameSpace, KeySource, Layer, Rgba};
 

@@ -2,124 +2,15 @@
 //! changes, and the view-only state (muted and soloed layers, the selected layer and key) that
 //! is not part of the file.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use bevy::math::{DQuat, DVec3};
 
+use super::error::EditError;
+use super::param::ProfileParam;
 use crate::model::{Badf, Blend, Key, LayerKey, MAX_KEYS, MAX_LAYERS, Profile, ShadingType};
 use crate::model::{Layer, Rgba};
-use crate::preset::{Preset, PresetError, PresetFile, parse_preset};
-
-/// One of the three profile parameters of Eq. 5, each a value of u (rad) and each drawn on the
-/// surface as an isocurve (Figure 3).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum ProfileParam {
-    /// Offset τ: where the profile starts falling (ρ = 1 for u ≤ τ).
-    Offset,
-    /// Fall-off f: where the profile has its inflection point.
-    FallOff,
-    /// Cut-off c: where the profile reaches 0.
-    CutOff,
-}
-
-impl ProfileParam {
-    /// All three, in the order offset ≤ fall-off ≤ cut-off.
-    pub const ALL: [ProfileParam; 3] = [Self::Offset, Self::FallOff, Self::CutOff];
-
-    /// The parameter's value in `profile` (rad).
-    pub fn get(self, profile: &Profile) -> f64 {
-        match self {
-            Self::Offset => profile.offset,
-            Self::FallOff => profile.fall_off,
-            Self::CutOff => profile.cut_off,
-        }
-    }
-
-    /// The parameter's name as the preset file spells it.
-    pub fn name(self) -> &'static str {
-        match self {
-            Self::Offset => "offset",
-            Self::FallOff => "fall_off",
-            Self::CutOff => "cut_off",
-        }
-    }
-
-    /// `profile` with this parameter set to `value` (rad, clamped to [0, π]); the other two
-    /// are pushed along so that offset ≤ fall-off ≤ cut-off still holds, as dragging one
-    /// isocurve across another pushes it.
-    pub fn set(self, profile: Profile, value: f64) -> Profile {
-        let v = if value.is_finite() {
-            value.clamp(0.0, core::f64::consts::PI)
-        } else {
-            self.get(&profile)
-        };
-        let mut p = profile;
-        match self {
-            Self::Offset => {
-                p.offset = v;
-                p.fall_off = p.fall_off.max(v);
-                p.cut_off = p.cut_off.max(v);
-            }
-            Self::FallOff => {
-                p.fall_off = v;
-                p.offset = p.offset.min(v);
-                p.cut_off = p.cut_off.max(v);
-            }
-            Self::CutOff => {
-                p.cut_off = v;
-                p.fall_off = p.fall_off.min(v);
-                p.offset = p.offset.min(v);
-            }
-        }
-        p
-    }
-}
-
-/// Why an edit was refused; the document is unchanged.
-#[derive(Clone, Debug, PartialEq, thiserror::Error)]
-pub enum EditError {
-    /// The edit would make the preset invalid: the field path in file terms (`layers[1].cut_off`)
-    /// and what is allowed.
-    #[error("{path}: {message}")]
-    Invalid {
-        /// Field path, as in the preset file.
-        path: String,
-        /// What was found and what is allowed.
-        message: String,
-    },
-    /// A layer or key index past the end.
-    #[error("there is no {what} {index} (the document has {count})")]
-    NoSuch {
-        /// `"layer"` or `"key"`.
-        what: &'static str,
-        /// The index asked for.
-        index: usize,
-        /// How many there are.
-        count: usize,
-    },
-    /// The preset already has the most layers or keys the format allows.
-    #[error("at most {max} {what} are allowed")]
-    Full {
-        /// `"layers"` or `"keys"`.
-        what: &'static str,
-        /// The limit.
-        max: usize,
-    },
-    /// Reading or writing a file failed.
-    #[error("{path}: {message}")]
-    Io {
-        /// The file.
-        path: String,
-        /// The system's message.
-        message: String,
-    },
-    /// The file is not a valid preset (file, line:column, field and message).
-    #[error("{0}")]
-    Preset(PresetError),
-    /// Save was asked for with no file name and the document never had one.
-    #[error("the document has no file yet: save it under a name")]
-    NoPath,
-}
+use crate::preset::{Preset, PresetFile};
 
 /// The preset being edited and the editor's view of it.
 ///
@@ -129,10 +20,10 @@ pub enum EditError {
 /// ([`EditorDocument::displayed`]), never the file.
 #[derive(Clone, Debug)]
 pub struct EditorDocument {
-    preset: Preset,
+    pub(super) preset: Preset,
     /// The preset as last saved or loaded (`None`: never saved).
-    saved: Option<Preset>,
-    path: Option<PathBuf>,
+    pub(super) saved: Option<Preset>,
+    pub(super) path: Option<PathBuf>,
     muted: Vec<bool>,
     solo: Option<usize>,
     /// The layer the panels and isocurves show.
@@ -181,61 +72,9 @@ impl EditorDocument {
         doc
     }
 
-    /// Reads and validates the preset file at `path`; its errors carry file, line:column and
-    /// field.
-    pub fn open(path: impl AsRef<Path>) -> Result<Self, EditError> {
-        let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|e| EditError::Io {
-            path: path.display().to_string(),
-            message: e.to_string(),
-        })?;
-        let preset = parse_preset(&text, &path.display().to_string()).map_err(EditError::Preset)?;
-        let mut doc = Self::new(preset.clone());
-        doc.saved = Some(preset);
-        doc.path = Some(path.to_path_buf());
-        Ok(doc)
-    }
-
     /// The preset as edited.
     pub fn preset(&self) -> &Preset {
         &self.preset
-    }
-
-    /// The file the document was loaded from or last saved to.
-    pub fn path(&self) -> Option<&Path> {
-        self.path.as_deref()
-    }
-
-    /// Whether the preset differs from the file (or, for [`EditorDocument::starter`], from
-    /// how it started). A document made with [`EditorDocument::new`] counts as changed until
-    /// saved.
-    pub fn is_dirty(&self) -> bool {
-        self.saved.as_ref() != Some(&self.preset)
-    }
-
-    /// The preset file's text for the document.
-    pub fn to_ron(&self) -> String {
-        PresetFile::from_preset(&self.preset).to_ron()
-    }
-
-    /// Writes the document to `path` (or to its own file with `None`) and remembers it as saved.
-    /// The text is written to a temporary file beside the target and renamed over it, so a
-    /// failed save never leaves a half-written preset.
-    pub fn save(&mut self, path: Option<&Path>) -> Result<PathBuf, EditError> {
-        let path = path
-            .map(Path::to_path_buf)
-            .or_else(|| self.path.clone())
-            .ok_or(EditError::NoPath)?;
-        let io = |e: std::io::Error| EditError::Io {
-            path: path.display().to_string(),
-            message: e.to_string(),
-        };
-        let tmp = path.with_extension("ron.tmp");
-        std::fs::write(&tmp, self.to_ron()).map_err(io)?;
-        std::fs::rename(&tmp, &path).map_err(io)?;
-        self.saved = Some(self.preset.clone());
-        self.path = Some(path.clone());
-        Ok(path)
     }
 
     /// Applies `change` to a copy of the preset and keeps the result only if it is a valid

@@ -6,7 +6,7 @@ use bevy::math::{DVec3, Vec2, Vec3};
 use bevy::mesh::{Indices, Mesh, VertexAttributeValues};
 use bevy::transform::components::GlobalTransform;
 
-use super::document::ProfileParam;
+use super::param::ProfileParam;
 use crate::model::{Badf, EvalContext};
 
 /// A mesh's triangles in world space, with vertex normals: what the isocurves and the picking

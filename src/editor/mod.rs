@@ -19,13 +19,18 @@
 
 mod action;
 mod document;
+mod error;
+mod file;
 mod isocurve;
+mod param;
 
 pub use action::{
     BadfEditor, EditorAction, EditorCamera, EditorStatus, EditorTarget, current_key_direction,
 };
-pub use document::{EditError, EditorDocument, ProfileParam};
+pub use document::EditorDocument;
+pub use error::EditError;
 pub use isocurve::{SurfaceMesh, SurfaceMeshError, nearest_isocurve, parameter_at};
+pub use param::ProfileParam;
 
 use bevy::prelude::*;
 use bevy::window::WindowCloseRequested;

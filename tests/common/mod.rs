@@ -3,6 +3,7 @@
 #![allow(dead_code)]
 
 pub mod curvature;
+pub mod editor;
 
 use bevy::image::Image;
 use bevy::math::DVec3;
