@@ -245,29 +245,11 @@ fn apply(
             solo.map_or("solo off".into(), |i| format!("layer {i} soloed"))
         }
         EditorAction::SelectLayer(i) => {
-            if let Some(i) = i
-                && i >= doc.preset().badf.layers.len()
-            {
-                return Err(EditError::NoSuch {
-                    what: "layer",
-                    index: i,
-                    count: doc.preset().badf.layers.len(),
-                });
-            }
-            doc.selected_layer = i;
+            doc.select_layer(i)?;
             String::new()
         }
         EditorAction::SelectKey(k) => {
-            if let Some(k) = k
-                && k >= doc.preset().keys.keys.len()
-            {
-                return Err(EditError::NoSuch {
-                    what: "key",
-                    index: k,
-                    count: doc.preset().keys.keys.len(),
-                });
-            }
-            doc.selected_key = k;
+            doc.select_key(k)?;
             let Some(k) = k else {
                 return Ok("editing the base values".into());
             };

@@ -214,6 +214,24 @@ impl EditorDocument {
         Ok(())
     }
 
+    /// Selects the layer the panels and isocurves show (`None`: none).
+    pub fn select_layer(&mut self, index: Option<usize>) -> Result<(), EditError> {
+        if let Some(i) = index {
+            self.check_layer(i)?;
+        }
+        self.selected_layer = index;
+        Ok(())
+    }
+
+    /// Selects the key layer edits write to (`None`: the base values).
+    pub fn select_key(&mut self, index: Option<usize>) -> Result<(), EditError> {
+        if let Some(k) = index {
+            self.check_key(k)?;
+        }
+        self.selected_key = index;
+        Ok(())
+    }
+
     /// Mutes or unmutes layer `index` (drawn as if absent; still saved).
     pub fn set_muted(&mut self, index: usize, muted: bool) -> Result<(), EditError> {
         self.check_layer(index)?;
@@ -250,20 +268,9 @@ impl EditorDocument {
             })
             .collect();
         let mut p = self.preset.clone();
-        let filter = |layers: &mut Vec<LayerKey>| {
-            let mut i = 0;
-            layers.retain(|_| {
-                i += 1;
-                keep.get(i - 1).copied().unwrap_or(true)
-            });
-        };
-        let mut i = 0;
-        p.badf.layers.retain(|_| {
-            i += 1;
-            keep[i - 1]
-        });
+        retain_kept(&mut p.badf.layers, &keep);
         for key in &mut p.keys.keys {
-            filter(&mut key.layers);
+            retain_kept(&mut key.layers, &keep);
         }
         p
     }
@@ -323,11 +330,8 @@ impl EditorDocument {
         param: ProfileParam,
         value: f64,
     ) -> Result<(), EditError> {
-        let mut layer = self.layer_view(index).ok_or(EditError::NoSuch {
-            what: "layer",
-            index,
-            count: self.preset.badf.layers.len(),
-        })?;
+        self.check_layer(index)?;
+        let mut layer = self.layer_view(index).expect("a checked layer");
         layer.profile = param.set(layer.profile, value);
         self.set_layer(index, layer)
     }
@@ -374,4 +378,14 @@ impl EditorDocument {
         let name = name.into();
         self.edit(|p| p.name = name)
     }
+}
+
+/// Keeps the items whose flag in `keep` is set (items past its end are kept): the layers shown,
+/// and their values at each key.
+fn retain_kept<T>(items: &mut Vec<T>, keep: &[bool]) {
+    let mut i = 0;
+    items.retain(|_| {
+        i += 1;
+        keep.get(i - 1).copied().unwrap_or(true)
+    });
 }
