@@ -83,7 +83,10 @@ pub enum Drag {
 #[derive(Resource, Default)]
 pub struct ViewportState {
     surface: Option<(AssetId<Mesh>, GlobalTransform, SurfaceMesh)>,
+    /// The selected layer's isocurves; recomputed only when the document, the camera or the
+    /// surface changes (`stale`), drawn every frame.
     curves: Vec<(ProfileParam, Vec<[Vec3; 2]>)>,
+    stale: bool,
     /// The drag under way.
     pub drag: Option<Drag>,
     /// The isocurve under the pointer.
@@ -119,6 +122,7 @@ pub fn rebuild_surface(
     let Some(m) = meshes.get(&mesh.0) else {
         return;
     };
+    state.stale = true;
     match SurfaceMesh::new(m, transform) {
         Ok(surface) => state.surface = Some((mesh.id(), *transform, surface)),
         Err(e) => {
@@ -206,21 +210,25 @@ fn context(editor: &BadfEditor, cam_t: &GlobalTransform) -> EvalContext {
     }
 }
 
-/// Draws the selected layer's isocurves u = τ, f, c on the model.
+/// Draws the selected layer's isocurves u = τ, f, c on the model, recomputing them (u at every
+/// vertex, marching triangles) only when the document, the camera or the surface changed.
 pub fn draw_isocurves(
     mut gizmos: Gizmos,
     editor: Res<BadfEditor>,
-    camera: Single<&GlobalTransform, With<EditorCamera>>,
+    camera: Single<Ref<GlobalTransform>, With<EditorCamera>>,
     mut state: ResMut<ViewportState>,
 ) {
-    let curves = match (selected(&editor), &state.surface) {
-        (Some(badf), Some((_, _, surface))) if !editor.curvature_view => {
-            let ctx = context(&editor, &camera);
-            surface.isocurves(&badf, 0, camera.translation(), &ctx, 0.004)
-        }
-        _ => Vec::new(),
-    };
-    for (param, segments) in &curves {
+    if state.stale || editor.is_changed() || camera.is_changed() {
+        state.curves = match (selected(&editor), &state.surface) {
+            (Some(badf), Some((_, _, surface))) if !editor.curvature_view => {
+                let ctx = context(&editor, &camera);
+                surface.isocurves(&badf, 0, camera.translation(), &ctx, 0.004)
+            }
+            _ => Vec::new(),
+        };
+        state.stale = false;
+    }
+    for (param, segments) in &state.curves {
         let base = match param {
             ProfileParam::Offset => Color::srgb(1.0, 0.9, 0.2),
             ProfileParam::FallOff => Color::srgb(1.0, 0.55, 0.1),
@@ -235,7 +243,6 @@ pub fn draw_isocurves(
             gizmos.line(*a, *b, color);
         }
     }
-    state.curves = curves;
 }
 
 /// Ctrl+S saves to the document's file.
