@@ -43,6 +43,17 @@ fn act(app: &mut Headless, action: EditorAction) -> EditorStatus {
         .expect("a status")
 }
 
+/// Adds the highlight layer on top, as the panel's "Add layer" does.
+fn add_highlight(app: &mut Headless) -> EditorStatus {
+    act(
+        app,
+        EditorAction::AddLayer {
+            index: None,
+            layer: highlight(),
+        },
+    )
+}
+
 fn editor(app: &Headless) -> &BadfEditor {
     app.world().resource::<BadfEditor>()
 }
@@ -74,13 +85,7 @@ fn the_editor_drags_an_isocurve_saves_and_reloads() {
     let (mut app, sheet, scene) = editor_app(EditorDocument::starter());
 
     // Add a highlight on top, then turn the frame a little, as a drag on the viewport does.
-    let status = act(
-        &mut app,
-        EditorAction::AddLayer {
-            index: None,
-            layer: highlight(),
-        },
-    );
+    let status = add_highlight(&mut app);
     assert_eq!(status, EditorStatus::Done("added layer 1".into()));
     act(
         &mut app,
@@ -188,13 +193,7 @@ fn the_editor_drags_an_isocurve_saves_and_reloads() {
 #[test]
 fn muted_and_soloed_layers_change_the_render_not_the_file() {
     let (mut app, sheet, scene) = editor_app(EditorDocument::starter());
-    act(
-        &mut app,
-        EditorAction::AddLayer {
-            index: None,
-            layer: highlight(),
-        },
-    );
+    add_highlight(&mut app);
     act(
         &mut app,
         EditorAction::SetMuted {
@@ -227,13 +226,7 @@ fn unsaved_changes_are_kept_until_the_user_confirms() {
     let (mut app, _, _) = editor_app(EditorDocument::starter());
     // Untouched, the starting document opens another without asking.
     assert!(!editor(&app).document.is_dirty());
-    act(
-        &mut app,
-        EditorAction::AddLayer {
-            index: None,
-            layer: highlight(),
-        },
-    );
+    add_highlight(&mut app);
 
     act(
         &mut app,

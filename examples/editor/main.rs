@@ -117,7 +117,7 @@ fn main() -> AppExit {
         .insert_resource(BadfEditor::new(document))
         .insert_resource(args.auto)
         .insert_resource(mesh_source)
-        .init_resource::<panels::UiState>()
+        .insert_resource(panels::UiState::new(args.preset.as_deref()))
         .init_resource::<viewport::ViewportState>()
         .add_systems(Startup, setup)
         .add_systems(EguiPrimaryContextPass, panels::panels)

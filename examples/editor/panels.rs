@@ -16,10 +16,14 @@ pub struct UiState {
     template: usize,
 }
 
-impl Default for UiState {
-    fn default() -> Self {
+impl UiState {
+    /// The text fields for a document opened from `path` (if any): open it again, or save a
+    /// copy beside it.
+    pub fn new(path: Option<&std::path::Path>) -> Self {
         Self {
-            open_path: "assets/presets/figure1.badf.ron".into(),
+            open_path: path.map_or("assets/presets/figure1.badf.ron".into(), |p| {
+                p.display().to_string()
+            }),
             save_path: "my_look.badf.ron".into(),
             template: 0,
         }
