@@ -8,6 +8,7 @@ use std::hint::black_box;
 
 use bevy::math::{DVec3, Quat, Vec3};
 use bevy_badf::keys::KeyWeights;
+use bevy_badf::material::{eval_prepared, prepare};
 use bevy_badf::model::*;
 use bevy_badf::preset::parse_preset;
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};

@@ -23,7 +23,7 @@ use bevy::core_pipeline::tonemapping::{DebandDither, Tonemapping};
 use bevy::prelude::*;
 use bevy_badf::curvature::CurvaturePass;
 use bevy_badf::headless::{Headless, target_image};
-use bevy_badf::material::{BadfKey, BadfMaterial};
+use bevy_badf::material::{BadfMaterial, BadfPipelineKey};
 use bevy_badf::model::*;
 
 #[derive(Clone, Copy, Debug)]
@@ -258,7 +258,7 @@ fn run(
             .next()
             .map(|(_, m)| m.clone());
         if let Some(m) = m {
-            let key = BadfKey::from(&m);
+            let key = BadfPipelineKey::from(&m);
             defs = key
                 .shader_defs()
                 .iter()

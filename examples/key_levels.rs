@@ -11,7 +11,7 @@ mod plot;
 #[path = "support/key_levels.rs"]
 mod report;
 
-use bevy_badf::keys::MAX_LEVEL;
+use bevy_badf::model::MAX_KEY_LEVEL as MAX_LEVEL;
 
 fn main() -> Result<(), String> {
     let mut max_level = 7;

@@ -17,7 +17,8 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use bevy::math::DVec3;
-use bevy_badf::keys::{KeyWeights, MAX_LEVEL};
+use bevy_badf::keys::KeyWeights;
+use bevy_badf::model::MAX_KEY_LEVEL as MAX_LEVEL;
 
 const USAGE: &str =
     "usage: key_weights --keys \"x,y,z;x,y,z;…\" --level N [--raw] --csv FILE --png FILE";

@@ -8,7 +8,7 @@ use core::f64::consts::PI;
 use bevy::math::DVec3;
 use bevy_badf::curvature::CurvatureSettings;
 use bevy_badf::headless::{Headless, SwatchSheet};
-use bevy_badf::material::{BadfKey, BadfMaterial};
+use bevy_badf::material::{BadfMaterial, BadfPipelineKey};
 use bevy_badf::model::*;
 
 const TOL: f64 = 2.0 / 255.0;
@@ -186,8 +186,11 @@ fn swatches_match_the_f64_reference() {
 /// reference.
 #[test]
 fn every_permutation_compiles_validates_and_matches() {
-    let keys = BadfKey::all();
-    let examples: Vec<(Badf, IlluminationFrame, Keys)> = keys.iter().map(|k| k.example()).collect();
+    let keys = BadfPipelineKey::permutations();
+    let examples: Vec<(Badf, IlluminationFrame, Keys)> = keys
+        .iter()
+        .map(|k| common::permutations::example(*k))
+        .collect();
     let sheet = SwatchSheet::for_count(keys.len(), 32);
     let mut app = Headless::quiet();
     let materials = examples

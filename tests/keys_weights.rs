@@ -5,6 +5,17 @@ use core::f64::consts::PI;
 
 use bevy::math::DVec3;
 use bevy_badf::keys::*;
+use bevy_badf::model::{
+    BadfError, DEFAULT_KEY_LEVEL, ErrorKind, KEY_RESOLUTION, MAX_KEY_LEVEL, MAX_KEYS,
+};
+
+/// The validation problem of a key error, or a panic for a solver failure.
+fn kind(err: KeyError) -> ErrorKind {
+    match err {
+        KeyError::Invalid(BadfError { kind, .. }) => kind,
+        other => panic!("not a validation error: {other}"),
+    }
+}
 
 fn dir(lon_deg: f64, lat_deg: f64) -> DVec3 {
     let (lon, lat) = (lon_deg.to_radians(), lat_deg.to_radians());
@@ -39,7 +50,7 @@ fn keys() -> Vec<DVec3> {
 fn edge_angle_table_matches_the_spheres() {
     for level in 0..=6 {
         let s = KeySphere::new(level);
-        assert!((s.max_edge_angle() - MAX_EDGE_ANGLE[level as usize]).abs() < 1e-12);
+        assert!((s.max_edge_angle() - KEY_RESOLUTION[level as usize]).abs() < 1e-12);
     }
 }
 
@@ -111,7 +122,7 @@ fn weights_are_smooth() {
     // Second differences along great circles through and between the keys, step 0.25°:
     // bounded, i.e. the weights have no kinks beyond the triangles' gentle creases.
     let keys = keys();
-    let w = KeyWeights::new(&keys, DEFAULT_LEVEL).unwrap();
+    let w = KeyWeights::new(&keys, DEFAULT_KEY_LEVEL).unwrap();
     let h = 0.25f64.to_radians();
     let mut worst = 0.0f64;
     for (a, b) in [(0, 1), (1, 2), (2, 3), (3, 4), (4, 0), (0, 2)] {
@@ -201,18 +212,19 @@ fn edge_cases_have_clear_errors_or_documented_behaviour() {
     assert!(KeyWeights::new(&[DVec3::Z, -DVec3::Z], 4).is_ok());
     // Identical or too close keys name both.
     let err = KeyWeights::new(&[DVec3::X, DVec3::Y, DVec3::X * 2.0], 5).unwrap_err();
-    assert!(
-        matches!(err, KeyError::TooClose { a: 0, b: 2, .. }),
-        "{err}"
-    );
     assert!(err.to_string().contains("keys[0] and keys[2]"), "{err}");
+    assert!(err.to_string().starts_with("keys[2].direction: "), "{err}");
+    assert!(
+        matches!(kind(err), ErrorKind::KeysTooClose { a: 0, b: 2, .. }),
+        "keys 0 and 2"
+    );
     let err = KeyWeights::new(&[DVec3::X, dir(90.0, 0.5)], 5).unwrap_err();
-    assert!(matches!(err, KeyError::TooClose { .. }), "{err}");
+    assert!(matches!(kind(err), ErrorKind::KeysTooClose { .. }));
     // A zero or non-finite direction.
     let err = KeyWeights::new(&[DVec3::X, DVec3::ZERO], 4).unwrap_err();
     assert_eq!(
         err.to_string(),
-        "keys[1].direction: (0, 0, 0) is not a usable direction (it must be finite and non-zero)"
+        "keys[1].direction: (0, 0, 0) has zero length; a direction must be a non-zero vector"
     );
     assert!(KeyWeights::new(&[DVec3::new(f64::NAN, 0.0, 1.0)], 4).is_err());
     // Non-unit directions are normalized.
@@ -223,12 +235,20 @@ fn edge_cases_have_clear_errors_or_documented_behaviour() {
         .map(|i| dir(i as f64 * 40.0 - 170.0, 0.0))
         .collect();
     assert!(matches!(
-        KeyWeights::new(&many, 4).unwrap_err(),
-        KeyError::TooMany { count: 9, max: 8 }
+        kind(KeyWeights::new(&many, 4).unwrap_err()),
+        ErrorKind::TooMany {
+            count: 9,
+            max: 8,
+            ..
+        }
     ));
-    assert!(matches!(
-        KeyWeights::new(&[DVec3::X], MAX_LEVEL + 1).unwrap_err(),
-        KeyError::Level { .. }
-    ));
-    assert_eq!(KeyWeights::new(&[], 4).unwrap_err(), KeyError::Empty);
+    let err = KeyWeights::new(&[DVec3::X], MAX_KEY_LEVEL + 1).unwrap_err();
+    assert_eq!(
+        err.to_string(),
+        "level: 9 is out of range (allowed: 0 ..= 8)"
+    );
+    assert_eq!(
+        kind(KeyWeights::new(&[], 4).unwrap_err()),
+        ErrorKind::NoKeys
+    );
 }

@@ -4,6 +4,7 @@
 use core::f64::consts::PI;
 
 use bevy::math::{DQuat, DVec3, Quat};
+use bevy_badf::material::{eval_prepared, eval_prepared_with_curvature, prepare};
 use bevy_badf::model::*;
 
 /// A small deterministic generator (no test depends on the OS's randomness).
@@ -334,21 +335,25 @@ fn reference_range(
     (lo, hi)
 }
 
+#[path = "common/permutations.rs"]
+mod permutations;
+
 #[test]
 fn key_of_every_permutation_example_is_that_permutation() {
-    use bevy_badf::material::BadfKey;
-    let keys = BadfKey::all();
+    use bevy_badf::material::BadfPipelineKey;
+    let keys = BadfPipelineKey::permutations();
     assert_eq!(keys.len(), 601);
+    let distinct: std::collections::HashSet<_> = keys.iter().collect();
+    assert_eq!(distinct.len(), keys.len(), "permutations repeat");
     for key in &keys {
-        let (badf, frame, k) = key.example();
-        badf.validate().unwrap();
-        k.validate(&badf).unwrap();
+        let (badf, frame, k) = permutations::example(*key);
+        validate(&badf, &k).unwrap();
         let shaped = badf.uses_shape()
             || k.keys
                 .iter()
                 .any(|k| k.layers.iter().any(|l| l.keys_shape()));
         assert_eq!(
-            BadfKey::new(&badf, &frame)
+            BadfPipelineKey::new(&badf, &frame)
                 .with_shape(shaped)
                 .with_keys(!k.is_empty()),
             *key

@@ -4,6 +4,7 @@
 use core::f64::consts::PI;
 
 use bevy::math::{DVec3, Quat, Vec3};
+use bevy_badf::material::{eval_prepared_with_curvature, prepare};
 use bevy_badf::model::*;
 
 fn shaped(slope: f64, offset: f64) -> Badf {

@@ -2,6 +2,7 @@
 //! field, the value and the allowed range; nothing panics.
 
 use bevy::math::DVec3;
+use bevy_badf::material::{eval_prepared, prepare};
 use bevy_badf::model::*;
 
 fn layer(profile: Profile) -> Layer {
@@ -21,7 +22,10 @@ fn fall_off_beyond_cut_off_is_rejected() {
     assert_eq!(err.path, "cut_off");
     let msg = err.to_string();
     assert!(msg.contains("cut_off: 1 is out of range"), "{msg}");
-    assert!(msg.contains("fall_off (1.2) ≤ cut_off ≤ π"), "{msg}");
+    assert!(
+        msg.contains("(allowed: fall_off (1.2) ≤ value ≤ π rad)"),
+        "{msg}"
+    );
 }
 
 #[test]
@@ -103,14 +107,11 @@ fn preparing_an_invalid_badf_never_makes_nan() {
     let p = prepare(&badf, &IlluminationFrame::WORLD);
     assert_eq!(p.layer_count as usize, MAX_LAYERS);
     for l in &p.layers {
-        assert!(
-            l.light
-                .iter()
-                .chain(&l.profile)
-                .chain(&l.color)
-                .all(|x| x.is_finite())
-        );
+        for row in [l.light, l.profile, l.color, l.concave, l.shape] {
+            assert!(row.is_finite(), "{l:?}");
+        }
     }
+    assert!(p.background.is_finite());
     let c = eval_prepared(
         &p,
         bevy::math::Vec3::Z,

@@ -218,7 +218,7 @@ fn malformed_presets_say_what_and_where() {
             "{name}: {shown}"
         );
         assert_eq!(err.path, path, "{name}: {shown}");
-        assert!(err.message.contains(message), "{name}: {shown}");
+        assert!(err.message().contains(message), "{name}: {shown}");
     }
 }
 

@@ -1,5 +1,6 @@
 //! The preset parser and validator never panic: arbitrary text, arbitrary bytes and mutated
-//! shipped presets either load or fail with an error that has a position and a message.
+//! shipped presets either load (and are then valid) or fail with an error whose position lies
+//! inside the text and whose message is not empty; and every shipped preset loads.
 
 use bevy_badf::preset::parse_preset;
 use proptest::prelude::*;
@@ -20,12 +21,16 @@ fn shipped() -> Vec<String> {
 fn check(text: &str) -> Result<(), TestCaseError> {
     match parse_preset(text, "fuzz.badf.ron") {
         Ok(p) => {
-            prop_assert!(p.badf.validate().is_ok());
-            prop_assert!(p.keys.validate(&p.badf).is_ok());
+            prop_assert!(bevy_badf::model::validate(&p.badf, &p.keys).is_ok());
         }
         Err(e) => {
-            prop_assert!(e.line >= 1 && e.col >= 1, "{e}");
-            prop_assert!(!e.message.is_empty(), "{e}");
+            // The position is a real place in the text: a line it has, a column on that line
+            // (one past its last character at most, where a value is missing at its end).
+            let lines: Vec<&str> = text.split('\n').collect();
+            prop_assert!(e.line >= 1 && e.line <= lines.len(), "{e}");
+            let width = lines[e.line - 1].chars().count();
+            prop_assert!(e.col >= 1 && e.col <= width + 1, "{e} (line of {width})");
+            prop_assert!(!e.message().is_empty(), "{e}");
         }
     }
     Ok(())
@@ -110,7 +115,10 @@ proptest! {
 
 #[test]
 fn every_shipped_preset_parses() {
-    for text in shipped() {
-        check(&text).unwrap();
+    let presets = shipped();
+    assert!(presets.len() >= 20, "{} shipped presets", presets.len());
+    for text in &presets {
+        let preset = parse_preset(text, "shipped.badf.ron").unwrap_or_else(|e| panic!("{e}"));
+        assert!(!preset.badf.layers.is_empty(), "{}: no layers", preset.name);
     }
 }

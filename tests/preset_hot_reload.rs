@@ -9,9 +9,10 @@ use std::time::{Duration, Instant};
 use bevy::asset::AssetLoadFailedEvent;
 use bevy::prelude::*;
 use bevy_badf::headless::{Headless, SwatchSheet};
+use bevy_badf::loader::BadfPreset;
 use bevy_badf::material::BadfMaterial;
 use bevy_badf::model::*;
-use bevy_badf::preset::{BadfPreset, parse_preset};
+use bevy_badf::preset::parse_preset;
 
 fn look(color: &str, cut_off: f64) -> String {
     format!(

@@ -5,6 +5,7 @@ use std::hint::black_box;
 use std::time::Instant;
 
 use bevy::math::{DVec3, Quat};
+use bevy_badf::material::{BadfUniform, eval_prepared, prepare};
 use bevy_badf::model::*;
 
 use super::plot;
@@ -54,7 +55,7 @@ pub fn cpu_paths(materials: usize, samples: usize) -> Vec<FastPathRow> {
                 .collect();
             // `prepare` is timed as the best of 10 rounds over the materials (one round is
             // short enough for a cold cache to dominate).
-            let mut prepared: Vec<PreparedBadf> = Vec::new();
+            let mut prepared: Vec<BadfUniform> = Vec::new();
             let mut prepare_ns = f64::MAX;
             for _ in 0..10 {
                 let start = Instant::now();

@@ -30,9 +30,10 @@
 //! detail of the paper). It does not depend on the output resolution.
 //!
 //! # When it runs
-//! Only for a 3D camera that sees (after culling and render layers) a [`BadfMaterial`] with
-//! shape features or the curvature debug view, or that asks for the pass's output with a
-//! [`CurvatureAov`]. For such a camera the plugin adds
+//! Only for a 3D camera that sees (after culling and render layers) an entity marked
+//! [`ReadsCurvature`] — the material plugin marks the meshes whose BADF material has shape
+//! features or the curvature debug view — or that asks for the pass's output with a
+//! [`CurvatureAov`]. This module knows nothing of materials. For such a camera the plugin adds
 //! [`NormalPrepass`](bevy::core_pipeline::prepass::NormalPrepass) and
 //! [`DepthPrepass`](bevy::core_pipeline::prepass::DepthPrepass) if it lacks them (and removes
 //! them again when no longer needed) and marks it with [`CurvaturePass`]; other cameras run
@@ -41,8 +42,6 @@
 //! All cameras share one κ texture ([`CURVATURE_TEXTURE`]): each camera's pass rewrites its
 //! viewport just before that camera's main pass. With MSAA the prepass is multisampled and the
 //! pass reads sample 0 of each pixel (the material reads κ per pixel, not per sample).
-//!
-//! [`BadfMaterial`]: crate::material::BadfMaterial
 
 mod colormap;
 mod need;
@@ -59,9 +58,19 @@ use bevy::render::{GpuResourceAppExt, Render, RenderApp, RenderSystems};
 use bevy::shader::load_shader_library;
 
 pub use colormap::{CONCAVE, CONVEX, debug_color};
-pub use need::{CURVATURE_TEXTURE, CurvaturePass, CurvatureTexture, ExtractedCurvature};
+pub use need::{
+    CURVATURE_TEXTURE, CurvaturePass, CurvatureTexture, ExtractedCurvature, ReadsCurvature,
+};
 pub use pass::{CurvatureBindGroup, CurvaturePipelineId};
 pub use settings::{CurvatureAov, CurvatureSettings, MAX_CURVATURE, MAX_RADIUS, aov_image};
+
+/// The curvature plugin's main-world systems (in `PostUpdate`).
+#[derive(SystemSet, Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum CurvatureSystems {
+    /// Which cameras run the pass (after visibility), and the κ texture's size. Whatever marks
+    /// entities with [`ReadsCurvature`] runs before it.
+    UpdatePasses,
+}
 
 /// Adds the curvature pass; part of [`BadfPlugin`](crate::BadfPlugin).
 pub struct CurvaturePlugin;
@@ -73,14 +82,13 @@ impl Plugin for CurvaturePlugin {
         app.register_type::<CurvatureSettings>()
             .init_resource::<CurvatureTexture>()
             .add_plugins(ExtractComponentPlugin::<CurvaturePass>::default())
+            .configure_sets(
+                PostUpdate,
+                CurvatureSystems::UpdatePasses.after(VisibilitySystems::CheckVisibility),
+            )
             .add_systems(
                 PostUpdate,
-                (
-                    need::bind_curvature_texture.after(bevy::asset::AssetEventSystems),
-                    need::update_curvature_passes
-                        .after(VisibilitySystems::CheckVisibility)
-                        .after(need::bind_curvature_texture),
-                ),
+                need::update_curvature_passes.in_set(CurvatureSystems::UpdatePasses),
             );
     }
 

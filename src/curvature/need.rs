@@ -1,12 +1,12 @@
-//! Only when needed: which cameras run the curvature pass, the prepasses it needs, the shared
-//! κ texture, and which materials bind it. All main-world systems in `PostUpdate`.
+//! Only when needed: which cameras run the curvature pass (those that see an entity marked
+//! [`ReadsCurvature`], or ask for the pass's output), the prepasses it needs, and the shared κ
+//! texture. Main-world systems in `PostUpdate`.
 
 use std::any::TypeId;
 
 use bevy::asset::{RenderAssetUsages, uuid_handle};
 use bevy::camera::visibility::VisibleEntities;
 use bevy::core_pipeline::prepass::{DepthPrepass, NormalPrepass};
-use bevy::platform::collections::HashSet;
 use bevy::prelude::*;
 use bevy::render::extract_component::ExtractComponent;
 use bevy::render::render_resource::{Extent3d, TextureDimension, TextureFormat, TextureUsages};
@@ -14,18 +14,24 @@ use bevy::render::sync_component::SyncComponent;
 
 use super::pass::{CurvatureBindGroup, CurvaturePipelineId};
 use super::settings::{CurvatureAov, CurvatureSettings};
-use crate::material::BadfMaterial;
 
 /// The κ texture every material with shape features binds (`R32Float`). The pass of each
 /// camera rewrites the camera's viewport of it just before that camera's main pass; it is
-/// created when some camera first needs κ and removed when none does.
+/// created when some camera first needs κ and removed when none does. Whoever binds it rebinds
+/// when [`CurvatureTexture::generation`] changes.
 pub const CURVATURE_TEXTURE: Handle<Image> = uuid_handle!("0f5c8e0e-5d7a-4c38-9f57-6c2b1d3e8a41");
 
 /// The κ texture grows in steps of this many pixels (so resizing a window does not recreate
 /// it every frame).
 const SIZE_STEP: u32 = 256;
 
-/// On a camera that sees a BADF material reading κ: the pass runs for it, with these settings
+/// On a mesh entity whose material reads κ (for BADF materials the material plugin keeps it
+/// up to date): every active 3D camera that sees such an entity (after culling and render
+/// layers) runs the curvature pass.
+#[derive(Component, Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct ReadsCurvature;
+
+/// On a camera that sees an entity reading κ: the pass runs for it, with these settings
 /// (the camera's [`CurvatureSettings`], or the last valid ones if an edit is invalid).
 /// Inserted and removed by the plugin; read it to see whether the pass runs.
 #[derive(Component, Clone, Copy, Debug, PartialEq)]
@@ -74,9 +80,17 @@ impl ExtractComponent for CurvaturePass {
 pub struct CurvatureTexture {
     /// Its size (zero while it does not exist).
     pub size: UVec2,
-    /// Set when it was recreated: the next frame rebinds every material that reads it (one
-    /// frame later, so the new texture is on the GPU before the materials are prepared).
-    rebind: bool,
+    /// Counts the times it was (re)created.
+    generation: u64,
+}
+
+impl CurvatureTexture {
+    /// How many times the texture was (re)created: a binding made before the last change is
+    /// stale. It changes in [`super::CurvatureSystems::UpdatePasses`]; a binder that runs
+    /// before that set sees it one frame later, when the new texture is on the GPU.
+    pub fn generation(&self) -> u64 {
+        self.generation
+    }
 }
 
 /// Inserts or removes [`CurvaturePass`] (and the normal and depth prepasses it needs) on
@@ -99,23 +113,17 @@ pub(crate) fn update_curvature_passes(
         ),
         With<Camera3d>,
     >,
-    meshes: Query<&MeshMaterial3d<BadfMaterial>>,
-    materials: Res<Assets<BadfMaterial>>,
+    readers: Query<(), With<ReadsCurvature>>,
     mut images: ResMut<Assets<Image>>,
     mut texture: ResMut<CurvatureTexture>,
 ) {
-    let reading: HashSet<AssetId<BadfMaterial>> = materials
-        .iter()
-        .filter(|(_, m)| m.reads_curvature())
-        .map(|(id, _)| id)
-        .collect();
     let mut needed_size = UVec2::ZERO;
     for (camera, cam, visible, settings, pass, managed, has_normal, has_depth, aov) in &cameras {
-        let sees_shape = !reading.is_empty()
+        let sees_shape = !readers.is_empty()
             && visible
                 .get(TypeId::of::<Mesh3d>())
                 .iter()
-                .any(|e| meshes.get(*e).is_ok_and(|m| reading.contains(&m.0.id())));
+                .any(|e| readers.contains(*e));
         let needed = cam.is_active && (sees_shape || aov);
         if !needed {
             if pass.is_some() {
@@ -200,42 +208,5 @@ fn resize_texture(needed: UVec2, images: &mut Assets<Image>, texture: &mut Curva
         .insert(&CURVATURE_TEXTURE, image)
         .expect("a uuid handle can always be inserted");
     texture.size = size;
-    texture.rebind = true;
-}
-
-/// Binds the κ texture to the materials that read it (and unbinds it from the others) when
-/// they are added or change, and rebinds all of them the frame after the texture was
-/// recreated.
-pub(crate) fn bind_curvature_texture(
-    mut events: MessageReader<AssetEvent<BadfMaterial>>,
-    mut materials: ResMut<Assets<BadfMaterial>>,
-    mut texture: ResMut<CurvatureTexture>,
-) {
-    let mut ids: HashSet<AssetId<BadfMaterial>> = events
-        .read()
-        .filter_map(|e| match e {
-            AssetEvent::Added { id } | AssetEvent::Modified { id } => Some(*id),
-            _ => None,
-        })
-        .collect();
-    let rebind = std::mem::take(&mut texture.rebind);
-    if rebind {
-        ids.extend(
-            materials
-                .iter()
-                .filter(|(_, m)| m.reads_curvature())
-                .map(|(id, _)| id),
-        );
-    }
-    for id in ids {
-        let Some(m) = materials.get(id) else {
-            continue;
-        };
-        let wanted = m.reads_curvature().then_some(CURVATURE_TEXTURE);
-        if (m.curvature != wanted || (rebind && wanted.is_some()))
-            && let Some(mut m) = materials.get_mut(id)
-        {
-            m.curvature = wanted;
-        }
-    }
+    texture.generation += 1;
 }

@@ -6,7 +6,7 @@ use bevy::asset::RenderAssetUsages;
 use bevy::prelude::*;
 use bevy::render::render_resource::{Extent3d, TextureDimension, TextureFormat, TextureUsages};
 
-use crate::model::{BadfError, ErrorKind};
+use crate::model::{BadfError, Range, Unit, check};
 
 /// The largest kernel radius (pixels) of the curvature pass.
 pub const MAX_RADIUS: u32 = 8;
@@ -52,38 +52,20 @@ impl Default for CurvatureSettings {
 impl CurvatureSettings {
     /// Checks every field's range; paths `scale`, `radius`, `depth_threshold`.
     pub fn validate(&self) -> Result<(), BadfError> {
-        let range = |path: &str, value: f64, ok: bool, allowed: &str| {
-            if !value.is_finite() {
-                Err(BadfError::new(path, ErrorKind::NotFinite { value }))
-            } else if !ok {
-                Err(BadfError::new(
-                    path,
-                    ErrorKind::OutOfRange {
-                        value,
-                        allowed: allowed.into(),
-                    },
-                ))
-            } else {
-                Ok(())
-            }
-        };
-        range(
+        check(
             "scale",
-            self.scale as f64,
-            self.scale.abs() <= 1e6,
-            "[−1e6, 1e6]",
+            f64::from(self.scale),
+            Range::new(-1e6, 1e6, Unit::Number),
         )?;
-        range(
+        check(
             "radius",
-            self.radius as f64,
-            (1..=MAX_RADIUS).contains(&self.radius),
-            &format!("1 ..= {MAX_RADIUS} pixels"),
+            f64::from(self.radius),
+            Range::new(1.0, f64::from(MAX_RADIUS), Unit::Pixel),
         )?;
-        range(
+        check(
             "depth_threshold",
-            self.depth_threshold as f64,
-            self.depth_threshold > 0.0 && self.depth_threshold <= 1e6,
-            "(0, 1e6]",
+            f64::from(self.depth_threshold),
+            Range::open_min(0.0, 1e6, Unit::Number),
         )
     }
 }

@@ -101,7 +101,7 @@ impl EditorDocument {
         change(&mut next);
         PresetFile::from_preset(&next)
             .to_preset(&next.name)
-            .map_err(|(path, message)| EditError::Invalid { path, message })?;
+            .map_err(EditError::Invalid)?;
         self.preset = next;
         Ok(())
     }

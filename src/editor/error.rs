@@ -1,19 +1,14 @@
 //! Why an editor action was refused.
 
-use crate::preset::PresetError;
+use crate::preset::{FieldError, PresetError};
 
 /// Why an edit was refused; the document is unchanged.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum EditError {
     /// The edit would make the preset invalid: the field path in file terms (`layers[1].cut_off`)
     /// and what is allowed.
-    #[error("{path}: {message}")]
-    Invalid {
-        /// Field path, as in the preset file.
-        path: String,
-        /// What was found and what is allowed.
-        message: String,
-    },
+    #[error(transparent)]
+    Invalid(FieldError),
     /// A layer or key index past the end.
     #[error("there is no {what} {index} (the document has {count})")]
     NoSuch {

@@ -1,11 +1,27 @@
 //! Where an entity's illumination frame comes from: fixed in world space, following the
 //! camera, or following a [`DirectionalLight`] so a game's existing light rig drives the BADF.
 
+use bevy::asset::AssetEventSystems;
 use bevy::platform::collections::HashMap;
 use bevy::prelude::*;
+use bevy::transform::TransformSystems;
 
 use crate::material::BadfMaterial;
 use crate::model::IlluminationFrame;
+
+/// Adds [`IlluminationFrameSource`]; part of [`BadfPlugin`](crate::BadfPlugin).
+pub struct IlluminationFramePlugin;
+
+impl Plugin for IlluminationFramePlugin {
+    fn build(&self, app: &mut App) {
+        app.register_type::<IlluminationFrameSource>().add_systems(
+            PostUpdate,
+            apply_frame_sources
+                .after(TransformSystems::Propagate)
+                .before(AssetEventSystems),
+        );
+    }
+}
 
 /// The source of the illumination frame of this entity's [`BadfMaterial`].
 ///

@@ -2,8 +2,8 @@
 
 use bevy::math::{DQuat, DVec3};
 
-use super::KeyWeights;
-use crate::model::{Badf, EvalContext, FrameSpace, KeySource, Keys, normalize_or};
+use super::{KeyError, KeyWeights};
+use crate::model::{Badf, EvalContext, FrameSpace, KeySource, Keys};
 
 /// The direction ω that selects the key weights at one shading point.
 ///
@@ -16,7 +16,7 @@ pub fn key_direction(
     object_rotation: DQuat,
 ) -> DVec3 {
     let view = ctx.world_from_view.normalize();
-    let v = normalize_or(v, view * DVec3::Z);
+    let v = v.normalize_or(view * DVec3::Z);
     match source {
         KeySource::LightInView => {
             let main = ctx.frame.to_space(DVec3::Z);
@@ -42,12 +42,11 @@ pub struct KeyedBadf {
 }
 
 impl KeyedBadf {
-    /// Validates `keys` against `badf` and solves their weights at `keys.level`.
-    pub fn new(badf: Badf, keys: Keys) -> Result<Self, String> {
-        let level = keys.level;
-        badf.validate().map_err(|e| e.to_string())?;
-        keys.validate(&badf).map_err(|e| e.to_string())?;
-        let weights = KeyWeights::new(&keys.directions(), level).map_err(|e| e.to_string())?;
+    /// Validates `badf` and `keys` ([`crate::model::validate`]) and solves the weights at
+    /// `keys.level`.
+    pub fn new(badf: Badf, keys: Keys) -> Result<Self, KeyError> {
+        crate::model::validate(&badf, &keys)?;
+        let weights = KeyWeights::new(&keys.directions(), keys.level)?;
         Ok(Self {
             badf,
             keys,

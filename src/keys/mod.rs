@@ -14,11 +14,5 @@ pub mod weights;
 pub use error::KeyError;
 pub use gpu::pack_weights;
 pub use keyed::{KeyedBadf, key_direction};
-pub use sphere::{KeySphere, Location, MAX_EDGE_ANGLE, MAX_LEVEL};
-pub use weights::{KeyWeights, check_keys, check_spacing, smooth_step};
-
-pub use crate::model::MAX_KEYS;
-
-/// The default sphere level: 10 242 vertices, edge ≈ 2.2°; see `docs/keys.md` for the
-/// error-against-time table that motivates it.
-pub const DEFAULT_LEVEL: u32 = 5;
+pub use sphere::{KeySphere, Location};
+pub use weights::{KeyWeights, smooth_step};

@@ -6,22 +6,7 @@
 use bevy::math::DVec3;
 use bevy::platform::collections::HashMap;
 
-/// The finest level: 10·4⁸ + 2 = 655 362 vertices.
-pub const MAX_LEVEL: u32 = 8;
-
-/// [`KeySphere::max_edge_angle`] of each level (rad), so the key spacing can be checked
-/// without building the sphere.
-pub const MAX_EDGE_ANGLE: [f64; 9] = [
-    1.107_148_717_794_090_4,
-    6.283_185_307_179_586e-1,
-    3.263_662_218_066_085_7e-1,
-    1.648_337_032_140_17e-1,
-    8.262_746_962_887_21e-2,
-    4.134_019_969_865_432e-2,
-    2.067_341_228_850_838e-2,
-    1.033_712_033_463_994_6e-2,
-    5.168_611_945_353_929e-3,
-];
+use crate::model::MAX_KEY_LEVEL;
 
 /// Where a direction falls on the sphere: a triangle and barycentric coordinates in it.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -99,10 +84,10 @@ enum PointKey {
 }
 
 impl KeySphere {
-    /// The sphere at `level` (clamped to [`MAX_LEVEL`]): n = 2^level, 10·n² + 2 vertices,
+    /// The sphere at `level` (clamped to [`MAX_KEY_LEVEL`]): n = 2^level, 10·n² + 2 vertices,
     /// 20·n² triangles, edge length ≈ 1.1/n rad.
     pub fn new(level: u32) -> Self {
-        let level = level.min(MAX_LEVEL);
+        let level = level.min(MAX_KEY_LEVEL);
         let n = 1usize << level;
         let (ico, faces) = icosahedron();
         let per_face = (n + 1) * (n + 2) / 2;
@@ -199,7 +184,7 @@ impl KeySphere {
     /// gnomonic projection there: O(1) (20 dot products and one grid lookup).
     pub fn locate(&self, dir: DVec3) -> Location {
         let (ico, faces) = icosahedron();
-        let dir = crate::model::normalize_or(dir, DVec3::Z);
+        let dir = dir.normalize_or(DVec3::Z);
         // The projected faces of a regular icosahedron are the Voronoi cells of their centres.
         let (f, _) = faces
             .iter()

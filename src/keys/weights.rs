@@ -3,10 +3,10 @@
 
 use bevy::math::DVec3;
 
-use super::MAX_KEYS;
 use super::biharmonic::{self, BiharmonicWeights};
 use super::error::KeyError;
-use super::sphere::{KeySphere, MAX_EDGE_ANGLE, MAX_LEVEL};
+use super::sphere::KeySphere;
+use crate::model::key_directions;
 
 /// The weights of a key set on a sphere of a given level, ready for O(1) evaluation.
 #[derive(Clone, Debug)]
@@ -23,11 +23,11 @@ pub fn smooth_step(x: f64) -> f64 {
 }
 
 impl KeyWeights {
-    /// Checks the key directions (1 ≤ K ≤ [`MAX_KEYS`], finite, non-zero, pairwise farther
-    /// apart than the sphere's edge length) and solves for their weights at `level`
-    /// (≤ [`MAX_LEVEL`]). Directions need not be unit length.
+    /// Checks the key directions ([`key_directions`]: 1 ≤ K ≤ `MAX_KEYS`, finite, non-zero,
+    /// pairwise farther apart than the sphere's resolution, level ≤ `MAX_KEY_LEVEL`) and solves
+    /// for their weights at `level`. Directions need not be unit length.
     pub fn new(keys: &[DVec3], level: u32) -> Result<Self, KeyError> {
-        let keys = check_spacing(keys, level)?;
+        let keys = key_directions(keys, level)?;
         let sphere = KeySphere::new(level);
         let raw = biharmonic::solve(&sphere, &keys)?;
         Ok(Self { sphere, keys, raw })
@@ -87,62 +87,4 @@ impl KeyWeights {
         self.eval_raw_into(dir, &mut out);
         out
     }
-}
-
-/// [`check_keys`], and that no two keys are closer than the largest edge of the sphere at
-/// `level` (which could not tell them apart); returns the unit directions.
-pub fn check_spacing(keys: &[DVec3], level: u32) -> Result<Vec<DVec3>, KeyError> {
-    if level > MAX_LEVEL {
-        return Err(KeyError::Level {
-            level,
-            max: MAX_LEVEL,
-        });
-    }
-    let keys = check_keys(keys)?;
-    let resolution = MAX_EDGE_ANGLE[level as usize];
-    for a in 0..keys.len() {
-        for b in a + 1..keys.len() {
-            let angle = crate::model::angle_between(keys[a], keys[b]);
-            if angle < resolution {
-                return Err(KeyError::TooClose {
-                    a,
-                    b,
-                    angle_deg: angle.to_degrees(),
-                    resolution_deg: resolution.to_degrees(),
-                    level,
-                });
-            }
-        }
-    }
-    Ok(keys)
-}
-
-/// Normalizes the key directions, rejecting an empty or too long list and zero, non-finite
-/// directions.
-pub fn check_keys(keys: &[DVec3]) -> Result<Vec<DVec3>, KeyError> {
-    if keys.is_empty() {
-        return Err(KeyError::Empty);
-    }
-    if keys.len() > MAX_KEYS {
-        return Err(KeyError::TooMany {
-            count: keys.len(),
-            max: MAX_KEYS,
-        });
-    }
-    keys.iter()
-        .enumerate()
-        .map(|(index, d)| {
-            let len2 = d.length_squared();
-            if len2.is_finite() && len2 > 1e-24 {
-                Ok(*d / len2.sqrt())
-            } else {
-                Err(KeyError::BadDirection {
-                    index,
-                    x: d.x,
-                    y: d.y,
-                    z: d.z,
-                })
-            }
-        })
-        .collect()
 }

@@ -7,19 +7,14 @@
 //! its triangle found in O(1), the weights blended there. Materials without keys run none of it
 //! (no `BADF_KEYS` shader def) and cost nothing in these systems unless they change.
 
-use bevy::asset::uuid_handle;
 use bevy::platform::collections::{HashMap, HashSet};
 use bevy::prelude::*;
 use bevy::render::storage::ShaderBuffer;
 use bevy::tasks::{AsyncComputeTaskPool, Task, block_on, futures_lite::future};
 
-use super::BadfMaterial;
+use super::{BadfMaterial, NO_KEY_WEIGHTS};
 use crate::keys::{KeyError, KeyWeights, pack_weights};
 use crate::model::Keys;
-
-/// The storage buffer bound by materials without (solved) keys: 16 bytes, never read.
-pub const NO_KEY_WEIGHTS: Handle<ShaderBuffer> =
-    uuid_handle!("6b1f6a3e-4a63-4b0e-9c55-2f3f6f0a7d21");
 
 /// Key directions of this entity's [`BadfMaterial`]: written into the material when they
 /// differ (entities sharing a material share its keys; the first one's win).

@@ -1,219 +1,102 @@
 //! [`BadfMaterial`]: a BADF as a Bevy [`Material`], with WGSL libraries that mirror the model
 //! module for module (`frame.wgsl` ↔ `model/frame.rs`, `profile.wgsl` ↔ `model/profile.rs`,
 //! `layer.wgsl` ↔ `model/layer.rs`, `color.wgsl` ↔ `model/color.rs`, `badf.wgsl` ↔
-//! `model/badf.rs`, `keys.wgsl` ↔ `keys/sphere.rs`, `keys/weights.rs` and `model/keys.rs`; the
-//! f32 mirror of the unkeyed path is `model::eval_prepared`).
+//! `model/badf.rs`, `keys.wgsl` ↔ `keys/sphere.rs`, `keys/weights.rs` and `model/keys.rs`), the
+//! numbers they share generated from Rust ([`codes`]), and the f32 preparation
+//! ([`prepare`]) and its CPU mirror ([`eval_prepared`]).
+//!
+//! [`BadfMaterialPlugin`] adds the material, its validation (an invalid edit keeps the last
+//! good look), the key tables and weights of keyed materials, and the binding of the curvature
+//! pass's κ texture to the materials that read it.
 
-pub mod key;
+mod asset;
+pub mod codes;
+mod curvature;
+mod key_table;
 mod keyed;
+mod mirror;
+mod pipeline_key;
 mod uniform;
 mod validate;
 
-use bevy::asset::{embedded_asset, embedded_path};
-use bevy::mesh::MeshVertexBufferLayoutRef;
-use bevy::pbr::{MaterialPipeline, MaterialPipelineKey};
+use bevy::asset::{AssetEventSystems, RenderAssetUsages, embedded_asset};
 use bevy::prelude::*;
-use bevy::render::render_asset::RenderAssets;
-use bevy::render::render_resource::{
-    AsBindGroup, AsBindGroupShaderType, Face, RenderPipelineDescriptor,
-    SpecializedMeshPipelineError,
-};
-use bevy::render::texture::GpuImage;
-use bevy::shader::{ShaderRef, load_shader_library};
-
-pub use key::BadfKey;
-pub use keyed::{
-    BadfKeys, KeyWeightCache, NO_KEY_WEIGHTS, apply_key_components, update_key_weights,
-};
-pub use uniform::{BadfKeysUniform, BadfLayerUniform, BadfUniform, KeyLayerUniform};
-pub use validate::validate_material;
-pub(crate) use validate::{LastGoodBadfs, keep_last_good_badf};
-
 use bevy::render::storage::ShaderBuffer;
+use bevy::shader::load_shader_library;
 
-use crate::curvature::CURVATURE_TEXTURE;
-use crate::model::{Badf, BadfError, IlluminationFrame, Keys, prepare, prepare_keys};
+pub use asset::{BadfDebugView, BadfMaterial, NO_KEY_WEIGHTS};
+pub use key_table::{BadfKeyTable, KeyLayerUniform, NO_KEY_TABLE, prepare_keys};
+pub use keyed::{BadfKeys, KeyWeightCache, apply_key_components, update_key_weights};
+pub use mirror::{eval_prepared, eval_prepared_with_curvature};
+pub use pipeline_key::BadfPipelineKey;
+pub use uniform::{
+    BadfLayerUniform, BadfUniform, MAX_EXPONENT, MAX_TRANSITION_ARGUMENT, STEP_WIDTH, prepare,
+};
 
-/// A mesh material that shades with a layered BADF.
-///
-/// Colours are display-referred sRGB and composited in that space (like an image editor); the
-/// shader converts the composite to linear light once at the end. With `Tonemapping::None`
-/// (and no dithering) on an sRGB target, a pixel stores the composite's value to within the
-/// target's rounding.
-///
-/// Works with any mesh Bevy's default mesh pipeline draws (skinned, morphed, instanced): only
-/// the fragment shader is replaced. Only the normal is read from the mesh.
-#[derive(Asset, AsBindGroup, Reflect, Debug, Clone, PartialEq)]
-#[uniform(0, BadfUniform)]
-#[uniform(1, BadfKeysUniform)]
-#[bind_group_data(BadfKey)]
-#[reflect(Debug, Clone)]
-pub struct BadfMaterial {
-    /// The BADF. Edits are validated every time the asset changes: an invalid BADF is logged
-    /// and replaced by the last valid one this material had.
-    pub badf: Badf,
-    /// The illumination frame. Written each frame by an entity's
-    /// [`IlluminationFrameSource`](crate::frame::IlluminationFrameSource) if it has one.
-    pub frame: IlluminationFrame,
-    /// Opaque (default) or blended by the composite's alpha ([`AlphaMode::Blend`], …).
-    pub alpha_mode: AlphaMode,
-    /// Draw back faces too (their normal is flipped towards the viewer).
-    pub double_sided: bool,
-    /// Key directions (Section 3.4): the layers' values at a few directions, interpolated in
-    /// between by biharmonic weights. Empty: no directional control. Written by an entity's
-    /// [`BadfKeys`] if it has one.
-    pub keys: Keys,
-    /// The solved weights of [`BadfMaterial::keys`], managed by the plugin: the weights are
-    /// solved off the frame and cached per key set; until they are ready (and for materials
-    /// without keys) this is [`NO_KEY_WEIGHTS`] and the base values are drawn.
-    #[storage(2, read_only)]
-    pub key_weights: Handle<ShaderBuffer>,
-    /// The κ texture of the curvature pass, managed by the plugin: bound
-    /// ([`CURVATURE_TEXTURE`]) while the material reads κ, `None` (a 1×1 fallback) otherwise.
-    #[texture(3, sample_type = "float", filterable = false)]
-    pub curvature: Option<Handle<Image>>,
-    /// Draw a debug view instead of the BADF.
-    pub debug_view: BadfDebugView,
+/// Ordering of the material's main-world systems (all in `PostUpdate`).
+#[derive(SystemSet, Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum BadfMaterialSystems {
+    /// Entity components written into materials (keys), before this frame's asset events.
+    ApplyComponents,
+    /// After this frame's asset events: validation (an invalid edit is undone before the render
+    /// world extracts the material), key tables and weights, the κ binding.
+    Maintain,
 }
 
-/// What a [`BadfMaterial`] draws instead of its BADF, for debugging.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Reflect)]
-pub enum BadfDebugView {
-    /// The BADF (no debug view).
-    #[default]
-    Off,
-    /// κ from the curvature pass as a diverging colour map
-    /// ([`debug_color`](crate::curvature::debug_color): white flat, red convex, blue concave).
-    Curvature,
-}
+/// Adds [`BadfMaterial`]; part of [`BadfPlugin`](crate::BadfPlugin).
+pub struct BadfMaterialPlugin;
 
-impl BadfMaterial {
-    /// A material for a validated `badf`, in the world illumination frame, without keys.
-    pub fn new(badf: Badf) -> Result<Self, BadfError> {
-        badf.validate()?;
-        Ok(Self::from_valid(badf))
-    }
-
-    fn from_valid(badf: Badf) -> Self {
-        Self {
-            curvature: badf.uses_shape().then_some(CURVATURE_TEXTURE),
-            badf,
-            frame: IlluminationFrame::WORLD,
-            alpha_mode: AlphaMode::Opaque,
-            double_sided: false,
-            keys: Keys::default(),
-            key_weights: NO_KEY_WEIGHTS,
-            debug_view: BadfDebugView::Off,
+impl Plugin for BadfMaterialPlugin {
+    fn build(&self, app: &mut App) {
+        if !app.is_plugin_added::<crate::curvature::CurvaturePlugin>() {
+            app.add_plugins(crate::curvature::CurvaturePlugin);
         }
-    }
-
-    /// Whether a layer has shape features, or a key gives it some.
-    pub fn uses_shape(&self) -> bool {
-        self.badf.uses_shape()
-            || self
-                .keys
-                .keys
-                .iter()
-                .any(|k| k.layers.iter().any(|l| l.keys_shape()))
-    }
-
-    /// Whether the material reads κ from the curvature pass (shape features or the curvature
-    /// debug view), so the cameras that see it run the pass.
-    pub fn reads_curvature(&self) -> bool {
-        self.uses_shape() || self.debug_view == BadfDebugView::Curvature
-    }
-
-    /// The same material drawing `view` instead of the BADF.
-    pub fn with_debug_view(mut self, view: BadfDebugView) -> Self {
-        self.debug_view = view;
-        self.curvature = self.reads_curvature().then_some(CURVATURE_TEXTURE);
-        self
-    }
-
-    /// The same material with key directions, validated against its BADF (the weights are
-    /// solved once the material is added).
-    pub fn with_keys(mut self, keys: Keys) -> Result<Self, BadfError> {
-        keys.validate(&self.badf)?;
-        self.keys = keys;
-        self.curvature = self.reads_curvature().then_some(CURVATURE_TEXTURE);
-        Ok(self)
-    }
-
-    /// Whether the key weights are solved and bound (so the keyed shader runs).
-    pub fn keys_ready(&self) -> bool {
-        !self.keys.is_empty() && self.key_weights != NO_KEY_WEIGHTS
-    }
-
-    /// The same material with another illumination frame.
-    pub fn with_frame(mut self, frame: IlluminationFrame) -> Self {
-        self.frame = frame;
-        self
-    }
-}
-
-impl From<Badf> for BadfMaterial {
-    /// Wraps a BADF without validating it here; the material is validated when added.
-    fn from(badf: Badf) -> Self {
-        Self::from_valid(badf)
-    }
-}
-
-impl AsBindGroupShaderType<BadfUniform> for BadfMaterial {
-    fn as_bind_group_shader_type(&self, _images: &RenderAssets<GpuImage>) -> BadfUniform {
-        BadfUniform::from(&prepare(&self.badf, &self.frame))
-    }
-}
-
-impl AsBindGroupShaderType<BadfKeysUniform> for BadfMaterial {
-    fn as_bind_group_shader_type(&self, _images: &RenderAssets<GpuImage>) -> BadfKeysUniform {
-        BadfKeysUniform::from(&prepare_keys(&self.badf, &self.keys, &self.frame))
-    }
-}
-
-impl From<&BadfMaterial> for BadfKey {
-    fn from(material: &BadfMaterial) -> Self {
-        BadfKey::new(&material.badf, &material.frame)
-            .with_shape(material.uses_shape())
-            .with_keys(material.keys_ready())
-            .with_debug_curvature(material.debug_view == BadfDebugView::Curvature)
-            .with_double_sided(material.double_sided)
-    }
-}
-
-impl Material for BadfMaterial {
-    fn fragment_shader() -> ShaderRef {
-        ShaderRef::Path(
-            bevy::asset::AssetPath::from_path_buf(embedded_path!("shaders/badf_material.wgsl"))
-                .with_source("embedded"),
-        )
-    }
-
-    fn alpha_mode(&self) -> AlphaMode {
-        self.alpha_mode
-    }
-
-    fn specialize(
-        _pipeline: &MaterialPipeline,
-        descriptor: &mut RenderPipelineDescriptor,
-        _layout: &MeshVertexBufferLayoutRef,
-        key: MaterialPipelineKey<Self>,
-    ) -> Result<(), SpecializedMeshPipelineError> {
-        if let Some(fragment) = descriptor.fragment.as_mut() {
-            fragment
-                .shader_defs
-                .extend(key.bind_group_data.shader_defs());
+        register_shaders(app);
+        app.add_plugins(MaterialPlugin::<BadfMaterial>::default());
+        let mut buffers = app.world_mut().resource_mut::<Assets<ShaderBuffer>>();
+        for handle in [&NO_KEY_WEIGHTS, &NO_KEY_TABLE] {
+            buffers
+                .insert(
+                    handle,
+                    ShaderBuffer::new(&[0; 16], RenderAssetUsages::RENDER_WORLD),
+                )
+                .expect("a uuid handle can always be inserted");
         }
-        descriptor.primitive.cull_mode = if key.bind_group_data.double_sided() {
-            None
-        } else {
-            Some(Face::Back)
-        };
-        Ok(())
+        app.init_resource::<validate::LastGoodBadfs>()
+            .init_resource::<KeyWeightCache>()
+            .register_asset_reflect::<BadfMaterial>()
+            .register_type::<BadfKeys>()
+            .configure_sets(
+                PostUpdate,
+                (
+                    BadfMaterialSystems::ApplyComponents.before(AssetEventSystems),
+                    BadfMaterialSystems::Maintain
+                        .after(AssetEventSystems)
+                        .before(crate::curvature::CurvatureSystems::UpdatePasses),
+                ),
+            )
+            .add_systems(
+                PostUpdate,
+                (
+                    apply_key_components.in_set(BadfMaterialSystems::ApplyComponents),
+                    (
+                        validate::keep_last_good_badf,
+                        update_key_weights,
+                        key_table::update_key_tables,
+                        curvature::bind_curvature_texture,
+                        curvature::mark_curvature_readers,
+                    )
+                        .chain()
+                        .in_set(BadfMaterialSystems::Maintain),
+                ),
+            );
     }
 }
 
-/// Registers the WGSL libraries and the material shader as embedded assets.
-pub(crate) fn register_shaders(app: &mut App) {
+/// Registers the WGSL libraries (the generated `bevy_badf::codes` among them) and the material
+/// shader as embedded assets.
+fn register_shaders(app: &mut App) {
+    codes::register(app);
     load_shader_library!(app, "shaders/frame.wgsl");
     load_shader_library!(app, "shaders/color.wgsl");
     load_shader_library!(app, "shaders/profile.wgsl");

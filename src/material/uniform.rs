@@ -1,106 +1,155 @@
-//! The GPU layout of a BADF: the [`PreparedBadf`] of the model as a `ShaderType` uniform,
-//! mirrored by `BadfUniform` / `BadfLayer` in `shaders/badf.wgsl` and `shaders/layer.wgsl`.
+//! The GPU layout of a BADF and its f32 preparation: per-layer constants (β, γ, widths, the
+//! light in its evaluation space) computed once on the CPU into [`BadfUniform`], the
+//! `ShaderType` the material binds at `@binding(0)` (mirrored by `BadfUniform` / `BadfLayer` in
+//! `shaders/badf.wgsl` and `shaders/layer.wgsl`). [`super::mirror`] evaluates the same uniform
+//! on the CPU, operation for operation, so f32 precision is tested against the f64 reference
+//! without a GPU.
 
-use bevy::math::{UVec4, Vec4};
+use core::f64::consts::PI;
+
+use bevy::math::{DVec3, UVec4, Vec4};
 use bevy::render::render_resource::ShaderType;
 
-use crate::model::{MAX_KEYS, MAX_LAYERS, PreparedBadf, PreparedKeys, PreparedLayer};
+use crate::model::{Badf, FrameSpace, IlluminationFrame, Layer, MAX_LAYERS, MAX_SLOPE, Profile};
+use crate::model::{ShadingType, Shape};
 
-/// One layer on the GPU (96 bytes); see [`PreparedLayer`] for the meaning of each row.
-#[derive(Clone, Copy, Debug, Default, ShaderType)]
+/// Widths (rad) below which a profile is evaluated as its limit, a hard step at the offset:
+/// below it `sin²(C/2)` and γ leave f32's useful range. The f64 reference has no such
+/// threshold; the difference is confined to an angular band of this width.
+pub const STEP_WIDTH: f64 = 1e-6;
+
+/// Largest exponent handed to the GPU; finite, so `exp2(γ · log2 b)` never forms `∞ · 0`.
+pub const MAX_EXPONENT: f64 = 1e30;
+
+/// The largest |κ s| the GPU evaluates; λ is 0 or 1 to f32 precision well before it, and
+/// `exp(2 · 40)` stays finite in f32.
+pub const MAX_TRANSITION_ARGUMENT: f32 = 40.0;
+
+/// One layer on the GPU (six 16-byte rows).
+#[derive(Clone, Copy, Debug, Default, PartialEq, ShaderType)]
 pub struct BadfLayerUniform {
-    /// xyz: unit direction towards the light, in the layer's evaluation space.
+    /// xyz: unit direction towards the light in the layer's evaluation space (`mode.z`).
     pub light: Vec4,
-    /// (offset τ, cut-off width C, 1/sin²(C/2), exponent γ).
+    /// (offset τ, cut-off width C, 1/sin²(C/2), exponent γ); τ and C in rad.
     pub profile: Vec4,
-    /// Convex colour (the colour without shape features), display-referred sRGB.
+    /// Convex colour ĉ (display-referred sRGB, straight alpha): the layer colour when it has
+    /// no shape features.
     pub color: Vec4,
-    /// (shading code, blend code, space 0 world / 1 view, hard step flag).
+    /// (shading code, blend code, space code, 1 if the profile is a hard step): the codes are
+    /// the model enums' discriminants (`bevy_badf::codes` in WGSL).
     pub mode: UVec4,
-    /// Concave colour (the colour without shape features).
+    /// Concave colour č (the layer colour when it has no shape features).
     pub concave: Vec4,
-    /// (shape slope s, shape offset t, 0, 0).
+    /// (shape slope s, shape offset t (rad), 0, 0); zero without shape features.
     pub shape: Vec4,
 }
 
-/// The material's uniform at `@binding(0)` of the material bind group (1568 bytes).
-#[derive(Clone, Copy, Debug, ShaderType)]
+/// The material's uniform at `@binding(0)` of the material bind group: a whole BADF, ready
+/// for the GPU.
+#[derive(Clone, Copy, Debug, PartialEq, ShaderType)]
 pub struct BadfUniform {
     /// Background colour C_0.
     pub background: Vec4,
-    /// Number of layers in use.
+    /// Number of layers in use, `≤ MAX_LAYERS`.
     pub layer_count: u32,
-    /// Layers, bottom first.
+    /// Layers, bottom first; entries past `layer_count` are zero.
     pub layers: [BadfLayerUniform; MAX_LAYERS],
 }
 
-impl From<&PreparedLayer> for BadfLayerUniform {
-    fn from(l: &PreparedLayer) -> Self {
-        Self {
-            light: Vec4::from_array(l.light),
-            profile: Vec4::from_array(l.profile),
-            color: Vec4::from_array(l.color),
-            mode: UVec4::from_array(l.mode),
-            concave: Vec4::from_array(l.concave),
-            shape: Vec4::from_array(l.shape),
-        }
+impl BadfUniform {
+    /// The layers in use.
+    pub fn active_layers(&self) -> &[BadfLayerUniform] {
+        &self.layers[..(self.layer_count as usize).min(MAX_LAYERS)]
     }
 }
 
-impl From<&PreparedBadf> for BadfUniform {
-    fn from(p: &PreparedBadf) -> Self {
-        Self {
-            background: Vec4::from_array(p.background),
-            layer_count: p.layer_count,
-            layers: p.layers.each_ref().map(BadfLayerUniform::from),
-        }
+/// Prepares `badf` under `frame` for the GPU. An invalid BADF (see [`Badf::validate`]) is
+/// sanitised rather than trusted: ranges are clamped, a zero light becomes +Z, and only the
+/// first [`MAX_LAYERS`] layers are kept, so no NaN ever reaches a shader.
+pub fn prepare(badf: &Badf, frame: &IlluminationFrame) -> BadfUniform {
+    let mut layers = [BadfLayerUniform::default(); MAX_LAYERS];
+    for (out, layer) in layers.iter_mut().zip(&badf.layers) {
+        *out = prepare_layer(layer, frame);
+    }
+    BadfUniform {
+        background: rgba(badf.background.to_array()),
+        layer_count: badf.layers.len().min(MAX_LAYERS) as u32,
+        layers,
     }
 }
 
-/// One layer at one key on the GPU (80 bytes); see [`PreparedKeyLayer`].
-#[derive(Clone, Copy, Debug, Default, ShaderType)]
-pub struct KeyLayerUniform {
-    /// xyz: unit light direction in the layer's evaluation space.
-    pub light: Vec4,
-    /// (τ, f, c, 0), radians.
-    pub profile: Vec4,
-    /// Convex colour (the colour without shape features).
-    pub color: Vec4,
-    /// Concave colour (the colour without shape features).
-    pub concave: Vec4,
-    /// (shape slope s, shape offset t, 0, 0).
-    pub shape: Vec4,
+fn prepare_layer(layer: &Layer, frame: &IlluminationFrame) -> BadfLayerUniform {
+    let (light, space) = eval_space_light(layer, frame);
+    let shape = sanitize_shape(layer.effective_shape());
+    let p = sanitize_profile(layer.profile).constants();
+    let step = p.cut_width < STEP_WIDTH || p.fall_width < STEP_WIDTH;
+    let half = (p.cut_width * 0.5).sin();
+    let inv_sin2 = if step { 0.0 } else { 1.0 / (half * half) };
+    let exponent = if step {
+        0.0
+    } else {
+        p.exponent.min(MAX_EXPONENT)
+    };
+    BadfLayerUniform {
+        light: light.as_vec3().extend(0.0),
+        profile: Vec4::new(
+            p.offset as f32,
+            p.cut_width as f32,
+            inv_sin2 as f32,
+            exponent as f32,
+        ),
+        color: rgba(shape.convex.to_array()),
+        concave: rgba(shape.concave.to_array()),
+        shape: Vec4::new(shape.slope as f32, shape.offset as f32, 0.0, 0.0),
+        mode: UVec4::new(
+            layer.shading as u32,
+            layer.blend as u32,
+            space as u32,
+            step as u32,
+        ),
+    }
 }
 
-/// The material's key table at `@binding(1)`; see [`PreparedKeys`].
-#[derive(Clone, Copy, Debug, ShaderType)]
-pub struct BadfKeysUniform {
-    /// The frame's main light; w = 1 when given in view space.
-    pub main_light: Vec4,
-    /// Number of keys.
-    pub count: u32,
-    /// Key source code.
-    pub source: u32,
-    /// Bit i: layer i has keyed values.
-    pub keyed_layers: u32,
-    /// `layers[k * MAX_LAYERS + i]`.
-    pub layers: [KeyLayerUniform; MAX_KEYS * MAX_LAYERS],
+/// A layer's unit light direction in the space it is evaluated in: view space for screen
+/// layers (the frame is ignored), the frame's space otherwise, with the frame applied.
+pub(crate) fn eval_space_light(layer: &Layer, frame: &IlluminationFrame) -> (DVec3, FrameSpace) {
+    let (light, space) = match layer.shading {
+        ShadingType::Screen => (layer.light_dir(), FrameSpace::View),
+        _ => (frame.to_space(layer.light_dir()), frame.space),
+    };
+    (light.normalize_or(DVec3::Z), space)
 }
 
-impl From<&PreparedKeys> for BadfKeysUniform {
-    fn from(p: &PreparedKeys) -> Self {
-        Self {
-            main_light: Vec4::from_array(p.main_light),
-            count: p.count,
-            source: p.source,
-            keyed_layers: p.keyed_layers,
-            layers: p.layers.each_ref().map(|l| KeyLayerUniform {
-                light: Vec4::from_array(l.light),
-                profile: Vec4::from_array(l.profile),
-                color: Vec4::from_array(l.color),
-                concave: Vec4::from_array(l.concave),
-                shape: Vec4::from_array(l.shape),
-            }),
+/// A colour for the GPU: each channel clamped to [0, 1], NaN as 0.
+pub(crate) fn rgba(c: [f64; 4]) -> Vec4 {
+    Vec4::from_array(c.map(|x| {
+        if x.is_nan() {
+            0.0
+        } else {
+            x.clamp(0.0, 1.0) as f32
         }
+    }))
+}
+
+/// Shape features with a finite slope in `[0, MAX_SLOPE]` and offset in `[−π, π]`.
+pub(crate) fn sanitize_shape(s: Shape) -> Shape {
+    let fin = |x: f64| if x.is_finite() { x } else { 0.0 };
+    Shape {
+        slope: fin(s.slope).clamp(0.0, MAX_SLOPE),
+        offset: fin(s.offset).clamp(-PI, PI),
+        ..s
+    }
+}
+
+/// A profile with finite `0 ≤ τ ≤ f ≤ c ≤ π`.
+pub(crate) fn sanitize_profile(p: Profile) -> Profile {
+    let fin = |x: f64| if x.is_finite() { x } else { 0.0 };
+    let offset = fin(p.offset).clamp(0.0, PI);
+    let fall_off = fin(p.fall_off).clamp(offset, PI);
+    let cut_off = fin(p.cut_off).clamp(fall_off, PI);
+    Profile {
+        offset,
+        fall_off,
+        cut_off,
     }
 }

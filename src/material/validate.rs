@@ -13,21 +13,6 @@ use crate::model::{Badf, Keys};
 #[derive(Resource, Default)]
 pub(crate) struct LastGoodBadfs(HashMap<AssetId<BadfMaterial>, (Badf, Keys)>);
 
-/// Validates a material's BADF and keys (count, directions, spacing at the sphere level, and
-/// every layer at every key).
-pub fn validate_material(material: &BadfMaterial) -> Result<(), String> {
-    material.badf.validate().map_err(|e| e.to_string())?;
-    material
-        .keys
-        .validate(&material.badf)
-        .map_err(|e| e.to_string())?;
-    if !material.keys.is_empty() {
-        crate::keys::check_spacing(&material.keys.directions(), material.keys.level)
-            .map_err(|e| e.to_string())?;
-    }
-    Ok(())
-}
-
 /// Validates added and changed materials; see the module docs.
 pub(crate) fn keep_last_good_badf(
     mut events: MessageReader<AssetEvent<BadfMaterial>>,
@@ -40,7 +25,7 @@ pub(crate) fn keep_last_good_badf(
                 let Some(material) = materials.get(id) else {
                     continue;
                 };
-                match validate_material(material) {
+                match material.validate() {
                     Ok(()) => {
                         let state = (material.badf.clone(), material.keys.clone());
                         if last_good.0.get(&id) != Some(&state) {

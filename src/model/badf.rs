@@ -8,7 +8,8 @@ use serde::{Deserialize, Serialize};
 use super::MAX_LAYERS;
 use super::color::Rgba;
 use super::error::{BadfError, ErrorKind};
-use super::frame::{EvalContext, FrameSpace, normalize_or};
+use super::frame::{EvalContext, FrameSpace};
+use super::keys::Keys;
 use super::layer::{Layer, ShadingType};
 
 /// A layered Bidirectional Appearance Distribution Function: `ρ_A(n, v) = C_L(n, v)` with
@@ -54,7 +55,8 @@ impl Badf {
         if self.layers.len() > MAX_LAYERS {
             return Err(BadfError::new(
                 "layers",
-                ErrorKind::TooManyLayers {
+                ErrorKind::TooMany {
+                    what: "layers",
                     count: self.layers.len(),
                     max: MAX_LAYERS,
                 },
@@ -120,6 +122,14 @@ impl Badf {
     }
 }
 
+/// Validates a BADF and its keys: the one entry point every consumer (the material, the preset
+/// loader, the editor, the keyed reference) uses. See [`Badf::validate`] and
+/// [`Keys::validate`]; key paths start with `keys`.
+pub fn validate(badf: &Badf, keys: &Keys) -> Result<(), BadfError> {
+    badf.validate()?;
+    keys.validate(badf).map_err(|e| e.within("keys"))
+}
+
 /// Normal and view of one shading point, in world and in view space.
 struct Geometry {
     n: DVec3,
@@ -130,8 +140,8 @@ struct Geometry {
 impl Geometry {
     fn new(n: DVec3, v: DVec3, ctx: &EvalContext) -> Self {
         let world_from_view = ctx.world_from_view.normalize();
-        let v = normalize_or(v, world_from_view * DVec3::Z);
-        let n = normalize_or(n, v);
+        let v = v.normalize_or(world_from_view * DVec3::Z);
+        let n = n.normalize_or(v);
         Self {
             n,
             v,

@@ -9,7 +9,7 @@ use bevy::color::{Color, Srgba};
 use bevy::reflect::Reflect;
 use serde::{Deserialize, Serialize};
 
-use super::error::{BadfError, check_range};
+use super::error::{BadfError, Range, Unit, check};
 
 /// An RGBA colour, display-referred (sRGB-encoded) channels in [0, 1], straight alpha.
 #[derive(Clone, Copy, Debug, PartialEq, Reflect, Serialize, Deserialize)]
@@ -59,7 +59,7 @@ impl Rgba {
     /// Checks every channel is finite and in [0, 1]; paths `r`, `g`, `b`, `a`.
     pub fn validate(&self) -> Result<(), BadfError> {
         for (name, v) in ["r", "g", "b", "a"].iter().zip(self.to_array()) {
-            check_range(name, v, 0.0, 1.0, || "[0, 1]".into())?;
+            check(name, v, Range::new(0.0, 1.0, Unit::Number))?;
         }
         Ok(())
     }

@@ -7,13 +7,19 @@ use serde::{Deserialize, Serialize};
 
 /// The space the illumination frame is attached to.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Reflect, Serialize, Deserialize)]
+#[repr(u32)]
 pub enum FrameSpace {
     /// The frame's rotation is relative to world space: lights stay put as the camera moves.
     #[default]
-    World,
+    World = 0,
     /// The frame's rotation is relative to the viewing camera (view space: +Z towards the
     /// viewer, +Y up): lights follow the camera, per camera.
-    View,
+    View = 1,
+}
+
+impl FrameSpace {
+    /// Every space, in declaration order (the discriminant is the shader's code).
+    pub const ALL: [FrameSpace; 2] = [Self::World, Self::View];
 }
 
 /// An illumination frame: light directions l_i of non-screen layers are given in the frame,
@@ -21,7 +27,6 @@ pub enum FrameSpace {
 #[derive(Clone, Copy, Debug, PartialEq, Reflect, Serialize, Deserialize)]
 pub struct IlluminationFrame {
     /// Rotation from frame coordinates into `space` (unit quaternion).
-    #[serde(with = "super::serde_quat")]
     pub rotation: DQuat,
     /// The space the frame is attached to.
     pub space: FrameSpace,
@@ -69,15 +74,4 @@ pub struct EvalContext {
     pub frame: IlluminationFrame,
     /// The camera's rotation, view space → world space (view space: −Z forward, +Y up).
     pub world_from_view: DQuat,
-}
-
-/// Normalizes `v`, or returns `fallback` when `v` is (near) zero or not finite. The GPU shader
-/// uses the same rule, so neither produces a NaN from a degenerate normal.
-pub fn normalize_or(v: DVec3, fallback: DVec3) -> DVec3 {
-    let len2 = v.length_squared();
-    if len2 > 1e-20 && len2.is_finite() {
-        v / len2.sqrt()
-    } else {
-        fallback
-    }
 }

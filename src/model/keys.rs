@@ -12,25 +12,121 @@ use bevy::reflect::Reflect;
 use serde::{Deserialize, Serialize};
 
 use super::badf::Badf;
+use super::badf::angle_between;
 use super::color::Rgba;
-use super::error::{BadfError, ErrorKind};
+use super::error::{BadfError, ErrorKind, Range, Unit, check};
 use super::layer::Layer;
 
 /// The most key directions per BADF (the size of the GPU key table).
 pub const MAX_KEYS: usize = 8;
 
+/// The default level of the sphere the key weights are solved on: 10 242 vertices, edge
+/// ≈ 2.2°; see `docs/keys.md` for the error-against-time table that motivates it.
+pub const DEFAULT_KEY_LEVEL: u32 = 5;
+
+/// The finest key sphere level: 10·4⁸ + 2 = 655 362 vertices.
+pub const MAX_KEY_LEVEL: u32 = 8;
+
+/// The resolution of the key sphere at each level (rad): the largest angle between two
+/// vertices joined by an edge (`keys::KeySphere::max_edge_angle`, tabulated so that key
+/// spacing is checked without building the sphere). Two keys closer than this cannot be told
+/// apart.
+pub const KEY_RESOLUTION: [f64; MAX_KEY_LEVEL as usize + 1] = [
+    1.107_148_717_794_090_4,
+    6.283_185_307_179_586e-1,
+    3.263_662_218_066_085_7e-1,
+    1.648_337_032_140_17e-1,
+    8.262_746_962_887_21e-2,
+    4.134_019_969_865_432e-2,
+    2.067_341_228_850_838e-2,
+    1.033_712_033_463_994_6e-2,
+    5.168_611_945_353_929e-3,
+];
+
+/// Checks a key sphere level, `0 ..= MAX_KEY_LEVEL`; path `level`.
+fn check_level(level: u32) -> Result<(), BadfError> {
+    check(
+        "level",
+        f64::from(level),
+        Range::new(0.0, f64::from(MAX_KEY_LEVEL), Unit::Count),
+    )
+}
+
+/// Checks a key set's directions for solving their weights at `level`: the level
+/// (`0 ..= MAX_KEY_LEVEL`), 1 ..= [`MAX_KEYS`] directions, each finite and non-zero, no two
+/// closer than [`KEY_RESOLUTION`] at that level. Returns the unit directions. Paths: `level`,
+/// `keys`, `keys[i].direction`.
+pub fn key_directions(directions: &[DVec3], level: u32) -> Result<Vec<DVec3>, BadfError> {
+    check_level(level)?;
+    if directions.is_empty() {
+        return Err(BadfError::new("keys", ErrorKind::NoKeys));
+    }
+    if directions.len() > MAX_KEYS {
+        return Err(BadfError::new(
+            "keys",
+            ErrorKind::TooMany {
+                what: "key directions",
+                count: directions.len(),
+                max: MAX_KEYS,
+            },
+        ));
+    }
+    let units = directions
+        .iter()
+        .enumerate()
+        .map(|(k, d)| {
+            let len2 = d.length_squared();
+            if len2.is_finite() && len2 > 1e-24 {
+                Ok(*d / len2.sqrt())
+            } else {
+                Err(BadfError::new(
+                    format!("keys[{k}].direction"),
+                    ErrorKind::ZeroVector {
+                        value: d.to_array(),
+                    },
+                ))
+            }
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let resolution = KEY_RESOLUTION[level as usize];
+    for a in 0..units.len() {
+        for b in a + 1..units.len() {
+            let angle = angle_between(units[a], units[b]);
+            if angle < resolution {
+                return Err(BadfError::new(
+                    format!("keys[{b}].direction"),
+                    ErrorKind::KeysTooClose {
+                        a,
+                        b,
+                        angle_deg: angle.to_degrees(),
+                        resolution_deg: resolution.to_degrees(),
+                        level,
+                    },
+                ));
+            }
+        }
+    }
+    Ok(units)
+}
+
 /// Which direction ω selects the key weights.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Reflect, Serialize, Deserialize)]
+#[repr(u32)]
 pub enum KeySource {
     /// The illumination frame's main light (its +Z axis) in view space, per camera: the
     /// artistic use, e.g. a different look when lit from behind.
     #[default]
-    LightInView,
+    LightInView = 0,
     /// The view direction (surface → eye) in world space: the scientific use, the look depends
     /// on the part of the object revealed.
-    ViewInWorld,
+    ViewInWorld = 1,
     /// The view direction in the object's own space: a moving object keeps its look.
-    ViewInObject,
+    ViewInObject = 2,
+}
+
+impl KeySource {
+    /// Every key source, in declaration order (the discriminant is the shader's code).
+    pub const ALL: [KeySource; 3] = [Self::LightInView, Self::ViewInWorld, Self::ViewInObject];
 }
 
 /// One layer's values at one key; `None` takes the layer's base value.
@@ -38,7 +134,7 @@ pub enum KeySource {
 #[serde(deny_unknown_fields)]
 pub struct LayerKey {
     /// Direction towards the light (any non-zero length).
-    #[serde(default, with = "option_vec3", skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub light: Option<DVec3>,
     /// Offset τ (rad).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -81,7 +177,6 @@ impl LayerKey {
 #[serde(deny_unknown_fields)]
 pub struct Key {
     /// The key direction ω_k (any non-zero length), in the space of the [`KeySource`].
-    #[serde(with = "super::serde_vec3")]
     pub direction: DVec3,
     /// Values per layer, in layer order; missing trailing layers take their base values.
     #[serde(default)]
@@ -124,14 +219,14 @@ pub struct Keys {
     /// The keys, 1 ..= [`MAX_KEYS`] (an empty list means no directional control).
     #[serde(default)]
     pub keys: Vec<Key>,
-    /// Level of the sphere the weights are solved on (`keys::DEFAULT_LEVEL` = 5 by default,
-    /// at most `keys::MAX_LEVEL` = 8).
+    /// Level of the sphere the weights are solved on ([`DEFAULT_KEY_LEVEL`] by default, at
+    /// most [`MAX_KEY_LEVEL`]).
     #[serde(default = "default_level")]
     pub level: u32,
 }
 
 fn default_level() -> u32 {
-    5
+    DEFAULT_KEY_LEVEL
 }
 
 impl Default for Keys {
@@ -139,42 +234,31 @@ impl Default for Keys {
         Self {
             source: KeySource::default(),
             keys: Vec::new(),
-            level: default_level(),
+            level: DEFAULT_KEY_LEVEL,
         }
     }
 }
 
 impl Keys {
-    /// Checks the key count, each direction, that no key names more layers than `badf` has, and
-    /// that every layer at every key is valid (so any convex combination is valid too). Paths
-    /// read `keys[1].direction`, `keys[0].layers[2].cut_off`, ….
+    /// Checks everything the weights and the shader rely on: the level, the directions
+    /// ([`key_directions`]: count, non-zero, spacing at the level; an empty set is valid and
+    /// means no directional control), that no key names more layers than `badf` has, and that
+    /// every layer at every key is valid (so any convex combination is valid too). Paths read
+    /// `level`, `keys[1].direction`, `keys[0].layers[2].cut_off`, ….
     pub fn validate(&self, badf: &Badf) -> Result<(), BadfError> {
-        if self.keys.len() > MAX_KEYS {
-            return Err(BadfError::new(
-                "keys",
-                ErrorKind::OutOfRange {
-                    value: self.keys.len() as f64,
-                    allowed: format!("at most {MAX_KEYS} key directions"),
-                },
-            ));
+        check_level(self.level)?;
+        if !self.keys.is_empty() {
+            key_directions(&self.directions(), self.level)?;
         }
         for (k, key) in self.keys.iter().enumerate() {
             let path = format!("keys[{k}]");
-            let d = key.direction;
-            if !d.is_finite() || d.length_squared() < 1e-24 {
-                return Err(BadfError::new(
-                    format!("{path}.direction"),
-                    ErrorKind::ZeroVector {
-                        value: d.to_array(),
-                    },
-                ));
-            }
             if key.layers.len() > badf.layers.len() {
                 return Err(BadfError::new(
                     format!("{path}.layers"),
-                    ErrorKind::OutOfRange {
-                        value: key.layers.len() as f64,
-                        allowed: format!("at most one entry per layer ({})", badf.layers.len()),
+                    ErrorKind::TooMany {
+                        what: "entries (one per layer)",
+                        count: key.layers.len(),
+                        max: badf.layers.len(),
                     },
                 ));
             }
@@ -239,7 +323,7 @@ impl Keys {
                 convex: rgba(convex),
                 concave: rgba(concave),
             });
-            layer.light = super::frame::normalize_or(light, base.light_dir());
+            layer.light = light.normalize_or(base.light_dir());
             // Convex combinations keep 0 ≤ τ ≤ f ≤ c ≤ π up to round-off; clamp that away.
             layer.profile.offset = t.clamp(0.0, core::f64::consts::PI);
             layer.profile.fall_off = f.clamp(layer.profile.offset, core::f64::consts::PI);
@@ -254,18 +338,5 @@ impl Keys {
 fn add(acc: &mut [f64; 4], w: f64, c: Rgba) {
     for (o, x) in acc.iter_mut().zip(c.to_array()) {
         *o += w * x;
-    }
-}
-
-mod option_vec3 {
-    use bevy::math::DVec3;
-    use serde::{Deserialize, Deserializer, Serialize, Serializer};
-
-    pub fn serialize<S: Serializer>(v: &Option<DVec3>, s: S) -> Result<S::Ok, S::Error> {
-        v.map(|v| (v.x, v.y, v.z)).serialize(s)
-    }
-
-    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Option<DVec3>, D::Error> {
-        Ok(Option::<(f64, f64, f64)>::deserialize(d)?.map(|(x, y, z)| DVec3::new(x, y, z)))
     }
 }

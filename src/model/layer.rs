@@ -7,25 +7,26 @@ use bevy::reflect::Reflect;
 use serde::{Deserialize, Serialize};
 
 use super::color::Rgba;
-use super::error::{BadfError, ErrorKind, check_range};
+use super::error::{BadfError, ErrorKind, check_finite};
 use super::profile::Profile;
 use super::shape::Shape;
 
 /// The parametrization d of Eq. 4: which direction is compared with the layer's light.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Reflect, Serialize, Deserialize)]
+#[repr(u32)]
 pub enum ShadingType {
     /// d = n, the surface normal: shading stays fixed on the surface (diffuse behaviour).
     #[default]
-    Diffuse,
+    Diffuse = 0,
     /// d = r, the view direction mirrored about n: shading slides with the view (highlights).
-    Specular,
+    Specular = 1,
     /// d = n̄, the normal in view (screen) space; the light is given in view space and the
     /// illumination frame is ignored (the LitSphere case: rim and contour effects).
-    Screen,
+    Screen = 2,
 }
 
 impl ShadingType {
-    /// Every shading type, in declaration order.
+    /// Every shading type, in declaration order (the discriminant is the shader's code).
     pub const ALL: [ShadingType; 3] = [Self::Diffuse, Self::Specular, Self::Screen];
 }
 
@@ -41,40 +42,82 @@ impl ShadingType {
 /// The other blends keep `C'.a`. Every result is clamped to `[0, 1]`, as an image editor does
 /// after each layer.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Reflect, Serialize, Deserialize)]
+#[repr(u32)]
 pub enum Blend {
     /// Additive.
     #[default]
-    Add,
+    Add = 0,
     /// Multiplicative.
-    Multiply,
+    Multiply = 1,
     /// Subtractive.
-    Subtract,
+    Subtract = 2,
     /// Alpha ("normal") blending: the layer's colour over the composite, with coverage ρ·a.
-    Alpha,
+    Alpha = 3,
 }
 
 impl Blend {
-    /// Every blend, in declaration order.
+    /// Every blend, in declaration order (the discriminant is the shader's code).
     pub const ALL: [Blend; 4] = [Self::Add, Self::Multiply, Self::Subtract, Self::Alpha];
 
     /// `C_i = (ρ c) ⊙ C_{i−1}` for profile value `rho` ∈ [0, 1]; see [`Blend`].
     pub fn apply(self, below: [f64; 4], color: Rgba, rho: f64) -> [f64; 4] {
-        let c = color.to_array();
+        self.apply_in(below, color.to_array(), rho)
+    }
+
+    /// [`Blend::apply`] in any precision: the f64 reference and the f32 mirror of the shader
+    /// (`material::eval_prepared`) share this one formula. `color` is straight RGBA.
+    pub fn apply_in<T: Channel>(self, below: [T; 4], c: [T; 4], rho: T) -> [T; 4] {
         let w = rho * c[3];
         let mut out = below;
         match self {
             Blend::Add => (0..3).for_each(|k| out[k] = below[k] + w * c[k]),
             Blend::Subtract => (0..3).for_each(|k| out[k] = below[k] - w * c[k]),
             Blend::Multiply => {
-                (0..3).for_each(|k| out[k] = below[k] * (1.0 + (rho * c[k] - 1.0) * c[3]))
+                (0..3).for_each(|k| out[k] = below[k] * (T::ONE + (rho * c[k] - T::ONE) * c[3]))
             }
             Blend::Alpha => {
                 (0..3).for_each(|k| out[k] = below[k] + (c[k] - below[k]) * w);
-                out[3] = w + below[3] * (1.0 - w);
+                out[3] = w + below[3] * (T::ONE - w);
             }
         }
-        out.map(|x| x.clamp(0.0, 1.0))
+        out.map(Channel::saturate)
     }
+}
+
+/// A colour channel's number type for [`Blend::apply_in`]: `f64` (the reference) or `f32`
+/// (the shader's precision).
+pub trait Channel:
+    Copy
+    + PartialOrd
+    + core::ops::Add<Output = Self>
+    + core::ops::Sub<Output = Self>
+    + core::ops::Mul<Output = Self>
+{
+    /// 0.
+    const ZERO: Self;
+    /// 1.
+    const ONE: Self;
+
+    /// Clamped to `[0, 1]` (NaN stays NaN, as `f64::clamp` leaves it).
+    fn saturate(self) -> Self {
+        if self < Self::ZERO {
+            Self::ZERO
+        } else if self > Self::ONE {
+            Self::ONE
+        } else {
+            self
+        }
+    }
+}
+
+impl Channel for f32 {
+    const ZERO: Self = 0.0;
+    const ONE: Self = 1.0;
+}
+
+impl Channel for f64 {
+    const ZERO: Self = 0.0;
+    const ONE: Self = 1.0;
 }
 
 /// One BADF layer: a directional light with its own shading function and colour.
@@ -84,7 +127,6 @@ pub struct Layer {
     /// Direction *towards* the light l_i: in the illumination frame for diffuse and specular
     /// layers, in view space (+Z towards the viewer, +Y up) for screen layers. Any non-zero
     /// length; it is normalized when used.
-    #[serde(with = "super::serde_vec3")]
     pub light: DVec3,
     /// Parametrization d (Eq. 4).
     pub shading: ShadingType,
@@ -160,7 +202,7 @@ impl Layer {
     pub fn validate(&self) -> Result<(), BadfError> {
         let l = self.light;
         for (k, name) in ["light.x", "light.y", "light.z"].iter().enumerate() {
-            check_range(name, l[k], f64::MIN, f64::MAX, String::new)?;
+            check_finite(name, l[k])?;
         }
         if l.length_squared() < 1e-24 || !l.length_squared().is_finite() {
             return Err(BadfError::new(

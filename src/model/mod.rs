@@ -1,6 +1,8 @@
 //! The paper's math, with no render types: profiles (Eq. 5, 10, 11), layers and blends
-//! (Eq. 2, 4), shape features (Eqs. 7–8), the illumination frame, the f64 reference evaluator
-//! [`Badf::eval_with_curvature`], and the f32 preparation the GPU consumes ([`prepare`]).
+//! (Eq. 2, 4), shape features (Eqs. 7–8), key directions (Eq. 9), the illumination frame, the
+//! f64 reference evaluator [`Badf::eval_with_curvature`], and validation ([`validate`], the
+//! one entry point every consumer uses; errors are typed values, [`BadfError`]). The f32
+//! preparation the GPU consumes is `material::prepare`.
 
 mod badf;
 mod color;
@@ -8,24 +10,18 @@ mod error;
 mod frame;
 mod keys;
 mod layer;
-mod prepare;
 mod profile;
-mod serde_glam;
 mod shape;
 
-pub(crate) use serde_glam::{serde_quat, serde_vec3};
-
-pub use badf::{Badf, angle_between};
+pub use badf::{Badf, angle_between, validate};
 pub use color::{Rgba, linear_to_srgb, srgb_to_linear};
-pub use error::{BadfError, ErrorKind};
-pub use frame::{EvalContext, FrameSpace, IlluminationFrame, normalize_or};
-pub use keys::{Key, KeySource, Keys, LayerKey, MAX_KEYS};
-pub use layer::{Blend, Layer, ShadingType};
-pub use prepare::{
-    MAX_EXPONENT, MAX_TRANSITION_ARGUMENT, PreparedBadf, PreparedKeyLayer, PreparedKeys,
-    PreparedLayer, STEP_WIDTH, blend_code, eval_prepared, eval_prepared_with_curvature, prepare,
-    prepare_keys, safe_normalize, shading_code,
+pub use error::{BadfError, ErrorKind, Range, Unit, check};
+pub use frame::{EvalContext, FrameSpace, IlluminationFrame};
+pub use keys::{
+    DEFAULT_KEY_LEVEL, KEY_RESOLUTION, Key, KeySource, Keys, LayerKey, MAX_KEY_LEVEL, MAX_KEYS,
+    key_directions,
 };
+pub use layer::{Blend, Channel, Layer, ShadingType};
 pub use profile::{Profile, ProfileConstants, bias, exponent};
 pub use shape::{MAX_SLOPE, Shape};
 

@@ -27,7 +27,7 @@ use core::f64::consts::PI;
 use bevy::reflect::Reflect;
 use serde::{Deserialize, Serialize};
 
-use super::error::{BadfError, check_range};
+use super::error::{BadfError, Range, Unit, check};
 
 /// Offset τ, fall-off f and cut-off c of a layer's profile, in radians on the u axis.
 ///
@@ -92,9 +92,11 @@ impl Profile {
 
     /// Phong's specular lobe of fall-off `fall_off` ∈ [0, π/2]: τ = 0, c = π/2, γ = 1/sin² f.
     pub fn phong(fall_off: f64) -> Result<Self, BadfError> {
-        check_range("fall_off", fall_off, 0.0, PI / 2.0, || {
-            "[0, π/2] rad".into()
-        })?;
+        check(
+            "fall_off",
+            fall_off,
+            Range::new(0.0, PI / 2.0, Unit::Radian),
+        )?;
         Self::new(0.0, fall_off, PI / 2.0)
     }
 
@@ -106,13 +108,10 @@ impl Profile {
     /// Checks `0 ≤ offset ≤ fall_off ≤ cut_off ≤ π`, all finite. Errors name the field
     /// (`offset`, `fall_off` or `cut_off`) and the allowed range.
     pub fn validate(&self) -> Result<(), BadfError> {
-        check_range("offset", self.offset, 0.0, PI, || "[0, π] rad".into())?;
-        check_range("fall_off", self.fall_off, self.offset, PI, || {
-            format!("offset ({}) ≤ fall_off ≤ π rad", self.offset)
-        })?;
-        check_range("cut_off", self.cut_off, self.fall_off, PI, || {
-            format!("fall_off ({}) ≤ cut_off ≤ π rad", self.fall_off)
-        })?;
+        check("offset", self.offset, Range::new(0.0, PI, Unit::Radian))?;
+        let after = |field, min| Range::after(field, min, PI, Unit::Radian);
+        check("fall_off", self.fall_off, after("offset", self.offset))?;
+        check("cut_off", self.cut_off, after("fall_off", self.fall_off))?;
         Ok(())
     }
 

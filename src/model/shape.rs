@@ -18,7 +18,7 @@ use bevy::reflect::Reflect;
 use serde::{Deserialize, Serialize};
 
 use super::color::Rgba;
-use super::error::{BadfError, check_range};
+use super::error::{BadfError, Range, Unit, check};
 
 /// Largest shape slope s accepted: κ s beyond ±20 is already λ ∈ {0, 1} to f64 precision.
 pub const MAX_SLOPE: f64 = 1e6;
@@ -55,10 +55,12 @@ impl Shape {
     /// Checks the slope (`[0, MAX_SLOPE]`), the offset (`[−π, π]` rad) and both colours;
     /// paths `slope`, `offset`, `convex.r`, ….
     pub fn validate(&self) -> Result<(), BadfError> {
-        check_range("slope", self.slope, 0.0, MAX_SLOPE, || {
-            format!("[0, {MAX_SLOPE}] (units of 1/κ)")
-        })?;
-        check_range("offset", self.offset, -PI, PI, || "[−π, π] rad".into())?;
+        check(
+            "slope",
+            self.slope,
+            Range::new(0.0, MAX_SLOPE, Unit::InverseCurvature),
+        )?;
+        check("offset", self.offset, Range::new(-PI, PI, Unit::Radian))?;
         self.convex.validate().map_err(|e| e.within("convex"))?;
         self.concave.validate().map_err(|e| e.within("concave"))?;
         Ok(())

@@ -210,9 +210,12 @@ fn parse(text: &str) -> Option<Spanned> {
 }
 
 /// The position of the field name (or list item) at `path` in `text`, or of the deepest part
-/// of the path that exists; `None` if the text holds no value at all.
-pub fn locate(text: &str, path: &str) -> Option<Position> {
-    let root = parse(text)?;
+/// of the path that exists (the first value of the text for a path that is not there at all;
+/// the end of the text if it holds no value).
+pub fn locate(text: &str, path: &str) -> Position {
+    let Some(root) = parse(text) else {
+        return position(text, text.len());
+    };
     let mut node = &root;
     let mut at = root.start;
     for segment in split_path(path) {
@@ -234,7 +237,7 @@ pub fn locate(text: &str, path: &str) -> Option<Position> {
             None => break,
         }
     }
-    Some(position(text, at))
+    position(text, at)
 }
 
 /// The field path (`layers[2].cut_off`) of the innermost value at byte `offset` of `text`

@@ -4,6 +4,7 @@
 
 use core::fmt;
 
+use bevy::color::{ColorToPacked, Srgba};
 use serde::de::{self, SeqAccess, Visitor};
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
@@ -185,7 +186,7 @@ fn alpha() -> Blend {
     Blend::Alpha
 }
 fn default_level() -> u32 {
-    crate::keys::DEFAULT_LEVEL
+    crate::model::DEFAULT_KEY_LEVEL
 }
 
 impl Serialize for Color {
@@ -211,7 +212,7 @@ impl<'de> Visitor<'de> for ColorVisitor {
     type Value = Color;
 
     fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
-        f.write_str("a colour: (r, g, b), (r, g, b, a) with channels in [0, 1], or \"#rrggbb[aa]\"")
+        f.write_str("a colour: (r, g, b), (r, g, b, a) with channels in [0, 1], or \"#rrggbb[aa]\" (also \"#rgb[a]\")")
     }
 
     fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Color, A::Error> {
@@ -231,15 +232,12 @@ impl<'de> Visitor<'de> for ColorVisitor {
     }
 
     fn visit_str<E: de::Error>(self, v: &str) -> Result<Color, E> {
-        let hex = v
+        // Bevy's parser (`#rgb`, `#rgba`, `#rrggbb`, `#rrggbbaa`); the bytes it read are
+        // recovered exactly and divided by 255 in f64.
+        let srgba = v
             .strip_prefix('#')
-            .filter(|h| (h.len() == 6 || h.len() == 8) && h.chars().all(|c| c.is_ascii_hexdigit()))
+            .and_then(|hex| Srgba::hex(hex).ok())
             .ok_or_else(|| E::invalid_value(de::Unexpected::Str(v), &self))?;
-        let byte = |i: usize| u8::from_str_radix(&hex[i..i + 2], 16).map(|b| b as f64 / 255.0);
-        let mut c = [1.0; 4];
-        for (k, ch) in c.iter_mut().enumerate().take(hex.len() / 2) {
-            *ch = byte(2 * k).map_err(|_| E::invalid_value(de::Unexpected::Str(v), &self))?;
-        }
-        Ok(Color(c))
+        Ok(Color(srgba.to_u8_array().map(|b| f64::from(b) / 255.0)))
     }
 }

@@ -118,13 +118,17 @@ impl BadfScene {
     }
 }
 
-/// Adds the conversion of [`BadfScene`] hierarchies (part of [`crate::BadfPlugin`]).
-pub(crate) fn build(app: &mut App) {
-    app.register_type::<BadfScene>()
-        .add_observer(on_added)
-        .add_systems(PostUpdate, convert_new_meshes);
-    #[cfg(feature = "gltf")]
-    app.add_observer(on_instance_ready);
+/// Adds the conversion of [`BadfScene`] hierarchies; part of [`BadfPlugin`](crate::BadfPlugin).
+pub struct BadfScenePlugin;
+
+impl Plugin for BadfScenePlugin {
+    fn build(&self, app: &mut App) {
+        app.register_type::<BadfScene>()
+            .add_observer(on_added)
+            .add_systems(PostUpdate, convert_new_meshes);
+        #[cfg(feature = "gltf")]
+        app.add_observer(on_instance_ready);
+    }
 }
 
 /// Roots whose hierarchy may have unconverted meshes: checked once (the frame after the

@@ -1,39 +1,51 @@
-//! Shared by the GPU tests: compare a rendered swatch sheet with the f64 reference, per pixel.
+//! Shared by the tests: fixtures (the key tests' BADF and keys, a BADF per shader permutation)
+//! and, with the `headless` feature, capturing swatch sheets with the curvature pass's κ.
 
 #![allow(dead_code)]
 
+#[cfg(feature = "headless")]
 pub mod curvature;
+#[cfg(feature = "editor")]
 pub mod editor;
+pub mod permutations;
 
-use bevy::image::Image;
 use bevy::math::DVec3;
-use bevy::prelude::Assets;
-use bevy_badf::curvature::{CurvatureAov, CurvatureSettings};
-use bevy_badf::headless::{Headless, SwatchScene, SwatchSheet};
 use bevy_badf::model::*;
 
+#[cfg(feature = "headless")]
 #[allow(unused_imports)]
-pub use bevy_badf::headless::{Comparison, compare_sheet, compare_sheet_with_curvature};
+pub use gpu::*;
 
-/// Captures `scene` with its camera asking for the curvature pass's output under `settings`:
-/// the image and the κ the pass measured per pixel, for [`compare_sheet_with_curvature`].
-pub fn capture_with_curvature(
-    app: &mut Headless,
-    sheet: &SwatchSheet,
-    scene: &SwatchScene,
-    settings: CurvatureSettings,
-) -> (Image, Vec<f32>) {
-    let (w, h) = sheet.size();
-    let world = app.world_mut();
-    let aov = CurvatureAov::new(&mut world.resource_mut::<Assets<Image>>(), w, h);
-    world
-        .entity_mut(scene.camera)
-        .insert((aov.clone(), settings));
-    let image = app
-        .capture(&scene.target)
-        .expect("render (a pipeline failed to compile or validate)");
-    let kappa = app.read_f32(&aov.curvature).expect("κ read-back");
-    (image, kappa)
+#[cfg(feature = "headless")]
+mod gpu {
+    use bevy::image::Image;
+    use bevy::prelude::Assets;
+    use bevy_badf::curvature::{CurvatureAov, CurvatureSettings};
+    use bevy_badf::headless::{Headless, SwatchScene, SwatchSheet};
+
+    #[allow(unused_imports)]
+    pub use bevy_badf::headless::{Comparison, compare_sheet, compare_sheet_with_curvature};
+
+    /// Captures `scene` with its camera asking for the curvature pass's output under `settings`:
+    /// the image and the κ the pass measured per pixel, for [`compare_sheet_with_curvature`].
+    pub fn capture_with_curvature(
+        app: &mut Headless,
+        sheet: &SwatchSheet,
+        scene: &SwatchScene,
+        settings: CurvatureSettings,
+    ) -> (Image, Vec<f32>) {
+        let (w, h) = sheet.size();
+        let world = app.world_mut();
+        let aov = CurvatureAov::new(&mut world.resource_mut::<Assets<Image>>(), w, h);
+        world
+            .entity_mut(scene.camera)
+            .insert((aov.clone(), settings));
+        let image = app
+            .capture(&scene.target)
+            .expect("render (a pipeline failed to compile or validate)");
+        let kappa = app.read_f32(&aov.curvature).expect("κ read-back");
+        (image, kappa)
+    }
 }
 
 /// A two-layer BADF for the key tests: a half-Lambert diffuse and an alpha back-light.

@@ -1,6 +1,7 @@
 // Mirrors src/model/badf.rs: the layered composite of Eq. 2 over the background.
 #define_import_path bevy_badf::badf
 
+#import bevy_badf::codes::MAX_LAYERS
 #import bevy_badf::layer::{BadfLayer, Geometry, layer_angle, blend, shape_at}
 #import bevy_badf::profile::profile
 #ifdef BADF_KEYS
@@ -11,7 +12,7 @@
 struct BadfUniform {
     background: vec4<f32>,
     layer_count: u32,
-    layers: array<BadfLayer, #{BADF_MAX_LAYERS}>,
+    layers: array<BadfLayer, MAX_LAYERS>,
 }
 
 @group(#{MATERIAL_BIND_GROUP}) @binding(0) var<uniform> badf: BadfUniform;
@@ -20,7 +21,7 @@ struct BadfUniform {
 fn composite(g: Geometry) -> vec4<f32> {
     var c = badf.background;
 #ifdef BADF_HAS_LAYERS
-    let count = min(badf.layer_count, #{BADF_MAX_LAYERS}u);
+    let count = min(badf.layer_count, MAX_LAYERS);
 #ifdef BADF_KEYS
     let w = key_weights_at(g.omega);
 #endif

@@ -1,5 +1,5 @@
 // The fragment shader of BadfMaterial: builds the shading geometry (mirrors
-// model::eval_prepared) and writes the BADF composite in linear light.
+// material::eval_prepared) and writes the BADF composite in linear light.
 
 #import bevy_pbr::forward_io::VertexOutput
 #import bevy_pbr::mesh_view_bindings::view
@@ -8,6 +8,7 @@
 #import bevy_badf::frame::safe_normalize
 #import bevy_badf::layer::Geometry
 #ifdef BADF_KEYS
+#import bevy_badf::codes::{KEY_SOURCE_LIGHT_IN_VIEW, KEY_SOURCE_VIEW_IN_WORLD}
 #import bevy_badf::keys::badf_keys
 #import bevy_pbr::mesh_functions::get_local_from_world
 #endif
@@ -15,7 +16,7 @@
 #import bevy_badf::curvature::colormap::debug_color
 #endif
 
-// BADF_READS_CURVATURE: BADF_SHAPE or BADF_DEBUG_CURVATURE (material::key).
+// BADF_READS_CURVATURE: BADF_SHAPE or BADF_DEBUG_CURVATURE (material::BadfPipelineKey).
 #ifdef BADF_READS_CURVATURE
 // κ per pixel from this camera's curvature pass (crate::curvature).
 @group(#{MATERIAL_BIND_GROUP}) @binding(3) var curvature_texture: texture_2d<f32>;
@@ -50,7 +51,7 @@ fn fragment(in: VertexOutput, @builtin(front_facing) is_front: bool) -> @locatio
 #ifdef BADF_KEYS
     // ω per the key source, per camera (and per object).
     switch badf_keys.source {
-        case 0u: {
+        case KEY_SOURCE_LIGHT_IN_VIEW: {
             // The frame's main light in view space.
             let m = badf_keys.main_light;
             if m.w == 1.0 {
@@ -59,10 +60,11 @@ fn fragment(in: VertexOutput, @builtin(front_facing) is_front: bool) -> @locatio
                 g.omega = (view.view_from_world * vec4<f32>(m.xyz, 0.0)).xyz;
             }
         }
-        case 1u: {
+        case KEY_SOURCE_VIEW_IN_WORLD: {
             g.omega = v;
         }
         default: {
+            // KEY_SOURCE_VIEW_IN_OBJECT.
             let local_from_world = get_local_from_world(in.instance_index);
             g.omega = safe_normalize((local_from_world * vec4<f32>(v, 0.0)).xyz, v);
         }

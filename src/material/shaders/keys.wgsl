@@ -2,12 +2,10 @@
 // src/model/keys.rs (Eq. 9: keyed parameters blended by the weights).
 #define_import_path bevy_badf::keys
 
+#import bevy_badf::codes::{MAX_KEYS, MAX_LAYERS, PI}
 #import bevy_badf::frame::safe_normalize
 #import bevy_badf::layer::BadfLayer
 #import bevy_badf::profile::profile_constants
-
-// model::MAX_KEYS; the layers of key k start at k * BADF_MAX_LAYERS.
-const MAX_KEYS: u32 = 8u;
 
 struct KeyLayer {
     light: vec4<f32>,
@@ -17,15 +15,17 @@ struct KeyLayer {
     shape: vec4<f32>,
 }
 
-struct BadfKeys {
+// A keyed material's key table; see material::BadfKeyTable. Layer i at key k is
+// layers[k * MAX_LAYERS + i].
+struct BadfKeyTable {
     main_light: vec4<f32>,
     count: u32,
     source: u32,
     keyed_layers: u32,
-    layers: array<KeyLayer, 128>,
+    layers: array<KeyLayer>,
 }
 
-@group(#{MATERIAL_BIND_GROUP}) @binding(1) var<uniform> badf_keys: BadfKeys;
+@group(#{MATERIAL_BIND_GROUP}) @binding(1) var<storage, read> badf_keys: BadfKeyTable;
 // [n, K, points per face, V], grid table (20 × points per face), V × K weights (f32 bits).
 @group(#{MATERIAL_BIND_GROUP}) @binding(2) var<storage, read> key_weights: array<u32>;
 
@@ -57,7 +57,7 @@ fn grid_vertex(face: u32, i: u32, j: u32, n: u32, per_face: u32) -> u32 {
 }
 
 // The key weights w_k(ω), k < count: located in O(1), smooth-stepped, renormalised.
-fn key_weights_at(omega_in: vec3<f32>) -> array<f32, 8> {
+fn key_weights_at(omega_in: vec3<f32>) -> array<f32, MAX_KEYS> {
     let omega = safe_normalize(omega_in, vec3<f32>(0.0, 0.0, 1.0));
     let n = key_weights[0];
     let k_count = min(key_weights[1], MAX_KEYS);
@@ -108,7 +108,7 @@ fn key_weights_at(omega_in: vec3<f32>) -> array<f32, 8> {
     bary = max(bary, vec3(0.0));
     bary = bary / (bary.x + bary.y + bary.z);
     let base = 4u + 20u * per_face;
-    var w: array<f32, 8>;
+    var w: array<f32, MAX_KEYS>;
     var sum = 0.0;
     for (var k = 0u; k < k_count; k += 1u) {
         let raw = bary.x * bitcast<f32>(key_weights[base + v.x * k_count + k])
@@ -130,7 +130,7 @@ fn key_weights_at(omega_in: vec3<f32>) -> array<f32, 8> {
 
 // Layer `i` at the key weights `w`: keyed parameters blended (Eq. 9), the profile constants
 // derived from the blended (τ, f, c).
-fn keyed_layer(base: BadfLayer, i: u32, w: array<f32, 8>) -> BadfLayer {
+fn keyed_layer(base: BadfLayer, i: u32, w: array<f32, MAX_KEYS>) -> BadfLayer {
     if (badf_keys.keyed_layers & (1u << i)) == 0u {
         return base;
     }
@@ -141,7 +141,7 @@ fn keyed_layer(base: BadfLayer, i: u32, w: array<f32, 8>) -> BadfLayer {
     var shape = vec2<f32>(0.0);
     let count = min(badf_keys.count, MAX_KEYS);
     for (var k = 0u; k < count; k += 1u) {
-        let e = badf_keys.layers[k * #{BADF_MAX_LAYERS}u + i];
+        let e = badf_keys.layers[k * MAX_LAYERS + i];
         light += w[k] * e.light.xyz;
         p += w[k] * e.profile.xyz;
         color += w[k] * e.color;
@@ -152,10 +152,10 @@ fn keyed_layer(base: BadfLayer, i: u32, w: array<f32, 8>) -> BadfLayer {
     out.light = vec4<f32>(safe_normalize(light, base.light.xyz), 0.0);
     out.color = clamp(color, vec4<f32>(0.0), vec4<f32>(1.0));
     out.concave = clamp(concave, vec4<f32>(0.0), vec4<f32>(1.0));
-    out.shape = vec4<f32>(max(shape.x, 0.0), clamp(shape.y, -3.141592653589793, 3.141592653589793), 0.0, 0.0);
-    let t = clamp(p.x, 0.0, 3.141592653589793);
-    let f = clamp(p.y, t, 3.141592653589793);
-    let c = clamp(p.z, f, 3.141592653589793);
+    out.shape = vec4<f32>(max(shape.x, 0.0), clamp(shape.y, -PI, PI), 0.0, 0.0);
+    let t = clamp(p.x, 0.0, PI);
+    let f = clamp(p.y, t, PI);
+    let c = clamp(p.z, f, PI);
     let k = profile_constants(t, f, c);
     out.profile = vec4<f32>(k.x, k.y, max(k.z, 0.0), max(k.w, 0.0));
     out.mode.w = select(0u, 1u, k.w < 0.0);

@@ -2,7 +2,12 @@
 // Eq. 4, the shape features of Eqs. 7–8 and the blends of Eq. 2.
 #define_import_path bevy_badf::layer
 
-// One layer; see model::PreparedLayer.
+#import bevy_badf::codes::{
+    BLEND_ADD, BLEND_ALPHA, BLEND_MULTIPLY, BLEND_SUBTRACT, MAX_TRANSITION_ARGUMENT,
+    SHADING_SCREEN, SHADING_SPECULAR, SPACE_VIEW,
+}
+
+// One layer; see material::BadfLayerUniform.
 struct BadfLayer {
     // xyz: unit direction towards the light, in the layer's evaluation space.
     light: vec4<f32>,
@@ -10,17 +15,13 @@ struct BadfLayer {
     profile: vec4<f32>,
     // Convex colour (the colour without shape features), display-referred sRGB, straight alpha.
     color: vec4<f32>,
-    // (shading: 0 diffuse / 1 specular / 2 screen, blend: 0 add / 1 multiply / 2 subtract /
-    //  3 alpha, space: 0 world / 1 view, hard step flag).
+    // (shading code SHADING_*, blend code BLEND_*, space code SPACE_*, hard step flag).
     mode: vec4<u32>,
     // Concave colour (the colour without shape features).
     concave: vec4<f32>,
     // (shape slope s, shape offset t (rad), 0, 0).
     shape: vec4<f32>,
 }
-
-// model::MAX_TRANSITION_ARGUMENT: the largest |κ s| evaluated.
-const MAX_TRANSITION_ARGUMENT: f32 = 40.0;
 
 // A layer's colour c(κ) and warp T(κ) at curvature κ (Eqs. 7–8).
 struct ShapeAt {
@@ -55,23 +56,23 @@ struct Geometry {
 fn layer_angle(layer: BadfLayer, g: Geometry) -> f32 {
     var d = g.n;
 #ifdef BADF_VIEW_SPACE
-    if layer.mode.z == 1u {
+    if layer.mode.z == SPACE_VIEW {
         d = g.n_view;
     }
 #endif
 #ifdef BADF_SPECULAR
-    if layer.mode.x == 1u {
+    if layer.mode.x == SHADING_SPECULAR {
         let r = 2.0 * dot(g.n, g.v) * g.n - g.v;
         d = r;
 #ifdef BADF_VIEW_SPACE
-        if layer.mode.z == 1u {
+        if layer.mode.z == SPACE_VIEW {
             d = g.view_from_world * r;
         }
 #endif
     }
 #endif
 #ifdef BADF_SCREEN
-    if layer.mode.x == 2u {
+    if layer.mode.x == SHADING_SCREEN {
         d = g.n_view;
     }
 #endif
@@ -85,22 +86,22 @@ fn blend(below: vec4<f32>, c: vec4<f32>, mode: u32, rho: f32) -> vec4<f32> {
     var out = below;
     switch mode {
 #ifdef BADF_BLEND_ADD
-        case 0u: {
+        case BLEND_ADD: {
             out = vec4<f32>(below.rgb + w * c.rgb, below.a);
         }
 #endif
 #ifdef BADF_BLEND_MULTIPLY
-        case 1u: {
+        case BLEND_MULTIPLY: {
             out = vec4<f32>(below.rgb * (1.0 + (rho * c.rgb - 1.0) * c.a), below.a);
         }
 #endif
 #ifdef BADF_BLEND_SUBTRACT
-        case 2u: {
+        case BLEND_SUBTRACT: {
             out = vec4<f32>(below.rgb - w * c.rgb, below.a);
         }
 #endif
 #ifdef BADF_BLEND_ALPHA
-        case 3u: {
+        case BLEND_ALPHA: {
             out = vec4<f32>(below.rgb + (c.rgb - below.rgb) * w, w + below.a * (1.0 - w));
         }
 #endif

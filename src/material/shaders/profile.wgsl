@@ -2,6 +2,8 @@
 // per-layer constants computed on the CPU (offset τ, cut-off width C, 1/sin²(C/2), γ).
 #define_import_path bevy_badf::profile
 
+#import bevy_badf::codes::{MAX_EXPONENT, PI, STEP_WIDTH}
+
 // α(u) ∈ [0, 1] for u ∈ [0, π]. `p` = (τ, C, 1/sin²(C/2), γ); `step` ≠ 0 for the hard-step
 // limit (C or the fall-off width below STEP_WIDTH).
 fn profile(u: f32, p: vec4<f32>, step: u32) -> f32 {
@@ -21,13 +23,8 @@ fn profile(u: f32, p: vec4<f32>, step: u32) -> f32 {
     return exp2(p.w * log2(min(base, 1.0)));
 }
 
-const PI: f32 = 3.141592653589793;
-// model::STEP_WIDTH and model::MAX_EXPONENT.
-const STEP_WIDTH: f32 = 1e-6;
-const MAX_EXPONENT: f32 = 1e30;
-
 // The per-layer constants (τ, C, 1/sin²(C/2), γ) and the step flag from offset, fall-off and
-// cut-off (rad, 0 ≤ τ ≤ f ≤ c ≤ π): what model::prepare computes on the CPU, here for keyed
+// cut-off (rad, 0 ≤ τ ≤ f ≤ c ≤ π): what material::prepare computes on the CPU, here for keyed
 // layers whose (τ, f, c) are blended per draw (Eq. 9 blends the parameters, not β and γ).
 fn profile_constants(t: f32, f: f32, c: f32) -> vec4<f32> {
     let cut = clamp(c - t, 0.0, PI);

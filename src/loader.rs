@@ -1,12 +1,23 @@
-//! The Bevy asset loader for `*.badf.ron`.
+//! Presets as Bevy assets: the loader of `*.badf.ron` files, which turns each into a
+//! [`BadfPreset`] with a ready [`BadfMaterial`]. It sits above both the file format
+//! ([`crate::preset`], which knows nothing of Bevy's renderer) and the material.
 
 use bevy::asset::io::Reader;
 use bevy::asset::{AssetLoader, LoadContext};
 use bevy::prelude::*;
 
-use super::convert::{Preset, parse_preset};
-use super::error::PresetError;
 use crate::material::BadfMaterial;
+use crate::preset::{Preset, PresetError, PresetProblem, parse_preset};
+
+/// Adds the [`BadfPreset`] asset and its loader; part of [`BadfPlugin`](crate::BadfPlugin).
+pub struct BadfPresetPlugin;
+
+impl Plugin for BadfPresetPlugin {
+    fn build(&self, app: &mut App) {
+        app.init_asset::<BadfPreset>()
+            .init_asset_loader::<BadfPresetLoader>();
+    }
+}
 
 /// A loaded preset: its model values and a ready material (also the labelled asset
 /// `"FILE.badf.ron#material"`, which can be loaded directly as a `Handle<BadfMaterial>`).
@@ -59,6 +70,6 @@ fn io_error(file: &str, message: String) -> PresetError {
         line: 1,
         col: 1,
         path: String::new(),
-        message,
+        problem: PresetProblem::Io(message),
     }
 }

@@ -1,0 +1,209 @@
+//! [`BadfMaterial`], the asset: a BADF, its frame and keys, and the GPU resources the plugin
+//! manages for it, as a Bevy [`Material`].
+
+use bevy::asset::{embedded_path, uuid_handle};
+use bevy::mesh::MeshVertexBufferLayoutRef;
+use bevy::pbr::{MaterialPipeline, MaterialPipelineKey};
+use bevy::prelude::*;
+use bevy::render::render_asset::RenderAssets;
+use bevy::render::render_resource::{
+    AsBindGroup, AsBindGroupShaderType, Face, RenderPipelineDescriptor,
+    SpecializedMeshPipelineError,
+};
+use bevy::render::storage::ShaderBuffer;
+use bevy::render::texture::GpuImage;
+use bevy::shader::ShaderRef;
+
+use super::key_table::NO_KEY_TABLE;
+use super::pipeline_key::BadfPipelineKey;
+use super::uniform::{BadfUniform, prepare};
+use crate::curvature::CURVATURE_TEXTURE;
+use crate::model::{Badf, BadfError, IlluminationFrame, Keys};
+
+/// The storage buffer bound at `@binding(2)` by materials without (solved) keys: 16 bytes,
+/// never read.
+pub const NO_KEY_WEIGHTS: Handle<ShaderBuffer> =
+    uuid_handle!("6b1f6a3e-4a63-4b0e-9c55-2f3f6f0a7d21");
+
+/// A mesh material that shades with a layered BADF.
+///
+/// Colours are display-referred sRGB and composited in that space (like an image editor); the
+/// shader converts the composite to linear light once at the end. With `Tonemapping::None`
+/// (and no dithering) on an sRGB target, a pixel stores the composite's value to within the
+/// target's rounding.
+///
+/// Works with any mesh Bevy's default mesh pipeline draws (skinned, morphed, instanced): only
+/// the fragment shader is replaced. Only the normal is read from the mesh.
+///
+/// Every change is validated ([`BadfMaterial::validate`]) when the asset is added or modified:
+/// an invalid BADF or key set is logged with its field and range and replaced by the last
+/// valid one this material had.
+#[derive(Asset, AsBindGroup, Reflect, Debug, Clone, PartialEq)]
+#[uniform(0, BadfUniform)]
+#[bind_group_data(BadfPipelineKey)]
+#[reflect(Debug, Clone)]
+pub struct BadfMaterial {
+    /// The BADF.
+    pub badf: Badf,
+    /// The illumination frame. Written each frame by an entity's
+    /// `IlluminationFrameSource` (`crate::frame`) if it has one.
+    pub frame: IlluminationFrame,
+    /// Opaque (default) or blended by the composite's alpha ([`AlphaMode::Blend`], …).
+    pub alpha_mode: AlphaMode,
+    /// Draw back faces too (their normal is flipped towards the viewer).
+    pub double_sided: bool,
+    /// Key directions (Section 3.4): the layers' values at a few directions, interpolated in
+    /// between by biharmonic weights. Empty: no directional control. Written by an entity's
+    /// [`BadfKeys`](super::BadfKeys) if it has one.
+    pub keys: Keys,
+    /// The key table (each layer's values at each key), managed by the plugin: a buffer of
+    /// this material's own while it has keys, [`NO_KEY_TABLE`] otherwise.
+    #[storage(1, read_only)]
+    pub key_table: Handle<ShaderBuffer>,
+    /// The solved weights of [`BadfMaterial::keys`], managed by the plugin: the weights are
+    /// solved off the frame and cached per key set; until they are ready (and for materials
+    /// without keys) this is [`NO_KEY_WEIGHTS`] and the base values are drawn.
+    #[storage(2, read_only)]
+    pub key_weights: Handle<ShaderBuffer>,
+    /// The κ texture of the curvature pass, managed by the plugin: bound
+    /// ([`CURVATURE_TEXTURE`]) while the material reads κ, `None` (a 1×1 fallback) otherwise.
+    #[texture(3, sample_type = "float", filterable = false)]
+    pub curvature: Option<Handle<Image>>,
+    /// Draw a debug view instead of the BADF.
+    pub debug_view: BadfDebugView,
+}
+
+/// What a [`BadfMaterial`] draws instead of its BADF, for debugging.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Reflect)]
+pub enum BadfDebugView {
+    /// The BADF (no debug view).
+    #[default]
+    Off,
+    /// κ from the curvature pass as a diverging colour map
+    /// ([`debug_color`](crate::curvature::debug_color): white flat, red convex, blue concave).
+    Curvature,
+}
+
+impl BadfMaterial {
+    /// A material for a validated `badf`, in the world illumination frame, without keys.
+    pub fn new(badf: Badf) -> Result<Self, BadfError> {
+        let material = Self::from(badf);
+        material.validate()?;
+        Ok(material)
+    }
+
+    /// Validates the material's BADF and keys ([`crate::model::validate`]: ranges, the level,
+    /// key count, directions and spacing, every layer at every key).
+    pub fn validate(&self) -> Result<(), BadfError> {
+        crate::model::validate(&self.badf, &self.keys)
+    }
+
+    /// Whether a layer has shape features, or a key gives it some.
+    pub fn uses_shape(&self) -> bool {
+        self.badf.uses_shape()
+            || self
+                .keys
+                .keys
+                .iter()
+                .any(|k| k.layers.iter().any(|l| l.keys_shape()))
+    }
+
+    /// Whether the material reads κ from the curvature pass (shape features or the curvature
+    /// debug view), so the cameras that see it run the pass.
+    pub fn reads_curvature(&self) -> bool {
+        self.uses_shape() || self.debug_view == BadfDebugView::Curvature
+    }
+
+    /// The same material drawing `view` instead of the BADF.
+    pub fn with_debug_view(mut self, view: BadfDebugView) -> Self {
+        self.debug_view = view;
+        self.curvature = self.reads_curvature().then_some(CURVATURE_TEXTURE);
+        self
+    }
+
+    /// The same material with key directions, validated against its BADF (the weights are
+    /// solved once the material is added).
+    pub fn with_keys(mut self, keys: Keys) -> Result<Self, BadfError> {
+        crate::model::validate(&self.badf, &keys)?;
+        self.keys = keys;
+        self.curvature = self.reads_curvature().then_some(CURVATURE_TEXTURE);
+        Ok(self)
+    }
+
+    /// Whether the key weights are solved and bound (so the keyed shader runs).
+    pub fn keys_ready(&self) -> bool {
+        !self.keys.is_empty() && self.key_weights != NO_KEY_WEIGHTS
+    }
+
+    /// The same material with another illumination frame.
+    pub fn with_frame(mut self, frame: IlluminationFrame) -> Self {
+        self.frame = frame;
+        self
+    }
+}
+
+impl From<Badf> for BadfMaterial {
+    /// Wraps a BADF without validating it here; the material is validated when added.
+    fn from(badf: Badf) -> Self {
+        Self {
+            curvature: badf.uses_shape().then_some(CURVATURE_TEXTURE),
+            badf,
+            frame: IlluminationFrame::WORLD,
+            alpha_mode: AlphaMode::Opaque,
+            double_sided: false,
+            keys: Keys::default(),
+            key_table: NO_KEY_TABLE,
+            key_weights: NO_KEY_WEIGHTS,
+            debug_view: BadfDebugView::Off,
+        }
+    }
+}
+
+impl AsBindGroupShaderType<BadfUniform> for BadfMaterial {
+    fn as_bind_group_shader_type(&self, _images: &RenderAssets<GpuImage>) -> BadfUniform {
+        prepare(&self.badf, &self.frame)
+    }
+}
+
+impl From<&BadfMaterial> for BadfPipelineKey {
+    fn from(material: &BadfMaterial) -> Self {
+        BadfPipelineKey::new(&material.badf, &material.frame)
+            .with_shape(material.uses_shape())
+            .with_keys(material.keys_ready() && material.key_table != NO_KEY_TABLE)
+            .with_debug_curvature(material.debug_view == BadfDebugView::Curvature)
+            .with_double_sided(material.double_sided)
+    }
+}
+
+impl Material for BadfMaterial {
+    fn fragment_shader() -> ShaderRef {
+        ShaderRef::Path(
+            bevy::asset::AssetPath::from_path_buf(embedded_path!("shaders/badf_material.wgsl"))
+                .with_source("embedded"),
+        )
+    }
+
+    fn alpha_mode(&self) -> AlphaMode {
+        self.alpha_mode
+    }
+
+    fn specialize(
+        _pipeline: &MaterialPipeline,
+        descriptor: &mut RenderPipelineDescriptor,
+        _layout: &MeshVertexBufferLayoutRef,
+        key: MaterialPipelineKey<Self>,
+    ) -> Result<(), SpecializedMeshPipelineError> {
+        if let Some(fragment) = descriptor.fragment.as_mut() {
+            fragment
+                .shader_defs
+                .extend(key.bind_group_data.shader_defs());
+        }
+        descriptor.primitive.cull_mode =
+            if key.bind_group_data.contains(BadfPipelineKey::DOUBLE_SIDED) {
+                None
+            } else {
+                Some(Face::Back)
+            };
+        Ok(())
+    }
+}

@@ -1,0 +1,97 @@
+//! The f32 mirror of the shader: [`eval_prepared_with_curvature`] evaluates a [`BadfUniform`]
+//! exactly as `badf.wgsl`, `layer.wgsl` and `profile.wgsl` do, operation for operation, so the
+//! precision of the GPU path is measured against the f64 reference ([`Badf::eval`]) on the
+//! CPU. The blends are the model's own ([`Blend::apply_in`]) in f32.
+//!
+//! [`Badf::eval`]: crate::model::Badf::eval
+
+use bevy::math::{Quat, Vec3};
+
+use super::uniform::{BadfLayerUniform, BadfUniform, MAX_TRANSITION_ARGUMENT};
+use crate::model::{Blend, FrameSpace, ShadingType};
+
+/// The composite for world-space `n`, `v` seen by a camera of rotation `world_from_view`, at
+/// κ = 0; see [`eval_prepared_with_curvature`].
+pub fn eval_prepared(p: &BadfUniform, n: Vec3, v: Vec3, world_from_view: Quat) -> [f32; 4] {
+    eval_prepared_with_curvature(p, n, v, 0.0, world_from_view)
+}
+
+/// The shader's composite (display-referred sRGB, straight alpha) at view-centred mean
+/// curvature `kappa` (what the shader reads from the curvature pass: always finite there; ±∞
+/// is handled here too). A zero `v` falls back to the camera's backward axis and a zero `n` to
+/// `v`, as in the shader.
+pub fn eval_prepared_with_curvature(
+    p: &BadfUniform,
+    n: Vec3,
+    v: Vec3,
+    kappa: f32,
+    world_from_view: Quat,
+) -> [f32; 4] {
+    let v = v.normalize_or(world_from_view * Vec3::Z);
+    let n = n.normalize_or(v);
+    let view_from_world = world_from_view.inverse();
+    let n_view = view_from_world * n;
+    let mut c = p.background.to_array();
+    for layer in p.active_layers() {
+        let (color, warp) = shape_at(layer, kappa);
+        let u = layer_angle(layer, n, v, n_view, view_from_world) - warp;
+        c = blend_of(layer.mode.y).apply_in(c, color, profile(u, layer));
+    }
+    c
+}
+
+/// The blend of a blend code (alpha for an unknown code, as the shader's `default` case
+/// leaves the composite unchanged only for codes no layer has).
+fn blend_of(code: u32) -> Blend {
+    Blend::ALL
+        .into_iter()
+        .find(|b| *b as u32 == code)
+        .unwrap_or(Blend::Alpha)
+}
+
+/// Mirror of `shape_at` in `layer.wgsl`: the colour c(κ) and the warp T(κ) of Eqs. 7–8, with
+/// λ = 1/(1 + e^(−2x)) (= ½ + ½ tanh x) for x = κ s clamped to ±[`MAX_TRANSITION_ARGUMENT`].
+fn shape_at(l: &BadfLayerUniform, kappa: f32) -> ([f32; 4], f32) {
+    let [slope, offset, ..] = l.shape.to_array();
+    let x = if slope == 0.0 {
+        0.0
+    } else {
+        (kappa * slope).clamp(-MAX_TRANSITION_ARGUMENT, MAX_TRANSITION_ARGUMENT)
+    };
+    let lambda = 1.0 / (1.0 + (-2.0 * x).exp());
+    let color = (l.concave + (l.color - l.concave) * lambda).to_array();
+    (color, (2.0 * lambda - 1.0) * offset)
+}
+
+/// Mirror of `layer_angle` in `layer.wgsl`.
+fn layer_angle(l: &BadfLayerUniform, n: Vec3, v: Vec3, n_view: Vec3, view_from_world: Quat) -> f32 {
+    let in_view = l.mode.z == FrameSpace::View as u32;
+    let d = match l.mode.x {
+        x if x == ShadingType::Specular as u32 => {
+            let r = 2.0 * n.dot(v) * n - v;
+            if in_view { view_from_world * r } else { r }
+        }
+        x if x == ShadingType::Screen as u32 => n_view,
+        _ if in_view => n_view,
+        _ => n,
+    };
+    let light = l.light.truncate();
+    d.cross(light).length().atan2(d.dot(light))
+}
+
+/// Mirror of `profile` in `profile.wgsl`.
+fn profile(u: f32, l: &BadfLayerUniform) -> f32 {
+    let [offset, cut_width, inv_sin2, exponent] = l.profile.to_array();
+    let x = u - offset;
+    if x <= 0.0 {
+        return 1.0;
+    }
+    if x >= cut_width || l.mode.w != 0 {
+        return 0.0;
+    }
+    let base = ((cut_width + x) * 0.5).sin() * ((cut_width - x) * 0.5).sin() * inv_sin2;
+    if base <= 0.0 {
+        return 0.0;
+    }
+    (exponent * base.min(1.0).log2()).exp2()
+}

@@ -1,0 +1,145 @@
+//! Specialization: the pipeline key of a [`BadfMaterial`](super::BadfMaterial) says which
+//! shading types and blends its layers use (and whether it is keyed, shaped, a debug view or
+//! double-sided), so the shader is compiled with only that code. Like bevy_pbr's
+//! `StandardMaterialKey`, it is a set of bit flags; each flag but `DOUBLE_SIDED` turns on the
+//! WGSL shader def of its name with a `BADF_` prefix (`SPECULAR` → `BADF_SPECULAR`).
+
+use bevy::shader::ShaderDefVal;
+
+use crate::model::{Badf, Blend, FrameSpace, IlluminationFrame, ShadingType};
+
+/// First bit of the shading-type flags: flag `1 << (SHADING_BIT + code)`.
+const SHADING_BIT: u32 = 1;
+/// First bit of the blend flags: flag `1 << (BLEND_BIT + code)`.
+const BLEND_BIT: u32 = 4;
+
+bitflags::bitflags! {
+    /// Which features a material uses; one pipeline (and shader permutation) per value.
+    #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+    pub struct BadfPipelineKey: u32 {
+        /// The BADF has at least one layer (else only the background is drawn).
+        const HAS_LAYERS = 1 << 0;
+        /// A diffuse layer (d = n).
+        const DIFFUSE = 1 << (SHADING_BIT + ShadingType::Diffuse as u32);
+        /// A specular layer (d = r).
+        const SPECULAR = 1 << (SHADING_BIT + ShadingType::Specular as u32);
+        /// A screen-aligned layer (d = n̄).
+        const SCREEN = 1 << (SHADING_BIT + ShadingType::Screen as u32);
+        /// An additive layer.
+        const BLEND_ADD = 1 << (BLEND_BIT + Blend::Add as u32);
+        /// A multiplicative layer.
+        const BLEND_MULTIPLY = 1 << (BLEND_BIT + Blend::Multiply as u32);
+        /// A subtractive layer.
+        const BLEND_SUBTRACT = 1 << (BLEND_BIT + Blend::Subtract as u32);
+        /// An alpha-blended layer.
+        const BLEND_ALPHA = 1 << (BLEND_BIT + Blend::Alpha as u32);
+        /// Some layer is evaluated in view space (a screen layer, or the frame follows the
+        /// camera).
+        const VIEW_SPACE = 1 << 8;
+        /// Directional control: the material has keys and their weights are solved.
+        const KEYS = 1 << 9;
+        /// Shape features (Eqs. 7–8): the shader reads κ from the curvature pass.
+        const SHAPE = 1 << 10;
+        /// Debug view: κ as a diverging colour map instead of the BADF.
+        const DEBUG_CURVATURE = 1 << 11;
+        /// Back faces are drawn (no culling); not a shader def.
+        const DOUBLE_SIDED = 1 << 12;
+    }
+}
+
+impl BadfPipelineKey {
+    /// The flag of a shading type.
+    pub const fn shading(shading: ShadingType) -> Self {
+        Self::from_bits_retain(1 << (SHADING_BIT + shading as u32))
+    }
+
+    /// The flag of a blend.
+    pub const fn blend(blend: Blend) -> Self {
+        Self::from_bits_retain(1 << (BLEND_BIT + blend as u32))
+    }
+
+    /// The key of `badf` under `frame`: its layers' shading types and blends, view space, and
+    /// shape features (no keys, debug view or sidedness; see the `with_*` methods).
+    pub fn new(badf: &Badf, frame: &IlluminationFrame) -> Self {
+        let mut key = Self::empty();
+        for layer in badf.layers.iter().take(crate::model::MAX_LAYERS) {
+            key |= Self::HAS_LAYERS | Self::shading(layer.shading) | Self::blend(layer.blend);
+            if layer.shading == ShadingType::Screen || frame.space == FrameSpace::View {
+                key |= Self::VIEW_SPACE;
+            }
+        }
+        key.with_shape(badf.uses_shape())
+    }
+
+    /// The same key with directional control on (when `keyed` and the key has layers).
+    pub fn with_keys(self, keyed: bool) -> Self {
+        self.with_if(Self::KEYS, keyed && self.contains(Self::HAS_LAYERS))
+    }
+
+    /// The same key with shape features on (when `shaped` and the key has layers).
+    pub fn with_shape(self, shaped: bool) -> Self {
+        self.with_if(Self::SHAPE, shaped && self.contains(Self::HAS_LAYERS))
+    }
+
+    /// The same key drawing the curvature debug view (when `debug`).
+    pub fn with_debug_curvature(self, debug: bool) -> Self {
+        self.with_if(Self::DEBUG_CURVATURE, debug)
+    }
+
+    /// The same key for a double-sided material (when `double_sided`).
+    pub fn with_double_sided(self, double_sided: bool) -> Self {
+        self.with_if(Self::DOUBLE_SIDED, double_sided)
+    }
+
+    fn with_if(mut self, flag: Self, on: bool) -> Self {
+        self.set(flag, on);
+        self
+    }
+
+    /// Whether the material reads the curvature pass (shape features or the debug view).
+    pub fn reads_curvature(&self) -> bool {
+        self.intersects(Self::SHAPE | Self::DEBUG_CURVATURE)
+    }
+
+    /// The shader defs of this key: `BADF_` + each flag's name (but `DOUBLE_SIDED`), plus
+    /// `BADF_READS_CURVATURE` for shape features or the curvature debug view.
+    pub fn shader_defs(&self) -> Vec<ShaderDefVal> {
+        let mut defs: Vec<ShaderDefVal> = self
+            .difference(Self::DOUBLE_SIDED)
+            .iter_names()
+            .map(|(name, _)| format!("BADF_{name}").into())
+            .collect();
+        if self.reads_curvature() {
+            defs.push("BADF_READS_CURVATURE".into());
+        }
+        defs
+    }
+
+    /// Every key a BADF can produce (single-sided, no debug view): the background-only key,
+    /// and for layered BADFs each non-empty set of shading types × each non-empty set of
+    /// blends × (view space or not, where a screen layer does not force it) × (keys or not) ×
+    /// (shape features or not): 1 + (3·2 + 4)·15·2·2 = 601 permutations.
+    pub fn permutations() -> Vec<Self> {
+        let mut keys = vec![Self::empty()];
+        for shadings in 1u32..8 {
+            for blends in 1u32..16 {
+                for view in [false, true] {
+                    let screen = shadings & (1 << ShadingType::Screen as u32) != 0;
+                    if screen && !view {
+                        continue;
+                    }
+                    let key = Self::HAS_LAYERS
+                        | Self::from_bits_retain(shadings << SHADING_BIT)
+                        | Self::from_bits_retain(blends << BLEND_BIT);
+                    let key = key.with_if(Self::VIEW_SPACE, view);
+                    for shaped in [false, true] {
+                        let key = key.with_shape(shaped);
+                        keys.push(key);
+                        keys.push(key.with_keys(true));
+                    }
+                }
+            }
+        }
+        keys
+    }
+}

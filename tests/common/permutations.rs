@@ -1,0 +1,91 @@
+//! A BADF for every shader permutation: the fixture of the permutation tests.
+
+use bevy::math::{DQuat, DVec3};
+use bevy_badf::material::BadfPipelineKey as K;
+use bevy_badf::model::*;
+
+/// A BADF, frame and keys whose pipeline key is `key`: one layer per used shading type and
+/// blend, with `SHAPE` shape features on every layer, and with `KEYS` a front and a back key
+/// that change the first layer (and its shape features).
+pub fn example(key: K) -> (Badf, IlluminationFrame, Keys) {
+    let shadings: Vec<ShadingType> = ShadingType::ALL
+        .into_iter()
+        .filter(|s| key.contains(K::shading(*s)))
+        .collect();
+    let blends: Vec<Blend> = Blend::ALL
+        .into_iter()
+        .filter(|b| key.contains(K::blend(*b)))
+        .collect();
+    let n = if key.contains(K::HAS_LAYERS) {
+        shadings.len().max(blends.len())
+    } else {
+        0
+    };
+    let shaped = key.contains(K::SHAPE);
+    let palette = [
+        Rgba::rgb(0.9, 0.5, 0.2),
+        Rgba::new(0.3, 0.8, 0.6, 0.8),
+        Rgba::rgb(0.2, 0.3, 0.9),
+        Rgba::new(1.0, 0.9, 0.7, 0.6),
+    ];
+    let lights = [
+        DVec3::new(-0.5, 0.6, 0.6),
+        DVec3::new(0.4, 0.3, 0.9),
+        DVec3::new(0.0, -0.7, 0.7),
+        DVec3::new(0.7, 0.0, 0.7),
+    ];
+    let profiles = [
+        Profile::HALF_LAMBERT,
+        Profile::new(0.1, 0.5, 1.0).expect("valid"),
+        Profile::LAMBERT,
+        Profile::new(0.3, 0.6, 1.4).expect("valid"),
+    ];
+    let layers = (0..n)
+        .map(|i| Layer {
+            light: lights[i % 4],
+            shading: shadings[i % shadings.len()],
+            profile: profiles[i % 4],
+            color: palette[i % 4],
+            blend: blends[i % blends.len()],
+            shape: shaped.then(|| Shape {
+                slope: [0.8, 2.0, 0.3, 5.0][i % 4],
+                offset: [0.5, -0.3, 0.8, 0.2][i % 4],
+                convex: palette[(i + 1) % 4],
+                concave: palette[(i + 3) % 4].map(|x| x * 0.5),
+            }),
+        })
+        .collect();
+    let badf = Badf {
+        background: Rgba::rgb(0.25, 0.2, 0.3),
+        layers,
+    };
+    let frame = if key.contains(K::VIEW_SPACE) && !key.contains(K::SCREEN) {
+        IlluminationFrame::view(DQuat::from_rotation_y(0.3))
+    } else {
+        IlluminationFrame::world(DQuat::from_rotation_x(-0.2))
+    };
+    let mut keys = Keys::default();
+    if key.contains(K::KEYS) {
+        keys.level = 3;
+        keys.keys = vec![
+            Key {
+                direction: DVec3::Z,
+                layers: vec![],
+            },
+            Key {
+                direction: DVec3::new(0.3, 0.2, -1.0),
+                layers: vec![LayerKey {
+                    offset: Some(0.0),
+                    fall_off: Some(0.8),
+                    cut_off: Some(2.2),
+                    color: Some(Rgba::rgb(0.2, 0.9, 0.4)),
+                    slope: shaped.then_some(3.0),
+                    shape_offset: shaped.then_some(-0.6),
+                    concave: shaped.then_some(Rgba::rgb(0.1, 0.1, 0.4)),
+                    ..Default::default()
+                }],
+            },
+        ];
+    }
+    (badf, frame, keys)
+}
