@@ -97,11 +97,8 @@ pub fn bowl(sectors: u32, stacks: u32) -> Mesh {
     {
         normals.iter_mut().for_each(|n| *n = n.map(|x| -x));
     }
-    if let Some(Indices::U32(indices)) = mesh.indices_mut() {
-        indices.chunks_exact_mut(3).for_each(|t| t.swap(1, 2));
-    } else if let Some(Indices::U16(indices)) = mesh.indices_mut() {
-        indices.chunks_exact_mut(3).for_each(|t| t.swap(1, 2));
-    }
+    mesh.invert_winding()
+        .expect("a UV sphere is an indexed triangle list");
     mesh
 }
 

@@ -70,13 +70,9 @@ fn assert_renders_the_document(app: &mut Headless, sheet: &SwatchSheet, scene: &
                 world_from_view: DQuat::IDENTITY,
             },
         ))
-    });
-    assert!(cmp.pixels > 10_000, "{}", cmp.pixels);
-    assert!(
-        cmp.failures.is_empty(),
-        "{:?}",
-        &cmp.failures[..cmp.failures.len().min(8)]
-    );
+    })
+    .unwrap();
+    cmp.assert_clean(sheet.interior_pixels(0.97));
 }
 
 #[test]

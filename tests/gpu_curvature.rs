@@ -75,6 +75,7 @@ fn a_cylinder_has_the_mean_of_its_principal_curvatures() {
         })
         .map(|i| i as usize)
         .collect();
+    assert!(strip.iter().all(|&i| k[i].is_finite()), "κ not written");
     let max = strip
         .iter()
         .map(|&i| (k[i] as f64 - 1.0).abs())
@@ -85,11 +86,19 @@ fn a_cylinder_has_the_mean_of_its_principal_curvatures() {
 
 #[test]
 fn a_plane_is_flat() {
+    // The plane fills the view: every pixel has geometry, a written κ of 0 and the normal +Z.
     let plane = Plane3d::new(Vec3::Z, Vec2::ONE).mesh().build();
     let mut s = make(vec![(plane, Transform::default())]);
     let k = kappa(&mut s);
-    let max = k.iter().map(|x| x.abs()).fold(0.0, f32::max);
-    println!("plane: max |κ| {max:.2e}");
+    let normals = s.h.read_f32(&s.aov.normal.clone()).unwrap();
+    assert_eq!(k.len(), (SIZE * SIZE) as usize);
+    let mut max = 0.0f32;
+    for (i, (&kappa, n)) in k.iter().zip(normals.chunks_exact(4)).enumerate() {
+        assert!(kappa.is_finite(), "κ of pixel {i} is {kappa} (not written)");
+        assert!(n[3] == 1.0 && n[2] > 0.999, "pixel {i}: normal {n:?}");
+        max = max.max(kappa.abs());
+    }
+    println!("plane: max |κ| {max:.2e} over {} pixels", k.len());
     assert!(max < 1e-3, "plane: {max}");
 }
 

@@ -100,7 +100,11 @@ fn degenerate_meshes_and_extreme_layer_counts() {
             keyed,
         ],
     );
-    // A mesh with broken normals in front of everything, and one without normals at all.
+    // A mesh with broken normals and one without normals at all, in the sheet's empty fourth
+    // cell: the curvature pass and the shader meet them while every pixel of the three
+    // swatches is still compared.
+    assert_eq!((sheet.cols, sheet.rows), (2, 2));
+    let free = sheet.center(3);
     let world = app.world_mut();
     let broken = world.resource_mut::<Assets<Mesh>>().add(broken_mesh());
     let no_normals = world
@@ -110,12 +114,12 @@ fn degenerate_meshes_and_extreme_layer_counts() {
     world.spawn((
         Mesh3d(broken),
         m.clone(),
-        Transform::from_xyz(2.0, 2.0, 2.0).with_scale(Vec3::splat(0.3)),
+        Transform::from_xyz(free.x - 0.5, free.y, 2.0).with_scale(Vec3::splat(0.4)),
     ));
     world.spawn((
         Mesh3d(no_normals),
         m,
-        Transform::from_xyz(-2.0, 2.0, 2.0).with_scale(Vec3::splat(0.3)),
+        Transform::from_xyz(free.x + 0.5, free.y, 2.0).with_scale(Vec3::splat(0.4)),
     ));
     let (image, kappa) =
         common::capture_with_curvature(&mut app, &sheet, &scene, CurvatureSettings::default());
@@ -123,7 +127,18 @@ fn degenerate_meshes_and_extreme_layer_counts() {
         kappa.iter().all(|k| k.is_finite()),
         "non-finite κ near broken normals"
     );
-    // The swatches away from the broken meshes still match the reference.
+    // Something was drawn in the free cell (the broken meshes), and the swatches match the
+    // reference, every pixel of each.
+    let (w, _) = sheet.size();
+    let data = image.data.as_ref().unwrap();
+    let drawn = (0..sheet.cell * sheet.cell)
+        .filter(|i| {
+            let (x, y) = (sheet.cell + i % sheet.cell, sheet.cell + i / sheet.cell);
+            let o = ((y * w + x) * 4) as usize;
+            data[o..o + 3] != [0, 0, 0]
+        })
+        .count();
+    assert!(drawn > 100, "the broken meshes covered {drawn} pixels");
     let keyed_ref = bevy_badf::keys::KeyedBadf::new(max.clone(), keys).unwrap();
     let omega = bevy_badf::keys::key_direction(
         KeySource::LightInView,
@@ -134,16 +149,12 @@ fn degenerate_meshes_and_extreme_layer_counts() {
     let refs = [max.clone(), none.clone(), keyed_ref.at(omega)];
     let cmp =
         common::compare_sheet_with_curvature(&image, &sheet, 0.9, 3e-3, 2.0 / 255.0, &kappa, |i| {
-            // Skip swatch 0's top corners where the broken meshes are drawn over it.
             refs.get(i as usize)
                 .map(|b| (b.clone(), EvalContext::default()))
-        });
-    let bad: Vec<_> = cmp
-        .failures
-        .iter()
-        .filter(|f| !f.starts_with("swatch 0 "))
-        .collect();
-    assert!(bad.is_empty(), "{bad:#?}");
+        })
+        .unwrap();
+    cmp.assert_clean(refs.len() * sheet.interior_pixels(0.9));
+    assert!(cmp.per_swatch.iter().take(3).all(|&n| n > 0), "{cmp:?}");
 }
 
 #[test]

@@ -18,13 +18,13 @@ const TOL: f64 = 2.0 / 255.0;
 fn check(image: &Image, sheet: &SwatchSheet, refs: &[(Badf, EvalContext)]) {
     let cmp = common::compare_sheet(image, sheet, 0.95, 3e-3, TOL, |i| {
         refs.get(i as usize).cloned()
-    });
+    })
+    .unwrap();
     println!(
         "keyed: {} pixels, max error {:.3}/255",
         cmp.pixels, cmp.max_err
     );
-    assert!(cmp.pixels > refs.len() * 1500, "{cmp:?}");
-    assert!(cmp.failures.is_empty(), "{:#?}", cmp.failures);
+    cmp.assert_clean(refs.len() * sheet.interior_pixels(0.95));
 }
 
 /// Light keyed in view space: the frame turned so its main light is at the front key, the back

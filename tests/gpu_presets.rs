@@ -81,14 +81,16 @@ fn every_preset_renders_like_the_reference_and_all_differ() {
         2.0 / 255.0,
         &kappa,
         |i| refs.get(i as usize).cloned(),
-    );
+    )
+    .unwrap();
     println!(
         "presets: {} swatches, {} pixels, max error {:.3}/255",
         presets.len(),
         cmp.pixels,
         cmp.max_err
     );
-    assert!(cmp.failures.is_empty(), "{:#?}", cmp.failures);
+    // Every pixel of every preset's swatch was compared.
+    cmp.assert_clean(presets.len() * sheet.interior_pixels(0.95));
     // Pairwise distinct: mean absolute difference of the swatches' interior pixels.
     let data = image.data.as_ref().unwrap();
     let (w, _) = sheet.size();

@@ -47,9 +47,11 @@ fn assert_matches(
     sheet: &SwatchSheet,
     reference: impl Fn(u32) -> Option<(Badf, EvalContext)>,
 ) -> f64 {
-    let cmp = common::compare_sheet(image, sheet, 0.95, 3e-3, TOL, reference);
-    assert!(cmp.pixels > 1000, "{cmp:?}");
-    assert!(cmp.failures.is_empty(), "{:#?}", cmp.failures);
+    let cmp = common::compare_sheet(image, sheet, 0.95, 3e-3, TOL, &reference).unwrap();
+    let referenced = (0..sheet.cols * sheet.rows)
+        .filter(|i| reference(*i).is_some())
+        .count();
+    cmp.assert_clean(referenced * sheet.interior_pixels(0.95));
     cmp.max_err
 }
 
@@ -142,32 +144,8 @@ fn a_camera_frame_follows_each_camera() {
         frame: IlluminationFrame::WORLD,
         world_from_view: cam,
     };
-    let cmp = common::compare_sheet(&b, &sheet, 0.95, 3e-3, TOL, |_| None);
-    assert_eq!(cmp.pixels, 0);
-    // compare_sheet assumes v = +Z; rotate the analytic normals into world space by hand.
-    let data = b.data.as_ref().unwrap();
-    let mut checked = 0;
-    for py in 0..64 {
-        for px in 0..64 {
-            let Some((_, n_view)) = sheet.normal_at(px, py, 0.9) else {
-                continue;
-            };
-            let want = toon().eval(cam * n_view, cam * DVec3::Z, &side);
-            let o = ((py * 64 + px) * 4) as usize;
-            for k in 0..3 {
-                let got = data[o + k] as f64 / 255.0;
-                let lo_hi = [
-                    toon().eval(cam * (n_view + DVec3::X * 3e-3), cam * DVec3::Z, &side)[k],
-                    toon().eval(cam * (n_view - DVec3::X * 3e-3), cam * DVec3::Z, &side)[k],
-                ];
-                let near = (got - want[k]).abs() <= TOL
-                    || (got >= lo_hi[0].min(lo_hi[1]) - TOL && got <= lo_hi[0].max(lo_hi[1]) + TOL);
-                assert!(near, "side pixel ({px},{py}) ch{k}: {got} vs {}", want[k]);
-            }
-            checked += 1;
-        }
-    }
-    assert!(checked > 1000);
+    // The reference's camera rotation carries the sheet's view-space normals into world space.
+    assert_matches(&b, &sheet, |_| Some((toon(), side)));
 }
 
 /// One material shared by many swatches (drawn instanced) and several materials at once.
@@ -268,12 +246,8 @@ fn skinned_and_morphed_meshes() {
         NoFrustumCulling,
     ));
     let image = app.capture(&scene.target).unwrap();
-    let cmp = common::compare_sheet(&image, &sheet, 0.95, 3e-3, TOL, |_| {
-        Some((toon(), EvalContext::default()))
-    });
-    assert!(cmp.failures.is_empty(), "{:#?}", cmp.failures);
-    // All three swatches were drawn (an undrawn one would be black and fail above).
-    assert!(cmp.pixels > 3 * 2500, "{cmp:?}");
+    // All three swatches were drawn and compared (an undrawn one would be black and fail).
+    assert_matches(&image, &sheet, |_| Some((toon(), EvalContext::default())));
 }
 
 /// An invalid edit (NaN, f > c, too many layers) is logged and undone: the material keeps its

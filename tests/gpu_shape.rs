@@ -114,8 +114,9 @@ fn render_and_compare(settings: CurvatureSettings) -> (f64, f32, f32) {
         cases
             .get(i as usize)
             .map(|b| (b.clone(), EvalContext::default()))
-    });
-    assert!(cmp.failures.is_empty(), "{:#?}", cmp.failures);
+    })
+    .unwrap();
+    cmp.assert_clean(cases.len() * sheet.interior_pixels(0.9));
     let lo = kappa.iter().copied().fold(f32::MAX, f32::min);
     let hi = kappa.iter().copied().fold(f32::MIN, f32::max);
     (cmp.max_err, lo, hi)
@@ -183,8 +184,9 @@ fn check_view(
     let badf = cases()[2].clone();
     let cmp = common::compare_sheet_with_curvature(&image, &sheet, 0.9, 6e-3, TOL, &kappa, |_| {
         Some((badf.clone(), EvalContext::default()))
-    });
-    assert!(cmp.failures.is_empty(), "{:#?}", cmp.failures);
+    })
+    .unwrap();
+    cmp.assert_clean(sheet.interior_pixels(0.9));
     // Mean over the central 9 × 9 pixels (single pixels carry the 10-bit prepass's noise).
     let c = size / 2;
     let centre = (c - 4..=c + 4)

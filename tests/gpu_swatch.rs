@@ -172,13 +172,13 @@ fn swatches_match_the_f64_reference() {
         cases
             .get(i as usize)
             .map(|(_, b)| (b.clone(), EvalContext::default()))
-    });
+    })
+    .unwrap();
     println!(
         "swatches: {} pixels compared, {} smooth, max error {:.3}/255",
         cmp.pixels, cmp.smooth, cmp.max_err
     );
-    assert!(cmp.pixels > 50_000, "{cmp:?}");
-    assert!(cmp.failures.is_empty(), "{:#?}", cmp.failures);
+    cmp.assert_clean(cases.len() * sheet.interior_pixels(0.97));
     assert!(cmp.max_err <= 2.0, "max error {}/255", cmp.max_err);
 }
 
@@ -234,14 +234,15 @@ fn every_permutation_compiles_validates_and_matches() {
         .collect();
     let cmp = common::compare_sheet_with_curvature(&image, &sheet, 0.9, 6e-3, TOL, &kappa, |i| {
         references.get(i as usize).cloned()
-    });
+    })
+    .unwrap();
     println!(
         "permutations: {} rendered (shape features at κ ≈ 1), {} pixels compared, max error {:.3}/255",
         keys.len(),
         cmp.pixels,
         cmp.max_err
     );
-    assert!(cmp.failures.is_empty(), "{:#?}", cmp.failures);
+    cmp.assert_clean(keys.len() * sheet.interior_pixels(0.9));
     assert!(cmp.max_err <= 2.0);
 }
 

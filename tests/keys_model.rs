@@ -66,14 +66,20 @@ fn keyed_badf_is_exact_at_keys_and_blends_between() {
             );
         }
     }
-    // From the side: each keyed parameter strictly between its key values, and valid.
+    // From the side, halfway between the keys: each keyed parameter strictly between its key
+    // values (away from both by a tenth of their distance: a blend, not one key), and valid.
     let side = keyed.at(DVec3::X);
     side.validate().unwrap();
+    let strictly_between = |x: f64, a: f64, b: f64| {
+        let (lo, hi) = (a.min(b), a.max(b));
+        x > lo + 0.1 * (hi - lo) && x < hi - 0.1 * (hi - lo)
+    };
     let f = side.layers[0].profile.fall_off;
-    assert!(f > PI / 2.0 - 1e-12 || f > 1.2, "{f}");
-    assert!(f < 1.2_f64.max(PI / 2.0) + 1e-12 && f > 1.2_f64.min(PI / 2.0) - 1e-12);
+    assert!(strictly_between(f, 1.2, PI / 2.0), "fall-off {f}");
+    let c = side.layers[0].profile.cut_off;
+    assert!(strictly_between(c, 2.0, PI), "cut-off {c}");
     let g = side.layers[1].color.g;
-    assert!(g > 0.2 && g < 0.6, "{g}");
+    assert!(strictly_between(g, 0.2, 0.6), "green {g}");
 }
 
 #[test]

@@ -4,77 +4,17 @@
 use core::f64::consts::PI;
 
 use bevy::math::{DQuat, DVec3, Quat};
+use bevy_badf::headless::random::EdgeBiased;
 use bevy_badf::material::{eval_prepared, eval_prepared_with_curvature, prepare};
 use bevy_badf::model::*;
 
-/// A small deterministic generator (no test depends on the OS's randomness).
-struct Lcg(u64);
-impl Lcg {
-    fn next(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn dir(&mut self) -> DVec3 {
-        loop {
-            let v = DVec3::new(self.next(), self.next(), self.next()) * 2.0 - 1.0;
-            if v.length_squared() > 1e-3 && v.length_squared() <= 1.0 {
-                return v.normalize();
-            }
-        }
-    }
-    fn profile(&mut self) -> Profile {
-        let mut x = [self.next() * PI, self.next() * PI, self.next() * PI];
-        x.sort_by(f64::total_cmp);
-        // Sometimes collapse widths to exercise steps.
-        if self.next() < 0.15 {
-            x[1] = x[0];
-        }
-        if self.next() < 0.1 {
-            x[2] = x[1];
-        }
-        Profile::new(x[0], x[1], x[2]).unwrap()
-    }
-    fn color(&mut self) -> Rgba {
-        Rgba::new(self.next(), self.next(), self.next(), self.next())
-    }
-    /// Shape features on about half the layers, with edge slopes and offsets.
-    fn shape(&mut self) -> Option<Shape> {
-        if self.next() < 0.5 {
-            return None;
-        }
-        let slope = [0.0, 1e-3, 1.0, 30.0, MAX_SLOPE][(self.next() * 5.0) as usize % 5];
-        Some(Shape {
-            slope: slope * self.next(),
-            offset: (self.next() * 2.0 - 1.0) * PI,
-            convex: self.color(),
-            concave: self.color(),
-        })
-    }
-    /// A curvature: mostly moderate, sometimes 0 or huge.
-    fn kappa(&mut self) -> f64 {
-        match (self.next() * 6.0) as usize {
-            0 => 0.0,
-            1 => (self.next() * 2.0 - 1.0) * 1e6,
-            _ => (self.next() * 2.0 - 1.0) * 8.0,
-        }
-    }
-    fn badf(&mut self) -> Badf {
-        let n = 1 + (self.next() * 6.0) as usize;
-        let layers = (0..n)
-            .map(|_| Layer {
-                light: self.dir(),
-                shading: ShadingType::ALL[(self.next() * 3.0) as usize % 3],
-                profile: self.profile(),
-                color: self.color(),
-                blend: Blend::ALL[(self.next() * 4.0) as usize % 4],
-                shape: self.shape(),
-            })
-            .collect();
-        Badf::new(self.color(), layers).unwrap()
-    }
+/// Random BADFs for the f32-against-f64 tests: 1 to 6 edge-biased layers, about half with
+/// shape features.
+fn random_badf(rng: &mut EdgeBiased) -> Badf {
+    let layers = 1 + rng.pick(6);
+    let badf = rng.shaped_badf(layers);
+    badf.validate().expect("generated BADFs are valid");
+    badf
 }
 
 fn one_layer(shading: ShadingType, light: DVec3, profile: Profile, blend: Blend) -> Badf {
@@ -138,9 +78,9 @@ fn lambert_layer_matches_n_dot_l() {
         ],
     )
     .unwrap();
-    let mut rng = Lcg(1);
+    let mut rng = EdgeBiased::new(1);
     for _ in 0..1000 {
-        let n = rng.dir();
+        let n = rng.unit_vector();
         let c = badf.eval(n, DVec3::Z, &EvalContext::default());
         assert!((c[0] - n.dot(l).max(0.0)).abs() < 1e-9);
     }
@@ -218,10 +158,10 @@ fn the_frame_rotates_every_non_screen_light() {
 
 #[test]
 fn degenerate_geometry_is_defined() {
-    let mut rng = Lcg(7);
+    let mut rng = EdgeBiased::new(7);
     let ctx = EvalContext::default();
     for _ in 0..200 {
-        let badf = rng.badf();
+        let badf = random_badf(&mut rng);
         let l = badf.layers[0].light_dir();
         for (n, v) in [
             (l, DVec3::Z),                      // d·l = 1
@@ -253,25 +193,25 @@ fn degenerate_geometry_is_defined() {
 /// (where the reference itself jumps) are compared against the reference's range there.
 #[test]
 fn f32_preparation_matches_the_f64_reference() {
-    let mut rng = Lcg(42);
+    let mut rng = EdgeBiased::new(42);
     let mut max_err = 0.0f64;
     let mut samples = 0;
     for _ in 0..400 {
-        let badf = rng.badf();
-        let frame = if rng.next() < 0.5 {
-            IlluminationFrame::world(DQuat::from_axis_angle(rng.dir(), rng.next() * PI))
+        let badf = random_badf(&mut rng);
+        let frame = if rng.unit() < 0.5 {
+            IlluminationFrame::world(DQuat::from_axis_angle(rng.unit_vector(), rng.unit() * PI))
         } else {
-            IlluminationFrame::view(DQuat::from_axis_angle(rng.dir(), rng.next() * PI))
+            IlluminationFrame::view(DQuat::from_axis_angle(rng.unit_vector(), rng.unit() * PI))
         };
-        let cam = DQuat::from_axis_angle(rng.dir(), rng.next() * PI);
+        let cam = DQuat::from_axis_angle(rng.unit_vector(), rng.unit() * PI);
         let ctx = EvalContext {
             frame,
             world_from_view: cam,
         };
         let prepared = prepare(&badf, &frame);
         for _ in 0..100 {
-            let n = rng.dir();
-            let v = rng.dir();
+            let n = rng.unit_vector();
+            let v = rng.unit_vector();
             let kappa = rng.kappa();
             let want = badf.eval_with_curvature(n, v, kappa, &ctx);
             let got = eval_prepared_with_curvature(

@@ -108,10 +108,7 @@ fn editing_breaking_and_fixing_a_preset_file() {
 fn check(image: &Image, sheet: &SwatchSheet, badf: &Badf) {
     let cmp = common::compare_sheet(image, sheet, 0.95, 3e-3, 2.0 / 255.0, |_| {
         Some((badf.clone(), EvalContext::default()))
-    });
-    assert!(
-        cmp.pixels > 1000 && cmp.failures.is_empty(),
-        "{:#?}",
-        cmp.failures
-    );
+    })
+    .unwrap();
+    cmp.assert_clean(sheet.interior_pixels(0.95));
 }

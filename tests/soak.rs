@@ -198,12 +198,9 @@ fn animating_everything_for_many_frames_stays_correct_and_bounded() {
                 2.0 / 255.0,
                 &kappa,
                 |_| Some((reference.clone(), ctx)),
-            );
-            assert!(
-                cmp.failures.is_empty(),
-                "frame {frame}: {:#?}",
-                cmp.failures
-            );
+            )
+            .unwrap_or_else(|e| panic!("frame {frame}: {e}"));
+            cmp.assert_clean(sheet.interior_pixels(0.9));
             worst = worst.max(cmp.max_err);
             checks += 1;
         }

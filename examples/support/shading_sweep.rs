@@ -159,14 +159,15 @@ fn errors(badfs: &[Badf], cell: u32) -> Result<Vec<(usize, f64, usize)>, String>
             .collect::<Result<_, _>>()?,
     );
     let image = app.capture(&scene.target).map_err(|e| e.to_string())?;
-    Ok((0..badfs.len())
+    (0..badfs.len())
         .map(|k| {
             let cmp = compare_sheet(&image, &sheet, 0.97, 6e-3, 2.0 / 255.0, |i| {
                 (i as usize == k).then(|| (badfs[k].clone(), EvalContext::default()))
-            });
-            (cmp.pixels, cmp.max_err, cmp.outside)
+            })
+            .map_err(|e| e.to_string())?;
+            Ok((cmp.pixels, cmp.max_err, cmp.outside))
         })
-        .collect())
+        .collect()
 }
 
 /// The median frame of one `size`² swatch of `badf`, ms.

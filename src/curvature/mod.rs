@@ -52,16 +52,17 @@ use bevy::asset::embedded_asset;
 use bevy::camera::visibility::VisibilitySystems;
 use bevy::core_pipeline::schedule::{Core3d, Core3dSystems};
 use bevy::prelude::*;
-use bevy::render::extract_component::ExtractComponentPlugin;
+use bevy::render::extract_component::{ExtractComponentPlugin, UniformComponentPlugin};
 use bevy::render::render_resource::SpecializedComputePipelines;
 use bevy::render::{GpuResourceAppExt, Render, RenderApp, RenderSystems};
 use bevy::shader::load_shader_library;
 
 pub use colormap::{CONCAVE, CONVEX, debug_color};
 pub use need::{
-    CURVATURE_TEXTURE, CurvaturePass, CurvatureTexture, ExtractedCurvature, ReadsCurvature,
+    CURVATURE_TEXTURE, CurvaturePass, CurvatureTexture, ExtractedCurvature, ManagedPrepass,
+    ReadsCurvature, update_curvature_passes,
 };
-pub use pass::{CurvatureBindGroup, CurvaturePipelineId};
+pub use pass::{CurvatureBindGroup, CurvatureParams, CurvaturePipelineId};
 pub use settings::{CurvatureAov, CurvatureSettings, MAX_CURVATURE, MAX_RADIUS, aov_image};
 
 /// The curvature plugin's main-world systems (in `PostUpdate`).
@@ -81,14 +82,17 @@ impl Plugin for CurvaturePlugin {
         load_shader_library!(app, "shaders/colormap.wgsl");
         app.register_type::<CurvatureSettings>()
             .init_resource::<CurvatureTexture>()
-            .add_plugins(ExtractComponentPlugin::<CurvaturePass>::default())
+            .add_plugins((
+                ExtractComponentPlugin::<CurvaturePass>::default(),
+                UniformComponentPlugin::<CurvatureParams>::default(),
+            ))
             .configure_sets(
                 PostUpdate,
                 CurvatureSystems::UpdatePasses.after(VisibilitySystems::CheckVisibility),
             )
             .add_systems(
                 PostUpdate,
-                need::update_curvature_passes.in_set(CurvatureSystems::UpdatePasses),
+                update_curvature_passes.in_set(CurvatureSystems::UpdatePasses),
             );
     }
 
@@ -103,6 +107,9 @@ impl Plugin for CurvaturePlugin {
                 Render,
                 (
                     pass::prepare_curvature_pipelines.in_set(RenderSystems::Prepare),
+                    pass::prepare_curvature_params
+                        .in_set(RenderSystems::Prepare)
+                        .before(RenderSystems::PrepareResources),
                     pass::prepare_curvature_bind_groups.in_set(RenderSystems::PrepareBindGroups),
                 ),
             )

@@ -12,7 +12,7 @@ use bevy::render::extract_component::ExtractComponent;
 use bevy::render::render_resource::{Extent3d, TextureDimension, TextureFormat, TextureUsages};
 use bevy::render::sync_component::SyncComponent;
 
-use super::pass::{CurvatureBindGroup, CurvaturePipelineId};
+use super::pass::{CurvatureBindGroup, CurvatureParams, CurvaturePipelineId};
 use super::settings::{CurvatureAov, CurvatureSettings};
 
 /// The κ texture every material with shape features binds (`R32Float`). The pass of each
@@ -40,9 +40,10 @@ pub struct CurvaturePass {
     pub settings: CurvatureSettings,
 }
 
-/// The prepass components the plugin added to a camera, so that it removes only those.
+/// On a camera: the prepass components the plugin added to it for the pass, so that it removes
+/// only those when the pass is no longer needed.
 #[derive(Component, Clone, Copy, Debug, Default)]
-pub(crate) struct ManagedPrepass {
+pub struct ManagedPrepass {
     normal: bool,
     depth: bool,
 }
@@ -57,7 +58,13 @@ pub struct ExtractedCurvature {
 }
 
 impl SyncComponent for CurvaturePass {
-    type Target = (ExtractedCurvature, CurvaturePipelineId, CurvatureBindGroup);
+    type Target = (
+        ExtractedCurvature,
+        CurvaturePipelineId,
+        CurvatureBindGroup,
+        CurvatureParams,
+        bevy::render::extract_component::DynamicUniformIndex<CurvatureParams>,
+    );
 }
 
 impl ExtractComponent for CurvaturePass {
@@ -95,9 +102,10 @@ impl CurvatureTexture {
 
 /// Inserts or removes [`CurvaturePass`] (and the normal and depth prepasses it needs) on
 /// every 3D camera, from what the camera sees (or whether it asks for a [`CurvatureAov`]);
-/// sizes the shared κ texture.
+/// sizes the shared κ texture. A [`CurvaturePlugin`](super::CurvaturePlugin) system in
+/// [`CurvatureSystems::UpdatePasses`](super::CurvatureSystems), public for custom schedules.
 #[allow(clippy::type_complexity)]
-pub(crate) fn update_curvature_passes(
+pub fn update_curvature_passes(
     mut commands: Commands,
     cameras: Query<
         (

@@ -1,18 +1,20 @@
 //! The render-world half of the curvature pass: a compute pipeline per (MSAA, AOV, radius),
-//! a bind group per camera, and the `Core3d` system that dispatches it between the prepass and
-//! the main pass.
+//! the per-camera constants in one dynamic uniform buffer for all cameras (Bevy's
+//! `UniformComponentPlugin`), a bind group per camera made again only when a resource it binds
+//! changes, and the `Core3d` system that dispatches the pass between the prepass and the main
+//! pass.
 
 use bevy::asset::{Handle, load_embedded_asset};
 use bevy::core_pipeline::prepass::ViewPrepassTextures;
 use bevy::math::UVec2;
 use bevy::prelude::*;
 use bevy::render::diagnostic::RecordDiagnostics;
+use bevy::render::extract_component::{ComponentUniforms, DynamicUniformIndex};
 use bevy::render::render_asset::RenderAssets;
 use bevy::render::render_resource::binding_types::{
     texture_2d, texture_2d_multisampled, texture_depth_2d, texture_depth_2d_multisampled,
     texture_storage_2d, uniform_buffer,
 };
-use bevy::render::render_resource::encase::UniformBuffer;
 use bevy::render::render_resource::*;
 use bevy::render::renderer::{RenderContext, RenderDevice, ViewQuery};
 use bevy::render::texture::GpuImage;
@@ -22,9 +24,10 @@ use bevy::shader::{Shader, ShaderDefVal};
 use super::need::{CURVATURE_TEXTURE, ExtractedCurvature};
 use super::settings::MAX_CURVATURE;
 
-/// The pass's per-camera constants (`CurvatureParams` in `curvature.wgsl`).
-#[derive(Clone, Copy, Debug, ShaderType)]
-struct CurvatureParams {
+/// The pass's per-camera constants (`CurvatureParams` in `curvature.wgsl`), on the camera's
+/// render entity.
+#[derive(Component, Clone, Copy, Debug, ShaderType)]
+pub struct CurvatureParams {
     /// Top-left pixel of the viewport in the target.
     origin: UVec2,
     /// Viewport size, pixels.
@@ -70,7 +73,7 @@ fn layout(msaa: bool, aov: bool) -> BindGroupLayoutDescriptor {
         normal,
         depth,
         kappa,
-        uniform_buffer::<CurvatureParams>(false),
+        uniform_buffer::<CurvatureParams>(true),
         uniform_buffer::<ViewUniform>(true),
     );
     let entries = if aov {
@@ -134,13 +137,28 @@ impl SpecializedComputePipeline for CurvaturePipeline {
 #[derive(Component)]
 pub struct CurvaturePipelineId(CachedComputePipelineId, CurvaturePipelineKey);
 
-/// The bind group of a camera's curvature pass, and the viewport it covers.
+/// The bind group of a camera's curvature pass, what it was made from, and the viewport it
+/// covers.
 #[derive(Component)]
 pub struct CurvatureBindGroup {
     bind_group: BindGroup,
+    sources: Sources,
     size: UVec2,
 }
 
+/// The resources a bind group binds: when one of them changes, the bind group is made anew.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct Sources {
+    key: CurvaturePipelineKey,
+    normal: TextureViewId,
+    depth: TextureViewId,
+    kappa: TextureViewId,
+    aov: Option<(TextureViewId, TextureViewId)>,
+    params: BufferId,
+    view: BufferId,
+}
+
+/// Specializes each camera's pipeline (MSAA, AOV, radius).
 pub(crate) fn prepare_curvature_pipelines(
     mut commands: Commands,
     cache: Res<PipelineCache>,
@@ -159,80 +177,110 @@ pub(crate) fn prepare_curvature_pipelines(
     }
 }
 
-#[allow(clippy::too_many_arguments)]
+/// Writes each camera's [`CurvatureParams`] (its viewport within the κ texture), before
+/// `UniformComponentPlugin` uploads them.
+pub(crate) fn prepare_curvature_params(
+    mut commands: Commands,
+    images: Res<RenderAssets<GpuImage>>,
+    views: Query<(Entity, &ExtractedView, &ExtractedCurvature)>,
+) {
+    let Some(kappa) = images.get(&CURVATURE_TEXTURE) else {
+        return;
+    };
+    for (entity, view, curvature) in &views {
+        let vp = view.viewport;
+        commands.entity(entity).insert(CurvatureParams {
+            origin: vp.xy(),
+            size: vp.zw().min(kappa.size_2d().saturating_sub(vp.xy())),
+            scale: curvature.settings.scale * vp.w as f32,
+            depth_threshold: curvature.settings.depth_threshold,
+            max_curvature: MAX_CURVATURE,
+        });
+    }
+}
+
+#[allow(clippy::too_many_arguments, clippy::type_complexity)]
 pub(crate) fn prepare_curvature_bind_groups(
     mut commands: Commands,
     device: Res<RenderDevice>,
     cache: Res<PipelineCache>,
     pipeline: Res<CurvaturePipeline>,
     view_uniforms: Res<ViewUniforms>,
+    params: Res<ComponentUniforms<CurvatureParams>>,
     images: Res<RenderAssets<GpuImage>>,
     views: Query<(
         Entity,
-        &ExtractedView,
         &ExtractedCurvature,
         &CurvaturePipelineId,
         &ViewPrepassTextures,
+        &CurvatureParams,
+        Option<&CurvatureBindGroup>,
     )>,
 ) {
-    let Some(view_binding) = view_uniforms.uniforms.binding() else {
+    let (Some(view_binding), Some(view_buffer)) = (
+        view_uniforms.uniforms.binding(),
+        view_uniforms.uniforms.buffer(),
+    ) else {
+        return;
+    };
+    let (Some(params_binding), Some(params_buffer)) =
+        (params.uniforms().binding(), params.uniforms().buffer())
+    else {
         return;
     };
     let Some(kappa) = images.get(&CURVATURE_TEXTURE) else {
         return;
     };
-    for (entity, view, curvature, id, prepass) in &views {
+    for (entity, curvature, id, prepass, camera_params, existing) in &views {
         let (Some(normal), Some(depth)) = (prepass.normal_view(), prepass.depth_view()) else {
             commands.entity(entity).remove::<CurvatureBindGroup>();
             continue;
         };
-        let vp = view.viewport;
-        let params = CurvatureParams {
-            origin: vp.xy(),
-            size: vp.zw().min(kappa.size_2d().saturating_sub(vp.xy())),
-            scale: curvature.settings.scale * vp.w as f32,
-            depth_threshold: curvature.settings.depth_threshold,
-            max_curvature: MAX_CURVATURE,
+        let aov = match curvature.aov {
+            Some((k, n)) => match (images.get(k), images.get(n)) {
+                (Some(k), Some(n)) => Some((k, n)),
+                _ => {
+                    commands.entity(entity).remove::<CurvatureBindGroup>();
+                    continue;
+                }
+            },
+            None => None,
         };
-        let mut bytes = UniformBuffer::new(Vec::<u8>::new());
-        bytes
-            .write(&params)
-            .expect("CurvatureParams fits its buffer");
-        let buffer = device.create_buffer_with_data(&BufferInitDescriptor {
-            label: Some("badf_curvature_params"),
-            contents: bytes.as_ref(),
-            usage: BufferUsages::UNIFORM,
-        });
-        let key = id.1;
+        let sources = Sources {
+            key: id.1,
+            normal: normal.id(),
+            depth: depth.id(),
+            kappa: kappa.texture_view.id(),
+            aov: aov.map(|(k, n)| (k.texture_view.id(), n.texture_view.id())),
+            params: params_buffer.id(),
+            view: view_buffer.id(),
+        };
+        if existing.is_some_and(|b| b.sources == sources && b.size == camera_params.size) {
+            continue;
+        }
         let layout = cache
-            .get_bind_group_layout(&pipeline.layouts[key.msaa as usize * 2 + key.aov as usize]);
+            .get_bind_group_layout(&pipeline.layouts[id.1.msaa as usize * 2 + id.1.aov as usize]);
         let base = (
             normal,
             depth,
             &kappa.texture_view,
-            buffer.as_entire_binding(),
+            params_binding.clone(),
             view_binding.clone(),
         );
-        let bind_group = match curvature.aov {
-            Some((k, n)) => {
-                let (Some(k), Some(n)) = (images.get(k), images.get(n)) else {
-                    commands.entity(entity).remove::<CurvatureBindGroup>();
-                    continue;
-                };
-                device.create_bind_group(
-                    "badf_curvature_aov_bind_group",
-                    &layout,
-                    &BindGroupEntries::sequential((
-                        base.0,
-                        base.1,
-                        base.2,
-                        base.3,
-                        base.4,
-                        &k.texture_view,
-                        &n.texture_view,
-                    )),
-                )
-            }
+        let bind_group = match aov {
+            Some((k, n)) => device.create_bind_group(
+                "badf_curvature_aov_bind_group",
+                &layout,
+                &BindGroupEntries::sequential((
+                    base.0,
+                    base.1,
+                    base.2,
+                    base.3,
+                    base.4,
+                    &k.texture_view,
+                    &n.texture_view,
+                )),
+            ),
             None => device.create_bind_group(
                 "badf_curvature_bind_group",
                 &layout,
@@ -241,7 +289,8 @@ pub(crate) fn prepare_curvature_bind_groups(
         };
         commands.entity(entity).insert(CurvatureBindGroup {
             bind_group,
-            size: params.size,
+            sources,
+            size: camera_params.size,
         });
     }
 }
@@ -251,12 +300,13 @@ pub(crate) fn curvature_pass(
     view: ViewQuery<(
         &CurvaturePipelineId,
         &CurvatureBindGroup,
+        &DynamicUniformIndex<CurvatureParams>,
         &ViewUniformOffset,
     )>,
     cache: Res<PipelineCache>,
     mut ctx: RenderContext,
 ) {
-    let (id, bind_group, offset) = view.into_inner();
+    let (id, bind_group, params, offset) = view.into_inner();
     let Some(pipeline) = cache.get_compute_pipeline(id.0) else {
         return;
     };
@@ -273,7 +323,8 @@ pub(crate) fn curvature_pass(
                 timestamp_writes: None,
             });
         pass.set_pipeline(pipeline);
-        pass.set_bind_group(0, &bind_group.bind_group, &[offset.offset]);
+        // Dynamic offsets in binding order: the constants (3), then the view (4).
+        pass.set_bind_group(0, &bind_group.bind_group, &[params.index(), offset.offset]);
         pass.dispatch_workgroups(
             bind_group.size.x.div_ceil(8),
             bind_group.size.y.div_ceil(8),

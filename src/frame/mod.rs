@@ -79,8 +79,9 @@ impl IlluminationFrameSource {
     }
 }
 
-/// Writes each entity's resolved frame into its material.
-pub(crate) fn apply_frame_sources(
+/// Writes each entity's resolved frame into its material (an
+/// [`IlluminationFramePlugin`] system, public for custom schedules and tests).
+pub fn apply_frame_sources(
     sources: Query<(
         Entity,
         &IlluminationFrameSource,

@@ -7,8 +7,12 @@ use bevy::math::DVec3;
 use super::SwatchSheet;
 use crate::model::{Badf, EvalContext};
 
+/// At most this many failing pixels are described in [`Comparison::failures`] (all are
+/// counted in [`Comparison::outside`]).
+pub const MAX_DESCRIBED: usize = 20;
+
 /// The result of comparing an image with the reference.
-#[derive(Debug, Default)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct Comparison {
     /// Pixels compared.
     pub pixels: usize,
@@ -18,8 +22,74 @@ pub struct Comparison {
     pub max_err: f64,
     /// Pixels (smooth or not) with a channel outside the tolerance.
     pub outside: usize,
-    /// The first 20 of those, with a description.
+    /// Pixels compared per swatch (sheet order; 0 for a swatch without a reference).
+    pub per_swatch: Vec<usize>,
+    /// Pixels outside the tolerance per swatch (sheet order).
+    pub outside_per_swatch: Vec<usize>,
+    /// The first [`MAX_DESCRIBED`] pixels outside the tolerance, in scan order, described.
     pub failures: Vec<String>,
+}
+
+impl Comparison {
+    /// Panics unless at least `min_pixels` pixels were compared and none lay outside the
+    /// tolerance (with the first failures and the per-swatch counts in the message): what a
+    /// test asserts.
+    ///
+    /// # Panics
+    /// As described.
+    pub fn assert_clean(&self, min_pixels: usize) {
+        assert!(
+            self.pixels >= min_pixels,
+            "compared {} pixels, fewer than the {min_pixels} expected (per swatch: {:?})",
+            self.pixels,
+            self.per_swatch
+        );
+        assert!(
+            self.outside == 0,
+            "{} of {} pixels outside the tolerance (per swatch: {:?}); the first:\n{}",
+            self.outside,
+            self.pixels,
+            self.outside_per_swatch,
+            self.failures.join("\n")
+        );
+    }
+}
+
+/// Why a comparison could not be made.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum CompareError {
+    /// The image is not the sheet's size in RGBA8.
+    #[error("the image has {found} bytes, not the {expected} of a {width}×{height} RGBA8 sheet")]
+    Layout {
+        /// Bytes found.
+        found: usize,
+        /// Bytes of the sheet.
+        expected: usize,
+        /// Sheet width, pixels.
+        width: u32,
+        /// Sheet height, pixels.
+        height: u32,
+    },
+    /// No pixel was compared: every swatch lacked a reference, or `max_r` left no pixel.
+    #[error("no pixel was compared (no swatch had a reference inside radius {max_r})")]
+    NothingCompared {
+        /// The radius asked for.
+        max_r: f64,
+    },
+}
+
+/// How a sheet is compared: the swatch radius, the normal tolerance and the colour tolerance.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Tolerance {
+    /// Pixels whose centre lies within this radius of their swatch's centre (a fraction of
+    /// the swatch's radius, `(0, 1]`) are compared.
+    pub max_r: f64,
+    /// Normal tolerance (rad): where the reference jumps within this angle of the pixel's
+    /// normal (a hard step, the rasterised normal being off by that much), the GPU value may
+    /// lie anywhere in the reference's range there.
+    pub delta: f64,
+    /// Colour tolerance per channel (sRGB-encoded, `[0, 1]`, e.g. `2.0 / 255.0`).
+    pub color: f64,
 }
 
 /// Compares every interior pixel (centre within `max_r` of its swatch's centre) of `image`
@@ -27,6 +97,8 @@ pub struct Comparison {
 /// the reference's `EvalContext::world_from_view` turns into world space). Where the reference
 /// jumps within `delta` rad of that normal (a hard step, the rasterised normal being off by
 /// that much), the GPU value must lie within the reference's range there, ± `tol`.
+///
+/// An error when no pixel was compared: a comparison of nothing proves nothing.
 pub fn compare_sheet(
     image: &Image,
     sheet: &SwatchSheet,
@@ -34,7 +106,7 @@ pub fn compare_sheet(
     delta: f64,
     tol: f64,
     reference: impl Fn(u32) -> Option<(Badf, EvalContext)>,
-) -> Comparison {
+) -> Result<Comparison, CompareError> {
     compare_sheet_with_curvature(image, sheet, max_r, delta, tol, &[], reference)
 }
 
@@ -48,58 +120,111 @@ pub fn compare_sheet_with_curvature(
     tol: f64,
     kappa: &[f32],
     reference: impl Fn(u32) -> Option<(Badf, EvalContext)>,
-) -> Comparison {
+) -> Result<Comparison, CompareError> {
+    let tolerance = Tolerance {
+        max_r,
+        delta,
+        color: tol,
+    };
+    compare(image, sheet, tolerance, kappa, |_, _| true, reference)
+}
+
+/// The general comparison: as [`compare_sheet_with_curvature`], over the pixels `(px, py)` for
+/// which `include` holds (to leave out, by geometry, a region something else is drawn over).
+pub fn compare(
+    image: &Image,
+    sheet: &SwatchSheet,
+    tolerance: Tolerance,
+    kappa: &[f32],
+    include: impl Fn(u32, u32) -> bool,
+    reference: impl Fn(u32) -> Option<(Badf, EvalContext)>,
+) -> Result<Comparison, CompareError> {
     let (w, h) = sheet.size();
-    let data = image.data.as_ref().expect("image data");
-    assert_eq!(data.len(), (w * h * 4) as usize, "unexpected image layout");
-    let mut cmp = Comparison::default();
-    let cache: Vec<Option<(Badf, EvalContext)>> =
-        (0..sheet.cols * sheet.rows).map(&reference).collect();
+    let data = image.data.as_deref().unwrap_or_default();
+    let expected = (w * h * 4) as usize;
+    if data.len() != expected {
+        return Err(CompareError::Layout {
+            found: data.len(),
+            expected,
+            width: w,
+            height: h,
+        });
+    }
+    let swatches = (sheet.cols * sheet.rows) as usize;
+    let mut cmp = Comparison {
+        per_swatch: vec![0; swatches],
+        outside_per_swatch: vec![0; swatches],
+        ..Default::default()
+    };
+    let cache: Vec<Option<(Badf, EvalContext)>> = (0..swatches as u32).map(&reference).collect();
     for py in 0..h {
         for px in 0..w {
-            let Some((i, n)) = sheet.normal_at(px, py, max_r) else {
+            let Some((i, n)) = sheet.normal_at(px, py, tolerance.max_r) else {
                 continue;
             };
             let Some((badf, ctx)) = &cache[i as usize] else {
                 continue;
             };
+            if !include(px, py) {
+                continue;
+            }
             let o = ((py * w + px) * 4) as usize;
-            let got = [data[o], data[o + 1], data[o + 2]].map(|b| b as f64 / 255.0);
-            let k = kappa.get((py * w + px) as usize).map_or(0.0, |&k| k as f64);
-            // The sheet's normal is in view space: into world space by the camera's rotation.
-            let (n, v) = (ctx.world_from_view * n, ctx.world_from_view * DVec3::Z);
-            let want = badf.eval_with_curvature(n, v, k, ctx);
-            let (lo, hi) = range(badf, n, v, k, ctx, delta);
-            cmp.pixels += 1;
-            let smooth = (0..3).all(|k| hi[k] - lo[k] < 1.0 / 255.0);
-            if smooth {
-                cmp.smooth += 1;
-            }
-            let mut bad = false;
-            for k in 0..3 {
-                let err = (got[k] - want[k]).abs();
-                if smooth {
-                    cmp.max_err = cmp.max_err.max(err * 255.0);
-                }
-                let ok = err <= tol || (got[k] >= lo[k] - tol && got[k] <= hi[k] + tol);
-                bad |= !ok;
-                if !ok && cmp.failures.len() < 20 {
-                    cmp.failures.push(format!(
-                        "swatch {i} pixel ({px},{py}) n={n:.4} ch{k}: got {:.4} want {:.4} range [{:.4}, {:.4}]",
-                        got[k], want[k], lo[k], hi[k]
-                    ));
-                }
-                if !ok && cmp.failures.len() >= 20 {
-                    cmp.failures.truncate(20);
-                }
-            }
-            cmp.outside += usize::from(bad);
+            let got = [data[o], data[o + 1], data[o + 2]].map(|b| f64::from(b) / 255.0);
+            let k = kappa
+                .get((py * w + px) as usize)
+                .map_or(0.0, |&k| f64::from(k));
+            let pixel = Pixel { px, py, i, n, k };
+            cmp.add(&pixel, got, badf, ctx, tolerance);
         }
     }
-    cmp
+    if cmp.pixels == 0 {
+        return Err(CompareError::NothingCompared {
+            max_r: tolerance.max_r,
+        });
+    }
+    Ok(cmp)
 }
 
-/// The reference's range over normals within `delta` rad of `n`, at curvature `k`.
+/// One compared pixel: its position, swatch, view-space normal and κ.
+struct Pixel {
+    px: u32,
+    py: u32,
+    i: u32,
+    n: DVec3,
+    k: f64,
+}
+
+impl Comparison {
+    fn add(&mut self, p: &Pixel, got: [f64; 3], badf: &Badf, ctx: &EvalContext, t: Tolerance) {
+        // The sheet's normal is in view space: into world space by the camera's rotation.
+        let (n, v) = (ctx.world_from_view * p.n, ctx.world_from_view * DVec3::Z);
+        let want = badf.eval_with_curvature(n, v, p.k, ctx);
+        let (lo, hi) = range(badf, n, v, p.k, ctx, t.delta);
+        self.pixels += 1;
+        self.per_swatch[p.i as usize] += 1;
+        let smooth = (0..3).all(|c| hi[c] - lo[c] < 1.0 / 255.0);
+        self.smooth += usize::from(smooth);
+        let mut bad = false;
+        for c in 0..3 {
+            let err = (got[c] - want[c]).abs();
+            if smooth {
+                self.max_err = self.max_err.max(err * 255.0);
+            }
+            let ok = err <= t.color || (got[c] >= lo[c] - t.color && got[c] <= hi[c] + t.color);
+            if !ok && !bad && self.failures.len() < MAX_DESCRIBED {
+                self.failures.push(format!(
+                    "swatch {} pixel ({},{}) n={n:.4} ch{c}: got {:.4} want {:.4} range [{:.4}, {:.4}]",
+                    p.i, p.px, p.py, got[c], want[c], lo[c], hi[c]
+                ));
+            }
+            bad |= !ok;
+        }
+        self.outside += usize::from(bad);
+        self.outside_per_swatch[p.i as usize] += usize::from(bad);
+    }
+}
+
+/// The reference's range over normals within `delta` rad of `n`, at curvature `kappa`.
 fn range(
     badf: &Badf,
     n: DVec3,

@@ -18,8 +18,12 @@ use bevy::window::ExitCondition;
 use crate::BadfPlugin;
 
 mod compare;
+pub mod random;
 mod swatch;
-pub use compare::{Comparison, compare_sheet, compare_sheet_with_curvature};
+pub use compare::{
+    CompareError, Comparison, MAX_DESCRIBED, Tolerance, compare, compare_sheet,
+    compare_sheet_with_curvature,
+};
 pub use swatch::{SwatchScene, SwatchSheet};
 
 /// Why a headless render failed.
@@ -252,11 +256,7 @@ impl Headless {
         let mut floats = Vec::with_capacity(width * height * texel / 4);
         for y in 0..height {
             let bytes = &data[y * padded..y * padded + row];
-            floats.extend(
-                bytes
-                    .chunks_exact(4)
-                    .map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]])),
-            );
+            floats.extend(bytemuck::pod_collect_to_vec::<u8, f32>(bytes));
         }
         Ok(floats)
     }

@@ -152,6 +152,17 @@ impl SwatchSheet {
         )
     }
 
+    /// How many pixels of one swatch [`SwatchSheet::normal_at`] gives a normal for at radius
+    /// `max_r`: what a comparison of every pixel of a swatch counts.
+    pub fn interior_pixels(&self, max_r: f64) -> usize {
+        (0..self.cell * self.cell)
+            .filter(|i| {
+                self.normal_at(i % self.cell, i / self.cell, max_r)
+                    .is_some()
+            })
+            .count()
+    }
+
     /// For pixel (px, py) of the image (y down): the swatch index and the analytic normal at
     /// the pixel's centre, if the centre lies within radius `max_r` of its swatch's centre.
     pub fn normal_at(&self, px: u32, py: u32, max_r: f64) -> Option<(u32, DVec3)> {

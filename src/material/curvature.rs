@@ -10,8 +10,9 @@ use crate::curvature::{CURVATURE_TEXTURE, CurvatureTexture, ReadsCurvature};
 
 /// Binds the κ texture to the materials that read it (and unbinds it from the others) when
 /// they are added or change, and rebinds all of them the frame after the texture was
-/// recreated (so the new texture is on the GPU before the materials are prepared).
-pub(super) fn bind_curvature_texture(
+/// recreated (so the new texture is on the GPU before the materials are prepared). A
+/// [`BadfMaterialPlugin`](super::BadfMaterialPlugin) system, public for custom schedules.
+pub fn bind_curvature_texture(
     mut events: MessageReader<AssetEvent<BadfMaterial>>,
     mut materials: ResMut<Assets<BadfMaterial>>,
     texture: Res<CurvatureTexture>,
@@ -49,8 +50,9 @@ pub(super) fn bind_curvature_texture(
 
 /// Keeps [`ReadsCurvature`] on exactly the mesh entities whose [`BadfMaterial`] reads κ. Visits
 /// every BADF entity only in a frame where some material started or stopped reading κ;
-/// otherwise only the entities whose material handle changed.
-pub(super) fn mark_curvature_readers(
+/// otherwise only the entities whose material handle changed. A
+/// [`BadfMaterialPlugin`](super::BadfMaterialPlugin) system, public for custom schedules.
+pub fn mark_curvature_readers(
     mut commands: Commands,
     mut events: MessageReader<AssetEvent<BadfMaterial>>,
     materials: Res<Assets<BadfMaterial>>,

@@ -84,8 +84,9 @@ pub fn prepare_keys(badf: &Badf, keys: &Keys, frame: &IlluminationFrame) -> Badf
 /// Gives every added or changed keyed material the key table of its BADF, keys and frame, and
 /// [`NO_KEY_TABLE`] to the others. A table of the same size is rewritten in place (the GPU
 /// buffer, and so the material's bind group, stays; nothing is written when the bytes are the
-/// same); a new size gets a new buffer. Reads only this frame's material asset events.
-pub(crate) fn update_key_tables(
+/// same); a new size gets a new buffer. Reads only this frame's material asset events. A
+/// [`BadfMaterialPlugin`](super::BadfMaterialPlugin) system, public for custom schedules.
+pub fn update_key_tables(
     mut events: MessageReader<AssetEvent<BadfMaterial>>,
     mut materials: ResMut<Assets<BadfMaterial>>,
     mut buffers: ResMut<Assets<ShaderBuffer>>,

@@ -131,9 +131,8 @@ pub fn update_key_weights(
         let waiting = cache.waiting.remove(&set).unwrap_or_default();
         match block_on(future::poll_once(task)).expect("finished task") {
             Ok(data) => {
-                let bytes: Vec<u8> = data.iter().flat_map(|x| x.to_le_bytes()).collect();
                 let handle = buffers.add(ShaderBuffer::new(
-                    &bytes,
+                    bytemuck::cast_slice(&data),
                     bevy::asset::RenderAssetUsages::RENDER_WORLD,
                 ));
                 for id in waiting {

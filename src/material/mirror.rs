@@ -79,10 +79,10 @@ fn layer_angle(l: &BadfLayerUniform, n: Vec3, v: Vec3, n_view: Vec3, view_from_w
     d.cross(light).length().atan2(d.dot(light))
 }
 
-/// Mirror of `profile` in `profile.wgsl`.
+/// Mirror of `profile` in `profile.wgsl` (u clamped to the profile's domain [0, π]).
 fn profile(u: f32, l: &BadfLayerUniform) -> f32 {
     let [offset, cut_width, inv_sin2, exponent] = l.profile.to_array();
-    let x = u - offset;
+    let x = u.clamp(0.0, core::f32::consts::PI) - offset;
     if x <= 0.0 {
         return 1.0;
     }

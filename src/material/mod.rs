@@ -25,13 +25,15 @@ use bevy::render::storage::ShaderBuffer;
 use bevy::shader::load_shader_library;
 
 pub use asset::{BadfDebugView, BadfMaterial, NO_KEY_WEIGHTS};
-pub use key_table::{BadfKeyTable, KeyLayerUniform, NO_KEY_TABLE, prepare_keys};
+pub use curvature::{bind_curvature_texture, mark_curvature_readers};
+pub use key_table::{BadfKeyTable, KeyLayerUniform, NO_KEY_TABLE, prepare_keys, update_key_tables};
 pub use keyed::{BadfKeys, KeyWeightCache, apply_key_components, update_key_weights};
 pub use mirror::{eval_prepared, eval_prepared_with_curvature};
 pub use pipeline_key::BadfPipelineKey;
 pub use uniform::{
     BadfLayerUniform, BadfUniform, MAX_EXPONENT, MAX_TRANSITION_ARGUMENT, STEP_WIDTH, prepare,
 };
+pub use validate::{LastGoodBadfs, keep_last_good_badf};
 
 /// Ordering of the material's main-world systems (all in `PostUpdate`).
 #[derive(SystemSet, Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -62,7 +64,7 @@ impl Plugin for BadfMaterialPlugin {
                 )
                 .expect("a uuid handle can always be inserted");
         }
-        app.init_resource::<validate::LastGoodBadfs>()
+        app.init_resource::<LastGoodBadfs>()
             .init_resource::<KeyWeightCache>()
             .register_asset_reflect::<BadfMaterial>()
             .register_type::<BadfKeys>()
@@ -80,11 +82,11 @@ impl Plugin for BadfMaterialPlugin {
                 (
                     apply_key_components.in_set(BadfMaterialSystems::ApplyComponents),
                     (
-                        validate::keep_last_good_badf,
+                        keep_last_good_badf,
                         update_key_weights,
-                        key_table::update_key_tables,
-                        curvature::bind_curvature_texture,
-                        curvature::mark_curvature_readers,
+                        update_key_tables,
+                        bind_curvature_texture,
+                        mark_curvature_readers,
                     )
                         .chain()
                         .in_set(BadfMaterialSystems::Maintain),

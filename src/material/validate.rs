@@ -9,12 +9,21 @@ use bevy::prelude::*;
 use super::BadfMaterial;
 use crate::model::{Badf, Keys};
 
-/// The last valid BADF and keys of each material.
-#[derive(Resource, Default)]
-pub(crate) struct LastGoodBadfs(HashMap<AssetId<BadfMaterial>, (Badf, Keys)>);
+/// The last valid BADF and keys of each material (what [`keep_last_good_badf`] restores).
+#[derive(Resource, Default, Debug)]
+pub struct LastGoodBadfs(HashMap<AssetId<BadfMaterial>, (Badf, Keys)>);
 
-/// Validates added and changed materials; see the module docs.
-pub(crate) fn keep_last_good_badf(
+impl LastGoodBadfs {
+    /// The last valid BADF and keys of material `id`, if it had any.
+    pub fn get(&self, id: AssetId<BadfMaterial>) -> Option<&(Badf, Keys)> {
+        self.0.get(&id)
+    }
+}
+
+/// Validates added and changed materials; see the module docs. A
+/// [`BadfMaterialPlugin`](super::BadfMaterialPlugin) system in `PostUpdate`, public for custom
+/// schedules and tests.
+pub fn keep_last_good_badf(
     mut events: MessageReader<AssetEvent<BadfMaterial>>,
     mut materials: ResMut<Assets<BadfMaterial>>,
     mut last_good: ResMut<LastGoodBadfs>,

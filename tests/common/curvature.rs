@@ -63,7 +63,7 @@ pub fn scene<B: Bundle>(
     let target = world
         .resource_mut::<Assets<Image>>()
         .add(target_image(SIZE, SIZE));
-    let aov = CurvatureAov::new(&mut world.resource_mut::<Assets<Image>>(), SIZE, SIZE);
+    let aov = sentinel_aov(&mut world.resource_mut::<Assets<Image>>(), SIZE, SIZE);
     let material = world.resource_mut::<Assets<BadfMaterial>>().add(material);
     for (mesh, transform) in meshes {
         let mesh = world.resource_mut::<Assets<Mesh>>().add(mesh);
@@ -71,6 +71,20 @@ pub fn scene<B: Bundle>(
     }
     let camera = world.spawn((camera(target.clone()), aov.clone())).id();
     Scene { h, aov, camera }
+}
+
+/// A [`CurvatureAov`] whose images start as NaN everywhere: a pixel the pass did not write
+/// reads NaN, which every check below rejects (a zero-filled image would read as flat).
+pub fn sentinel_aov(images: &mut Assets<Image>, width: u32, height: u32) -> CurvatureAov {
+    let aov = CurvatureAov::new(images, width, height);
+    for handle in [&aov.curvature, &aov.normal] {
+        let mut image = images.get_mut(handle).expect("just added");
+        let data = image.data.as_mut().expect("zeroed data");
+        for texel in data.chunks_exact_mut(4) {
+            texel.copy_from_slice(&f32::NAN.to_le_bytes());
+        }
+    }
+    aov
 }
 
 pub fn shaped_material() -> BadfMaterial {
@@ -94,16 +108,19 @@ pub fn disc(r: f64) -> impl Iterator<Item = usize> {
 }
 
 /// Largest relative error of κ against `want` over the disc of radius `r`, and the mean κ.
+/// Panics on a pixel the pass did not write (NaN from [`sentinel_aov`]) and on an empty disc.
 pub fn error(k: &[f32], want: f64, r: f64) -> (f64, f64) {
     let mut max = 0.0f64;
     let mut sum = 0.0;
     let mut n = 0;
     for i in disc(r) {
+        assert!(k[i].is_finite(), "κ of pixel {i} is {} (not written)", k[i]);
         let e = (k[i] as f64 - want).abs() / want.abs().max(1e-9);
         max = max.max(e);
         sum += k[i] as f64;
         n += 1;
     }
+    assert!(n > 0, "no pixel within r = {r}");
     (max, sum / n as f64)
 }
 

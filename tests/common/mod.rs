@@ -20,7 +20,7 @@ pub use gpu::*;
 mod gpu {
     use bevy::image::Image;
     use bevy::prelude::Assets;
-    use bevy_badf::curvature::{CurvatureAov, CurvatureSettings};
+    use bevy_badf::curvature::CurvatureSettings;
     use bevy_badf::headless::{Headless, SwatchScene, SwatchSheet};
 
     #[allow(unused_imports)]
@@ -28,6 +28,7 @@ mod gpu {
 
     /// Captures `scene` with its camera asking for the curvature pass's output under `settings`:
     /// the image and the κ the pass measured per pixel, for [`compare_sheet_with_curvature`].
+    /// The κ image starts as NaN and every pixel must come back written: the pass ran.
     pub fn capture_with_curvature(
         app: &mut Headless,
         sheet: &SwatchSheet,
@@ -36,7 +37,7 @@ mod gpu {
     ) -> (Image, Vec<f32>) {
         let (w, h) = sheet.size();
         let world = app.world_mut();
-        let aov = CurvatureAov::new(&mut world.resource_mut::<Assets<Image>>(), w, h);
+        let aov = super::curvature::sentinel_aov(&mut world.resource_mut::<Assets<Image>>(), w, h);
         world
             .entity_mut(scene.camera)
             .insert((aov.clone(), settings));
@@ -44,6 +45,11 @@ mod gpu {
             .capture(&scene.target)
             .expect("render (a pipeline failed to compile or validate)");
         let kappa = app.read_f32(&aov.curvature).expect("κ read-back");
+        let unwritten = kappa.iter().filter(|k| !k.is_finite()).count();
+        assert_eq!(
+            unwritten, 0,
+            "{unwritten} κ pixels not written: the pass did not run"
+        );
         (image, kappa)
     }
 }

@@ -4,10 +4,11 @@
 
 #import bevy_badf::codes::{MAX_EXPONENT, PI, STEP_WIDTH}
 
-// α(u) ∈ [0, 1] for u ∈ [0, π]. `p` = (τ, C, 1/sin²(C/2), γ); `step` ≠ 0 for the hard-step
-// limit (C or the fall-off width below STEP_WIDTH).
+// α(u) ∈ [0, 1]; u is clamped to [0, π], the profile's domain (a shape warp can move it out).
+// `p` = (τ, C, 1/sin²(C/2), γ); `step` ≠ 0 for the hard-step limit (C or the fall-off width
+// below STEP_WIDTH).
 fn profile(u: f32, p: vec4<f32>, step: u32) -> f32 {
-    let x = u - p.x;
+    let x = clamp(u, 0.0, PI) - p.x;
     if x <= 0.0 {
         return 1.0;
     }
