@@ -6,16 +6,19 @@
 //!
 //! ```text
 //! cargo run --release --all-features --example bench_frame -- [--sizes 800x600,1600x1200,3200x2400]
-//!     [--meshes 16] [--warmup 5] [--frames 20] [--csv docs/bench-frame.csv] [--smoke]
+//!     [--meshes 16] [--warmup 5] [--frames 20] [--csv docs/bench-frame.csv | --no-csv] [--smoke]
 //! ```
+//!
+//! `--help` lists the options with their ranges and defaults.
 //!
 //! Frame time = wall time of one `App::update` plus waiting for the device to finish it, so on a
 //! software renderer (lavapipe) it is the whole cost of the frame; only ratios within one run
 //! mean anything there. GPU time per pass comes from timestamp queries (Bevy's
 //! `RenderDiagnosticsPlugin`) where the adapter has them. `--smoke` (CI) runs one small size
-//! for two frames.
+//! for two frames (flags given with it override its values).
 
 use std::fmt::Write as _;
+use std::path::PathBuf;
 
 use bevy::camera::RenderTarget;
 use bevy::core_pipeline::prepass::NormalPrepass;
@@ -25,6 +28,7 @@ use bevy_badf::curvature::CurvaturePass;
 use bevy_badf::headless::{Headless, target_image};
 use bevy_badf::material::{BadfMaterial, BadfPipelineKey};
 use bevy_badf::model::*;
+use clap::{ArgAction, Parser, value_parser};
 
 #[derive(Clone, Copy, Debug)]
 enum Variant {
@@ -290,50 +294,99 @@ fn run(
     })
 }
 
-fn main() -> Result<(), String> {
-    let mut sizes = vec![(800, 600), (1600, 1200), (3200, 2400)];
-    let (mut meshes, mut warmup, mut frames) = (16u32, 5u32, 20u32);
-    let mut csv_path = Some("docs/bench-frame.csv".to_string());
-    let mut it = std::env::args().skip(1);
-    while let Some(a) = it.next() {
-        let mut num = |name: &str| {
-            it.next()
-                .and_then(|v| v.parse::<u32>().ok())
-                .ok_or(format!("{name} needs a whole number"))
-        };
-        match a.as_str() {
-            "--meshes" => meshes = num("--meshes")?.clamp(1, 4096),
-            "--warmup" => warmup = num("--warmup")?,
-            "--frames" => frames = num("--frames")?.max(1),
-            "--sizes" => {
-                let v = it.next().ok_or("--sizes needs WxH[,WxH…]")?;
-                sizes = v
-                    .split(',')
-                    .map(|s| {
-                        let (w, h) = s
-                            .split_once('x')
-                            .ok_or(format!("--sizes: `{s}` is not WxH"))?;
-                        Ok((
-                            w.parse().map_err(|_| format!("--sizes: `{w}`"))?,
-                            h.parse().map_err(|_| format!("--sizes: `{h}`"))?,
-                        ))
-                    })
-                    .collect::<Result<_, String>>()?;
-            }
-            "--csv" => csv_path = it.next(),
-            "--no-csv" => csv_path = None,
-            "--smoke" => {
-                sizes = vec![(320, 240)];
-                (meshes, warmup, frames) = (4, 1, 2);
-                csv_path = None;
-            }
-            other => return Err(format!("unknown argument `{other}`")),
-        }
+/// A frame size in pixels, `WxH`.
+#[derive(Clone, Copy, Debug)]
+struct Size(u32, u32);
+
+impl std::fmt::Display for Size {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}x{}", self.0, self.1)
     }
+}
+
+/// `WxH`, each a whole number of pixels.
+fn parse_size(s: &str) -> Result<Size, String> {
+    let (w, h) = s.split_once('x').ok_or(format!("`{s}` is not WxH"))?;
+    let px = |v: &str| {
+        v.parse()
+            .map_err(|_| format!("`{v}` in `{s}` is not a whole number of pixels"))
+    };
+    Ok(Size(px(w)?, px(h)?))
+}
+
+/// Frame benchmark: `StandardMaterial` against BADFs of 1–16 layers (with and without shape
+/// features and keys); prints a markdown table and writes a CSV of median frame times.
+#[derive(Parser)]
+#[command(name = "bench_frame", args_override_self = true)]
+struct Args {
+    /// Frame sizes to measure, width×height in pixels, comma-separated (--smoke: 320x240)
+    #[arg(
+        long,
+        value_name = "WxH,…",
+        value_parser = parse_size,
+        value_delimiter = ',',
+        action = ArgAction::Set,
+        default_value = "800x600,1600x1200,3200x2400",
+        default_value_if("smoke", "true", "320x240"),
+    )]
+    sizes: Vec<Size>,
+    /// Spheres in the scene, on a square grid (1–4096; --smoke: 4)
+    #[arg(
+        long,
+        value_name = "N",
+        value_parser = value_parser!(u32).range(1..=4096),
+        default_value_t = 16,
+        default_value_if("smoke", "true", "4"),
+    )]
+    meshes: u32,
+    /// Unmeasured frames before the measured ones (0 or more; --smoke: 1)
+    #[arg(
+        long,
+        value_name = "N",
+        default_value_t = 5,
+        default_value_if("smoke", "true", "1")
+    )]
+    warmup: u32,
+    /// Measured frames per variant and size (1 or more; --smoke: 2)
+    #[arg(
+        long,
+        value_name = "N",
+        value_parser = value_parser!(u32).range(1..),
+        default_value_t = 20,
+        default_value_if("smoke", "true", "2"),
+    )]
+    frames: u32,
+    /// Where to write the CSV of the results (--smoke: none)
+    #[arg(
+        long,
+        value_name = "FILE",
+        default_value = "docs/bench-frame.csv",
+        default_value_ifs([("smoke", "true", None), ("no_csv", "true", None)]),
+        overrides_with = "no_csv",
+    )]
+    csv: Option<PathBuf>,
+    /// Write no CSV
+    #[arg(long, overrides_with = "csv")]
+    no_csv: bool,
+    /// CI's quick run: one 320x240 size, 4 spheres, 1 warm-up and 2 measured frames, no CSV
+    /// (flags given with it override these)
+    #[arg(long)]
+    smoke: bool,
+}
+
+fn main() -> Result<(), String> {
+    let Args {
+        sizes,
+        meshes,
+        warmup,
+        frames,
+        csv: csv_path,
+        ..
+    } = Args::parse();
     let mut csv = String::from(
         "width,height,variant,median_ms,p10_ms,p90_ms,ratio_to_standard,gpu_ms_per_pass,shader_defs,passes\n",
     );
-    for &(w, h) in &sizes {
+    for &Size(w, h) in &sizes {
         println!("\n### {w}×{h}, {meshes} spheres, {warmup} warm-up + {frames} measured frames\n");
         println!(
             "| variant | median ms | p10–p90 ms | × StandardMaterial | GPU ms per pass | shader defs | passes |"
@@ -376,8 +429,8 @@ fn main() -> Result<(), String> {
         }
     }
     if let Some(path) = csv_path {
-        std::fs::write(&path, csv).map_err(|e| format!("{path}: {e}"))?;
-        println!("\nwrote {path}");
+        std::fs::write(&path, csv).map_err(|e| format!("{}: {e}", path.display()))?;
+        println!("\nwrote {}", path.display());
     }
     Ok(())
 }

@@ -5,10 +5,12 @@
 //!
 //! ```text
 //! cargo run --release --all-features --example curvature_accuracy -- [--size 480] [--frames 30]
-//!     [--svg docs/images/curvature-accuracy.svg] [--smoke]
+//!     [--svg docs/images/curvature-accuracy.svg | --no-svg] [--smoke]
 //! ```
 //!
-//! `--smoke` (CI) measures radii 1 and 2 on a 96² view for two frames and writes no plot.
+//! `--smoke` (CI) measures radii 1 and 2 on a 96² view for two frames and writes no plot (flags
+//! given with it override its values). `--help` lists the options with their ranges and
+//! defaults.
 //!
 //! Shapes (orthographic, the viewport is [−1, 1]², so r = ½ is a radius of half the viewport
 //! height): a sphere of r = ½ (κ = 2) and of r = ¼ (κ = 4), a concave bowl of r = ½ (κ = −2),
@@ -25,33 +27,61 @@ mod plot;
 #[path = "support/curvature_accuracy.rs"]
 mod report;
 
+use std::path::PathBuf;
+
 use bevy_badf::curvature::MAX_RADIUS;
+use clap::{Parser, value_parser};
+
+/// Error against run time of the curvature pass per kernel radius: prints a markdown table and
+/// writes an SVG plot.
+#[derive(Parser)]
+#[command(name = "curvature_accuracy", args_override_self = true)]
+struct Args {
+    /// Side of the square view, pixels (64–4096; --smoke: 96)
+    #[arg(
+        long,
+        value_name = "PIXELS",
+        value_parser = value_parser!(u32).range(64..=4096),
+        default_value_t = 480,
+        default_value_if("smoke", "true", "96"),
+    )]
+    size: u32,
+    /// Measured frames per timing, after the pipelines are ready (1 or more; --smoke: 2)
+    #[arg(
+        long,
+        value_name = "N",
+        value_parser = value_parser!(u32).range(1..),
+        default_value_t = 30,
+        default_value_if("smoke", "true", "2"),
+    )]
+    frames: u32,
+    /// Where to write the SVG plot (--smoke: none)
+    #[arg(
+        long,
+        value_name = "FILE",
+        default_value = "docs/images/curvature-accuracy.svg",
+        default_value_ifs([("smoke", "true", None), ("no_svg", "true", None)]),
+        overrides_with = "no_svg",
+    )]
+    svg: Option<PathBuf>,
+    /// Write no plot
+    #[arg(long, overrides_with = "svg")]
+    no_svg: bool,
+    /// CI's quick run: radii 1 and 2 only, a 96² view, 2 frames, no plot (flags given with it
+    /// override these)
+    #[arg(long)]
+    smoke: bool,
+}
 
 fn main() -> Result<(), String> {
-    let mut size = 480;
-    let mut frames = 30;
-    let mut max_radius = MAX_RADIUS;
-    let mut svg = Some("docs/images/curvature-accuracy.svg".to_string());
-    let mut it = std::env::args().skip(1);
-    while let Some(a) = it.next() {
-        let mut num = |name: &str| {
-            it.next()
-                .and_then(|v| v.parse::<u32>().ok())
-                .filter(|v| *v >= 1)
-                .ok_or(format!("{name} needs a positive whole number"))
-        };
-        match a.as_str() {
-            "--size" => size = num("--size")?.clamp(64, 4096),
-            "--frames" => frames = num("--frames")?,
-            "--svg" => svg = it.next(),
-            "--no-svg" => svg = None,
-            "--smoke" => {
-                (size, frames, max_radius) = (96, 2, 2);
-                svg = None;
-            }
-            other => return Err(format!("unknown argument `{other}`")),
-        }
-    }
+    let Args {
+        size,
+        frames,
+        svg,
+        smoke,
+        ..
+    } = Args::parse();
+    let max_radius = if smoke { 2 } else { MAX_RADIUS };
     let r = report::run(&report::Options {
         size,
         frames,
@@ -59,8 +89,9 @@ fn main() -> Result<(), String> {
     })?;
     print!("{}", report::table(&r));
     if let Some(path) = svg {
-        std::fs::write(&path, report::figure(&r)).map_err(|e| format!("{path}: {e}"))?;
-        println!("\nwrote {path}");
+        std::fs::write(&path, report::figure(&r))
+            .map_err(|e| format!("{}: {e}", path.display()))?;
+        println!("\nwrote {}", path.display());
     }
     Ok(())
 }

@@ -9,7 +9,7 @@
 //! ```
 //!
 //! Plots go to `images/` beside the report. `--smoke` (CI) measures a little of each and writes
-//! the report where `--out` says (default: the system's temp folder).
+//! the report where `--out` says (default: the system's temp folder). `--help` lists the options.
 
 #[path = "support/curvature_accuracy.rs"]
 mod curvature;
@@ -25,6 +25,8 @@ mod shading;
 mod sweep;
 
 use std::path::{Path, PathBuf};
+
+use clap::Parser;
 
 fn write(path: &Path, text: &str) -> Result<(), String> {
     if let Some(dir) = path.parent() {
@@ -46,17 +48,22 @@ fn adapter() -> String {
         .unwrap_or_else(|| "the adapter wgpu picked (vulkaninfo not found)".into())
 }
 
+/// Regenerates `docs/error-vs-runtime.md` and its plots: GPU shading, key weights, curvature
+/// pass and fast path, each error against its run time.
+#[derive(Parser)]
+#[command(name = "error_report", args_override_self = true)]
+struct Args {
+    /// Where to write the report; the plots go to `images/` beside it [default:
+    /// docs/error-vs-runtime.md; with --smoke: a new folder in the system's temp folder]
+    #[arg(long, value_name = "FILE")]
+    out: Option<PathBuf>,
+    /// CI's quick run: measures a little of each section
+    #[arg(long)]
+    smoke: bool,
+}
+
 fn main() -> Result<(), String> {
-    let mut smoke = false;
-    let mut out: Option<PathBuf> = None;
-    let mut it = std::env::args().skip(1);
-    while let Some(a) = it.next() {
-        match a.as_str() {
-            "--smoke" => smoke = true,
-            "--out" => out = Some(it.next().ok_or("--out needs a file path")?.into()),
-            other => return Err(format!("unknown argument `{other}`")),
-        }
-    }
+    let Args { out, smoke } = Args::parse();
     let out = out.unwrap_or_else(|| {
         if smoke {
             std::env::temp_dir().join(format!("bevy_badf_report_{}/report.md", std::process::id()))

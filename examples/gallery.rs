@@ -5,6 +5,8 @@
 //! cargo run --release --all-features --example gallery -- [--out gallery.png] [--presets DIR] [--cell N]
 //! ```
 //!
+//! `--help` lists the options with their ranges and defaults.
+//!
 //! Each preset is drawn with its own illumination frame and keys, seen by an orthographic
 //! camera from +Z; a line is printed per preset as it renders.
 
@@ -16,9 +18,29 @@ use bevy::prelude::*;
 use bevy_badf::headless::{Headless, SwatchSheet, target_image};
 use bevy_badf::material::BadfMaterial;
 use bevy_badf::preset::{Preset, parse_preset};
+use clap::{Parser, value_parser};
 use font8x8::UnicodeFonts;
 
-const USAGE: &str = "usage: gallery [--out FILE.png] [--presets DIR] [--cell N]";
+/// Renders every preset in a folder on a sphere, a torus and a blob into one labelled contact
+/// sheet (PNG).
+#[derive(Parser)]
+#[command(name = "gallery", args_override_self = true)]
+struct Args {
+    /// Where to write the contact sheet (PNG)
+    #[arg(long, value_name = "FILE.png", default_value = "gallery.png")]
+    out: PathBuf,
+    /// Folder of `*.badf.ron` presets, all drawn, sorted by file name
+    #[arg(long, value_name = "DIR", default_value = "assets/presets")]
+    presets: PathBuf,
+    /// Side of one mesh's square cell, pixels (32–1024)
+    #[arg(
+        long,
+        value_name = "PIXELS",
+        value_parser = value_parser!(u32).range(32..=1024),
+        default_value_t = 160
+    )]
+    cell: u32,
+}
 
 fn main() -> ExitCode {
     match run() {
@@ -31,29 +53,11 @@ fn main() -> ExitCode {
 }
 
 fn run() -> Result<(), String> {
-    let (mut out, mut dir, mut cell) = (
-        PathBuf::from("gallery.png"),
-        PathBuf::from("assets/presets"),
-        160u32,
-    );
-    let mut it = std::env::args().skip(1);
-    while let Some(a) = it.next() {
-        let mut value = |n: &str| it.next().ok_or(format!("{n} needs a value\n{USAGE}"));
-        match a.as_str() {
-            "--out" => out = PathBuf::from(value("--out")?),
-            "--presets" => dir = PathBuf::from(value("--presets")?),
-            "--cell" => {
-                let v = value("--cell")?;
-                cell = v
-                    .parse()
-                    .ok()
-                    .filter(|c| (32..=1024).contains(c))
-                    .ok_or(format!("--cell: `{v}` is not in 32..=1024"))?
-            }
-            "-h" | "--help" => return Err(USAGE.into()),
-            other => return Err(format!("unknown argument `{other}`\n{USAGE}")),
-        }
-    }
+    let Args {
+        out,
+        presets: dir,
+        cell,
+    } = Args::parse();
     let presets = load_all(&dir)?;
     let mut app = Headless::new();
     let meshes = {

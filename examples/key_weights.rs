@@ -6,6 +6,8 @@
 //!     --csv FILE --png FILE
 //! ```
 //!
+//! `--help` lists the options with their ranges.
+//!
 //! Directions: longitude λ, latitude φ (degrees) ↦ (cos φ sin λ, sin φ, cos φ cos λ): +Y up,
 //! λ = 0 towards +Z. CSV rows: longitude, latitude, x, y, z, w_1 … w_K (`--raw`: before the
 //! smooth step and renormalisation). The PNG (512 × 256, same projection) colours each
@@ -19,18 +21,31 @@ use std::process::ExitCode;
 use bevy::math::DVec3;
 use bevy_badf::keys::KeyWeights;
 use bevy_badf::model::MAX_KEY_LEVEL as MAX_LEVEL;
+use clap::{Parser, value_parser};
 
-const USAGE: &str =
-    "usage: key_weights --keys \"x,y,z;x,y,z;…\" --level N [--raw] --csv FILE --png FILE";
-
+/// Writes the biharmonic weights of a key set on a 128 × 64 equirectangular grid (CSV) and a
+/// picture of which key dominates where (PNG).
+#[derive(Parser)]
+#[command(name = "key_weights", args_override_self = true)]
 struct Args {
-    keys: Vec<DVec3>,
+    /// Key directions, `x,y,z` each (any non-zero length), separated by `;`
+    #[arg(long, value_name = "x,y,z;x,y,z;…", value_parser = parse_keys)]
+    keys: ::std::vec::Vec<DVec3>,
+    /// Key sphere level: 10·4^N + 2 vertices (0–8)
+    #[arg(long, value_name = "N", value_parser = value_parser!(u32).range(0..=i64::from(MAX_LEVEL)))]
     level: u32,
+    /// Write the weights before the smooth step and renormalisation
+    #[arg(long)]
     raw: bool,
+    /// Where to write the weights (CSV: longitude, latitude, x, y, z, w_1 … w_K; degrees)
+    #[arg(long, value_name = "FILE")]
     csv: PathBuf,
+    /// Where to write the picture of the dominant keys (PNG, 512 × 256)
+    #[arg(long, value_name = "FILE")]
     png: PathBuf,
 }
 
+/// `--keys`' value: `x,y,z` per key, separated by `;` (empty entries skipped).
 fn parse_keys(s: &str) -> Result<Vec<DVec3>, String> {
     s.split(';')
         .filter(|k| !k.trim().is_empty())
@@ -40,45 +55,13 @@ fn parse_keys(s: &str) -> Result<Vec<DVec3>, String> {
                 .split(',')
                 .map(|x| x.trim().parse::<f64>())
                 .collect::<Result<_, _>>()
-                .map_err(|e| format!("--keys: key {i} `{k}`: {e}"))?;
+                .map_err(|e| format!("key {i} `{k}`: {e}"))?;
             match c[..] {
                 [x, y, z] => Ok(DVec3::new(x, y, z)),
-                _ => Err(format!("--keys: key {i} `{k}` needs three numbers x,y,z")),
+                _ => Err(format!("key {i} `{k}` needs three numbers x,y,z")),
             }
         })
         .collect()
-}
-
-fn parse_args() -> Result<Args, String> {
-    let (mut keys, mut level, mut raw, mut csv, mut png) = (None, None, false, None, None);
-    let mut it = std::env::args().skip(1);
-    while let Some(arg) = it.next() {
-        let mut value = |name: &str| it.next().ok_or(format!("{name} needs a value\n{USAGE}"));
-        match arg.as_str() {
-            "--keys" => keys = Some(parse_keys(&value("--keys")?)?),
-            "--level" => {
-                let v = value("--level")?;
-                level = Some(
-                    v.parse::<u32>()
-                        .ok()
-                        .filter(|l| *l <= MAX_LEVEL)
-                        .ok_or(format!("--level: `{v}` is not a level in 0..={MAX_LEVEL}"))?,
-                )
-            }
-            "--raw" => raw = true,
-            "--csv" => csv = Some(PathBuf::from(value("--csv")?)),
-            "--png" => png = Some(PathBuf::from(value("--png")?)),
-            "-h" | "--help" => return Err(USAGE.into()),
-            other => return Err(format!("unknown argument `{other}`\n{USAGE}")),
-        }
-    }
-    Ok(Args {
-        keys: keys.ok_or(format!("--keys is required\n{USAGE}"))?,
-        level: level.ok_or(format!("--level is required\n{USAGE}"))?,
-        raw,
-        csv: csv.ok_or(format!("--csv is required\n{USAGE}"))?,
-        png: png.ok_or(format!("--png is required\n{USAGE}"))?,
-    })
 }
 
 fn direction(lon: f64, lat: f64) -> DVec3 {
@@ -112,7 +95,7 @@ fn main() -> ExitCode {
 }
 
 fn run() -> Result<(), String> {
-    let args = parse_args()?;
+    let args = Args::parse();
     let weights = KeyWeights::new(&args.keys, args.level).map_err(|e| e.to_string())?;
     let k = args.keys.len();
     let eval = |d: DVec3| {

@@ -17,6 +17,8 @@
 //! a unit sphere whose silhouette fills the square image, illumination frame = world, so the
 //! pixel centred at (x, y) ∈ [−1, 1]² (y up) shows the normal (x, y, √(1 − x² − y²)) seen from
 //! +Z. Otherwise the mesh is seen in perspective from +Z.
+//!
+//! `--help` lists the options with their ranges and defaults.
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -26,106 +28,86 @@ use bevy::camera::primitives::MeshAabb;
 use bevy::core_pipeline::tonemapping::{DebandDither, Tonemapping};
 use bevy::mesh::VertexAttributeValues;
 use bevy::prelude::*;
-use bevy_badf::curvature::{CurvatureAov, CurvatureSettings};
+use bevy_badf::curvature::{CurvatureAov, CurvatureSettings, MAX_RADIUS};
 use bevy_badf::headless::{Headless, SwatchSheet, target_image};
 use bevy_badf::material::{BadfDebugView, BadfMaterial};
 use bevy_badf::preset::{Preset, parse_preset};
+use clap::builder::{PossibleValuesParser, TypedValueParser as _};
+use clap::{Parser, ValueEnum, value_parser};
 
+/// Renders one BADF preset headless to a PNG (or one of the curvature pass's outputs to an
+/// OpenEXR file).
+#[derive(Parser)]
+#[command(name = "render", args_override_self = true)]
 struct Args {
+    /// The `*.badf.ron` preset to draw (angles in degrees), with its illumination frame and keys
+    #[arg(long, value_name = "FILE")]
     preset: PathBuf,
+    /// Where to write the image: `.png` for the colour, `.exr` with --aov
+    #[arg(long, value_name = "FILE")]
     out: PathBuf,
+    /// Side of the square image, pixels (16–8192)
+    #[arg(
+        long,
+        value_name = "PIXELS",
+        value_parser = value_parser!(u32).range(16..=8192),
+        default_value_t = 512
+    )]
     size: u32,
+    /// The mesh: sphere, torus, blob, bowl (generated) or a PATH.gltf / .glb file (its first
+    /// primitive)
+    #[arg(long, value_name = "MESH", default_value = "sphere")]
     mesh: String,
+    /// The material-preview view instead of --mesh: a unit sphere filling the image, seen
+    /// orthographically from +Z
+    #[arg(long)]
     swatch: bool,
+    /// Write a curvature pass output as 32-bit float OpenEXR instead of the colour
+    #[arg(long, value_name = "AOV")]
     aov: Option<Aov>,
-    debug_view: BadfDebugView,
-    settings: CurvatureSettings,
+    /// Draw a debug view instead of the BADF: curvature = κ as a diverging colour map
+    #[arg(
+        long,
+        value_name = "VIEW",
+        value_parser = PossibleValuesParser::new(["curvature"]).map(|_| BadfDebugView::Curvature),
+    )]
+    debug_view: Option<BadfDebugView>,
+    /// Multiplies κ, the camera's `CurvatureSettings::scale` (a number in [−1e6, 1e6];
+    /// negative flips convex and concave)
+    #[arg(
+        long,
+        value_name = "S",
+        value_parser = parse_kappa_scale,
+        default_value_t = CurvatureSettings::default().scale,
+        allow_negative_numbers = true
+    )]
+    kappa_scale: f32,
+    /// Half-width of the curvature pass's fitting window, pixels (1–8)
+    #[arg(
+        long,
+        value_name = "PIXELS",
+        value_parser = value_parser!(u32).range(1..=i64::from(MAX_RADIUS)),
+        default_value_t = CurvatureSettings::default().radius
+    )]
+    radius: u32,
 }
 
-#[derive(Clone, Copy, PartialEq)]
+/// What `--aov` writes.
+#[derive(Clone, Copy, PartialEq, ValueEnum)]
 enum Aov {
+    /// κ, one channel `Y` (units of 1/viewport height, convex positive)
     Curvature,
+    /// The view-space normals the pass used, channels `R`, `G`, `B` (0 on the background)
     Normal,
 }
 
-const USAGE: &str = "usage: render --preset FILE --out FILE.png [--size N] \
-                     [--mesh sphere|torus|blob|bowl|PATH.gltf] [--swatch] \
-                     [--aov curvature|normal] [--debug-view curvature] [--kappa-scale S] [--radius R]";
-
-fn parse_args() -> Result<Args, String> {
-    let mut preset = None;
-    let mut out = None;
-    let mut size = 512;
-    let mut mesh = "sphere".to_string();
-    let mut swatch = false;
-    let mut aov = None;
-    let mut debug_view = BadfDebugView::Off;
-    let mut settings = CurvatureSettings::default();
-    let mut it = std::env::args().skip(1);
-    while let Some(arg) = it.next() {
-        let mut value = |name: &str| it.next().ok_or(format!("{name} needs a value\n{USAGE}"));
-        match arg.as_str() {
-            "--preset" => preset = Some(PathBuf::from(value("--preset")?)),
-            "--out" => out = Some(PathBuf::from(value("--out")?)),
-            "--size" => {
-                let v = value("--size")?;
-                size = v
-                    .parse()
-                    .ok()
-                    .filter(|s| (16..=8192).contains(s))
-                    .ok_or(format!("--size: `{v}` is not a whole number in 16..=8192"))?;
-            }
-            "--mesh" => mesh = value("--mesh")?,
-            "--swatch" => swatch = true,
-            "--aov" => {
-                aov = Some(match value("--aov")?.as_str() {
-                    "curvature" => Aov::Curvature,
-                    "normal" => Aov::Normal,
-                    v => return Err(format!("--aov: `{v}` is not curvature or normal")),
-                })
-            }
-            "--debug-view" => {
-                debug_view = match value("--debug-view")?.as_str() {
-                    "curvature" => BadfDebugView::Curvature,
-                    v => return Err(format!("--debug-view: `{v}` is not curvature")),
-                }
-            }
-            "--kappa-scale" => {
-                let v = value("--kappa-scale")?;
-                settings.scale = v
-                    .parse()
-                    .map_err(|_| format!("--kappa-scale: `{v}` is not a number"))?;
-            }
-            "--radius" => {
-                let v = value("--radius")?;
-                settings.radius = v
-                    .parse()
-                    .map_err(|_| format!("--radius: `{v}` is not a whole number"))?;
-            }
-            "-h" | "--help" => return Err(USAGE.into()),
-            other => return Err(format!("unknown argument `{other}`\n{USAGE}")),
-        }
-    }
-    settings
+/// `--kappa-scale`'s value, within the range `CurvatureSettings::validate` allows.
+fn parse_kappa_scale(s: &str) -> Result<f32, String> {
+    let scale: f32 = s.parse().map_err(|_| format!("`{s}` is not a number"))?;
+    CurvatureSettings { scale, ..default() }
         .validate()
-        .map_err(|e| format!("curvature settings: {e}"))?;
-    let out: PathBuf = out.ok_or(format!("--out is required\n{USAGE}"))?;
-    if aov.is_some() != (out.extension().is_some_and(|e| e == "exr")) {
-        return Err(format!(
-            "--out {}: an AOV is written as .exr, a colour image as .png",
-            out.display()
-        ));
-    }
-    Ok(Args {
-        preset: preset.ok_or(format!("--preset is required\n{USAGE}"))?,
-        out,
-        size,
-        mesh,
-        swatch,
-        aov,
-        debug_view,
-        settings,
-    })
+        .map_err(|e| e.kind.to_string())?;
+    Ok(scale)
 }
 
 /// Reads and validates a preset; errors say `FILE:line:column: field: …`.
@@ -145,12 +127,18 @@ fn main() -> ExitCode {
 }
 
 fn run() -> Result<(), String> {
-    let args = parse_args()?;
+    let args = Args::parse();
+    if args.aov.is_some() != (args.out.extension().is_some_and(|e| e == "exr")) {
+        return Err(format!(
+            "--out {}: an AOV is written as .exr, a colour image as .png",
+            args.out.display()
+        ));
+    }
     let preset = read_preset(&args.preset)?;
     let material = BadfMaterial::new(preset.badf)
         .and_then(|m| m.with_frame(preset.frame).with_keys(preset.keys))
         .map_err(|e| e.to_string())?
-        .with_debug_view(args.debug_view);
+        .with_debug_view(args.debug_view.unwrap_or_default());
     // A glTF mesh loads through the asset server, rooted at the file's folder.
     let gltf = !args.swatch && !matches!(args.mesh.as_str(), "sphere" | "torus" | "blob" | "bowl");
     let mut app = if gltf {
@@ -170,7 +158,11 @@ fn run() -> Result<(), String> {
         spawn_mesh_view(&mut app, &args, material)?
     };
     let world = app.world_mut();
-    world.entity_mut(camera).insert(args.settings);
+    world.entity_mut(camera).insert(CurvatureSettings {
+        scale: args.kappa_scale,
+        radius: args.radius,
+        ..default()
+    });
     if let Some(aov) = args.aov {
         let images = CurvatureAov::new(
             &mut world.resource_mut::<Assets<Image>>(),

@@ -4,10 +4,10 @@
 //! that drives their illumination frames, an orbit camera and the frame time on screen.
 //!
 //! ```sh
-//! cargo run --release --all-features --example showcase [-- --frames N --screenshot showcase.png]
+//! cargo run --release --all-features --example showcase -- [--frames N] [--screenshot showcase.png]
 //! ```
 //!
-//! Right-drag orbits, scroll zooms; Space pauses the sun.
+//! Right-drag orbits, scroll zooms; Space pauses the sun. `--help` lists the options.
 
 #[path = "support/windowed.rs"]
 mod windowed;
@@ -24,6 +24,7 @@ use bevy_badf::meshes;
 use bevy_badf::preset::{Preset, parse_preset};
 use bevy_badf::scene::BadfScene;
 use bevy_egui::{EguiContexts, EguiPlugin, EguiPrimaryContextPass, egui};
+use clap::Parser;
 
 use windowed::{AutoExit, Orbit};
 
@@ -39,21 +40,17 @@ struct Sun {
     paused: bool,
 }
 
+/// Several objects and BADFs at once, lit by one animated sun: presets on generated meshes
+/// and on a glTF model, an orbit camera and the frame time on screen.
+#[derive(Parser)]
+#[command(name = "showcase", args_override_self = true)]
+struct Cli {
+    #[command(flatten)]
+    auto: AutoExit,
+}
+
 fn main() -> AppExit {
-    let mut raw: Vec<String> = std::env::args().skip(1).collect();
-    let auto = match AutoExit::from_args(&mut raw) {
-        Ok(a) if raw.is_empty() => a,
-        Ok(_) => {
-            eprintln!(
-                "unknown arguments {raw:?}\nusage: showcase [--frames N] [--screenshot FILE.png]"
-            );
-            return AppExit::error();
-        }
-        Err(e) => {
-            eprintln!("{e}");
-            return AppExit::error();
-        }
-    };
+    let auto = Cli::parse().auto;
     // Every preset is read (and validated) before the window opens: a broken one is reported
     // with its file, line:column and field.
     let names = [

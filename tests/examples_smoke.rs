@@ -29,6 +29,37 @@ fn run(name: &str, args: &[&str]) -> String {
     stdout
 }
 
+/// Every example binary has a generated `--help`: it exits 0 with a usage line that names the
+/// binary, and lists the binary's options.
+#[test]
+fn every_example_prints_its_help() {
+    // Each binary, with one of its flags.
+    let mut examples = vec![
+        ("bench_frame", "--sizes"),
+        ("curvature_accuracy", "--no-svg"),
+        ("error_report", "--smoke"),
+        ("gallery", "--cell"),
+        ("key_levels", "--max-level"),
+        ("key_weights", "--keys"),
+        ("render", "--kappa-scale"),
+    ];
+    if cfg!(feature = "windowed") {
+        examples.extend([("editor", "--preset"), ("showcase", "--screenshot")]);
+    }
+    for (name, flag) in examples {
+        let out = run(name, &["--help"]);
+        let usage = format!("Usage: {name} ");
+        assert!(
+            out.lines().any(|l| l.starts_with(&usage)),
+            "{name} --help has no `{usage}` line:\n{out}"
+        );
+        assert!(
+            out.lines().any(|l| l.trim_start().starts_with(flag)),
+            "{name} --help does not list {flag}:\n{out}"
+        );
+    }
+}
+
 #[test]
 fn bench_frame_smoke() {
     let out = run("bench_frame", &["--smoke"]);

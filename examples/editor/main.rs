@@ -4,8 +4,10 @@
 //! ```sh
 //! cargo run --release --all-features --example editor -- \
 //!     [--preset assets/presets/figure1.badf.ron] [--mesh sphere|torus|blob|PATH.gltf] \
-//!     [--frames N --screenshot editor.png]
+//!     [--frames N] [--screenshot editor.png]
 //! ```
+//!
+//! `--help` lists the options.
 //!
 //! * Left panel: file (new, open, save, save as), the layer list (add, remove, move up/down,
 //!   mute, solo), key directions (add one at the current light/view direction, select it to
@@ -36,47 +38,27 @@ use bevy_badf::BadfPlugin;
 use bevy_badf::editor::{BadfEditor, BadfEditorPlugin, EditorCamera, EditorDocument, EditorTarget};
 use bevy_badf::material::BadfMaterial;
 use bevy_egui::{EguiPlugin, EguiPrimaryContextPass};
+use clap::Parser;
 
 use windowed::{AutoExit, Orbit};
 
-const USAGE: &str = "usage: editor [--preset FILE.badf.ron] [--mesh sphere|torus|blob|PATH.gltf] \
-                     [--frames N] [--screenshot FILE.png]";
-
+/// The BADF editor: build a look layer by layer on a mesh and save it as a `*.badf.ron`
+/// preset.
+#[derive(Parser)]
+#[command(name = "editor", args_override_self = true)]
 struct Args {
+    /// The `*.badf.ron` preset to open [default: a new document with a starter look]
+    #[arg(long, value_name = "FILE.badf.ron")]
     preset: Option<PathBuf>,
+    /// The mesh to edit on: sphere, torus, blob (generated) or a PATH.gltf / .glb file
+    #[arg(long, value_name = "MESH", default_value = "sphere")]
     mesh: String,
+    #[command(flatten)]
     auto: AutoExit,
 }
 
-fn parse_args() -> Result<Args, String> {
-    let mut raw: Vec<String> = std::env::args().skip(1).collect();
-    let auto = AutoExit::from_args(&mut raw)?;
-    let mut args = Args {
-        preset: None,
-        mesh: "sphere".into(),
-        auto,
-    };
-    let mut it = raw.into_iter();
-    while let Some(a) = it.next() {
-        let mut value = || it.next().ok_or(format!("{a} needs a value\n{USAGE}"));
-        match a.as_str() {
-            "--preset" => args.preset = Some(PathBuf::from(value()?)),
-            "--mesh" => args.mesh = value()?,
-            "--help" | "-h" => return Err(USAGE.into()),
-            other => return Err(format!("unknown argument `{other}`\n{USAGE}")),
-        }
-    }
-    Ok(args)
-}
-
 fn main() -> AppExit {
-    let args = match parse_args() {
-        Ok(a) => a,
-        Err(e) => {
-            eprintln!("{e}");
-            return AppExit::error();
-        }
-    };
+    let args = Args::parse();
     let document = match &args.preset {
         Some(path) => match EditorDocument::open(path) {
             Ok(doc) => doc,

@@ -1,52 +1,30 @@
 //! What the windowed examples (`editor`, `showcase`) share: `--frames N` and `--screenshot
-//! PATH` for unattended runs (CI runs them under Xvfb), and an orbiting camera.
+//! FILE.png` for unattended runs (CI runs them under Xvfb), and an orbiting camera.
 
 use std::path::PathBuf;
 
 use bevy::input::mouse::{AccumulatedMouseMotion, AccumulatedMouseScroll};
 use bevy::prelude::*;
 use bevy::render::view::screenshot::{Screenshot, save_to_disk};
+use clap::builder::ArgPredicate;
+use clap::{Args, value_parser};
 
-/// An unattended run: after `frames` frames, save a screenshot (if asked) and exit.
-#[derive(Resource, Clone, Debug, Default)]
+/// An unattended run: after `frames` frames, save a screenshot (if asked) and exit. The
+/// windowed examples' `--frames N --screenshot FILE.png` options (`#[command(flatten)]`).
+#[derive(Resource, Args, Clone, Debug)]
 pub struct AutoExit {
-    /// Frames to run (`None`: run until the window closes).
+    /// Frames to run, then exit (1 or more; default: until the window closes, 60 with
+    /// --screenshot)
+    #[arg(
+        long,
+        value_name = "N",
+        value_parser = value_parser!(u32).range(1..),
+        default_value_if("screenshot", ArgPredicate::IsPresent, "60"),
+    )]
     pub frames: Option<u32>,
-    /// Where to save the primary window's last frame (PNG).
+    /// Save the window's last frame to this PNG file, then exit
+    #[arg(long, value_name = "FILE.png")]
     pub screenshot: Option<PathBuf>,
-}
-
-impl AutoExit {
-    /// Takes `--frames N` and `--screenshot PATH` out of `args`; `Err` names a bad value.
-    pub fn from_args(args: &mut Vec<String>) -> Result<Self, String> {
-        let mut out = Self::default();
-        let mut i = 0;
-        while i < args.len() {
-            match args[i].as_str() {
-                "--frames" => {
-                    let v = args.get(i + 1).ok_or("--frames needs a number")?;
-                    let n: u32 = v
-                        .parse()
-                        .map_err(|_| format!("--frames: `{v}` is not a frame count (1 or more)"))?;
-                    if n == 0 {
-                        return Err("--frames: 0 frames; give 1 or more".into());
-                    }
-                    out.frames = Some(n);
-                    args.drain(i..i + 2);
-                }
-                "--screenshot" => {
-                    let v = args.get(i + 1).ok_or("--screenshot needs a file path")?;
-                    out.screenshot = Some(PathBuf::from(v));
-                    args.drain(i..i + 2);
-                }
-                _ => i += 1,
-            }
-        }
-        if out.screenshot.is_some() && out.frames.is_none() {
-            out.frames = Some(60);
-        }
-        Ok(out)
-    }
 }
 
 /// Counts frames; at the last one asks for the screenshot, and exits once it is written (or
