@@ -21,8 +21,6 @@ mod key_levels;
 mod plot;
 #[path = "support/shading_sweep.rs"]
 mod shading;
-#[path = "support/sweep.rs"]
-mod sweep;
 
 use std::path::{Path, PathBuf};
 

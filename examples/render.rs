@@ -24,8 +24,8 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use bevy::camera::RenderTarget;
-use bevy::camera::primitives::MeshAabb;
 use bevy::core_pipeline::tonemapping::{DebandDither, Tonemapping};
+use bevy::math::bounding::BoundingSphere;
 use bevy::mesh::VertexAttributeValues;
 use bevy::prelude::*;
 use bevy_badf::curvature::{CurvatureAov, CurvatureSettings, MAX_RADIUS};
@@ -267,22 +267,16 @@ fn spawn_mesh_view(
     Ok((target, camera))
 }
 
-/// Centre (of the bounding box) and radius (farthest vertex) of a mesh.
+/// Centre and radius of a bounding sphere of a mesh's vertices (Bevy's `from_point_cloud`).
 fn bounding_sphere(mesh: Option<&Mesh>) -> (Vec3, f32) {
-    let Some(mesh) = mesh else {
-        return (Vec3::ZERO, 1.0);
-    };
-    let center = mesh
-        .compute_aabb()
-        .map_or(Vec3::ZERO, |b| Vec3::from(b.center));
-    let radius = match mesh.attribute(Mesh::ATTRIBUTE_POSITION) {
-        Some(VertexAttributeValues::Float32x3(ps)) => ps
-            .iter()
-            .map(|p| Vec3::from(*p).distance(center))
-            .fold(0.0, f32::max),
-        _ => 1.0,
-    };
-    (center, radius.max(1e-3))
+    match mesh.and_then(|m| m.attribute(Mesh::ATTRIBUTE_POSITION)) {
+        Some(VertexAttributeValues::Float32x3(points)) => {
+            let points: Vec<Vec3> = points.iter().map(|p| Vec3::from(*p)).collect();
+            let sphere = BoundingSphere::from_point_cloud(Isometry3d::IDENTITY, &points);
+            (sphere.center.into(), sphere.radius().max(1e-3))
+        }
+        _ => (Vec3::ZERO, 1.0),
+    }
 }
 
 fn load_mesh(app: &mut Headless, name: &str) -> Result<Handle<Mesh>, String> {

@@ -26,6 +26,15 @@ pub mod scene;
 
 use bevy::prelude::*;
 
+/// The Rust examples of the docs compile as doc tests (the README's are the crate's docs).
+#[cfg(doctest)]
+mod doc_examples {
+    #[doc = include_str!("../docs/curvature.md")]
+    struct Curvature;
+    #[doc = include_str!("../docs/presets.md")]
+    struct Presets;
+}
+
 /// Everything an app needs to use BADFs.
 pub mod prelude {
     pub use crate::BadfPlugin;

@@ -9,7 +9,7 @@ use bevy_badf::material::{BadfUniform, eval_prepared, prepare};
 use bevy_badf::model::*;
 
 use super::plot;
-use super::sweep::Rng;
+use bevy_badf::headless::random::EdgeBiased;
 
 /// Part (d): the one fast path the code offers, the f32 *prepared* evaluation (β, γ, widths and
 /// light directions computed once per material by `model::prepare`, then f32 arithmetic: what
@@ -32,26 +32,17 @@ pub struct FastPathRow {
     pub prepare_ns: f64,
 }
 
-fn unit_vector(rng: &mut Rng) -> DVec3 {
-    loop {
-        let v = DVec3::new(rng.unit(), rng.unit(), rng.unit()) * 2.0 - 1.0;
-        if (0.05..=1.0).contains(&v.length()) {
-            break v.normalize();
-        }
-    }
-}
-
 /// Error and speed of the prepared f32 path against the f64 path, over the same edge-biased
 /// BADFs as the GPU sweep and random normals and view directions.
 pub fn cpu_paths(materials: usize, samples: usize) -> Vec<FastPathRow> {
-    let mut rng = Rng(0xD1B5_4A32_D192_ED03);
+    let mut rng = EdgeBiased::new(0xD1B5_4A32_D192_ED03);
     let ctx = EvalContext::default();
     [1, 4, 16]
         .into_iter()
         .map(|layers| {
             let badfs: Vec<Badf> = (0..materials).map(|_| rng.badf(layers)).collect();
             let points: Vec<(DVec3, DVec3)> = (0..samples)
-                .map(|_| (unit_vector(&mut rng), unit_vector(&mut rng)))
+                .map(|_| (rng.unit_vector(), rng.unit_vector()))
                 .collect();
             // `prepare` is timed as the best of 10 rounds over the materials (one round is
             // short enough for a cold cache to dominate).

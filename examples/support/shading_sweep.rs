@@ -20,7 +20,7 @@ use bevy_badf::material::BadfMaterial;
 use bevy_badf::model::*;
 
 use super::plot;
-use super::sweep::Rng;
+use bevy_badf::headless::random::EdgeBiased;
 
 /// What to measure.
 pub struct Options {
@@ -182,7 +182,7 @@ fn frame_ms(badf: &Badf, size: u32, frames: u32) -> Result<f64, String> {
 
 /// The sweep, the cases and the costs, in one run.
 pub fn run(opts: &Options) -> Result<Report, String> {
-    let mut rng = Rng(0x9E37_79B9_7F4A_7C15);
+    let mut rng = EdgeBiased::new(0x9E37_79B9_7F4A_7C15);
     let empty_ms = frame_ms(&Badf::default(), opts.cost_size, opts.frames)?;
     let mut sizes = Vec::new();
     for layers in [1, 2, 4, 8, 16] {

@@ -199,6 +199,23 @@ pub(crate) fn prepare_curvature_params(
     }
 }
 
+/// The bindings shared by every camera: the view uniforms, the cameras' constants, the κ
+/// texture.
+struct Shared<'a> {
+    view: (BindingResource<'a>, BufferId),
+    params: (BindingResource<'a>, BufferId),
+    kappa: &'a GpuImage,
+}
+
+/// A uniform buffer's binding and the buffer's id, once it exists.
+fn binding<'a>(
+    resource: Option<BindingResource<'a>>,
+    buffer: Option<&Buffer>,
+) -> Option<(BindingResource<'a>, BufferId)> {
+    Some((resource?, buffer?.id()))
+}
+
+/// Makes each camera's bind group, or keeps last frame's when it binds the same resources.
 #[allow(clippy::too_many_arguments, clippy::type_complexity)]
 pub(crate) fn prepare_curvature_bind_groups(
     mut commands: Commands,
@@ -217,81 +234,87 @@ pub(crate) fn prepare_curvature_bind_groups(
         Option<&CurvatureBindGroup>,
     )>,
 ) {
-    let (Some(view_binding), Some(view_buffer)) = (
-        view_uniforms.uniforms.binding(),
-        view_uniforms.uniforms.buffer(),
+    let (Some(view), Some(params), Some(kappa)) = (
+        binding(
+            view_uniforms.uniforms.binding(),
+            view_uniforms.uniforms.buffer(),
+        ),
+        binding(params.uniforms().binding(), params.uniforms().buffer()),
+        images.get(&CURVATURE_TEXTURE),
     ) else {
         return;
     };
-    let (Some(params_binding), Some(params_buffer)) =
-        (params.uniforms().binding(), params.uniforms().buffer())
-    else {
-        return;
-    };
-    let Some(kappa) = images.get(&CURVATURE_TEXTURE) else {
-        return;
+    let shared = Shared {
+        view,
+        params,
+        kappa,
     };
     for (entity, curvature, id, prepass, camera_params, existing) in &views {
-        let (Some(normal), Some(depth)) = (prepass.normal_view(), prepass.depth_view()) else {
+        let aov = curvature.aov.map(|(k, n)| images.get(k).zip(images.get(n)));
+        let (Some(normal), Some(depth), None | Some(Some(_))) =
+            (prepass.normal_view(), prepass.depth_view(), aov)
+        else {
             commands.entity(entity).remove::<CurvatureBindGroup>();
             continue;
         };
-        let aov = match curvature.aov {
-            Some((k, n)) => match (images.get(k), images.get(n)) {
-                (Some(k), Some(n)) => Some((k, n)),
-                _ => {
-                    commands.entity(entity).remove::<CurvatureBindGroup>();
-                    continue;
-                }
-            },
-            None => None,
-        };
+        let aov = aov.flatten();
         let sources = Sources {
             key: id.1,
             normal: normal.id(),
             depth: depth.id(),
             kappa: kappa.texture_view.id(),
             aov: aov.map(|(k, n)| (k.texture_view.id(), n.texture_view.id())),
-            params: params_buffer.id(),
-            view: view_buffer.id(),
+            params: shared.params.1,
+            view: shared.view.1,
         };
         if existing.is_some_and(|b| b.sources == sources && b.size == camera_params.size) {
             continue;
         }
         let layout = cache
             .get_bind_group_layout(&pipeline.layouts[id.1.msaa as usize * 2 + id.1.aov as usize]);
-        let base = (
-            normal,
-            depth,
-            &kappa.texture_view,
-            params_binding.clone(),
-            view_binding.clone(),
-        );
-        let bind_group = match aov {
-            Some((k, n)) => device.create_bind_group(
-                "badf_curvature_aov_bind_group",
-                &layout,
-                &BindGroupEntries::sequential((
-                    base.0,
-                    base.1,
-                    base.2,
-                    base.3,
-                    base.4,
-                    &k.texture_view,
-                    &n.texture_view,
-                )),
-            ),
-            None => device.create_bind_group(
-                "badf_curvature_bind_group",
-                &layout,
-                &BindGroupEntries::sequential(base),
-            ),
-        };
+        let bind_group = make_bind_group(&device, &layout, &shared, normal, depth, aov);
         commands.entity(entity).insert(CurvatureBindGroup {
             bind_group,
             sources,
             size: camera_params.size,
         });
+    }
+}
+
+fn make_bind_group(
+    device: &RenderDevice,
+    layout: &BindGroupLayout,
+    shared: &Shared,
+    normal: &TextureView,
+    depth: &TextureView,
+    aov: Option<(&GpuImage, &GpuImage)>,
+) -> BindGroup {
+    let base = (
+        normal,
+        depth,
+        &shared.kappa.texture_view,
+        shared.params.0.clone(),
+        shared.view.0.clone(),
+    );
+    match aov {
+        Some((k, n)) => device.create_bind_group(
+            "badf_curvature_aov_bind_group",
+            layout,
+            &BindGroupEntries::sequential((
+                base.0,
+                base.1,
+                base.2,
+                base.3,
+                base.4,
+                &k.texture_view,
+                &n.texture_view,
+            )),
+        ),
+        None => device.create_bind_group(
+            "badf_curvature_bind_group",
+            layout,
+            &BindGroupEntries::sequential(base),
+        ),
     }
 }
 

@@ -222,7 +222,62 @@ fn apply(
     targets: &Query<&GlobalTransform, With<EditorTarget>>,
     exit: &mut MessageWriter<AppExit>,
 ) -> Result<String, EditError> {
+    match action {
+        EditorAction::SelectKey(k) => select_key(editor, k, cameras),
+        EditorAction::AddKeyHere => {
+            let camera = editor_camera(cameras);
+            let object = targets.iter().next().copied().unwrap_or_default();
+            let omega = current_key_direction(editor, &camera, &object);
+            let k = editor.document.add_key(omega)?;
+            Ok(format!(
+                "added key {k} at ({:.2}, {:.2}, {:.2})",
+                omega.x, omega.y, omega.z
+            ))
+        }
+        EditorAction::SetCurvatureView(on) => {
+            editor.curvature_view = on;
+            Ok(String::new())
+        }
+        EditorAction::Save(_)
+        | EditorAction::Load { .. }
+        | EditorAction::New { .. }
+        | EditorAction::Quit { .. }
+        | EditorAction::Confirm
+        | EditorAction::Cancel => apply_session(action, editor, cameras, targets, exit),
+        edit => edit_document(&mut editor.document, edit),
+    }
+}
+
+/// Selects key `k` (or the base values); selecting a light-keyed key turns the illumination
+/// frame so its main light points along the key, where the key applies in full.
+fn select_key(
+    editor: &mut BadfEditor,
+    k: Option<usize>,
+    cameras: &Query<(&GlobalTransform, Has<EditorCamera>), With<Camera3d>>,
+) -> Result<String, EditError> {
     let doc = &mut editor.document;
+    doc.select_key(k)?;
+    let Some(k) = k else {
+        return Ok("editing the base values".into());
+    };
+    if doc.preset().keys.source == KeySource::LightInView {
+        let world_from_view = editor_camera(cameras).rotation().as_dquat();
+        let target = doc.preset().keys.keys[k].direction.normalize_or(DVec3::Z);
+        doc.edit(|p| {
+            let main = p.frame.rotation * DVec3::Z;
+            let want = match p.frame.space {
+                FrameSpace::World => world_from_view * target,
+                FrameSpace::View => target,
+            };
+            p.frame.rotation =
+                (DQuat::from_rotation_arc(main.normalize(), want) * p.frame.rotation).normalize();
+        })?;
+    }
+    Ok(format!("editing key {k}"))
+}
+
+/// The edits of the document itself: layers, keys, parameters, the frame, name, background.
+fn edit_document(doc: &mut EditorDocument, action: EditorAction) -> Result<String, EditError> {
     Ok(match action {
         EditorAction::AddLayer { index, layer } => {
             let i = doc.add_layer(index.unwrap_or(usize::MAX), layer)?;
@@ -248,29 +303,6 @@ fn apply(
             doc.select_layer(i)?;
             String::new()
         }
-        EditorAction::SelectKey(k) => {
-            doc.select_key(k)?;
-            let Some(k) = k else {
-                return Ok("editing the base values".into());
-            };
-            if doc.preset().keys.source == KeySource::LightInView {
-                let camera = editor_camera(cameras);
-                let world_from_view = camera.rotation().as_dquat();
-                let doc = &mut editor.document;
-                let target = doc.preset().keys.keys[k].direction.normalize_or(DVec3::Z);
-                doc.edit(|p| {
-                    let main = p.frame.rotation * DVec3::Z;
-                    let want = match p.frame.space {
-                        FrameSpace::World => world_from_view * target,
-                        FrameSpace::View => target,
-                    };
-                    p.frame.rotation = (DQuat::from_rotation_arc(main.normalize(), want)
-                        * p.frame.rotation)
-                        .normalize();
-                })?;
-            }
-            format!("editing key {k}")
-        }
         EditorAction::SetLayer { index, layer } => {
             doc.set_layer(index, layer)?;
             String::new()
@@ -287,16 +319,6 @@ fn apply(
             doc.rotate_frame(q)?;
             String::new()
         }
-        EditorAction::AddKeyHere => {
-            let camera = editor_camera(cameras);
-            let object = targets.iter().next().copied().unwrap_or_default();
-            let omega = current_key_direction(editor, &camera, &object);
-            let k = editor.document.add_key(omega)?;
-            format!(
-                "added key {k} at ({:.2}, {:.2}, {:.2})",
-                omega.x, omega.y, omega.z
-            )
-        }
         EditorAction::AddKey(dir) => {
             let k = doc.add_key(dir)?;
             format!("added key {k}")
@@ -309,10 +331,6 @@ fn apply(
             doc.edit(|p| p.keys.source = source)?;
             format!("keys follow {source:?}")
         }
-        EditorAction::SetCurvatureView(on) => {
-            editor.curvature_view = on;
-            String::new()
-        }
         EditorAction::Rename(name) => {
             doc.rename(name)?;
             String::new()
@@ -321,8 +339,23 @@ fn apply(
             doc.edit(|p| p.badf.background = c)?;
             String::new()
         }
+        // The session's and the scene's actions are handled by `apply`.
+        _ => String::new(),
+    })
+}
+
+/// Save, load, new, quit, and the confirmation of the ones that would lose unsaved changes.
+fn apply_session(
+    action: EditorAction,
+    editor: &mut BadfEditor,
+    cameras: &Query<(&GlobalTransform, Has<EditorCamera>), With<Camera3d>>,
+    targets: &Query<&GlobalTransform, With<EditorTarget>>,
+    exit: &mut MessageWriter<AppExit>,
+) -> Result<String, EditError> {
+    const ASK: &str = "unsaved changes: confirm to discard them";
+    Ok(match action {
         EditorAction::Save(path) => {
-            let path = doc.save(path.as_deref())?;
+            let path = editor.document.save(path.as_deref())?;
             format!("saved {}", path.display())
         }
         EditorAction::Load { path, discard } => {
@@ -331,7 +364,7 @@ fn apply(
                     path,
                     discard: true,
                 });
-                return Ok("unsaved changes: confirm to discard them".into());
+                return Ok(ASK.into());
             }
             editor.document = EditorDocument::open(&path)?;
             format!("opened {}", path.display())
@@ -339,7 +372,7 @@ fn apply(
         EditorAction::New { discard } => {
             if needs_confirmation(editor, discard) {
                 editor.pending = Some(EditorAction::New { discard: true });
-                return Ok("unsaved changes: confirm to discard them".into());
+                return Ok(ASK.into());
             }
             editor.document = EditorDocument::starter();
             "new document".into()
@@ -347,7 +380,7 @@ fn apply(
         EditorAction::Quit { discard } => {
             if needs_confirmation(editor, discard) {
                 editor.pending = Some(EditorAction::Quit { discard: true });
-                return Ok("unsaved changes: confirm to discard them".into());
+                return Ok(ASK.into());
             }
             exit.write(AppExit::Success);
             "quitting".into()
@@ -360,5 +393,6 @@ fn apply(
             editor.pending = None;
             "kept the changes".into()
         }
+        _ => String::new(),
     })
 }

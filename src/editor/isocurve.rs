@@ -2,8 +2,9 @@
 //! offset, fall-off or cut-off, as world-space line segments (marching triangles over the
 //! mesh's vertex normals), and the surface point under a pointer ray, so a drag can read u there.
 
-use bevy::math::{DVec3, Vec2, Vec3};
+use bevy::math::{Affine3A, DVec3, Dir3, Ray3d, Vec2, Vec3};
 use bevy::mesh::{Indices, Mesh, VertexAttributeValues};
+use bevy::picking::mesh_picking::ray_cast::{Backfaces, ray_mesh_intersection};
 use bevy::transform::components::GlobalTransform;
 
 use super::param::ProfileParam;
@@ -146,41 +147,20 @@ impl SurfaceMesh {
     }
 
     /// The nearest surface point hit by the ray from `origin` along `dir` (world space): its
-    /// position and the interpolated unit normal there. `None` when the ray misses.
+    /// position and the interpolated unit normal there, front or back faces (Bevy's mesh
+    /// picking intersection). `None` when the ray misses.
     pub fn ray_hit(&self, origin: Vec3, dir: Vec3) -> Option<(Vec3, Vec3)> {
-        let dir = dir.normalize_or_zero();
-        if dir == Vec3::ZERO {
-            return None;
-        }
-        let mut best: Option<(f32, [u32; 3], f32, f32)> = None;
-        for tri in &self.triangles {
-            let [a, b, c] = tri.map(|i| self.positions[i as usize]);
-            // Möller–Trumbore, both faces.
-            let (e1, e2) = (b - a, c - a);
-            let h = dir.cross(e2);
-            let det = e1.dot(h);
-            if det.abs() < 1e-12 {
-                continue;
-            }
-            let s = origin - a;
-            let u = s.dot(h) / det;
-            if !(0.0..=1.0).contains(&u) {
-                continue;
-            }
-            let q = s.cross(e1);
-            let v = dir.dot(q) / det;
-            if v < 0.0 || u + v > 1.0 {
-                continue;
-            }
-            let t = e2.dot(q) / det;
-            if t > 0.0 && best.is_none_or(|(bt, ..)| t < bt) {
-                best = Some((t, *tri, u, v));
-            }
-        }
-        let (t, tri, u, v) = best?;
-        let [na, nb, nc] = tri.map(|i| self.normals[i as usize]);
-        let n = (na * (1.0 - u - v) + nb * u + nc * v).normalize_or_zero();
-        Some((origin + dir * t, n))
+        let ray = Ray3d::new(origin, Dir3::new(dir).ok()?);
+        let hit = ray_mesh_intersection(
+            ray,
+            &Affine3A::IDENTITY,
+            bytemuck::cast_slice::<Vec3, [f32; 3]>(&self.positions),
+            Some(bytemuck::cast_slice::<Vec3, [f32; 3]>(&self.normals)),
+            Some(self.triangles.as_flattened()),
+            None,
+            Backfaces::Include,
+        )?;
+        Some((hit.point, hit.normal.normalize_or_zero()))
     }
 }
 

@@ -86,13 +86,12 @@ impl EdgeBiased {
         }
     }
 
-    /// A uniformly distributed unit vector.
+    /// A uniformly distributed unit vector (rejection sampling in the unit ball).
     pub fn unit_vector(&mut self) -> DVec3 {
         loop {
             let v = DVec3::new(self.unit(), self.unit(), self.unit()) * 2.0 - 1.0;
-            let len2 = v.length_squared();
-            if len2 > 1e-3 && len2 <= 1.0 {
-                return v / len2.sqrt();
+            if (0.05..=1.0).contains(&v.length()) {
+                return v.normalize();
             }
         }
     }

@@ -68,7 +68,8 @@ impl SwatchSheet {
     }
 
     /// Spawns one swatch per material (row-major, from the top left), the camera and the
-    /// target image; returns them to [`Headless::capture`] or to change the scene.
+    /// target image; returns them, to [`Headless::capture`](super::Headless::capture) or to
+    /// change the scene.
     pub fn spawn(&self, world: &mut World, materials: Vec<BadfMaterial>) -> SwatchScene {
         let handles = materials
             .into_iter()

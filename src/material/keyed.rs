@@ -116,6 +116,16 @@ pub fn update_key_weights(
             m.key_weights = wanted;
         }
     }
+    finish_solves(&mut cache, &mut materials, &mut buffers);
+}
+
+/// Binds the weights of every finished solve to the materials still waiting for them, and
+/// caches them (dropping sets no material uses when the cache is full).
+fn finish_solves(
+    cache: &mut KeyWeightCache,
+    materials: &mut Assets<BadfMaterial>,
+    buffers: &mut Assets<ShaderBuffer>,
+) {
     if !cache.is_solving() {
         return;
     }

@@ -1,9 +1,10 @@
 //! Colours of the model: display-referred sRGB with straight alpha.
 //!
 //! A BADF composites in the space artists author in (the encoded sRGB values of an image
-//! editor), like the paper's implementation; the material converts the final composite to
-//! linear light once, so that on an sRGB target with `Tonemapping::None` the stored bytes are
-//! the composite itself.
+//! editor). The paper does not say which space its layers blend in; this is our choice (see
+//! `docs/model.md`): what the colour picker shows is what is blended. The material converts the
+//! final composite to linear light once, so that on an sRGB target with `Tonemapping::None` the
+//! stored bytes are the composite itself.
 
 use bevy::color::{Color, Srgba};
 use bevy::reflect::Reflect;

@@ -264,7 +264,7 @@ pub fn parse_preset(text: &str, file: &str) -> Result<Preset, PresetError> {
             line,
             col,
             path,
-            problem: PresetProblem::Syntax(e.code),
+            problem: PresetProblem::Syntax(Box::new(e.code)),
         }
     })?;
     let stem = std::path::Path::new(file)

@@ -9,7 +9,7 @@ pub enum PresetProblem {
     /// The text is not RON of the preset's shape (a missing bracket, an unknown field, a
     /// string where a number belongs, …).
     #[error("{0}")]
-    Syntax(ron::error::Error),
+    Syntax(Box<ron::error::Error>),
     /// A value is invalid: out of its range, not finite, a zero direction, too many layers or
     /// keys, keys too close together. Angles are in degrees, as in the file.
     #[error(transparent)]
