@@ -4,6 +4,7 @@
 
 use std::path::PathBuf;
 
+use bevy::ecs::system::SystemParam;
 use bevy::math::{DQuat, DVec3};
 use bevy::prelude::*;
 
@@ -195,16 +196,23 @@ fn needs_confirmation(editor: &BadfEditor, discard: bool) -> bool {
     !discard && editor.document.is_dirty()
 }
 
+/// What actions read and write besides the document: the editor's camera and target, and the
+/// app's exit.
+#[derive(SystemParam)]
+pub(crate) struct Scene<'w, 's> {
+    cameras: Query<'w, 's, (&'static GlobalTransform, Has<EditorCamera>), With<Camera3d>>,
+    targets: Query<'w, 's, &'static GlobalTransform, With<EditorTarget>>,
+    exit: MessageWriter<'w, AppExit>,
+}
+
 /// Applies this frame's [`EditorAction`]s in order.
 pub(crate) fn apply_editor_actions(
     mut actions: MessageReader<EditorAction>,
     mut editor: ResMut<BadfEditor>,
-    cameras: Query<(&GlobalTransform, Has<EditorCamera>), With<Camera3d>>,
-    targets: Query<&GlobalTransform, With<EditorTarget>>,
-    mut exit: MessageWriter<AppExit>,
+    mut scene: Scene,
 ) {
     for action in actions.read() {
-        let result = apply(action.clone(), &mut editor, &cameras, &targets, &mut exit);
+        let result = apply(action.clone(), &mut editor, &mut scene);
         editor.status = Some(match result {
             Ok(message) => EditorStatus::Done(message),
             Err(e) => {
@@ -218,15 +226,13 @@ pub(crate) fn apply_editor_actions(
 fn apply(
     action: EditorAction,
     editor: &mut BadfEditor,
-    cameras: &Query<(&GlobalTransform, Has<EditorCamera>), With<Camera3d>>,
-    targets: &Query<&GlobalTransform, With<EditorTarget>>,
-    exit: &mut MessageWriter<AppExit>,
+    scene: &mut Scene,
 ) -> Result<String, EditError> {
     match action {
-        EditorAction::SelectKey(k) => select_key(editor, k, cameras),
+        EditorAction::SelectKey(k) => select_key(editor, k, &scene.cameras),
         EditorAction::AddKeyHere => {
-            let camera = editor_camera(cameras);
-            let object = targets.iter().next().copied().unwrap_or_default();
+            let camera = editor_camera(&scene.cameras);
+            let object = scene.targets.iter().next().copied().unwrap_or_default();
             let omega = current_key_direction(editor, &camera, &object);
             let k = editor.document.add_key(omega)?;
             Ok(format!(
@@ -243,7 +249,7 @@ fn apply(
         | EditorAction::New { .. }
         | EditorAction::Quit { .. }
         | EditorAction::Confirm
-        | EditorAction::Cancel => apply_session(action, editor, cameras, targets, exit),
+        | EditorAction::Cancel => apply_session(action, editor, scene),
         edit => edit_document(&mut editor.document, edit),
     }
 }
@@ -348,9 +354,7 @@ fn edit_document(doc: &mut EditorDocument, action: EditorAction) -> Result<Strin
 fn apply_session(
     action: EditorAction,
     editor: &mut BadfEditor,
-    cameras: &Query<(&GlobalTransform, Has<EditorCamera>), With<Camera3d>>,
-    targets: &Query<&GlobalTransform, With<EditorTarget>>,
-    exit: &mut MessageWriter<AppExit>,
+    scene: &mut Scene,
 ) -> Result<String, EditError> {
     const ASK: &str = "unsaved changes: confirm to discard them";
     Ok(match action {
@@ -382,11 +386,11 @@ fn apply_session(
                 editor.pending = Some(EditorAction::Quit { discard: true });
                 return Ok(ASK.into());
             }
-            exit.write(AppExit::Success);
+            scene.exit.write(AppExit::Success);
             "quitting".into()
         }
         EditorAction::Confirm => match editor.pending.take() {
-            Some(pending) => apply(pending, editor, cameras, targets, exit)?,
+            Some(pending) => apply(pending, editor, scene)?,
             None => String::new(),
         },
         EditorAction::Cancel => {

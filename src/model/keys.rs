@@ -131,34 +131,34 @@ impl KeySource {
 
 /// One layer's values at one key; `None` takes the layer's base value.
 #[derive(Clone, Debug, Default, PartialEq, Reflect, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(default, deny_unknown_fields)]
 pub struct LayerKey {
     /// Direction towards the light (any non-zero length).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub light: Option<DVec3>,
     /// Offset τ (rad).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub offset: Option<f64>,
     /// Fall-off f (rad).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub fall_off: Option<f64>,
     /// Cut-off c (rad).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub cut_off: Option<f64>,
     /// Colour.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub color: Option<Rgba>,
     /// Shape slope s (units of 1/κ); keying any shape value gives the layer shape features.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub slope: Option<f64>,
     /// Shape offset t (rad).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub shape_offset: Option<f64>,
     /// Convex colour ĉ.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub convex: Option<Rgba>,
     /// Concave colour č.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub concave: Option<Rgba>,
 }
 
