@@ -155,10 +155,10 @@ the frame benchmark in `docs/performance.md` measures cost per layer on a fixed 
 
 ## (d) Fast path against the exact path
 
-The code has one fast path: the *prepared* evaluation. `model::prepare` computes each layer's
+The code has one fast path: the *prepared* evaluation. `material::prepare` computes each layer's
 bias β, exponent γ, widths and light directions once per material change, and the per-pixel
 work is then f32 arithmetic — what the shader runs, mirrored on the CPU by
-`model::eval_prepared`. The exact path, `Badf::eval`, derives everything in f64 per call. No
+`material::eval_prepared`. The exact path, `Badf::eval`, derives everything in f64 per call. No
 transcendental is approximated (u is `atan2(|d × l|, d · l)`, the profile a true `pow`) and no
 lookup texture is baked, so there is no other approximation to measure; the key weights' table
 on the sphere is part (b). Samples: random unit normals and view directions on the same

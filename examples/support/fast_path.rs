@@ -12,8 +12,8 @@ use super::plot;
 use bevy_badf::headless::random::EdgeBiased;
 
 /// Part (d): the one fast path the code offers, the f32 *prepared* evaluation (β, γ, widths and
-/// light directions computed once per material by `model::prepare`, then f32 arithmetic: what
-/// the shader runs, mirrored on the CPU as `model::eval_prepared`) against the exact path, the
+/// light directions computed once per material by `material::prepare`, then f32 arithmetic: what
+/// the shader runs, mirrored on the CPU as `material::eval_prepared`) against the exact path, the
 /// f64 reference `Badf::eval` that derives everything per call.
 pub struct FastPathRow {
     /// Layers per BADF.

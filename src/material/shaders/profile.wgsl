@@ -1,4 +1,4 @@
-// Mirrors src/model/profile.rs (via model::eval_prepared): the profile α(u) of Eq. 5 from the
+// Mirrors src/model/profile.rs (via material::eval_prepared): the profile α(u) of Eq. 5 from the
 // per-layer constants computed on the CPU (offset τ, cut-off width C, 1/sin²(C/2), γ).
 #define_import_path bevy_badf::profile
 
