@@ -1,17 +1,19 @@
 //! The editor's document without an app: layers added, removed, reordered, muted and soloed,
-//! invalid edits refused with their field, isocurve drags, and the isocurves and ray picking on
-//! a mesh.
+//! invalid edits refused with their field, isocurve drags, the isocurves and ray picking on a
+//! mesh, and saving over a preset file keeping its comments and layout.
 
 mod common;
 
 use core::f64::consts::PI;
+use std::path::Path;
 
-use bevy::math::{DVec3, Vec3};
+use bevy::math::{DQuat, DVec3, Vec3};
 use bevy::prelude::*;
 use bevy_badf::editor::*;
 use bevy_badf::meshes;
 use bevy_badf::model::*;
-use common::editor::highlight;
+use bevy_badf::preset::{Preset, PresetFile, parse_preset};
+use common::editor::{highlight, temp_dir};
 
 #[test]
 fn layers_are_added_removed_reordered_muted_and_soloed() {
@@ -174,4 +176,213 @@ fn a_ray_hits_the_surface_at_the_interpolated_normal() {
         surface.ray_hit(Vec3::ZERO, Vec3::ZERO).is_none(),
         "a zero direction"
     );
+}
+
+/// A shipped preset's document and text.
+fn open(name: &str) -> (EditorDocument, String) {
+    let path = format!("assets/presets/{name}.badf.ron");
+    let text = std::fs::read_to_string(&path).unwrap();
+    (EditorDocument::open(path).unwrap(), text)
+}
+
+/// The comment lines of a text, trimmed.
+fn comments(text: &str) -> Vec<&str> {
+    let lines = text.lines().map(str::trim);
+    lines.filter(|l| l.starts_with("//")).collect()
+}
+
+/// Asserts that `text` holds each of `has` and none of `lacks`.
+fn check(text: &str, has: &[&str], lacks: &[&str]) {
+    for part in has {
+        assert!(text.contains(part), "no {part:?} in:\n{text}");
+    }
+    for part in lacks {
+        assert!(!text.contains(part), "{part:?} in:\n{text}");
+    }
+}
+
+/// Saves `doc` as `dir/name` and returns the text, with no unsaved changes left, checked to load
+/// back (under another file name) as the document's preset to the round-off of the degree ↔
+/// radian conversion: the same rotation, the same file but for numbers within a relative 1e-12.
+fn save(doc: &mut EditorDocument, dir: &Path, name: &str) -> String {
+    let path = doc.save(Some(&dir.join(name))).unwrap();
+    assert!(!doc.is_dirty());
+    let text = std::fs::read_to_string(path).unwrap();
+    let back = parse_preset(&text, "elsewhere.badf.ron").unwrap_or_else(|e| panic!("{e}\n{text}"));
+    let dot = back.frame.rotation.dot(doc.preset().frame.rotation).abs();
+    assert!(1.0 - dot < 1e-12, "rotation differs:\n{text}");
+    let file = |p: &Preset| {
+        let mut p = p.clone();
+        p.frame.rotation = DQuat::IDENTITY;
+        PresetFile::from_preset(&p).to_ron()
+    };
+    let (g, w) = (file(&back), file(doc.preset()));
+    let sep = |c: char| c.is_whitespace() || "(),[]:".contains(c);
+    let (gt, wt) = (g.split(sep), w.split(sep));
+    let close = |(a, b): (&str, &str)| match (a.parse::<f64>(), b.parse::<f64>()) {
+        (Ok(x), Ok(y)) => (x - y).abs() <= 1e-12 * x.abs().max(1.0),
+        _ => a == b,
+    };
+    let same = gt.clone().count() == wt.clone().count() && gt.zip(wt).all(close);
+    assert!(same, "loaded back:\n{g}\nwanted:\n{w}\nfrom:\n{text}");
+    text
+}
+
+#[test]
+fn every_shipped_preset_keeps_its_text_through_an_edit_and_a_save() {
+    let dir = temp_dir("keep_text");
+    let mut names = Vec::new();
+    for e in std::fs::read_dir("assets/presets").unwrap() {
+        let file = e.unwrap().file_name().into_string().unwrap();
+        names.extend(file.strip_suffix(".badf.ron").map(str::to_string));
+    }
+    assert!(names.len() >= 20, "{names:?}");
+    for name in &names {
+        let (mut doc, original) = open(name);
+        assert_eq!(save(&mut doc, &dir, "same.badf.ron"), original, "{name}");
+        // Turn the frame and recolour the top layer (beetle_sheen's has a shape whose
+        // colours default to the layer's, so they must now be written).
+        doc.rotate_frame(DQuat::from_rotation_y(0.3)).unwrap();
+        let top = doc.preset().badf.layers.len() - 1;
+        let mut layer = doc.preset().badf.layers[top].clone();
+        layer.color = Rgba::new(0.5, 0.25, 0.125, 1.0);
+        doc.set_layer(top, layer).unwrap();
+        let text = save(&mut doc, &dir, "edited.badf.ron");
+        assert_eq!(comments(&text), comments(&original), "{name}:\n{text}");
+        // What was saved is what the next save writes over.
+        assert_eq!(save(&mut doc, &dir, "edited.badf.ron"), text, "{name}");
+        let reopened = EditorDocument::open(dir.join("edited.badf.ron")).unwrap();
+        assert_eq!(reopened.to_ron(), text, "{name}");
+    }
+}
+
+#[test]
+fn cartoon_and_backlit_keys_keep_their_comment_blocks_and_untouched_lines() {
+    let dir = temp_dir("comment_blocks");
+    // cartoon: its first line explains it; the frame it leaves out is added on a line of its own.
+    let (mut doc, original) = open("cartoon");
+    doc.rotate_frame(DQuat::from_rotation_y(0.3)).unwrap();
+    let text = save(&mut doc, &dir, "cartoon.badf.ron");
+    assert!(text.starts_with("// Section 3.2: cartoon shading, τ = f = c: a hard step"));
+    let lines: Vec<&str> = text.lines().collect();
+    assert!(original.lines().all(|l| lines.contains(&l)), "{text}");
+    assert_eq!(lines.len(), original.lines().count() + 1, "{text}");
+    check(lines[5], &["    frame: (rotation: (17.18873385"], &[]);
+
+    // backlit_keys: a three-line leading block, a comment above the frame; only the lines of
+    // the frame and of the edited layer change.
+    let (mut doc, original) = open("backlit_keys");
+    doc.rotate_frame(DQuat::from_rotation_y(0.3)).unwrap();
+    let mut layer = doc.preset().badf.layers[1].clone();
+    layer.profile.cut_off = 70f64.to_radians();
+    doc.set_layer(1, layer).unwrap();
+    let text = save(&mut doc, &dir, "backlit.badf.ron");
+    let (o, t): (Vec<&str>, Vec<&str>) = (original.lines().collect(), text.lines().collect());
+    assert_eq!(t[..3], o[..3]);
+    assert!(o[0].starts_with("// Figure 5: directional control"));
+    assert_eq!(t.len(), o.len(), "{text}");
+    let changed: Vec<usize> = (0..o.len()).filter(|&i| o[i] != t[i]).collect();
+    assert_eq!(changed, [8, 11], "{text}");
+    assert!(t[7].starts_with("    // The light seen from behind and above"));
+    assert!(t[8].starts_with("    frame: (rotation: (167.18"), "{text}");
+    check(t[11], &[" cut_off: 70.0", ", blend: Add),"], &[]);
+}
+
+#[test]
+fn removing_a_layer_or_a_key_drops_its_comments_and_only_its() {
+    let dir = temp_dir("remove");
+    let (mut doc, original) = open("figure1");
+    let layers = doc.preset().badf.layers.clone();
+    doc.remove_layer(1).unwrap();
+    let text = save(&mut doc, &dir, "figure1.badf.ron");
+    let mut want = comments(&original);
+    want.retain(|c| !c.starts_with("// Diffuse: half-Lambert"));
+    assert_eq!(comments(&text), want, "{text}");
+    let back = parse_preset(&text, "figure1.badf.ron").unwrap();
+    assert_eq!(back.badf.layers, [0, 2, 3].map(|i| layers[i].clone()));
+
+    // backlit_keys: the layer's values at the back key go with it; then the front key, and the
+    // frame (back to its default, so left out with its comment).
+    let (mut doc, original) = open("backlit_keys");
+    doc.remove_layer(0).unwrap();
+    doc.remove_key(0).unwrap();
+    doc.edit(|p| p.frame.rotation = DQuat::IDENTITY).unwrap();
+    let text = save(&mut doc, &dir, "backlit.badf.ron");
+    let mut want = comments(&original);
+    want.retain(|c| !c.starts_with("// The light seen from behind"));
+    assert_eq!(comments(&text), want, "{text}");
+    let kept = "(direction: (0.0, 0.0, -1.0), layers: [\n                (cut_off: 85.0,";
+    let gone = ["(fall_off: 40.0, cut_off: 170.0", "cut_off: 150.0"];
+    check(&text, &["0.08),\n    layers: [\n", kept], &gone);
+    check(&text, &[], &["(direction: (0.0, 0.0, 1.0))"]);
+}
+
+#[test]
+fn moving_a_layer_moves_its_comments_with_it() {
+    let dir = temp_dir("move");
+    let (mut doc, original) = open("figure1");
+    let layers = doc.preset().badf.layers.clone();
+    doc.move_layer(3, 0).unwrap();
+    let text = save(&mut doc, &dir, "figure1.badf.ron");
+    let c = comments(&text);
+    assert!(c[2].starts_with("// Back-light"), "{text}");
+    assert!(c[3].starts_with("// Fill"), "{text}");
+    let moved = "on the right.\n        (light: (1.0, 0.25, -0.45), offset: 31.0,";
+    check(&text, &[moved], &[]);
+    let back = parse_preset(&text, "figure1.badf.ron").unwrap();
+    assert_eq!(back.badf.layers, [3, 0, 1, 2].map(|i| layers[i].clone()));
+    // Moved back after the save (which the layers' origins now refer to): the original text.
+    doc.move_layer(0, 3).unwrap();
+    assert_eq!(save(&mut doc, &dir, "figure1.badf.ron"), original);
+}
+
+#[test]
+fn an_added_layer_is_written_readably_among_the_others() {
+    let dir = temp_dir("add");
+    // cartoon's one-line list is laid out one layer per line.
+    let (mut doc, _) = open("cartoon");
+    doc.add_layer(usize::MAX, highlight()).unwrap();
+    let text = save(&mut doc, &dir, "cartoon.badf.ron");
+    let old = "    layers: [\n        (light: (-0.6, 0.7, 0.4), offset: 70.0, ";
+    let new = "(0.95, 0.55, 0.45)),\n        (shading: Specular, light: (0.0, 0.5, 1.0), ";
+    // Defaults left out, as the shipped files do.
+    let (end, defaults) = ("blend: Add),\n    ],\n)", ["offset: 0.0", "Diffuse"]);
+    check(&text, &[old, new, end], &defaults);
+    let new_lines = text.lines().skip_while(|l| !l.contains("Specular"));
+    let short = new_lines.take(2).all(|l| l.chars().count() <= 100);
+    assert!(short, "{text}");
+
+    // figure1: a layer added at 2 goes between the diffuse layer and the specular's comment.
+    let (mut doc, original) = open("figure1");
+    doc.add_layer(2, highlight()).unwrap();
+    let text = save(&mut doc, &dir, "figure1.badf.ron");
+    assert_eq!(comments(&text), comments(&original));
+    let new = "0.9)),\n        (shading: Specular, light: (0.0, 0.5, 1.0), fall_off: 11.4";
+    let comment = "blend: Add),\n        // Specular: a highlight";
+    check(&text, &[new, comment], &[]);
+}
+
+#[test]
+fn hex_colours_stay_unless_changed_and_a_changed_one_is_written_as_a_colour() {
+    let dir = temp_dir("hex");
+    let original = "// Hex colours.\n(\n    version: 1,\n    background: \"#1a1a33\", // navy\n    \
+                    layers: [\n        (color: \"#ff8000\"), // orange\n        (shading: Specular, \
+                    color: \"#fff\", blend: Add),\n    ],\n)\n";
+    std::fs::write(dir.join("hexes.badf.ron"), original).unwrap();
+    let mut doc = EditorDocument::open(dir.join("hexes.badf.ron")).unwrap();
+    // The file has no name: it is written (its default, the file's name, would change under
+    // another file name), so the preset keeps it wherever it is saved.
+    let named = original.replace("1,\n", "1,\n    name: \"hexes\",\n");
+    assert_eq!(doc.to_ron(), named);
+    let blue = Rgba::new(0.2, 0.4, 0.6, 1.0);
+    doc.edit(|p| p.badf.background = blue).unwrap();
+    // A comment that ends an item's line goes with it.
+    doc.move_layer(0, 1).unwrap();
+    let text = save(&mut doc, &dir, "saved.badf.ron");
+    let name = "\n    version: 1,\n    name: \"hexes\",\n";
+    let background = "\n    background: (0.2, 0.4, 0.6), // navy\n";
+    let orange = "Add),\n        (color: \"#ff8000\"), // orange\n    ],";
+    check(&text, &[name, background, orange, "\"#fff\""], &[]);
+    let back = parse_preset(&text, "saved.badf.ron").unwrap();
+    assert_eq!(back.badf.background, blue);
 }

@@ -2,18 +2,18 @@
 //! and load into the model.
 
 use bevy_badf::model::{Blend, FrameSpace, KeySource, ShadingType};
-use bevy_badf::preset::schema::*;
+use bevy_badf::preset::*;
 use bevy_badf::preset::{PresetFile, parse_preset};
 use proptest::prelude::*;
 
-fn color() -> impl Strategy<Value = Color> {
+fn color() -> impl Strategy<Value = FileColor> {
     (
         0.0..=1.0f64,
         0.0..=1.0f64,
         0.0..=1.0f64,
         prop_oneof![Just(1.0), 0.0..=1.0f64],
     )
-        .prop_map(|(r, g, b, a)| Color([r, g, b, a]))
+        .prop_map(|(r, g, b, a)| FileColor([r, g, b, a]))
 }
 
 fn direction() -> impl Strategy<Value = (f64, f64, f64)> {

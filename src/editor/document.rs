@@ -1,6 +1,7 @@
-//! The document an editor works on: one preset, where it lives on disk, whether it has unsaved
-//! changes, and the view-only state (muted and soloed layers, the selected layer and key) that
-//! is not part of the file.
+//! The document an editor works on: one preset, where it lives on disk and the text it was
+//! read from, whether it has unsaved changes, and the view-only state (muted and soloed layers,
+//! the selected layer and key) that is not part of the file. The list operations on layers and
+//! keys are in [`layers`].
 
 use std::path::PathBuf;
 
@@ -8,9 +9,20 @@ use bevy::math::{DQuat, DVec3};
 
 use super::error::EditError;
 use super::param::ProfileParam;
-use crate::model::{Badf, Blend, Key, LayerKey, MAX_KEYS, MAX_LAYERS, Profile, ShadingType};
-use crate::model::{Layer, Rgba};
+use crate::model::{Badf, Blend, Layer, LayerKey, Profile, Rgba, ShadingType};
 use crate::preset::{Preset, PresetFile};
+
+mod layers;
+
+/// The text a document was opened from or last saved as, and the preset that text stands for:
+/// what saving writes over ([`crate::preset::rewrite`]).
+#[derive(Clone, Debug)]
+pub(super) struct Source {
+    /// The file's text.
+    pub text: String,
+    /// The preset parsed from it (or, after a save, the preset it was written for).
+    pub preset: Preset,
+}
 
 /// The preset being edited and the editor's view of it.
 ///
@@ -24,6 +36,13 @@ pub struct EditorDocument {
     /// The preset as last saved or loaded (`None`: never saved).
     pub(super) saved: Option<Preset>,
     pub(super) path: Option<PathBuf>,
+    /// The file's text as opened or last saved (`None`: never saved).
+    pub(super) source: Option<Source>,
+    /// For each layer, the index of the source text's layer it is (`None`: added since); a
+    /// list of another length is unknown, and saving matches the layers by content.
+    pub(super) layer_origin: Vec<Option<usize>>,
+    /// For each key, the index of the source text's key it is (as `layer_origin`).
+    pub(super) key_origin: Vec<Option<usize>>,
     muted: Vec<bool>,
     solo: Option<usize>,
     /// The layer the panels and isocurves show.
@@ -36,10 +55,14 @@ impl EditorDocument {
     /// A document for `preset`, not yet saved anywhere (so it counts as changed).
     pub fn new(preset: Preset) -> Self {
         let n = preset.badf.layers.len();
+        let k = preset.keys.keys.len();
         Self {
             preset,
             saved: None,
             path: None,
+            source: None,
+            layer_origin: vec![None; n],
+            key_origin: vec![None; k],
             muted: vec![false; n],
             solo: None,
             selected_layer: (n > 0).then_some(0),
@@ -82,17 +105,31 @@ impl EditorDocument {
     /// unchanged and the error names the field.
     ///
     /// An edit that changes the number of layers unmutes them all and ends solo (the editor's
-    /// own layer operations keep both in step instead).
+    /// own layer operations keep both in step instead); one that changes the number of layers
+    /// or keys also forgets which of the file's layers or keys they are, so saving matches them
+    /// by content (their comments stay with the unchanged ones).
     pub fn edit(&mut self, change: impl FnOnce(&mut Preset)) -> Result<(), EditError> {
-        let before = self.preset.badf.layers.len();
+        let before = (self.preset.badf.layers.len(), self.preset.keys.keys.len());
         self.apply(change)?;
         let n = self.preset.badf.layers.len();
-        if n != before {
+        if n != before.0 {
             self.muted = vec![false; n];
             self.solo = None;
             self.selected_layer = self.selected_layer.filter(|&i| i < n);
+            self.layer_origin.clear();
+        }
+        if self.preset.keys.keys.len() != before.1 {
+            self.key_origin.clear();
         }
         Ok(())
+    }
+
+    /// Makes `text`, which stands for `preset`, the text saving writes over; every layer and
+    /// key is again the one at its own index there.
+    pub(super) fn set_source(&mut self, text: String, preset: Preset) {
+        self.layer_origin = (0..preset.badf.layers.len()).map(Some).collect();
+        self.key_origin = (0..preset.keys.keys.len()).map(Some).collect();
+        self.source = Some(Source { text, preset });
     }
 
     /// [`EditorDocument::edit`] without the view-state bookkeeping.
@@ -107,111 +144,11 @@ impl EditorDocument {
     }
 
     fn check_layer(&self, index: usize) -> Result<(), EditError> {
-        let count = self.preset.badf.layers.len();
-        if index < count {
-            Ok(())
-        } else {
-            Err(EditError::NoSuch {
-                what: "layer",
-                index,
-                count,
-            })
-        }
+        check_index("layer", index, self.preset.badf.layers.len())
     }
 
     fn check_key(&self, index: usize) -> Result<(), EditError> {
-        let count = self.preset.keys.keys.len();
-        if index < count {
-            Ok(())
-        } else {
-            Err(EditError::NoSuch {
-                what: "key",
-                index,
-                count,
-            })
-        }
-    }
-
-    /// Inserts `layer` at `index` (clamped to the top), selects it, and returns its index.
-    pub fn add_layer(&mut self, index: usize, layer: Layer) -> Result<usize, EditError> {
-        if self.preset.badf.layers.len() >= MAX_LAYERS {
-            return Err(EditError::Full {
-                what: "layers",
-                max: MAX_LAYERS,
-            });
-        }
-        let index = index.min(self.preset.badf.layers.len());
-        self.apply(|p| {
-            p.badf.layers.insert(index, layer);
-            for key in &mut p.keys.keys {
-                if index < key.layers.len() {
-                    key.layers.insert(index, LayerKey::default());
-                }
-            }
-        })?;
-        self.muted.insert(index, false);
-        self.solo = self.solo.map(|s| if s >= index { s + 1 } else { s });
-        self.selected_layer = Some(index);
-        Ok(index)
-    }
-
-    /// Removes layer `index` (and its values at every key).
-    pub fn remove_layer(&mut self, index: usize) -> Result<Layer, EditError> {
-        self.check_layer(index)?;
-        let removed = self.preset.badf.layers[index].clone();
-        self.apply(|p| {
-            p.badf.layers.remove(index);
-            for key in &mut p.keys.keys {
-                if index < key.layers.len() {
-                    key.layers.remove(index);
-                }
-            }
-        })?;
-        self.muted.remove(index);
-        self.solo = match self.solo {
-            Some(s) if s == index => None,
-            Some(s) if s > index => Some(s - 1),
-            s => s,
-        };
-        let n = self.preset.badf.layers.len();
-        self.selected_layer = (n > 0).then(|| index.min(n - 1));
-        Ok(removed)
-    }
-
-    /// Moves layer `from` to position `to` (both layer indices, bottom first); its key values,
-    /// mute state and the selection move with it.
-    pub fn move_layer(&mut self, from: usize, to: usize) -> Result<(), EditError> {
-        self.check_layer(from)?;
-        self.check_layer(to)?;
-        self.apply(|p| {
-            let layer = p.badf.layers.remove(from);
-            p.badf.layers.insert(to, layer);
-            let n = p.badf.layers.len();
-            for key in &mut p.keys.keys {
-                key.layers.resize(n, LayerKey::default());
-                let k = key.layers.remove(from);
-                key.layers.insert(to, k);
-                while key.layers.last() == Some(&LayerKey::default()) {
-                    key.layers.pop();
-                }
-            }
-        })?;
-        let m = self.muted.remove(from);
-        self.muted.insert(to, m);
-        let moved = |i: usize| {
-            if i == from {
-                to
-            } else if from < i && i <= to {
-                i - 1
-            } else if to <= i && i < from {
-                i + 1
-            } else {
-                i
-            }
-        };
-        self.solo = self.solo.map(moved);
-        self.selected_layer = self.selected_layer.map(moved);
-        Ok(())
+        check_index("key", index, self.preset.keys.keys.len())
     }
 
     /// Selects the layer the panels and isocurves show (`None`: none).
@@ -342,37 +279,6 @@ impl EditorDocument {
         self.edit(|p| p.frame.rotation = (rotation * p.frame.rotation).normalize())
     }
 
-    /// Adds a key at `direction` (in the space of the keys' source: the current light or view
-    /// direction), selects it, and returns its index. The key starts with no values of its own,
-    /// so the look does not change until a layer is edited with it selected.
-    pub fn add_key(&mut self, direction: DVec3) -> Result<usize, EditError> {
-        if self.preset.keys.keys.len() >= MAX_KEYS {
-            return Err(EditError::Full {
-                what: "keys",
-                max: MAX_KEYS,
-            });
-        }
-        self.edit(|p| {
-            p.keys.keys.push(Key {
-                direction,
-                layers: Vec::new(),
-            })
-        })?;
-        let k = self.preset.keys.keys.len() - 1;
-        self.selected_key = Some(k);
-        Ok(k)
-    }
-
-    /// Removes key `index`; the selection returns to the base values.
-    pub fn remove_key(&mut self, index: usize) -> Result<(), EditError> {
-        self.check_key(index)?;
-        self.edit(|p| {
-            p.keys.keys.remove(index);
-        })?;
-        self.selected_key = None;
-        Ok(())
-    }
-
     /// Renames the preset.
     pub fn rename(&mut self, name: impl Into<String>) -> Result<(), EditError> {
         let name = name.into();
@@ -388,4 +294,13 @@ fn retain_kept<T>(items: &mut Vec<T>, keep: &[bool]) {
         i += 1;
         keep.get(i - 1).copied().unwrap_or(true)
     });
+}
+
+/// `Ok` when `index` is below `count`, else the error naming `what`.
+fn check_index(what: &'static str, index: usize, count: usize) -> Result<(), EditError> {
+    if index < count {
+        Ok(())
+    } else {
+        Err(EditError::NoSuch { what, index, count })
+    }
 }

@@ -40,13 +40,13 @@ fn vec3((x, y, z): (f64, f64, f64)) -> DVec3 {
     DVec3::new(x, y, z)
 }
 
-fn rgba(c: Color) -> Rgba {
+fn rgba(c: FileColor) -> Rgba {
     let [r, g, b, a] = c.0;
     Rgba::new(r, g, b, a)
 }
 
-fn color(c: Rgba) -> Color {
-    Color(c.to_array())
+fn color(c: Rgba) -> FileColor {
+    FileColor(c.to_array())
 }
 
 /// A model error as a file error: the path into the file (`layers[2].profile.cut_off` →

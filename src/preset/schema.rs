@@ -24,7 +24,7 @@ pub struct PresetFile {
     pub name: Option<String>,
     /// Background colour C0; black by default.
     #[serde(default = "black", skip_serializing_if = "is_black")]
-    pub background: Color,
+    pub background: FileColor,
     /// The illumination frame's defaults.
     #[serde(default, skip_serializing_if = "is_default")]
     pub frame: FrameDef,
@@ -70,7 +70,7 @@ pub struct LayerDef {
     pub cut_off: f64,
     /// Colour (default white).
     #[serde(default = "white")]
-    pub color: Color,
+    pub color: FileColor,
     /// Blend (default Alpha, an image editor's "normal" layer).
     #[serde(default = "alpha")]
     pub blend: Blend,
@@ -92,10 +92,10 @@ pub struct ShapeDef {
     pub offset: f64,
     /// Convex colour (default: the layer's colour).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub convex: Option<Color>,
+    pub convex: Option<FileColor>,
     /// Concave colour (default: the layer's colour).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub concave: Option<Color>,
+    pub concave: Option<FileColor>,
 }
 
 /// Key directions.
@@ -142,7 +142,7 @@ pub struct LayerKeyDef {
     pub cut_off: Option<f64>,
     /// Colour.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub color: Option<Color>,
+    pub color: Option<FileColor>,
     /// Shape slope s (units of 1/κ).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub slope: Option<f64>,
@@ -151,23 +151,23 @@ pub struct LayerKeyDef {
     pub shape_offset: Option<f64>,
     /// Convex colour.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub convex: Option<Color>,
+    pub convex: Option<FileColor>,
     /// Concave colour.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub concave: Option<Color>,
+    pub concave: Option<FileColor>,
 }
 
 /// An sRGB colour with alpha, channels in [0, 1].
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Color(pub [f64; 4]);
+pub struct FileColor(pub [f64; 4]);
 
-fn black() -> Color {
-    Color([0.0, 0.0, 0.0, 1.0])
+fn black() -> FileColor {
+    FileColor([0.0, 0.0, 0.0, 1.0])
 }
-fn white() -> Color {
-    Color([1.0; 4])
+fn white() -> FileColor {
+    FileColor([1.0; 4])
 }
-fn is_black(c: &Color) -> bool {
+fn is_black(c: &FileColor) -> bool {
     *c == black()
 }
 fn is_default<T: Default + PartialEq>(v: &T) -> bool {
@@ -189,7 +189,7 @@ fn default_level() -> u32 {
     crate::model::DEFAULT_KEY_LEVEL
 }
 
-impl Serialize for Color {
+impl Serialize for FileColor {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         let [r, g, b, a] = self.0;
         if a == 1.0 {
@@ -200,7 +200,7 @@ impl Serialize for Color {
     }
 }
 
-impl<'de> Deserialize<'de> for Color {
+impl<'de> Deserialize<'de> for FileColor {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
         d.deserialize_any(ColorVisitor)
     }
@@ -209,13 +209,13 @@ impl<'de> Deserialize<'de> for Color {
 struct ColorVisitor;
 
 impl<'de> Visitor<'de> for ColorVisitor {
-    type Value = Color;
+    type Value = FileColor;
 
     fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
         f.write_str("a colour: (r, g, b), (r, g, b, a) with channels in [0, 1], or \"#rrggbb[aa]\" (also \"#rgb[a]\")")
     }
 
-    fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Color, A::Error> {
+    fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<FileColor, A::Error> {
         let mut c = [1.0; 4];
         let mut n = 0;
         while let Some(x) = seq.next_element::<f64>()? {
@@ -228,16 +228,16 @@ impl<'de> Visitor<'de> for ColorVisitor {
         if n < 3 {
             return Err(de::Error::invalid_length(n, &self));
         }
-        Ok(Color(c))
+        Ok(FileColor(c))
     }
 
-    fn visit_str<E: de::Error>(self, v: &str) -> Result<Color, E> {
+    fn visit_str<E: de::Error>(self, v: &str) -> Result<FileColor, E> {
         // Bevy's parser (`#rgb`, `#rgba`, `#rrggbb`, `#rrggbbaa`); the bytes it read are
         // recovered exactly and divided by 255 in f64.
         let srgba = v
             .strip_prefix('#')
             .and_then(|hex| Srgba::hex(hex).ok())
             .ok_or_else(|| E::invalid_value(de::Unexpected::Str(v), &self))?;
-        Ok(Color(srgba.to_u8_array().map(|b| f64::from(b) / 255.0)))
+        Ok(FileColor(srgba.to_u8_array().map(|b| f64::from(b) / 255.0)))
     }
 }
