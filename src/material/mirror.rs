@@ -40,12 +40,12 @@ pub fn eval_prepared_with_curvature(
     c
 }
 
-/// The blend of a blend code (alpha for an unknown code, as the shader's `default` case
-/// leaves the composite unchanged only for codes no layer has).
+/// The blend of a blend code: `Blend::ALL` is in discriminant order (alpha for a code no
+/// blend has, which `prepare` never writes).
 fn blend_of(code: u32) -> Blend {
     Blend::ALL
-        .into_iter()
-        .find(|b| *b as u32 == code)
+        .get(code as usize)
+        .copied()
         .unwrap_or(Blend::Alpha)
 }
 
