@@ -300,3 +300,25 @@ fn key_of_every_permutation_example_is_that_permutation() {
         );
     }
 }
+
+/// The shader codes are the enums' discriminants, and `ALL` lists each enum in discriminant
+/// order (the f32 mirror and the generated WGSL constants rely on both).
+#[test]
+fn enum_codes_are_the_discriminants_in_order() {
+    for (i, s) in ShadingType::ALL.iter().enumerate() {
+        assert_eq!(*s as usize, i, "{s:?}");
+    }
+    for (i, b) in Blend::ALL.iter().enumerate() {
+        assert_eq!(*b as usize, i, "{b:?}");
+    }
+    for (i, k) in KeySource::ALL.iter().enumerate() {
+        assert_eq!(*k as usize, i, "{k:?}");
+    }
+    for (i, f) in FrameSpace::ALL.iter().enumerate() {
+        assert_eq!(*f as usize, i, "{f:?}");
+    }
+    let wgsl = bevy_badf::material::codes::wgsl();
+    assert!(wgsl.contains("const BLEND_ALPHA: u32 = 3u;"), "{wgsl}");
+    assert!(wgsl.contains("const KEY_SOURCE_VIEW_IN_OBJECT: u32 = 2u;"), "{wgsl}");
+    assert!(wgsl.contains("const MAX_LAYERS: u32 = 16u;"), "{wgsl}");
+}

@@ -78,7 +78,6 @@ pub fn prepare(badf: &Badf, frame: &IlluminationFrame) -> BadfUniform {
     }
 }
 
-#[inline(always)]
 fn prepare_layer(layer: &Layer, frame: &IlluminationFrame) -> BadfLayerUniform {
     let (light, space) = eval_space_light(layer, frame);
     let shape = sanitize_shape(layer.effective_shape());
