@@ -1,6 +1,7 @@
 //! CPU benchmarks: profile evaluation (f64 reference and the f32 shader mirror), layer
 //! preparation, the biharmonic factor + solve per sphere level, key-weight lookup and Eq. 9
-//! interpolation per keyed material, and preset parsing.
+//! interpolation per keyed material, the plugin's main-world frame with a moving sun (frame
+//! source against sun-bound layers), and preset parsing.
 //!
 //! `cargo bench --all-features --bench cpu` measures; `cargo test --release --all-features` runs each once.
 
@@ -171,6 +172,93 @@ fn key_systems_without_keys(c: &mut Criterion) {
     group.finish();
 }
 
+/// A sun turning every frame over 1 000 entities sharing 100 materials, whole main-world
+/// frames (`App::update`) of a bare app with the plugin's main-world systems: with no BADF
+/// systems (the baseline: transforms, assets), with today's `IlluminationFrameSource::Light`
+/// on every entity (each frame rewrites every material) and with the layers bound to the sun
+/// (`source: Sun`: the frame writes the scene-lights buffer, no material). The plugin's cost
+/// is the difference to the baseline.
+fn moving_sun(c: &mut Criterion) {
+    use bevy::prelude::*;
+    use bevy_badf::frame::{IlluminationFramePlugin, IlluminationFrameSource};
+    use bevy_badf::material::{BadfMaterial, BadfMaterialPlugin};
+
+    #[derive(Clone, Copy)]
+    enum Variant {
+        Baseline,
+        FrameSource,
+        SunBound,
+    }
+    fn app(variant: Variant) -> App {
+        let mut app = App::new();
+        app.add_plugins((MinimalPlugins, AssetPlugin::default(), TransformPlugin))
+            .init_asset::<Mesh>()
+            .init_asset::<Image>()
+            .init_asset::<Shader>()
+            .init_asset::<bevy::render::storage::ShaderBuffer>();
+        match variant {
+            Variant::Baseline => {
+                app.init_asset::<BadfMaterial>();
+            }
+            _ => {
+                app.add_plugins((BadfMaterialPlugin, IlluminationFramePlugin));
+            }
+        }
+        let sun = app
+            .world_mut()
+            .spawn((DirectionalLight::default(), Transform::default()))
+            .id();
+        let materials: Vec<Handle<BadfMaterial>> = (0..100)
+            .map(|i| {
+                let mut b = badf(4);
+                b.layers[0].color = Rgba::rgb(i as f64 / 100.0, 0.5, 0.5);
+                if let Variant::SunBound = variant {
+                    b.layers[0] = b.layers[0].clone().lit_by(LightSource::Sun);
+                    b.layers[1] = b.layers[1].clone().lit_by(LightSource::Sun);
+                }
+                app.world_mut()
+                    .resource_mut::<Assets<BadfMaterial>>()
+                    .add(BadfMaterial::from(b))
+            })
+            .collect();
+        for i in 0..1000 {
+            let mut e = app.world_mut().spawn((
+                MeshMaterial3d(materials[i % 100].clone()),
+                Transform::from_xyz(i as f32, 0.0, 0.0),
+            ));
+            if let Variant::FrameSource = variant {
+                e.insert(IlluminationFrameSource::light(sun));
+            }
+        }
+        app.insert_resource(TurningSun(sun));
+        app.add_systems(Update, turn_sun);
+        for _ in 0..3 {
+            app.update();
+        }
+        app
+    }
+    #[derive(Resource)]
+    struct TurningSun(Entity);
+    fn turn_sun(sun: Res<TurningSun>, mut transforms: Query<&mut Transform>) {
+        if let Ok(mut t) = transforms.get_mut(sun.0) {
+            t.rotate_y(0.01);
+        }
+    }
+    let mut group = c.benchmark_group("moving sun per frame, 1 000 entities, 100 materials");
+    for (name, variant) in [
+        ("no BADF systems (baseline)", Variant::Baseline),
+        (
+            "IlluminationFrameSource::Light (before)",
+            Variant::FrameSource,
+        ),
+        ("layers bound to the sun (after)", Variant::SunBound),
+    ] {
+        let mut app = app(variant);
+        group.bench_function(name, |b| b.iter(|| app.update()));
+    }
+    group.finish();
+}
+
 fn presets(c: &mut Criterion) {
     let text = std::fs::read_to_string("assets/presets/figure1.badf.ron").unwrap();
     c.bench_function("parse + validate figure1.badf.ron", |b| {
@@ -184,6 +272,7 @@ criterion_group!(
     biharmonic,
     key_interpolation,
     key_systems_without_keys,
+    moving_sun,
     presets
 );
 criterion_main!(benches);

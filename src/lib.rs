@@ -17,6 +17,7 @@ pub mod frame;
 #[cfg(feature = "headless")]
 pub mod headless;
 pub mod keys;
+pub mod lights;
 pub mod loader;
 pub mod material;
 pub mod meshes;
@@ -40,11 +41,12 @@ pub mod prelude {
     pub use crate::BadfPlugin;
     pub use crate::curvature::{CurvatureAov, CurvatureSettings};
     pub use crate::frame::IlluminationFrameSource;
+    pub use crate::lights::{BadfLightChannel, BadfLighting, BadfSun};
     pub use crate::loader::BadfPreset;
     pub use crate::material::{BadfDebugView, BadfKeys, BadfMaterial};
     pub use crate::model::{
         Badf, BadfError, Blend, FrameSpace, IlluminationFrame, Key, KeySource, Keys, Layer,
-        LayerKey, Profile, Rgba, ShadingType, Shape,
+        LayerKey, LightSource, Profile, Rgba, SceneLight, ShadingType, Shape,
     };
     pub use crate::scene::{BadfScene, BaseColorLayers};
     pub use bevy::math::{DQuat, DVec3};
@@ -61,6 +63,7 @@ impl Plugin for BadfPlugin {
     fn build(&self, app: &mut App) {
         app.add_plugins((
             curvature::CurvaturePlugin,
+            lights::BadfLightsPlugin,
             material::BadfMaterialPlugin,
             frame::IlluminationFramePlugin,
             loader::BadfPresetPlugin,

@@ -282,7 +282,7 @@ mod permutations;
 fn key_of_every_permutation_example_is_that_permutation() {
     use bevy_badf::material::BadfPipelineKey;
     let keys = BadfPipelineKey::permutations();
-    assert_eq!(keys.len(), 601);
+    assert_eq!(keys.len(), 697);
     let distinct: std::collections::HashSet<_> = keys.iter().collect();
     assert_eq!(distinct.len(), keys.len(), "permutations repeat");
     for key in &keys {
@@ -319,6 +319,9 @@ fn enum_codes_are_the_discriminants_in_order() {
     }
     let wgsl = bevy_badf::material::codes::wgsl();
     assert!(wgsl.contains("const BLEND_ALPHA: u32 = 3u;"), "{wgsl}");
-    assert!(wgsl.contains("const KEY_SOURCE_VIEW_IN_OBJECT: u32 = 2u;"), "{wgsl}");
+    assert!(
+        wgsl.contains("const KEY_SOURCE_VIEW_IN_OBJECT: u32 = 2u;"),
+        "{wgsl}"
+    );
     assert!(wgsl.contains("const MAX_LAYERS: u32 = 16u;"), "{wgsl}");
 }

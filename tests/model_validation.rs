@@ -13,6 +13,7 @@ fn layer(profile: Profile) -> Layer {
         color: Rgba::WHITE,
         blend: Blend::Add,
         shape: None,
+        scene: Default::default(),
     }
 }
 

@@ -1,7 +1,7 @@
 //! Property test: random valid preset files serialise to RON and load back equal, bit for bit,
 //! and load into the model.
 
-use bevy_badf::model::{Blend, FrameSpace, KeySource, ShadingType};
+use bevy_badf::model::{Blend, FrameSpace, KeySource, LightSource, ShadingType};
 use bevy_badf::preset::*;
 use bevy_badf::preset::{PresetFile, parse_preset};
 use proptest::prelude::*;
@@ -49,25 +49,48 @@ fn shape() -> impl Strategy<Value = Option<ShapeDef>> {
     })
 }
 
+fn source() -> impl Strategy<Value = LightSource> {
+    prop_oneof![
+        Just(LightSource::Frame),
+        Just(LightSource::Sun),
+        (0..8u8).prop_map(LightSource::Channel),
+        Just(LightSource::PointLights),
+        Just(LightSource::SpotLights),
+        Just(LightSource::AllLights),
+    ]
+}
+
 fn layer() -> impl Strategy<Value = LayerDef> {
     (
-        0..3usize,
-        direction(),
-        angles(),
-        color(),
-        0..4usize,
-        shape(),
+        (
+            0..3usize,
+            direction(),
+            angles(),
+            color(),
+            0..4usize,
+            shape(),
+        ),
+        (source(), any::<[bool; 3]>()),
     )
         .prop_map(
-            |(s, light, (offset, fall_off, cut_off), color, b, shape)| LayerDef {
-                shading: ShadingType::ALL[s],
-                light,
-                offset,
-                fall_off,
-                cut_off,
-                color,
-                blend: Blend::ALL[b],
-                shape,
+            |(
+                (s, light, (offset, fall_off, cut_off), color, b, shape),
+                (source, [tint, intensity, shadows]),
+            )| {
+                LayerDef {
+                    shading: ShadingType::ALL[s],
+                    light,
+                    offset,
+                    fall_off,
+                    cut_off,
+                    color,
+                    blend: Blend::ALL[b],
+                    shape,
+                    source,
+                    tint,
+                    intensity,
+                    shadows,
+                }
             },
         )
 }

@@ -85,6 +85,7 @@ fn cases() -> Vec<(&'static str, Badf)> {
             color: Rgba::new(0.9, 0.6, 0.2, 1.0),
             blend,
             shape: None,
+            scene: Default::default(),
         }],
     };
     let d = f64::to_radians;
@@ -139,6 +140,7 @@ fn cases() -> Vec<(&'static str, Badf)> {
                         color: Rgba::new(0.06, 0.05, 0.04, 1.0),
                         blend: Add,
                         shape: None,
+                        scene: Default::default(),
                     };
                     MAX_LAYERS
                 ],

@@ -4,8 +4,8 @@
 use bevy::image::Image;
 use bevy::math::DVec3;
 
-use super::SwatchSheet;
-use crate::model::{Badf, EvalContext};
+use super::{SheetLights, SwatchSheet};
+use crate::model::{Badf, EvalContext, LitPoint};
 
 /// At most this many failing pixels are described in [`Comparison::failures`] (all are
 /// counted in [`Comparison::outside`]).
@@ -139,6 +139,21 @@ pub fn compare(
     include: impl Fn(u32, u32) -> bool,
     reference: impl Fn(u32) -> Option<(Badf, EvalContext)>,
 ) -> Result<Comparison, CompareError> {
+    compare_lit(image, sheet, tolerance, kappa, include, None, reference)
+}
+
+/// [`compare`] with scene lights: the reference at each pixel is [`Badf::eval_lit`] with what
+/// `lights` give the pixel's world point (its swatch's centre plus its world normal: the unit
+/// spheres of the sheet).
+pub fn compare_lit(
+    image: &Image,
+    sheet: &SwatchSheet,
+    tolerance: Tolerance,
+    kappa: &[f32],
+    include: impl Fn(u32, u32) -> bool,
+    lights: Option<&SheetLights>,
+    reference: impl Fn(u32) -> Option<(Badf, EvalContext)>,
+) -> Result<Comparison, CompareError> {
     let (w, h) = sheet.size();
     let data = image.data.as_deref().unwrap_or_default();
     let expected = (w * h * 4) as usize;
@@ -173,8 +188,12 @@ pub fn compare(
             let k = kappa
                 .get((py * w + px) as usize)
                 .map_or(0.0, |&k| f64::from(k));
+            let centre = sheet.center(i).as_dvec2().extend(0.0);
+            let lit = lights.map_or_else(LitPoint::default, |l| {
+                l.at(centre + ctx.world_from_view * n)
+            });
             let pixel = Pixel { px, py, i, n, k };
-            cmp.add(&pixel, got, badf, ctx, tolerance);
+            cmp.add(&pixel, got, (badf, ctx, &lit), tolerance);
         }
     }
     if cmp.pixels == 0 {
@@ -195,11 +214,12 @@ struct Pixel {
 }
 
 impl Comparison {
-    fn add(&mut self, p: &Pixel, got: [f64; 3], badf: &Badf, ctx: &EvalContext, t: Tolerance) {
+    fn add(&mut self, p: &Pixel, got: [f64; 3], look: Look, t: Tolerance) {
+        let (badf, ctx, lit) = look;
         // The sheet's normal is in view space: into world space by the camera's rotation.
         let (n, v) = (ctx.world_from_view * p.n, ctx.world_from_view * DVec3::Z);
-        let want = badf.eval_with_curvature(n, v, p.k, ctx);
-        let (lo, hi) = range(badf, n, v, p.k, ctx, t.delta);
+        let want = badf.eval_lit(n, v, p.k, ctx, lit);
+        let (lo, hi) = range(look, n, v, p.k, t.delta);
         self.pixels += 1;
         self.per_swatch[p.i as usize] += 1;
         let smooth = (0..3).all(|c| hi[c] - lo[c] < 1.0 / 255.0);
@@ -224,15 +244,12 @@ impl Comparison {
     }
 }
 
+/// What a pixel is compared with: the BADF, where it is evaluated, and its scene lights.
+type Look<'a> = (&'a Badf, &'a EvalContext, &'a LitPoint);
+
 /// The reference's range over normals within `delta` rad of `n`, at curvature `kappa`.
-fn range(
-    badf: &Badf,
-    n: DVec3,
-    v: DVec3,
-    kappa: f64,
-    ctx: &EvalContext,
-    delta: f64,
-) -> ([f64; 3], [f64; 3]) {
+fn range(look: Look, n: DVec3, v: DVec3, kappa: f64, delta: f64) -> ([f64; 3], [f64; 3]) {
+    let (badf, ctx, lit) = look;
     let mut lo = [f64::MAX; 3];
     let mut hi = [f64::MIN; 3];
     let t1 = n.any_orthonormal_vector();
@@ -244,7 +261,7 @@ fn range(
             let a = core::f64::consts::TAU * (k - 1) as f64 / 8.0;
             n + delta * (a.cos() * t1 + a.sin() * t2)
         };
-        let c = badf.eval_with_curvature(m, v, kappa, ctx);
+        let c = badf.eval_lit(m, v, kappa, ctx, lit);
         for j in 0..3 {
             lo[j] = lo[j].min(c[j]);
             hi[j] = hi[j].max(c[j]);

@@ -18,12 +18,14 @@ use bevy::window::ExitCondition;
 use crate::BadfPlugin;
 
 mod compare;
+mod lit;
 pub mod random;
 mod swatch;
 pub use compare::{
-    CompareError, Comparison, MAX_DESCRIBED, Tolerance, compare, compare_sheet,
+    CompareError, Comparison, MAX_DESCRIBED, Tolerance, compare, compare_lit, compare_sheet,
     compare_sheet_with_curvature,
 };
+pub use lit::{LightRef, SheetLights, Visibility};
 pub use swatch::{SwatchScene, SwatchSheet};
 
 /// Why a headless render failed.

@@ -141,6 +141,7 @@ impl EdgeBiased {
             color: self.color(),
             blend: Blend::ALL[self.pick(4)],
             shape: None,
+            scene: Default::default(),
         }
     }
 

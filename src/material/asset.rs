@@ -18,6 +18,7 @@ use super::key_table::NO_KEY_TABLE;
 use super::pipeline_key::BadfPipelineKey;
 use super::uniform::{BadfUniform, prepare};
 use crate::curvature::CURVATURE_TEXTURE;
+use crate::lights::SCENE_LIGHTS;
 use crate::model::{Badf, BadfError, IlluminationFrame, Keys};
 
 /// The storage buffer bound at `@binding(2)` by materials without (solved) keys: 16 bytes,
@@ -69,6 +70,10 @@ pub struct BadfMaterial {
     /// ([`CURVATURE_TEXTURE`]) while the material reads κ, `None` (a 1×1 fallback) otherwise.
     #[texture(3, sample_type = "float", filterable = false)]
     pub curvature: Option<Handle<Image>>,
+    /// The scene-lights buffer (which of Bevy's lights are the sun and the channels' lights),
+    /// shared by every material: [`SCENE_LIGHTS`]. Not to be changed.
+    #[storage(4, read_only)]
+    pub scene_lights: Handle<ShaderBuffer>,
     /// Draw a debug view instead of the BADF.
     pub debug_view: BadfDebugView,
 }
@@ -154,6 +159,7 @@ impl From<Badf> for BadfMaterial {
             keys: Keys::default(),
             key_table: NO_KEY_TABLE,
             key_weights: NO_KEY_WEIGHTS,
+            scene_lights: SCENE_LIGHTS,
             debug_view: BadfDebugView::Off,
         }
     }

@@ -8,14 +8,20 @@ use core::fmt::Debug;
 use bevy::asset::uuid_handle;
 use bevy::prelude::*;
 
-use super::uniform::{MAX_EXPONENT, MAX_TRANSITION_ARGUMENT, STEP_WIDTH};
-use crate::model::{Blend, FrameSpace, KeySource, MAX_KEYS, MAX_LAYERS, ShadingType};
+use super::uniform::{
+    MAX_EXPONENT, MAX_TRANSITION_ARGUMENT, SCENE_INTENSITY, SCENE_SHADOWS, SCENE_TINT, STEP_WIDTH,
+};
+use crate::lights::LightKindCode;
+use crate::model::{
+    Blend, FrameSpace, KeySource, LightSource, MAX_CHANNELS, MAX_KEYS, MAX_LAYERS, ShadingType,
+};
 
 /// The generated `bevy_badf::codes` WGSL library ([`wgsl`]).
 pub const CODES_SHADER: Handle<Shader> = uuid_handle!("3d1f0c1a-7b9e-4f43-8a57-2c6e5f4b9d10");
 
-/// `LightInView` → `LIGHT_IN_VIEW`.
+/// `LightInView` → `LIGHT_IN_VIEW` (a variant's fields, `Channel(0)`, are dropped).
 fn screaming_snake(name: &str) -> String {
+    let name = name.split('(').next().unwrap_or(name);
     let mut out = String::new();
     for (i, c) in name.chars().enumerate() {
         if c.is_uppercase() && i > 0 {
@@ -33,8 +39,9 @@ fn codes<T: Debug + Copy>(out: &mut String, prefix: &str, all: &[T], code: impl 
     }
 }
 
-/// The text of the `bevy_badf::codes` library: `SHADING_*`, `BLEND_*`, `KEY_SOURCE_*` and
-/// `SPACE_*` codes, `MAX_LAYERS`, `MAX_KEYS`, `PI`, `STEP_WIDTH`, `MAX_EXPONENT` and
+/// The text of the `bevy_badf::codes` library: `SHADING_*`, `BLEND_*`, `KEY_SOURCE_*`,
+/// `SPACE_*`, `LIGHT_SOURCE_*` and `LIGHT_KIND_*` codes, the `SCENE_*` response flags,
+/// `MAX_LAYERS`, `MAX_KEYS`, `MAX_CHANNELS`, `PI`, `STEP_WIDTH`, `MAX_EXPONENT` and
 /// `MAX_TRANSITION_ARGUMENT`.
 pub fn wgsl() -> String {
     let mut s = String::from(
@@ -45,6 +52,16 @@ pub fn wgsl() -> String {
     codes(&mut s, "BLEND", &Blend::ALL, |x| x as u32);
     codes(&mut s, "KEY_SOURCE", &KeySource::ALL, |x| x as u32);
     codes(&mut s, "SPACE", &FrameSpace::ALL, |x| x as u32);
+    codes(&mut s, "LIGHT_SOURCE", &LightSource::ALL, LightSource::code);
+    codes(&mut s, "LIGHT_KIND", &LightKindCode::ALL, |x| x as u32);
+    for (name, bit) in [
+        ("SCENE_TINT", SCENE_TINT),
+        ("SCENE_INTENSITY", SCENE_INTENSITY),
+        ("SCENE_SHADOWS", SCENE_SHADOWS),
+    ] {
+        s.push_str(&format!("const {name}: u32 = {bit}u;\n"));
+    }
+    s.push_str(&format!("const MAX_CHANNELS: u32 = {MAX_CHANNELS}u;\n"));
     s.push_str(&format!("const MAX_LAYERS: u32 = {MAX_LAYERS}u;\n"));
     s.push_str(&format!("const MAX_KEYS: u32 = {MAX_KEYS}u;\n"));
     let floats = [

@@ -8,7 +8,7 @@
 use bevy::math::{Quat, Vec3};
 
 use super::uniform::{BadfLayerUniform, BadfUniform, MAX_TRANSITION_ARGUMENT};
-use crate::model::{Blend, FrameSpace, ShadingType};
+use crate::model::{Blend, FrameSpace, LightSource, ShadingType};
 
 /// The composite for world-space `n`, `v` seen by a camera of rotation `world_from_view`, at
 /// κ = 0; see [`eval_prepared_with_curvature`].
@@ -34,8 +34,16 @@ pub fn eval_prepared_with_curvature(
     let mut c = p.background.to_array();
     for layer in p.active_layers() {
         let (color, warp) = shape_at(layer, kappa);
-        let u = layer_angle(layer, n, v, n_view, view_from_world) - warp;
-        c = blend_of(layer.mode.y).apply_in(c, color, profile(u, layer));
+        // A layer bound to a scene light is unlit here (no scene), as in `Badf::eval`.
+        let rho = if layer.scene.x == LightSource::Frame.code() {
+            profile(
+                layer_angle(layer, n, v, n_view, view_from_world) - warp,
+                layer,
+            )
+        } else {
+            0.0
+        };
+        c = blend_of(layer.mode.y).apply_in(c, color, rho);
     }
     c
 }

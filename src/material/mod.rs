@@ -9,6 +9,7 @@
 //! good look), the key tables and weights of keyed materials, and the binding of the curvature
 //! pass's κ texture to the materials that read it.
 
+mod absent_lights;
 mod asset;
 pub mod codes;
 mod curvature;
@@ -24,6 +25,7 @@ use bevy::prelude::*;
 use bevy::render::storage::ShaderBuffer;
 use bevy::shader::load_shader_library;
 
+pub use absent_lights::{ABSENCE_GRACE_SECONDS, AbsentLights, warn_absent_lights};
 pub use asset::{BadfDebugView, BadfMaterial, NO_KEY_WEIGHTS};
 pub use curvature::{bind_curvature_texture, mark_curvature_readers};
 pub use key_table::{BadfKeyTable, KeyLayerUniform, NO_KEY_TABLE, prepare_keys, update_key_tables};
@@ -31,7 +33,8 @@ pub use keyed::{BadfKeys, KeyWeightCache, apply_key_components, update_key_weigh
 pub use mirror::{eval_prepared, eval_prepared_with_curvature};
 pub use pipeline_key::BadfPipelineKey;
 pub use uniform::{
-    BadfLayerUniform, BadfUniform, MAX_EXPONENT, MAX_TRANSITION_ARGUMENT, STEP_WIDTH, prepare,
+    BadfLayerUniform, BadfUniform, MAX_EXPONENT, MAX_TRANSITION_ARGUMENT, SCENE_INTENSITY,
+    SCENE_SHADOWS, SCENE_TINT, STEP_WIDTH, prepare,
 };
 pub use validate::{LastGoodBadfs, keep_last_good_badf};
 
@@ -52,6 +55,9 @@ impl Plugin for BadfMaterialPlugin {
     fn build(&self, app: &mut App) {
         if !app.is_plugin_added::<crate::curvature::CurvaturePlugin>() {
             app.add_plugins(crate::curvature::CurvaturePlugin);
+        }
+        if !app.is_plugin_added::<crate::lights::BadfLightsPlugin>() {
+            app.add_plugins(crate::lights::BadfLightsPlugin);
         }
         register_shaders(app);
         app.add_plugins(MaterialPlugin::<BadfMaterial>::default());
@@ -87,6 +93,7 @@ impl Plugin for BadfMaterialPlugin {
                         update_key_tables,
                         bind_curvature_texture,
                         mark_curvature_readers,
+                        warn_absent_lights,
                     )
                         .chain()
                         .in_set(BadfMaterialSystems::Maintain),
@@ -104,6 +111,7 @@ fn register_shaders(app: &mut App) {
     load_shader_library!(app, "shaders/profile.wgsl");
     load_shader_library!(app, "shaders/layer.wgsl");
     load_shader_library!(app, "shaders/keys.wgsl");
+    load_shader_library!(app, "shaders/scene_lights.wgsl");
     load_shader_library!(app, "shaders/badf.wgsl");
     embedded_asset!(app, "shaders/badf_material.wgsl");
 }

@@ -6,7 +6,7 @@
 
 use bevy::shader::ShaderDefVal;
 
-use crate::model::{Badf, Blend, FrameSpace, IlluminationFrame, ShadingType};
+use crate::model::{Badf, Blend, FrameSpace, IlluminationFrame, LightSource, ShadingType};
 
 /// First bit of the shading-type flags: flag `1 << (SHADING_BIT + code)`.
 const SHADING_BIT: u32 = 1;
@@ -44,6 +44,12 @@ bitflags::bitflags! {
         const DEBUG_CURVATURE = 1 << 11;
         /// Back faces are drawn (no culling); not a shader def.
         const DOUBLE_SIDED = 1 << 12;
+        /// A layer is lit by the sun or a channel's light (read from Bevy's view bindings).
+        const SCENE_LIGHTS = 1 << 13;
+        /// A layer is applied once per point or spot light (Bevy's clustered lights).
+        const PER_LIGHT = 1 << 14;
+        /// A layer bound to a scene light receives its shadows.
+        const SHADOWS = 1 << 15;
     }
 }
 
@@ -66,6 +72,15 @@ impl BadfPipelineKey {
             key |= Self::HAS_LAYERS | Self::shading(layer.shading) | Self::blend(layer.blend);
             if layer.shading == ShadingType::Screen || frame.space == FrameSpace::View {
                 key |= Self::VIEW_SPACE;
+            }
+            let scene = layer.scene;
+            key |= match scene.source {
+                LightSource::Frame => Self::empty(),
+                s if s.per_light() => Self::PER_LIGHT,
+                _ => Self::SCENE_LIGHTS,
+            };
+            if scene.source.is_scene() && scene.shadows {
+                key |= Self::SHADOWS;
             }
         }
         key.with_shape(badf.uses_shape())
@@ -102,7 +117,8 @@ impl BadfPipelineKey {
     }
 
     /// The shader defs of this key: `BADF_` + each flag's name (but `DOUBLE_SIDED`), plus
-    /// `BADF_READS_CURVATURE` for shape features or the curvature debug view.
+    /// `BADF_READS_CURVATURE` for shape features or the curvature debug view and `BADF_LIT`
+    /// for scene lights of either kind.
     pub fn shader_defs(&self) -> Vec<ShaderDefVal> {
         let mut defs: Vec<ShaderDefVal> = self
             .difference(Self::DOUBLE_SIDED)
@@ -112,13 +128,17 @@ impl BadfPipelineKey {
         if self.reads_curvature() {
             defs.push("BADF_READS_CURVATURE".into());
         }
+        if self.intersects(Self::SCENE_LIGHTS | Self::PER_LIGHT) {
+            defs.push("BADF_LIT".into());
+        }
         defs
     }
 
-    /// Every key a BADF can produce (single-sided, no debug view): the background-only key,
-    /// and for layered BADFs each non-empty set of shading types × each non-empty set of
-    /// blends × (view space or not, where a screen layer does not force it) × (keys or not) ×
-    /// (shape features or not): 1 + (3·2 + 4)·15·2·2 = 601 permutations.
+    /// The keys the tests compile, validate and compare (single-sided, no debug view): the
+    /// background-only key, for layered BADFs lit by the illumination frame each non-empty set
+    /// of shading types × each non-empty set of blends × (view space or not, where a screen
+    /// layer does not force it) × (keys or not) × (shape features or not): 1 + (3·2 + 4)·15·2·2
+    /// = 601, and the 96 [`BadfPipelineKey::lit_permutations`]: 697.
     pub fn permutations() -> Vec<Self> {
         let mut keys = vec![Self::empty()];
         for shadings in 1u32..8 {
@@ -132,6 +152,41 @@ impl BadfPipelineKey {
                         | Self::from_bits_retain(shadings << SHADING_BIT)
                         | Self::from_bits_retain(blends << BLEND_BIT);
                     let key = key.with_if(Self::VIEW_SPACE, view);
+                    for shaped in [false, true] {
+                        let key = key.with_shape(shaped);
+                        keys.push(key);
+                        keys.push(key.with_keys(true));
+                    }
+                }
+            }
+        }
+        keys.extend(Self::lit_permutations());
+        keys
+    }
+
+    /// The permutations with scene lights: each of the six combinations of `SCENE_LIGHTS`,
+    /// `PER_LIGHT` and `SHADOWS` × each shading type alone and all three (the light code
+    /// depends on the shading type: which d it compares) × all four blends (their code does
+    /// not depend on the light) × keys or not × shape features or not: 6·4·2·2 = 96. The full
+    /// cross product with every set of shading types and blends would be 3 600 more shaders.
+    pub fn lit_permutations() -> Vec<Self> {
+        let lights = [
+            Self::SCENE_LIGHTS,
+            Self::PER_LIGHT,
+            Self::SCENE_LIGHTS | Self::PER_LIGHT,
+        ];
+        let shadings = [1u32, 2, 4, 7];
+        let mut keys = Vec::new();
+        for light in lights {
+            for shadows in [false, true] {
+                for shadings in shadings {
+                    let screen = shadings & (1 << ShadingType::Screen as u32) != 0;
+                    let key = (Self::HAS_LAYERS
+                        | light
+                        | Self::from_bits_retain(shadings << SHADING_BIT)
+                        | Self::from_bits_retain(0b1111 << BLEND_BIT))
+                    .with_if(Self::SHADOWS, shadows)
+                    .with_if(Self::VIEW_SPACE, screen);
                     for shaped in [false, true] {
                         let key = key.with_shape(shaped);
                         keys.push(key);

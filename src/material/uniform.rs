@@ -11,7 +11,7 @@ use bevy::math::{DVec3, UVec4, Vec4};
 use bevy::render::render_resource::ShaderType;
 
 use crate::model::{Badf, FrameSpace, IlluminationFrame, Layer, MAX_LAYERS, MAX_SLOPE, Profile};
-use crate::model::{ShadingType, Shape};
+use crate::model::{LightSource, MAX_CHANNELS, SceneLight, ShadingType, Shape};
 
 /// Widths (rad) below which a profile is evaluated as its limit, a hard step at the offset:
 /// below it `sin²(C/2)` and γ leave f32's useful range. The f64 reference has no such
@@ -42,7 +42,17 @@ pub struct BadfLayerUniform {
     pub concave: Vec4,
     /// (shape slope s, shape offset t (rad), 0, 0); zero without shape features.
     pub shape: Vec4,
+    /// The light's source: (source code, channel, response flags `SCENE_TINT |
+    /// SCENE_INTENSITY | SCENE_SHADOWS`, 0).
+    pub scene: UVec4,
 }
+
+/// `BadfLayerUniform::scene.z`: multiply the colour by the light's.
+pub const SCENE_TINT: u32 = 1;
+/// `BadfLayerUniform::scene.z`: scale α by the light's illuminance over the reference.
+pub const SCENE_INTENSITY: u32 = 2;
+/// `BadfLayerUniform::scene.z`: receive the light's shadows.
+pub const SCENE_SHADOWS: u32 = 4;
 
 /// The material's uniform at `@binding(0)` of the material bind group: a whole BADF, ready
 /// for the GPU.
@@ -107,7 +117,25 @@ fn prepare_layer(layer: &Layer, frame: &IlluminationFrame) -> BadfLayerUniform {
             space as u32,
             step as u32,
         ),
+        scene: scene_row(&layer.scene),
     }
+}
+
+/// The `scene` row of a layer: source code, channel, response flags.
+fn scene_row(s: &SceneLight) -> UVec4 {
+    let channel = match s.source {
+        LightSource::Channel(n) => u32::from(n).min(MAX_CHANNELS as u32 - 1),
+        _ => 0,
+    };
+    let flags = [
+        (s.tint, SCENE_TINT),
+        (s.intensity, SCENE_INTENSITY),
+        (s.shadows, SCENE_SHADOWS),
+    ]
+    .into_iter()
+    .filter_map(|(on, bit)| on.then_some(bit))
+    .sum();
+    UVec4::new(s.source.code(), channel, flags, 0)
 }
 
 /// A layer's unit light direction in the space it is evaluated in: view space for screen

@@ -11,6 +11,7 @@ use super::error::{BadfError, ErrorKind};
 use super::frame::{EvalContext, FrameSpace};
 use super::keys::Keys;
 use super::layer::{Layer, ShadingType};
+use super::light::{LightSample, LightSource, LitPoint};
 
 /// A layered Bidirectional Appearance Distribution Function: `ρ_A(n, v) = C_L(n, v)` with
 /// `C_i = (ρ_i c_i) ⊙_i C_{i−1}` over the background `C_0` (Eq. 2).
@@ -91,11 +92,39 @@ impl Badf {
         kappa: f64,
         ctx: &EvalContext,
     ) -> [f64; 4] {
+        self.eval_lit(n, v, kappa, ctx, &LitPoint::default())
+    }
+
+    /// The reference value with scene lights: as [`Badf::eval_with_curvature`], with each
+    /// layer bound to a scene light lit by what `lit` says the shading point receives (see
+    /// [`super::light`]): a layer bound to the sun or a channel is applied once, unlit (ρ = 0)
+    /// when that light is absent; a per-light layer once per light of its kind in range, the
+    /// changes added (`C + Σ_j (C_j − C)`, clamped; not at all when there is none). Layers with a fixed direction are as in the paper.
+    pub fn eval_lit(
+        &self,
+        n: DVec3,
+        v: DVec3,
+        kappa: f64,
+        ctx: &EvalContext,
+        lit: &LitPoint,
+    ) -> [f64; 4] {
         let geo = Geometry::new(n, v, ctx);
         let mut c = self.background.to_array();
         for layer in &self.layers {
-            let rho = layer.rho(geo.angle(layer, ctx), kappa);
-            c = layer.blend.apply(c, layer.color_at(kappa), rho);
+            let one = |c, s: Option<&LightSample>| geo.apply_lit(c, layer, kappa, s, lit);
+            c = match layer.scene.source {
+                LightSource::Frame => {
+                    let rho = layer.rho(geo.angle(layer, ctx), kappa);
+                    layer.blend.apply(c, layer.color_at(kappa), rho)
+                }
+                LightSource::Sun => one(c, lit.sun.as_ref()),
+                LightSource::Channel(k) => {
+                    one(c, lit.channels.get(k as usize).and_then(Option::as_ref))
+                }
+                LightSource::PointLights => per_light(c, &lit.points, &[], one),
+                LightSource::SpotLights => per_light(c, &[], &lit.spots, one),
+                LightSource::AllLights => per_light(c, &lit.points, &lit.spots, one),
+            };
         }
         c
     }
@@ -170,6 +199,60 @@ impl Geometry {
         };
         angle_between(d, light)
     }
+}
+
+impl Geometry {
+    /// u = angle(d_i, l) for a scene light's world direction `l` (in view space for a screen
+    /// layer, which compares the view-space normal).
+    fn angle_to(&self, layer: &Layer, l: DVec3) -> f64 {
+        match layer.shading {
+            ShadingType::Diffuse => angle_between(self.n, l),
+            ShadingType::Specular => angle_between(2.0 * self.n.dot(self.v) * self.n - self.v, l),
+            ShadingType::Screen => {
+                angle_between(self.view_from_world * self.n, self.view_from_world * l)
+            }
+        }
+    }
+
+    /// `C` with `layer` applied under the scene light `sample` (unlit without one).
+    fn apply_lit(
+        &self,
+        c: [f64; 4],
+        layer: &Layer,
+        kappa: f64,
+        sample: Option<&LightSample>,
+        lit: &LitPoint,
+    ) -> [f64; 4] {
+        let color = layer.color_at(kappa);
+        let Some(s) = sample else {
+            return layer.blend.apply(c, color, 0.0);
+        };
+        let u = s.shadowed(self.angle_to(layer, s.direction), layer.scene.shadows);
+        let rho = layer.rho(u, kappa) * s.factor(layer.scene.intensity, lit.reference_illuminance);
+        let color = if layer.scene.tint {
+            let t = s.tint();
+            Rgba::new(color.r * t[0], color.g * t[1], color.b * t[2], color.a)
+        } else {
+            color
+        };
+        layer.blend.apply(c, color, rho)
+    }
+}
+
+/// A per-light layer over `c`: `clamp(c + Σ_j (one(c, light j) − c), 0, 1)` over the lights
+/// in range, so their order does not matter (see [`super::light`]).
+fn per_light(
+    c: [f64; 4],
+    points: &[LightSample],
+    spots: &[LightSample],
+    one: impl Fn([f64; 4], Option<&LightSample>) -> [f64; 4],
+) -> [f64; 4] {
+    let mut out = c;
+    for s in points.iter().chain(spots).filter(|s| s.in_range) {
+        let lit = one(c, Some(s));
+        (0..4).for_each(|k| out[k] += lit[k] - c[k]);
+    }
+    out.map(|x| x.clamp(0.0, 1.0))
 }
 
 /// The angle between two directions, `atan2(|a × b|, a · b)` ∈ [0, π]: accurate everywhere,

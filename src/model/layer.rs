@@ -8,6 +8,7 @@ use serde::{Deserialize, Serialize};
 
 use super::color::Rgba;
 use super::error::{BadfError, ErrorKind, check_finite};
+use super::light::SceneLight;
 use super::profile::Profile;
 use super::shape::Shape;
 
@@ -140,6 +141,10 @@ pub struct Layer {
     /// [`Layer::color`] is not used) and its profile is shifted by `shape.warp(κ)`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub shape: Option<Shape>,
+    /// Where the light comes from: the illumination frame ([`Layer::light`], the default) or
+    /// a scene light, and how the layer responds to it (see [`super::light`]).
+    #[serde(default)]
+    pub scene: SceneLight,
 }
 
 impl Layer {
@@ -158,6 +163,7 @@ impl Layer {
             color,
             blend,
             shape: None,
+            scene: SceneLight::default(),
         };
         layer.validate()?;
         Ok(layer)
@@ -172,7 +178,15 @@ impl Layer {
             color,
             blend: Blend::Alpha,
             shape: None,
+            scene: SceneLight::default(),
         }
+    }
+
+    /// The same layer with its light from the scene (`source`, with tint, intensity and
+    /// shadows).
+    pub fn lit_by(mut self, source: super::LightSource) -> Self {
+        self.scene = SceneLight::from(source);
+        self
     }
 
     /// The same layer with shape features.
@@ -217,6 +231,7 @@ impl Layer {
         if let Some(shape) = &self.shape {
             shape.validate().map_err(|e| e.within("shape"))?;
         }
+        self.scene.validate().map_err(|e| e.within("scene"))?;
         Ok(())
     }
 

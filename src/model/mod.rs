@@ -10,6 +10,7 @@ mod error;
 mod frame;
 mod keys;
 mod layer;
+mod light;
 mod profile;
 mod shape;
 
@@ -22,6 +23,10 @@ pub use keys::{
     key_directions,
 };
 pub use layer::{Blend, Channel, Layer, ShadingType};
+pub use light::{
+    DEFAULT_REFERENCE_ILLUMINANCE, LightKind, LightSample, LightSource, LitPoint, MAX_CHANNELS,
+    ModelLight, SceneLight, distance_attenuation, spot_attenuation,
+};
 pub use profile::{Profile, ProfileConstants, bias, exponent};
 pub use shape::{MAX_SLOPE, Shape};
 

@@ -7,7 +7,8 @@ use super::error::{FieldError, PresetError, PresetProblem};
 use super::locate::{locate, offset_of, path_at};
 use super::schema::*;
 use crate::model::{
-    Badf, BadfError, ErrorKind, IlluminationFrame, Key, Keys, Layer, LayerKey, Profile, Rgba, Shape,
+    Badf, BadfError, ErrorKind, IlluminationFrame, Key, Keys, Layer, LayerKey, Profile, Rgba,
+    SceneLight, Shape,
 };
 
 /// RON as presets use it: `implicit_some`, so `name: "Toon"` needs no `Some(…)`.
@@ -84,6 +85,12 @@ impl LayerDef {
                 convex: rgba(s.convex.unwrap_or(self.color)),
                 concave: rgba(s.concave.unwrap_or(self.color)),
             }),
+            scene: SceneLight {
+                source: self.source,
+                tint: self.tint,
+                intensity: self.intensity,
+                shadows: self.shadows,
+            },
         }
     }
 }
@@ -187,6 +194,10 @@ impl PresetFile {
                     convex: Some(color(s.convex)),
                     concave: Some(color(s.concave)),
                 }),
+                source: l.scene.source,
+                tint: l.scene.tint,
+                intensity: l.scene.intensity,
+                shadows: l.scene.shadows,
             })
             .collect();
         let keys = (!p.keys.is_empty()).then(|| KeysDef {

@@ -8,7 +8,7 @@ use bevy::color::{ColorToPacked, Srgba};
 use serde::de::{self, SeqAccess, Visitor};
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
-use crate::model::{Blend, FrameSpace, KeySource, ShadingType};
+use crate::model::{Blend, FrameSpace, KeySource, LightSource, ShadingType};
 
 /// The format version this build reads and writes.
 pub const FORMAT_VERSION: u32 = 1;
@@ -77,6 +77,21 @@ pub struct LayerDef {
     /// Shape features (Section 3.3); none by default.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub shape: Option<ShapeDef>,
+    /// Where the light comes from: `Frame` (default: `light`, fixed in the illumination
+    /// frame), `Sun`, `Channel(n)` (n in 0..=7), `PointLights`, `SpotLights` or `AllLights`
+    /// (the scene's lights; `light` is not used).
+    #[serde(default, skip_serializing_if = "is_default")]
+    pub source: LightSource,
+    /// With a scene light: multiply the colour by the light's (default true).
+    #[serde(default = "yes", skip_serializing_if = "is_true")]
+    pub tint: bool,
+    /// With a scene light: scale the shading by the light's illuminance over the reference
+    /// (default true).
+    #[serde(default = "yes", skip_serializing_if = "is_true")]
+    pub intensity: bool,
+    /// With a scene light: receive its shadows (default true).
+    #[serde(default = "yes", skip_serializing_if = "is_true")]
+    pub shadows: bool,
 }
 
 /// A layer's shape features (Eqs. 7–8): colour and shading extent follow the curvature κ.
@@ -169,6 +184,12 @@ fn white() -> FileColor {
 }
 fn is_black(c: &FileColor) -> bool {
     *c == black()
+}
+fn yes() -> bool {
+    true
+}
+fn is_true(b: &bool) -> bool {
+    *b
 }
 fn is_default<T: Default + PartialEq>(v: &T) -> bool {
     *v == T::default()

@@ -4,9 +4,29 @@ use bevy::math::{DQuat, DVec3};
 use bevy_badf::material::BadfPipelineKey as K;
 use bevy_badf::model::*;
 
+/// The light of layer `i` of `n` for `key`: with `SCENE_LIGHTS` the first layer follows the
+/// sun and the second channel 0's light; with `PER_LIGHT` the last layer is applied per point
+/// and spot light; they receive shadows with `SHADOWS`. The others keep the frame's light.
+fn scene_light(key: K, i: usize, n: usize) -> SceneLight {
+    let source = if key.contains(K::SCENE_LIGHTS) && i == 0 {
+        LightSource::Sun
+    } else if key.contains(K::SCENE_LIGHTS) && i == 1 && i + 1 < n {
+        LightSource::Channel(0)
+    } else if key.contains(K::PER_LIGHT) && i + 1 == n {
+        LightSource::AllLights
+    } else {
+        return SceneLight::default();
+    };
+    SceneLight {
+        shadows: key.contains(K::SHADOWS),
+        ..SceneLight::from(source)
+    }
+}
+
 /// A BADF, frame and keys whose pipeline key is `key`: one layer per used shading type and
-/// blend, with `SHAPE` shape features on every layer, and with `KEYS` a front and a back key
-/// that change the first layer (and its shape features).
+/// blend, with `SHAPE` shape features on every layer, with `KEYS` a front and a back key
+/// that change the first layer (and its shape features), and scene lights as
+/// `scene_light` gives them.
 pub fn example(key: K) -> (Badf, IlluminationFrame, Keys) {
     let shadings: Vec<ShadingType> = ShadingType::ALL
         .into_iter()
@@ -53,6 +73,7 @@ pub fn example(key: K) -> (Badf, IlluminationFrame, Keys) {
                 convex: palette[(i + 1) % 4],
                 concave: palette[(i + 3) % 4].map(|x| x * 0.5),
             }),
+            scene: scene_light(key, i, n),
         })
         .collect();
     let badf = Badf {

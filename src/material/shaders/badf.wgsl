@@ -1,4 +1,5 @@
-// Mirrors src/model/badf.rs: the layered composite of Eq. 2 over the background.
+// Mirrors src/model/badf.rs: the layered composite of Eq. 2 over the background, with layers
+// lit by the illumination frame or by scene lights (Badf::eval_lit).
 #define_import_path bevy_badf::badf
 
 #import bevy_badf::codes::MAX_LAYERS
@@ -6,6 +7,18 @@
 #import bevy_badf::profile::profile
 #ifdef BADF_KEYS
 #import bevy_badf::keys::{key_weights_at, keyed_layer}
+#endif
+#ifdef BADF_LIT
+#import bevy_badf::codes::{
+    LIGHT_SOURCE_CHANNEL, LIGHT_SOURCE_FRAME, LIGHT_SOURCE_POINT_LIGHTS, LIGHT_SOURCE_SPOT_LIGHTS,
+    LIGHT_SOURCE_SUN, PI, SCENE_INTENSITY, SCENE_SHADOWS, SCENE_TINT,
+}
+#import bevy_badf::color::linear_to_srgb
+#import bevy_badf::layer::layer_angle_to
+#import bevy_badf::scene_lights::{
+    LightSample, badf_scene, channel_sample, clustered_sample, sun_sample,
+}
+#import bevy_pbr::clustered_forward::get_clusterable_object_id
 #endif
 
 // The material's uniform; see material::BadfUniform.
@@ -16,6 +29,78 @@ struct BadfUniform {
 }
 
 @group(#{MATERIAL_BIND_GROUP}) @binding(0) var<uniform> badf: BadfUniform;
+
+// A layer's colour c(κ) and the warp T(κ) (Eqs. 7–8; the plain colour and 0 without shape
+// features).
+struct Look {
+    color: vec4<f32>,
+    warp: f32,
+}
+
+fn look(layer: BadfLayer, g: Geometry) -> Look {
+    var out: Look;
+#ifdef BADF_SHAPE
+    let shape = shape_at(layer, g.kappa);
+    out.color = shape.color;
+    out.warp = shape.warp;
+#else
+    out.color = layer.color;
+    out.warp = 0.0;
+#endif
+    return out;
+}
+
+#ifdef BADF_LIT
+// C with `layer` applied under the scene light `s` (ρ = 0 when the light is absent):
+// u moved towards π by 1 − V, α scaled by clamp(E / E_ref, 0, 1), the colour tinted.
+fn apply_sample(c: vec4<f32>, layer: BadfLayer, g: Geometry, s: LightSample) -> vec4<f32> {
+    let lk = look(layer, g);
+    if !s.found {
+        return blend(c, lk.color, layer.mode.y, 0.0);
+    }
+    var u = layer_angle_to(layer, g, s.direction);
+    if (layer.scene.z & SCENE_SHADOWS) != 0u {
+        u = u + (1.0 - s.visibility) * (PI - u);
+    }
+    var k = select(0.0, 1.0, s.in_range);
+    if (layer.scene.z & SCENE_INTENSITY) != 0u && s.in_range {
+        k = clamp(s.illuminance / max(badf_scene.reference_illuminance, 1e-30), 0.0, 1.0);
+    }
+    let rho = profile(u - lk.warp, layer.profile, layer.mode.w) * k;
+    var color = lk.color;
+    if (layer.scene.z & SCENE_TINT) != 0u {
+        color = vec4<f32>(color.rgb * linear_to_srgb(clamp(s.color, vec3<f32>(0.0), vec3<f32>(1.0))), color.a);
+    }
+    return blend(c, color, layer.mode.y, rho);
+}
+
+// C with a layer bound to a scene light applied: once for the sun or a channel, once per
+// point or spot light of the fragment's cluster inside the light's range for a per-light
+// layer, the changes added.
+fn apply_lit(c: vec4<f32>, layer: BadfLayer, g: Geometry) -> vec4<f32> {
+    let source = layer.scene.x;
+    let shadows = (layer.scene.z & SCENE_SHADOWS) != 0u;
+    if source == LIGHT_SOURCE_SUN {
+        return apply_sample(c, layer, g, sun_sample(g.surface, shadows));
+    }
+    if source == LIGHT_SOURCE_CHANNEL {
+        return apply_sample(c, layer, g, channel_sample(layer.scene.y, g.surface, g.ranges, shadows));
+    }
+    let first_spot = g.ranges.first_spot_light_index_offset;
+    let start = select(g.ranges.first_point_light_index_offset, first_spot, source == LIGHT_SOURCE_SPOT_LIGHTS);
+    let end = select(g.ranges.first_reflection_probe_index_offset, first_spot, source == LIGHT_SOURCE_POINT_LIGHTS);
+    // Per-light: the changes each light in range makes over c, added (model::light), so
+    // the clusters' order of the lights does not matter.
+    var sum = vec4<f32>(0.0);
+    for (var i = start; i < end; i += 1u) {
+        let s = clustered_sample(get_clusterable_object_id(i), i >= first_spot, g.surface, shadows);
+        if s.found && s.in_range {
+            sum += apply_sample(c, layer, g, s) - c;
+        }
+    }
+    return saturate(c + sum);
+}
+#endif
 
 // ρ_A(n, v, κ) = C_L: display-referred sRGB, straight alpha.
 fn composite(g: Geometry) -> vec4<f32> {
@@ -31,14 +116,15 @@ fn composite(g: Geometry) -> vec4<f32> {
 #else
         let layer = badf.layers[i];
 #endif
-#ifdef BADF_SHAPE
-        let shape = shape_at(layer, g.kappa);
-        let rho = profile(layer_angle(layer, g) - shape.warp, layer.profile, layer.mode.w);
-        c = blend(c, shape.color, layer.mode.y, rho);
-#else
-        let rho = profile(layer_angle(layer, g), layer.profile, layer.mode.w);
-        c = blend(c, layer.color, layer.mode.y, rho);
+#ifdef BADF_LIT
+        if layer.scene.x != LIGHT_SOURCE_FRAME {
+            c = apply_lit(c, layer, g);
+            continue;
+        }
 #endif
+        let lk = look(layer, g);
+        let rho = profile(layer_angle(layer, g) - lk.warp, layer.profile, layer.mode.w);
+        c = blend(c, lk.color, layer.mode.y, rho);
     }
 #endif
     return c;

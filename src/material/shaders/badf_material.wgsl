@@ -15,6 +15,11 @@
 #ifdef BADF_DEBUG_CURVATURE
 #import bevy_badf::curvature::colormap::debug_color
 #endif
+#ifdef BADF_LIT
+#import bevy_pbr::clustered_forward::{unpack_clusterable_object_index_ranges, view_fragment_cluster_index}
+#import bevy_pbr::mesh_bindings::mesh
+#import bevy_pbr::mesh_types::MESH_FLAGS_SHADOW_RECEIVER_BIT
+#endif
 
 // BADF_READS_CURVATURE: BADF_SHAPE or BADF_DEBUG_CURVATURE (material::BadfPipelineKey).
 #ifdef BADF_READS_CURVATURE
@@ -72,6 +77,18 @@ fn fragment(in: VertexOutput, @builtin(front_facing) is_front: bool) -> @locatio
 #endif
 #ifdef BADF_READS_CURVATURE
     g.kappa = textureLoad(curvature_texture, vec2<i32>(floor(in.position.xy)), 0).r;
+#endif
+#ifdef BADF_LIT
+    // Where the scene lights are evaluated: the fragment, its view depth and its cluster.
+    g.surface.position = in.world_position;
+    g.surface.normal = n;
+    g.surface.view_z = dot(vec4<f32>(view.view_from_world[0].z, view.view_from_world[1].z,
+        view.view_from_world[2].z, view.view_from_world[3].z), in.world_position);
+    g.surface.frag = in.position.xy;
+    g.surface.receives = (mesh[in.instance_index].flags & MESH_FLAGS_SHADOW_RECEIVER_BIT) != 0u;
+    let is_orthographic = view.clip_from_view[3].w == 1.0;
+    g.ranges = unpack_clusterable_object_index_ranges(
+        view_fragment_cluster_index(in.position.xy, g.surface.view_z, is_orthographic));
 #endif
 #ifdef BADF_DEBUG_CURVATURE
     return vec4<f32>(srgb_to_linear(debug_color(g.kappa)), 1.0);

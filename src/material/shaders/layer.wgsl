@@ -6,6 +6,10 @@
     BLEND_ADD, BLEND_ALPHA, BLEND_MULTIPLY, BLEND_SUBTRACT, MAX_TRANSITION_ARGUMENT,
     SHADING_SCREEN, SHADING_SPECULAR, SPACE_VIEW,
 }
+#ifdef BADF_LIT
+#import bevy_badf::scene_lights::Surface
+#import bevy_pbr::clustered_forward::ClusterableObjectIndexRanges
+#endif
 
 // One layer; see material::BadfLayerUniform.
 struct BadfLayer {
@@ -21,6 +25,8 @@ struct BadfLayer {
     concave: vec4<f32>,
     // (shape slope s, shape offset t (rad), 0, 0).
     shape: vec4<f32>,
+    // (light source code LIGHT_SOURCE_*, channel, SCENE_* response flags, 0).
+    scene: vec4<u32>,
 }
 
 // A layer's colour c(κ) and warp T(κ) at curvature κ (Eqs. 7–8).
@@ -50,6 +56,11 @@ struct Geometry {
     omega: vec3<f32>,
     // The view-centred mean curvature κ from the curvature pass (only with BADF_SHAPE).
     kappa: f32,
+#ifdef BADF_LIT
+    // The shading point for scene lights, and the lights of its cluster.
+    surface: Surface,
+    ranges: ClusterableObjectIndexRanges,
+#endif
 }
 
 // u ∈ [0, π]: the angle between the layer's d and its light, atan2(|d × l|, d · l).
@@ -78,6 +89,25 @@ fn layer_angle(layer: BadfLayer, g: Geometry) -> f32 {
 #endif
     let l = layer.light.xyz;
     return atan2(length(cross(d, l)), dot(d, l));
+}
+
+// u ∈ [0, π] for a scene light's world-space direction `l`: d is the world normal (diffuse)
+// or reflected view (specular), or the view-space normal against `l` in view space (screen).
+fn layer_angle_to(layer: BadfLayer, g: Geometry, l: vec3<f32>) -> f32 {
+    var d = g.n;
+    var light = l;
+#ifdef BADF_SPECULAR
+    if layer.mode.x == SHADING_SPECULAR {
+        d = 2.0 * dot(g.n, g.v) * g.n - g.v;
+    }
+#endif
+#ifdef BADF_SCREEN
+    if layer.mode.x == SHADING_SCREEN {
+        d = g.n_view;
+        light = g.view_from_world * l;
+    }
+#endif
+    return atan2(length(cross(d, light)), dot(d, light));
 }
 
 // C_i = (ρ c) ⊙ C_{i−1}, clamped to [0, 1], for blend code `mode`; see model::Blend.

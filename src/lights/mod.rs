@@ -1,0 +1,121 @@
+//! The scene's lights as BADF layers see them: which directional light is the sun, which
+//! lights carry a channel, and the reference illuminance. A layer bound to a scene light
+//! ([`LightSource`](crate::model::LightSource)) reads the light itself — direction, colour,
+//! intensity, range, cone and shadows — from Bevy's own view bindings in the shader; this
+//! module only publishes, in one small buffer every BADF material binds, how to recognise the
+//! sun and each channel's light there. Moving lights write that buffer (tens of bytes), never
+//! a material.
+//!
+//! ```no_run
+//! use bevy::prelude::*;
+//! use bevy_badf::lights::{BadfLightChannel, BadfSun};
+//!
+//! fn setup(mut commands: Commands) {
+//!     // Layers with `source: Sun` follow this light (without a marker: the brightest one).
+//!     commands.spawn((DirectionalLight { shadow_maps_enabled: true, ..default() }, BadfSun));
+//!     // Layers with `source: Channel(1)` are lit by this torch.
+//!     commands.spawn((PointLight::default(), BadfLightChannel(1), Transform::from_xyz(2.0, 1.0, 0.0)));
+//! }
+//! ```
+
+mod scene;
+
+use bevy::asset::{AssetEventSystems, RenderAssetUsages, uuid_handle};
+use bevy::prelude::*;
+use bevy::render::storage::ShaderBuffer;
+use bevy::transform::TransformSystems;
+
+pub use scene::{LightKindCode, SceneLightsPresent, SceneLightsUniform, update_scene_lights};
+
+use crate::model::DEFAULT_REFERENCE_ILLUMINANCE;
+
+/// The buffer every BADF material binds at `@binding(4)`: the sun's and the channels' keys
+/// ([`SceneLightsUniform`]), rewritten in place when the lights change.
+pub const SCENE_LIGHTS: Handle<ShaderBuffer> = uuid_handle!("5d0a7c3e-2b8f-4d6a-9e41-7f3b2c1d0e59");
+
+/// Marks the directional light that layers bound to the sun follow. Without one, the
+/// brightest directional light (the lowest entity on a tie) is the sun.
+#[derive(Component, Reflect, Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[reflect(Component, Default, Debug, Clone)]
+pub struct BadfSun;
+
+/// Tags a light (directional, point or spot) with a channel, `0 ..= 7`: layers bound to
+/// `Channel(n)` are lit by it. One light per channel; if several carry the same channel, the
+/// lowest entity is used and a warning names the others.
+#[derive(Component, Reflect, Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+#[reflect(Component, Default, Debug, Clone)]
+pub struct BadfLightChannel(pub u8);
+
+/// How bright a scene light must be to give a layer its full shading (a resource; optional).
+#[derive(Resource, Reflect, Clone, Copy, Debug, PartialEq)]
+#[reflect(Resource, Default, Debug, Clone)]
+pub struct BadfLighting {
+    /// E_ref, lux (finite, `> 0`; default 10 000, `DirectionalLight::default()`'s
+    /// illuminance): a layer with `intensity` scales α by `clamp(E / E_ref, 0, 1)`, E the
+    /// illuminance the light gives the point. A default point light (1 000 000 lm) reaches
+    /// E_ref at 2.8 m.
+    pub reference_illuminance: f32,
+}
+
+impl Default for BadfLighting {
+    fn default() -> Self {
+        Self {
+            reference_illuminance: DEFAULT_REFERENCE_ILLUMINANCE as f32,
+        }
+    }
+}
+
+/// Every warning the scene-light systems have given, in order, each cause once (a resource):
+/// the log has them too; an app or a test can read them here.
+#[derive(Resource, Clone, Debug, Default, PartialEq, Eq)]
+pub struct BadfLightWarnings(pub Vec<String>);
+
+impl BadfLightWarnings {
+    /// Logs `message` as a warning and keeps it.
+    pub fn warn(&mut self, message: String) {
+        warn!("{message}");
+        self.0.push(message);
+    }
+}
+
+/// The scene lights' main-world systems (in `PostUpdate`).
+#[derive(SystemSet, Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum BadfLightSystems {
+    /// Writes [`SCENE_LIGHTS`], after transform propagation.
+    Update,
+}
+
+/// Adds the scene lights' buffer and its system; part of [`BadfPlugin`](crate::BadfPlugin).
+pub struct BadfLightsPlugin;
+
+impl Plugin for BadfLightsPlugin {
+    fn build(&self, app: &mut App) {
+        let empty = ShaderBuffer::from(SceneLightsUniform::default());
+        app.world_mut()
+            .resource_mut::<Assets<ShaderBuffer>>()
+            .insert(
+                &SCENE_LIGHTS,
+                ShaderBuffer {
+                    asset_usage: RenderAssetUsages::RENDER_WORLD | RenderAssetUsages::MAIN_WORLD,
+                    ..empty
+                },
+            )
+            .expect("a uuid handle can always be inserted");
+        app.register_type::<BadfSun>()
+            .register_type::<BadfLightChannel>()
+            .register_type::<BadfLighting>()
+            .init_resource::<BadfLighting>()
+            .init_resource::<SceneLightsPresent>()
+            .init_resource::<BadfLightWarnings>()
+            .configure_sets(
+                PostUpdate,
+                BadfLightSystems::Update
+                    .after(TransformSystems::Propagate)
+                    .before(AssetEventSystems),
+            )
+            .add_systems(
+                PostUpdate,
+                update_scene_lights.in_set(BadfLightSystems::Update),
+            );
+    }
+}

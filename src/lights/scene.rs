@@ -1,0 +1,191 @@
+//! The scene-lights buffer: which of Bevy's lights are the sun and the channels' lights, in a
+//! form the shader matches against Bevy's own light arrays (a directional light by its
+//! direction, a point or spot light by its position), and the reference illuminance.
+
+use bevy::math::Vec4;
+use bevy::platform::collections::HashSet;
+use bevy::prelude::*;
+use bevy::render::render_resource::ShaderType;
+use bevy::render::storage::ShaderBuffer;
+
+use super::{BadfLightChannel, BadfLightWarnings, BadfLighting, BadfSun, SCENE_LIGHTS};
+use crate::model::MAX_CHANNELS;
+
+/// The kind of a light in [`SceneLightsUniform`] (`w` of its row).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[repr(u32)]
+pub enum LightKindCode {
+    /// No light.
+    None = 0,
+    /// A directional light: the row's xyz is its direction towards the light.
+    Directional = 1,
+    /// A point light: xyz is its position.
+    Point = 2,
+    /// A spot light: xyz is its position.
+    Spot = 3,
+}
+
+impl LightKindCode {
+    /// Every kind, in code order.
+    pub const ALL: [LightKindCode; 4] = [Self::None, Self::Directional, Self::Point, Self::Spot];
+}
+
+/// The buffer at `@binding(4)` of every BADF material (`BadfSceneLights` in
+/// `scene_lights.wgsl`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, ShaderType)]
+pub struct SceneLightsUniform {
+    /// xyz: the sun's unit direction towards it (world); w: [`LightKindCode`] (directional,
+    /// or none without a sun).
+    pub sun: Vec4,
+    /// Per channel: the light's direction towards it (directional) or its position (point,
+    /// spot); w: its [`LightKindCode`].
+    pub channels: [Vec4; MAX_CHANNELS],
+    /// E_ref, lux ([`BadfLighting::reference_illuminance`]).
+    pub reference_illuminance: f32,
+}
+
+/// Which scene lights exist this frame (for the warnings about layers bound to absent ones).
+#[derive(Resource, Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct SceneLightsPresent {
+    /// A sun.
+    pub sun: bool,
+    /// A light per channel.
+    pub channels: [bool; MAX_CHANNELS],
+}
+
+/// What the scene-lights system warned about once.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+enum Warning {
+    NotFinite(Entity),
+    SharedChannel(Entity),
+    BadChannel(Entity),
+    BadReference,
+}
+
+/// The causes [`update_scene_lights`] has warned about (each once).
+#[derive(Default)]
+pub struct Warned(HashSet<Warning>);
+
+fn row(v: Vec3, kind: LightKindCode) -> Vec4 {
+    v.extend(kind as u32 as f32)
+}
+
+/// Finds the sun and the channels' lights and writes [`SCENE_LIGHTS`] when what it holds
+/// changes (in place: the materials' bind groups keep the same buffer); warns once per cause
+/// (a light whose transform is not finite, a channel out of range or carried by two lights, an
+/// invalid reference illuminance). A [`BadfLightsPlugin`](super::BadfLightsPlugin) system in
+/// `PostUpdate`, public for custom schedules.
+#[allow(clippy::type_complexity)]
+pub fn update_scene_lights(
+    suns: Query<(Entity, &DirectionalLight, &GlobalTransform, Has<BadfSun>)>,
+    tagged: Query<(
+        Entity,
+        &BadfLightChannel,
+        &GlobalTransform,
+        Has<DirectionalLight>,
+        Has<PointLight>,
+        Has<SpotLight>,
+    )>,
+    lighting: Res<BadfLighting>,
+    mut present: ResMut<SceneLightsPresent>,
+    mut buffers: ResMut<Assets<ShaderBuffer>>,
+    mut warnings: ResMut<BadfLightWarnings>,
+    mut warned: Local<Warned>,
+    mut last_reference: Local<Option<f32>>,
+) {
+    let mut warn_once = |w: Warning, message: String| {
+        if warned.0.insert(w) {
+            warnings.warn(message);
+        }
+    };
+    let mut uniform = SceneLightsUniform::default();
+    let mut now = SceneLightsPresent::default();
+    // The sun: the marked light, else the brightest; the lowest entity on a tie.
+    let mut best: Option<(bool, f32, Entity, Vec3)> = None;
+    for (entity, light, transform, marked) in &suns {
+        let back = transform.back();
+        if !back.is_finite() {
+            warn_once(
+                Warning::NotFinite(entity),
+                format!(
+                    "{entity}: this directional light's transform is not finite; BADF layers bound to it are unlit"
+                ),
+            );
+            continue;
+        }
+        let better = best.is_none_or(|(m, lux, e, _)| {
+            (marked, light.illuminance, std::cmp::Reverse(entity.index()))
+                > (m, lux, std::cmp::Reverse(e.index()))
+        });
+        if better {
+            best = Some((marked, light.illuminance, entity, *back));
+        }
+    }
+    if let Some((.., dir)) = best {
+        uniform.sun = row(dir, LightKindCode::Directional);
+        now.sun = true;
+    }
+    let mut lights: Vec<_> = tagged.iter().collect();
+    lights.sort_by_key(|(e, ..)| *e);
+    for (entity, channel, transform, directional, point, spot) in lights {
+        let n = channel.0 as usize;
+        if n >= MAX_CHANNELS {
+            warn_once(
+                Warning::BadChannel(entity),
+                format!(
+                    "{entity}: BadfLightChannel({n}) is out of range (allowed: 0 ..= {})",
+                    MAX_CHANNELS - 1
+                ),
+            );
+            continue;
+        }
+        let (v, kind) = match (directional, point, spot) {
+            (true, ..) => (*transform.back(), LightKindCode::Directional),
+            (_, true, _) => (transform.translation(), LightKindCode::Point),
+            (.., true) => (transform.translation(), LightKindCode::Spot),
+            _ => continue,
+        };
+        if !v.is_finite() {
+            warn_once(
+                Warning::NotFinite(entity),
+                format!(
+                    "{entity}: this light's transform is not finite; BADF layers bound to it are unlit"
+                ),
+            );
+            continue;
+        }
+        if now.channels[n] {
+            warn_once(
+                Warning::SharedChannel(entity),
+                format!(
+                    "{entity}: BadfLightChannel({n}) is already carried by another light; the lower entity is used"
+                ),
+            );
+            continue;
+        }
+        uniform.channels[n] = row(v, kind);
+        now.channels[n] = true;
+    }
+    let e_ref = lighting.reference_illuminance;
+    uniform.reference_illuminance = if e_ref.is_finite() && e_ref > 0.0 {
+        *last_reference = Some(e_ref);
+        e_ref
+    } else {
+        warn_once(
+            Warning::BadReference,
+            format!(
+                "BadfLighting::reference_illuminance: {e_ref} is out of range (allowed: > 0 lux); keeping the last valid value"
+            ),
+        );
+        last_reference.unwrap_or(crate::model::DEFAULT_REFERENCE_ILLUMINANCE as f32)
+    };
+    if *present != now {
+        *present = now;
+    }
+    let bytes = ShaderBuffer::from(uniform).data;
+    if buffers.get(&SCENE_LIGHTS).is_some_and(|b| b.data != bytes)
+        && let Some(mut b) = buffers.get_mut(&SCENE_LIGHTS)
+    {
+        b.data = bytes;
+    }
+}

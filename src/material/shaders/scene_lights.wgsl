@@ -1,0 +1,172 @@
+// Mirrors src/model/light.rs (what a scene light gives a shading point) and src/lights (how
+// the sun and the channels' lights are recognised among Bevy's lights): the light's direction,
+// colour, illuminance with Bevy's own falloff, range and shadow visibility, read from Bevy's
+// view bindings.
+#define_import_path bevy_badf::scene_lights
+
+#ifdef BADF_LIT
+#import bevy_badf::codes::{LIGHT_KIND_DIRECTIONAL, LIGHT_KIND_POINT, LIGHT_KIND_SPOT, MAX_CHANNELS}
+#import bevy_pbr::clustered_forward::{ClusterableObjectIndexRanges, get_clusterable_object_id}
+#import bevy_pbr::lighting::getDistanceAttenuation
+#import bevy_pbr::mesh_view_bindings::{clustered_lights, lights}
+#import bevy_pbr::mesh_view_types::POINT_LIGHT_FLAGS_SPOT_LIGHT_Y_NEGATIVE
+#ifdef BADF_SHADOWS
+#import bevy_pbr::mesh_view_types::{DIRECTIONAL_LIGHT_FLAGS_SHADOWS_ENABLED_BIT, POINT_LIGHT_FLAGS_SHADOWS_ENABLED_BIT}
+#import bevy_pbr::shadows::{fetch_directional_shadow, fetch_point_shadow, fetch_spot_shadow}
+#endif
+
+// lights::SceneLightsUniform: xyz a direction (directional) or a position, w the kind.
+struct BadfSceneLights {
+    sun: vec4<f32>,
+    channels: array<vec4<f32>, MAX_CHANNELS>,
+    reference_illuminance: f32,
+}
+
+@group(#{MATERIAL_BIND_GROUP}) @binding(4) var<storage, read> badf_scene: BadfSceneLights;
+
+// The shading point, for a light's direction, falloff and shadow lookup.
+struct Surface {
+    position: vec4<f32>,
+    // The normal facing the viewer (for the shadow lookup's normal bias).
+    normal: vec3<f32>,
+    // View-space z (negative in front of the camera).
+    view_z: f32,
+    frag: vec2<f32>,
+    // The mesh receives shadows (no NotShadowReceiver).
+    receives: bool,
+}
+
+// model::LightSample: direction towards the light (world), colour (linear, brightest channel
+// 1), illuminance (lux), inside the range, shadow visibility; `found`: the light exists here.
+struct LightSample {
+    direction: vec3<f32>,
+    color: vec3<f32>,
+    illuminance: f32,
+    in_range: bool,
+    visibility: f32,
+    found: bool,
+}
+
+fn unlit() -> LightSample {
+    var s: LightSample;
+    s.found = false;
+    return s;
+}
+
+fn brightest(c: vec3<f32>) -> f32 {
+    return max(c.r, max(c.g, c.b));
+}
+
+// Directional light `i` of Bevy's array.
+fn directional_sample(i: u32, p: Surface, shadows: bool) -> LightSample {
+    let light = &lights.directional_lights[i];
+    let e = brightest((*light).color.rgb);
+    if !(e > 0.0) {
+        return unlit();
+    }
+    var s: LightSample;
+    s.direction = (*light).direction_to_light;
+    s.color = (*light).color.rgb / e;
+    s.illuminance = e;
+    s.in_range = true;
+    s.visibility = 1.0;
+    s.found = true;
+#ifdef BADF_SHADOWS
+    if shadows && p.receives && ((*light).flags & DIRECTIONAL_LIGHT_FLAGS_SHADOWS_ENABLED_BIT) != 0u {
+        s.visibility = fetch_directional_shadow(i, p.position, p.normal, p.view_z, p.frag);
+    }
+#endif
+    return s;
+}
+
+// Clustered light `id` (a point light, or a spot light with `spot`): Bevy's distance
+// attenuation and cone (model::distance_attenuation, model::spot_attenuation).
+fn clustered_sample(id: u32, spot: bool, p: Surface, shadows: bool) -> LightSample {
+    let light = &clustered_lights.data[id];
+    let m = brightest((*light).color_inverse_square_range.rgb);
+    let to_light = (*light).position_radius.xyz - p.position.xyz;
+    let d2 = dot(to_light, to_light);
+    if !(m > 0.0) || !(d2 > 0.0) {
+        return unlit();
+    }
+    var s: LightSample;
+    s.direction = to_light * inverseSqrt(d2);
+    s.color = (*light).color_inverse_square_range.rgb / m;
+    let inv_range2 = (*light).color_inverse_square_range.w;
+    var e = m * getDistanceAttenuation(d2, inv_range2);
+    if spot {
+        var axis = vec3<f32>((*light).light_custom_data.x, 0.0, (*light).light_custom_data.y);
+        axis.y = sqrt(max(0.0, 1.0 - axis.x * axis.x - axis.z * axis.z));
+        if ((*light).flags & POINT_LIGHT_FLAGS_SPOT_LIGHT_Y_NEGATIVE) != 0u {
+            axis.y = -axis.y;
+        }
+        let cone = saturate(dot(-axis, s.direction) * (*light).light_custom_data.z + (*light).light_custom_data.w);
+        e = e * cone * cone;
+    }
+    s.illuminance = e;
+    s.in_range = d2 * inv_range2 < 1.0;
+    s.visibility = 1.0;
+    s.found = true;
+#ifdef BADF_SHADOWS
+    if shadows && p.receives && ((*light).flags & POINT_LIGHT_FLAGS_SHADOWS_ENABLED_BIT) != 0u {
+        if spot {
+            s.visibility = fetch_spot_shadow(id, p.position, p.normal, (*light).shadow_map_near_z, p.frag);
+        } else {
+            s.visibility = fetch_point_shadow(id, p.position, p.normal, p.frag);
+        }
+    }
+#endif
+    return s;
+}
+
+// The directional light pointing along `direction` (the sun's or a channel's key), if Bevy's
+// array has it for this view.
+fn find_directional(direction: vec3<f32>) -> i32 {
+    for (var i = 0u; i < lights.n_directional_lights; i += 1u) {
+        if dot(lights.directional_lights[i].direction_to_light, direction) > 0.99999 {
+            return i32(i);
+        }
+    }
+    return -1;
+}
+
+// The sun (lights::SceneLightsUniform::sun), unlit without one.
+fn sun_sample(p: Surface, shadows: bool) -> LightSample {
+    if u32(badf_scene.sun.w) != LIGHT_KIND_DIRECTIONAL {
+        return unlit();
+    }
+    let i = find_directional(badf_scene.sun.xyz);
+    if i < 0 {
+        return unlit();
+    }
+    return directional_sample(u32(i), p, shadows);
+}
+
+// Channel `k`'s light: a directional light by its direction; a point or spot light by its
+// position among the lights of this fragment's cluster (outside its range it is not there:
+// unlit).
+fn channel_sample(k: u32, p: Surface, ranges: ClusterableObjectIndexRanges, shadows: bool) -> LightSample {
+    let key = badf_scene.channels[min(k, MAX_CHANNELS - 1u)];
+    let kind = u32(key.w);
+    if kind == LIGHT_KIND_DIRECTIONAL {
+        let i = find_directional(key.xyz);
+        if i < 0 {
+            return unlit();
+        }
+        return directional_sample(u32(i), p, shadows);
+    }
+    if kind != LIGHT_KIND_POINT && kind != LIGHT_KIND_SPOT {
+        return unlit();
+    }
+    let start = select(ranges.first_point_light_index_offset, ranges.first_spot_light_index_offset, kind == LIGHT_KIND_SPOT);
+    let end = select(ranges.first_spot_light_index_offset, ranges.first_reflection_probe_index_offset, kind == LIGHT_KIND_SPOT);
+    let tolerance = 1e-4 * max(1.0, length(key.xyz));
+    for (var i = start; i < end; i += 1u) {
+        let id = get_clusterable_object_id(i);
+        if distance(clustered_lights.data[id].position_radius.xyz, key.xyz) <= tolerance {
+            return clustered_sample(id, kind == LIGHT_KIND_SPOT, p, shadows);
+        }
+    }
+    return unlit();
+}
+#endif
