@@ -465,3 +465,130 @@ fn a_plate_shadows_half_a_swatch() {
     let max = shadowed.max(lit);
     println!("shadowed plate: max error {max:.3}/255");
 }
+
+/// No shadow acne with Bevy's default bias: a sphere lit by a shadow-casting sun at grazing
+/// angles, for three sun directions (the sun moved between frames), matches the reference
+/// with V = 1 wherever n·l > 0.05 (3° above the terminator) — a cartoon step just below the
+/// terminator and a half-Lambert fill, where any false shadow would show — and with V = 0
+/// on the far side (n·l < −0.3), where the sphere shadows itself, so the shadows are read.
+#[test]
+fn no_shadow_acne_at_grazing_angles() {
+    let badfs = vec![
+        one_layer(lit_layer(
+            LightSource::Sun,
+            Profile::HALF_LAMBERT,
+            false,
+            false,
+        )),
+        one_layer(Layer {
+            profile: Profile::cartoon(1.5).unwrap(),
+            ..lit_layer(LightSource::Sun, Profile::HALF_LAMBERT, false, false)
+        }),
+    ];
+    // Two swatches side by side; the suns have no x component beyond what keeps one sphere's
+    // shadow off the other.
+    let sheet = SwatchSheet::for_count(2, 128);
+    let mut app = app();
+    let scene = sheet.spawn(
+        app.world_mut(),
+        badfs
+            .iter()
+            .map(|b| BadfMaterial::new(b.clone()).unwrap())
+            .collect(),
+    );
+    let sun = app
+        .world_mut()
+        .spawn((
+            DirectionalLight {
+                shadow_maps_enabled: true,
+                ..default()
+            },
+            Transform::default(),
+        ))
+        .id();
+    let centres: Vec<Vec2> = (0..2).map(|i| sheet.center(i)).collect();
+    let cell = f64::from(sheet.cell);
+    let mut worst: f64 = 0.0;
+    for l in [
+        DVec3::new(0.0, 1.0, 0.0),
+        DVec3::new(0.0, 1.0, -0.6),
+        DVec3::new(0.25, 1.0, 0.45),
+    ] {
+        let l = l.normalize();
+        app.world_mut()
+            .entity_mut(sun)
+            .insert(Transform::from_rotation(Quat::from_rotation_arc(
+                Vec3::Z,
+                l.as_vec3(),
+            )));
+        let centres = centres.clone();
+        let lights = SheetLights {
+            sun: Some(ModelLight {
+                kind: LightKind::Directional {
+                    direction_to_light: l,
+                },
+                color: [1.0; 3],
+                intensity: 10_000.0,
+            }),
+            visibility: Some(Box::new(move |_, p: DVec3| {
+                let c = centres
+                    .iter()
+                    .min_by(|a, b| {
+                        (f64::from(a.x) - p.x)
+                            .abs()
+                            .total_cmp(&(f64::from(b.x) - p.x).abs())
+                    })
+                    .unwrap();
+                let n = (p - DVec3::new(f64::from(c.x), f64::from(c.y), 0.0)).normalize();
+                if n.dot(l) > 0.0 { 1.0 } else { 0.0 }
+            })),
+            ..default()
+        };
+        // n·l of a pixel, from its place on its swatch's sphere.
+        let n_dot_l = move |px: u32, py: u32| {
+            let x = ((px % sheet.cell) as f64 + 0.5) / cell * 2.0 - 1.0;
+            let y = 1.0 - ((py % sheet.cell) as f64 + 0.5) / cell * 2.0;
+            let z = (1.0 - x * x - y * y).max(0.0).sqrt();
+            DVec3::new(x, y, z).dot(l)
+        };
+        // At least 90 % of the interior pixels the region holds by geometry are compared.
+        let count = |keep: &dyn Fn(f64) -> bool| {
+            let (w, h) = sheet.size();
+            let inside = |px: u32, py: u32| {
+                let x = ((px % sheet.cell) as f64 + 0.5) / cell * 2.0 - 1.0;
+                let y = 1.0 - ((py % sheet.cell) as f64 + 0.5) / cell * 2.0;
+                x * x + y * y < 0.95 * 0.95
+            };
+            (0..h)
+                .flat_map(|y| (0..w).map(move |x| (x, y)))
+                .filter(|&(x, y)| inside(x, y) && keep(n_dot_l(x, y)))
+                .count()
+                * 9
+                / 10
+        };
+        let min = count(&|d| d > 0.05);
+        let lit = check(
+            &mut app,
+            &scene,
+            &sheet,
+            &badfs,
+            &lights,
+            move |x, y| n_dot_l(x, y) > 0.05,
+            min,
+        );
+        let min = count(&|d| d < -0.3);
+        assert!(min > 500, "the far side holds pixels");
+        let far = check(
+            &mut app,
+            &scene,
+            &sheet,
+            &badfs,
+            &lights,
+            move |x, y| n_dot_l(x, y) < -0.3,
+            min,
+        );
+        println!("grazing sun {l:?}: lit side {lit:.3}/255, far side {far:.3}/255");
+        worst = worst.max(lit).max(far);
+    }
+    println!("grazing suns: max error {worst:.3}/255");
+}

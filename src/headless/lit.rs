@@ -28,9 +28,9 @@ pub struct SheetLights {
     pub sun: Option<ModelLight>,
     /// Each channel's light.
     pub channels: [Option<ModelLight>; MAX_CHANNELS],
-    /// Point lights, in cluster order (Bevy lists shadow casters first, then by entity).
+    /// Point lights (in any order: a per-light layer adds their changes).
     pub points: Vec<ModelLight>,
-    /// Spot lights, in cluster order.
+    /// Spot lights (in any order).
     pub spots: Vec<ModelLight>,
     /// E_ref, lux (`BadfLighting::reference_illuminance`).
     pub reference_illuminance: f64,

@@ -57,6 +57,18 @@ fn brightest(c: vec3<f32>) -> f32 {
     return max(c.r, max(c.g, c.b));
 }
 
+// How much longer the normal offset of a BADF receiver's shadow lookup grows at grazing
+// light, over Bevy's (the light's `shadow_normal_bias` × texel size): × (1 + k (1 − n·l)).
+// Bevy's constant offset leaves speckles (acne) within ~5° above the terminator, which a
+// cartoon step there turns into dark pixels; twice the offset at grazing removes them
+// (tests/gpu_lights.rs, no_shadow_acne_at_grazing_angles).
+const SLOPE_NORMAL_BIAS: f32 = 1.0;
+
+// The normal given to Bevy's shadow lookups for a point with normal `n` lit from `l`.
+fn receiver_normal(n: vec3<f32>, l: vec3<f32>) -> vec3<f32> {
+    return n * (1.0 + SLOPE_NORMAL_BIAS * (1.0 - saturate(dot(n, l))));
+}
+
 // Directional light `i` of Bevy's array.
 fn directional_sample(i: u32, p: Surface, shadows: bool) -> LightSample {
     let light = &lights.directional_lights[i];
@@ -73,7 +85,7 @@ fn directional_sample(i: u32, p: Surface, shadows: bool) -> LightSample {
     s.found = true;
 #ifdef BADF_SHADOWS
     if shadows && p.receives && ((*light).flags & DIRECTIONAL_LIGHT_FLAGS_SHADOWS_ENABLED_BIT) != 0u {
-        s.visibility = fetch_directional_shadow(i, p.position, p.normal, p.view_z, p.frag);
+        s.visibility = fetch_directional_shadow(i, p.position, receiver_normal(p.normal, s.direction), p.view_z, p.frag);
     }
 #endif
     return s;
@@ -110,9 +122,9 @@ fn clustered_sample(id: u32, spot: bool, p: Surface, shadows: bool) -> LightSamp
 #ifdef BADF_SHADOWS
     if shadows && p.receives && ((*light).flags & POINT_LIGHT_FLAGS_SHADOWS_ENABLED_BIT) != 0u {
         if spot {
-            s.visibility = fetch_spot_shadow(id, p.position, p.normal, (*light).shadow_map_near_z, p.frag);
+            s.visibility = fetch_spot_shadow(id, p.position, receiver_normal(p.normal, s.direction), (*light).shadow_map_near_z, p.frag);
         } else {
-            s.visibility = fetch_point_shadow(id, p.position, p.normal, p.frag);
+            s.visibility = fetch_point_shadow(id, p.position, receiver_normal(p.normal, s.direction), p.frag);
         }
     }
 #endif
