@@ -75,7 +75,7 @@ fn row(v: Vec3, kind: LightKindCode) -> Vec4 {
 /// (a light whose transform is not finite, a channel out of range or carried by two lights, an
 /// invalid reference illuminance). A [`BadfLightsPlugin`](super::BadfLightsPlugin) system in
 /// `PostUpdate`, public for custom schedules.
-#[allow(clippy::type_complexity)]
+#[allow(clippy::type_complexity, clippy::too_many_arguments)]
 pub fn update_scene_lights(
     suns: Query<(Entity, &DirectionalLight, &GlobalTransform, Has<BadfSun>)>,
     tagged: Query<(

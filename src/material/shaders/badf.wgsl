@@ -16,7 +16,7 @@
 #import bevy_badf::color::linear_to_srgb
 #import bevy_badf::layer::layer_angle_to
 #import bevy_badf::scene_lights::{
-    LightSample, badf_scene, channel_sample, clustered_sample, sun_sample,
+    LightSample, badf_scene, channel_sample, clustered_sample,
 }
 #import bevy_pbr::clustered_forward::get_clusterable_object_id
 #endif
@@ -80,12 +80,15 @@ fn apply_sample(c: vec4<f32>, layer: BadfLayer, g: Geometry, s: LightSample) -> 
 fn apply_lit(c: vec4<f32>, layer: BadfLayer, g: Geometry) -> vec4<f32> {
     let source = layer.scene.x;
     let shadows = (layer.scene.z & SCENE_SHADOWS) != 0u;
+#ifdef BADF_SCENE_LIGHTS
     if source == LIGHT_SOURCE_SUN {
-        return apply_sample(c, layer, g, sun_sample(g.surface, shadows));
+        return apply_sample(c, layer, g, g.sun);
     }
     if source == LIGHT_SOURCE_CHANNEL {
         return apply_sample(c, layer, g, channel_sample(layer.scene.y, g.surface, g.ranges, shadows));
     }
+#endif
+#ifdef BADF_PER_LIGHT
     let first_spot = g.ranges.first_spot_light_index_offset;
     let start = select(g.ranges.first_point_light_index_offset, first_spot, source == LIGHT_SOURCE_SPOT_LIGHTS);
     let end = select(g.ranges.first_reflection_probe_index_offset, first_spot, source == LIGHT_SOURCE_POINT_LIGHTS);
@@ -99,6 +102,9 @@ fn apply_lit(c: vec4<f32>, layer: BadfLayer, g: Geometry) -> vec4<f32> {
         }
     }
     return saturate(c + sum);
+#else
+    return c;
+#endif
 }
 #endif
 

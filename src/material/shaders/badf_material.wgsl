@@ -19,6 +19,7 @@
 #import bevy_pbr::clustered_forward::{unpack_clusterable_object_index_ranges, view_fragment_cluster_index}
 #import bevy_pbr::mesh_bindings::mesh
 #import bevy_pbr::mesh_types::MESH_FLAGS_SHADOW_RECEIVER_BIT
+#import bevy_badf::scene_lights::sun_sample
 #endif
 
 // BADF_READS_CURVATURE: BADF_SHAPE or BADF_DEBUG_CURVATURE (material::BadfPipelineKey).
@@ -89,6 +90,9 @@ fn fragment(in: VertexOutput, @builtin(front_facing) is_front: bool) -> @locatio
     let is_orthographic = view.clip_from_view[3].w == 1.0;
     g.ranges = unpack_clusterable_object_index_ranges(
         view_fragment_cluster_index(in.position.xy, g.surface.view_z, is_orthographic));
+#ifdef BADF_SCENE_LIGHTS
+    g.sun = sun_sample(g.surface, true);
+#endif
 #endif
 #ifdef BADF_DEBUG_CURVATURE
     return vec4<f32>(srgb_to_linear(debug_color(g.kappa)), 1.0);

@@ -7,7 +7,7 @@
     SHADING_SCREEN, SHADING_SPECULAR, SPACE_VIEW,
 }
 #ifdef BADF_LIT
-#import bevy_badf::scene_lights::Surface
+#import bevy_badf::scene_lights::{LightSample, Surface}
 #import bevy_pbr::clustered_forward::ClusterableObjectIndexRanges
 #endif
 
@@ -57,9 +57,11 @@ struct Geometry {
     // The view-centred mean curvature κ from the curvature pass (only with BADF_SHAPE).
     kappa: f32,
 #ifdef BADF_LIT
-    // The shading point for scene lights, and the lights of its cluster.
+    // The shading point for scene lights, the lights of its cluster, and the sun there
+    // (looked up once per fragment, with its shadow, for every layer bound to it).
     surface: Surface,
     ranges: ClusterableObjectIndexRanges,
+    sun: LightSample,
 #endif
 }
 
