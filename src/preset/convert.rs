@@ -54,7 +54,8 @@ fn color(c: Rgba) -> FileColor {
 /// `layers[2].cut_off`, `background.r` → `background`: colours and vectors are tuples in the
 /// file) and angles in degrees.
 fn file_error(e: BadfError) -> FieldError {
-    let mut path = e.path.replace(".profile.", ".");
+    // The model's nesting (`profile`, `scene`) is flat in the file.
+    let mut path = e.path.replace(".profile.", ".").replace(".scene.", ".");
     for suffix in [".r", ".g", ".b", ".a", ".x", ".y", ".z"] {
         if let Some(stripped) = path.strip_suffix(suffix) {
             path = stripped.to_string();
