@@ -1,6 +1,7 @@
 //! The editor's state, driven through its ECS API (`EditorAction` messages) as the `editor`
 //! example's UI drives it: an isocurve dragged over the rendered surface to a given τ; mute and
-//! solo; keys added at the current direction; save, reload, and the unsaved-change protection.
+//! solo; keys added at the current direction; a layer bound to the scene's sun; save, reload,
+//! and the unsaved-change protection.
 //! The GPU image of the edited swatch is compared with the f64 reference of the document.
 
 mod common;
@@ -8,7 +9,10 @@ mod common;
 use bevy::math::{DQuat, DVec3, Vec3};
 use bevy::prelude::*;
 use bevy_badf::editor::*;
-use bevy_badf::headless::{Headless, SwatchScene, SwatchSheet};
+use bevy_badf::headless::{
+    Headless, SheetLights, SwatchScene, SwatchSheet, Tolerance, compare_lit,
+};
+use bevy_badf::lights::BadfSun;
 use bevy_badf::material::BadfMaterial;
 use bevy_badf::model::*;
 use bevy_badf::preset::{PresetFile, parse_preset};
@@ -357,4 +361,99 @@ fn doc_color_at_centre(app: &Headless) -> [f64; 4] {
         world_from_view: DQuat::IDENTITY,
     };
     keyed.eval(DVec3::Z, DVec3::Z, &ctx, DQuat::IDENTITY)
+}
+
+#[test]
+fn a_layer_bound_to_the_sun_is_lit_by_it_and_a_bad_channel_is_refused() {
+    let dir = temp_dir("bind");
+    let (mut app, sheet, scene) = editor_app(EditorDocument::starter());
+    let rotation = Quat::from_euler(EulerRot::YXZ, -0.6, 0.5, 0.0);
+    app.world_mut().spawn((
+        DirectionalLight::default(),
+        BadfSun,
+        Transform::from_rotation(rotation),
+    ));
+    let status = act(
+        &mut app,
+        EditorAction::SetLightBinding {
+            layer: 0,
+            binding: LightSource::Sun.into(),
+        },
+    );
+    assert_eq!(status, EditorStatus::Done("layer 0 lit by Sun".into()));
+    let bad = SceneLight::from(LightSource::Channel(9));
+    let status = act(
+        &mut app,
+        EditorAction::SetLightBinding {
+            layer: 0,
+            binding: bad,
+        },
+    );
+    let EditorStatus::Failed(message) = status else {
+        panic!("{status:?}")
+    };
+    assert!(
+        message.contains("layers[0].source") && message.contains("0 ..= 7"),
+        "{message}"
+    );
+    let doc = &editor(&app).document;
+    assert_eq!(doc.light_binding(0), Some(LightSource::Sun.into()), "kept");
+    // The material shows the binding, and the GPU draws the layer lit by the sun.
+    let m = app.world().resource::<Assets<BadfMaterial>>();
+    let m = m.get(&scene.materials[0]).unwrap();
+    assert_eq!(m.badf.layers[0].scene.source, LightSource::Sun);
+    let image = app.capture(&scene.target).unwrap();
+    let shown = editor(&app).document.displayed();
+    let lights = SheetLights {
+        sun: Some(ModelLight {
+            kind: LightKind::Directional {
+                direction_to_light: (rotation * Vec3::Z).as_dvec3(),
+            },
+            color: [1.0; 3],
+            intensity: f64::from(DirectionalLight::default().illuminance),
+        }),
+        ..Default::default()
+    };
+    let tolerance = Tolerance {
+        max_r: 0.97,
+        delta: 0.02,
+        color: 2.5 / 255.0,
+    };
+    let cmp = compare_lit(
+        &image,
+        &sheet,
+        tolerance,
+        &[],
+        |_, _| true,
+        Some(&lights),
+        |_| Some((shown.badf.clone(), EvalContext::default())),
+    )
+    .unwrap();
+    cmp.assert_clean(sheet.interior_pixels(0.97));
+    // The fixed direction would light the front (+Z, towards the camera): the sun, from the
+    // left (and below), leaves the right edge dark.
+    let data = image.data.as_ref().unwrap();
+    let (left, right) = ((64 * 128 + 8) * 4, (64 * 128 + 120) * 4);
+    assert!(
+        data[left] > data[right] + 40,
+        "{} vs {}",
+        data[left],
+        data[right]
+    );
+
+    // Saved and reopened through the editor: the same binding.
+    let path = dir.join("sun.badf.ron");
+    act(&mut app, EditorAction::Save(Some(path.clone())));
+    let text = std::fs::read_to_string(&path).unwrap();
+    assert!(text.contains("source: Sun"), "{text}");
+    act(
+        &mut app,
+        EditorAction::Load {
+            path,
+            discard: false,
+        },
+    );
+    let doc = &editor(&app).document;
+    assert_eq!(doc.light_binding(0), Some(LightSource::Sun.into()));
+    std::fs::remove_dir_all(dir).ok();
 }

@@ -132,6 +132,7 @@ fn isocurves_on_a_sphere_lie_where_u_equals_the_parameter() {
             color: Rgba::WHITE,
             blend: Blend::Add,
             shape: None,
+            scene: Default::default(),
         }],
     };
     let ctx = EvalContext::default();
@@ -385,4 +386,181 @@ fn hex_colours_stay_unless_changed_and_a_changed_one_is_written_as_a_colour() {
     check(&text, &[name, background, orange, "\"#fff\""], &[]);
     let back = parse_preset(&text, "saved.badf.ron").unwrap();
     assert_eq!(back.badf.background, blue);
+}
+
+#[test]
+fn a_light_binding_is_set_refused_out_of_range_and_saved_with_the_file() {
+    let dir = temp_dir("binding");
+    let (mut doc, original) = open("figure1");
+    let before = doc.preset().clone();
+    // A channel past the last is refused with the file's field and the range; nothing changes.
+    let bad = SceneLight::from(LightSource::Channel(MAX_CHANNELS as u8));
+    let err = doc.set_light_binding(1, bad).unwrap_err().to_string();
+    assert!(
+        err.contains("layers[1].source") && err.contains("0 ..= 7"),
+        "{err}"
+    );
+    assert_eq!(doc.preset(), &before);
+    assert!(!doc.is_dirty());
+    assert!(matches!(
+        doc.set_light_binding(4, SceneLight::default()),
+        Err(EditError::NoSuch { index: 4, .. })
+    ));
+
+    // The diffuse layer on channel 3 without tint and shadows, the highlight on the sun.
+    let channel = SceneLight {
+        source: LightSource::Channel(3),
+        tint: false,
+        intensity: true,
+        shadows: false,
+    };
+    doc.set_light_binding(1, channel).unwrap();
+    doc.set_light_binding(2, LightSource::Sun.into()).unwrap();
+    assert_eq!(doc.light_binding(1), Some(channel));
+    let want = |i: usize, scene: SceneLight| Layer {
+        scene,
+        ..before.badf.layers[i].clone()
+    };
+    assert_eq!(doc.preset().badf.layers[1], want(1, channel));
+    assert_eq!(
+        doc.preset().badf.layers[2],
+        want(2, LightSource::Sun.into())
+    );
+    assert!(doc.is_dirty());
+
+    // Saved: the fields written on the layers' own lines, the rest of the text kept.
+    let text = save(&mut doc, &dir, "bound.badf.ron");
+    assert_eq!(comments(&text), comments(&original), "{text}");
+    let (o, t): (Vec<&str>, Vec<&str>) = (original.lines().collect(), text.lines().collect());
+    assert_eq!(t.len(), o.len(), "{text}");
+    let changed: Vec<usize> = (0..o.len()).filter(|&i| o[i] != t[i]).collect();
+    assert_eq!(changed, [10, 13], "{text}");
+    check(
+        t[10],
+        &["source: Channel(3)", "tint: false", "shadows: false"],
+        &["intensity"],
+    );
+    check(t[13], &["source: Sun"], &["tint", "intensity", "shadows"]);
+    // Reloaded: the same layers.
+    let back = EditorDocument::open(dir.join("bound.badf.ron")).unwrap();
+    assert_eq!(back.preset().badf.layers, doc.preset().badf.layers);
+
+    // Back to the frame: the fields go, and the file is the original again.
+    doc.set_light_binding(1, SceneLight::default()).unwrap();
+    doc.set_light_binding(2, SceneLight::default()).unwrap();
+    assert_eq!(doc.preset(), &before);
+    assert_eq!(save(&mut doc, &dir, "bound.badf.ron"), original);
+}
+
+#[test]
+fn a_bound_presets_binding_is_changed_in_place_and_removed_with_its_flags() {
+    let dir = temp_dir("rebind");
+    let (mut doc, original) = open("game_scene");
+    // The sun's toon band to every point light (its flags kept), the sky back to the frame.
+    let sun = doc.light_binding(2).unwrap();
+    assert_eq!(sun, LightSource::Sun.into());
+    let points = SceneLight {
+        source: LightSource::PointLights,
+        intensity: false,
+        ..sun
+    };
+    doc.set_light_binding(2, points).unwrap();
+    doc.set_light_binding(1, SceneLight::default()).unwrap();
+    let text = save(&mut doc, &dir, "game.badf.ron");
+    assert_eq!(comments(&text), comments(&original), "{text}");
+    let (o, t): (Vec<&str>, Vec<&str>) = (original.lines().collect(), text.lines().collect());
+    let changed: Vec<usize> = (0..o.len()).filter(|&i| o[i] != t[i]).collect();
+    assert_eq!(changed, [17, 20], "{text}");
+    check(
+        t[17],
+        &["(offset: 0.0, fall_off: 90.0"],
+        &["source", "shadows"],
+    );
+    check(
+        t[20],
+        &["(source: PointLights, intensity: false, offset: 78.0"],
+        &[],
+    );
+    let back = EditorDocument::open(dir.join("game.badf.ron")).unwrap();
+    assert_eq!(back.preset().badf.layers, doc.preset().badf.layers);
+    assert_eq!(back.light_binding(1), Some(SceneLight::default()));
+}
+
+#[test]
+fn a_binding_is_the_base_layers_even_with_a_key_selected() {
+    let (mut doc, _) = open("backlit_keys");
+    let keys = doc.preset().keys.clone();
+    doc.select_key(Some(1)).unwrap();
+    doc.set_light_binding(0, LightSource::Sun.into()).unwrap();
+    assert_eq!(doc.preset().badf.layers[0].scene.source, LightSource::Sun);
+    assert_eq!(doc.layer_view(0).unwrap().scene.source, LightSource::Sun);
+    assert_eq!(doc.preset().keys, keys, "bindings are not keyed");
+    // The panel's edit of the layer as shown at the key, with its binding changed: the binding
+    // goes to the base layer, the key keeps its values.
+    let mut layer = doc.layer_view(1).unwrap();
+    layer.scene = SceneLight::from(LightSource::AllLights);
+    doc.set_layer(1, layer).unwrap();
+    assert_eq!(
+        doc.preset().badf.layers[1].scene.source,
+        LightSource::AllLights
+    );
+    assert_eq!(doc.preset().keys, keys);
+}
+
+#[test]
+fn a_sun_bound_layer_has_the_u_of_its_fixed_light_equivalent() {
+    let to_sun = DVec3::new(-0.4, 0.8, 0.45);
+    let lit = LitPoint {
+        sun: Some(LightSample {
+            direction: to_sun.normalize(),
+            color: [1.0; 3],
+            illuminance: DEFAULT_REFERENCE_ILLUMINANCE,
+            in_range: true,
+            visibility: 1.0,
+        }),
+        ..Default::default()
+    };
+    let profile = Profile {
+        offset: 0.2,
+        fall_off: 1.0,
+        cut_off: 2.2,
+    };
+    let rotation = DQuat::from_euler(bevy::math::EulerRot::YXZ, 0.7, -0.3, 0.2);
+    let world_from_view = DQuat::from_euler(bevy::math::EulerRot::YXZ, -0.4, 0.25, 0.0);
+    for shading in ShadingType::ALL {
+        for frame in [
+            IlluminationFrame::world(rotation),
+            IlluminationFrame::view(rotation),
+        ] {
+            let ctx = EvalContext {
+                frame,
+                world_from_view,
+            };
+            let layer = Layer::new(DVec3::X, shading, profile, Rgba::WHITE, Blend::Add)
+                .unwrap()
+                .lit_by(LightSource::Sun);
+            let fixed = fixed_light_equivalent(&layer, to_sun, &ctx);
+            assert_eq!(fixed.scene, SceneLight::default());
+            let bound = Badf::new(Rgba::BLACK, vec![layer]).unwrap();
+            let fixed = Badf::new(Rgba::BLACK, vec![fixed]).unwrap();
+            let v = world_from_view * DVec3::new(0.1, -0.2, 1.0);
+            let mut varied = 0.0f64;
+            for k in 0..400 {
+                // A Fibonacci sphere of normals.
+                let z = 1.0 - 2.0 * (k as f64 + 0.5) / 400.0;
+                let phi = k as f64 * 2.399963229728653;
+                let r = (1.0 - z * z).sqrt();
+                let n = DVec3::new(r * phi.cos(), r * phi.sin(), z);
+                let a = bound.eval_lit(n, v, 0.0, &ctx, &lit);
+                let b = fixed.eval(n, v, &ctx);
+                assert!(
+                    (a[0] - b[0]).abs() < 1e-9,
+                    "{shading:?} {:?} at {n}: {a:?} vs {b:?}",
+                    frame.space
+                );
+                varied = varied.max(a[0]);
+            }
+            assert!(varied > 0.5, "{shading:?}: the layer shows");
+        }
+    }
 }

@@ -230,7 +230,7 @@ fn the_marked_sun_wins_and_no_sun_is_unlit() {
         &mut app,
         &scene,
         &sheet,
-        &[badf.clone()],
+        std::slice::from_ref(&badf),
         &lights,
         |_, _| true,
         per,

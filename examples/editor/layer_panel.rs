@@ -3,10 +3,11 @@
 
 use core::f64::consts::PI;
 
-use bevy_badf::editor::{BadfEditor, EditorAction, ProfileParam};
-use bevy_badf::model::{Blend, Layer, ShadingType, Shape};
+use bevy_badf::editor::{BadfEditor, EditorAction, ProfileParam, light_sources, source_name};
+use bevy_badf::model::{Blend, Layer, LightSource, SceneLight, ShadingType, Shape};
 use bevy_egui::egui;
 
+use super::lights::{POINT_CHANNEL, SUN_CHANNEL};
 use super::panels::{rgba_f32, rgba_f64};
 
 fn degrees(ui: &mut egui::Ui, label: &str, rad: f64) -> Option<f64> {
@@ -50,19 +51,23 @@ pub fn layer_panel(ui: &mut egui::Ui, editor: &BadfEditor, out: &mut Vec<EditorA
                 ui.selectable_value(&mut l.blend, b, format!("{b:?}"));
             }
         });
-    ui.label(if l.shading == ShadingType::Screen {
-        "light l (view space, any length)"
-    } else {
-        "light l (illumination frame, any length)"
+    binding(ui, &mut l.scene);
+    let bound = l.scene.source.is_scene();
+    ui.label(match (bound, l.shading) {
+        (true, _) => "light l: from the scene (the fixed direction below is kept, unused)",
+        (false, ShadingType::Screen) => "light l (view space, any length)",
+        (false, _) => "light l (illumination frame, any length)",
     });
-    ui.horizontal(|ui| {
-        for c in 0..3 {
-            ui.add(
-                egui::DragValue::new(&mut l.light[c])
-                    .speed(0.01)
-                    .range(-1.0..=1.0),
-            );
-        }
+    ui.add_enabled_ui(!bound, |ui| {
+        ui.horizontal(|ui| {
+            for c in 0..3 {
+                ui.add(
+                    egui::DragValue::new(&mut l.light[c])
+                        .speed(0.01)
+                        .range(-1.0..=1.0),
+                );
+            }
+        });
     });
     ui.label("profile (angles of u, 0° – 180°)");
     for param in ProfileParam::ALL {
@@ -113,8 +118,68 @@ pub fn layer_panel(ui: &mut egui::Ui, editor: &BadfEditor, out: &mut Vec<EditorA
         }
     }
     if l != layer {
-        out.push(EditorAction::SetLayer { index, layer: l });
+        // A change of the binding alone is its own action (bindings are never keyed).
+        let same_but_binding = Layer {
+            scene: layer.scene,
+            ..l.clone()
+        } == layer;
+        out.push(if same_but_binding {
+            EditorAction::SetLightBinding {
+                layer: index,
+                binding: l.scene,
+            }
+        } else {
+            EditorAction::SetLayer { index, layer: l }
+        });
     }
+}
+
+/// Where the layer's light comes from (the frame, the sun, a channel, the point or spot
+/// lights) and, for a scene light, its tint, intensity and shadows.
+fn binding(ui: &mut egui::Ui, scene: &mut SceneLight) {
+    let was = scene.source;
+    egui::ComboBox::from_label("light from")
+        .selected_text(source_name(scene.source))
+        .show_ui(ui, |ui| {
+            for s in light_sources() {
+                let name = match s {
+                    LightSource::Frame => "Frame (fixed direction)".to_string(),
+                    LightSource::Channel(n) if n == SUN_CHANNEL => {
+                        format!("{} (preview: the sun)", source_name(s))
+                    }
+                    LightSource::Channel(n) if n == POINT_CHANNEL => {
+                        format!("{} (preview: the point light)", source_name(s))
+                    }
+                    _ => source_name(s),
+                };
+                ui.selectable_value(&mut scene.source, s, name);
+            }
+        });
+    if !scene.source.is_scene() {
+        if was.is_scene() {
+            // Chosen back to the frame: the flags too, so the file leaves them out.
+            *scene = SceneLight::default();
+        }
+        return;
+    }
+    ui.horizontal(|ui| {
+        ui.checkbox(&mut scene.tint, "tint")
+            .on_hover_text("multiply the colour by the light's colour");
+        ui.checkbox(&mut scene.intensity, "intensity")
+            .on_hover_text("scale the shading by the light's illuminance (and its falloff)");
+        ui.checkbox(&mut scene.shadows, "shadows")
+            .on_hover_text("the light's shadows move u to the dark side");
+    });
+    let curves = match scene.source {
+        LightSource::Sun => "isocurves: of the preview's sun",
+        LightSource::Channel(n) if n == SUN_CHANNEL => "isocurves: of the preview's sun",
+        LightSource::Channel(n) if n == POINT_CHANNEL => {
+            "isocurves: none (a point light's direction varies over the surface)"
+        }
+        LightSource::Channel(_) => "no preview light carries this channel: unlit here",
+        _ => "isocurves: none (one application per light)",
+    };
+    ui.label(curves);
 }
 
 /// α(u) over u ∈ [0°, 180°] with τ, f and c marked; dragging in the plot moves the nearest mark.

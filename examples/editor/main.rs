@@ -12,11 +12,18 @@
 //! * Left panel: file (new, open, save, save as), the layer list (add, remove, move up/down,
 //!   mute, solo), key directions (add one at the current light/view direction, select it to
 //!   edit the layers there), the curvature view.
+//!   The preview lights: a sun (shadows on; also channel 1) and a point light circling the
+//!   model (channel 0), each with its position and strength; only layers bound to the scene's
+//!   lights see them.
 //! * Right panel: the selected layer, every parameter with its unit, and a live plot of the
-//!   profile α(u) with offset τ, fall-off f and cut-off c marked (drag them in the plot).
+//!   profile α(u) with offset τ, fall-off f and cut-off c marked (drag them in the plot). Its
+//!   light comes from the frame (a fixed direction l) or from the scene (the sun, a channel,
+//!   the point, spot or all lights, with tint, intensity and shadows); a bound layer's l is
+//!   unused and greyed out.
 //! * Viewport: the isocurves u = τ (yellow), u = f (orange), u = c (red) of the selected layer
-//!   are drawn on the surface; drag one to move it; drag anywhere else to turn the illumination
-//!   frame; right-drag to orbit, scroll to zoom. Ctrl+S saves.
+//!   are drawn on the surface (a layer bound to the sun: the sun's; bound to point lights:
+//!   none); drag one to move it; drag anywhere else to turn the illumination frame;
+//!   right-drag to orbit, scroll to zoom. Ctrl+S saves.
 //! * Closing the window, opening or starting a new document with unsaved changes asks first.
 //!
 //! Every change goes through `bevy_badf::editor` (the `EditorAction` messages), which the tests
@@ -26,6 +33,7 @@
 mod windowed;
 
 mod layer_panel;
+mod lights;
 mod panels;
 mod viewport;
 
@@ -101,14 +109,17 @@ fn main() -> AppExit {
         .insert_resource(mesh_source)
         .insert_resource(panels::UiState::new(args.preset.as_deref()))
         .init_resource::<viewport::ViewportState>()
-        .add_systems(Startup, setup)
+        .init_resource::<lights::PreviewLights>()
+        .add_systems(Startup, (setup, lights::update_lights))
         .add_systems(EguiPrimaryContextPass, panels::panels)
         .add_systems(
             Update,
             (
+                lights::update_lights,
                 viewport::rebuild_surface,
                 viewport::pointer,
                 viewport::draw_isocurves,
+                lights::draw_lights,
                 viewport::shortcuts,
                 windowed::orbit,
                 windowed::auto_exit,

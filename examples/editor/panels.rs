@@ -2,11 +2,12 @@
 
 use bevy::math::DVec3;
 use bevy::prelude::*;
-use bevy_badf::editor::{BadfEditor, EditorAction, EditorStatus};
+use bevy_badf::editor::{BadfEditor, EditorAction, EditorStatus, source_name};
 use bevy_badf::model::{Blend, KeySource, Layer, Profile, Rgba, ShadingType};
 use bevy_egui::{EguiContexts, egui};
 
 use super::layer_panel;
+use super::lights::{PreviewLights, lights_panel};
 
 /// Text fields and choices that live only in the UI.
 #[derive(Resource)]
@@ -39,6 +40,7 @@ fn templates() -> [(&'static str, Layer); 6] {
         color,
         blend,
         shape: None,
+        scene: Default::default(),
     };
     let deg = f64::to_radians;
     [
@@ -123,6 +125,7 @@ pub fn panels(
     mut contexts: EguiContexts,
     editor: Res<BadfEditor>,
     mut ui_state: ResMut<UiState>,
+    mut lights: ResMut<PreviewLights>,
     mut actions: MessageWriter<EditorAction>,
 ) -> Result {
     let ctx = contexts.ctx_mut()?;
@@ -138,7 +141,9 @@ pub fn panels(
         .default_size(300.0)
         .show(&mut root, |ui| {
             egui::ScrollArea::vertical().show(ui, |ui| {
-                document_panel(ui, &editor, &mut ui_state, &mut out)
+                document_panel(ui, &editor, &mut ui_state, &mut out);
+                ui.separator();
+                lights_panel(ui, &mut lights);
             });
         });
     egui::Panel::right("layer")
@@ -240,7 +245,10 @@ fn document_panel(
     for i in (0..n).rev() {
         let layer = &preset.badf.layers[i];
         ui.horizontal(|ui| {
-            let label = format!("{i}: {:?} {:?}", layer.shading, layer.blend);
+            let mut label = format!("{i}: {:?} {:?}", layer.shading, layer.blend);
+            if layer.scene.source.is_scene() {
+                label += &format!(" · {}", source_name(layer.scene.source));
+            }
             if ui
                 .selectable_label(doc.selected_layer == Some(i), label)
                 .clicked()

@@ -8,11 +8,13 @@ use bevy::prelude::*;
 use bevy::window::PrimaryWindow;
 use bevy_badf::editor::{
     BadfEditor, EditorAction, EditorCamera, EditorTarget, ProfileParam, SurfaceMesh,
-    nearest_isocurve, parameter_at,
+    fixed_light_equivalent, nearest_isocurve, parameter_at,
 };
 use bevy_badf::meshes;
-use bevy_badf::model::{Badf, EvalContext, FrameSpace};
+use bevy_badf::model::{Badf, EvalContext, FrameSpace, LightSource};
 use bevy_egui::input::EguiWantsInput;
+
+use super::lights::{PreviewLights, SUN_CHANNEL};
 
 /// The model to edit on.
 #[derive(Resource, Clone, Debug)]
@@ -87,20 +89,38 @@ pub struct ViewportState {
     /// surface changes (`stale`), drawn every frame.
     curves: Vec<(ProfileParam, Vec<[Vec3; 2]>)>,
     stale: bool,
+    /// The sun direction the curves were computed with (for a layer bound to the sun).
+    sun: Option<Vec3>,
     /// The drag under way.
     pub drag: Option<Drag>,
     /// The isocurve under the pointer.
     pub hover: Option<ProfileParam>,
 }
 
-/// The selected layer alone as a BADF (u does not depend on the others).
-fn selected(editor: &BadfEditor) -> Option<Badf> {
+/// The selected layer alone as a BADF (u does not depend on the others), with a fixed light:
+/// a layer bound to the preview's sun (as the sun or by its channel) gets the sun's direction
+/// in the frame; one bound to the point light or to every light has no single direction, and
+/// no isocurves (`None`).
+fn selected(editor: &BadfEditor, sun: Option<Vec3>, ctx: &EvalContext) -> Option<Badf> {
     let doc = &editor.document;
     let layer = doc.layer_view(doc.selected_layer?)?;
+    let layer = match layer.scene.source {
+        LightSource::Frame => layer,
+        LightSource::Sun => fixed_light_equivalent(&layer, sun?.as_dvec3(), ctx),
+        LightSource::Channel(n) if n == SUN_CHANNEL => {
+            fixed_light_equivalent(&layer, sun?.as_dvec3(), ctx)
+        }
+        _ => return None,
+    };
     Some(Badf {
         background: doc.preset().badf.background,
         layers: vec![layer],
     })
+}
+
+/// The direction towards the preview's sun, if it is on.
+fn sun_direction(lights: &PreviewLights) -> Option<Vec3> {
+    lights.sun.then(|| lights.to_sun())
 }
 
 /// Rebuilds the model's world-space triangles when its mesh loads or changes.
@@ -143,6 +163,7 @@ pub fn pointer(
     egui: Res<EguiWantsInput>,
     camera: Single<(&Camera, &GlobalTransform), With<EditorCamera>>,
     editor: Res<BadfEditor>,
+    lights: Res<PreviewLights>,
     mut state: ResMut<ViewportState>,
     mut actions: MessageWriter<EditorAction>,
 ) {
@@ -167,8 +188,9 @@ pub fn pointer(
     }
     match state.drag {
         Some(Drag::Isocurve(param)) => {
-            let (Some(c), Some(layer), Some(badf)) =
-                (cursor, editor.document.selected_layer, selected(&editor))
+            let ctx = context(&editor, cam_t);
+            let badf = selected(&editor, sun_direction(&lights), &ctx);
+            let (Some(c), Some(layer), Some(badf)) = (cursor, editor.document.selected_layer, badf)
             else {
                 return;
             };
@@ -181,7 +203,6 @@ pub fn pointer(
             let Some((point, normal)) = surface.ray_hit(ray.origin, *ray.direction) else {
                 return;
             };
-            let ctx = context(&editor, cam_t);
             if let Some(value) = parameter_at(&badf, 0, point, normal, cam_t.translation(), &ctx) {
                 actions.write(EditorAction::DragIsocurve {
                     layer,
@@ -211,22 +232,27 @@ fn context(editor: &BadfEditor, cam_t: &GlobalTransform) -> EvalContext {
 }
 
 /// Draws the selected layer's isocurves u = τ, f, c on the model, recomputing them (u at every
-/// vertex, marching triangles) only when the document, the camera or the surface changed.
+/// vertex, marching triangles) only when the document, the camera, the surface or the sun
+/// changed. A layer bound to the sun has the sun's isocurves; one bound to the point light
+/// (or to every light) none.
 pub fn draw_isocurves(
     mut gizmos: Gizmos,
     editor: Res<BadfEditor>,
+    lights: Res<PreviewLights>,
     camera: Single<Ref<GlobalTransform>, With<EditorCamera>>,
     mut state: ResMut<ViewportState>,
 ) {
-    if state.stale || editor.is_changed() || camera.is_changed() {
-        state.curves = match (selected(&editor), &state.surface) {
+    let sun = sun_direction(&lights);
+    if state.stale || editor.is_changed() || camera.is_changed() || state.sun != sun {
+        let ctx = context(&editor, &camera);
+        state.curves = match (selected(&editor, sun, &ctx), &state.surface) {
             (Some(badf), Some((_, _, surface))) if !editor.curvature_view => {
-                let ctx = context(&editor, &camera);
                 surface.isocurves(&badf, 0, camera.translation(), &ctx, 0.004)
             }
             _ => Vec::new(),
         };
         state.stale = false;
+        state.sun = sun;
     }
     for (param, segments) in &state.curves {
         let base = match param {

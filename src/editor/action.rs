@@ -12,7 +12,7 @@ use super::document::EditorDocument;
 use super::error::EditError;
 use super::param::ProfileParam;
 use crate::keys::key_direction;
-use crate::model::{EvalContext, FrameSpace, KeySource, Layer, Rgba};
+use crate::model::{EvalContext, FrameSpace, KeySource, Layer, Rgba, SceneLight};
 
 /// One change to the edited preset or to the editor's view of it. Send it as a Bevy message;
 /// [`BadfEditor::status`] says how it went.
@@ -56,6 +56,15 @@ pub enum EditorAction {
         index: usize,
         /// Its new values.
         layer: Layer,
+    },
+    /// Binds a layer to a light: the illumination frame's fixed direction or one of the
+    /// scene's lights, with tint, intensity and shadows (see
+    /// [`EditorDocument::set_light_binding`]; a channel out of range is refused).
+    SetLightBinding {
+        /// The layer.
+        layer: usize,
+        /// Its new binding.
+        binding: SceneLight,
     },
     /// Sets one profile parameter (rad), pushing the others along: an isocurve dragged to the
     /// surface point where u = `value`.
@@ -312,6 +321,14 @@ fn edit_document(doc: &mut EditorDocument, action: EditorAction) -> Result<Strin
         EditorAction::SetLayer { index, layer } => {
             doc.set_layer(index, layer)?;
             String::new()
+        }
+        EditorAction::SetLightBinding { layer, binding } => {
+            doc.set_light_binding(layer, binding)?;
+            if binding.source.is_scene() {
+                format!("layer {layer} lit by {}", super::binding_name(&binding))
+            } else {
+                format!("layer {layer} lit from its direction in the frame")
+            }
         }
         EditorAction::DragIsocurve {
             layer,

@@ -9,8 +9,8 @@ use bevy::math::{DQuat, DVec3};
 
 use super::error::EditError;
 use super::param::ProfileParam;
-use crate::model::{Badf, Blend, Layer, LayerKey, Profile, Rgba, ShadingType};
-use crate::preset::{Preset, PresetFile};
+use crate::model::{Badf, Blend, Layer, LayerKey, Profile, Rgba, SceneLight, ShadingType};
+use crate::preset::{FieldError, Preset, PresetFile, PresetProblem};
 
 mod layers;
 
@@ -81,6 +81,7 @@ impl EditorDocument {
             color: Rgba::new(0.85, 0.55, 0.35, 1.0),
             blend: Blend::Add,
             shape: None,
+            scene: Default::default(),
         };
         let mut doc = Self::new(Preset {
             name: "Untitled".into(),
@@ -226,7 +227,7 @@ impl EditorDocument {
 
     /// Replaces layer `index` as the editor shows it: the base layer, or — with a key selected
     /// — that key's values for the layer (only the values that differ from the base are
-    /// written to the key; shading type and blend always go to the base).
+    /// written to the key; shading type, blend and light binding always go to the base).
     pub fn set_layer(&mut self, index: usize, layer: Layer) -> Result<(), EditError> {
         self.check_layer(index)?;
         match self.selected_key {
@@ -237,6 +238,7 @@ impl EditorDocument {
                     let base = p.badf.layers[index].clone();
                     p.badf.layers[index].shading = layer.shading;
                     p.badf.layers[index].blend = layer.blend;
+                    p.badf.layers[index].scene = layer.scene;
                     let key = &mut p.keys.keys[k];
                     if key.layers.len() <= index {
                         key.layers.resize(index + 1, LayerKey::default());
@@ -257,6 +259,35 @@ impl EditorDocument {
                 })
             }
         }
+    }
+
+    /// The light binding of layer `index`: where its light comes from (the illumination
+    /// frame or a scene light) and how it responds to a scene light.
+    pub fn light_binding(&self, index: usize) -> Option<SceneLight> {
+        self.preset.badf.layers.get(index).map(|l| l.scene)
+    }
+
+    /// Binds layer `index` to a light: its source (the illumination frame's fixed direction,
+    /// the sun, a channel, the point or spot lights) and, for a scene light, whether it takes
+    /// the light's tint, intensity and shadows. Bindings are not keyed: with a key selected it
+    /// is still the base layer's. The layer's own direction `light` is kept (unused while the
+    /// layer is bound), so binding it back to the frame restores it.
+    ///
+    /// A channel past `MAX_CHANNELS − 1` is refused with the file's field,
+    /// `layers[i].source`, and the allowed range; the document is then unchanged.
+    pub fn set_light_binding(
+        &mut self,
+        index: usize,
+        binding: SceneLight,
+    ) -> Result<(), EditError> {
+        self.check_layer(index)?;
+        binding.validate().map_err(|e| {
+            EditError::Invalid(FieldError {
+                path: format!("layers[{index}].source"),
+                problem: PresetProblem::Invalid(e.kind.in_degrees()),
+            })
+        })?;
+        self.edit(|p| p.badf.layers[index].scene = binding)
     }
 
     /// Sets one profile parameter of layer `index` to `value` (rad), pushing the other two to

@@ -22,6 +22,7 @@ mod document;
 mod error;
 mod file;
 mod isocurve;
+mod light;
 mod param;
 
 pub use action::{
@@ -30,6 +31,7 @@ pub use action::{
 pub use document::EditorDocument;
 pub use error::EditError;
 pub use isocurve::{SurfaceMesh, SurfaceMeshError, nearest_isocurve, parameter_at};
+pub use light::{binding_name, fixed_light_equivalent, light_sources, source_name};
 pub use param::ProfileParam;
 
 use bevy::prelude::*;

@@ -23,5 +23,6 @@ pub fn highlight() -> Layer {
         color: Rgba::new(1.0, 1.0, 1.0, 1.0),
         blend: Blend::Add,
         shape: None,
+        scene: Default::default(),
     }
 }
