@@ -198,6 +198,22 @@ const MALFORMED: &[(&str, &str, usize, usize, &str, &str)] = &[
         "Unexpected field named `convexx`",
     ),
     (
+        "channel out of range",
+        "(\n    version: 1,\n    layers: [(source: Channel(9))],\n)",
+        3,
+        15,
+        "layers[0].source",
+        "9 is out of range (allowed: 0 ..= 7)",
+    ),
+    (
+        "unknown light source",
+        "(version: 1, layers: [(source: Moon)])",
+        1,
+        32,
+        "layers[0].source",
+        "Unexpected variant named `Moon` in enum `LightSource`, expected one of `Frame`, `Sun`, `Channel`",
+    ),
+    (
         "keyed shape offset",
         "(version: 1, layers: [()], keys: (keys: [(direction: (0.0, 0.0, 1.0), layers: [(shape_offset: -190.0)])]))",
         1,
