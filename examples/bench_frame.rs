@@ -1,6 +1,8 @@
 //! Frame benchmark: the same scene drawn with Bevy's `StandardMaterial` (one directional light,
 //! the baseline a user would pick) and with BADFs of 1–16 layers, with and without shape
-//! features (the curvature pass) and keys, at several resolutions. Prints a markdown table and
+//! features (the curvature pass) and keys, at several resolutions; then, for both, a
+//! shadow-casting sun, and that sun with 8 point lights (BADF layers bound to them); each BADF
+//! row's ratio is to the StandardMaterial row above it, with the same lights. Prints a markdown table and
 //! writes a CSV of median frame times, their spread and the ratio to the baseline; lists for
 //! each variant the shader defs and passes that ran.
 //!
@@ -23,7 +25,7 @@ use std::path::PathBuf;
 #[path = "support/bench_scene.rs"]
 mod bench_scene;
 
-use bench_scene::{run, variants};
+use bench_scene::{Variant, run, variants};
 use clap::{ArgAction, Parser, value_parser};
 
 /// A frame size in pixels, `WxH`.
@@ -121,14 +123,17 @@ fn main() -> Result<(), String> {
     for &Size(w, h) in &sizes {
         println!("\n### {w}×{h}, {meshes} spheres, {warmup} warm-up + {frames} measured frames\n");
         println!(
-            "| variant | median ms | p10–p90 ms | × StandardMaterial | GPU ms per pass | shader defs | passes |"
+            "| variant | median ms | p10–p90 ms | × StandardMaterial (same lights) | GPU ms per pass | shader defs | passes |"
         );
         println!("| --- | ---: | ---: | ---: | --- | --- | --- |");
-        let mut base = None;
+        // Each StandardMaterial row is the baseline of the BADF rows after it (the same lights).
+        let mut base = f64::NAN;
         for v in variants() {
             let m = run(v, (w, h), meshes, warmup, frames)?;
-            let b = *base.get_or_insert(m.median);
-            let ratio = m.median / b;
+            if let Variant::Standard(_) = v {
+                base = m.median;
+            }
+            let ratio = m.median / base;
             let gpu = if m.gpu.is_empty() {
                 "(no timestamps)".to_string()
             } else {

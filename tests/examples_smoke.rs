@@ -68,7 +68,21 @@ fn bench_frame_smoke() {
         "{out}"
     );
     assert!(out.contains("prepass → curvature → main"), "{out}");
-    assert_eq!(out.matches("\n| BADF ").count(), 8, "{out}");
+    assert_eq!(out.matches("\n| BADF ").count(), 10, "{out}");
+    // The lit rows: a baseline with the same lights, and the scene-light defs.
+    assert_eq!(out.matches("\n| StandardMaterial ").count(), 3, "{out}");
+    let lit = |row: &str| {
+        out.lines()
+            .find(|l| l.starts_with(row))
+            .unwrap_or_else(|| panic!("no `{row}` row:\n{out}"))
+            .to_string()
+    };
+    assert!(lit("| BADF 4 layers + sun with shadows |").contains("SUN SHADOWS"), "{out}");
+    assert!(
+        lit("| BADF 4 layers + sun with shadows + 8 point lights |").contains("PER_LIGHT"),
+        "{out}"
+    );
+    assert!(!lit("| BADF 4 layers |").contains("LIT"), "{out}");
 }
 
 #[test]

@@ -270,11 +270,13 @@ fn light_the_lit_permutations(
 ) -> SheetLights {
     let lit: Vec<Vec2> = (0..keys.len() as u32)
         .filter(|&i| {
-            keys[i as usize].intersects(BadfPipelineKey::SCENE_LIGHTS | BadfPipelineKey::PER_LIGHT)
+            keys[i as usize].intersects(
+                BadfPipelineKey::SUN | BadfPipelineKey::CHANNELS | BadfPipelineKey::PER_LIGHT,
+            )
         })
         .map(|i| sheet.center(i))
         .collect();
-    assert_eq!(lit.len(), 96);
+    assert_eq!(lit.len(), 128);
     let centre = lit.iter().copied().sum::<Vec2>() / lit.len() as f32;
     let sun_rotation = Quat::from_euler(EulerRot::YXZ, -0.4, 0.5, 0.0);
     let channel = centre.extend(3.0) + Vec3::new(-3.0, 1.0, 0.0);

@@ -1,6 +1,8 @@
 //! The scenes and the timing of the `bench_frame` example: the variants (Bevy's
 //! `StandardMaterial` baseline and BADFs of 1–16 layers, with and without shape features and
-//! keys), each drawn on a grid of spheres under one directional light.
+//! keys), each drawn on a grid of spheres under one directional light — and, with the same
+//! lights for both, under a shadow-casting sun and under that sun with 8 point lights, where
+//! the BADF's layers are bound to the scene's lights.
 
 use bevy::camera::RenderTarget;
 use bevy::core_pipeline::prepass::NormalPrepass;
@@ -11,11 +13,34 @@ use bevy_badf::headless::{Headless, target_image};
 use bevy_badf::material::{BadfMaterial, BadfPipelineKey};
 use bevy_badf::model::*;
 
+/// The scene's lights.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Lights {
+    /// One directional light without shadows; BADF layers keep their fixed directions.
+    Sun,
+    /// One directional light casting shadows; two BADF layers are bound to it (`source: Sun`,
+    /// receiving shadows).
+    SunShadows,
+    /// That sun and 8 point lights (no shadows) over the grid; the BADF's last layer is
+    /// applied per light (`source: AllLights`).
+    SunShadowsPoints,
+}
+
+impl Lights {
+    fn label(self) -> &'static str {
+        match self {
+            Lights::Sun => "",
+            Lights::SunShadows => " + sun with shadows",
+            Lights::SunShadowsPoints => " + sun with shadows + 8 point lights",
+        }
+    }
+}
+
 /// What the spheres are drawn with.
 #[derive(Clone, Copy, Debug)]
 pub enum Variant {
-    /// Bevy's `StandardMaterial`: the baseline.
-    Standard,
+    /// Bevy's `StandardMaterial`: the baseline, under `lights`.
+    Standard(Lights),
     /// A BADF of `layers` layers (a mix of shading types and blends).
     Badf {
         /// Number of layers, 1..=16.
@@ -24,6 +49,8 @@ pub enum Variant {
         shape: bool,
         /// With key directions.
         keys: bool,
+        /// The lights, and the layers bound to them.
+        lights: Lights,
     },
 }
 
@@ -31,16 +58,19 @@ impl Variant {
     /// The variant's row label.
     pub fn name(&self) -> String {
         match self {
-            Variant::Standard => "StandardMaterial + 1 directional light".into(),
+            Variant::Standard(Lights::Sun) => "StandardMaterial + 1 directional light".into(),
+            Variant::Standard(lights) => format!("StandardMaterial{}", lights.label()),
             Variant::Badf {
                 layers,
                 shape,
                 keys,
+                lights,
             } => format!(
-                "BADF {layers} layer{}{}{}",
+                "BADF {layers} layer{}{}{}{}",
                 if *layers == 1 { "" } else { "s" },
                 if *shape { " + shape" } else { "" },
-                if *keys { " + keys" } else { "" }
+                if *keys { " + keys" } else { "" },
+                lights.label()
             ),
         }
     }
@@ -48,34 +78,30 @@ impl Variant {
 
 /// Every variant, in table order.
 pub fn variants() -> Vec<Variant> {
-    let mut v = vec![Variant::Standard];
+    let badf = |layers, shape, keys, lights| Variant::Badf {
+        layers,
+        shape,
+        keys,
+        lights,
+    };
+    let mut v = vec![Variant::Standard(Lights::Sun)];
     for layers in [1, 2, 4, 8, 16] {
-        v.push(Variant::Badf {
-            layers,
-            shape: false,
-            keys: false,
-        });
+        v.push(badf(layers, false, false, Lights::Sun));
     }
-    v.push(Variant::Badf {
-        layers: 4,
-        shape: true,
-        keys: false,
-    });
-    v.push(Variant::Badf {
-        layers: 4,
-        shape: false,
-        keys: true,
-    });
-    v.push(Variant::Badf {
-        layers: 4,
-        shape: true,
-        keys: true,
-    });
+    v.push(badf(4, true, false, Lights::Sun));
+    v.push(badf(4, false, true, Lights::Sun));
+    v.push(badf(4, true, true, Lights::Sun));
+    for lights in [Lights::SunShadows, Lights::SunShadowsPoints] {
+        v.push(Variant::Standard(lights));
+        v.push(badf(4, false, false, lights));
+    }
     v
 }
 
-/// `n` layers cycling through the shading types and blends (a realistic mix).
-fn badf(n: usize, shape: bool) -> Badf {
+/// `n` layers cycling through the shading types and blends (a realistic mix); with scene
+/// lights the first two are bound to the sun and, with point lights, the last is applied per
+/// light.
+fn badf(n: usize, shape: bool, lights: Lights) -> Badf {
     let layers = (0..n)
         .map(|i| {
             let k = i as f64;
@@ -88,6 +114,18 @@ fn badf(n: usize, shape: bool) -> Badf {
                 Blend::ALL[i % 4],
             )
             .expect("valid layer");
+            let layer = match lights {
+                Lights::Sun => layer,
+                _ if i < 2 => layer.lit_by(LightSource::Sun),
+                // The point lights cast no shadows: the layer does not ask for them
+                // (`LIGHT_SHADOWS` would compile Bevy's point and spot lookups into the loop).
+                Lights::SunShadowsPoints if i + 1 == n => {
+                    let mut layer = layer.lit_by(LightSource::AllLights);
+                    layer.scene.shadows = false;
+                    layer
+                }
+                _ => layer,
+            };
             if shape {
                 layer.with_shape(Shape {
                     slope: 1.0,
@@ -202,8 +240,11 @@ fn spawn(
             0.0,
         )
     };
+    let lights = match variant {
+        Variant::Standard(lights) | Variant::Badf { lights, .. } => lights,
+    };
     match variant {
-        Variant::Standard => {
+        Variant::Standard(_) => {
             let material = world
                 .resource_mut::<Assets<StandardMaterial>>()
                 .add(StandardMaterial {
@@ -223,8 +264,10 @@ fn spawn(
             layers,
             shape,
             keys: keyed,
+            lights,
         } => {
-            let mut m = BadfMaterial::new(badf(layers, shape)).map_err(|e| e.to_string())?;
+            let mut m =
+                BadfMaterial::new(badf(layers, shape, lights)).map_err(|e| e.to_string())?;
             if keyed {
                 m = m.with_keys(keys()).map_err(|e| e.to_string())?;
             }
@@ -240,9 +283,28 @@ fn spawn(
         }
     }
     world.spawn((
-        DirectionalLight::default(),
+        DirectionalLight {
+            shadow_maps_enabled: lights != Lights::Sun,
+            ..default()
+        },
         Transform::from_xyz(-1.0, 2.0, 3.0).looking_at(Vec3::ZERO, Vec3::Y),
     ));
+    if lights == Lights::SunShadowsPoints {
+        // 8 coloured point lights on a ring in front of the grid, each reaching all of it.
+        let radius = cols as f32 * 0.6;
+        for k in 0..8 {
+            let a = k as f32 * core::f32::consts::TAU / 8.0;
+            world.spawn((
+                PointLight {
+                    color: Color::hsl(k as f32 * 45.0, 0.8, 0.6),
+                    intensity: 400_000.0,
+                    range: cols as f32 * 3.0,
+                    ..default()
+                },
+                Transform::from_xyz(radius * a.cos(), radius * a.sin(), 1.5),
+            ));
+        }
+    }
     let camera = world
         .spawn((
             Camera3d::default(),

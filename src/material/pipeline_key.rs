@@ -44,12 +44,17 @@ bitflags::bitflags! {
         const DEBUG_CURVATURE = 1 << 11;
         /// Back faces are drawn (no culling); not a shader def.
         const DOUBLE_SIDED = 1 << 12;
-        /// A layer is lit by the sun or a channel's light (read from Bevy's view bindings).
-        const SCENE_LIGHTS = 1 << 13;
+        /// A layer is lit by the sun (read from Bevy's view bindings, once per fragment).
+        const SUN = 1 << 13;
         /// A layer is applied once per point or spot light (Bevy's clustered lights).
         const PER_LIGHT = 1 << 14;
-        /// A layer bound to a scene light receives its shadows.
+        /// A layer bound to the sun or a channel receives its shadows.
         const SHADOWS = 1 << 15;
+        /// A layer is lit by a channel's light (found among Bevy's lights per layer).
+        const CHANNELS = 1 << 16;
+        /// A per-light layer receives the lights' shadows (point cube maps, spot maps): Bevy's
+        /// point and spot shadow lookups in the light loop.
+        const LIGHT_SHADOWS = 1 << 17;
     }
 }
 
@@ -76,11 +81,16 @@ impl BadfPipelineKey {
             let scene = layer.scene;
             key |= match scene.source {
                 LightSource::Frame => Self::empty(),
-                s if s.per_light() => Self::PER_LIGHT,
-                _ => Self::SCENE_LIGHTS,
+                LightSource::Sun => Self::SUN,
+                LightSource::Channel(_) => Self::CHANNELS,
+                _ => Self::PER_LIGHT,
             };
             if scene.source.is_scene() && scene.shadows {
-                key |= Self::SHADOWS;
+                key |= if scene.source.per_light() {
+                    Self::LIGHT_SHADOWS
+                } else {
+                    Self::SHADOWS
+                };
             }
         }
         key.with_shape(badf.uses_shape())
@@ -117,8 +127,11 @@ impl BadfPipelineKey {
     }
 
     /// The shader defs of this key: `BADF_` + each flag's name (but `DOUBLE_SIDED`), plus
-    /// `BADF_READS_CURVATURE` for shape features or the curvature debug view and `BADF_LIT`
-    /// for scene lights of either kind.
+    /// `BADF_READS_CURVATURE` for shape features or the curvature debug view, `BADF_LIT` for
+    /// scene lights of any kind, `BADF_CLUSTERED` for those found in Bevy's clusters
+    /// (channels, per-light layers) and `BADF_CLUSTERED_SHADOWS` where a point or spot light's
+    /// shadow may be read (a channel layer with shadows, a per-light layer with shadows), and
+    /// `BADF_ANY_SHADOWS` with either shadow flag.
     pub fn shader_defs(&self) -> Vec<ShaderDefVal> {
         let mut defs: Vec<ShaderDefVal> = self
             .difference(Self::DOUBLE_SIDED)
@@ -128,8 +141,17 @@ impl BadfPipelineKey {
         if self.reads_curvature() {
             defs.push("BADF_READS_CURVATURE".into());
         }
-        if self.intersects(Self::SCENE_LIGHTS | Self::PER_LIGHT) {
+        if self.intersects(Self::SUN | Self::CHANNELS | Self::PER_LIGHT) {
             defs.push("BADF_LIT".into());
+        }
+        if self.intersects(Self::CHANNELS | Self::PER_LIGHT) {
+            defs.push("BADF_CLUSTERED".into());
+        }
+        if self.contains(Self::CHANNELS | Self::SHADOWS) || self.contains(Self::LIGHT_SHADOWS) {
+            defs.push("BADF_CLUSTERED_SHADOWS".into());
+        }
+        if self.intersects(Self::SHADOWS | Self::LIGHT_SHADOWS) {
+            defs.push("BADF_ANY_SHADOWS".into());
         }
         defs
     }
@@ -138,7 +160,7 @@ impl BadfPipelineKey {
     /// background-only key, for layered BADFs lit by the illumination frame each non-empty set
     /// of shading types × each non-empty set of blends × (view space or not, where a screen
     /// layer does not force it) × (keys or not) × (shape features or not): 1 + (3·2 + 4)·15·2·2
-    /// = 601, and the 96 [`BadfPipelineKey::lit_permutations`]: 697.
+    /// = 601, and the 128 [`BadfPipelineKey::lit_permutations`]: 729.
     pub fn permutations() -> Vec<Self> {
         let mut keys = vec![Self::empty()];
         for shadings in 1u32..8 {
@@ -164,16 +186,18 @@ impl BadfPipelineKey {
         keys
     }
 
-    /// The permutations with scene lights: each of the six combinations of `SCENE_LIGHTS`,
-    /// `PER_LIGHT` and `SHADOWS` × each shading type alone and all three (the light code
+    /// The permutations with scene lights: `SUN`, `CHANNELS`, `PER_LIGHT` and all three, each
+    /// with and without shadows (`SHADOWS` and `LIGHT_SHADOWS` as the layers have them) × each shading type alone and all three (the light code
     /// depends on the shading type: which d it compares) × all four blends (their code does
-    /// not depend on the light) × keys or not × shape features or not: 6·4·2·2 = 96. The full
-    /// cross product with every set of shading types and blends would be 3 600 more shaders.
+    /// not depend on the light) × keys or not × shape features or not: 8·4·2·2 = 128. The
+    /// full cross product with every set of the three light flags, shading types and blends
+    /// would be 8 400 more shaders.
     pub fn lit_permutations() -> Vec<Self> {
         let lights = [
-            Self::SCENE_LIGHTS,
+            Self::SUN,
+            Self::CHANNELS,
             Self::PER_LIGHT,
-            Self::SCENE_LIGHTS | Self::PER_LIGHT,
+            Self::SUN | Self::CHANNELS | Self::PER_LIGHT,
         ];
         let shadings = [1u32, 2, 4, 7];
         let mut keys = Vec::new();
@@ -185,7 +209,14 @@ impl BadfPipelineKey {
                         | light
                         | Self::from_bits_retain(shadings << SHADING_BIT)
                         | Self::from_bits_retain(0b1111 << BLEND_BIT))
-                    .with_if(Self::SHADOWS, shadows)
+                    .with_if(
+                        Self::SHADOWS,
+                        shadows && light.intersects(Self::SUN | Self::CHANNELS),
+                    )
+                    .with_if(
+                        Self::LIGHT_SHADOWS,
+                        shadows && light.contains(Self::PER_LIGHT),
+                    )
                     .with_if(Self::VIEW_SPACE, screen);
                     for shaped in [false, true] {
                         let key = key.with_shape(shaped);

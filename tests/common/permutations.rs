@@ -4,13 +4,14 @@ use bevy::math::{DQuat, DVec3};
 use bevy_badf::material::BadfPipelineKey as K;
 use bevy_badf::model::*;
 
-/// The light of layer `i` of `n` for `key`: with `SCENE_LIGHTS` the first layer follows the
-/// sun and the second channel 0's light; with `PER_LIGHT` the last layer is applied per point
-/// and spot light; they receive shadows with `SHADOWS`. The others keep the frame's light.
+/// The light of layer `i` of `n` for `key`: with `SUN` the first layer follows the sun, with
+/// `CHANNELS` the second (or the only) layer channel 0's light; with `PER_LIGHT` the last
+/// layer is applied per point and spot light; they receive shadows with `SHADOWS` (sun,
+/// channel) and `LIGHT_SHADOWS` (per light). The others keep the frame's light.
 fn scene_light(key: K, i: usize, n: usize) -> SceneLight {
-    let source = if key.contains(K::SCENE_LIGHTS) && i == 0 {
+    let source = if key.contains(K::SUN) && i == 0 {
         LightSource::Sun
-    } else if key.contains(K::SCENE_LIGHTS) && i == 1 && i + 1 < n {
+    } else if key.contains(K::CHANNELS) && (i == 1 || n == 1) {
         LightSource::Channel(0)
     } else if key.contains(K::PER_LIGHT) && i + 1 == n {
         LightSource::AllLights
@@ -18,7 +19,11 @@ fn scene_light(key: K, i: usize, n: usize) -> SceneLight {
         return SceneLight::default();
     };
     SceneLight {
-        shadows: key.contains(K::SHADOWS),
+        shadows: key.contains(if source.per_light() {
+            K::LIGHT_SHADOWS
+        } else {
+            K::SHADOWS
+        }),
         ..SceneLight::from(source)
     }
 }

@@ -53,8 +53,9 @@ fn look(layer: BadfLayer, g: Geometry) -> Look {
 #ifdef BADF_LIT
 // C with `layer` applied under the scene light `s` (ρ = 0 when the light is absent):
 // u moved towards π by 1 − V, α scaled by clamp(E / E_ref, 0, 1), the colour tinted.
-fn apply_sample(c: vec4<f32>, layer: BadfLayer, g: Geometry, s: LightSample) -> vec4<f32> {
-    let lk = look(layer, g);
+// `lk` is the layer's look at this fragment (light-independent, so a per-light layer finds it
+// once).
+fn apply_sample(c: vec4<f32>, layer: BadfLayer, g: Geometry, lk: Look, s: LightSample) -> vec4<f32> {
     if !s.found {
         return blend(c, lk.color, layer.mode.y, 0.0);
     }
@@ -80,12 +81,15 @@ fn apply_sample(c: vec4<f32>, layer: BadfLayer, g: Geometry, s: LightSample) -> 
 fn apply_lit(c: vec4<f32>, layer: BadfLayer, g: Geometry) -> vec4<f32> {
     let source = layer.scene.x;
     let shadows = (layer.scene.z & SCENE_SHADOWS) != 0u;
-#ifdef BADF_SCENE_LIGHTS
+    let lk = look(layer, g);
+#ifdef BADF_SUN
     if source == LIGHT_SOURCE_SUN {
-        return apply_sample(c, layer, g, g.sun);
+        return apply_sample(c, layer, g, lk, g.sun);
     }
+#endif
+#ifdef BADF_CHANNELS
     if source == LIGHT_SOURCE_CHANNEL {
-        return apply_sample(c, layer, g, channel_sample(layer.scene.y, g.surface, g.ranges, shadows));
+        return apply_sample(c, layer, g, lk, channel_sample(layer.scene.y, g.surface, g.ranges, shadows));
     }
 #endif
 #ifdef BADF_PER_LIGHT
@@ -98,7 +102,7 @@ fn apply_lit(c: vec4<f32>, layer: BadfLayer, g: Geometry) -> vec4<f32> {
     for (var i = start; i < end; i += 1u) {
         let s = clustered_sample(get_clusterable_object_id(i), i >= first_spot, g.surface, shadows);
         if s.found && s.in_range {
-            sum += apply_sample(c, layer, g, s) - c;
+            sum += apply_sample(c, layer, g, lk, s) - c;
         }
     }
     return saturate(c + sum);

@@ -87,10 +87,12 @@ fn fragment(in: VertexOutput, @builtin(front_facing) is_front: bool) -> @locatio
         view.view_from_world[2].z, view.view_from_world[3].z), in.world_position);
     g.surface.frag = in.position.xy;
     g.surface.receives = (mesh[in.instance_index].flags & MESH_FLAGS_SHADOW_RECEIVER_BIT) != 0u;
+#ifdef BADF_CLUSTERED
     let is_orthographic = view.clip_from_view[3].w == 1.0;
     g.ranges = unpack_clusterable_object_index_ranges(
         view_fragment_cluster_index(in.position.xy, g.surface.view_z, is_orthographic));
-#ifdef BADF_SCENE_LIGHTS
+#endif
+#ifdef BADF_SUN
     g.sun = sun_sample(g.surface, true);
 #endif
 #endif

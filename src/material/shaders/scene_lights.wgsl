@@ -10,7 +10,7 @@
 #import bevy_pbr::lighting::getDistanceAttenuation
 #import bevy_pbr::mesh_view_bindings::{clustered_lights, lights}
 #import bevy_pbr::mesh_view_types::POINT_LIGHT_FLAGS_SPOT_LIGHT_Y_NEGATIVE
-#ifdef BADF_SHADOWS
+#ifdef BADF_ANY_SHADOWS
 #import bevy_pbr::mesh_view_types::{DIRECTIONAL_LIGHT_FLAGS_SHADOWS_ENABLED_BIT, POINT_LIGHT_FLAGS_SHADOWS_ENABLED_BIT}
 #import bevy_pbr::shadows::{fetch_directional_shadow, fetch_point_shadow, fetch_spot_shadow}
 #endif
@@ -119,7 +119,7 @@ fn clustered_sample(id: u32, spot: bool, p: Surface, shadows: bool) -> LightSamp
     s.in_range = d2 * inv_range2 < 1.0;
     s.visibility = 1.0;
     s.found = true;
-#ifdef BADF_SHADOWS
+#ifdef BADF_CLUSTERED_SHADOWS
     if shadows && p.receives && ((*light).flags & POINT_LIGHT_FLAGS_SHADOWS_ENABLED_BIT) != 0u {
         if spot {
             s.visibility = fetch_spot_shadow(id, p.position, receiver_normal(p.normal, s.direction), (*light).shadow_map_near_z, p.frag);
