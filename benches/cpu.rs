@@ -172,12 +172,14 @@ fn key_systems_without_keys(c: &mut Criterion) {
     group.finish();
 }
 
-/// A sun turning every frame over 1 000 entities sharing 100 materials, whole main-world
+/// A sun turning every frame over 1 000 entities sharing 100 (or each with its own of 1 000)
+/// materials, whole main-world
 /// frames (`App::update`) of a bare app with the plugin's main-world systems: with no BADF
 /// systems (the baseline: transforms, assets), with today's `IlluminationFrameSource::Light`
 /// on every entity (each frame rewrites every material) and with the layers bound to the sun
 /// (`source: Sun`: the frame writes the scene-lights buffer, no material). The plugin's cost
-/// is the difference to the baseline.
+/// is the difference to the baseline; Bevy's own `MaterialPlugin` systems for the material
+/// (run by either) are shown apart.
 fn moving_sun(c: &mut Criterion) {
     use bevy::prelude::*;
     use bevy_badf::frame::{IlluminationFramePlugin, IlluminationFrameSource};
@@ -186,10 +188,11 @@ fn moving_sun(c: &mut Criterion) {
     #[derive(Clone, Copy)]
     enum Variant {
         Baseline,
+        BevyMaterial,
         FrameSource,
         SunBound,
     }
-    fn app(variant: Variant) -> App {
+    fn app(variant: Variant, count: usize) -> App {
         let mut app = App::new();
         app.add_plugins((MinimalPlugins, AssetPlugin::default(), TransformPlugin))
             .init_asset::<Mesh>()
@@ -200,6 +203,9 @@ fn moving_sun(c: &mut Criterion) {
             Variant::Baseline => {
                 app.init_asset::<BadfMaterial>();
             }
+            Variant::BevyMaterial => {
+                app.add_plugins(MaterialPlugin::<BadfMaterial>::default());
+            }
             _ => {
                 app.add_plugins((BadfMaterialPlugin, IlluminationFramePlugin));
             }
@@ -208,10 +214,10 @@ fn moving_sun(c: &mut Criterion) {
             .world_mut()
             .spawn((DirectionalLight::default(), Transform::default()))
             .id();
-        let materials: Vec<Handle<BadfMaterial>> = (0..100)
+        let materials: Vec<Handle<BadfMaterial>> = (0..count)
             .map(|i| {
                 let mut b = badf(4);
-                b.layers[0].color = Rgba::rgb(i as f64 / 100.0, 0.5, 0.5);
+                b.layers[0].color = Rgba::rgb(i as f64 / count as f64, 0.5, 0.5);
                 if let Variant::SunBound = variant {
                     b.layers[0] = b.layers[0].clone().lit_by(LightSource::Sun);
                     b.layers[1] = b.layers[1].clone().lit_by(LightSource::Sun);
@@ -223,7 +229,7 @@ fn moving_sun(c: &mut Criterion) {
             .collect();
         for i in 0..1000 {
             let mut e = app.world_mut().spawn((
-                MeshMaterial3d(materials[i % 100].clone()),
+                MeshMaterial3d(materials[i % count].clone()),
                 Transform::from_xyz(i as f32, 0.0, 0.0),
             ));
             if let Variant::FrameSource = variant {
@@ -244,17 +250,21 @@ fn moving_sun(c: &mut Criterion) {
             t.rotate_y(0.01);
         }
     }
-    let mut group = c.benchmark_group("moving sun per frame, 1 000 entities, 100 materials");
-    for (name, variant) in [
-        ("no BADF systems (baseline)", Variant::Baseline),
-        (
-            "IlluminationFrameSource::Light (before)",
-            Variant::FrameSource,
-        ),
-        ("layers bound to the sun (after)", Variant::SunBound),
-    ] {
-        let mut app = app(variant);
-        group.bench_function(name, |b| b.iter(|| app.update()));
+    let mut group = c.benchmark_group("moving sun per frame, 1 000 entities");
+    for count in [100, 1000] {
+        for (name, variant) in [
+            ("no BADF systems (baseline)", Variant::Baseline),
+            ("Bevy's MaterialPlugin only", Variant::BevyMaterial),
+            (
+                "IlluminationFrameSource::Light (before)",
+                Variant::FrameSource,
+            ),
+            ("layers bound to the sun (after)", Variant::SunBound),
+        ] {
+            let mut app = app(variant, count);
+            let id = BenchmarkId::new(name, format!("{count} materials"));
+            group.bench_function(id, |b| b.iter(|| app.update()));
+        }
     }
     group.finish();
 }
