@@ -8,7 +8,8 @@
 //! `--help` lists the options with their ranges and defaults.
 //!
 //! Each preset is drawn with its own illumination frame and keys, seen by an orthographic
-//! camera from +Z; a line is printed per preset as it renders.
+//! camera from +Z, with a sun (Bevy's default, from the upper left) and a sky light on channel 0
+//! for the layers bound to scene lights; a line is printed per preset as it renders.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -16,6 +17,7 @@ use std::time::Instant;
 
 use bevy::prelude::*;
 use bevy_badf::headless::{Headless, SwatchSheet, target_image};
+use bevy_badf::lights::{BadfLightChannel, BadfSun};
 use bevy_badf::material::BadfMaterial;
 use bevy_badf::preset::{Preset, parse_preset};
 use clap::{Parser, value_parser};
@@ -68,6 +70,23 @@ fn run() -> Result<(), String> {
             m.add(bevy_badf::meshes::blob(192, 96)),
         ]
     };
+    // Scene lights for the presets bound to them (fixed-direction layers ignore them): Bevy's
+    // default sun from the upper left (E = E_ref, the authored look) and a dimmer sky light
+    // from above on channel 0.
+    app.world_mut().spawn((
+        DirectionalLight::default(),
+        BadfSun,
+        Transform::default().looking_to(Vec3::new(1.0, -1.0, -1.0), Vec3::Y),
+    ));
+    app.world_mut().spawn((
+        DirectionalLight {
+            illuminance: 4_000.0,
+            color: Color::srgb(0.75, 0.85, 1.0),
+            ..default()
+        },
+        BadfLightChannel(0),
+        Transform::default().looking_to(Vec3::NEG_Y, Vec3::Z),
+    ));
     let mut rows = Vec::new();
     for (i, (file, preset)) in presets.iter().enumerate() {
         let start = Instant::now();
