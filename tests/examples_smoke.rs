@@ -77,7 +77,10 @@ fn bench_frame_smoke() {
             .unwrap_or_else(|| panic!("no `{row}` row:\n{out}"))
             .to_string()
     };
-    assert!(lit("| BADF 4 layers + sun with shadows |").contains("SUN SHADOWS"), "{out}");
+    assert!(
+        lit("| BADF 4 layers + sun with shadows |").contains("SUN SHADOWS"),
+        "{out}"
+    );
     assert!(
         lit("| BADF 4 layers + sun with shadows + 8 point lights |").contains("PER_LIGHT"),
         "{out}"

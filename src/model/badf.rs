@@ -97,7 +97,7 @@ impl Badf {
 
     /// The reference value with scene lights: as [`Badf::eval_with_curvature`], with each
     /// layer bound to a scene light lit by what `lit` says the shading point receives (see
-    /// [`super::light`]): a layer bound to the sun or a channel is applied once, unlit (ρ = 0)
+    /// [`SceneLight`](super::SceneLight)): a layer bound to the sun or a channel is applied once, unlit (ρ = 0)
     /// when that light is absent; a per-light layer once per light of its kind in range, the
     /// changes added (`C + Σ_j (C_j − C)`, clamped; not at all when there is none). Layers with a fixed direction are as in the paper.
     pub fn eval_lit(
@@ -240,7 +240,7 @@ impl Geometry {
 }
 
 /// A per-light layer over `c`: `clamp(c + Σ_j (one(c, light j) − c), 0, 1)` over the lights
-/// in range, so their order does not matter (see [`super::light`]).
+/// in range, so their order does not matter (see [`SceneLight`](super::SceneLight)).
 fn per_light(
     c: [f64; 4],
     points: &[LightSample],

@@ -142,7 +142,7 @@ pub struct Layer {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub shape: Option<Shape>,
     /// Where the light comes from: the illumination frame ([`Layer::light`], the default) or
-    /// a scene light, and how the layer responds to it (see [`super::light`]).
+    /// a scene light, and how the layer responds to it (see [`SceneLight`](super::SceneLight)).
     #[serde(default)]
     pub scene: SceneLight,
 }

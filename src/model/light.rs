@@ -3,24 +3,7 @@
 //! direction in the illumination frame. The paper gives each layer "a directional light
 //! source" placed in the frame; in a game those sources are the scene's lights.
 //!
-//! How a bound light enters Eqs. 2–5 at a shading point (see `docs/lights.md`):
-//! * **Direction.** l is the unit direction from the point towards the light (the light's
-//!   direction for a directional light), in world space; u = angle(d, l) as in Eq. 4.
-//! * **Shadow.** A shadowed point faces away from that light: u is moved towards π by
-//!   1 − V, `u' = u + (1 − V)(π − u)`, before the shape warp; a cartoon band stays a hard step
-//!   in shadow, and a penumbra moves it smoothly.
-//! * **Intensity.** α is scaled by `k = clamp(E / E_ref, 0, 1)`, E the illuminance the light
-//!   gives the point (lux: Bevy's intensity with its own distance and cone falloff), E_ref the
-//!   [`LitPoint::reference_illuminance`] (by default `DirectionalLight::default()`'s 10 000
-//!   lux). Without intensity, k is 1 inside the light's range and 0 outside.
-//! * **Tint.** The layer's colour (display-referred) is multiplied by the light's colour
-//!   (linear, its brightest channel 1) encoded as sRGB.
-//!
-//! Per-light layers ([`LightSource::PointLights`], …) are repeated for every light of their
-//! kind whose range holds the point and the results added: with C the colour below the layer
-//! and C_j what the layer gives over C lit by light j alone,
-//! `C' = clamp(C + Σ_j (C_j − C), 0, 1)` — one light gives the layer as usual, no light leaves
-//! C as it is, and the order of the lights (Bevy's clusters do not fix one) does not matter.
+//! How a bound light enters Eqs. 2–5: see [`SceneLight`] and `docs/lights.md`.
 
 use core::f64::consts::PI;
 
@@ -93,6 +76,25 @@ impl LightSource {
 
 /// A layer's light: where it comes from and how the layer responds to a scene light. For
 /// [`LightSource::Frame`] only `source` matters.
+///
+/// How a bound light enters Eqs. 2–5 at a shading point (see `docs/lights.md`):
+/// * **Direction.** l is the unit direction from the point towards the light (the light's
+///   direction for a directional light), in world space; u = angle(d, l) as in Eq. 4.
+/// * **Shadow.** A shadowed point faces away from that light: u is moved towards π by
+///   1 − V, `u' = u + (1 − V)(π − u)`, before the shape warp; a cartoon band stays a hard step
+///   in shadow, and a penumbra moves it smoothly.
+/// * **Intensity.** α is scaled by `k = clamp(E / E_ref, 0, 1)`, E the illuminance the light
+///   gives the point (lux: Bevy's intensity with its own distance and cone falloff), E_ref the
+///   [`LitPoint::reference_illuminance`] (by default `DirectionalLight::default()`'s 10 000
+///   lux). Without intensity, k is 1 inside the light's range and 0 outside.
+/// * **Tint.** The layer's colour (display-referred) is multiplied by the light's colour
+///   (linear, its brightest channel 1) encoded as sRGB.
+///
+/// Per-light layers ([`LightSource::PointLights`], …) are repeated for every light of their
+/// kind whose range holds the point and the results added: with C the colour below the layer
+/// and C_j what the layer gives over C lit by light j alone,
+/// `C' = clamp(C + Σ_j (C_j − C), 0, 1)` — one light gives the layer as usual, no light leaves
+/// C as it is, and the order of the lights (Bevy's clusters do not fix one) does not matter.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Reflect, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct SceneLight {
