@@ -592,3 +592,136 @@ fn no_shadow_acne_at_grazing_angles() {
     }
     println!("grazing suns: max error {worst:.3}/255");
 }
+
+/// Point and spot light shadows (cube map, spot map): a light straight above the edge of a
+/// plate shadows the half of the swatch under the plate (the rays through the edge form the
+/// plane x = centre), for a per-light layer receiving shadows: lit pixels match the reference
+/// with V = 1, shadowed ones with V = 0, the edge's and the terminator's margins left out by
+/// geometry.
+#[test]
+fn point_and_spot_shadows_split_a_swatch() {
+    let cartoon = Layer {
+        profile: Profile::cartoon(1.3).unwrap(),
+        ..lit_layer(LightSource::AllLights, Profile::HALF_LAMBERT, false, false)
+    };
+    let badf = one_layer(cartoon);
+    let sheet = SwatchSheet::for_count(1, 96);
+    let mut app = app();
+    let scene = sheet.spawn(
+        app.world_mut(),
+        vec![BadfMaterial::new(badf.clone()).unwrap()],
+    );
+    let c = sheet.center(0);
+    let world = app.world_mut();
+    let plate = world
+        .resource_mut::<Assets<Mesh>>()
+        .add(Cuboid::new(2.0, 0.1, 6.0));
+    let plate_material = world
+        .resource_mut::<Assets<StandardMaterial>>()
+        .add(StandardMaterial::default());
+    world.spawn((
+        Mesh3d(plate),
+        MeshMaterial3d(plate_material),
+        Transform::from_xyz(c.x - 1.0, 3.0, 0.0),
+    ));
+    let light_at = DVec3::new(f64::from(c.x), 8.0, 0.0);
+    let centre = DVec3::new(f64::from(c.x), f64::from(c.y), 0.0);
+    // V: 0 under the plate (x < centre) or facing away from the light, else 1.
+    let visibility = move |_, p: DVec3| {
+        let n = (p - centre).normalize();
+        let faces = n.dot((light_at - p).normalize()) > 0.0;
+        if p.x < centre.x || !faces { 0.0 } else { 1.0 }
+    };
+    let cell = f64::from(sheet.cell);
+    // Facing the light by more than 7° (n·l > 0.12), and 6 % of the swatch from the edge.
+    let region = move |shadowed: bool| {
+        move |px: u32, py: u32| {
+            let x = ((px % sheet.cell) as f64 + 0.5) / cell * 2.0 - 1.0;
+            let y = 1.0 - ((py % sheet.cell) as f64 + 0.5) / cell * 2.0;
+            let z = (1.0 - x * x - y * y).max(0.0).sqrt();
+            let p = centre + DVec3::new(x, y, z);
+            let n_dot_l = DVec3::new(x, y, z).dot((light_at - p).normalize());
+            n_dot_l > 0.12 && if shadowed { x < -0.06 } else { x > 0.06 }
+        }
+    };
+    let min = sheet.interior_pixels(0.95) * 15 / 100;
+    let point = app
+        .world_mut()
+        .spawn((
+            PointLight {
+                shadow_maps_enabled: true,
+                range: 30.0,
+                ..default()
+            },
+            Transform::from_translation(light_at.as_vec3()),
+        ))
+        .id();
+    let mut worst: f64 = 0.0;
+    let lights = |kind| SheetLights {
+        points: match kind {
+            k @ LightKind::Point { .. } => vec![ModelLight {
+                kind: k,
+                color: [1.0; 3],
+                intensity: 1_000_000.0,
+            }],
+            _ => vec![],
+        },
+        spots: match kind {
+            k @ LightKind::Spot { .. } => vec![ModelLight {
+                kind: k,
+                color: [1.0; 3],
+                intensity: 1_000_000.0,
+            }],
+            _ => vec![],
+        },
+        visibility: Some(Box::new(visibility)),
+        ..default()
+    };
+    let as_point = lights(LightKind::Point {
+        position: light_at,
+        range: 30.0,
+    });
+    for shadowed in [true, false] {
+        let e = check(
+            &mut app,
+            &scene,
+            &sheet,
+            &[badf.clone()],
+            &as_point,
+            region(shadowed),
+            min,
+        );
+        worst = worst.max(e);
+    }
+    app.world_mut().despawn(point);
+    app.world_mut().spawn((
+        SpotLight {
+            shadow_maps_enabled: true,
+            range: 30.0,
+            outer_angle: 0.6,
+            inner_angle: 0.5,
+            ..default()
+        },
+        Transform::from_translation(light_at.as_vec3()).looking_to(Vec3::NEG_Y, Vec3::Z),
+    ));
+    let as_spot = lights(LightKind::Spot {
+        position: light_at,
+        direction: DVec3::NEG_Y,
+        range: 30.0,
+        inner_angle: 0.5,
+        outer_angle: 0.6,
+    });
+    for shadowed in [true, false] {
+        let e = check(
+            &mut app,
+            &scene,
+            &sheet,
+            &[badf.clone()],
+            &as_spot,
+            region(shadowed),
+            min,
+        );
+        worst = worst.max(e);
+    }
+    println!("point and spot shadows: max error {worst:.3}/255");
+}
