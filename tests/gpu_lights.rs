@@ -54,6 +54,28 @@ fn one_layer(layer: Layer) -> Badf {
     Badf::new(Rgba::rgb(0.08, 0.07, 0.1), vec![layer]).unwrap()
 }
 
+/// The unit sphere's normal (x, y, z ≥ 0) under pixel (px, py) of its swatch; z = 0 outside
+/// the disc.
+fn swatch_normal(sheet: &SwatchSheet, px: u32, py: u32) -> DVec3 {
+    let cell = f64::from(sheet.cell);
+    let x = ((px % sheet.cell) as f64 + 0.5) / cell * 2.0 - 1.0;
+    let y = 1.0 - ((py % sheet.cell) as f64 + 0.5) / cell * 2.0;
+    DVec3::new(x, y, (1.0 - x * x - y * y).max(0.0).sqrt())
+}
+
+/// The centre (z = 0) of the swatch in a row of `centres` nearest the world point `p`.
+fn nearest_centre(centres: &[Vec2], p: DVec3) -> DVec3 {
+    let c = centres
+        .iter()
+        .min_by(|a, b| {
+            (f64::from(a.x) - p.x)
+                .abs()
+                .total_cmp(&(f64::from(b.x) - p.x).abs())
+        })
+        .expect("a swatch");
+    DVec3::new(f64::from(c.x), f64::from(c.y), 0.0)
+}
+
 /// Compares every interior pixel of every swatch with a reference (`badfs[i]` lit by
 /// `lights`), except where `include` says no; returns the comparison after asserting it.
 fn check(
@@ -424,21 +446,13 @@ fn a_plate_shadows_half_a_swatch() {
         }),
         visibility: Some(Box::new(move |_, p: DVec3| {
             // Lit unless under the plate (x < centre.x of the swatch) or facing away.
-            let c = centres
-                .iter()
-                .min_by(|a, b| {
-                    (f64::from(a.x) - p.x)
-                        .abs()
-                        .total_cmp(&(f64::from(b.x) - p.x).abs())
-                })
-                .unwrap();
-            let on_sphere = p - DVec3::new(f64::from(c.x), f64::from(c.y), 0.0);
-            let under = p.x < f64::from(c.x);
+            let c = nearest_centre(&centres, p);
+            let on_sphere = p - c;
+            let under = p.x < c.x;
             if on_sphere.y < 0.0 || under { 0.0 } else { 1.0 }
         })),
         ..default()
     };
-    let cell = sheet.cell as f64;
     // Compare the half that faces the sun (n·l = n.y > 0.12; the other half is in the
     // sphere's own shadow, which the shadow map's normal bias softens at the terminator),
     // the plate's shadow (x < −0.06) and the lit side (x > 0.06) separately, so each is
@@ -446,9 +460,8 @@ fn a_plate_shadows_half_a_swatch() {
     // filter blurs, is left out.
     let region = move |shadowed: bool| {
         move |px: u32, py: u32| {
-            let x = ((px % sheet.cell) as f64 + 0.5) / cell * 2.0 - 1.0;
-            let y = 1.0 - ((py % sheet.cell) as f64 + 0.5) / cell * 2.0;
-            y > 0.12 && if shadowed { x < -0.06 } else { x > 0.06 }
+            let n = swatch_normal(&sheet, px, py);
+            n.y > 0.12 && if shadowed { n.x < -0.06 } else { n.x > 0.06 }
         }
     };
     let min = 2 * sheet.interior_pixels(0.95) * 15 / 100;
@@ -507,7 +520,6 @@ fn no_shadow_acne_at_grazing_angles() {
         ))
         .id();
     let centres: Vec<Vec2> = (0..2).map(|i| sheet.center(i)).collect();
-    let cell = f64::from(sheet.cell);
     let mut worst: f64 = 0.0;
     for l in [
         DVec3::new(0.0, 1.0, 0.0),
@@ -531,33 +543,19 @@ fn no_shadow_acne_at_grazing_angles() {
                 intensity: 10_000.0,
             }),
             visibility: Some(Box::new(move |_, p: DVec3| {
-                let c = centres
-                    .iter()
-                    .min_by(|a, b| {
-                        (f64::from(a.x) - p.x)
-                            .abs()
-                            .total_cmp(&(f64::from(b.x) - p.x).abs())
-                    })
-                    .unwrap();
-                let n = (p - DVec3::new(f64::from(c.x), f64::from(c.y), 0.0)).normalize();
+                let n = (p - nearest_centre(&centres, p)).normalize();
                 if n.dot(l) > 0.0 { 1.0 } else { 0.0 }
             })),
             ..default()
         };
         // n·l of a pixel, from its place on its swatch's sphere.
-        let n_dot_l = move |px: u32, py: u32| {
-            let x = ((px % sheet.cell) as f64 + 0.5) / cell * 2.0 - 1.0;
-            let y = 1.0 - ((py % sheet.cell) as f64 + 0.5) / cell * 2.0;
-            let z = (1.0 - x * x - y * y).max(0.0).sqrt();
-            DVec3::new(x, y, z).dot(l)
-        };
+        let n_dot_l = move |px: u32, py: u32| swatch_normal(&sheet, px, py).dot(l);
         // At least 90 % of the interior pixels the region holds by geometry are compared.
         let count = |keep: &dyn Fn(f64) -> bool| {
             let (w, h) = sheet.size();
             let inside = |px: u32, py: u32| {
-                let x = ((px % sheet.cell) as f64 + 0.5) / cell * 2.0 - 1.0;
-                let y = 1.0 - ((py % sheet.cell) as f64 + 0.5) / cell * 2.0;
-                x * x + y * y < 0.95 * 0.95
+                let n = swatch_normal(&sheet, px, py);
+                n.x * n.x + n.y * n.y < 0.95 * 0.95
             };
             (0..h)
                 .flat_map(|y| (0..w).map(move |x| (x, y)))
@@ -632,16 +630,12 @@ fn point_and_spot_shadows_split_a_swatch() {
         let faces = n.dot((light_at - p).normalize()) > 0.0;
         if p.x < centre.x || !faces { 0.0 } else { 1.0 }
     };
-    let cell = f64::from(sheet.cell);
     // Facing the light by more than 7° (n·l > 0.12), and 6 % of the swatch from the edge.
     let region = move |shadowed: bool| {
         move |px: u32, py: u32| {
-            let x = ((px % sheet.cell) as f64 + 0.5) / cell * 2.0 - 1.0;
-            let y = 1.0 - ((py % sheet.cell) as f64 + 0.5) / cell * 2.0;
-            let z = (1.0 - x * x - y * y).max(0.0).sqrt();
-            let p = centre + DVec3::new(x, y, z);
-            let n_dot_l = DVec3::new(x, y, z).dot((light_at - p).normalize());
-            n_dot_l > 0.12 && if shadowed { x < -0.06 } else { x > 0.06 }
+            let n = swatch_normal(&sheet, px, py);
+            let n_dot_l = n.dot((light_at - (centre + n)).normalize());
+            n_dot_l > 0.12 && if shadowed { n.x < -0.06 } else { n.x > 0.06 }
         }
     };
     let min = sheet.interior_pixels(0.95) * 15 / 100;
