@@ -675,18 +675,14 @@ fn point_and_spot_shadows_split_a_swatch() {
         position: light_at,
         range: 30.0,
     });
-    for shadowed in [true, false] {
-        let e = check(
-            &mut app,
-            &scene,
-            &sheet,
-            std::slice::from_ref(&badf),
-            &as_point,
-            region(shadowed),
-            min,
-        );
-        worst = worst.max(e);
-    }
+    let mut compare = |app: &mut Headless, lights: &SheetLights| {
+        for shadowed in [true, false] {
+            let badfs = std::slice::from_ref(&badf);
+            let e = check(app, &scene, &sheet, badfs, lights, region(shadowed), min);
+            worst = worst.max(e);
+        }
+    };
+    compare(&mut app, &as_point);
     app.world_mut().despawn(point);
     app.world_mut().spawn((
         SpotLight {
@@ -705,17 +701,6 @@ fn point_and_spot_shadows_split_a_swatch() {
         inner_angle: 0.5,
         outer_angle: 0.6,
     });
-    for shadowed in [true, false] {
-        let e = check(
-            &mut app,
-            &scene,
-            &sheet,
-            std::slice::from_ref(&badf),
-            &as_spot,
-            region(shadowed),
-            min,
-        );
-        worst = worst.max(e);
-    }
+    compare(&mut app, &as_spot);
     println!("point and spot shadows: max error {worst:.3}/255");
 }
