@@ -704,3 +704,117 @@ fn point_and_spot_shadows_split_a_swatch() {
     compare(&mut app, &as_spot);
     println!("point and spot shadows: max error {worst:.3}/255");
 }
+
+/// Bad lights give a defined look and no panic: a channel light of zero intensity, one of
+/// zero range, a NaN-placed one, and a per-light layer among such lights, match the reference
+/// (the layers unlit: ρ = 0, so a `Multiply` layer darkens by its α and an `Alpha` layer
+/// vanishes); a marked sun of zero illuminance leaves its layer unlit too.
+#[test]
+fn zero_intensity_zero_range_and_nan_lights_are_unlit() {
+    let mul = |source| {
+        one_layer(Layer {
+            blend: Blend::Multiply,
+            color: Rgba::new(0.2, 0.3, 0.4, 0.7),
+            ..lit_layer(source, Profile::HALF_LAMBERT, true, true)
+        })
+    };
+    let badfs = vec![
+        mul(LightSource::Channel(0)),
+        mul(LightSource::Channel(1)),
+        mul(LightSource::Channel(2)),
+        mul(LightSource::AllLights),
+        one_layer(lit_layer(
+            LightSource::Sun,
+            Profile::HALF_LAMBERT,
+            true,
+            true,
+        )),
+    ];
+    // Multiply over a white background, so an unlit layer shows as (1 − α) of its colour.
+    let badfs: Vec<Badf> = badfs
+        .into_iter()
+        .map(|mut b| {
+            b.background = Rgba::WHITE;
+            b
+        })
+        .collect();
+    let sheet = SwatchSheet::for_count(badfs.len(), 48);
+    let mut app = app();
+    let scene = sheet.spawn(
+        app.world_mut(),
+        badfs
+            .iter()
+            .map(|b| BadfMaterial::new(b.clone()).unwrap())
+            .collect(),
+    );
+    let c = sheet.center(0).extend(3.0);
+    let world = app.world_mut();
+    world.spawn((
+        PointLight {
+            intensity: 0.0,
+            ..default()
+        },
+        Transform::from_translation(c),
+        BadfLightChannel(0),
+    ));
+    world.spawn((
+        PointLight {
+            range: 0.0,
+            ..default()
+        },
+        Transform::from_translation(c + Vec3::X),
+        BadfLightChannel(1),
+    ));
+    world.spawn((
+        PointLight::default(),
+        Transform::from_translation(Vec3::splat(f32::NAN)),
+        BadfLightChannel(2),
+    ));
+    world.spawn((
+        DirectionalLight {
+            illuminance: 0.0,
+            ..default()
+        },
+        BadfSun,
+    ));
+    // The reference: the zero-intensity light is there but gives E = 0; the zero-range one
+    // reaches no point; the NaN one is absent (one warning); the sun gives E = 0.
+    let zero = ModelLight {
+        kind: LightKind::Point {
+            position: c.as_dvec3(),
+            range: 20.0,
+        },
+        color: [1.0; 3],
+        intensity: 0.0,
+    };
+    let mut channels = [None; MAX_CHANNELS];
+    channels[0] = Some(zero);
+    channels[1] = Some(ModelLight {
+        kind: LightKind::Point {
+            position: (c + Vec3::X).as_dvec3(),
+            range: 0.0,
+        },
+        ..zero
+    });
+    let lights = SheetLights {
+        sun: Some(ModelLight {
+            kind: LightKind::Directional {
+                direction_to_light: DVec3::Z,
+            },
+            ..zero
+        }),
+        channels,
+        points: vec![zero],
+        ..default()
+    };
+    let max = check(
+        &mut app,
+        &scene,
+        &sheet,
+        &badfs,
+        &lights,
+        |_, _| true,
+        badfs.len() * sheet.interior_pixels(0.95),
+    );
+    println!("bad lights: max error {max:.3}/255");
+}

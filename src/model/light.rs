@@ -245,13 +245,15 @@ pub fn spot_attenuation(cos_angle: f64, inner_angle: f64, outer_angle: f64) -> f
 impl ModelLight {
     /// What the light gives the point `at` with shadow visibility `visibility`; `None` when
     /// the light has no direction there (the point is at the light, or a direction is not
-    /// finite) or its colour is black.
+    /// finite) or gives nothing (black, or zero intensity).
     pub fn sample(&self, at: DVec3, visibility: f64) -> Option<LightSample> {
+        // Bevy multiplies the colour by the intensity before the shader sees either: a black
+        // light and a light of zero intensity are the same, no light.
         let brightest = self.color.iter().copied().fold(0.0, f64::max);
-        if !(brightest > 0.0 && brightest.is_finite()) {
+        let power = self.intensity * brightest;
+        if !(power > 0.0 && power.is_finite()) {
             return None;
         }
-        let power = self.intensity * brightest;
         let (direction, illuminance, in_range) = match self.kind {
             LightKind::Directional { direction_to_light } => {
                 (direction_to_light.try_normalize()?, power, true)
