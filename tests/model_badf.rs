@@ -9,10 +9,17 @@ use bevy_badf::material::{eval_prepared, eval_prepared_with_curvature, prepare};
 use bevy_badf::model::*;
 
 /// Random BADFs for the f32-against-f64 tests: 1 to 6 edge-biased layers, about half with
-/// shape features.
+/// shape features, about one in four bound to a scene light (without a scene: a sun or
+/// channel layer unlit, a per-light layer applied for no light).
 fn random_badf(rng: &mut EdgeBiased) -> Badf {
     let layers = 1 + rng.pick(6);
-    let badf = rng.shaped_badf(layers);
+    let mut badf = rng.shaped_badf(layers);
+    for layer in &mut badf.layers {
+        if rng.unit() < 0.25 {
+            let source = LightSource::ALL[1 + rng.pick(LightSource::ALL.len() - 1)];
+            *layer = layer.clone().lit_by(source);
+        }
+    }
     badf.validate().expect("generated BADFs are valid");
     badf
 }

@@ -34,7 +34,16 @@ pub fn eval_prepared_with_curvature(
     let mut c = p.background.to_array();
     for layer in p.active_layers() {
         let (color, warp) = shape_at(layer, kappa);
-        // A layer bound to a scene light is unlit here (no scene), as in `Badf::eval`.
+        // Without a scene (as in `Badf::eval`): a per-light layer is applied for no light,
+        // so not at all; a sun or channel layer is unlit (ρ = 0).
+        let per_light = [
+            LightSource::PointLights,
+            LightSource::SpotLights,
+            LightSource::AllLights,
+        ];
+        if per_light.iter().any(|s| s.code() == layer.scene.x) {
+            continue;
+        }
         let rho = if layer.scene.x == LightSource::Frame.code() {
             profile(
                 layer_angle(layer, n, v, n_view, view_from_world) - warp,
