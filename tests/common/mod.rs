@@ -7,6 +7,8 @@
 pub mod curvature;
 #[cfg(feature = "editor")]
 pub mod editor;
+#[cfg(feature = "headless")]
+pub mod lights;
 pub mod permutations;
 
 use bevy::math::DVec3;

@@ -1,0 +1,315 @@
+//! Received shadows on the GPU against the f64 reference: analytic occluders (a plate over
+//! half a swatch) for the sun's cascades, a point light's cube map and a spot light's map —
+//! lit pixels with V = 1, shadowed ones with V = 0, the edges left out by geometry — and no
+//! acne at grazing light.
+
+mod common;
+
+use bevy::math::DVec3;
+use bevy::prelude::*;
+use bevy_badf::headless::{Headless, SheetLights, SwatchSheet};
+use bevy_badf::material::BadfMaterial;
+use bevy_badf::model::*;
+use common::lights::{
+    app, check, lit_layer, nearest_centre, one_layer, plate_left_of, swatch_normal,
+};
+
+/// A plate above the left half of a swatch shadows it from a sun straight above: lit pixels
+/// match the reference with V = 1, shadowed ones with V = 0 (a hard cartoon step stays a step);
+/// a margin at the shadow's edge and the terminator is left out by geometry.
+#[test]
+fn a_plate_shadows_half_a_swatch() {
+    let cartoon = Layer {
+        profile: Profile::cartoon(1.0).unwrap(),
+        ..lit_layer(LightSource::Sun, Profile::HALF_LAMBERT, false, false)
+    };
+    let badfs = vec![
+        one_layer(lit_layer(
+            LightSource::Sun,
+            Profile::HALF_LAMBERT,
+            false,
+            false,
+        )),
+        one_layer(cartoon),
+    ];
+    let sheet = SwatchSheet::for_count(2, 96);
+    let mut app = app();
+    let scene = sheet.spawn(
+        app.world_mut(),
+        badfs
+            .iter()
+            .map(|b| BadfMaterial::new(b.clone()).unwrap())
+            .collect(),
+    );
+    // The sun straight above (+Y); a plate above the sheet covers x < 0 of every swatch,
+    // outside the camera's view (the swatches span y ∈ [−1, 1]).
+    let up = Quat::from_rotation_arc(Vec3::Z, Vec3::Y);
+    let world = app.world_mut();
+    world.spawn((
+        DirectionalLight {
+            shadow_maps_enabled: true,
+            ..default()
+        },
+        Transform::from_rotation(up),
+    ));
+    for i in 0..2 {
+        plate_left_of(world, sheet.center(i).x, 1.0);
+    }
+    let centres: Vec<Vec2> = (0..2).map(|i| sheet.center(i)).collect();
+    let lights = SheetLights {
+        sun: Some(ModelLight {
+            kind: LightKind::Directional {
+                direction_to_light: DVec3::Y,
+            },
+            color: [1.0; 3],
+            intensity: 10_000.0,
+        }),
+        visibility: Some(Box::new(move |_, p: DVec3| {
+            // Lit unless under the plate (x < centre.x of the swatch) or facing away.
+            let c = nearest_centre(&centres, p);
+            let on_sphere = p - c;
+            let under = p.x < c.x;
+            if on_sphere.y < 0.0 || under { 0.0 } else { 1.0 }
+        })),
+        ..default()
+    };
+    // Compare the half that faces the sun (n·l = n.y > 0.12; the other half is in the
+    // sphere's own shadow, which the shadow map's normal bias softens at the terminator),
+    // the plate's shadow (x < −0.06) and the lit side (x > 0.06) separately, so each is
+    // known to hold pixels; 6 % of the swatch around the shadow's edge (x = centre), where the
+    // filter blurs, is left out.
+    let region = move |shadowed: bool| {
+        move |px: u32, py: u32| {
+            let n = swatch_normal(&sheet, px, py);
+            n.y > 0.12 && if shadowed { n.x < -0.06 } else { n.x > 0.06 }
+        }
+    };
+    let min = 2 * sheet.interior_pixels(0.95) * 15 / 100;
+    let shadowed = check(&mut app, &scene, &sheet, &badfs, &lights, region(true), min);
+    let lit = check(
+        &mut app,
+        &scene,
+        &sheet,
+        &badfs,
+        &lights,
+        region(false),
+        min,
+    );
+    let max = shadowed.max(lit);
+    println!("shadowed plate: max error {max:.3}/255");
+}
+
+/// No shadow acne with Bevy's default bias: a sphere lit by a shadow-casting sun at grazing
+/// angles, for three sun directions (the sun moved between frames), matches the reference
+/// with V = 1 wherever n·l > 0.05 (3° above the terminator) — a cartoon step just below the
+/// terminator and a half-Lambert fill, where any false shadow would show — and with V = 0
+/// on the far side (n·l < −0.3), where the sphere shadows itself, so the shadows are read.
+#[test]
+fn no_shadow_acne_at_grazing_angles() {
+    let badfs = vec![
+        one_layer(lit_layer(
+            LightSource::Sun,
+            Profile::HALF_LAMBERT,
+            false,
+            false,
+        )),
+        one_layer(Layer {
+            profile: Profile::cartoon(1.5).unwrap(),
+            ..lit_layer(LightSource::Sun, Profile::HALF_LAMBERT, false, false)
+        }),
+    ];
+    // Two swatches side by side; the suns have no x component beyond what keeps one sphere's
+    // shadow off the other.
+    let sheet = SwatchSheet::for_count(2, 128);
+    let mut app = app();
+    let scene = sheet.spawn(
+        app.world_mut(),
+        badfs
+            .iter()
+            .map(|b| BadfMaterial::new(b.clone()).unwrap())
+            .collect(),
+    );
+    let sun = app
+        .world_mut()
+        .spawn((
+            DirectionalLight {
+                shadow_maps_enabled: true,
+                ..default()
+            },
+            Transform::default(),
+        ))
+        .id();
+    let centres: Vec<Vec2> = (0..2).map(|i| sheet.center(i)).collect();
+    let mut worst: f64 = 0.0;
+    for l in [
+        DVec3::new(0.0, 1.0, 0.0),
+        DVec3::new(0.0, 1.0, -0.6),
+        DVec3::new(0.25, 1.0, 0.45),
+    ] {
+        let l = l.normalize();
+        app.world_mut()
+            .entity_mut(sun)
+            .insert(Transform::from_rotation(Quat::from_rotation_arc(
+                Vec3::Z,
+                l.as_vec3(),
+            )));
+        let centres = centres.clone();
+        let lights = SheetLights {
+            sun: Some(ModelLight {
+                kind: LightKind::Directional {
+                    direction_to_light: l,
+                },
+                color: [1.0; 3],
+                intensity: 10_000.0,
+            }),
+            visibility: Some(Box::new(move |_, p: DVec3| {
+                let n = (p - nearest_centre(&centres, p)).normalize();
+                if n.dot(l) > 0.0 { 1.0 } else { 0.0 }
+            })),
+            ..default()
+        };
+        // n·l of a pixel, from its place on its swatch's sphere.
+        let n_dot_l = move |px: u32, py: u32| swatch_normal(&sheet, px, py).dot(l);
+        // At least 90 % of the interior pixels the region holds by geometry are compared.
+        let count = |keep: &dyn Fn(f64) -> bool| {
+            let (w, h) = sheet.size();
+            let inside = |px: u32, py: u32| {
+                let n = swatch_normal(&sheet, px, py);
+                n.x * n.x + n.y * n.y < 0.95 * 0.95
+            };
+            (0..h)
+                .flat_map(|y| (0..w).map(move |x| (x, y)))
+                .filter(|&(x, y)| inside(x, y) && keep(n_dot_l(x, y)))
+                .count()
+                * 9
+                / 10
+        };
+        let min = count(&|d| d > 0.05);
+        let lit = check(
+            &mut app,
+            &scene,
+            &sheet,
+            &badfs,
+            &lights,
+            move |x, y| n_dot_l(x, y) > 0.05,
+            min,
+        );
+        let min = count(&|d| d < -0.3);
+        assert!(min > 500, "the far side holds pixels");
+        let far = check(
+            &mut app,
+            &scene,
+            &sheet,
+            &badfs,
+            &lights,
+            move |x, y| n_dot_l(x, y) < -0.3,
+            min,
+        );
+        println!("grazing sun {l:?}: lit side {lit:.3}/255, far side {far:.3}/255");
+        worst = worst.max(lit).max(far);
+    }
+    println!("grazing suns: max error {worst:.3}/255");
+}
+
+/// Point and spot light shadows (cube map, spot map): a light straight above the edge of a
+/// plate shadows the half of the swatch under the plate (the rays through the edge form the
+/// plane x = centre), for a per-light layer receiving shadows: lit pixels match the reference
+/// with V = 1, shadowed ones with V = 0, the edge's and the terminator's margins left out by
+/// geometry.
+#[test]
+fn point_and_spot_shadows_split_a_swatch() {
+    let cartoon = Layer {
+        profile: Profile::cartoon(1.3).unwrap(),
+        ..lit_layer(LightSource::AllLights, Profile::HALF_LAMBERT, false, false)
+    };
+    let badf = one_layer(cartoon);
+    let sheet = SwatchSheet::for_count(1, 96);
+    let mut app = app();
+    let scene = sheet.spawn(
+        app.world_mut(),
+        vec![BadfMaterial::new(badf.clone()).unwrap()],
+    );
+    let c = sheet.center(0);
+    plate_left_of(app.world_mut(), c.x, 2.0);
+    let light_at = DVec3::new(f64::from(c.x), 8.0, 0.0);
+    let centre = DVec3::new(f64::from(c.x), f64::from(c.y), 0.0);
+    // V: 0 under the plate (x < centre) or facing away from the light, else 1.
+    let visibility = move |_, p: DVec3| {
+        let n = (p - centre).normalize();
+        let faces = n.dot((light_at - p).normalize()) > 0.0;
+        if p.x < centre.x || !faces { 0.0 } else { 1.0 }
+    };
+    // Facing the light by more than 7° (n·l > 0.12), and 6 % of the swatch from the edge.
+    let region = move |shadowed: bool| {
+        move |px: u32, py: u32| {
+            let n = swatch_normal(&sheet, px, py);
+            let n_dot_l = n.dot((light_at - (centre + n)).normalize());
+            n_dot_l > 0.12 && if shadowed { n.x < -0.06 } else { n.x > 0.06 }
+        }
+    };
+    let min = sheet.interior_pixels(0.95) * 15 / 100;
+    let point = app
+        .world_mut()
+        .spawn((
+            PointLight {
+                shadow_maps_enabled: true,
+                range: 30.0,
+                ..default()
+            },
+            Transform::from_translation(light_at.as_vec3()),
+        ))
+        .id();
+    let mut worst: f64 = 0.0;
+    let lights = |kind| SheetLights {
+        points: match kind {
+            k @ LightKind::Point { .. } => vec![ModelLight {
+                kind: k,
+                color: [1.0; 3],
+                intensity: 1_000_000.0,
+            }],
+            _ => vec![],
+        },
+        spots: match kind {
+            k @ LightKind::Spot { .. } => vec![ModelLight {
+                kind: k,
+                color: [1.0; 3],
+                intensity: 1_000_000.0,
+            }],
+            _ => vec![],
+        },
+        visibility: Some(Box::new(visibility)),
+        ..default()
+    };
+    let as_point = lights(LightKind::Point {
+        position: light_at,
+        range: 30.0,
+    });
+    let mut compare = |app: &mut Headless, lights: &SheetLights| {
+        for shadowed in [true, false] {
+            let badfs = std::slice::from_ref(&badf);
+            let e = check(app, &scene, &sheet, badfs, lights, region(shadowed), min);
+            worst = worst.max(e);
+        }
+    };
+    compare(&mut app, &as_point);
+    app.world_mut().despawn(point);
+    app.world_mut().spawn((
+        SpotLight {
+            shadow_maps_enabled: true,
+            range: 30.0,
+            outer_angle: 0.6,
+            inner_angle: 0.5,
+            ..default()
+        },
+        Transform::from_translation(light_at.as_vec3()).looking_to(Vec3::NEG_Y, Vec3::Z),
+    ));
+    let as_spot = lights(LightKind::Spot {
+        position: light_at,
+        direction: DVec3::NEG_Y,
+        range: 30.0,
+        inner_angle: 0.5,
+        outer_angle: 0.6,
+    });
+    compare(&mut app, &as_spot);
+    println!("point and spot shadows: max error {worst:.3}/255");
+}
