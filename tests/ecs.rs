@@ -21,12 +21,8 @@ use bevy_badf::model::*;
 /// Minimal plugins, assets (materials, images, buffers) and transforms, and a count of the
 /// material `Modified` events of each update.
 fn bare_app() -> App {
-    let mut app = App::new();
-    app.add_plugins((MinimalPlugins, AssetPlugin::default(), TransformPlugin))
-        .init_asset::<BadfMaterial>()
-        .init_asset::<Image>()
-        .init_asset::<ShaderBuffer>()
-        .init_resource::<Modified>()
+    let mut app = common::bare_app();
+    app.init_resource::<Modified>()
         .add_systems(Last, count_modified);
     app
 }

@@ -2,6 +2,8 @@
 //! which lights carry channels, the buffer written in place and only on change, a moving sun
 //! that writes no material, and one warning per cause for bad input.
 
+mod common;
+
 use std::time::Duration;
 
 use bevy::asset::AssetEventSystems;
@@ -20,12 +22,8 @@ use bevy_badf::model::*;
 /// Minimal plugins, assets and transforms, the lights plugin and the absent-light warnings;
 /// each update advances real time by 0.4 s.
 fn bare_app() -> App {
-    let mut app = App::new();
-    app.add_plugins((MinimalPlugins, AssetPlugin::default(), TransformPlugin))
-        .init_asset::<BadfMaterial>()
-        .init_asset::<Image>()
-        .init_asset::<ShaderBuffer>()
-        .add_plugins(BadfLightsPlugin)
+    let mut app = common::bare_app();
+    app.add_plugins(BadfLightsPlugin)
         .insert_resource(TimeUpdateStrategy::ManualDuration(Duration::from_millis(
             400,
         )))
