@@ -13,7 +13,6 @@
     LIGHT_SOURCE_CHANNEL, LIGHT_SOURCE_FRAME, LIGHT_SOURCE_POINT_LIGHTS, LIGHT_SOURCE_SPOT_LIGHTS,
     LIGHT_SOURCE_SUN, PI, SCENE_INTENSITY, SCENE_SHADOWS, SCENE_TINT,
 }
-#import bevy_badf::color::linear_to_srgb
 #import bevy_badf::layer::layer_angle_to
 #import bevy_badf::scene_lights::{
     LightSample, badf_scene, channel_sample, clustered_sample,
@@ -70,7 +69,7 @@ fn apply_sample(c: vec4<f32>, layer: BadfLayer, g: Geometry, lk: Look, s: LightS
     let rho = profile(u - lk.warp, layer.profile, layer.mode.w) * k;
     var color = lk.color;
     if (layer.scene.z & SCENE_TINT) != 0u {
-        color = vec4<f32>(color.rgb * linear_to_srgb(clamp(s.color, vec3<f32>(0.0), vec3<f32>(1.0))), color.a);
+        color = vec4<f32>(color.rgb * s.tint, color.a);
     }
     return blend(c, color, layer.mode.y, rho);
 }

@@ -5,6 +5,7 @@
 #define_import_path bevy_badf::scene_lights
 
 #ifdef BADF_LIT
+#import bevy_badf::color::linear_to_srgb
 #import bevy_badf::codes::{LIGHT_KIND_DIRECTIONAL, LIGHT_KIND_POINT, LIGHT_KIND_SPOT, MAX_CHANNELS}
 #import bevy_pbr::clustered_forward::{ClusterableObjectIndexRanges, get_clusterable_object_id}
 #import bevy_pbr::lighting::getDistanceAttenuation
@@ -36,15 +37,23 @@ struct Surface {
     receives: bool,
 }
 
-// model::LightSample: direction towards the light (world), colour (linear, brightest channel
-// 1), illuminance (lux), inside the range, shadow visibility; `found`: the light exists here.
+// model::LightSample: direction towards the light (world), tint (its colour as `tint_of`
+// gives it), illuminance (lux), inside the range, shadow visibility; `found`: the light
+// exists here.
 struct LightSample {
     direction: vec3<f32>,
-    color: vec3<f32>,
+    tint: vec3<f32>,
     illuminance: f32,
     in_range: bool,
     visibility: f32,
     found: bool,
+}
+
+// A light's colour (linear, brightest channel 1) as the multiplier of a display-referred
+// colour: sRGB-encoded (model::LightSample::tint); found once per light sample, so the sun's
+// once per fragment for all its layers.
+fn tint_of(linear: vec3<f32>) -> vec3<f32> {
+    return linear_to_srgb(clamp(linear, vec3<f32>(0.0), vec3<f32>(1.0)));
 }
 
 fn unlit() -> LightSample {
@@ -78,7 +87,7 @@ fn directional_sample(i: u32, p: Surface, shadows: bool) -> LightSample {
     }
     var s: LightSample;
     s.direction = (*light).direction_to_light;
-    s.color = (*light).color.rgb / e;
+    s.tint = tint_of((*light).color.rgb / e);
     s.illuminance = e;
     s.in_range = true;
     s.visibility = 1.0;
@@ -103,7 +112,7 @@ fn clustered_sample(id: u32, spot: bool, p: Surface, shadows: bool) -> LightSamp
     }
     var s: LightSample;
     s.direction = to_light * inverseSqrt(d2);
-    s.color = (*light).color_inverse_square_range.rgb / m;
+    s.tint = tint_of((*light).color_inverse_square_range.rgb / m);
     let inv_range2 = (*light).color_inverse_square_range.w;
     var e = m * getDistanceAttenuation(d2, inv_range2);
     if spot {
