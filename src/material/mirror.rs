@@ -36,7 +36,9 @@ pub fn eval_prepared_with_curvature(
         let (color, warp) = shape_at(layer, kappa);
         // Without a scene (as in `Badf::eval`): a per-light layer is applied for no light,
         // so not at all; a sun or channel layer is unlit (ρ = 0).
-        let source = LightSource::ALL.into_iter().find(|s| s.code() == layer.scene.x);
+        let source = LightSource::ALL
+            .into_iter()
+            .find(|s| s.code() == layer.scene.x);
         if source.is_some_and(LightSource::per_light) {
             continue;
         }
