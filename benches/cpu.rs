@@ -125,14 +125,13 @@ fn key_systems_without_keys(c: &mut Criterion) {
     use bevy::ecs::message::Messages;
     use bevy::ecs::schedule::Schedule;
     use bevy::prelude::*;
-    use bevy::render::storage::ShaderBuffer;
     use bevy_badf::material::{
         BadfMaterial, KeyWeightCache, apply_key_components, update_key_weights,
     };
 
     let mut world = World::new();
     world.init_resource::<Assets<BadfMaterial>>();
-    world.init_resource::<Assets<ShaderBuffer>>();
+    world.init_resource::<Assets<Image>>();
     world.init_resource::<KeyWeightCache>();
     world.init_resource::<Messages<AssetEvent<BadfMaterial>>>();
     for _ in 0..10_000 {
@@ -197,8 +196,7 @@ fn moving_sun(c: &mut Criterion) {
         app.add_plugins((MinimalPlugins, AssetPlugin::default(), TransformPlugin))
             .init_asset::<Mesh>()
             .init_asset::<Image>()
-            .init_asset::<Shader>()
-            .init_asset::<bevy::render::storage::ShaderBuffer>();
+            .init_asset::<Shader>();
         match variant {
             Variant::Baseline => {
                 app.init_asset::<BadfMaterial>();

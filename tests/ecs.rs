@@ -9,11 +9,10 @@ use bevy::camera::visibility::VisibleEntities;
 use bevy::core_pipeline::prepass::{DepthPrepass, NormalPrepass};
 use bevy::math::{DQuat, DVec3};
 use bevy::prelude::*;
-use bevy::render::storage::ShaderBuffer;
 use bevy_badf::curvature::{CurvaturePass, CurvatureSettings, ReadsCurvature};
 use bevy_badf::frame::IlluminationFrameSource;
 use bevy_badf::material::{
-    BadfKeys, BadfMaterial, LastGoodBadfs, NO_KEY_TABLE, apply_key_components, keep_last_good_badf,
+    BadfKeys, BadfMaterial, LastGoodBadfs, apply_key_components, keep_last_good_badf,
     mark_curvature_readers, update_key_tables,
 };
 use bevy_badf::model::*;
@@ -191,34 +190,35 @@ fn key_tables_only_for_keyed_materials_rewritten_in_place() {
     );
     app.update();
     app.update();
-    assert_eq!(material(&app, &plain).key_table, NO_KEY_TABLE);
-    let table = material(&app, &keyed).key_table;
-    assert_ne!(table, NO_KEY_TABLE);
-    let bytes = |app: &App, h: &Handle<ShaderBuffer>| {
+    assert_eq!(material(&app, &plain).key_table, None);
+    let table = material(&app, &keyed)
+        .key_table
+        .expect("a keyed material has a table");
+    let bytes = |app: &App, h: &Handle<Image>| {
         app.world()
-            .resource::<Assets<ShaderBuffer>>()
+            .resource::<Assets<Image>>()
             .get(h)
             .and_then(|b| b.data.clone())
             .expect("the table has data")
     };
     let before = bytes(&app, &table);
-    // The frame turns: the same buffer holds the new table.
+    // The frame turns: the same texture holds the new table.
     app.world_mut()
         .resource_mut::<Assets<BadfMaterial>>()
         .get_mut(&keyed)
         .unwrap()
         .frame = IlluminationFrame::world(DQuat::from_rotation_y(0.7));
     app.update();
-    assert_eq!(material(&app, &keyed).key_table, table);
+    assert_eq!(material(&app, &keyed).key_table, Some(table.clone()));
     assert_ne!(bytes(&app, &table), before);
-    // Keys removed: back to the shared empty table.
+    // Keys removed: no table.
     app.world_mut()
         .resource_mut::<Assets<BadfMaterial>>()
         .get_mut(&keyed)
         .unwrap()
         .keys = Keys::default();
     app.update();
-    assert_eq!(material(&app, &keyed).key_table, NO_KEY_TABLE);
+    assert_eq!(material(&app, &keyed).key_table, None);
 }
 
 /// A BADF with shape features (it reads κ).

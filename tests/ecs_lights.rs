@@ -1,5 +1,5 @@
 //! The scene lights' main-world systems on a bare app (no renderer): which light is the sun,
-//! which lights carry channels, the buffer written in place and only on change, a moving sun
+//! which lights carry channels, the table written in place and only on change, a moving sun
 //! that writes no material, and one warning per cause for bad input.
 
 mod common;
@@ -9,8 +9,6 @@ use std::time::Duration;
 use bevy::asset::AssetEventSystems;
 use bevy::math::DVec3;
 use bevy::prelude::*;
-use bevy::render::render_resource::encase::StorageBuffer;
-use bevy::render::storage::ShaderBuffer;
 use bevy::time::TimeUpdateStrategy;
 use bevy_badf::lights::{
     BadfLightChannel, BadfLightSystems, BadfLightWarnings, BadfLighting, BadfLightsPlugin, BadfSun,
@@ -38,7 +36,7 @@ fn bare_app() -> App {
     app
 }
 
-/// `Modified` events of the scene-lights buffer, and of materials, over the app's life.
+/// `Modified` events of the scene-lights table, and of materials, over the app's life.
 #[derive(Resource, Default)]
 struct BufferWrites {
     buffer: usize,
@@ -46,7 +44,7 @@ struct BufferWrites {
 }
 
 fn count_buffer_writes(
-    mut buffers: MessageReader<AssetEvent<ShaderBuffer>>,
+    mut buffers: MessageReader<AssetEvent<Image>>,
     mut materials: MessageReader<AssetEvent<BadfMaterial>>,
     mut seen: ResMut<BufferWrites>,
 ) {
@@ -60,16 +58,17 @@ fn count_buffer_writes(
         .count();
 }
 
-/// The scene-lights buffer, decoded.
+/// The scene-lights table, decoded from its texels (`SceneLightsUniform::texels`).
 fn uniform(app: &App) -> SceneLightsUniform {
-    let buffers = app.world().resource::<Assets<ShaderBuffer>>();
-    let data = &buffers.get(&SCENE_LIGHTS).expect("the buffer exists").data;
-    let bytes = data.as_ref().expect("the buffer has data");
-    let mut out = SceneLightsUniform::default();
-    StorageBuffer::new(bytes.as_slice())
-        .read(&mut out)
-        .expect("the buffer holds a SceneLightsUniform");
-    out
+    let images = app.world().resource::<Assets<Image>>();
+    let data = &images.get(&SCENE_LIGHTS).expect("the table exists").data;
+    let values: &[f32] = bytemuck::cast_slice(data.as_ref().expect("the table has data"));
+    let texel = |i: usize| Vec4::from_slice(&values[4 * i..4 * i + 4]);
+    SceneLightsUniform {
+        sun: texel(0),
+        channels: core::array::from_fn(|n| texel(1 + n)),
+        reference_illuminance: texel(1 + MAX_CHANNELS).x,
+    }
 }
 
 fn warnings(app: &App) -> Vec<String> {

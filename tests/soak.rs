@@ -73,11 +73,8 @@ fn resources(h: &mut Headless) -> [usize; 4] {
         .count();
     let entities = render.entities().count_spawned() as usize;
     let world = h.world_mut();
-    let assets = world.resource::<Assets<Image>>().len()
-        + world.resource::<Assets<BadfMaterial>>().len()
-        + world
-            .resource::<Assets<bevy::render::storage::ShaderBuffer>>()
-            .len();
+    let assets =
+        world.resource::<Assets<Image>>().len() + world.resource::<Assets<BadfMaterial>>().len();
     [pipelines, images, entities, assets]
 }
 

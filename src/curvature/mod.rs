@@ -39,6 +39,9 @@
 //! them again when no longer needed) and marks it with [`CurvaturePass`]; other cameras run
 //! neither prepass nor pass, and materials without shape features compile no curvature code.
 //!
+//! On a device without compute shaders (WebGL2-class limits) no pass runs and κ = 0
+//! everywhere ([`CurvatureSupport::Flat`]).
+//!
 //! All cameras share one κ texture ([`CURVATURE_TEXTURE`]): each camera's pass rewrites its
 //! viewport just before that camera's main pass. With MSAA the prepass is multisampled and the
 //! pass reads sample 0 of each pixel (the material reads κ per pixel, not per sample).
@@ -54,13 +57,14 @@ use bevy::core_pipeline::schedule::{Core3d, Core3dSystems};
 use bevy::prelude::*;
 use bevy::render::extract_component::{ExtractComponentPlugin, UniformComponentPlugin};
 use bevy::render::render_resource::SpecializedComputePipelines;
+use bevy::render::renderer::RenderDevice;
 use bevy::render::{GpuResourceAppExt, Render, RenderApp, RenderSystems};
 use bevy::shader::load_shader_library;
 
 pub use colormap::{CONCAVE, CONVEX, debug_color};
 pub use need::{
-    CURVATURE_TEXTURE, CurvaturePass, CurvatureTexture, ExtractedCurvature, ManagedPrepass,
-    ReadsCurvature, update_curvature_passes,
+    CURVATURE_TEXTURE, CurvaturePass, CurvatureSupport, CurvatureTexture, ExtractedCurvature,
+    ManagedPrepass, ReadsCurvature, update_curvature_passes,
 };
 pub use pass::{CurvatureBindGroup, CurvatureParams, CurvaturePipelineId};
 pub use settings::{CurvatureAov, CurvatureSettings, MAX_CURVATURE, MAX_RADIUS, aov_image};
@@ -82,6 +86,7 @@ impl Plugin for CurvaturePlugin {
         load_shader_library!(app, "shaders/colormap.wgsl");
         app.register_type::<CurvatureSettings>()
             .init_resource::<CurvatureTexture>()
+            .init_resource::<CurvatureSupport>()
             .add_plugins((
                 ExtractComponentPlugin::<CurvaturePass>::default(),
                 UniformComponentPlugin::<CurvatureParams>::default(),
@@ -100,6 +105,22 @@ impl Plugin for CurvaturePlugin {
         let Some(render_app) = app.get_sub_app_mut(RenderApp) else {
             return;
         };
+        let supported = render_app
+            .world()
+            .get_resource::<RenderDevice>()
+            .is_none_or(|d| {
+                let limits = d.limits();
+                limits.max_compute_workgroups_per_dimension > 0
+                    && limits.max_storage_textures_per_shader_stage >= 3
+            });
+        if !supported {
+            app.insert_resource(CurvatureSupport::Flat);
+            app.world_mut()
+                .resource_mut::<Assets<Image>>()
+                .insert(&CURVATURE_TEXTURE, need::flat_texture())
+                .expect("a uuid handle can always be inserted");
+            return;
+        }
         render_app
             .init_gpu_resource::<pass::CurvaturePipeline>()
             .init_gpu_resource::<SpecializedComputePipelines<pass::CurvaturePipeline>>()

@@ -100,6 +100,37 @@ impl CurvatureTexture {
     }
 }
 
+/// Whether this app's device runs the curvature pass (a resource, set when the renderer
+/// starts).
+#[derive(Resource, Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum CurvatureSupport {
+    /// The pass runs (compute shaders and at least 3 storage textures per stage).
+    #[default]
+    Pass,
+    /// No compute shaders or storage textures (WebGL2-class limits): no pass runs, and every
+    /// material reads κ = 0 (flat) from a 1×1 zero texture — shape features show their flat
+    /// look (λ = ½: colours halfway between concave and convex, no warp). Warned once, when
+    /// the first mesh that reads κ appears.
+    Flat,
+}
+
+/// The κ texture of [`CurvatureSupport::Flat`]: 1×1, zero.
+pub(crate) fn flat_texture() -> Image {
+    let mut image = Image::new(
+        Extent3d {
+            width: 1,
+            height: 1,
+            depth_or_array_layers: 1,
+        },
+        TextureDimension::D2,
+        0f32.to_le_bytes().to_vec(),
+        TextureFormat::R32Float,
+        RenderAssetUsages::RENDER_WORLD,
+    );
+    image.texture_descriptor.usage = TextureUsages::TEXTURE_BINDING | TextureUsages::COPY_DST;
+    image
+}
+
 /// Inserts or removes [`CurvaturePass`] (and the normal and depth prepasses it needs) on
 /// every 3D camera, from what the camera sees (or whether it asks for a [`CurvatureAov`]);
 /// sizes the shared κ texture. A [`CurvaturePlugin`](super::CurvaturePlugin) system in
@@ -124,7 +155,18 @@ pub fn update_curvature_passes(
     readers: Query<(), With<ReadsCurvature>>,
     mut images: ResMut<Assets<Image>>,
     mut texture: ResMut<CurvatureTexture>,
+    support: Option<Res<CurvatureSupport>>,
+    mut warned: Local<bool>,
 ) {
+    if support.is_some_and(|s| *s == CurvatureSupport::Flat) {
+        if !*warned && !readers.is_empty() {
+            *warned = true;
+            warn!(
+                "this device has no compute shaders or storage textures (WebGL2-class limits), so the curvature pass cannot run: shape features see a flat surface (κ = 0)"
+            );
+        }
+        return;
+    }
     let mut needed_size = UVec2::ZERO;
     for (camera, cam, visible, settings, pass, managed, has_normal, has_depth, aov) in &cameras {
         let sees_shape = !readers.is_empty()

@@ -8,7 +8,8 @@ use bevy::prelude::*;
 use bevy::render::RenderApp;
 use bevy::render::pipelined_rendering::PipelinedRenderingPlugin;
 use bevy::render::render_resource::{
-    CachedPipelineState, PipelineCache, TextureFormat, TextureUsages,
+    CachedPipeline, CachedPipelineState, PipelineCache, PipelineDescriptor, TextureFormat,
+    TextureUsages,
 };
 use bevy::render::view::screenshot::{Screenshot, ScreenshotCaptured};
 use bevy::render::{RenderPlugin, settings::WgpuSettings};
@@ -292,11 +293,27 @@ impl Headless {
                 .world()
                 .resource::<crate::material::KeyWeightCache>()
                 .is_solving();
-            quiet = if cache.waiting_pipelines().next().is_none() && !solving {
-                quiet + 1
-            } else {
-                0
-            };
+            // Without compute (WebGL2-class limits) Bevy still queues compute pipelines whose
+            // shaders it never loads (its sparse buffer updates): those never finish.
+            let compute = self
+                .app
+                .sub_app(RenderApp)
+                .world()
+                .resource::<bevy::render::renderer::RenderDevice>()
+                .limits()
+                .max_compute_workgroups_per_dimension
+                > 0;
+            let pipelines: Vec<&CachedPipeline> = cache.pipelines().collect();
+            let waiting = cache.waiting_pipelines().any(|id| {
+                compute
+                    || pipelines.get(id).is_none_or(|p| {
+                        matches!(
+                            p.descriptor,
+                            PipelineDescriptor::RenderPipelineDescriptor(_)
+                        )
+                    })
+            });
+            quiet = if !waiting && !solving { quiet + 1 } else { 0 };
             if solving {
                 std::thread::sleep(std::time::Duration::from_millis(2));
             }

@@ -2,8 +2,8 @@
 //! lights carry a channel, and the reference illuminance. A layer bound to a scene light
 //! ([`LightSource`](crate::model::LightSource)) reads the light itself — direction, colour,
 //! intensity, range, cone and shadows — from Bevy's own view bindings in the shader; this
-//! module only publishes, in one small buffer every BADF material binds, how to recognise the
-//! sun and each channel's light there. Moving lights write that buffer (tens of bytes), never
+//! module only publishes, in one small table every BADF material binds, how to recognise the
+//! sun and each channel's light there. Moving lights write that table (160 bytes), never
 //! a material.
 //!
 //! ```no_run
@@ -20,18 +20,17 @@
 
 mod scene;
 
-use bevy::asset::{AssetEventSystems, RenderAssetUsages, uuid_handle};
+use bevy::asset::{AssetEventSystems, uuid_handle};
 use bevy::prelude::*;
-use bevy::render::storage::ShaderBuffer;
 use bevy::transform::TransformSystems;
 
 pub use scene::{LightKindCode, SceneLightsPresent, SceneLightsUniform, update_scene_lights};
 
 use crate::model::DEFAULT_REFERENCE_ILLUMINANCE;
 
-/// The buffer every BADF material binds at `@binding(4)`: the sun's and the channels' keys
-/// ([`SceneLightsUniform`]), rewritten in place when the lights change.
-pub const SCENE_LIGHTS: Handle<ShaderBuffer> = uuid_handle!("5d0a7c3e-2b8f-4d6a-9e41-7f3b2c1d0e59");
+/// The data texture every BADF material binds at `@binding(4)`: the sun's and the channels'
+/// keys ([`SceneLightsUniform::texels`]), rewritten in place when the lights change.
+pub const SCENE_LIGHTS: Handle<Image> = uuid_handle!("5d0a7c3e-2b8f-4d6a-9e41-7f3b2c1d0e59");
 
 /// Marks the directional light that layers bound to the sun follow. Without one, the
 /// brightest directional light (the lowest entity on a tie) is the sun.
@@ -85,21 +84,15 @@ pub enum BadfLightSystems {
     Update,
 }
 
-/// Adds the scene lights' buffer and its system; part of [`BadfPlugin`](crate::BadfPlugin).
+/// Adds the scene lights' table and its system; part of [`BadfPlugin`](crate::BadfPlugin).
 pub struct BadfLightsPlugin;
 
 impl Plugin for BadfLightsPlugin {
     fn build(&self, app: &mut App) {
-        let empty = ShaderBuffer::from(SceneLightsUniform::default());
+        let empty = SceneLightsUniform::default().image();
         app.world_mut()
-            .resource_mut::<Assets<ShaderBuffer>>()
-            .insert(
-                &SCENE_LIGHTS,
-                ShaderBuffer {
-                    asset_usage: RenderAssetUsages::RENDER_WORLD | RenderAssetUsages::MAIN_WORLD,
-                    ..empty
-                },
-            )
+            .resource_mut::<Assets<Image>>()
+            .insert(&SCENE_LIGHTS, empty)
             .expect("a uuid handle can always be inserted");
         app.register_type::<BadfSun>()
             .register_type::<BadfLightChannel>()

@@ -1,12 +1,10 @@
-//! The scene-lights buffer: which of Bevy's lights are the sun and the channels' lights, in a
+//! The scene-lights table: which of Bevy's lights are the sun and the channels' lights, in a
 //! form the shader matches against Bevy's own light arrays (a directional light by its
 //! direction, a point or spot light by its position), and the reference illuminance.
 
 use bevy::math::Vec4;
 use bevy::platform::collections::HashSet;
 use bevy::prelude::*;
-use bevy::render::render_resource::ShaderType;
-use bevy::render::storage::ShaderBuffer;
 
 use super::{BadfLightChannel, BadfLightWarnings, BadfLighting, BadfSun, SCENE_LIGHTS};
 use crate::model::MAX_CHANNELS;
@@ -30,9 +28,9 @@ impl LightKindCode {
     pub const ALL: [LightKindCode; 4] = [Self::None, Self::Directional, Self::Point, Self::Spot];
 }
 
-/// The buffer at `@binding(4)` of every BADF material (`BadfSceneLights` in
-/// `scene_lights.wgsl`).
-#[derive(Clone, Copy, Debug, Default, PartialEq, ShaderType)]
+/// The table at `@binding(4)` of every BADF material (read by `scene_lights.wgsl`), as the
+/// texels of a data texture ([`SceneLightsUniform::texels`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct SceneLightsUniform {
     /// xyz: the sun's unit direction towards it (world); w: [`LightKindCode`] (directional,
     /// or none without a sun).
@@ -42,6 +40,21 @@ pub struct SceneLightsUniform {
     pub channels: [Vec4; MAX_CHANNELS],
     /// E_ref, lux ([`BadfLighting::reference_illuminance`]).
     pub reference_illuminance: f32,
+}
+
+impl SceneLightsUniform {
+    /// The table's texels: 0 the sun, 1 ..= 8 the channels, 9 (E_ref, 0, 0, 0).
+    pub fn texels(&self) -> Vec<Vec4> {
+        let mut out = vec![self.sun];
+        out.extend(self.channels);
+        out.push(Vec4::new(self.reference_illuminance, 0.0, 0.0, 0.0));
+        out
+    }
+
+    /// The table as a data texture kept in the main world (to be rewritten in place).
+    pub fn image(&self) -> Image {
+        crate::material::data_image(&crate::material::texel_values(&self.texels()), true)
+    }
 }
 
 /// Which scene lights exist this frame (for the warnings about layers bound to absent ones).
@@ -71,7 +84,7 @@ fn row(v: Vec3, kind: LightKindCode) -> Vec4 {
 }
 
 /// Finds the sun and the channels' lights and writes [`SCENE_LIGHTS`] when what it holds
-/// changes (in place: the materials' bind groups keep the same buffer); warns once per cause
+/// changes (in place: the materials' bind groups keep the same texture); warns once per cause
 /// (a light whose transform is not finite, a channel out of range or carried by two lights, an
 /// invalid reference illuminance). A [`BadfLightsPlugin`](super::BadfLightsPlugin) system in
 /// `PostUpdate`, public for custom schedules.
@@ -88,7 +101,7 @@ pub fn update_scene_lights(
     )>,
     lighting: Res<BadfLighting>,
     mut present: ResMut<SceneLightsPresent>,
-    mut buffers: ResMut<Assets<ShaderBuffer>>,
+    mut images: ResMut<Assets<Image>>,
     mut warnings: ResMut<BadfLightWarnings>,
     mut warned: Local<Warned>,
     mut last_reference: Local<Option<f32>>,
@@ -182,10 +195,10 @@ pub fn update_scene_lights(
     if *present != now {
         *present = now;
     }
-    let bytes = ShaderBuffer::from(uniform).data;
-    if buffers.get(&SCENE_LIGHTS).is_some_and(|b| b.data != bytes)
-        && let Some(mut b) = buffers.get_mut(&SCENE_LIGHTS)
+    let bytes = uniform.image().data;
+    if images.get(&SCENE_LIGHTS).is_some_and(|i| i.data != bytes)
+        && let Some(mut i) = images.get_mut(&SCENE_LIGHTS)
     {
-        b.data = bytes;
+        i.data = bytes;
     }
 }

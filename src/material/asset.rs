@@ -1,7 +1,7 @@
 //! [`BadfMaterial`], the asset: a BADF, its frame and keys, and the GPU resources the plugin
 //! manages for it, as a Bevy [`Material`].
 
-use bevy::asset::{embedded_path, uuid_handle};
+use bevy::asset::embedded_path;
 use bevy::mesh::MeshVertexBufferLayoutRef;
 use bevy::pbr::{MaterialPipeline, MaterialPipelineKey};
 use bevy::prelude::*;
@@ -10,21 +10,14 @@ use bevy::render::render_resource::{
     AsBindGroup, AsBindGroupShaderType, Face, RenderPipelineDescriptor,
     SpecializedMeshPipelineError,
 };
-use bevy::render::storage::ShaderBuffer;
 use bevy::render::texture::GpuImage;
 use bevy::shader::ShaderRef;
 
-use super::key_table::NO_KEY_TABLE;
 use super::pipeline_key::BadfPipelineKey;
 use super::uniform::{BadfUniform, prepare};
 use crate::curvature::CURVATURE_TEXTURE;
 use crate::lights::SCENE_LIGHTS;
 use crate::model::{Badf, BadfError, IlluminationFrame, Keys};
-
-/// The storage buffer bound at `@binding(2)` by materials without (solved) keys: 16 bytes,
-/// never read.
-pub const NO_KEY_WEIGHTS: Handle<ShaderBuffer> =
-    uuid_handle!("6b1f6a3e-4a63-4b0e-9c55-2f3f6f0a7d21");
 
 /// A mesh material that shades with a layered BADF.
 ///
@@ -57,23 +50,36 @@ pub struct BadfMaterial {
     /// between by biharmonic weights. Empty: no directional control. Written by an entity's
     /// [`BadfKeys`](super::BadfKeys) if it has one.
     pub keys: Keys,
-    /// The key table (each layer's values at each key), managed by the plugin: a buffer of
-    /// this material's own while it has keys, [`NO_KEY_TABLE`] otherwise.
-    #[storage(1, read_only)]
-    pub key_table: Handle<ShaderBuffer>,
-    /// The solved weights of [`BadfMaterial::keys`], managed by the plugin: the weights are
+    /// The key table (each layer's values at each key), managed by the plugin: a data texture
+    /// of this material's own while it has keys
+    /// ([`BadfKeyTable::texels`](super::BadfKeyTable::texels)), `None` otherwise (the slot
+    /// binds Bevy's 1×1 fallback, never read).
+    #[texture(
+        1,
+        sample_type = "float",
+        filterable = false,
+        visibility(vertex, fragment)
+    )]
+    pub key_table: Option<Handle<Image>>,
+    /// The solved weights of [`BadfMaterial::keys`] (a data texture,
+    /// [`pack_weights`](crate::keys::pack_weights)), managed by the plugin: the weights are
     /// solved off the frame and cached per key set; until they are ready (and for materials
-    /// without keys) this is [`NO_KEY_WEIGHTS`] and the base values are drawn.
-    #[storage(2, read_only)]
-    pub key_weights: Handle<ShaderBuffer>,
+    /// without keys) this is `None` and the base values are drawn.
+    #[texture(
+        2,
+        sample_type = "float",
+        filterable = false,
+        visibility(vertex, fragment)
+    )]
+    pub key_weights: Option<Handle<Image>>,
     /// The κ texture of the curvature pass, managed by the plugin: bound
     /// ([`CURVATURE_TEXTURE`]) while the material reads κ, `None` (a 1×1 fallback) otherwise.
     #[texture(3, sample_type = "float", filterable = false)]
     pub curvature: Option<Handle<Image>>,
-    /// The scene-lights buffer (which of Bevy's lights are the sun and the channels' lights),
-    /// shared by every material: [`SCENE_LIGHTS`]. Not to be changed.
-    #[storage(4, read_only)]
-    pub scene_lights: Handle<ShaderBuffer>,
+    /// The scene-lights table (which of Bevy's lights are the sun and the channels' lights), a
+    /// data texture shared by every material: [`SCENE_LIGHTS`]. Not to be changed.
+    #[texture(4, sample_type = "float", filterable = false)]
+    pub scene_lights: Handle<Image>,
     /// Draw a debug view instead of the BADF.
     pub debug_view: BadfDebugView,
 }
@@ -137,7 +143,7 @@ impl BadfMaterial {
 
     /// Whether the key weights are solved and bound (so the keyed shader runs).
     pub fn keys_ready(&self) -> bool {
-        !self.keys.is_empty() && self.key_weights != NO_KEY_WEIGHTS
+        !self.keys.is_empty() && self.key_weights.is_some()
     }
 
     /// The same material with another illumination frame.
@@ -157,8 +163,8 @@ impl From<Badf> for BadfMaterial {
             alpha_mode: AlphaMode::Opaque,
             double_sided: false,
             keys: Keys::default(),
-            key_table: NO_KEY_TABLE,
-            key_weights: NO_KEY_WEIGHTS,
+            key_table: None,
+            key_weights: None,
             scene_lights: SCENE_LIGHTS,
             debug_view: BadfDebugView::Off,
         }
@@ -175,7 +181,7 @@ impl From<&BadfMaterial> for BadfPipelineKey {
     fn from(material: &BadfMaterial) -> Self {
         BadfPipelineKey::new(&material.badf, &material.frame)
             .with_shape(material.uses_shape())
-            .with_keys(material.keys_ready() && material.key_table != NO_KEY_TABLE)
+            .with_keys(material.keys_ready() && material.key_table.is_some())
             .with_debug_curvature(material.debug_view == BadfDebugView::Curvature)
             .with_double_sided(material.double_sided)
     }

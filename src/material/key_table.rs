@@ -1,24 +1,19 @@
 //! The key table of a keyed material: each layer's values at each key direction, ready for the
-//! GPU, in a storage buffer made only for materials with keys (materials without keys all bind
-//! the same 16-byte [`NO_KEY_TABLE`], which their shader never reads).
+//! GPU, in a data texture made only for materials with keys (a material without keys has none:
+//! its slot binds Bevy's 1×1 fallback texture, which its shader never reads).
 
-use bevy::asset::{RenderAssetUsages, uuid_handle};
 use bevy::math::Vec4;
 use bevy::prelude::*;
-use bevy::render::render_resource::ShaderType;
-use bevy::render::storage::ShaderBuffer;
 
 use super::BadfMaterial;
+use super::data_texture::{data_image, texel_values};
 use super::uniform::{eval_space_light, rgba, sanitize_profile, sanitize_shape};
 use crate::model::{Badf, FrameSpace, IlluminationFrame, Keys, LayerKey, MAX_KEYS, MAX_LAYERS};
-
-/// The storage buffer bound at `@binding(1)` by materials without keys: 16 bytes, never read.
-pub const NO_KEY_TABLE: Handle<ShaderBuffer> = uuid_handle!("9a3c52d0-1f1e-4c55-8d0e-5b8f2a7c6e31");
 
 /// One layer's values at one key on the GPU (80 bytes): the light in the layer's evaluation
 /// space (the frame applied, as for the base layer) and the raw (τ, f, c), from which the
 /// shader derives the profile constants after blending (Eq. 9 blends τ, f, c, not β, γ).
-#[derive(Clone, Copy, Debug, Default, PartialEq, ShaderType)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct KeyLayerUniform {
     /// xyz: unit light direction in the layer's evaluation space.
     pub light: Vec4,
@@ -32,8 +27,10 @@ pub struct KeyLayerUniform {
     pub shape: Vec4,
 }
 
-/// A keyed material's key table at `@binding(1)` (`BadfKeyTable` in `keys.wgsl`).
-#[derive(Clone, Debug, PartialEq, ShaderType)]
+/// A keyed material's key table at `@binding(1)` (read by `keys.wgsl`), as texels
+/// ([`BadfKeyTable::texels`]): 0 the main light, 1 (count, source, keyed layers, 0), then
+/// five texels per layer per key.
+#[derive(Clone, Debug, PartialEq)]
 pub struct BadfKeyTable {
     /// xyz: the frame's main light (+Z of the frame) in its space; w: 1 if that is view space.
     pub main_light: Vec4,
@@ -44,8 +41,28 @@ pub struct BadfKeyTable {
     /// Bit i set when some key gives layer i a value of its own.
     pub keyed_layers: u32,
     /// Layer i at key k is `layers[k * MAX_LAYERS + i]` (`count * MAX_LAYERS` entries).
-    #[shader(size(runtime))]
     pub layers: Vec<KeyLayerUniform>,
+}
+
+impl BadfKeyTable {
+    /// The table's texels: the main light; (count, source, keyed layers, 0) as whole numbers
+    /// (exact in `f32`: the mask is below 2¹⁶); then layer i at key k at texels
+    /// `2 + 5 (k · MAX_LAYERS + i) ..`: light, profile, colour, concave colour, shape.
+    pub fn texels(&self) -> Vec<Vec4> {
+        let mut out = vec![
+            self.main_light,
+            Vec4::new(
+                self.count as f32,
+                self.source as f32,
+                self.keyed_layers as f32,
+                0.0,
+            ),
+        ];
+        for l in &self.layers {
+            out.extend([l.light, l.profile, l.color, l.concave, l.shape]);
+        }
+        out
+    }
 }
 
 /// Prepares `keys` of `badf` under `frame` for the GPU; like [`super::prepare`], sanitises
@@ -82,14 +99,13 @@ pub fn prepare_keys(badf: &Badf, keys: &Keys, frame: &IlluminationFrame) -> Badf
 }
 
 /// Gives every added or changed keyed material the key table of its BADF, keys and frame, and
-/// [`NO_KEY_TABLE`] to the others. A table of the same size is rewritten in place (the GPU
-/// buffer, and so the material's bind group, stays; nothing is written when the bytes are the
-/// same); a new size gets a new buffer. Reads only this frame's material asset events. A
+/// none to the others. A table of the same size is rewritten in place (the GPU texture stays;
+/// nothing is written when the values are the same); a new size gets a new texture. Reads only this frame's material asset events. A
 /// [`BadfMaterialPlugin`](super::BadfMaterialPlugin) system, public for custom schedules.
 pub fn update_key_tables(
     mut events: MessageReader<AssetEvent<BadfMaterial>>,
     mut materials: ResMut<Assets<BadfMaterial>>,
-    mut buffers: ResMut<Assets<ShaderBuffer>>,
+    mut images: ResMut<Assets<Image>>,
 ) {
     for event in events.read() {
         let (AssetEvent::Added { id } | AssetEvent::Modified { id }) = *event else {
@@ -99,31 +115,32 @@ pub fn update_key_tables(
             continue;
         };
         if m.keys.is_empty() {
-            if m.key_table != NO_KEY_TABLE
+            if m.key_table.is_some()
                 && let Some(mut m) = materials.get_mut(id)
             {
-                m.key_table = NO_KEY_TABLE;
+                m.key_table = None;
             }
             continue;
         }
-        let mut table = ShaderBuffer::from(prepare_keys(&m.badf, &m.keys, &m.frame));
-        let current = (m.key_table != NO_KEY_TABLE)
-            .then(|| buffers.get(&m.key_table))
-            .flatten()
-            .and_then(|b| b.data.as_ref());
+        let values = texel_values(&prepare_keys(&m.badf, &m.keys, &m.frame).texels());
+        let mut table = data_image(&values, true);
+        let current = m
+            .key_table
+            .as_ref()
+            .and_then(|h| images.get(h))
+            .and_then(|i| i.data.as_ref());
         match current {
             Some(data) if Some(data) == table.data.as_ref() => {}
             Some(data) if data.len() == table.data.as_ref().map_or(0, Vec::len) => {
-                if let Some(mut b) = buffers.get_mut(&m.key_table) {
-                    b.data = table.data;
+                let handle = m.key_table.clone().expect("a current table");
+                if let Some(mut image) = images.get_mut(&handle) {
+                    image.data = table.data.take();
                 }
             }
             _ => {
-                // Kept in the main world too, to compare the next table with.
-                table.asset_usage = RenderAssetUsages::RENDER_WORLD | RenderAssetUsages::MAIN_WORLD;
-                let handle = buffers.add(table);
+                let handle = images.add(table);
                 if let Some(mut m) = materials.get_mut(id) {
-                    m.key_table = handle;
+                    m.key_table = Some(handle);
                 }
             }
         }

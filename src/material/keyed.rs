@@ -1,5 +1,5 @@
 //! Directional control on the GPU side: the [`BadfKeys`] component, and the off-frame solve and
-//! cache of key weights, bound to each keyed material as a storage buffer.
+//! cache of key weights, bound to each keyed material as a data texture.
 //!
 //! The weights depend only on the key directions and the sphere level, so they are solved once
 //! per key set (on the async compute pool, never in a frame) and shared by every material with
@@ -9,10 +9,10 @@
 
 use bevy::platform::collections::{HashMap, HashSet};
 use bevy::prelude::*;
-use bevy::render::storage::ShaderBuffer;
 use bevy::tasks::{AsyncComputeTaskPool, Task, block_on, futures_lite::future};
 
-use super::{BadfMaterial, NO_KEY_WEIGHTS};
+use super::BadfMaterial;
+use super::data_texture::data_image;
 use crate::keys::{KeyError, KeyWeights, pack_weights};
 use crate::model::Keys;
 
@@ -37,8 +37,8 @@ fn key_set_id(keys: &Keys) -> KeySetId {
 /// Solved and pending key sets.
 #[derive(Resource, Default)]
 pub struct KeyWeightCache {
-    ready: HashMap<KeySetId, Handle<ShaderBuffer>>,
-    pending: HashMap<KeySetId, Task<Result<Vec<u32>, KeyError>>>,
+    ready: HashMap<KeySetId, Handle<Image>>,
+    pending: HashMap<KeySetId, Task<Result<Vec<f32>, KeyError>>>,
     waiting: HashMap<KeySetId, HashSet<AssetId<BadfMaterial>>>,
 }
 
@@ -74,13 +74,13 @@ pub fn apply_key_components(
 }
 
 /// Starts a solve for every changed material whose key set is new, binds solved weights, and
-/// binds [`NO_KEY_WEIGHTS`] while a material's key set is unsolved (a [`crate::BadfPlugin`]
+/// binds none (`None`) while a material's key set is unsolved (a [`crate::BadfPlugin`]
 /// system, in `PostUpdate`). It reads only this frame's material asset events and polls running
 /// solves: a frame with neither costs no work.
 pub fn update_key_weights(
     mut events: MessageReader<AssetEvent<BadfMaterial>>,
     mut materials: ResMut<Assets<BadfMaterial>>,
-    mut buffers: ResMut<Assets<ShaderBuffer>>,
+    mut images: ResMut<Assets<Image>>,
     mut cache: ResMut<KeyWeightCache>,
 ) {
     for event in events.read() {
@@ -91,11 +91,11 @@ pub fn update_key_weights(
             continue;
         };
         let wanted = if material.keys.is_empty() {
-            NO_KEY_WEIGHTS
+            None
         } else {
             let set = key_set_id(&material.keys);
             match cache.ready.get(&set) {
-                Some(handle) => handle.clone(),
+                Some(handle) => Some(handle.clone()),
                 None => {
                     cache.waiting.entry(set.clone()).or_default().insert(id);
                     if !cache.pending.contains_key(&set) {
@@ -106,7 +106,7 @@ pub fn update_key_weights(
                         });
                         cache.pending.insert(set, task);
                     }
-                    NO_KEY_WEIGHTS
+                    None
                 }
             }
         };
@@ -116,7 +116,7 @@ pub fn update_key_weights(
             m.key_weights = wanted;
         }
     }
-    finish_solves(&mut cache, &mut materials, &mut buffers);
+    finish_solves(&mut cache, &mut materials, &mut images);
 }
 
 /// Binds the weights of every finished solve to the materials still waiting for them, and
@@ -124,7 +124,7 @@ pub fn update_key_weights(
 fn finish_solves(
     cache: &mut KeyWeightCache,
     materials: &mut Assets<BadfMaterial>,
-    buffers: &mut Assets<ShaderBuffer>,
+    images: &mut Assets<Image>,
 ) {
     if !cache.is_solving() {
         return;
@@ -141,21 +141,20 @@ fn finish_solves(
         let waiting = cache.waiting.remove(&set).unwrap_or_default();
         match block_on(future::poll_once(task)).expect("finished task") {
             Ok(data) => {
-                let handle = buffers.add(ShaderBuffer::new(
-                    bytemuck::cast_slice(&data),
-                    bevy::asset::RenderAssetUsages::RENDER_WORLD,
-                ));
+                let handle = images.add(data_image(&data, false));
                 for id in waiting {
                     let still = materials
                         .get(id)
                         .is_some_and(|m| !m.keys.is_empty() && key_set_id(&m.keys) == set);
                     if still && let Some(mut m) = materials.get_mut(id) {
-                        m.key_weights = handle.clone();
+                        m.key_weights = Some(handle.clone());
                     }
                 }
                 if cache.ready.len() >= CACHE_SIZE {
-                    let used: HashSet<AssetId<ShaderBuffer>> =
-                        materials.iter().map(|(_, m)| m.key_weights.id()).collect();
+                    let used: HashSet<AssetId<Image>> = materials
+                        .iter()
+                        .filter_map(|(_, m)| m.key_weights.as_ref().map(Handle::id))
+                        .collect();
                     cache.ready.retain(|_, h| used.contains(&h.id()));
                 }
                 cache.ready.insert(set, handle);

@@ -13,6 +13,7 @@ mod absent_lights;
 mod asset;
 pub mod codes;
 mod curvature;
+mod data_texture;
 mod key_table;
 mod keyed;
 mod mirror;
@@ -20,15 +21,15 @@ mod pipeline_key;
 mod uniform;
 mod validate;
 
-use bevy::asset::{AssetEventSystems, RenderAssetUsages, embedded_asset};
+use bevy::asset::{AssetEventSystems, embedded_asset};
 use bevy::prelude::*;
-use bevy::render::storage::ShaderBuffer;
 use bevy::shader::load_shader_library;
 
 pub use absent_lights::{ABSENCE_GRACE_SECONDS, AbsentLights, warn_absent_lights};
-pub use asset::{BadfDebugView, BadfMaterial, NO_KEY_WEIGHTS};
+pub use asset::{BadfDebugView, BadfMaterial};
 pub use curvature::{bind_curvature_texture, mark_curvature_readers};
-pub use key_table::{BadfKeyTable, KeyLayerUniform, NO_KEY_TABLE, prepare_keys, update_key_tables};
+pub use data_texture::{DATA_TEXTURE_WIDTH, data_image, texel_values};
+pub use key_table::{BadfKeyTable, KeyLayerUniform, prepare_keys, update_key_tables};
 pub use keyed::{BadfKeys, KeyWeightCache, apply_key_components, update_key_weights};
 pub use mirror::{eval_prepared, eval_prepared_with_curvature};
 pub use pipeline_key::BadfPipelineKey;
@@ -61,15 +62,6 @@ impl Plugin for BadfMaterialPlugin {
         }
         register_shaders(app);
         app.add_plugins(MaterialPlugin::<BadfMaterial>::default());
-        let mut buffers = app.world_mut().resource_mut::<Assets<ShaderBuffer>>();
-        for handle in [&NO_KEY_WEIGHTS, &NO_KEY_TABLE] {
-            buffers
-                .insert(
-                    handle,
-                    ShaderBuffer::new(&[0; 16], RenderAssetUsages::RENDER_WORLD),
-                )
-                .expect("a uuid handle can always be inserted");
-        }
         app.init_resource::<LastGoodBadfs>()
             .init_resource::<KeyWeightCache>()
             .register_asset_reflect::<BadfMaterial>()

@@ -17,8 +17,7 @@ pub fn bare_app() -> bevy::prelude::App {
     let mut app = App::new();
     app.add_plugins((MinimalPlugins, AssetPlugin::default(), TransformPlugin))
         .init_asset::<bevy_badf::material::BadfMaterial>()
-        .init_asset::<Image>()
-        .init_asset::<bevy::render::storage::ShaderBuffer>();
+        .init_asset::<Image>();
     app
 }
 pub mod permutations;

@@ -9,7 +9,7 @@
 #import bevy_badf::layer::Geometry
 #ifdef BADF_KEYS
 #import bevy_badf::codes::{KEY_SOURCE_LIGHT_IN_VIEW, KEY_SOURCE_VIEW_IN_WORLD}
-#import bevy_badf::keys::badf_keys
+#import bevy_badf::keys::{key_main_light, key_source}
 #import bevy_pbr::mesh_functions::get_local_from_world
 #endif
 #ifdef BADF_DEBUG_CURVATURE
@@ -56,10 +56,10 @@ fn fragment(in: VertexOutput, @builtin(front_facing) is_front: bool) -> @locatio
 #endif
 #ifdef BADF_KEYS
     // ω per the key source, per camera (and per object).
-    switch badf_keys.source {
+    switch key_source() {
         case KEY_SOURCE_LIGHT_IN_VIEW: {
             // The frame's main light in view space.
-            let m = badf_keys.main_light;
+            let m = key_main_light();
             if m.w == 1.0 {
                 g.omega = m.xyz;
             } else {

@@ -7,27 +7,35 @@
 #import bevy_badf::layer::BadfLayer
 #import bevy_badf::profile::profile_constants
 
-struct KeyLayer {
-    light: vec4<f32>,
-    profile: vec4<f32>,
-    color: vec4<f32>,
-    concave: vec4<f32>,
-    shape: vec4<f32>,
+// A keyed material's key table (material::BadfKeyTable::texels): texel 0 the frame's main
+// light (w: 1 if in view space), 1 (count, source, keyed layers, 0), then layer i at key k
+// at texels 2 + 5 (k · MAX_LAYERS + i) ..: light, profile, colour, concave colour, shape.
+@group(#{MATERIAL_BIND_GROUP}) @binding(1) var badf_key_table: texture_2d<f32>;
+// keys::pack_weights, four values a texel, rows of textureDimensions().x texels:
+// [n, K, points per face, V], the grid table (20 × points per face), the V × K weights.
+@group(#{MATERIAL_BIND_GROUP}) @binding(2) var badf_key_weights: texture_2d<f32>;
+
+fn table_texel(i: u32) -> vec4<f32> {
+    return textureLoad(badf_key_table, vec2<i32>(i32(i), 0), 0);
 }
 
-// A keyed material's key table; see material::BadfKeyTable. Layer i at key k is
-// layers[k * MAX_LAYERS + i].
-struct BadfKeyTable {
-    main_light: vec4<f32>,
-    count: u32,
-    source: u32,
-    keyed_layers: u32,
-    layers: array<KeyLayer>,
+// The frame's main light (xyz) in its space; w: 1 if that is view space.
+fn key_main_light() -> vec4<f32> {
+    return table_texel(0u);
 }
 
-@group(#{MATERIAL_BIND_GROUP}) @binding(1) var<storage, read> badf_keys: BadfKeyTable;
-// [n, K, points per face, V], grid table (20 × points per face), V × K weights (f32 bits).
-@group(#{MATERIAL_BIND_GROUP}) @binding(2) var<storage, read> key_weights: array<u32>;
+// The key source's code (KEY_SOURCE_*).
+fn key_source() -> u32 {
+    return u32(table_texel(1u).y);
+}
+
+// Value i of the packed weights.
+fn weight_value(i: u32) -> f32 {
+    let width = textureDimensions(badf_key_weights).x;
+    let t = i / 4u;
+    let texel = textureLoad(badf_key_weights, vec2<i32>(i32(t % width), i32(t / width)), 0);
+    return texel[i % 4u];
+}
 
 // The unit icosahedron of sphere.rs: (±1, ±φ, 0) and its cyclic permutations over √(1 + φ²).
 const ICO_A: f32 = 0.5257311121191336;
@@ -53,15 +61,16 @@ fn ico_face(f: u32) -> vec3<u32> {
 }
 
 fn grid_vertex(face: u32, i: u32, j: u32, n: u32, per_face: u32) -> u32 {
-    return key_weights[4u + face * per_face + i * (n + 1u) - (i * i - i) / 2u + j];
+    return u32(weight_value(4u + face * per_face + i * (n + 1u) - (i * i - i) / 2u + j));
 }
 
 // The key weights w_k(ω), k < count: located in O(1), smooth-stepped, renormalised.
 fn key_weights_at(omega_in: vec3<f32>) -> array<f32, MAX_KEYS> {
     let omega = safe_normalize(omega_in, vec3<f32>(0.0, 0.0, 1.0));
-    let n = key_weights[0];
-    let k_count = min(key_weights[1], MAX_KEYS);
-    let per_face = key_weights[2];
+    let header = textureLoad(badf_key_weights, vec2<i32>(0, 0), 0);
+    let n = u32(header.x);
+    let k_count = min(u32(header.y), MAX_KEYS);
+    let per_face = u32(header.z);
     // The nearest face centre.
     var face = 0u;
     var best = -4.0;
@@ -111,9 +120,9 @@ fn key_weights_at(omega_in: vec3<f32>) -> array<f32, MAX_KEYS> {
     var w: array<f32, MAX_KEYS>;
     var sum = 0.0;
     for (var k = 0u; k < k_count; k += 1u) {
-        let raw = bary.x * bitcast<f32>(key_weights[base + v.x * k_count + k])
-            + bary.y * bitcast<f32>(key_weights[base + v.y * k_count + k])
-            + bary.z * bitcast<f32>(key_weights[base + v.z * k_count + k]);
+        let raw = bary.x * weight_value(base + v.x * k_count + k)
+            + bary.y * weight_value(base + v.y * k_count + k)
+            + bary.z * weight_value(base + v.z * k_count + k);
         let s = clamp(raw, 0.0, 1.0);
         w[k] = s * s * (3.0 - 2.0 * s);
         sum += w[k];
@@ -131,7 +140,8 @@ fn key_weights_at(omega_in: vec3<f32>) -> array<f32, MAX_KEYS> {
 // Layer `i` at the key weights `w`: keyed parameters blended (Eq. 9), the profile constants
 // derived from the blended (τ, f, c).
 fn keyed_layer(base: BadfLayer, i: u32, w: array<f32, MAX_KEYS>) -> BadfLayer {
-    if (badf_keys.keyed_layers & (1u << i)) == 0u {
+    let header = table_texel(1u);
+    if (u32(header.z) & (1u << i)) == 0u {
         return base;
     }
     var light = vec3<f32>(0.0);
@@ -139,14 +149,14 @@ fn keyed_layer(base: BadfLayer, i: u32, w: array<f32, MAX_KEYS>) -> BadfLayer {
     var color = vec4<f32>(0.0);
     var concave = vec4<f32>(0.0);
     var shape = vec2<f32>(0.0);
-    let count = min(badf_keys.count, MAX_KEYS);
+    let count = min(u32(header.x), MAX_KEYS);
     for (var k = 0u; k < count; k += 1u) {
-        let e = badf_keys.layers[k * MAX_LAYERS + i];
-        light += w[k] * e.light.xyz;
-        p += w[k] * e.profile.xyz;
-        color += w[k] * e.color;
-        concave += w[k] * e.concave;
-        shape += w[k] * e.shape.xy;
+        let e = 2u + 5u * (k * MAX_LAYERS + i);
+        light += w[k] * table_texel(e).xyz;
+        p += w[k] * table_texel(e + 1u).xyz;
+        color += w[k] * table_texel(e + 2u);
+        concave += w[k] * table_texel(e + 3u);
+        shape += w[k] * table_texel(e + 4u).xy;
     }
     var out = base;
     out.light = vec4<f32>(safe_normalize(light, base.light.xyz), 0.0);

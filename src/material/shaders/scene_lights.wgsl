@@ -16,14 +16,18 @@
 #import bevy_pbr::shadows::{fetch_directional_shadow, fetch_point_shadow, fetch_spot_shadow}
 #endif
 
-// lights::SceneLightsUniform: xyz a direction (directional) or a position, w the kind.
-struct BadfSceneLights {
-    sun: vec4<f32>,
-    channels: array<vec4<f32>, MAX_CHANNELS>,
-    reference_illuminance: f32,
+// lights::SceneLightsUniform::texels: 0 the sun, 1 ..= MAX_CHANNELS the channels (xyz a
+// direction (directional) or a position, w the kind), then (E_ref, 0, 0, 0).
+@group(#{MATERIAL_BIND_GROUP}) @binding(4) var badf_scene_lights: texture_2d<f32>;
+
+fn scene_texel(i: u32) -> vec4<f32> {
+    return textureLoad(badf_scene_lights, vec2<i32>(i32(i), 0), 0);
 }
 
-@group(#{MATERIAL_BIND_GROUP}) @binding(4) var<storage, read> badf_scene: BadfSceneLights;
+// E_ref, lux (lights::BadfLighting::reference_illuminance).
+fn reference_illuminance() -> f32 {
+    return scene_texel(MAX_CHANNELS + 1u).x;
+}
 
 // The shading point, for a light's direction, falloff and shadow lookup.
 struct Surface {
@@ -153,10 +157,11 @@ fn find_directional(direction: vec3<f32>) -> i32 {
 
 // The sun (lights::SceneLightsUniform::sun), unlit without one.
 fn sun_sample(p: Surface, shadows: bool) -> LightSample {
-    if u32(badf_scene.sun.w) != LIGHT_KIND_DIRECTIONAL {
+    let sun = scene_texel(0u);
+    if u32(sun.w) != LIGHT_KIND_DIRECTIONAL {
         return unlit();
     }
-    let i = find_directional(badf_scene.sun.xyz);
+    let i = find_directional(sun.xyz);
     if i < 0 {
         return unlit();
     }
@@ -167,7 +172,7 @@ fn sun_sample(p: Surface, shadows: bool) -> LightSample {
 // position among the lights of this fragment's cluster (outside its range it is not there:
 // unlit).
 fn channel_sample(k: u32, p: Surface, ranges: ClusterableObjectIndexRanges, shadows: bool) -> LightSample {
-    let key = badf_scene.channels[min(k, MAX_CHANNELS - 1u)];
+    let key = scene_texel(1u + min(k, MAX_CHANNELS - 1u));
     let kind = u32(key.w);
     if kind == LIGHT_KIND_DIRECTIONAL {
         let i = find_directional(key.xyz);
