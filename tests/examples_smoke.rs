@@ -68,7 +68,7 @@ fn bench_frame_smoke() {
         "{out}"
     );
     assert!(out.contains("prepass → curvature → main"), "{out}");
-    assert_eq!(out.matches("\n| BADF ").count(), 10, "{out}");
+    assert_eq!(out.matches("\n| BADF ").count(), 15, "{out}");
     // The lit rows: a baseline with the same lights, and the scene-light defs.
     assert_eq!(out.matches("\n| StandardMaterial ").count(), 3, "{out}");
     let lit = |row: &str| {
@@ -86,6 +86,22 @@ fn bench_frame_smoke() {
         "{out}"
     );
     assert!(!lit("| BADF 4 layers |").contains("LIT"), "{out}");
+    // Keys per draw (the vertex stage) and per pixel; the pass at radii 1–4.
+    assert!(
+        lit("| BADF 4 layers + keys |").contains("KEYS_PER_DRAW"),
+        "{out}"
+    );
+    let per_pixel = lit("| BADF 4 layers + keys per pixel |");
+    assert!(
+        per_pixel.contains("KEYS_PER_PIXEL") && !per_pixel.contains("KEYS_PER_DRAW"),
+        "{out}"
+    );
+    for r in 1..=4 {
+        assert!(
+            lit(&format!("| BADF 4 layers + shape (radius {r}) |")).contains("curvature"),
+            "{out}"
+        );
+    }
 }
 
 #[test]

@@ -146,3 +146,153 @@ fn invalid_keys_keep_the_last_good_state() {
     assert_eq!(m.keys, keys);
     assert!(m.keys_ready());
 }
+
+/// Under a perspective camera, turned so that its direction lies between two keys: the per-draw
+/// sources give each object one look (ω = the camera's direction, found in the vertex stage),
+/// the per-pixel ones a look that follows the view vector across the object — each as the f64
+/// reference says, pixel by pixel (the ray through each pixel centre hits the sphere at the
+/// point whose v the reference takes).
+#[test]
+fn perspective_keys_per_draw_and_per_pixel_match_the_reference() {
+    use bevy::camera::RenderTarget;
+    use bevy::core_pipeline::tonemapping::{DebandDither, Tonemapping};
+    use bevy_badf::headless::target_image;
+
+    // One fill layer (ρ = 1 for every u) whose colour is keyed: a pixel shows c(ω) alone.
+    let fill = Badf::new(
+        Rgba::rgb(0.0, 0.0, 0.0),
+        vec![
+            Layer::new(
+                DVec3::Z,
+                ShadingType::Diffuse,
+                Profile::new(PI, PI, PI).unwrap(),
+                Rgba::rgb(0.9, 0.2, 0.1),
+                Blend::Alpha,
+            )
+            .unwrap(),
+        ],
+    )
+    .unwrap();
+    let keys = |source| Keys {
+        source,
+        level: 5,
+        keys: vec![
+            Key {
+                direction: DVec3::Z,
+                layers: vec![],
+            },
+            Key {
+                direction: DVec3::X,
+                layers: vec![LayerKey {
+                    color: Some(Rgba::rgb(0.1, 0.8, 0.3)),
+                    ..Default::default()
+                }],
+            },
+        ],
+    };
+    let sources = [KeySource::ViewInWorld, KeySource::ViewInWorldPerPixel];
+    let (w, h) = (320u32, 160u32);
+    let fov = 50f64.to_radians();
+    let angle = 0.6f64; // the camera's direction: 34° from the +Z key towards the +X key
+    let rotation = DQuat::from_rotation_y(angle);
+    let eye = rotation * DVec3::new(0.0, 0.0, 4.0);
+    let right = rotation * DVec3::X;
+    let centres = [-1.05, 1.05].map(|s| right * s);
+    let radius = 0.95;
+
+    let mut app = Headless::quiet();
+    let world = app.world_mut();
+    let target = world
+        .resource_mut::<Assets<Image>>()
+        .add(target_image(w, h));
+    let mesh = world
+        .resource_mut::<Assets<Mesh>>()
+        .add(bevy_badf::meshes::sphere(96, 64));
+    for (source, c) in sources.iter().zip(centres) {
+        let material = BadfMaterial::new(fill.clone())
+            .unwrap()
+            .with_keys(keys(*source))
+            .unwrap();
+        let material = world.resource_mut::<Assets<BadfMaterial>>().add(material);
+        world.spawn((
+            Mesh3d(mesh.clone()),
+            MeshMaterial3d(material),
+            Transform::from_translation(c.as_vec3()).with_scale(Vec3::splat(radius as f32)),
+        ));
+    }
+    world.spawn((
+        Camera3d::default(),
+        Camera {
+            clear_color: ClearColorConfig::Custom(Color::BLACK),
+            ..default()
+        },
+        RenderTarget::Image(target.clone().into()),
+        Projection::from(PerspectiveProjection {
+            fov: fov as f32,
+            ..default()
+        }),
+        Transform::from_translation(eye.as_vec3()).looking_at(Vec3::ZERO, Vec3::Y),
+        Tonemapping::None,
+        DebandDither::Disabled,
+        Msaa::Off,
+    ));
+    let image = app.capture(&target).unwrap();
+    let data = image.data.as_deref().unwrap();
+
+    let ctx = EvalContext {
+        world_from_view: rotation,
+        ..Default::default()
+    };
+    let keyed = sources.map(|s| KeyedBadf::new(fill.clone(), keys(s)).unwrap());
+    let (tan, aspect) = ((fov / 2.0).tan(), f64::from(w) / f64::from(h));
+    let mut compared = [0usize; 2];
+    let mut max_err = 0f64;
+    let mut range = [(f64::MAX, f64::MIN); 2];
+    for py in 0..h {
+        for px in 0..w {
+            let x = ((f64::from(px) + 0.5) / f64::from(w) * 2.0 - 1.0) * tan * aspect;
+            let y = (1.0 - (f64::from(py) + 0.5) / f64::from(h) * 2.0) * tan;
+            let dir = (rotation * DVec3::new(x, y, -1.0)).normalize();
+            // The nearest sphere the ray hits, and where.
+            let hit = centres
+                .iter()
+                .enumerate()
+                .filter_map(|(i, c)| {
+                    let oc = eye - *c;
+                    let b = oc.dot(dir);
+                    let disc = b * b - (oc.length_squared() - radius * radius);
+                    (disc > 0.0).then(|| (i, -b - disc.sqrt()))
+                })
+                .min_by(|a, b| a.1.total_cmp(&b.1));
+            let Some((i, t)) = hit else { continue };
+            let p = eye + dir * t;
+            let n = (p - centres[i]) / radius;
+            let v = (eye - p).normalize();
+            if n.dot(v) < 0.3 {
+                continue; // near the silhouette, where the tessellated sphere differs
+            }
+            let want = keyed[i].eval(n, v, &ctx, DQuat::IDENTITY);
+            let o = ((py * w + px) * 4) as usize;
+            for ch in 0..3 {
+                let got = f64::from(data[o + ch]) / 255.0;
+                max_err = max_err.max((got - want[ch]).abs());
+            }
+            let g = f64::from(data[o + 1]) / 255.0;
+            range[i] = (range[i].0.min(g), range[i].1.max(g));
+            compared[i] += 1;
+        }
+    }
+    println!(
+        "perspective keys: {compared:?} pixels (per draw, per pixel), max error {:.3}/255, green range per draw {:.3}–{:.3}, per pixel {:.3}–{:.3}",
+        max_err * 255.0,
+        range[0].0,
+        range[0].1,
+        range[1].0,
+        range[1].1
+    );
+    assert!(compared.iter().all(|&c| c >= 4000), "{compared:?}");
+    assert!(max_err <= TOL, "max error {:.3}/255", max_err * 255.0);
+    // Per draw one look; per pixel a look that varies across the sphere.
+    assert!(range[0].1 - range[0].0 <= 1.0 / 255.0, "{:?}", range[0]);
+    assert!(range[1].1 - range[1].0 >= 0.1, "{:?}", range[1]);
+}

@@ -3,48 +3,17 @@
 
 mod common;
 
-use bevy::math::DVec3;
 use bevy_badf::curvature::CurvatureSettings;
 use bevy_badf::headless::{Headless, SwatchSheet};
-use bevy_badf::keys::{KeyedBadf, key_direction};
-use bevy_badf::material::BadfMaterial;
-use bevy_badf::model::*;
-use bevy_badf::preset::{Preset, parse_preset};
-
-fn library() -> Vec<(String, Preset)> {
-    let mut files: Vec<_> = std::fs::read_dir("assets/presets")
-        .expect("assets/presets")
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.to_string_lossy().ends_with(".badf.ron"))
-        .collect();
-    files.sort();
-    files
-        .into_iter()
-        .map(|p| {
-            let name = p.display().to_string();
-            let text = std::fs::read_to_string(&p).unwrap();
-            let preset = parse_preset(&text, &name).unwrap_or_else(|e| panic!("{e}"));
-            (name, preset)
-        })
-        .collect()
-}
+use bevy_badf::preset::parse_preset;
 
 #[test]
 fn every_preset_renders_like_the_reference_and_all_differ() {
-    let presets = library();
+    let presets = common::presets::library();
     assert!(presets.len() >= 16, "{} presets", presets.len());
     let sheet = SwatchSheet::for_count(presets.len(), 64);
     let mut app = Headless::quiet();
-    let materials = presets
-        .iter()
-        .map(|(_, p)| {
-            BadfMaterial::new(p.badf.clone())
-                .unwrap()
-                .with_frame(p.frame)
-                .with_keys(p.keys.clone())
-                .unwrap()
-        })
-        .collect();
+    let (materials, refs) = common::presets::materials_and_references(&presets);
     let scene = sheet.spawn(app.world_mut(), materials);
     // κ as on a full-frame sphere (2 per viewport height), whatever the sheet's rows.
     let (image, kappa) = common::capture_with_curvature(
@@ -56,23 +25,6 @@ fn every_preset_renders_like_the_reference_and_all_differ() {
             ..Default::default()
         },
     );
-    let refs: Vec<(Badf, EvalContext)> = presets
-        .iter()
-        .map(|(_, p)| {
-            let ctx = EvalContext {
-                frame: p.frame,
-                ..Default::default()
-            };
-            if p.keys.is_empty() {
-                (p.badf.clone(), ctx)
-            } else {
-                let keyed = KeyedBadf::new(p.badf.clone(), p.keys.clone()).unwrap();
-                // Light in view or view in world: constant over an orthographic swatch.
-                let omega = key_direction(p.keys.source, DVec3::Z, &ctx, Default::default());
-                (keyed.at(omega), ctx)
-            }
-        })
-        .collect();
     let cmp = common::compare_sheet_with_curvature(
         &image,
         &sheet,
@@ -131,7 +83,7 @@ fn every_preset_renders_like_the_reference_and_all_differ() {
 
 #[test]
 fn presets_round_trip_through_the_file_format() {
-    for (name, p) in library() {
+    for (name, p) in common::presets::library() {
         let file = bevy_badf::preset::PresetFile::from_preset(&p);
         let again = parse_preset(&file.to_ron(), &name).unwrap_or_else(|e| panic!("{e}"));
         assert_eq!(again.name, p.name);

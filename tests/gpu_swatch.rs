@@ -8,8 +8,7 @@ use core::f64::consts::PI;
 use bevy::math::DVec3;
 use bevy::prelude::*;
 use bevy_badf::curvature::CurvatureSettings;
-use bevy_badf::headless::{Headless, SheetLights, SwatchSheet, Tolerance, compare_lit};
-use bevy_badf::lights::BadfLightChannel;
+use bevy_badf::headless::{Headless, SwatchSheet, Tolerance, compare_lit};
 use bevy_badf::material::{BadfMaterial, BadfPipelineKey};
 use bevy_badf::model::*;
 
@@ -206,7 +205,7 @@ fn every_permutation_compiles_validates_and_matches() {
         })
         .collect();
     let scene = sheet.spawn(app.world_mut(), materials);
-    let lights = light_the_lit_permutations(&mut app, &sheet, &keys);
+    let lights = common::lights::light_the_lit_permutations(&mut app, &sheet, &keys);
     // κ = 2 · rows per viewport height on these swatches; scaled to ~1, where λ varies.
     let (image, kappa) = common::capture_with_curvature(
         &mut app,
@@ -258,109 +257,6 @@ fn every_permutation_compiles_validates_and_matches() {
     );
     cmp.assert_clean(keys.len() * sheet.interior_pixels(0.9));
     assert!(cmp.max_err <= 2.0);
-}
-
-/// Lights for the permutations with scene lights (the sheet's last swatches): a sun, a point
-/// light on channel 0 and a second point light and a spot light over their block (no shadow
-/// maps: visibility 1); the same lights for the reference.
-fn light_the_lit_permutations(
-    app: &mut Headless,
-    sheet: &SwatchSheet,
-    keys: &[BadfPipelineKey],
-) -> SheetLights {
-    let lit: Vec<Vec2> = (0..keys.len() as u32)
-        .filter(|&i| {
-            keys[i as usize].intersects(
-                BadfPipelineKey::SUN | BadfPipelineKey::CHANNELS | BadfPipelineKey::PER_LIGHT,
-            )
-        })
-        .map(|i| sheet.center(i))
-        .collect();
-    assert_eq!(lit.len(), 128);
-    let centre = lit.iter().copied().sum::<Vec2>() / lit.len() as f32;
-    let sun_rotation = Quat::from_euler(EulerRot::YXZ, -0.4, 0.5, 0.0);
-    let channel = centre.extend(3.0) + Vec3::new(-3.0, 1.0, 0.0);
-    let second = centre.extend(2.5) + Vec3::new(4.0, -1.0, 0.0);
-    let spot_at = centre.extend(6.0);
-    let spot_dir = Vec3::new(0.1, -0.2, -1.0).normalize();
-    let world = app.world_mut();
-    world.spawn((
-        DirectionalLight {
-            color: Color::srgb(1.0, 0.9, 0.8),
-            illuminance: 7_000.0,
-            ..default()
-        },
-        Transform::from_rotation(sun_rotation),
-    ));
-    world.spawn((
-        PointLight {
-            color: Color::srgb(1.0, 0.5, 0.2),
-            intensity: 4_000_000.0,
-            range: 30.0,
-            ..default()
-        },
-        Transform::from_translation(channel),
-        BadfLightChannel(0),
-    ));
-    world.spawn((
-        PointLight {
-            color: Color::srgb(0.3, 0.6, 1.0),
-            intensity: 3_000_000.0,
-            range: 25.0,
-            ..default()
-        },
-        Transform::from_translation(second),
-    ));
-    world.spawn((
-        SpotLight {
-            intensity: 6_000_000.0,
-            range: 40.0,
-            inner_angle: 0.4,
-            outer_angle: 0.9,
-            ..default()
-        },
-        Transform::from_translation(spot_at).looking_to(spot_dir, Vec3::Y),
-    ));
-    let linear = |c: Color| {
-        let l = c.to_linear();
-        [l.red, l.green, l.blue].map(f64::from)
-    };
-    let point = |p: Vec3, c: Color, lm: f64, range: f64| ModelLight {
-        kind: LightKind::Point {
-            position: p.as_dvec3(),
-            range,
-        },
-        color: linear(c),
-        intensity: lm,
-    };
-    let mut channels = [None; MAX_CHANNELS];
-    channels[0] = Some(point(channel, Color::srgb(1.0, 0.5, 0.2), 4e6, 30.0));
-    SheetLights {
-        sun: Some(ModelLight {
-            kind: LightKind::Directional {
-                direction_to_light: (sun_rotation * Vec3::Z).as_dvec3(),
-            },
-            color: linear(Color::srgb(1.0, 0.9, 0.8)),
-            intensity: 7_000.0,
-        }),
-        channels,
-        points: vec![
-            channels[0].unwrap(),
-            point(second, Color::srgb(0.3, 0.6, 1.0), 3e6, 25.0),
-        ],
-        spots: vec![ModelLight {
-            kind: LightKind::Spot {
-                position: spot_at.as_dvec3(),
-                direction: spot_dir.as_dvec3(),
-                range: 40.0,
-                inner_angle: 0.4,
-                outer_angle: 0.9,
-            },
-            color: [1.0; 3],
-            intensity: 6e6,
-        }],
-        ..Default::default()
-    }
 }
 
 /// A fill-only BADF writes its authored colour to the target within 1/255 (Tonemapping::None).

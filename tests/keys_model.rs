@@ -102,12 +102,25 @@ fn key_direction_per_source() {
             .length()
             < 1e-12
     );
-    // View in world, and in a rotated object's space.
+    // Per draw: the camera's direction (its backward axis), in world and in a rotated
+    // object's space, whatever the pixel's view vector.
     let v = DVec3::new(0.0, 0.6, 0.8);
-    assert!((key_direction(KeySource::ViewInWorld, v, &ctx, DQuat::IDENTITY) - v).length() < 1e-12);
+    let back = cam * DVec3::Z;
+    assert!((back - v).length() > 0.1);
+    assert!(
+        (key_direction(KeySource::ViewInWorld, v, &ctx, DQuat::IDENTITY) - back).length() < 1e-12
+    );
     let obj = DQuat::from_rotation_x(0.5);
     let o = key_direction(KeySource::ViewInObject, v, &ctx, obj);
+    assert!((obj * o - back).length() < 1e-12);
+    // Per pixel: the view vector.
+    assert!(
+        (key_direction(KeySource::ViewInWorldPerPixel, v, &ctx, DQuat::IDENTITY) - v).length()
+            < 1e-12
+    );
+    let o = key_direction(KeySource::ViewInObjectPerPixel, v, &ctx, obj);
     assert!((obj * o - v).length() < 1e-12);
+    assert!(KeySource::ViewInObjectPerPixel.per_pixel() && !KeySource::ViewInObject.per_pixel());
 }
 
 #[test]

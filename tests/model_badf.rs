@@ -289,7 +289,7 @@ mod permutations;
 fn key_of_every_permutation_example_is_that_permutation() {
     use bevy_badf::material::BadfPipelineKey;
     let keys = BadfPipelineKey::permutations();
-    assert_eq!(keys.len(), 729);
+    assert_eq!(keys.len(), 749);
     let distinct: std::collections::HashSet<_> = keys.iter().collect();
     assert_eq!(distinct.len(), keys.len(), "permutations repeat");
     for key in &keys {
@@ -302,7 +302,8 @@ fn key_of_every_permutation_example_is_that_permutation() {
         assert_eq!(
             BadfPipelineKey::new(&badf, &frame)
                 .with_shape(shaped)
-                .with_keys(!k.is_empty()),
+                .with_keys(!k.is_empty())
+                .with_keys_per_pixel(k.source.per_pixel()),
             *key
         );
     }

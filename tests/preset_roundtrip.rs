@@ -123,16 +123,12 @@ fn keys(layers: usize) -> impl Strategy<Value = Option<KeysDef>> {
     proptest::option::of((
         1..=dirs.len(),
         proptest::collection::vec(key_layer, 0..=layers),
-        0..3usize,
+        0..KeySource::ALL.len(),
         0..=5u32,
     ))
     .prop_map(move |opt| {
         opt.map(|(k, layer_keys, source, level)| KeysDef {
-            source: [
-                KeySource::LightInView,
-                KeySource::ViewInWorld,
-                KeySource::ViewInObject,
-            ][source],
+            source: KeySource::ALL[source],
             level: level.max(1),
             keys: dirs[..k]
                 .iter()

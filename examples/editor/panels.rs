@@ -304,11 +304,7 @@ fn document_panel(
     egui::ComboBox::from_label("ω follows")
         .selected_text(format!("{source:?}"))
         .show_ui(ui, |ui| {
-            for s in [
-                KeySource::LightInView,
-                KeySource::ViewInWorld,
-                KeySource::ViewInObject,
-            ] {
+            for s in KeySource::ALL {
                 ui.selectable_value(&mut source, s, format!("{s:?}"));
             }
         });

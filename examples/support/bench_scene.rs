@@ -8,7 +8,7 @@ use bevy::camera::RenderTarget;
 use bevy::core_pipeline::prepass::NormalPrepass;
 use bevy::core_pipeline::tonemapping::{DebandDither, Tonemapping};
 use bevy::prelude::*;
-use bevy_badf::curvature::CurvaturePass;
+use bevy_badf::curvature::{CurvaturePass, CurvatureSettings};
 use bevy_badf::headless::{Headless, target_image};
 use bevy_badf::material::{BadfMaterial, BadfPipelineKey};
 use bevy_badf::model::*;
@@ -36,6 +36,18 @@ impl Lights {
     }
 }
 
+/// Whether and how a BADF variant is keyed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum KeyMode {
+    /// No keys.
+    Off,
+    /// Keys on the light in view (`LightInView`): weights once per draw, in the vertex stage.
+    PerDraw,
+    /// The same keys on the per-pixel view vector (`ViewInWorldPerPixel`): weights looked up
+    /// in every fragment.
+    PerPixel,
+}
+
 /// What the spheres are drawn with.
 #[derive(Clone, Copy, Debug)]
 pub enum Variant {
@@ -47,8 +59,10 @@ pub enum Variant {
         layers: usize,
         /// With shape features (runs the curvature pass).
         shape: bool,
-        /// With key directions.
-        keys: bool,
+        /// The curvature pass's kernel radius, pixels (`None`: the default, 3).
+        radius: Option<u32>,
+        /// With key directions, per draw or per pixel.
+        keys: KeyMode,
         /// The lights, and the layers bound to them.
         lights: Lights,
     },
@@ -63,13 +77,19 @@ impl Variant {
             Variant::Badf {
                 layers,
                 shape,
+                radius,
                 keys,
                 lights,
             } => format!(
-                "BADF {layers} layer{}{}{}{}",
+                "BADF {layers} layer{}{}{}{}{}",
                 if *layers == 1 { "" } else { "s" },
                 if *shape { " + shape" } else { "" },
-                if *keys { " + keys" } else { "" },
+                radius.map_or(String::new(), |r| format!(" (radius {r})")),
+                match keys {
+                    KeyMode::Off => "",
+                    KeyMode::PerDraw => " + keys",
+                    KeyMode::PerPixel => " + keys per pixel",
+                },
                 lights.label()
             ),
         }
@@ -81,19 +101,32 @@ pub fn variants() -> Vec<Variant> {
     let badf = |layers, shape, keys, lights| Variant::Badf {
         layers,
         shape,
+        radius: None,
         keys,
         lights,
     };
     let mut v = vec![Variant::Standard(Lights::Sun)];
     for layers in [1, 2, 4, 8, 16] {
-        v.push(badf(layers, false, false, Lights::Sun));
+        v.push(badf(layers, false, KeyMode::Off, Lights::Sun));
     }
-    v.push(badf(4, true, false, Lights::Sun));
-    v.push(badf(4, false, true, Lights::Sun));
-    v.push(badf(4, true, true, Lights::Sun));
+    v.push(badf(4, true, KeyMode::Off, Lights::Sun));
+    v.push(badf(4, false, KeyMode::PerDraw, Lights::Sun));
+    v.push(badf(4, false, KeyMode::PerPixel, Lights::Sun));
+    v.push(badf(4, true, KeyMode::PerDraw, Lights::Sun));
+    // The curvature pass's cost against its kernel: radii 1–4 (the GPU ms column has the pass
+    // alone where the adapter has timestamps).
+    for radius in 1..=4 {
+        v.push(Variant::Badf {
+            layers: 4,
+            shape: true,
+            radius: Some(radius),
+            keys: KeyMode::Off,
+            lights: Lights::Sun,
+        });
+    }
     for lights in [Lights::SunShadows, Lights::SunShadowsPoints] {
         v.push(Variant::Standard(lights));
-        v.push(badf(4, false, false, lights));
+        v.push(badf(4, false, KeyMode::Off, lights));
     }
     v
 }
@@ -265,11 +298,18 @@ fn spawn(
             shape,
             keys: keyed,
             lights,
+            ..
         } => {
             let mut m =
                 BadfMaterial::new(badf(layers, shape, lights)).map_err(|e| e.to_string())?;
-            if keyed {
-                m = m.with_keys(keys()).map_err(|e| e.to_string())?;
+            let source = match keyed {
+                KeyMode::Off => None,
+                KeyMode::PerDraw => Some(KeySource::LightInView),
+                KeyMode::PerPixel => Some(KeySource::ViewInWorldPerPixel),
+            };
+            if let Some(source) = source {
+                let keys = Keys { source, ..keys() };
+                m = m.with_keys(keys).map_err(|e| e.to_string())?;
             }
             let material = world.resource_mut::<Assets<BadfMaterial>>().add(m);
             for i in 0..meshes {
@@ -314,6 +354,16 @@ fn spawn(
             DebandDither::Disabled,
         ))
         .id();
+    if let Variant::Badf {
+        radius: Some(radius),
+        ..
+    } = variant
+    {
+        world.entity_mut(camera).insert(CurvatureSettings {
+            radius,
+            ..default()
+        });
+    }
     Ok((camera, defs))
 }
 

@@ -6,13 +6,14 @@ use std::sync::{Arc, Mutex};
 
 use bevy::prelude::*;
 use bevy::render::RenderApp;
+use bevy::render::RenderPlugin;
 use bevy::render::pipelined_rendering::PipelinedRenderingPlugin;
 use bevy::render::render_resource::{
     CachedPipeline, CachedPipelineState, PipelineCache, PipelineDescriptor, TextureFormat,
     TextureUsages,
 };
+use bevy::render::settings::{WgpuSettings, WgpuSettingsPriority};
 use bevy::render::view::screenshot::{Screenshot, ScreenshotCaptured};
-use bevy::render::{RenderPlugin, settings::WgpuSettings};
 use bevy::shader::ShaderCacheError;
 use bevy::window::ExitCondition;
 
@@ -70,6 +71,19 @@ impl Headless {
         Self::build_with(false, None, false, setup)
     }
 
+    /// As [`Headless::quiet`], under WebGL2-class limits on whatever adapter wgpu finds:
+    /// Bevy's `WgpuSettingsPriority::WebGL2` with wgpu's `Limits::downlevel_webgl2_defaults`
+    /// (no storage buffers or textures, no compute shaders, 2 048-texel textures, no optional
+    /// features) — what `WGPU_SETTINGS_PRIO=webgl2` gives any Bevy app.
+    pub fn quiet_webgl2() -> Self {
+        let settings = WgpuSettings {
+            priority: WgpuSettingsPriority::WebGL2,
+            limits: bevy::render::settings::WgpuLimits::downlevel_webgl2_defaults(),
+            ..default()
+        };
+        Self::build_settings(false, None, false, settings, |_| {})
+    }
+
     /// As [`Headless::new`], with the default asset source rooted at `root` (a folder), so
     /// files there load by their relative path.
     pub fn with_asset_root(root: impl Into<String>) -> Self {
@@ -92,6 +106,16 @@ impl Headless {
         watch: bool,
         setup: impl FnOnce(&mut App),
     ) -> Self {
+        Self::build_settings(log, asset_root, watch, WgpuSettings::default(), setup)
+    }
+
+    fn build_settings(
+        log: bool,
+        asset_root: Option<String>,
+        watch: bool,
+        settings: WgpuSettings,
+        setup: impl FnOnce(&mut App),
+    ) -> Self {
         let mut app = App::new();
         let mut plugins = DefaultPlugins
             .set(WindowPlugin {
@@ -100,7 +124,7 @@ impl Headless {
                 ..default()
             })
             .set(RenderPlugin {
-                render_creation: WgpuSettings::default().into(),
+                render_creation: settings.into(),
                 synchronous_pipeline_compilation: true,
                 ..default()
             })

@@ -7,8 +7,9 @@ use crate::model::{Badf, EvalContext, FrameSpace, KeySource, Keys};
 
 /// The direction ω that selects the key weights at one shading point.
 ///
-/// `v` is the world-space view direction (surface → eye), `object_rotation` the object's
-/// world rotation (local → world).
+/// `v` is the world-space view direction (surface → eye; read only by the per-pixel sources),
+/// `object_rotation` the object's world rotation (local → world). The camera's direction is
+/// its backward axis, `ctx.world_from_view · +Z`.
 pub fn key_direction(
     source: KeySource,
     v: DVec3,
@@ -25,8 +26,10 @@ pub fn key_direction(
                 FrameSpace::View => main,
             }
         }
-        KeySource::ViewInWorld => v,
-        KeySource::ViewInObject => object_rotation.normalize().inverse() * v,
+        KeySource::ViewInWorld => view * DVec3::Z,
+        KeySource::ViewInObject => object_rotation.normalize().inverse() * (view * DVec3::Z),
+        KeySource::ViewInWorldPerPixel => v,
+        KeySource::ViewInObjectPerPixel => object_rotation.normalize().inverse() * v,
     }
 }
 

@@ -1,7 +1,7 @@
 //! [`BadfMaterial`], the asset: a BADF, its frame and keys, and the GPU resources the plugin
 //! manages for it, as a Bevy [`Material`].
 
-use bevy::asset::embedded_path;
+use bevy::asset::{embedded_path, uuid_handle};
 use bevy::mesh::MeshVertexBufferLayoutRef;
 use bevy::pbr::{MaterialPipeline, MaterialPipelineKey};
 use bevy::prelude::*;
@@ -18,6 +18,10 @@ use super::uniform::{BadfUniform, prepare};
 use crate::curvature::CURVATURE_TEXTURE;
 use crate::lights::SCENE_LIGHTS;
 use crate::model::{Badf, BadfError, IlluminationFrame, Keys};
+
+/// The vertex shader of keyed materials whose key direction is constant per draw
+/// (`shaders/badf_vertex.wgsl`: Bevy's mesh vertex stage plus the draw's key weights).
+pub const BADF_VERTEX_SHADER: Handle<Shader> = uuid_handle!("c8e0a3f2-6d1b-4e8a-b5c7-3f9d2a1e4b60");
 
 /// A mesh material that shades with a layered BADF.
 ///
@@ -182,6 +186,7 @@ impl From<&BadfMaterial> for BadfPipelineKey {
         BadfPipelineKey::new(&material.badf, &material.frame)
             .with_shape(material.uses_shape())
             .with_keys(material.keys_ready() && material.key_table.is_some())
+            .with_keys_per_pixel(material.keys.source.per_pixel())
             .with_debug_curvature(material.debug_view == BadfDebugView::Curvature)
             .with_double_sided(material.double_sided)
     }
@@ -200,15 +205,22 @@ impl Material for BadfMaterial {
     }
 
     fn specialize(
-        _pipeline: &MaterialPipeline,
+        pipeline: &MaterialPipeline,
         descriptor: &mut RenderPipelineDescriptor,
         _layout: &MeshVertexBufferLayoutRef,
         key: MaterialPipelineKey<Self>,
     ) -> Result<(), SpecializedMeshPipelineError> {
+        let defs = key.bind_group_data.shader_defs();
+        // Keys constant per draw: the weights come from the crate's vertex stage, in the main
+        // pass only (the prepass and shadow passes keep their own vertex shaders).
+        if key.bind_group_data.keys_per_draw()
+            && descriptor.vertex.shader == pipeline.mesh_pipeline.shader
+        {
+            descriptor.vertex.shader = BADF_VERTEX_SHADER;
+            descriptor.vertex.shader_defs.extend(defs.iter().cloned());
+        }
         if let Some(fragment) = descriptor.fragment.as_mut() {
-            fragment
-                .shader_defs
-                .extend(key.bind_group_data.shader_defs());
+            fragment.shader_defs.extend(defs);
         }
         descriptor.primitive.cull_mode =
             if key.bind_group_data.contains(BadfPipelineKey::DOUBLE_SIDED) {

@@ -26,7 +26,7 @@ use bevy::prelude::*;
 use bevy::shader::load_shader_library;
 
 pub use absent_lights::{ABSENCE_GRACE_SECONDS, AbsentLights, warn_absent_lights};
-pub use asset::{BadfDebugView, BadfMaterial};
+pub use asset::{BADF_VERTEX_SHADER, BadfDebugView, BadfMaterial};
 pub use curvature::{bind_curvature_texture, mark_curvature_readers};
 pub use data_texture::{DATA_TEXTURE_WIDTH, data_image, texel_values};
 pub use key_table::{BadfKeyTable, KeyLayerUniform, prepare_keys, update_key_tables};
@@ -105,5 +105,16 @@ fn register_shaders(app: &mut App) {
     load_shader_library!(app, "shaders/keys.wgsl");
     load_shader_library!(app, "shaders/scene_lights.wgsl");
     load_shader_library!(app, "shaders/badf.wgsl");
+    load_shader_library!(app, "shaders/vertex_io.wgsl");
     embedded_asset!(app, "shaders/badf_material.wgsl");
+    app.world_mut()
+        .resource_mut::<Assets<Shader>>()
+        .insert(
+            &BADF_VERTEX_SHADER,
+            Shader::from_wgsl(
+                include_str!("shaders/badf_vertex.wgsl"),
+                "bevy_badf/material/shaders/badf_vertex.wgsl",
+            ),
+        )
+        .expect("a uuid handle can always be inserted");
 }

@@ -55,6 +55,10 @@ bitflags::bitflags! {
         /// A per-light layer receives the lights' shadows (point cube maps, spot maps): Bevy's
         /// point and spot shadow lookups in the light loop.
         const LIGHT_SHADOWS = 1 << 17;
+        /// With `KEYS`: ω varies per pixel (a `…PerPixel` key source), so the weights are
+        /// looked up in every fragment. Without it the vertex stage finds them once per draw
+        /// (the `BADF_KEYS_PER_DRAW` def, and the crate's vertex shader).
+        const KEYS_PER_PIXEL = 1 << 18;
     }
 }
 
@@ -99,6 +103,20 @@ impl BadfPipelineKey {
     /// The same key with directional control on (when `keyed` and the key has layers).
     pub fn with_keys(self, keyed: bool) -> Self {
         self.with_if(Self::KEYS, keyed && self.contains(Self::HAS_LAYERS))
+            .with_if(
+                Self::KEYS_PER_PIXEL,
+                keyed && self.contains(Self::KEYS_PER_PIXEL),
+            )
+    }
+
+    /// The same key with ω per pixel (when `per_pixel` and the key has `KEYS`).
+    pub fn with_keys_per_pixel(self, per_pixel: bool) -> Self {
+        self.with_if(Self::KEYS_PER_PIXEL, per_pixel && self.contains(Self::KEYS))
+    }
+
+    /// Whether the key weights are found once per draw, in the vertex stage.
+    pub fn keys_per_draw(&self) -> bool {
+        self.contains(Self::KEYS) && !self.contains(Self::KEYS_PER_PIXEL)
     }
 
     /// The same key with shape features on (when `shaped` and the key has layers).
@@ -131,7 +149,8 @@ impl BadfPipelineKey {
     /// scene lights of any kind, `BADF_CLUSTERED` for those found in Bevy's clusters
     /// (channels, per-light layers) and `BADF_CLUSTERED_SHADOWS` where a point or spot light's
     /// shadow may be read (a channel layer with shadows, a per-light layer with shadows), and
-    /// `BADF_ANY_SHADOWS` with either shadow flag.
+    /// `BADF_ANY_SHADOWS` with either shadow flag, `BADF_KEYS_PER_DRAW` for keys without
+    /// `KEYS_PER_PIXEL`.
     pub fn shader_defs(&self) -> Vec<ShaderDefVal> {
         let mut defs: Vec<ShaderDefVal> = self
             .difference(Self::DOUBLE_SIDED)
@@ -153,6 +172,9 @@ impl BadfPipelineKey {
         if self.intersects(Self::SHADOWS | Self::LIGHT_SHADOWS) {
             defs.push("BADF_ANY_SHADOWS".into());
         }
+        if self.keys_per_draw() {
+            defs.push("BADF_KEYS_PER_DRAW".into());
+        }
         defs
     }
 
@@ -160,7 +182,9 @@ impl BadfPipelineKey {
     /// background-only key, for layered BADFs lit by the illumination frame each non-empty set
     /// of shading types × each non-empty set of blends × (view space or not, where a screen
     /// layer does not force it) × (keys or not) × (shape features or not): 1 + (3·2 + 4)·15·2·2
-    /// = 601, and the 128 [`BadfPipelineKey::lit_permutations`]: 729.
+    /// = 601; with all four blends, keys per pixel too (`KEYS_PER_PIXEL`; the weights' code
+    /// does not depend on the blends): 20 more; and the 128
+    /// [`BadfPipelineKey::lit_permutations`]: 749.
     pub fn permutations() -> Vec<Self> {
         let mut keys = vec![Self::empty()];
         for shadings in 1u32..8 {
@@ -178,6 +202,9 @@ impl BadfPipelineKey {
                         let key = key.with_shape(shaped);
                         keys.push(key);
                         keys.push(key.with_keys(true));
+                        if blends == 0b1111 {
+                            keys.push(key.with_keys(true).with_keys_per_pixel(true));
+                        }
                     }
                 }
             }

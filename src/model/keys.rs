@@ -110,6 +110,13 @@ pub fn key_directions(directions: &[DVec3], level: u32) -> Result<Vec<DVec3>, Ba
 }
 
 /// Which direction ω selects the key weights.
+///
+/// The first three are constant over a draw (one object seen by one camera), so the plugin
+/// finds the weights once per draw (in the vertex stage) and every fragment only blends the
+/// keyed layers (Eq. 9). The `…PerPixel` sources take the per-pixel view vector instead: under
+/// a perspective camera the look varies across one object, at the cost of the weight lookup
+/// in every fragment (`docs/performance.md`: about 3× a 4-layer BADF's main pass on a
+/// software renderer). Under an orthographic camera the two readings agree.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Reflect, Serialize, Deserialize)]
 #[repr(u32)]
 pub enum KeySource {
@@ -117,16 +124,32 @@ pub enum KeySource {
     /// artistic use, e.g. a different look when lit from behind.
     #[default]
     LightInView = 0,
-    /// The view direction (surface → eye) in world space: the scientific use, the look depends
-    /// on the part of the object revealed.
+    /// The camera's direction in world space (its backward axis, towards the eye), per camera:
+    /// the scientific use, the look depends on the side of the object the camera sees.
     ViewInWorld = 1,
-    /// The view direction in the object's own space: a moving object keeps its look.
+    /// The camera's direction in the object's own space, per camera and object: a moving
+    /// object keeps its look.
     ViewInObject = 2,
+    /// The view vector (surface → eye) in world space, per pixel.
+    ViewInWorldPerPixel = 3,
+    /// The view vector in the object's own space, per pixel.
+    ViewInObjectPerPixel = 4,
 }
 
 impl KeySource {
     /// Every key source, in declaration order (the discriminant is the shader's code).
-    pub const ALL: [KeySource; 3] = [Self::LightInView, Self::ViewInWorld, Self::ViewInObject];
+    pub const ALL: [KeySource; 5] = [
+        Self::LightInView,
+        Self::ViewInWorld,
+        Self::ViewInObject,
+        Self::ViewInWorldPerPixel,
+        Self::ViewInObjectPerPixel,
+    ];
+
+    /// Whether ω varies per pixel (else it is constant per draw).
+    pub fn per_pixel(self) -> bool {
+        matches!(self, Self::ViewInWorldPerPixel | Self::ViewInObjectPerPixel)
+    }
 }
 
 /// One layer's values at one key; `None` takes the layer's base value.

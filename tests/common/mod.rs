@@ -10,7 +10,7 @@ pub mod editor;
 #[cfg(feature = "headless")]
 pub mod lights;
 
-/// The fast tier's app: minimal plugins, assets (materials, images, buffers) and transforms,
+/// The fast tier's app: minimal plugins, assets (materials, images) and transforms,
 /// no renderer or GPU.
 pub fn bare_app() -> bevy::prelude::App {
     use bevy::prelude::*;
@@ -21,6 +21,8 @@ pub fn bare_app() -> bevy::prelude::App {
     app
 }
 pub mod permutations;
+#[cfg(feature = "headless")]
+pub mod presets;
 
 use bevy::math::DVec3;
 use bevy_badf::model::*;

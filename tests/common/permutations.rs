@@ -93,6 +93,9 @@ pub fn example(key: K) -> (Badf, IlluminationFrame, Keys) {
     let mut keys = Keys::default();
     if key.contains(K::KEYS) {
         keys.level = 3;
+        if key.contains(K::KEYS_PER_PIXEL) {
+            keys.source = KeySource::ViewInWorldPerPixel;
+        }
         keys.keys = vec![
             Key {
                 direction: DVec3::Z,

@@ -6,7 +6,7 @@
 #import bevy_badf::layer::{BadfLayer, Geometry, layer_angle, blend, shape_at}
 #import bevy_badf::profile::profile
 #ifdef BADF_KEYS
-#import bevy_badf::keys::{key_weights_at, keyed_layer}
+#import bevy_badf::keys::keyed_layer
 #endif
 #ifdef BADF_LIT
 #import bevy_badf::codes::{
@@ -116,12 +116,9 @@ fn composite(g: Geometry) -> vec4<f32> {
     var c = badf.background;
 #ifdef BADF_HAS_LAYERS
     let count = min(badf.layer_count, MAX_LAYERS);
-#ifdef BADF_KEYS
-    let w = key_weights_at(g.omega);
-#endif
     for (var i = 0u; i < count; i += 1u) {
 #ifdef BADF_KEYS
-        let layer = keyed_layer(badf.layers[i], i, w);
+        let layer = keyed_layer(badf.layers[i], i, g.key_weights);
 #else
         let layer = badf.layers[i];
 #endif

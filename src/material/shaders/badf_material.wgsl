@@ -7,10 +7,11 @@
 #import bevy_badf::color::srgb_to_linear
 #import bevy_badf::frame::safe_normalize
 #import bevy_badf::layer::Geometry
-#ifdef BADF_KEYS
-#import bevy_badf::codes::{KEY_SOURCE_LIGHT_IN_VIEW, KEY_SOURCE_VIEW_IN_WORLD}
-#import bevy_badf::keys::{key_main_light, key_source}
-#import bevy_pbr::mesh_functions::get_local_from_world
+#ifdef BADF_KEYS_PER_DRAW
+#import bevy_badf::codes::MAX_KEYS
+#import bevy_badf::vertex_io::BadfVertexOutput
+#else ifdef BADF_KEYS
+#import bevy_badf::keys::{key_weights_at, pixel_key_direction}
 #endif
 #ifdef BADF_DEBUG_CURVATURE
 #import bevy_badf::curvature::colormap::debug_color
@@ -28,8 +29,13 @@
 @group(#{MATERIAL_BIND_GROUP}) @binding(3) var curvature_texture: texture_2d<f32>;
 #endif
 
+#ifdef BADF_KEYS_PER_DRAW
+@fragment
+fn fragment(in: BadfVertexOutput, @builtin(front_facing) is_front: bool) -> @location(0) vec4<f32> {
+#else
 @fragment
 fn fragment(in: VertexOutput, @builtin(front_facing) is_front: bool) -> @location(0) vec4<f32> {
+#endif
     // The camera's backward axis (+Z of view space) in world space.
     let back = safe_normalize(view.world_from_view[2].xyz, vec3<f32>(0.0, 0.0, 1.0));
     var to_eye = back;
@@ -55,26 +61,15 @@ fn fragment(in: VertexOutput, @builtin(front_facing) is_front: bool) -> @locatio
     g.n_view = view_from_world * n;
 #endif
 #ifdef BADF_KEYS
-    // ω per the key source, per camera (and per object).
-    switch key_source() {
-        case KEY_SOURCE_LIGHT_IN_VIEW: {
-            // The frame's main light in view space.
-            let m = key_main_light();
-            if m.w == 1.0 {
-                g.omega = m.xyz;
-            } else {
-                g.omega = (view.view_from_world * vec4<f32>(m.xyz, 0.0)).xyz;
-            }
-        }
-        case KEY_SOURCE_VIEW_IN_WORLD: {
-            g.omega = v;
-        }
-        default: {
-            // KEY_SOURCE_VIEW_IN_OBJECT.
-            let local_from_world = get_local_from_world(in.instance_index);
-            g.omega = safe_normalize((local_from_world * vec4<f32>(v, 0.0)).xyz, v);
-        }
-    }
+#ifdef BADF_KEYS_PER_DRAW
+    // The weights at this draw's ω, found in the vertex stage.
+    let wa = in.key_weights_a;
+    let wb = in.key_weights_b;
+    g.key_weights = array<f32, MAX_KEYS>(wa.x, wa.y, wa.z, wa.w, wb.x, wb.y, wb.z, wb.w);
+#else
+    // ω from this pixel's view vector.
+    g.key_weights = key_weights_at(pixel_key_direction(v, in.instance_index));
+#endif
 #endif
 #ifdef BADF_READS_CURVATURE
     g.kappa = textureLoad(curvature_texture, vec2<i32>(floor(in.position.xy)), 0).r;

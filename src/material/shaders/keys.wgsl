@@ -2,8 +2,13 @@
 // src/model/keys.rs (Eq. 9: keyed parameters blended by the weights).
 #define_import_path bevy_badf::keys
 
-#import bevy_badf::codes::{MAX_KEYS, MAX_LAYERS, PI}
+#import bevy_badf::codes::{
+    KEY_SOURCE_LIGHT_IN_VIEW, KEY_SOURCE_VIEW_IN_OBJECT_PER_PIXEL,
+    KEY_SOURCE_VIEW_IN_WORLD, MAX_KEYS, MAX_LAYERS, PI,
+}
 #import bevy_badf::frame::safe_normalize
+#import bevy_pbr::mesh_functions::get_local_from_world
+#import bevy_pbr::mesh_view_bindings::view
 #import bevy_badf::layer::BadfLayer
 #import bevy_badf::profile::profile_constants
 
@@ -27,6 +32,47 @@ fn key_main_light() -> vec4<f32> {
 // The key source's code (KEY_SOURCE_*).
 fn key_source() -> u32 {
     return u32(table_texel(1u).y);
+}
+
+// The camera's direction in world space: its backward axis (+Z of view space).
+fn camera_direction() -> vec3<f32> {
+    return safe_normalize(view.world_from_view[2].xyz, vec3<f32>(0.0, 0.0, 1.0));
+}
+
+// ω of a source constant over a draw (keys::key_direction): LightInView, ViewInWorld (the
+// camera's direction), ViewInObject (the camera's direction in the object's space).
+fn draw_key_direction(instance_index: u32) -> vec3<f32> {
+    let back = camera_direction();
+    switch key_source() {
+        case KEY_SOURCE_LIGHT_IN_VIEW: {
+            let m = key_main_light();
+            if m.w == 1.0 {
+                return m.xyz;
+            }
+            return (view.view_from_world * vec4<f32>(m.xyz, 0.0)).xyz;
+        }
+        case KEY_SOURCE_VIEW_IN_WORLD: {
+            return back;
+        }
+        default: {
+            // KEY_SOURCE_VIEW_IN_OBJECT.
+            return object_direction(back, instance_index);
+        }
+    }
+}
+
+// ω of a per-pixel source (ViewInWorldPerPixel, ViewInObjectPerPixel) at the view vector v.
+fn pixel_key_direction(v: vec3<f32>, instance_index: u32) -> vec3<f32> {
+    if key_source() == KEY_SOURCE_VIEW_IN_OBJECT_PER_PIXEL {
+        return object_direction(v, instance_index);
+    }
+    return v;
+}
+
+// A world direction in the object's own space.
+fn object_direction(d: vec3<f32>, instance_index: u32) -> vec3<f32> {
+    let local_from_world = get_local_from_world(instance_index);
+    return safe_normalize((local_from_world * vec4<f32>(d, 0.0)).xyz, d);
 }
 
 // Value i of the packed weights.

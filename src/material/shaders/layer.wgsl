@@ -3,7 +3,7 @@
 #define_import_path bevy_badf::layer
 
 #import bevy_badf::codes::{
-    BLEND_ADD, BLEND_ALPHA, BLEND_MULTIPLY, BLEND_SUBTRACT, MAX_TRANSITION_ARGUMENT,
+    BLEND_ADD, BLEND_ALPHA, BLEND_MULTIPLY, BLEND_SUBTRACT, MAX_KEYS, MAX_TRANSITION_ARGUMENT,
     SHADING_SCREEN, SHADING_SPECULAR, SPACE_VIEW,
 }
 #ifdef BADF_LIT
@@ -52,8 +52,10 @@ struct Geometry {
     v: vec3<f32>,
     n_view: vec3<f32>,
     view_from_world: mat3x3<f32>,
-    // The key direction ω (only with BADF_KEYS).
-    omega: vec3<f32>,
+#ifdef BADF_KEYS
+    // The key weights w_k(ω): from the vertex stage (once per draw) or looked up per pixel.
+    key_weights: array<f32, MAX_KEYS>,
+#endif
     // The view-centred mean curvature κ from the curvature pass (only with BADF_SHAPE).
     kappa: f32,
 #ifdef BADF_LIT

@@ -1,0 +1,31 @@
+// The crate's vertex output (mirrors material::keyed, the per-draw key weights): Bevy's
+// bevy_pbr::forward_io::VertexOutput, location for location, plus this draw's key weights,
+// which are constant over the draw (flat).
+#define_import_path bevy_badf::vertex_io
+
+struct BadfVertexOutput {
+    @builtin(position) position: vec4<f32>,
+    @location(0) world_position: vec4<f32>,
+    @location(1) world_normal: vec3<f32>,
+#ifdef VERTEX_UVS_A
+    @location(2) uv: vec2<f32>,
+#endif
+#ifdef VERTEX_UVS_B
+    @location(3) uv_b: vec2<f32>,
+#endif
+#ifdef VERTEX_TANGENTS
+    @location(4) world_tangent: vec4<f32>,
+#endif
+#ifdef VERTEX_COLORS
+    @location(5) color: vec4<f32>,
+#endif
+#ifdef VERTEX_OUTPUT_INSTANCE_INDEX
+    @location(6) @interpolate(flat) instance_index: u32,
+#endif
+#ifdef VISIBILITY_RANGE_DITHER
+    @location(7) @interpolate(flat) visibility_range_dither: i32,
+#endif
+    // The key weights w_0 … w_3 and w_4 … w_7 (MAX_KEYS = 8) of this draw.
+    @location(8) @interpolate(flat) key_weights_a: vec4<f32>,
+    @location(9) @interpolate(flat) key_weights_b: vec4<f32>,
+}
