@@ -9,6 +9,7 @@
 //! ```text
 //! cargo run --release --all-features --example bench_frame -- [--sizes 800x600,1600x1200,3200x2400]
 //!     [--meshes 16] [--warmup 5] [--frames 20] [--csv docs/bench-frame.csv | --no-csv] [--smoke]
+//!     [--only "BADF 4 layers,BADF 4 layers + keys,…"]
 //! ```
 //!
 //! `--help` lists the options with their ranges and defaults.
@@ -102,6 +103,10 @@ struct Args {
     /// Write no CSV
     #[arg(long, overrides_with = "csv")]
     no_csv: bool,
+    /// Measure only the BADF rows named (comma-separated, as in the table's first column),
+    /// and the StandardMaterial baselines (default: every row)
+    #[arg(long, value_name = "TEXT,…", value_delimiter = ',')]
+    only: Vec<String>,
     /// CI's quick run: one 320x240 size, 4 spheres, 1 warm-up and 2 measured frames, no CSV
     /// (flags given with it override these)
     #[arg(long)]
@@ -115,8 +120,12 @@ fn main() -> Result<(), String> {
         warmup,
         frames,
         csv: csv_path,
+        only,
         ..
     } = Args::parse();
+    let wanted = |v: &Variant| {
+        only.is_empty() || matches!(v, Variant::Standard(_)) || only.iter().any(|o| v.name() == *o)
+    };
     let mut csv = String::from(
         "width,height,variant,median_ms,p10_ms,p90_ms,ratio_to_standard,gpu_ms_per_pass,shader_defs,passes\n",
     );
@@ -128,7 +137,7 @@ fn main() -> Result<(), String> {
         println!("| --- | ---: | ---: | ---: | --- | --- | --- |");
         // Each StandardMaterial row is the baseline of the BADF rows after it (the same lights).
         let mut base = f64::NAN;
-        for v in variants() {
+        for v in variants().into_iter().filter(wanted) {
             let m = run(v, (w, h), meshes, warmup, frames)?;
             if let Variant::Standard(_) = v {
                 base = m.median;

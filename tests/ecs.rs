@@ -9,6 +9,7 @@ use bevy::camera::visibility::VisibleEntities;
 use bevy::core_pipeline::prepass::{DepthPrepass, NormalPrepass};
 use bevy::math::{DQuat, DVec3};
 use bevy::prelude::*;
+use bevy::render::storage::ShaderBuffer;
 use bevy_badf::curvature::{CurvaturePass, CurvatureSettings, ReadsCurvature};
 use bevy_badf::frame::IlluminationFrameSource;
 use bevy_badf::material::{
@@ -194,15 +195,15 @@ fn key_tables_only_for_keyed_materials_rewritten_in_place() {
     let table = material(&app, &keyed)
         .key_table
         .expect("a keyed material has a table");
-    let bytes = |app: &App, h: &Handle<Image>| {
+    let bytes = |app: &App, h: &Handle<ShaderBuffer>| {
         app.world()
-            .resource::<Assets<Image>>()
+            .resource::<Assets<ShaderBuffer>>()
             .get(h)
             .and_then(|b| b.data.clone())
             .expect("the table has data")
     };
     let before = bytes(&app, &table);
-    // The frame turns: the same texture holds the new table.
+    // The frame turns: the same buffer holds the new table.
     app.world_mut()
         .resource_mut::<Assets<BadfMaterial>>()
         .get_mut(&keyed)

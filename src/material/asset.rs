@@ -5,16 +5,11 @@ use bevy::asset::{embedded_path, uuid_handle};
 use bevy::mesh::MeshVertexBufferLayoutRef;
 use bevy::pbr::{MaterialPipeline, MaterialPipelineKey};
 use bevy::prelude::*;
-use bevy::render::render_asset::RenderAssets;
-use bevy::render::render_resource::{
-    AsBindGroup, AsBindGroupShaderType, Face, RenderPipelineDescriptor,
-    SpecializedMeshPipelineError,
-};
-use bevy::render::texture::GpuImage;
+use bevy::render::render_resource::{Face, RenderPipelineDescriptor, SpecializedMeshPipelineError};
+use bevy::render::storage::ShaderBuffer;
 use bevy::shader::ShaderRef;
 
 use super::pipeline_key::BadfPipelineKey;
-use super::uniform::{BadfUniform, prepare};
 use crate::curvature::CURVATURE_TEXTURE;
 use crate::lights::SCENE_LIGHTS;
 use crate::model::{Badf, BadfError, IlluminationFrame, Keys};
@@ -36,9 +31,12 @@ pub const BADF_VERTEX_SHADER: Handle<Shader> = uuid_handle!("c8e0a3f2-6d1b-4e8a-
 /// Every change is validated ([`BadfMaterial::validate`]) when the asset is added or modified:
 /// an invalid BADF or key set is logged with its field and range and replaced by the last
 /// valid one this material had.
-#[derive(Asset, AsBindGroup, Reflect, Debug, Clone, PartialEq)]
-#[uniform(0, BadfUniform)]
-#[bind_group_data(BadfPipelineKey)]
+///
+/// Its bindings (its `AsBindGroup`, in `material/bind_group.rs`): 0 the uniform
+/// ([`BadfUniform`](super::BadfUniform)), 1 the key table (a uniform buffer), 2 the key
+/// weights, 3 κ and 4 the scene lights (data textures) — uniforms and textures only, so the
+/// material binds under WebGL2-class limits.
+#[derive(Asset, Reflect, Debug, Clone, PartialEq)]
 #[reflect(Debug, Clone)]
 pub struct BadfMaterial {
     /// The BADF.
@@ -54,35 +52,21 @@ pub struct BadfMaterial {
     /// between by biharmonic weights. Empty: no directional control. Written by an entity's
     /// [`BadfKeys`](super::BadfKeys) if it has one.
     pub keys: Keys,
-    /// The key table (each layer's values at each key), managed by the plugin: a data texture
-    /// of this material's own while it has keys
-    /// ([`BadfKeyTable::texels`](super::BadfKeyTable::texels)), `None` otherwise (the slot
-    /// binds Bevy's 1×1 fallback, never read).
-    #[texture(
-        1,
-        sample_type = "float",
-        filterable = false,
-        visibility(vertex, fragment)
-    )]
-    pub key_table: Option<Handle<Image>>,
+    /// The key table (each layer's values at each key), managed by the plugin: a uniform
+    /// buffer of this material's own while it has keys ([`BadfKeyTable`](super::BadfKeyTable)),
+    /// `None` otherwise (the slot binds the shared, zeroed
+    /// [`NO_KEY_TABLE`](super::NO_KEY_TABLE), never read).
+    pub key_table: Option<Handle<ShaderBuffer>>,
     /// The solved weights of [`BadfMaterial::keys`] (a data texture,
     /// [`pack_weights`](crate::keys::pack_weights)), managed by the plugin: the weights are
     /// solved off the frame and cached per key set; until they are ready (and for materials
     /// without keys) this is `None` and the base values are drawn.
-    #[texture(
-        2,
-        sample_type = "float",
-        filterable = false,
-        visibility(vertex, fragment)
-    )]
     pub key_weights: Option<Handle<Image>>,
     /// The κ texture of the curvature pass, managed by the plugin: bound
     /// ([`CURVATURE_TEXTURE`]) while the material reads κ, `None` (a 1×1 fallback) otherwise.
-    #[texture(3, sample_type = "float", filterable = false)]
     pub curvature: Option<Handle<Image>>,
     /// The scene-lights table (which of Bevy's lights are the sun and the channels' lights), a
     /// data texture shared by every material: [`SCENE_LIGHTS`]. Not to be changed.
-    #[texture(4, sample_type = "float", filterable = false)]
     pub scene_lights: Handle<Image>,
     /// Draw a debug view instead of the BADF.
     pub debug_view: BadfDebugView,
@@ -172,12 +156,6 @@ impl From<Badf> for BadfMaterial {
             scene_lights: SCENE_LIGHTS,
             debug_view: BadfDebugView::Off,
         }
-    }
-}
-
-impl AsBindGroupShaderType<BadfUniform> for BadfMaterial {
-    fn as_bind_group_shader_type(&self, _images: &RenderAssets<GpuImage>) -> BadfUniform {
-        prepare(&self.badf, &self.frame)
     }
 }
 

@@ -8,6 +8,9 @@ use core::fmt::Debug;
 use bevy::asset::uuid_handle;
 use bevy::prelude::*;
 
+use super::key_table::{
+    KEY_FIELD_COLOR, KEY_FIELD_CONCAVE, KEY_FIELD_LIGHT, KEY_FIELD_PROFILE, KEY_FIELD_SHAPE,
+};
 use super::uniform::{
     MAX_EXPONENT, MAX_TRANSITION_ARGUMENT, SCENE_INTENSITY, SCENE_SHADOWS, SCENE_TINT, STEP_WIDTH,
 };
@@ -40,8 +43,9 @@ fn codes<T: Debug + Copy>(out: &mut String, prefix: &str, all: &[T], code: impl 
 }
 
 /// The text of the `bevy_badf::codes` library: `SHADING_*`, `BLEND_*`, `KEY_SOURCE_*`,
-/// `SPACE_*`, `LIGHT_SOURCE_*` and `LIGHT_KIND_*` codes, the `SCENE_*` response flags,
-/// `MAX_LAYERS`, `MAX_KEYS`, `MAX_CHANNELS`, `PI`, `STEP_WIDTH`, `MAX_EXPONENT` and
+/// `SPACE_*`, `LIGHT_SOURCE_*` and `LIGHT_KIND_*` codes, the `SCENE_*` response flags, the
+/// `KEY_FIELD_*` flags,
+/// `MAX_LAYERS`, `MAX_KEYS`, `MAX_KEY_ENTRIES` (`MAX_KEYS × MAX_LAYERS`), `MAX_CHANNELS`, `PI`, `STEP_WIDTH`, `MAX_EXPONENT` and
 /// `MAX_TRANSITION_ARGUMENT`.
 pub fn wgsl() -> String {
     let mut s = String::from(
@@ -61,9 +65,22 @@ pub fn wgsl() -> String {
     ] {
         s.push_str(&format!("const {name}: u32 = {bit}u;\n"));
     }
+    for (name, bit) in [
+        ("KEY_FIELD_LIGHT", KEY_FIELD_LIGHT),
+        ("KEY_FIELD_PROFILE", KEY_FIELD_PROFILE),
+        ("KEY_FIELD_COLOR", KEY_FIELD_COLOR),
+        ("KEY_FIELD_CONCAVE", KEY_FIELD_CONCAVE),
+        ("KEY_FIELD_SHAPE", KEY_FIELD_SHAPE),
+    ] {
+        s.push_str(&format!("const {name}: u32 = {bit}u;\n"));
+    }
     s.push_str(&format!("const MAX_CHANNELS: u32 = {MAX_CHANNELS}u;\n"));
     s.push_str(&format!("const MAX_LAYERS: u32 = {MAX_LAYERS}u;\n"));
     s.push_str(&format!("const MAX_KEYS: u32 = {MAX_KEYS}u;\n"));
+    s.push_str(&format!(
+        "const MAX_KEY_ENTRIES: u32 = {}u;\n",
+        MAX_KEYS * MAX_LAYERS
+    ));
     let floats = [
         ("PI", core::f64::consts::PI),
         ("STEP_WIDTH", STEP_WIDTH),

@@ -1,19 +1,25 @@
 //! The key table of a keyed material: each layer's values at each key direction, ready for the
-//! GPU, in a data texture made only for materials with keys (a material without keys has none:
-//! its slot binds Bevy's 1×1 fallback texture, which its shader never reads).
+//! GPU, in a uniform buffer made only for materials with keys (materials without keys all bind
+//! the same zeroed [`NO_KEY_TABLE`], which their shader never reads). A uniform buffer, not a
+//! storage buffer or a texture: it binds under WebGL2-class limits (10 KB, within their
+//! 16 KB), and a uniform read is the cheapest read a fragment has — the keyed layers are
+//! blended (Eq. 9) per fragment; on lavapipe the same table read from a texture made a
+//! 4-layer keyed BADF 3.4× slower than the unkeyed one.
 
-use bevy::math::Vec4;
+use bevy::asset::{RenderAssetUsages, uuid_handle};
+use bevy::math::{UVec4, Vec4};
 use bevy::prelude::*;
+use bevy::render::render_resource::{BufferUsages, ShaderType};
+use bevy::render::storage::ShaderBuffer;
 
 use super::BadfMaterial;
-use super::data_texture::{data_image, texel_values};
 use super::uniform::{eval_space_light, rgba, sanitize_profile, sanitize_shape};
-use crate::model::{Badf, FrameSpace, IlluminationFrame, Keys, LayerKey, MAX_KEYS, MAX_LAYERS};
+use crate::model::{Badf, FrameSpace, IlluminationFrame, Keys, Layer, MAX_KEYS, MAX_LAYERS};
 
 /// One layer's values at one key on the GPU (80 bytes): the light in the layer's evaluation
 /// space (the frame applied, as for the base layer) and the raw (τ, f, c), from which the
 /// shader derives the profile constants after blending (Eq. 9 blends τ, f, c, not β, γ).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, ShaderType)]
 pub struct KeyLayerUniform {
     /// xyz: unit light direction in the layer's evaluation space.
     pub light: Vec4,
@@ -27,10 +33,26 @@ pub struct KeyLayerUniform {
     pub shape: Vec4,
 }
 
-/// A keyed material's key table at `@binding(1)` (read by `keys.wgsl`), as texels
-/// ([`BadfKeyTable::texels`]): 0 the main light, 1 (count, source, keyed layers, 0), then
-/// five texels per layer per key.
-#[derive(Clone, Debug, PartialEq)]
+/// [`BadfKeyTable::fields`]: a key changes the layer's light.
+pub const KEY_FIELD_LIGHT: u32 = 1;
+/// [`BadfKeyTable::fields`]: a key changes the layer's offset, fall-off or cut-off.
+pub const KEY_FIELD_PROFILE: u32 = 2;
+/// [`BadfKeyTable::fields`]: a key changes the layer's (convex) colour.
+pub const KEY_FIELD_COLOR: u32 = 4;
+/// [`BadfKeyTable::fields`]: a key changes the layer's concave colour.
+pub const KEY_FIELD_CONCAVE: u32 = 8;
+/// [`BadfKeyTable::fields`]: a key changes the layer's shape slope or offset.
+pub const KEY_FIELD_SHAPE: u32 = 16;
+
+const _: () = assert!(MAX_LAYERS.is_multiple_of(4), "fields packs four layers a vec4");
+
+/// The uniform buffer bound at `@binding(1)` by materials without keys: a zeroed
+/// [`BadfKeyTable`], never read.
+pub const NO_KEY_TABLE: Handle<ShaderBuffer> = uuid_handle!("9a3c52d0-1f1e-4c55-8d0e-5b8f2a7c6e31");
+
+/// A keyed material's key table at `@binding(1)` (`BadfKeyTable` in `keys.wgsl`): a uniform
+/// of fixed size, 10 272 bytes.
+#[derive(Clone, Debug, PartialEq, ShaderType)]
 pub struct BadfKeyTable {
     /// xyz: the frame's main light (+Z of the frame) in its space; w: 1 if that is view space.
     pub main_light: Vec4,
@@ -40,28 +62,55 @@ pub struct BadfKeyTable {
     pub source: u32,
     /// Bit i set when some key gives layer i a value of its own.
     pub keyed_layers: u32,
-    /// Layer i at key k is `layers[k * MAX_LAYERS + i]` (`count * MAX_LAYERS` entries).
-    pub layers: Vec<KeyLayerUniform>,
+    /// Per layer (layer i at `fields[i / 4][i % 4]`), which of its values some key changes:
+    /// [`KEY_FIELD_LIGHT`], [`KEY_FIELD_PROFILE`], [`KEY_FIELD_COLOR`],
+    /// [`KEY_FIELD_CONCAVE`], [`KEY_FIELD_SHAPE`]. The shader blends only those (the others
+    /// are the base layer's, exactly what blending equal values would give).
+    pub fields: [UVec4; MAX_LAYERS / 4],
+    /// Layer i at key k is `layers[k * MAX_LAYERS + i]` (the first `count * MAX_LAYERS`
+    /// entries; the rest are zero).
+    pub layers: [KeyLayerUniform; MAX_KEYS * MAX_LAYERS],
+}
+
+impl Default for BadfKeyTable {
+    fn default() -> Self {
+        Self {
+            main_light: Vec4::ZERO,
+            count: 0,
+            source: 0,
+            keyed_layers: 0,
+            fields: [UVec4::ZERO; MAX_LAYERS / 4],
+            layers: [KeyLayerUniform::default(); MAX_KEYS * MAX_LAYERS],
+        }
+    }
 }
 
 impl BadfKeyTable {
-    /// The table's texels: the main light; (count, source, keyed layers, 0) as whole numbers
-    /// (exact in `f32`: the mask is below 2¹⁶); then layer i at key k at texels
-    /// `2 + 5 (k · MAX_LAYERS + i) ..`: light, profile, colour, concave colour, shape.
-    pub fn texels(&self) -> Vec<Vec4> {
-        let mut out = vec![
-            self.main_light,
-            Vec4::new(
-                self.count as f32,
-                self.source as f32,
-                self.keyed_layers as f32,
-                0.0,
-            ),
-        ];
-        for l in &self.layers {
-            out.extend([l.light, l.profile, l.color, l.concave, l.shape]);
-        }
-        out
+    /// The table as a uniform buffer, kept in the main world too when `keep` (to compare the
+    /// next table with and rewrite it in place).
+    pub fn buffer(&self, keep: bool) -> ShaderBuffer {
+        let mut buffer = ShaderBuffer::from(self.clone());
+        buffer.buffer_description.usage = BufferUsages::UNIFORM | BufferUsages::COPY_DST;
+        buffer.asset_usage = if keep {
+            RenderAssetUsages::RENDER_WORLD | RenderAssetUsages::MAIN_WORLD
+        } else {
+            RenderAssetUsages::RENDER_WORLD
+        };
+        buffer
+    }
+}
+
+/// One layer's values as a key holds them.
+fn entry(at: &Layer, frame: &IlluminationFrame) -> KeyLayerUniform {
+    let (light, _) = eval_space_light(at, frame);
+    let p = sanitize_profile(at.profile);
+    let shape = sanitize_shape(at.effective_shape());
+    KeyLayerUniform {
+        light: light.as_vec3().extend(0.0),
+        profile: Vec4::new(p.offset as f32, p.fall_off as f32, p.cut_off as f32, 0.0),
+        color: rgba(shape.convex.to_array()),
+        concave: rgba(shape.concave.to_array()),
+        shape: Vec4::new(shape.slope as f32, shape.offset as f32, 0.0, 0.0),
     }
 }
 
@@ -74,38 +123,43 @@ pub fn prepare_keys(badf: &Badf, keys: &Keys, frame: &IlluminationFrame) -> Badf
         main_light: main.extend(f32::from(u8::from(frame.space == FrameSpace::View))),
         count: count as u32,
         source: keys.source as u32,
-        keyed_layers: 0,
-        layers: vec![KeyLayerUniform::default(); count * MAX_LAYERS],
+        ..Default::default()
     };
-    for (k, key) in keys.keys.iter().take(count).enumerate() {
-        for (i, base) in badf.layers.iter().take(MAX_LAYERS).enumerate() {
-            if key.layers.get(i).is_some_and(|l| *l != LayerKey::default()) {
-                table.keyed_layers |= 1 << i;
+    for (i, base) in badf.layers.iter().take(MAX_LAYERS).enumerate() {
+        let unkeyed = entry(base, frame);
+        let mut fields = 0;
+        for (k, key) in keys.keys.iter().take(count).enumerate() {
+            let e = entry(&key.layer(i, base), frame);
+            for (bit, changed) in [
+                (KEY_FIELD_LIGHT, e.light != unkeyed.light),
+                (KEY_FIELD_PROFILE, e.profile != unkeyed.profile),
+                (KEY_FIELD_COLOR, e.color != unkeyed.color),
+                (KEY_FIELD_CONCAVE, e.concave != unkeyed.concave),
+                (KEY_FIELD_SHAPE, e.shape != unkeyed.shape),
+            ] {
+                if changed {
+                    fields |= bit;
+                }
             }
-            let at = key.layer(i, base);
-            let (light, _) = eval_space_light(&at, frame);
-            let p = sanitize_profile(at.profile);
-            let shape = sanitize_shape(at.effective_shape());
-            table.layers[k * MAX_LAYERS + i] = KeyLayerUniform {
-                light: light.as_vec3().extend(0.0),
-                profile: Vec4::new(p.offset as f32, p.fall_off as f32, p.cut_off as f32, 0.0),
-                color: rgba(shape.convex.to_array()),
-                concave: rgba(shape.concave.to_array()),
-                shape: Vec4::new(shape.slope as f32, shape.offset as f32, 0.0, 0.0),
-            };
+            table.layers[k * MAX_LAYERS + i] = e;
+        }
+        table.fields[i / 4][i % 4] = fields;
+        if fields != 0 {
+            table.keyed_layers |= 1 << i;
         }
     }
     table
 }
 
 /// Gives every added or changed keyed material the key table of its BADF, keys and frame, and
-/// none to the others. A table of the same size is rewritten in place (the GPU texture stays;
-/// nothing is written when the values are the same); a new size gets a new texture. Reads only this frame's material asset events. A
+/// none to the others (they bind [`NO_KEY_TABLE`]). A material's table is rewritten in place
+/// (the GPU buffer, and so the material's bind group, stays; nothing is written when the bytes
+/// are the same). Reads only this frame's material asset events. A
 /// [`BadfMaterialPlugin`](super::BadfMaterialPlugin) system, public for custom schedules.
 pub fn update_key_tables(
     mut events: MessageReader<AssetEvent<BadfMaterial>>,
     mut materials: ResMut<Assets<BadfMaterial>>,
-    mut images: ResMut<Assets<Image>>,
+    mut buffers: ResMut<Assets<ShaderBuffer>>,
 ) {
     for event in events.read() {
         let (AssetEvent::Added { id } | AssetEvent::Modified { id }) = *event else {
@@ -122,23 +176,18 @@ pub fn update_key_tables(
             }
             continue;
         }
-        let values = texel_values(&prepare_keys(&m.badf, &m.keys, &m.frame).texels());
-        let mut table = data_image(&values, true);
-        let current = m
-            .key_table
-            .as_ref()
-            .and_then(|h| images.get(h))
-            .and_then(|i| i.data.as_ref());
+        let mut table = prepare_keys(&m.badf, &m.keys, &m.frame).buffer(true);
+        let current = m.key_table.as_ref().and_then(|h| buffers.get(h));
         match current {
-            Some(data) if Some(data) == table.data.as_ref() => {}
-            Some(data) if data.len() == table.data.as_ref().map_or(0, Vec::len) => {
+            Some(b) if b.data == table.data => {}
+            Some(_) => {
                 let handle = m.key_table.clone().expect("a current table");
-                if let Some(mut image) = images.get_mut(&handle) {
-                    image.data = table.data.take();
+                if let Some(mut b) = buffers.get_mut(&handle) {
+                    b.data = table.data.take();
                 }
             }
-            _ => {
-                let handle = images.add(table);
+            None => {
+                let handle = buffers.add(table);
                 if let Some(mut m) = materials.get_mut(id) {
                     m.key_table = Some(handle);
                 }

@@ -11,6 +11,7 @@
 
 mod absent_lights;
 mod asset;
+mod bind_group;
 pub mod codes;
 mod curvature;
 mod data_texture;
@@ -23,13 +24,14 @@ mod validate;
 
 use bevy::asset::{AssetEventSystems, embedded_asset};
 use bevy::prelude::*;
+use bevy::render::storage::ShaderBuffer;
 use bevy::shader::load_shader_library;
 
 pub use absent_lights::{ABSENCE_GRACE_SECONDS, AbsentLights, warn_absent_lights};
 pub use asset::{BADF_VERTEX_SHADER, BadfDebugView, BadfMaterial};
 pub use curvature::{bind_curvature_texture, mark_curvature_readers};
 pub use data_texture::{DATA_TEXTURE_WIDTH, data_image, texel_values};
-pub use key_table::{BadfKeyTable, KeyLayerUniform, prepare_keys, update_key_tables};
+pub use key_table::{BadfKeyTable, KeyLayerUniform, NO_KEY_TABLE, prepare_keys, update_key_tables};
 pub use keyed::{BadfKeys, KeyWeightCache, apply_key_components, update_key_weights};
 pub use mirror::{eval_prepared, eval_prepared_with_curvature};
 pub use pipeline_key::BadfPipelineKey;
@@ -62,6 +64,10 @@ impl Plugin for BadfMaterialPlugin {
         }
         register_shaders(app);
         app.add_plugins(MaterialPlugin::<BadfMaterial>::default());
+        app.world_mut()
+            .resource_mut::<Assets<ShaderBuffer>>()
+            .insert(&NO_KEY_TABLE, BadfKeyTable::default().buffer(false))
+            .expect("a uuid handle can always be inserted");
         app.init_resource::<LastGoodBadfs>()
             .init_resource::<KeyWeightCache>()
             .register_asset_reflect::<BadfMaterial>()

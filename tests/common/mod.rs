@@ -10,14 +10,15 @@ pub mod editor;
 #[cfg(feature = "headless")]
 pub mod lights;
 
-/// The fast tier's app: minimal plugins, assets (materials, images) and transforms,
+/// The fast tier's app: minimal plugins, assets (materials, images, buffers) and transforms,
 /// no renderer or GPU.
 pub fn bare_app() -> bevy::prelude::App {
     use bevy::prelude::*;
     let mut app = App::new();
     app.add_plugins((MinimalPlugins, AssetPlugin::default(), TransformPlugin))
         .init_asset::<bevy_badf::material::BadfMaterial>()
-        .init_asset::<Image>();
+        .init_asset::<Image>()
+        .init_asset::<bevy::render::storage::ShaderBuffer>();
     app
 }
 pub mod permutations;

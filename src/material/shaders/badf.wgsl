@@ -118,7 +118,7 @@ fn composite(g: Geometry) -> vec4<f32> {
     let count = min(badf.layer_count, MAX_LAYERS);
     for (var i = 0u; i < count; i += 1u) {
 #ifdef BADF_KEYS
-        let layer = keyed_layer(badf.layers[i], i, g.key_weights);
+        let layer = keyed_layer(badf.layers[i], i, g.key_weights_a, g.key_weights_b);
 #else
         let layer = badf.layers[i];
 #endif

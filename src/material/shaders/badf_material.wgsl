@@ -8,10 +8,9 @@
 #import bevy_badf::frame::safe_normalize
 #import bevy_badf::layer::Geometry
 #ifdef BADF_KEYS_PER_DRAW
-#import bevy_badf::codes::MAX_KEYS
 #import bevy_badf::vertex_io::BadfVertexOutput
 #else ifdef BADF_KEYS
-#import bevy_badf::keys::{key_weights_at, pixel_key_direction}
+#import bevy_badf::keys::{key_weights_at, pixel_key_direction, weights_as_vec4s}
 #endif
 #ifdef BADF_DEBUG_CURVATURE
 #import bevy_badf::curvature::colormap::debug_color
@@ -63,12 +62,13 @@ fn fragment(in: VertexOutput, @builtin(front_facing) is_front: bool) -> @locatio
 #ifdef BADF_KEYS
 #ifdef BADF_KEYS_PER_DRAW
     // The weights at this draw's ω, found in the vertex stage.
-    let wa = in.key_weights_a;
-    let wb = in.key_weights_b;
-    g.key_weights = array<f32, MAX_KEYS>(wa.x, wa.y, wa.z, wa.w, wb.x, wb.y, wb.z, wb.w);
+    g.key_weights_a = in.key_weights_a;
+    g.key_weights_b = in.key_weights_b;
 #else
     // ω from this pixel's view vector.
-    g.key_weights = key_weights_at(pixel_key_direction(v, in.instance_index));
+    let w = weights_as_vec4s(key_weights_at(pixel_key_direction(v, in.instance_index)));
+    g.key_weights_a = w[0];
+    g.key_weights_b = w[1];
 #endif
 #endif
 #ifdef BADF_READS_CURVATURE

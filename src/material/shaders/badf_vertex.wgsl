@@ -12,7 +12,7 @@
     forward_io::Vertex,
     view_transformations::position_world_to_clip,
 }
-#import bevy_badf::keys::{draw_key_direction, key_weights_at}
+#import bevy_badf::keys::{draw_key_direction, key_weights_at, weights_as_vec4s}
 #import bevy_badf::vertex_io::BadfVertexOutput
 
 #ifdef MORPH_TARGETS
@@ -90,8 +90,8 @@ fn vertex(vertex_no_morph: Vertex) -> BadfVertexOutput {
     out.visibility_range_dither = mesh_functions::get_visibility_range_dither_level(
         vertex_no_morph.instance_index, mesh_world_from_local[3]);
 #endif
-    let w = key_weights_at(draw_key_direction(vertex_no_morph.instance_index));
-    out.key_weights_a = vec4<f32>(w[0], w[1], w[2], w[3]);
-    out.key_weights_b = vec4<f32>(w[4], w[5], w[6], w[7]);
+    let w = weights_as_vec4s(key_weights_at(draw_key_direction(vertex_no_morph.instance_index)));
+    out.key_weights_a = w[0];
+    out.key_weights_b = w[1];
     return out;
 }

@@ -3,8 +3,9 @@
 #define_import_path bevy_badf::keys
 
 #import bevy_badf::codes::{
+    KEY_FIELD_COLOR, KEY_FIELD_CONCAVE, KEY_FIELD_LIGHT, KEY_FIELD_PROFILE, KEY_FIELD_SHAPE,
     KEY_SOURCE_LIGHT_IN_VIEW, KEY_SOURCE_VIEW_IN_OBJECT_PER_PIXEL,
-    KEY_SOURCE_VIEW_IN_WORLD, MAX_KEYS, MAX_LAYERS, PI,
+    KEY_SOURCE_VIEW_IN_WORLD, MAX_KEY_ENTRIES, MAX_KEYS, MAX_LAYERS, PI,
 }
 #import bevy_badf::frame::safe_normalize
 #import bevy_pbr::mesh_functions::get_local_from_world
@@ -12,26 +13,39 @@
 #import bevy_badf::layer::BadfLayer
 #import bevy_badf::profile::profile_constants
 
-// A keyed material's key table (material::BadfKeyTable::texels): texel 0 the frame's main
-// light (w: 1 if in view space), 1 (count, source, keyed layers, 0), then layer i at key k
-// at texels 2 + 5 (k · MAX_LAYERS + i) ..: light, profile, colour, concave colour, shape.
-@group(#{MATERIAL_BIND_GROUP}) @binding(1) var badf_key_table: texture_2d<f32>;
+struct KeyLayer {
+    light: vec4<f32>,
+    profile: vec4<f32>,
+    color: vec4<f32>,
+    concave: vec4<f32>,
+    shape: vec4<f32>,
+}
+
+// A keyed material's key table (a uniform); see material::BadfKeyTable. Layer i at key k is
+// layers[k * MAX_LAYERS + i].
+struct BadfKeyTable {
+    main_light: vec4<f32>,
+    count: u32,
+    source: u32,
+    keyed_layers: u32,
+    // Per layer, which values some key changes (KEY_FIELD_*): layer i at fields[i / 4][i % 4].
+    fields: array<vec4<u32>, 4>,
+    layers: array<KeyLayer, MAX_KEY_ENTRIES>,
+}
+
+@group(#{MATERIAL_BIND_GROUP}) @binding(1) var<uniform> badf_keys: BadfKeyTable;
 // keys::pack_weights, four values a texel, rows of textureDimensions().x texels:
 // [n, K, points per face, V], the grid table (20 × points per face), the V × K weights.
 @group(#{MATERIAL_BIND_GROUP}) @binding(2) var badf_key_weights: texture_2d<f32>;
 
-fn table_texel(i: u32) -> vec4<f32> {
-    return textureLoad(badf_key_table, vec2<i32>(i32(i), 0), 0);
-}
-
 // The frame's main light (xyz) in its space; w: 1 if that is view space.
 fn key_main_light() -> vec4<f32> {
-    return table_texel(0u);
+    return badf_keys.main_light;
 }
 
 // The key source's code (KEY_SOURCE_*).
 fn key_source() -> u32 {
-    return u32(table_texel(1u).y);
+    return badf_keys.source;
 }
 
 // The camera's direction in world space: its backward axis (+Z of view space).
@@ -183,37 +197,66 @@ fn key_weights_at(omega_in: vec3<f32>) -> array<f32, MAX_KEYS> {
     return w;
 }
 
-// Layer `i` at the key weights `w`: keyed parameters blended (Eq. 9), the profile constants
-// derived from the blended (τ, f, c).
-fn keyed_layer(base: BadfLayer, i: u32, w: array<f32, MAX_KEYS>) -> BadfLayer {
-    let header = table_texel(1u);
-    if (u32(header.z) & (1u << i)) == 0u {
+// The weights as two vec4s (w_0 … w_3, w_4 … w_7), the form the fragment blends with.
+fn weights_as_vec4s(w: array<f32, MAX_KEYS>) -> array<vec4<f32>, 2> {
+    return array<vec4<f32>, 2>(vec4<f32>(w[0], w[1], w[2], w[3]), vec4<f32>(w[4], w[5], w[6], w[7]));
+}
+
+// Layer `i` at the key weights (wa = w_0 … w_3, wb = w_4 … w_7): its keyed values blended
+// (Eq. 9) — only the values some key changes (BadfKeyTable::fields; the others are the base
+// layer's, which blending equal values gives), over the table's keys — and the profile
+// constants derived from the blended (τ, f, c). Every loop bound and branch here is the same
+// for the whole draw.
+fn keyed_layer(base: BadfLayer, i: u32, wa: vec4<f32>, wb: vec4<f32>) -> BadfLayer {
+    if (badf_keys.keyed_layers & (1u << i)) == 0u {
         return base;
     }
-    var light = vec3<f32>(0.0);
-    var p = vec3<f32>(0.0);
+    let fields = badf_keys.fields[i / 4u][i % 4u];
+    let count = min(badf_keys.count, MAX_KEYS);
+    var light = vec4<f32>(0.0);
+    var p = vec4<f32>(0.0);
     var color = vec4<f32>(0.0);
     var concave = vec4<f32>(0.0);
-    var shape = vec2<f32>(0.0);
-    let count = min(u32(header.x), MAX_KEYS);
+    var shape = vec4<f32>(0.0);
     for (var k = 0u; k < count; k += 1u) {
-        let e = 2u + 5u * (k * MAX_LAYERS + i);
-        light += w[k] * table_texel(e).xyz;
-        p += w[k] * table_texel(e + 1u).xyz;
-        color += w[k] * table_texel(e + 2u);
-        concave += w[k] * table_texel(e + 3u);
-        shape += w[k] * table_texel(e + 4u).xy;
+        let w = select(wb[k & 3u], wa[k & 3u], k < 4u);
+        let e = k * MAX_LAYERS + i;
+        if (fields & KEY_FIELD_LIGHT) != 0u {
+            light += w * badf_keys.layers[e].light;
+        }
+        if (fields & KEY_FIELD_PROFILE) != 0u {
+            p += w * badf_keys.layers[e].profile;
+        }
+        if (fields & KEY_FIELD_COLOR) != 0u {
+            color += w * badf_keys.layers[e].color;
+        }
+        if (fields & KEY_FIELD_CONCAVE) != 0u {
+            concave += w * badf_keys.layers[e].concave;
+        }
+        if (fields & KEY_FIELD_SHAPE) != 0u {
+            shape += w * badf_keys.layers[e].shape;
+        }
     }
     var out = base;
-    out.light = vec4<f32>(safe_normalize(light, base.light.xyz), 0.0);
-    out.color = clamp(color, vec4<f32>(0.0), vec4<f32>(1.0));
-    out.concave = clamp(concave, vec4<f32>(0.0), vec4<f32>(1.0));
-    out.shape = vec4<f32>(max(shape.x, 0.0), clamp(shape.y, -PI, PI), 0.0, 0.0);
-    let t = clamp(p.x, 0.0, PI);
-    let f = clamp(p.y, t, PI);
-    let c = clamp(p.z, f, PI);
-    let k = profile_constants(t, f, c);
-    out.profile = vec4<f32>(k.x, k.y, max(k.z, 0.0), max(k.w, 0.0));
-    out.mode.w = select(0u, 1u, k.w < 0.0);
+    if (fields & KEY_FIELD_LIGHT) != 0u {
+        out.light = vec4<f32>(safe_normalize(light.xyz, base.light.xyz), 0.0);
+    }
+    if (fields & KEY_FIELD_COLOR) != 0u {
+        out.color = clamp(color, vec4<f32>(0.0), vec4<f32>(1.0));
+    }
+    if (fields & KEY_FIELD_CONCAVE) != 0u {
+        out.concave = clamp(concave, vec4<f32>(0.0), vec4<f32>(1.0));
+    }
+    if (fields & KEY_FIELD_SHAPE) != 0u {
+        out.shape = vec4<f32>(max(shape.x, 0.0), clamp(shape.y, -PI, PI), 0.0, 0.0);
+    }
+    if (fields & KEY_FIELD_PROFILE) != 0u {
+        let t = clamp(p.x, 0.0, PI);
+        let f = clamp(p.y, t, PI);
+        let c = clamp(p.z, f, PI);
+        let k = profile_constants(t, f, c);
+        out.profile = vec4<f32>(k.x, k.y, max(k.z, 0.0), max(k.w, 0.0));
+        out.mode.w = select(0u, 1u, k.w < 0.0);
+    }
     return out;
 }

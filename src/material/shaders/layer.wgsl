@@ -3,7 +3,7 @@
 #define_import_path bevy_badf::layer
 
 #import bevy_badf::codes::{
-    BLEND_ADD, BLEND_ALPHA, BLEND_MULTIPLY, BLEND_SUBTRACT, MAX_KEYS, MAX_TRANSITION_ARGUMENT,
+    BLEND_ADD, BLEND_ALPHA, BLEND_MULTIPLY, BLEND_SUBTRACT, MAX_TRANSITION_ARGUMENT,
     SHADING_SCREEN, SHADING_SPECULAR, SPACE_VIEW,
 }
 #ifdef BADF_LIT
@@ -53,8 +53,10 @@ struct Geometry {
     n_view: vec3<f32>,
     view_from_world: mat3x3<f32>,
 #ifdef BADF_KEYS
-    // The key weights w_k(ω): from the vertex stage (once per draw) or looked up per pixel.
-    key_weights: array<f32, MAX_KEYS>,
+    // The key weights w_k(ω), w_0 … w_3 and w_4 … w_7: from the vertex stage (once per draw)
+    // or looked up per pixel.
+    key_weights_a: vec4<f32>,
+    key_weights_b: vec4<f32>,
 #endif
     // The view-centred mean curvature κ from the curvature pass (only with BADF_SHAPE).
     kappa: f32,
