@@ -44,7 +44,10 @@ pub const KEY_FIELD_CONCAVE: u32 = 8;
 /// [`BadfKeyTable::fields`]: a key changes the layer's shape slope or offset.
 pub const KEY_FIELD_SHAPE: u32 = 16;
 
-const _: () = assert!(MAX_LAYERS.is_multiple_of(4), "fields packs four layers a vec4");
+const _: () = assert!(
+    MAX_LAYERS.is_multiple_of(4),
+    "fields packs four layers a vec4"
+);
 
 /// The uniform buffer bound at `@binding(1)` by materials without keys: a zeroed
 /// [`BadfKeyTable`], never read.
