@@ -196,7 +196,8 @@ fn moving_sun(c: &mut Criterion) {
         app.add_plugins((MinimalPlugins, AssetPlugin::default(), TransformPlugin))
             .init_asset::<Mesh>()
             .init_asset::<Image>()
-            .init_asset::<Shader>();
+            .init_asset::<Shader>()
+            .init_asset::<bevy::render::storage::ShaderBuffer>();
         match variant {
             Variant::Baseline => {
                 app.init_asset::<BadfMaterial>();

@@ -39,8 +39,9 @@
 //! them again when no longer needed) and marks it with [`CurvaturePass`]; other cameras run
 //! neither prepass nor pass, and materials without shape features compile no curvature code.
 //!
-//! On a device without compute shaders (WebGL2-class limits) no pass runs and κ = 0
-//! everywhere ([`CurvatureSupport::Flat`]).
+//! On a device without compute shaders (WebGL2-class limits) the same fit runs as a fragment
+//! shader ([`CurvatureSupport::Fragment`]); where `R32Float` cannot be rendered to either, no
+//! pass runs and κ = 0 everywhere ([`CurvatureSupport::Flat`]).
 //!
 //! All cameras share one κ texture ([`CURVATURE_TEXTURE`]): each camera's pass rewrites its
 //! viewport just before that camera's main pass. With MSAA the prepass is multisampled and the
@@ -56,8 +57,10 @@ use bevy::camera::visibility::VisibilitySystems;
 use bevy::core_pipeline::schedule::{Core3d, Core3dSystems};
 use bevy::prelude::*;
 use bevy::render::extract_component::{ExtractComponentPlugin, UniformComponentPlugin};
-use bevy::render::render_resource::SpecializedComputePipelines;
-use bevy::render::renderer::RenderDevice;
+use bevy::render::render_resource::{
+    SpecializedComputePipelines, SpecializedRenderPipelines, TextureFormat, TextureUsages,
+};
+use bevy::render::renderer::{RenderAdapter, RenderDevice};
 use bevy::render::{GpuResourceAppExt, Render, RenderApp, RenderSystems};
 use bevy::shader::load_shader_library;
 
@@ -105,25 +108,43 @@ impl Plugin for CurvaturePlugin {
         let Some(render_app) = app.get_sub_app_mut(RenderApp) else {
             return;
         };
-        let supported = render_app
-            .world()
-            .get_resource::<RenderDevice>()
-            .is_none_or(|d| {
-                let limits = d.limits();
-                limits.max_compute_workgroups_per_dimension > 0
+        let support = match render_app.world().get_resource::<RenderDevice>() {
+            None => CurvatureSupport::Pass,
+            Some(device) => {
+                let limits = device.limits();
+                let renderable = render_app
+                    .world()
+                    .get_resource::<RenderAdapter>()
+                    .is_some_and(|a| {
+                        a.get_texture_format_features(TextureFormat::R32Float)
+                            .allowed_usages
+                            .contains(TextureUsages::RENDER_ATTACHMENT)
+                    });
+                if limits.max_compute_workgroups_per_dimension > 0
                     && limits.max_storage_textures_per_shader_stage >= 3
-            });
-        if !supported {
-            app.insert_resource(CurvatureSupport::Flat);
+                {
+                    CurvatureSupport::Pass
+                } else if renderable {
+                    CurvatureSupport::Fragment
+                } else {
+                    CurvatureSupport::Flat
+                }
+            }
+        };
+        render_app.insert_resource(support);
+        app.insert_resource(support);
+        if support == CurvatureSupport::Flat {
             app.world_mut()
                 .resource_mut::<Assets<Image>>()
                 .insert(&CURVATURE_TEXTURE, need::flat_texture())
                 .expect("a uuid handle can always be inserted");
             return;
         }
+        let render_app = app.sub_app_mut(RenderApp);
         render_app
             .init_gpu_resource::<pass::CurvaturePipeline>()
             .init_gpu_resource::<SpecializedComputePipelines<pass::CurvaturePipeline>>()
+            .init_gpu_resource::<SpecializedRenderPipelines<pass::CurvaturePipeline>>()
             .add_systems(
                 Render,
                 (

@@ -104,13 +104,17 @@ impl CurvatureTexture {
 /// starts).
 #[derive(Resource, Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum CurvatureSupport {
-    /// The pass runs (compute shaders and at least 3 storage textures per stage).
+    /// The pass runs as a compute shader (compute and at least 3 storage textures per stage).
     #[default]
     Pass,
-    /// No compute shaders or storage textures (WebGL2-class limits): no pass runs, and every
-    /// material reads κ = 0 (flat) from a 1×1 zero texture — shape features show their flat
-    /// look (λ = ½: colours halfway between concave and convex, no warp). Warned once, when
-    /// the first mesh that reads κ appears.
+    /// No compute shaders or storage textures (WebGL2-class limits), but `R32Float` is
+    /// renderable: the same fit runs as a fragment shader over each camera's viewport, drawn
+    /// into the κ texture. The same κ (`tests/gpu_webgl2.rs`); no [`CurvatureAov`] output
+    /// (it needs storage textures; warned once).
+    Fragment,
+    /// Neither: no pass runs, and every material reads κ = 0 (flat) from a 1×1 zero texture —
+    /// shape features show their flat look (λ = ½: colours halfway between concave and
+    /// convex, no warp). Warned once, when the first mesh that reads κ appears.
     Flat,
 }
 
@@ -158,11 +162,12 @@ pub fn update_curvature_passes(
     support: Option<Res<CurvatureSupport>>,
     mut warned: Local<bool>,
 ) {
-    if support.is_some_and(|s| *s == CurvatureSupport::Flat) {
+    let support = support.map_or(CurvatureSupport::Pass, |s| *s);
+    if support == CurvatureSupport::Flat {
         if !*warned && !readers.is_empty() {
             *warned = true;
             warn!(
-                "this device has no compute shaders or storage textures (WebGL2-class limits), so the curvature pass cannot run: shape features see a flat surface (κ = 0)"
+                "this device has no compute shaders or storage textures and cannot render to R32Float, so the curvature pass cannot run: shape features see a flat surface (κ = 0)"
             );
         }
         return;
@@ -192,6 +197,12 @@ pub fn update_curvature_passes(
         }
         if let Some(size) = cam.physical_target_size() {
             needed_size = needed_size.max(size);
+        }
+        if aov && support == CurvatureSupport::Fragment && !*warned {
+            *warned = true;
+            warn!(
+                "camera {camera}: CurvatureAov is not written on this device (no storage textures: the curvature pass runs as a fragment shader and writes κ only)"
+            );
         }
         let wanted = settings.as_deref().copied().unwrap_or_default();
         let effective = match wanted.validate() {
@@ -224,11 +235,16 @@ pub fn update_curvature_passes(
             }
         }
     }
-    resize_texture(needed_size, &mut images, &mut texture);
+    resize_texture(needed_size, &mut images, &mut texture, support);
 }
 
 /// Creates, grows or removes the shared κ texture for the largest target that needs it.
-fn resize_texture(needed: UVec2, images: &mut Assets<Image>, texture: &mut CurvatureTexture) {
+fn resize_texture(
+    needed: UVec2,
+    images: &mut Assets<Image>,
+    texture: &mut CurvatureTexture,
+    support: CurvatureSupport,
+) {
     if needed == UVec2::ZERO {
         if texture.size != UVec2::ZERO {
             images.remove(&CURVATURE_TEXTURE);
@@ -252,8 +268,15 @@ fn resize_texture(needed: UVec2, images: &mut Assets<Image>, texture: &mut Curva
         TextureFormat::R32Float,
         RenderAssetUsages::RENDER_WORLD,
     );
-    image.texture_descriptor.usage =
-        TextureUsages::STORAGE_BINDING | TextureUsages::TEXTURE_BINDING;
+    // Written by the compute pass (storage) or drawn into by the fragment pass; copied out by
+    // tests and tools (`Headless::read_f32`).
+    image.texture_descriptor.usage = TextureUsages::TEXTURE_BINDING
+        | TextureUsages::COPY_SRC
+        | if support == CurvatureSupport::Fragment {
+            TextureUsages::RENDER_ATTACHMENT
+        } else {
+            TextureUsages::STORAGE_BINDING
+        };
     images
         .insert(&CURVATURE_TEXTURE, image)
         .expect("a uuid handle can always be inserted");

@@ -1,8 +1,9 @@
-//! The render-world half of the curvature pass: a compute pipeline per (MSAA, AOV, radius),
-//! the per-camera constants in one dynamic uniform buffer for all cameras (Bevy's
+//! The render-world half of the curvature pass: a compute pipeline per (MSAA, AOV, radius) —
+//! or, on a device without compute shaders, a fragment-shader pipeline per (MSAA, radius)
+//! drawing a fullscreen triangle into the κ texture ([`CurvatureSupport::Fragment`]) — the
+//! per-camera constants in one dynamic uniform buffer for all cameras (Bevy's
 //! `UniformComponentPlugin`), a bind group per camera made again only when a resource it binds
-//! changes, and the `Core3d` system that dispatches the pass between the prepass and the main
-//! pass.
+//! changes, and the `Core3d` system that runs the pass between the prepass and the main pass.
 
 use bevy::asset::{Handle, load_embedded_asset};
 use bevy::core_pipeline::prepass::ViewPrepassTextures;
@@ -21,7 +22,9 @@ use bevy::render::texture::GpuImage;
 use bevy::render::view::{ExtractedView, Msaa, ViewUniform, ViewUniformOffset, ViewUniforms};
 use bevy::shader::{Shader, ShaderDefVal};
 
-use super::need::{CURVATURE_TEXTURE, ExtractedCurvature};
+use bevy::core_pipeline::FullscreenShader;
+
+use super::need::{CURVATURE_TEXTURE, CurvatureSupport, ExtractedCurvature};
 use super::settings::MAX_CURVATURE;
 
 /// The pass's per-camera constants (`CurvatureParams` in `curvature.wgsl`), on the camera's
@@ -46,16 +49,62 @@ pub(crate) struct CurvaturePipeline {
     /// Indexed by `msaa as usize * 2 + aov as usize`.
     layouts: [BindGroupLayoutDescriptor; 4],
     shader: Handle<Shader>,
+    /// The fragment-shader pass (no compute): its layouts without the storage textures,
+    /// indexed by `msaa as usize`, and Bevy's fullscreen vertex shader.
+    fragment: Option<([BindGroupLayoutDescriptor; 2], FullscreenShader)>,
 }
 
 impl FromWorld for CurvaturePipeline {
     fn from_world(world: &mut World) -> Self {
         let layouts = core::array::from_fn(|i| layout(i >= 2, i % 2 == 1));
+        let fragment = (world.get_resource::<CurvatureSupport>()
+            == Some(&CurvatureSupport::Fragment))
+        .then(|| {
+            (
+                [fragment_layout(false), fragment_layout(true)],
+                world.resource::<FullscreenShader>().clone(),
+            )
+        });
         Self {
             layouts,
             shader: load_embedded_asset!(world, "shaders/curvature.wgsl"),
+            fragment,
         }
     }
+}
+
+impl CurvaturePipeline {
+    /// The bind group layout of a pipeline of `key`.
+    fn layout_of(&self, key: CurvaturePipelineKey) -> &BindGroupLayoutDescriptor {
+        match &self.fragment {
+            Some((layouts, _)) => &layouts[key.msaa as usize],
+            None => &self.layouts[key.msaa as usize * 2 + key.aov as usize],
+        }
+    }
+}
+
+/// The fragment pass's layout: the prepass textures and the two uniforms at the compute
+/// layout's binding numbers (no κ storage texture: κ is the colour target).
+fn fragment_layout(msaa: bool) -> BindGroupLayoutDescriptor {
+    let float = TextureSampleType::Float { filterable: false };
+    let (normal, depth) = if msaa {
+        (
+            texture_2d_multisampled(float),
+            texture_depth_2d_multisampled(),
+        )
+    } else {
+        (texture_2d(float), texture_depth_2d())
+    };
+    let entries = BindGroupLayoutEntries::with_indices(
+        ShaderStages::FRAGMENT,
+        (
+            (0, normal),
+            (1, depth),
+            (3, uniform_buffer::<CurvatureParams>(true)),
+            (4, uniform_buffer::<ViewUniform>(true)),
+        ),
+    );
+    BindGroupLayoutDescriptor::new("badf_curvature_fragment_layout", &entries)
 }
 
 fn layout(msaa: bool, aov: bool) -> BindGroupLayoutDescriptor {
@@ -124,7 +173,7 @@ impl SpecializedComputePipeline for CurvaturePipeline {
         }
         ComputePipelineDescriptor {
             label: Some("badf_curvature_pipeline".into()),
-            layout: vec![self.layouts[key.msaa as usize * 2 + key.aov as usize].clone()],
+            layout: vec![self.layout_of(key).clone()],
             shader: self.shader.clone(),
             shader_defs,
             entry_point: Some("curvature".into()),
@@ -133,9 +182,51 @@ impl SpecializedComputePipeline for CurvaturePipeline {
     }
 }
 
+impl SpecializedRenderPipeline for CurvaturePipeline {
+    type Key = CurvaturePipelineKey;
+
+    fn specialize(&self, key: Self::Key) -> RenderPipelineDescriptor {
+        let mut shader_defs = vec![
+            ShaderDefVal::Int("RADIUS".into(), key.radius as i32),
+            "FRAGMENT".into(),
+        ];
+        if key.msaa {
+            shader_defs.push("MULTISAMPLED".into());
+        }
+        let vertex = self
+            .fragment
+            .as_ref()
+            .map(|(_, fullscreen)| fullscreen.to_vertex_state())
+            .expect("a fragment pipeline only where the pass is a fragment pass");
+        RenderPipelineDescriptor {
+            label: Some("badf_curvature_fragment_pipeline".into()),
+            layout: vec![self.layout_of(key).clone()],
+            vertex,
+            fragment: Some(FragmentState {
+                shader: self.shader.clone(),
+                shader_defs,
+                entry_point: Some("curvature_fragment".into()),
+                targets: vec![Some(ColorTargetState {
+                    format: TextureFormat::R32Float,
+                    blend: None,
+                    write_mask: ColorWrites::ALL,
+                })],
+            }),
+            ..default()
+        }
+    }
+}
+
+/// A camera's curvature pipeline: a compute one, or a fragment one without compute.
+#[derive(Clone, Copy, Debug)]
+enum PipelineKind {
+    Compute(CachedComputePipelineId),
+    Fragment(CachedRenderPipelineId),
+}
+
 /// The pipeline of a camera's curvature pass.
 #[derive(Component)]
-pub struct CurvaturePipelineId(CachedComputePipelineId, CurvaturePipelineKey);
+pub struct CurvaturePipelineId(PipelineKind, CurvaturePipelineKey);
 
 /// The bind group of a camera's curvature pass, what it was made from, and the viewport it
 /// covers.
@@ -143,7 +234,10 @@ pub struct CurvaturePipelineId(CachedComputePipelineId, CurvaturePipelineKey);
 pub struct CurvatureBindGroup {
     bind_group: BindGroup,
     sources: Sources,
+    origin: UVec2,
     size: UVec2,
+    /// The κ texture, the fragment pass's colour target.
+    target: TextureView,
 }
 
 /// The resources a bind group binds: when one of them changes, the bind group is made anew.
@@ -163,16 +257,22 @@ pub(crate) fn prepare_curvature_pipelines(
     mut commands: Commands,
     cache: Res<PipelineCache>,
     mut pipelines: ResMut<SpecializedComputePipelines<CurvaturePipeline>>,
+    mut fragment_pipelines: ResMut<SpecializedRenderPipelines<CurvaturePipeline>>,
     pipeline: Res<CurvaturePipeline>,
     views: Query<(Entity, &ExtractedCurvature, &Msaa)>,
 ) {
     for (entity, curvature, msaa) in &views {
+        // The fragment pass writes κ only (no AOV: that needs storage textures).
         let key = CurvaturePipelineKey {
             msaa: msaa.samples() > 1,
-            aov: curvature.aov.is_some(),
+            aov: curvature.aov.is_some() && pipeline.fragment.is_none(),
             radius: curvature.settings.radius,
         };
-        let id = pipelines.specialize(&cache, &pipeline, key);
+        let id = if pipeline.fragment.is_some() {
+            PipelineKind::Fragment(fragment_pipelines.specialize(&cache, &pipeline, key))
+        } else {
+            PipelineKind::Compute(pipelines.specialize(&cache, &pipeline, key))
+        };
         commands.entity(entity).insert(CurvaturePipelineId(id, key));
     }
 }
@@ -250,7 +350,10 @@ pub(crate) fn prepare_curvature_bind_groups(
         kappa,
     };
     for (entity, curvature, id, prepass, camera_params, existing) in &views {
-        let aov = curvature.aov.map(|(k, n)| images.get(k).zip(images.get(n)));
+        let aov = curvature
+            .aov
+            .filter(|_| id.1.aov)
+            .map(|(k, n)| images.get(k).zip(images.get(n)));
         let (Some(normal), Some(depth), None | Some(Some(_))) =
             (prepass.normal_view(), prepass.depth_view(), aov)
         else {
@@ -267,16 +370,32 @@ pub(crate) fn prepare_curvature_bind_groups(
             params: shared.params.1,
             view: shared.view.1,
         };
-        if existing.is_some_and(|b| b.sources == sources && b.size == camera_params.size) {
+        if existing.is_some_and(|b| {
+            b.sources == sources && b.size == camera_params.size && b.origin == camera_params.origin
+        }) {
             continue;
         }
-        let layout = cache
-            .get_bind_group_layout(&pipeline.layouts[id.1.msaa as usize * 2 + id.1.aov as usize]);
-        let bind_group = make_bind_group(&device, &layout, &shared, normal, depth, aov);
+        let layout = cache.get_bind_group_layout(pipeline.layout_of(id.1));
+        let bind_group = if pipeline.fragment.is_some() {
+            device.create_bind_group(
+                "badf_curvature_fragment_bind_group",
+                &layout,
+                &BindGroupEntries::with_indices((
+                    (0, normal),
+                    (1, depth),
+                    (3, shared.params.0.clone()),
+                    (4, shared.view.0.clone()),
+                )),
+            )
+        } else {
+            make_bind_group(&device, &layout, &shared, normal, depth, aov)
+        };
         commands.entity(entity).insert(CurvatureBindGroup {
             bind_group,
             sources,
+            origin: camera_params.origin,
             size: camera_params.size,
+            target: shared.kappa.texture_view.clone(),
         });
     }
 }
@@ -318,7 +437,8 @@ fn make_bind_group(
     }
 }
 
-/// The pass: one thread per viewport pixel, between the prepass and the main pass.
+/// The pass, between the prepass and the main pass: one compute thread per viewport pixel, or
+/// one fragment per viewport pixel of a fullscreen triangle drawn into the κ texture.
 pub(crate) fn curvature_pass(
     view: ViewQuery<(
         &CurvaturePipelineId,
@@ -330,29 +450,72 @@ pub(crate) fn curvature_pass(
     mut ctx: RenderContext,
 ) {
     let (id, bind_group, params, offset) = view.into_inner();
-    let Some(pipeline) = cache.get_compute_pipeline(id.0) else {
-        return;
-    };
+    // Dynamic offsets in binding order: the constants (3), then the view (4).
+    let offsets = [params.index(), offset.offset];
     // GPU and CPU time as `render/badf_curvature/elapsed_{gpu,cpu}` with Bevy's
     // RenderDiagnosticsPlugin (nothing without it).
-    let diagnostics = ctx.diagnostic_recorder();
-    let diagnostics = diagnostics.as_deref();
-    let time_span = diagnostics.time_span(ctx.command_encoder(), "badf_curvature");
-    {
-        let mut pass = ctx
-            .command_encoder()
-            .begin_compute_pass(&ComputePassDescriptor {
-                label: Some("badf_curvature"),
-                timestamp_writes: None,
-            });
-        pass.set_pipeline(pipeline);
-        // Dynamic offsets in binding order: the constants (3), then the view (4).
-        pass.set_bind_group(0, &bind_group.bind_group, &[params.index(), offset.offset]);
-        pass.dispatch_workgroups(
-            bind_group.size.x.div_ceil(8),
-            bind_group.size.y.div_ceil(8),
-            1,
-        );
+    match id.0 {
+        PipelineKind::Compute(pipeline) => {
+            let Some(pipeline) = cache.get_compute_pipeline(pipeline) else {
+                return;
+            };
+            let diagnostics = ctx.diagnostic_recorder();
+            let diagnostics = diagnostics.as_deref();
+            let time_span = diagnostics.time_span(ctx.command_encoder(), "badf_curvature");
+            {
+                let mut pass = ctx
+                    .command_encoder()
+                    .begin_compute_pass(&ComputePassDescriptor {
+                        label: Some("badf_curvature"),
+                        timestamp_writes: None,
+                    });
+                pass.set_pipeline(pipeline);
+                pass.set_bind_group(0, &bind_group.bind_group, &offsets);
+                pass.dispatch_workgroups(
+                    bind_group.size.x.div_ceil(8),
+                    bind_group.size.y.div_ceil(8),
+                    1,
+                );
+            }
+            time_span.end(ctx.command_encoder());
+        }
+        PipelineKind::Fragment(pipeline) => {
+            let Some(pipeline) = cache.get_render_pipeline(pipeline) else {
+                return;
+            };
+            if bind_group.size.min_element() == 0 {
+                return;
+            }
+            let diagnostics = ctx.diagnostic_recorder();
+            let diagnostics = diagnostics.as_deref();
+            let time_span = diagnostics.time_span(ctx.command_encoder(), "badf_curvature");
+            {
+                let mut pass = ctx
+                    .command_encoder()
+                    .begin_render_pass(&RenderPassDescriptor {
+                        label: Some("badf_curvature"),
+                        color_attachments: &[Some(RenderPassColorAttachment {
+                            view: &bind_group.target,
+                            depth_slice: None,
+                            resolve_target: None,
+                            // Other cameras' viewports keep their κ.
+                            ops: Operations {
+                                load: LoadOp::Load,
+                                store: StoreOp::Store,
+                            },
+                        })],
+                        depth_stencil_attachment: None,
+                        timestamp_writes: None,
+                        occlusion_query_set: None,
+                        multiview_mask: None,
+                    });
+                let (o, s) = (bind_group.origin.as_vec2(), bind_group.size.as_vec2());
+                pass.set_viewport(o.x, o.y, s.x, s.y, 0.0, 1.0);
+                pass.set_pipeline(pipeline);
+                pass.set_bind_group(0, &bind_group.bind_group, &offsets);
+                pass.draw(0..3, 0..1);
+            }
+            time_span.end(ctx.command_encoder());
+        }
     }
-    time_span.end(ctx.command_encoder());
 }

@@ -64,6 +64,10 @@ impl Plugin for BadfMaterialPlugin {
         }
         register_shaders(app);
         app.add_plugins(MaterialPlugin::<BadfMaterial>::default());
+        if !app.world().contains_resource::<Assets<ShaderBuffer>>() {
+            // Bevy's render plugin registers buffers; a renderless app may not have.
+            app.init_asset::<ShaderBuffer>();
+        }
         app.world_mut()
             .resource_mut::<Assets<ShaderBuffer>>()
             .insert(&NO_KEY_TABLE, BadfKeyTable::default().buffer(false))

@@ -4,6 +4,9 @@
 // least-squares plane fitted to each normal component over a (2·RADIUS + 1)² window, leaving
 // out the background and neighbours across a depth discontinuity. Each workgroup converts its
 // pixels and their apron once into workgroup memory, and every window is read from there.
+// With FRAGMENT (devices without compute shaders, crate::curvature::CurvatureSupport) the same
+// fit runs in a fragment shader over the camera's viewport, reading each window from the
+// prepass directly, and writes κ as the pass's colour target.
 
 #import bevy_render::view::View
 
@@ -26,7 +29,9 @@ const RADIUS: i32 = #{RADIUS};
 @group(0) @binding(0) var normal_texture: texture_2d<f32>;
 @group(0) @binding(1) var depth_texture: texture_depth_2d;
 #endif
+#ifndef FRAGMENT
 @group(0) @binding(2) var curvature_out: texture_storage_2d<r32float, write>;
+#endif
 @group(0) @binding(3) var<uniform> params: CurvatureParams;
 @group(0) @binding(4) var<uniform> view: View;
 #ifdef AOV
@@ -58,11 +63,13 @@ fn view_distance(p: vec2<i32>, d: f32) -> f32 {
     return abs(v.z / v.w);
 }
 
+#ifndef FRAGMENT
 // The workgroup's pixels and their RADIUS-wide apron, converted once: (n̄.x, n̄.y, view
 // distance, 1) where there is geometry inside the viewport, 0 elsewhere.
 const GROUP: i32 = 8;
 const TILE: i32 = GROUP + 2 * RADIUS;
 var<workgroup> tile: array<vec4<f32>, TILE * TILE>;
+#endif
 
 // The pixel's view-space normal and view distance, or 0 off the viewport or on the background.
 fn sample(q: vec2<i32>, lo: vec2<i32>, hi: vec2<i32>) -> vec4<f32> {
@@ -77,26 +84,18 @@ fn sample(q: vec2<i32>, lo: vec2<i32>, hi: vec2<i32>) -> vec4<f32> {
     return vec4<f32>(n.x, n.y, view_distance(q, d), 1.0);
 }
 
-@compute @workgroup_size(8, 8, 1)
-fn curvature(
-    @builtin(global_invocation_id) id: vec3<u32>,
-    @builtin(local_invocation_index) local: u32,
-    @builtin(workgroup_id) group: vec3<u32>,
-) {
-    let lo = vec2<i32>(params.origin);
-    let hi = lo + vec2<i32>(params.size) - 1;
-    // Fill the tile (every invocation takes part, also those past the viewport's edge).
-    let corner = lo + vec2<i32>(group.xy) * GROUP - RADIUS;
-    for (var k = i32(local); k < TILE * TILE; k += GROUP * GROUP) {
-        tile[k] = sample(corner + vec2<i32>(k % TILE, k / TILE), lo, hi);
-    }
-    workgroupBarrier();
-    if id.x >= params.size.x || id.y >= params.size.y {
-        return;
-    }
-    let p = lo + vec2<i32>(id.xy);
-    let tc = vec2<i32>(id.xy % vec2<u32>(u32(GROUP))) + RADIUS;
-    let centre = tile[tc.y * TILE + tc.x];
+// Pixel q = p + d of the window around p (tc: p in the workgroup's tile): from the tile, or
+// with FRAGMENT from the prepass.
+fn window(tc: vec2<i32>, p: vec2<i32>, d: vec2<i32>, lo: vec2<i32>, hi: vec2<i32>) -> vec4<f32> {
+#ifdef FRAGMENT
+    return sample(p + d, lo, hi);
+#else
+    return tile[(tc.y + d.y) * TILE + tc.x + d.x];
+#endif
+}
+
+// κ at pixel p (window centre `centre`): the least-squares fit over its window.
+fn fit(tc: vec2<i32>, p: vec2<i32>, centre: vec4<f32>, lo: vec2<i32>, hi: vec2<i32>) -> f32 {
     var kappa = 0.0;
     if centre.w > 0.0 {
         let z0 = centre.z;
@@ -111,7 +110,7 @@ fn curvature(
         var ny = vec3<f32>(0.0);
         for (var j = -RADIUS; j <= RADIUS; j += 1) {
             for (var i = -RADIUS; i <= RADIUS; i += 1) {
-                let t = tile[(tc.y + j) * TILE + tc.x + i];
+                let t = window(tc, p, vec2<i32>(i, j), lo, hi);
                 if t.w <= 0.0 {
                     continue;
                 }
@@ -145,6 +144,31 @@ fn curvature(
             kappa = clamp(0.5 * (b + c) * params.scale, -params.max_curvature, params.max_curvature);
         }
     }
+    return kappa;
+}
+
+#ifndef FRAGMENT
+@compute @workgroup_size(8, 8, 1)
+fn curvature(
+    @builtin(global_invocation_id) id: vec3<u32>,
+    @builtin(local_invocation_index) local: u32,
+    @builtin(workgroup_id) group: vec3<u32>,
+) {
+    let lo = vec2<i32>(params.origin);
+    let hi = lo + vec2<i32>(params.size) - 1;
+    // Fill the tile (every invocation takes part, also those past the viewport's edge).
+    let corner = lo + vec2<i32>(group.xy) * GROUP - RADIUS;
+    for (var k = i32(local); k < TILE * TILE; k += GROUP * GROUP) {
+        tile[k] = sample(corner + vec2<i32>(k % TILE, k / TILE), lo, hi);
+    }
+    workgroupBarrier();
+    if id.x >= params.size.x || id.y >= params.size.y {
+        return;
+    }
+    let p = lo + vec2<i32>(id.xy);
+    let tc = vec2<i32>(id.xy % vec2<u32>(u32(GROUP))) + RADIUS;
+    let centre = tile[tc.y * TILE + tc.x];
+    let kappa = fit(tc, p, centre, lo, hi);
     textureStore(curvature_out, p, vec4<f32>(kappa, 0.0, 0.0, 0.0));
 #ifdef AOV
     // The full normal (the tile keeps only x and y), for the debug output only.
@@ -156,3 +180,16 @@ fn curvature(
     textureStore(aov_normal, p, n0);
 #endif
 }
+#endif
+
+#ifdef FRAGMENT
+// The pass as a fragment shader over the camera's viewport (a fullscreen triangle).
+@fragment
+fn curvature_fragment(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
+    let lo = vec2<i32>(params.origin);
+    let hi = lo + vec2<i32>(params.size) - 1;
+    let p = vec2<i32>(floor(position.xy));
+    let kappa = fit(vec2<i32>(0), p, sample(p, lo, hi), lo, hi);
+    return vec4<f32>(kappa, 0.0, 0.0, 0.0);
+}
+#endif
