@@ -31,7 +31,10 @@ pub use absent_lights::{ABSENCE_GRACE_SECONDS, AbsentLights, warn_absent_lights}
 pub use asset::{BADF_VERTEX_SHADER, BadfDebugView, BadfMaterial};
 pub use curvature::{bind_curvature_texture, mark_curvature_readers};
 pub use data_texture::{DATA_TEXTURE_WIDTH, data_image, texel_values};
-pub use key_table::{BadfKeyTable, KeyLayerUniform, NO_KEY_TABLE, prepare_keys, update_key_tables};
+pub use key_table::{
+    BadfKeyTable, KEY_FIELD_COLOR, KEY_FIELD_CONCAVE, KEY_FIELD_LIGHT, KEY_FIELD_PROFILE,
+    KEY_FIELD_SHAPE, KeyLayerUniform, NO_KEY_TABLE, prepare_keys, update_key_tables,
+};
 pub use keyed::{BadfKeys, KeyWeightCache, apply_key_components, update_key_weights};
 pub use mirror::{eval_prepared, eval_prepared_with_curvature};
 pub use pipeline_key::BadfPipelineKey;
