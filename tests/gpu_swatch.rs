@@ -194,16 +194,10 @@ fn every_permutation_compiles_validates_and_matches() {
         .collect();
     let sheet = SwatchSheet::for_count(keys.len(), 32);
     let mut app = Headless::quiet();
-    let materials = examples
+    let (materials, references): (Vec<_>, Vec<_>) = examples
         .iter()
-        .map(|(b, f, k)| {
-            BadfMaterial::new(b.clone())
-                .unwrap()
-                .with_frame(*f)
-                .with_keys(k.clone())
-                .unwrap()
-        })
-        .collect();
+        .map(|(b, f, k)| common::swatch_case(b, *f, k))
+        .unzip();
     let scene = sheet.spawn(app.world_mut(), materials);
     let lights = common::lights::light_the_lit_permutations(&mut app, &sheet, &keys);
     // κ = 2 · rows per viewport height on these swatches; scaled to ~1, where λ varies.
@@ -216,24 +210,6 @@ fn every_permutation_compiles_validates_and_matches() {
             ..Default::default()
         },
     );
-    // Keyed examples: the reference BADF is the keyed one at ω (light in view, constant here).
-    let references: Vec<(Badf, EvalContext)> = examples
-        .iter()
-        .map(|(b, f, k)| {
-            let ctx = EvalContext {
-                frame: *f,
-                ..Default::default()
-            };
-            if k.is_empty() {
-                (b.clone(), ctx)
-            } else {
-                let keyed = bevy_badf::keys::KeyedBadf::new(b.clone(), k.clone()).unwrap();
-                let omega =
-                    bevy_badf::keys::key_direction(k.source, DVec3::Z, &ctx, Default::default());
-                (keyed.at(omega), ctx)
-            }
-        })
-        .collect();
     let tolerance = Tolerance {
         max_r: 0.9,
         delta: 6e-3,

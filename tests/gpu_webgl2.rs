@@ -84,16 +84,10 @@ fn permutations_render_like_the_reference_under_webgl2_limits() {
         .collect();
     let sheet = SwatchSheet::for_count(keys.len(), 32);
     let mut app = webgl2_app();
-    let materials = examples
+    let (materials, references): (Vec<_>, Vec<_>) = examples
         .iter()
-        .map(|(b, f, k)| {
-            BadfMaterial::new(b.clone())
-                .unwrap()
-                .with_frame(*f)
-                .with_keys(k.clone())
-                .unwrap()
-        })
-        .collect();
+        .map(|(b, f, k)| common::swatch_case(b, *f, k))
+        .unzip();
     let scene = sheet.spawn(app.world_mut(), materials);
     let lights = common::lights::light_the_lit_permutations(&mut app, &sheet, &keys);
     // κ = 2 · rows per viewport height on these swatches; scaled to ~1, where λ varies.
@@ -102,23 +96,6 @@ fn permutations_render_like_the_reference_under_webgl2_limits() {
         ..Default::default()
     };
     let (image, kappa) = capture_with_kappa(&mut app, &sheet, &scene, settings);
-    let references: Vec<(Badf, EvalContext)> = examples
-        .iter()
-        .map(|(b, f, k)| {
-            let ctx = EvalContext {
-                frame: *f,
-                ..Default::default()
-            };
-            if k.is_empty() {
-                (b.clone(), ctx)
-            } else {
-                let keyed = bevy_badf::keys::KeyedBadf::new(b.clone(), k.clone()).unwrap();
-                let omega =
-                    bevy_badf::keys::key_direction(k.source, DVec3::Z, &ctx, Default::default());
-                (keyed.at(omega), ctx)
-            }
-        })
-        .collect();
     let tolerance = Tolerance {
         max_r: 0.9,
         delta: 6e-3,

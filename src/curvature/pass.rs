@@ -452,70 +452,62 @@ pub(crate) fn curvature_pass(
     let (id, bind_group, params, offset) = view.into_inner();
     // Dynamic offsets in binding order: the constants (3), then the view (4).
     let offsets = [params.index(), offset.offset];
+    let ready = match id.0 {
+        PipelineKind::Compute(p) => cache.get_compute_pipeline(p).is_some(),
+        PipelineKind::Fragment(p) => {
+            cache.get_render_pipeline(p).is_some() && bind_group.size.min_element() > 0
+        }
+    };
+    if !ready {
+        return;
+    }
     // GPU and CPU time as `render/badf_curvature/elapsed_{gpu,cpu}` with Bevy's
     // RenderDiagnosticsPlugin (nothing without it).
+    let diagnostics = ctx.diagnostic_recorder();
+    let diagnostics = diagnostics.as_deref();
+    let time_span = diagnostics.time_span(ctx.command_encoder(), "badf_curvature");
     match id.0 {
-        PipelineKind::Compute(pipeline) => {
-            let Some(pipeline) = cache.get_compute_pipeline(pipeline) else {
-                return;
-            };
-            let diagnostics = ctx.diagnostic_recorder();
-            let diagnostics = diagnostics.as_deref();
-            let time_span = diagnostics.time_span(ctx.command_encoder(), "badf_curvature");
-            {
-                let mut pass = ctx
-                    .command_encoder()
-                    .begin_compute_pass(&ComputePassDescriptor {
-                        label: Some("badf_curvature"),
-                        timestamp_writes: None,
-                    });
-                pass.set_pipeline(pipeline);
-                pass.set_bind_group(0, &bind_group.bind_group, &offsets);
-                pass.dispatch_workgroups(
-                    bind_group.size.x.div_ceil(8),
-                    bind_group.size.y.div_ceil(8),
-                    1,
-                );
-            }
-            time_span.end(ctx.command_encoder());
+        PipelineKind::Compute(p) => {
+            let mut pass = ctx
+                .command_encoder()
+                .begin_compute_pass(&ComputePassDescriptor {
+                    label: Some("badf_curvature"),
+                    timestamp_writes: None,
+                });
+            pass.set_pipeline(cache.get_compute_pipeline(p).expect("checked above"));
+            pass.set_bind_group(0, &bind_group.bind_group, &offsets);
+            pass.dispatch_workgroups(
+                bind_group.size.x.div_ceil(8),
+                bind_group.size.y.div_ceil(8),
+                1,
+            );
         }
-        PipelineKind::Fragment(pipeline) => {
-            let Some(pipeline) = cache.get_render_pipeline(pipeline) else {
-                return;
-            };
-            if bind_group.size.min_element() == 0 {
-                return;
-            }
-            let diagnostics = ctx.diagnostic_recorder();
-            let diagnostics = diagnostics.as_deref();
-            let time_span = diagnostics.time_span(ctx.command_encoder(), "badf_curvature");
-            {
-                let mut pass = ctx
-                    .command_encoder()
-                    .begin_render_pass(&RenderPassDescriptor {
-                        label: Some("badf_curvature"),
-                        color_attachments: &[Some(RenderPassColorAttachment {
-                            view: &bind_group.target,
-                            depth_slice: None,
-                            resolve_target: None,
-                            // Other cameras' viewports keep their κ.
-                            ops: Operations {
-                                load: LoadOp::Load,
-                                store: StoreOp::Store,
-                            },
-                        })],
-                        depth_stencil_attachment: None,
-                        timestamp_writes: None,
-                        occlusion_query_set: None,
-                        multiview_mask: None,
-                    });
-                let (o, s) = (bind_group.origin.as_vec2(), bind_group.size.as_vec2());
-                pass.set_viewport(o.x, o.y, s.x, s.y, 0.0, 1.0);
-                pass.set_pipeline(pipeline);
-                pass.set_bind_group(0, &bind_group.bind_group, &offsets);
-                pass.draw(0..3, 0..1);
-            }
-            time_span.end(ctx.command_encoder());
+        PipelineKind::Fragment(p) => {
+            let mut pass = ctx
+                .command_encoder()
+                .begin_render_pass(&RenderPassDescriptor {
+                    label: Some("badf_curvature"),
+                    color_attachments: &[Some(RenderPassColorAttachment {
+                        view: &bind_group.target,
+                        depth_slice: None,
+                        resolve_target: None,
+                        // Other cameras' viewports keep their κ.
+                        ops: Operations {
+                            load: LoadOp::Load,
+                            store: StoreOp::Store,
+                        },
+                    })],
+                    depth_stencil_attachment: None,
+                    timestamp_writes: None,
+                    occlusion_query_set: None,
+                    multiview_mask: None,
+                });
+            let (o, s) = (bind_group.origin.as_vec2(), bind_group.size.as_vec2());
+            pass.set_viewport(o.x, o.y, s.x, s.y, 0.0, 1.0);
+            pass.set_pipeline(cache.get_render_pipeline(p).expect("checked above"));
+            pass.set_bind_group(0, &bind_group.bind_group, &offsets);
+            pass.draw(0..3, 0..1);
         }
     }
+    time_span.end(ctx.command_encoder());
 }

@@ -42,6 +42,41 @@ mod gpu {
     #[allow(unused_imports)]
     pub use bevy_badf::headless::{Comparison, compare_sheet, compare_sheet_with_curvature};
 
+    /// A swatch of `badf` under `frame` with `keys`: its material, and its f64 reference on an
+    /// orthographic swatch — the keyed BADF at ω, which is constant over such a swatch for
+    /// every key source (the view vector is the camera's direction everywhere).
+    pub fn swatch_case(
+        badf: &bevy_badf::model::Badf,
+        frame: bevy_badf::model::IlluminationFrame,
+        keys: &bevy_badf::model::Keys,
+    ) -> (
+        bevy_badf::material::BadfMaterial,
+        (bevy_badf::model::Badf, bevy_badf::model::EvalContext),
+    ) {
+        let material = bevy_badf::material::BadfMaterial::new(badf.clone())
+            .unwrap()
+            .with_frame(frame)
+            .with_keys(keys.clone())
+            .unwrap();
+        let ctx = bevy_badf::model::EvalContext {
+            frame,
+            ..Default::default()
+        };
+        let reference = if keys.is_empty() {
+            (badf.clone(), ctx)
+        } else {
+            let keyed = bevy_badf::keys::KeyedBadf::new(badf.clone(), keys.clone()).unwrap();
+            let omega = bevy_badf::keys::key_direction(
+                keys.source,
+                bevy::math::DVec3::Z,
+                &ctx,
+                Default::default(),
+            );
+            (keyed.at(omega), ctx)
+        };
+        (material, reference)
+    }
+
     /// Captures `scene` with its camera asking for the curvature pass's output under `settings`:
     /// the image and the κ the pass measured per pixel, for [`compare_sheet_with_curvature`].
     /// The κ image starts as NaN and every pixel must come back written: the pass ran.

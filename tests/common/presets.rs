@@ -1,8 +1,6 @@
 //! The shipped presets for the GPU tests: parsed from `assets/presets`, as materials, and their
 //! f64 references on a swatch sheet.
 
-use bevy::math::DVec3;
-use bevy_badf::keys::{KeyedBadf, key_direction};
 use bevy_badf::material::BadfMaterial;
 use bevy_badf::model::*;
 use bevy_badf::preset::{Preset, parse_preset};
@@ -26,32 +24,13 @@ pub fn library() -> Vec<(String, Preset)> {
         .collect()
 }
 
-/// Each preset as a material (its BADF, frame and keys), and its reference on an
-/// orthographic swatch: the keyed BADF at ω, which is constant over such a swatch for every
-/// key source (the view vector is the camera's direction everywhere).
+/// Each preset as a material (its BADF, frame and keys) and its reference on a swatch
+/// ([`super::swatch_case`]).
 pub fn materials_and_references(
     presets: &[(String, Preset)],
 ) -> (Vec<BadfMaterial>, Vec<(Badf, EvalContext)>) {
     presets
         .iter()
-        .map(|(_, p)| {
-            let material = BadfMaterial::new(p.badf.clone())
-                .unwrap()
-                .with_frame(p.frame)
-                .with_keys(p.keys.clone())
-                .unwrap();
-            let ctx = EvalContext {
-                frame: p.frame,
-                ..Default::default()
-            };
-            let reference = if p.keys.is_empty() {
-                (p.badf.clone(), ctx)
-            } else {
-                let keyed = KeyedBadf::new(p.badf.clone(), p.keys.clone()).unwrap();
-                let omega = key_direction(p.keys.source, DVec3::Z, &ctx, Default::default());
-                (keyed.at(omega), ctx)
-            };
-            (material, reference)
-        })
+        .map(|(_, p)| super::swatch_case(&p.badf, p.frame, &p.keys))
         .unzip()
 }
