@@ -4,7 +4,9 @@
 //! and per pixel, with and without shape features; the lit ones without keys or shape) and every
 //! shipped preset render like the f64 reference, ≤ 2/255, at the κ the curvature pass measured.
 //! Without compute the pass is a fragment shader (`CurvatureSupport::Fragment`); its κ is the
-//! compute pass's, pixel for pixel.
+//! compute pass's, pixel for pixel. Every app in this binary runs under WebGL2 limits: Bevy
+//! decides once per process whether storage buffers exist, so the compute side of the κ
+//! comparison runs in a child process.
 
 mod common;
 
@@ -153,12 +155,9 @@ fn presets_render_like_the_reference_under_webgl2_limits() {
     cmp.assert_clean(presets.len() * sheet.interior_pixels(0.95));
 }
 
-/// The fragment-shader pass measures the compute pass's κ: the same sheet of shaped swatches
-/// (a 7×7 and a 3×3 window) under both, κ compared pixel by pixel over every pixel either
-/// wrote.
-#[test]
-fn fragment_pass_measures_the_compute_pass_kappa() {
-    let shaped = Badf::new(
+/// A BADF with shape features, for the κ comparison.
+fn shaped() -> Badf {
+    Badf::new(
         Rgba::rgb(0.1, 0.1, 0.1),
         vec![
             Layer::new(
@@ -177,21 +176,76 @@ fn fragment_pass_measures_the_compute_pass_kappa() {
             }),
         ],
     )
-    .unwrap();
-    for radius in [3, 1] {
-        let sheet = SwatchSheet::for_count(4, 48);
-        let settings = CurvatureSettings {
-            scale: 0.5 / sheet.rows as f32,
-            radius,
-            ..Default::default()
-        };
-        let materials = || vec![BadfMaterial::new(shaped.clone()).unwrap(); 4];
-        let mut compute = Headless::quiet();
-        let scene = sheet.spawn(compute.world_mut(), materials());
-        let (_, reference) = common::capture_with_curvature(&mut compute, &sheet, &scene, settings);
-        let mut fragment = webgl2_app();
-        let scene = sheet.spawn(fragment.world_mut(), materials());
-        let (_, kappa) = capture_with_kappa(&mut fragment, &sheet, &scene, settings);
+    .unwrap()
+}
+
+/// The κ comparison's sheet and pass settings at `radius`.
+fn kappa_case(radius: u32) -> (SwatchSheet, CurvatureSettings) {
+    let sheet = SwatchSheet::for_count(4, 48);
+    let settings = CurvatureSettings {
+        scale: 0.5 / sheet.rows as f32,
+        radius,
+        ..Default::default()
+    };
+    (sheet, settings)
+}
+
+/// The compute side of [`fragment_pass_measures_the_compute_pass_kappa`], run by it in a
+/// process of its own: Bevy decides once per process whether storage buffers exist
+/// (`bevy_render::storage_buffers_are_unsupported`), so an app with the default limits and one
+/// under WebGL2 limits cannot share a process. Writes κ (little-endian f32) to
+/// `$BADF_KAPPA_OUT` at radius `$BADF_KAPPA_RADIUS`.
+#[test]
+#[ignore = "run by fragment_pass_measures_the_compute_pass_kappa in its own process"]
+fn compute_pass_kappa_for_the_fragment_test() {
+    let out = std::env::var("BADF_KAPPA_OUT").expect("BADF_KAPPA_OUT");
+    let radius = std::env::var("BADF_KAPPA_RADIUS").unwrap().parse().unwrap();
+    let (sheet, settings) = kappa_case(radius);
+    let mut app = Headless::quiet();
+    let scene = sheet.spawn(
+        app.world_mut(),
+        vec![BadfMaterial::new(shaped()).unwrap(); 4],
+    );
+    let (_, kappa) = common::capture_with_curvature(&mut app, &sheet, &scene, settings);
+    let bytes: Vec<u8> = kappa.iter().flat_map(|k| k.to_le_bytes()).collect();
+    std::fs::write(out, bytes).unwrap();
+}
+
+/// The fragment-shader pass measures the compute pass's κ: the same sheet of shaped swatches
+/// (a 7×7 and a 3×3 window) under both — the compute pass in a process of its own — κ compared
+/// pixel by pixel over every pixel either wrote.
+#[test]
+fn fragment_pass_measures_the_compute_pass_kappa() {
+    for radius in [3u32, 1] {
+        let out = std::env::temp_dir().join(format!(
+            "bevy_badf_kappa_{}_{radius}.f32",
+            std::process::id()
+        ));
+        let status = std::process::Command::new(std::env::current_exe().unwrap())
+            .args([
+                "--exact",
+                "compute_pass_kappa_for_the_fragment_test",
+                "--ignored",
+                "--test-threads=1",
+            ])
+            .env("BADF_KAPPA_OUT", &out)
+            .env("BADF_KAPPA_RADIUS", radius.to_string())
+            .status()
+            .unwrap();
+        assert!(status.success(), "the compute side failed: {status}");
+        let bytes = std::fs::read(&out).unwrap();
+        std::fs::remove_file(&out).ok();
+        let reference: Vec<f32> = bytes
+            .chunks_exact(4)
+            .map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]]))
+            .collect();
+        let (sheet, settings) = kappa_case(radius);
+        let mut app = webgl2_app();
+        let scene = sheet.spawn(
+            app.world_mut(),
+            vec![BadfMaterial::new(shaped()).unwrap(); 4],
+        );
+        let (_, kappa) = capture_with_kappa(&mut app, &sheet, &scene, settings);
         assert_eq!(kappa.len(), reference.len());
         let mut compared = 0;
         let mut max_diff = 0f32;

@@ -75,6 +75,10 @@ impl Headless {
     /// Bevy's `WgpuSettingsPriority::WebGL2` with wgpu's `Limits::downlevel_webgl2_defaults`
     /// (no storage buffers or textures, no compute shaders, 2 048-texel textures, no optional
     /// features) — what `WGPU_SETTINGS_PRIO=webgl2` gives any Bevy app.
+    ///
+    /// Not in the same process as an app with the default limits: Bevy decides once per
+    /// process whether storage buffers exist (`bevy_render::storage_buffers_are_unsupported`),
+    /// and the second app's mesh shaders then never compile (its `settle` times out).
     pub fn quiet_webgl2() -> Self {
         let settings = WgpuSettings {
             priority: WgpuSettingsPriority::WebGL2,
