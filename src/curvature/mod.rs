@@ -48,6 +48,7 @@
 //! pass reads sample 0 of each pixel (the material reads κ per pixel, not per sample).
 
 mod colormap;
+mod fragment;
 mod need;
 mod pass;
 mod settings;

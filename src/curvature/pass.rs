@@ -24,6 +24,7 @@ use bevy::shader::{Shader, ShaderDefVal};
 
 use bevy::core_pipeline::FullscreenShader;
 
+use super::fragment;
 use super::need::{CURVATURE_TEXTURE, CurvatureSupport, ExtractedCurvature};
 use super::settings::MAX_CURVATURE;
 
@@ -48,10 +49,10 @@ pub struct CurvatureParams {
 pub(crate) struct CurvaturePipeline {
     /// Indexed by `msaa as usize * 2 + aov as usize`.
     layouts: [BindGroupLayoutDescriptor; 4],
-    shader: Handle<Shader>,
+    pub(super) shader: Handle<Shader>,
     /// The fragment-shader pass (no compute): its layouts without the storage textures,
     /// indexed by `msaa as usize`, and Bevy's fullscreen vertex shader.
-    fragment: Option<([BindGroupLayoutDescriptor; 2], FullscreenShader)>,
+    pub(super) fragment: Option<([BindGroupLayoutDescriptor; 2], FullscreenShader)>,
 }
 
 impl FromWorld for CurvaturePipeline {
@@ -61,7 +62,7 @@ impl FromWorld for CurvaturePipeline {
             == Some(&CurvatureSupport::Fragment))
         .then(|| {
             (
-                [fragment_layout(false), fragment_layout(true)],
+                [fragment::layout(false), fragment::layout(true)],
                 world.resource::<FullscreenShader>().clone(),
             )
         });
@@ -75,7 +76,7 @@ impl FromWorld for CurvaturePipeline {
 
 impl CurvaturePipeline {
     /// The bind group layout of a pipeline of `key`.
-    fn layout_of(&self, key: CurvaturePipelineKey) -> &BindGroupLayoutDescriptor {
+    pub(super) fn layout_of(&self, key: CurvaturePipelineKey) -> &BindGroupLayoutDescriptor {
         match &self.fragment {
             Some((layouts, _)) => &layouts[key.msaa as usize],
             None => &self.layouts[key.msaa as usize * 2 + key.aov as usize],
@@ -83,40 +84,24 @@ impl CurvaturePipeline {
     }
 }
 
-/// The fragment pass's layout: the prepass textures and the two uniforms at the compute
-/// layout's binding numbers (no κ storage texture: κ is the colour target).
-fn fragment_layout(msaa: bool) -> BindGroupLayoutDescriptor {
+/// The prepass's normal and depth textures (multisampled with MSAA), bindings 0 and 1 of both
+/// passes' layouts.
+pub(super) fn prepass_bindings(
+    msaa: bool,
+) -> (BindGroupLayoutEntryBuilder, BindGroupLayoutEntryBuilder) {
     let float = TextureSampleType::Float { filterable: false };
-    let (normal, depth) = if msaa {
+    if msaa {
         (
             texture_2d_multisampled(float),
             texture_depth_2d_multisampled(),
         )
     } else {
         (texture_2d(float), texture_depth_2d())
-    };
-    let entries = BindGroupLayoutEntries::with_indices(
-        ShaderStages::FRAGMENT,
-        (
-            (0, normal),
-            (1, depth),
-            (3, uniform_buffer::<CurvatureParams>(true)),
-            (4, uniform_buffer::<ViewUniform>(true)),
-        ),
-    );
-    BindGroupLayoutDescriptor::new("badf_curvature_fragment_layout", &entries)
+    }
 }
 
 fn layout(msaa: bool, aov: bool) -> BindGroupLayoutDescriptor {
-    let float = TextureSampleType::Float { filterable: false };
-    let (normal, depth) = if msaa {
-        (
-            texture_2d_multisampled(float),
-            texture_depth_2d_multisampled(),
-        )
-    } else {
-        (texture_2d(float), texture_depth_2d())
-    };
+    let (normal, depth) = prepass_bindings(msaa);
     let kappa = texture_storage_2d(TextureFormat::R32Float, StorageTextureAccess::WriteOnly);
     let common = (
         normal,
@@ -160,14 +145,22 @@ pub(crate) struct CurvaturePipelineKey {
     radius: u32,
 }
 
+impl CurvaturePipelineKey {
+    /// The shader defs both passes share: `RADIUS`, `MULTISAMPLED`.
+    pub(super) fn shader_defs(&self) -> Vec<ShaderDefVal> {
+        let mut defs = vec![ShaderDefVal::Int("RADIUS".into(), self.radius as i32)];
+        if self.msaa {
+            defs.push("MULTISAMPLED".into());
+        }
+        defs
+    }
+}
+
 impl SpecializedComputePipeline for CurvaturePipeline {
     type Key = CurvaturePipelineKey;
 
     fn specialize(&self, key: Self::Key) -> ComputePipelineDescriptor {
-        let mut shader_defs = vec![ShaderDefVal::Int("RADIUS".into(), key.radius as i32)];
-        if key.msaa {
-            shader_defs.push("MULTISAMPLED".into());
-        }
+        let mut shader_defs = key.shader_defs();
         if key.aov {
             shader_defs.push("AOV".into());
         }
@@ -177,41 +170,6 @@ impl SpecializedComputePipeline for CurvaturePipeline {
             shader: self.shader.clone(),
             shader_defs,
             entry_point: Some("curvature".into()),
-            ..default()
-        }
-    }
-}
-
-impl SpecializedRenderPipeline for CurvaturePipeline {
-    type Key = CurvaturePipelineKey;
-
-    fn specialize(&self, key: Self::Key) -> RenderPipelineDescriptor {
-        let mut shader_defs = vec![
-            ShaderDefVal::Int("RADIUS".into(), key.radius as i32),
-            "FRAGMENT".into(),
-        ];
-        if key.msaa {
-            shader_defs.push("MULTISAMPLED".into());
-        }
-        let vertex = self
-            .fragment
-            .as_ref()
-            .map(|(_, fullscreen)| fullscreen.to_vertex_state())
-            .expect("a fragment pipeline only where the pass is a fragment pass");
-        RenderPipelineDescriptor {
-            label: Some("badf_curvature_fragment_pipeline".into()),
-            layout: vec![self.layout_of(key).clone()],
-            vertex,
-            fragment: Some(FragmentState {
-                shader: self.shader.clone(),
-                shader_defs,
-                entry_point: Some("curvature_fragment".into()),
-                targets: vec![Some(ColorTargetState {
-                    format: TextureFormat::R32Float,
-                    blend: None,
-                    write_mask: ColorWrites::ALL,
-                })],
-            }),
             ..default()
         }
     }
@@ -232,12 +190,12 @@ pub struct CurvaturePipelineId(PipelineKind, CurvaturePipelineKey);
 /// covers.
 #[derive(Component)]
 pub struct CurvatureBindGroup {
-    bind_group: BindGroup,
+    pub(super) bind_group: BindGroup,
     sources: Sources,
-    origin: UVec2,
-    size: UVec2,
+    pub(super) origin: UVec2,
+    pub(super) size: UVec2,
     /// The κ texture, the fragment pass's colour target.
-    target: TextureView,
+    pub(super) target: TextureView,
 }
 
 /// The resources a bind group binds: when one of them changes, the bind group is made anew.
@@ -482,32 +440,12 @@ pub(crate) fn curvature_pass(
                 1,
             );
         }
-        PipelineKind::Fragment(p) => {
-            let mut pass = ctx
-                .command_encoder()
-                .begin_render_pass(&RenderPassDescriptor {
-                    label: Some("badf_curvature"),
-                    color_attachments: &[Some(RenderPassColorAttachment {
-                        view: &bind_group.target,
-                        depth_slice: None,
-                        resolve_target: None,
-                        // Other cameras' viewports keep their κ.
-                        ops: Operations {
-                            load: LoadOp::Load,
-                            store: StoreOp::Store,
-                        },
-                    })],
-                    depth_stencil_attachment: None,
-                    timestamp_writes: None,
-                    occlusion_query_set: None,
-                    multiview_mask: None,
-                });
-            let (o, s) = (bind_group.origin.as_vec2(), bind_group.size.as_vec2());
-            pass.set_viewport(o.x, o.y, s.x, s.y, 0.0, 1.0);
-            pass.set_pipeline(cache.get_render_pipeline(p).expect("checked above"));
-            pass.set_bind_group(0, &bind_group.bind_group, &offsets);
-            pass.draw(0..3, 0..1);
-        }
+        PipelineKind::Fragment(p) => fragment::draw(
+            ctx.command_encoder(),
+            cache.get_render_pipeline(p).expect("checked above"),
+            bind_group,
+            &offsets,
+        ),
     }
     time_span.end(ctx.command_encoder());
 }
