@@ -105,6 +105,7 @@ pub fn update_scene_lights(
     mut warnings: ResMut<BadfLightWarnings>,
     mut warned: Local<Warned>,
     mut last_reference: Local<Option<f32>>,
+    mut written: Local<Option<SceneLightsUniform>>,
 ) {
     let mut warn_once = |w: Warning, message: String| {
         if warned.0.insert(w) {
@@ -195,6 +196,11 @@ pub fn update_scene_lights(
     if *present != now {
         *present = now;
     }
+    // The table's bytes are built only when what it holds changed since the last write.
+    if *written == Some(uniform) {
+        return;
+    }
+    *written = Some(uniform);
     let bytes = uniform.image().data;
     if images.get(&SCENE_LIGHTS).is_some_and(|i| i.data != bytes)
         && let Some(mut i) = images.get_mut(&SCENE_LIGHTS)
