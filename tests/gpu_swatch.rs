@@ -7,8 +7,7 @@ use core::f64::consts::PI;
 
 use bevy::math::DVec3;
 use bevy::prelude::*;
-use bevy_badf::curvature::CurvatureSettings;
-use bevy_badf::headless::{Headless, SwatchSheet, Tolerance, compare_lit};
+use bevy_badf::headless::{Headless, SwatchSheet};
 use bevy_badf::material::{BadfMaterial, BadfPipelineKey};
 use bevy_badf::model::*;
 
@@ -187,52 +186,17 @@ fn swatches_match_the_f64_reference() {
 /// reference.
 #[test]
 fn every_permutation_compiles_validates_and_matches() {
-    let keys = BadfPipelineKey::permutations();
-    let examples: Vec<(Badf, IlluminationFrame, Keys)> = keys
-        .iter()
-        .map(|k| common::permutations::example(*k))
-        .collect();
-    let sheet = SwatchSheet::for_count(keys.len(), 32);
     let mut app = Headless::quiet();
-    let (materials, references): (Vec<_>, Vec<_>) = examples
-        .iter()
-        .map(|(b, f, k)| common::swatch_case(b, *f, k))
-        .unzip();
-    let scene = sheet.spawn(app.world_mut(), materials);
-    let lights = common::lights::light_the_lit_permutations(&mut app, &sheet, &keys);
-    // κ = 2 · rows per viewport height on these swatches; scaled to ~1, where λ varies.
-    let (image, kappa) = common::capture_with_curvature(
-        &mut app,
-        &sheet,
-        &scene,
-        CurvatureSettings {
-            scale: 0.5 / sheet.rows as f32,
-            ..Default::default()
-        },
-    );
-    let tolerance = Tolerance {
-        max_r: 0.9,
-        delta: 6e-3,
-        color: TOL,
-    };
-    let cmp = compare_lit(
-        &image,
-        &sheet,
-        tolerance,
-        &kappa,
-        |_, _| true,
-        Some(&lights),
-        |i| references.get(i as usize).cloned(),
-    )
-    .unwrap();
+    let p = common::lights::PermutationSheet::spawn(&mut app, BadfPipelineKey::permutations());
+    let (image, kappa) =
+        common::capture_with_curvature(&mut app, &p.sheet, &p.scene, p.curvature());
+    let cmp = p.compare(&image, &kappa);
     println!(
         "permutations: {} rendered (shape features at κ ≈ 1, scene lights on the lit ones), {} pixels compared, max error {:.3}/255",
-        keys.len(),
+        p.keys.len(),
         cmp.pixels,
         cmp.max_err
     );
-    cmp.assert_clean(keys.len() * sheet.interior_pixels(0.9));
-    assert!(cmp.max_err <= 2.0);
 }
 
 /// A fill-only BADF writes its authored colour to the target within 1/255 (Tonemapping::None).

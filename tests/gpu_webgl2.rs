@@ -13,7 +13,7 @@ mod common;
 use bevy::math::DVec3;
 use bevy::prelude::*;
 use bevy_badf::curvature::{CURVATURE_TEXTURE, CurvatureSettings, CurvatureSupport};
-use bevy_badf::headless::{Headless, SwatchSheet, Tolerance, compare_lit};
+use bevy_badf::headless::{Headless, SwatchSheet};
 use bevy_badf::material::{BadfMaterial, BadfPipelineKey as K};
 use bevy_badf::model::*;
 
@@ -80,51 +80,21 @@ fn permutations_render_like_the_reference_under_webgl2_limits() {
         .filter(|k| k.contains(K::KEYS_PER_PIXEL))
         .count();
     assert_eq!((keys.len(), keyed, per_pixel), (93, 40, 20));
-    let examples: Vec<(Badf, IlluminationFrame, Keys)> = keys
-        .iter()
-        .map(|k| common::permutations::example(*k))
-        .collect();
-    let sheet = SwatchSheet::for_count(keys.len(), 32);
     let mut app = webgl2_app();
-    let (materials, references): (Vec<_>, Vec<_>) = examples
-        .iter()
-        .map(|(b, f, k)| common::swatch_case(b, *f, k))
-        .unzip();
-    let scene = sheet.spawn(app.world_mut(), materials);
-    let lights = common::lights::light_the_lit_permutations(&mut app, &sheet, &keys);
-    // κ = 2 · rows per viewport height on these swatches; scaled to ~1, where λ varies.
-    let settings = CurvatureSettings {
-        scale: 0.5 / sheet.rows as f32,
-        ..Default::default()
-    };
-    let (image, kappa) = capture_with_kappa(&mut app, &sheet, &scene, settings);
-    let tolerance = Tolerance {
-        max_r: 0.9,
-        delta: 6e-3,
-        color: TOL,
-    };
+    let p = common::lights::PermutationSheet::spawn(&mut app, keys);
+    let (image, kappa) = capture_with_kappa(&mut app, &p.sheet, &p.scene, p.curvature());
     let shaped_pixels = kappa.iter().filter(|k| k.abs() > 0.5).count();
     assert!(
         shaped_pixels > 10_000,
         "κ barely written: {shaped_pixels} pixels"
     );
-    let cmp = compare_lit(
-        &image,
-        &sheet,
-        tolerance,
-        &kappa,
-        |_, _| true,
-        Some(&lights),
-        |i| references.get(i as usize).cloned(),
-    )
-    .unwrap();
+    let cmp = p.compare(&image, &kappa);
     println!(
         "webgl2 permutations: {} rendered ({keyed} keyed, {per_pixel} per pixel), {} pixels compared, max error {:.3}/255",
-        keys.len(),
+        p.keys.len(),
         cmp.pixels,
         cmp.max_err
     );
-    cmp.assert_clean(keys.len() * sheet.interior_pixels(0.9));
 }
 
 #[test]

@@ -239,3 +239,68 @@ pub fn light_the_lit_permutations(
         ..Default::default()
     }
 }
+
+/// The permutation tests' sheet: each key's example (`permutations::example`) as a swatch, the
+/// lit ones under [`light_the_lit_permutations`], with each swatch's f64 reference.
+pub struct PermutationSheet {
+    pub keys: Vec<bevy_badf::material::BadfPipelineKey>,
+    pub sheet: SwatchSheet,
+    pub scene: SwatchScene,
+    pub lights: SheetLights,
+    pub references: Vec<(Badf, EvalContext)>,
+}
+
+impl PermutationSheet {
+    /// Spawns the swatches of `keys` and their lights in `app`.
+    pub fn spawn(app: &mut Headless, keys: Vec<bevy_badf::material::BadfPipelineKey>) -> Self {
+        let sheet = SwatchSheet::for_count(keys.len(), 32);
+        let (materials, references): (Vec<_>, Vec<_>) = keys
+            .iter()
+            .map(|k| {
+                let (b, f, k) = super::permutations::example(*k);
+                super::swatch_case(&b, f, &k)
+            })
+            .unzip();
+        let scene = sheet.spawn(app.world_mut(), materials);
+        let lights = light_the_lit_permutations(app, &sheet, &keys);
+        Self {
+            keys,
+            sheet,
+            scene,
+            lights,
+            references,
+        }
+    }
+
+    /// The curvature pass's settings for the sheet: κ = 2 · rows per viewport height on these
+    /// swatches, scaled to ~1, where λ varies.
+    pub fn curvature(&self) -> bevy_badf::curvature::CurvatureSettings {
+        bevy_badf::curvature::CurvatureSettings {
+            scale: 0.5 / self.sheet.rows as f32,
+            ..Default::default()
+        }
+    }
+
+    /// Compares `image` (at the pass's `kappa`) with the references pixel by pixel, asserting
+    /// every interior pixel of every swatch was compared and within 2/255.
+    pub fn compare(&self, image: &Image, kappa: &[f32]) -> bevy_badf::headless::Comparison {
+        let tolerance = Tolerance {
+            max_r: 0.9,
+            delta: 6e-3,
+            color: TOL,
+        };
+        let cmp = compare_lit(
+            image,
+            &self.sheet,
+            tolerance,
+            kappa,
+            |_, _| true,
+            Some(&self.lights),
+            |i| self.references.get(i as usize).cloned(),
+        )
+        .unwrap();
+        cmp.assert_clean(self.keys.len() * self.sheet.interior_pixels(0.9));
+        assert!(cmp.max_err <= 2.0, "max error {}/255", cmp.max_err);
+        cmp
+    }
+}
