@@ -15,7 +15,7 @@
 }
 #import bevy_badf::layer::layer_angle_to
 #import bevy_badf::scene_lights::{
-    LightSample, channel_sample, clustered_sample, reference_illuminance,
+    LightSample, channel_sample, clustered_sample,
 }
 #import bevy_pbr::clustered_forward::get_clusterable_object_id
 #endif
@@ -64,7 +64,7 @@ fn apply_sample(c: vec4<f32>, layer: BadfLayer, g: Geometry, lk: Look, s: LightS
     }
     var k = select(0.0, 1.0, s.in_range);
     if (layer.scene.z & SCENE_INTENSITY) != 0u && s.in_range {
-        k = clamp(s.illuminance / max(reference_illuminance(), 1e-30), 0.0, 1.0);
+        k = clamp(s.illuminance / max(g.surface.reference_illuminance, 1e-30), 0.0, 1.0);
     }
     let rho = profile(u - lk.warp, layer.profile, layer.mode.w) * k;
     var color = lk.color;

@@ -19,7 +19,7 @@
 #import bevy_pbr::clustered_forward::{unpack_clusterable_object_index_ranges, view_fragment_cluster_index}
 #import bevy_pbr::mesh_bindings::mesh
 #import bevy_pbr::mesh_types::MESH_FLAGS_SHADOW_RECEIVER_BIT
-#import bevy_badf::scene_lights::sun_sample
+#import bevy_badf::scene_lights::{reference_illuminance, sun_sample}
 #endif
 
 // BADF_READS_CURVATURE: BADF_SHAPE or BADF_DEBUG_CURVATURE (material::BadfPipelineKey).
@@ -82,6 +82,7 @@ fn fragment(in: VertexOutput, @builtin(front_facing) is_front: bool) -> @locatio
         view.view_from_world[2].z, view.view_from_world[3].z), in.world_position);
     g.surface.frag = in.position.xy;
     g.surface.receives = (mesh[in.instance_index].flags & MESH_FLAGS_SHADOW_RECEIVER_BIT) != 0u;
+    g.surface.reference_illuminance = reference_illuminance();
 #ifdef BADF_CLUSTERED
     let is_orthographic = view.clip_from_view[3].w == 1.0;
     g.ranges = unpack_clusterable_object_index_ranges(

@@ -39,6 +39,8 @@ struct Surface {
     frag: vec2<f32>,
     // The mesh receives shadows (no NotShadowReceiver).
     receives: bool,
+    // E_ref, lux (reference_illuminance(), read once per fragment).
+    reference_illuminance: f32,
 }
 
 // model::LightSample: direction towards the light (world), tint (its colour as `tint_of`
