@@ -30,13 +30,7 @@ fn the_sun_lights_bound_layers_with_its_colour_and_illuminance() {
         .collect();
     let sheet = SwatchSheet::for_count(badfs.len(), 64);
     let mut app = app();
-    let scene = sheet.spawn(
-        app.world_mut(),
-        badfs
-            .iter()
-            .map(|b| BadfMaterial::new(b.clone()).unwrap())
-            .collect(),
-    );
+    let scene = sheet.spawn_badfs(app.world_mut(), &badfs).unwrap();
     let noon = (
         Quat::from_euler(EulerRot::YXZ, -0.5, 0.6, 0.0),
         Color::srgb(1.0, 0.95, 0.9),
@@ -189,13 +183,7 @@ fn point_and_spot_lights_with_falloff_cone_and_channels() {
     ];
     let sheet = SwatchSheet::for_count(badfs.len(), 48);
     let mut app = app();
-    let scene = sheet.spawn(
-        app.world_mut(),
-        badfs
-            .iter()
-            .map(|b| BadfMaterial::new(b.clone()).unwrap())
-            .collect(),
-    );
+    let scene = sheet.spawn_badfs(app.world_mut(), &badfs).unwrap();
     let (w, h) = (sheet.cols as f32, sheet.rows as f32);
     let warm = (
         Vec3::new(-w * 0.6, h * 0.5, 2.5),
@@ -311,13 +299,7 @@ fn zero_intensity_zero_range_and_nan_lights_are_unlit() {
         .collect();
     let sheet = SwatchSheet::for_count(badfs.len(), 48);
     let mut app = app();
-    let scene = sheet.spawn(
-        app.world_mut(),
-        badfs
-            .iter()
-            .map(|b| BadfMaterial::new(b.clone()).unwrap())
-            .collect(),
-    );
+    let scene = sheet.spawn_badfs(app.world_mut(), &badfs).unwrap();
     let c = sheet.center(0).extend(3.0);
     let world = app.world_mut();
     world.spawn((

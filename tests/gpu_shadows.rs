@@ -34,13 +34,7 @@ fn a_plate_shadows_half_a_swatch() {
     ];
     let sheet = SwatchSheet::for_count(2, 96);
     let mut app = app();
-    let scene = sheet.spawn(
-        app.world_mut(),
-        badfs
-            .iter()
-            .map(|b| BadfMaterial::new(b.clone()).unwrap())
-            .collect(),
-    );
+    let scene = sheet.spawn_badfs(app.world_mut(), &badfs).unwrap();
     // The sun straight above (+Y); a plate above the sheet covers x < 0 of every swatch,
     // outside the camera's view (the swatches span y ∈ [−1, 1]).
     let up = Quat::from_rotation_arc(Vec3::Z, Vec3::Y);
@@ -122,13 +116,7 @@ fn no_shadow_acne_at_grazing_angles() {
     // shadow off the other.
     let sheet = SwatchSheet::for_count(2, 128);
     let mut app = app();
-    let scene = sheet.spawn(
-        app.world_mut(),
-        badfs
-            .iter()
-            .map(|b| BadfMaterial::new(b.clone()).unwrap())
-            .collect(),
-    );
+    let scene = sheet.spawn_badfs(app.world_mut(), &badfs).unwrap();
     let sun = app
         .world_mut()
         .spawn((

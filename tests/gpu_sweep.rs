@@ -10,7 +10,6 @@ mod common;
 use bevy_badf::curvature::CurvatureSettings;
 use bevy_badf::headless::random::EdgeBiased;
 use bevy_badf::headless::{Headless, SwatchSheet};
-use bevy_badf::material::BadfMaterial;
 use bevy_badf::model::*;
 
 #[test]
@@ -32,13 +31,7 @@ fn random_edge_biased_badfs_match_the_reference() {
         }
         let sheet = SwatchSheet::for_count(badfs.len(), 32);
         let mut app = Headless::quiet();
-        let scene = sheet.spawn(
-            app.world_mut(),
-            badfs
-                .iter()
-                .map(|b| BadfMaterial::new(b.clone()).unwrap())
-                .collect(),
-        );
+        let scene = sheet.spawn_badfs(app.world_mut(), &badfs).unwrap();
         let (image, kappa) = common::capture_with_curvature(
             &mut app,
             &sheet,

@@ -78,6 +78,20 @@ impl SwatchSheet {
         self.spawn_handles(world, handles)
     }
 
+    /// As [`SwatchSheet::spawn`], with one material per BADF (each validated: the first
+    /// invalid one is the error, and nothing is spawned).
+    pub fn spawn_badfs(
+        &self,
+        world: &mut World,
+        badfs: &[crate::model::Badf],
+    ) -> Result<SwatchScene, crate::model::BadfError> {
+        let materials = badfs
+            .iter()
+            .map(|b| BadfMaterial::new(b.clone()))
+            .collect::<Result<_, _>>()?;
+        Ok(self.spawn(world, materials))
+    }
+
     /// As [`SwatchSheet::spawn`], with material handles (repeat a handle to share — and so
     /// instance — one material across swatches).
     pub fn spawn_handles(
