@@ -133,6 +133,7 @@ fn isocurves_on_a_sphere_lie_where_u_equals_the_parameter() {
             blend: Blend::Add,
             shape: None,
             scene: Default::default(),
+            color_source: Default::default(),
         }],
     };
     let ctx = EvalContext::default();

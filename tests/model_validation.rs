@@ -14,6 +14,7 @@ fn layer(profile: Profile) -> Layer {
         blend: Blend::Add,
         shape: None,
         scene: Default::default(),
+        color_source: Default::default(),
     }
 }
 

@@ -1,7 +1,7 @@
 //! Property test: random valid preset files serialise to RON and load back equal, bit for bit,
 //! and load into the model.
 
-use bevy_badf::model::{Blend, FrameSpace, KeySource, LightSource, ShadingType};
+use bevy_badf::model::{Blend, ColorSource, FrameSpace, KeySource, LightSource, ShadingType};
 use bevy_badf::preset::*;
 use bevy_badf::preset::{PresetFile, parse_preset};
 use proptest::prelude::*;
@@ -70,12 +70,12 @@ fn layer() -> impl Strategy<Value = LayerDef> {
             0..4usize,
             shape(),
         ),
-        (source(), any::<[bool; 3]>()),
+        (source(), any::<[bool; 3]>(), 0..2usize),
     )
         .prop_map(
             |(
                 (s, light, (offset, fall_off, cut_off), color, b, shape),
-                (source, [tint, intensity, shadows]),
+                (source, [tint, intensity, shadows], color_source),
             )| {
                 LayerDef {
                     shading: ShadingType::ALL[s],
@@ -90,6 +90,7 @@ fn layer() -> impl Strategy<Value = LayerDef> {
                     tint,
                     intensity,
                     shadows,
+                    color_source: ColorSource::ALL[color_source],
                 }
             },
         )

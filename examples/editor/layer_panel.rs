@@ -4,7 +4,7 @@
 use core::f64::consts::PI;
 
 use bevy_badf::editor::{BadfEditor, EditorAction, ProfileParam, light_sources, source_name};
-use bevy_badf::model::{Blend, Layer, LightSource, SceneLight, ShadingType, Shape};
+use bevy_badf::model::{Blend, ColorSource, Layer, LightSource, SceneLight, ShadingType, Shape};
 use bevy_egui::egui;
 
 use super::lights::{POINT_CHANNEL, SUN_CHANNEL};
@@ -83,6 +83,20 @@ pub fn layer_panel(ui: &mut egui::Ui, editor: &BadfEditor, out: &mut Vec<EditorA
             l.color = rgba_f64(color);
         }
     });
+    let mut times_base = l.color_source == ColorSource::TimesBase;
+    if ui
+        .checkbox(
+            &mut times_base,
+            "× the surface's base colour (textured models)",
+        )
+        .changed()
+    {
+        l.color_source = if times_base {
+            ColorSource::TimesBase
+        } else {
+            ColorSource::Own
+        };
+    }
     let mut shaped = l.shape.is_some();
     if ui
         .checkbox(&mut shaped, "shape features (curvature)")

@@ -41,6 +41,7 @@ fn templates() -> [(&'static str, Layer); 6] {
         blend,
         shape: None,
         scene: Default::default(),
+        color_source: Default::default(),
     };
     let deg = f64::to_radians;
     [

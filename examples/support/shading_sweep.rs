@@ -86,6 +86,7 @@ fn cases() -> Vec<(&'static str, Badf)> {
             blend,
             shape: None,
             scene: Default::default(),
+            color_source: Default::default(),
         }],
     };
     let d = f64::to_radians;
@@ -141,6 +142,7 @@ fn cases() -> Vec<(&'static str, Badf)> {
                         blend: Add,
                         shape: None,
                         scene: Default::default(),
+                        color_source: Default::default(),
                     };
                     MAX_LAYERS
                 ],

@@ -82,6 +82,7 @@ impl EditorDocument {
             blend: Blend::Add,
             shape: None,
             scene: Default::default(),
+            color_source: Default::default(),
         };
         let mut doc = Self::new(Preset {
             name: "Untitled".into(),

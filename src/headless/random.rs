@@ -142,6 +142,7 @@ impl EdgeBiased {
             blend: Blend::ALL[self.pick(4)],
             shape: None,
             scene: Default::default(),
+            color_source: Default::default(),
         }
     }
 

@@ -108,14 +108,32 @@ impl Badf {
         ctx: &EvalContext,
         lit: &LitPoint,
     ) -> [f64; 4] {
+        self.eval_surface(n, v, kappa, ctx, lit, Rgba::WHITE)
+    }
+
+    /// The reference value on a surface of base colour `base` (display-referred sRGB, straight
+    /// alpha, each channel in [0, 1]: a textured model's factor × texture × vertex colour):
+    /// as [`Badf::eval_lit`], with the colour of every [`ColorSource::TimesBase`](super::ColorSource::TimesBase) layer
+    /// multiplied by `base`'s RGB, and the composite's alpha multiplied by `base.a`. A white
+    /// base gives [`Badf::eval_lit`].
+    pub fn eval_surface(
+        &self,
+        n: DVec3,
+        v: DVec3,
+        kappa: f64,
+        ctx: &EvalContext,
+        lit: &LitPoint,
+        base: Rgba,
+    ) -> [f64; 4] {
         let geo = Geometry::new(n, v, ctx);
         let mut c = self.background.to_array();
         for layer in &self.layers {
-            let one = |c, s: Option<&LightSample>| geo.apply_lit(c, layer, kappa, s, lit);
+            let one = |c, s: Option<&LightSample>| geo.apply_lit(c, layer, kappa, s, lit, base);
             c = match layer.scene.source {
                 LightSource::Frame => {
                     let rho = layer.rho(geo.angle(layer, ctx), kappa);
-                    layer.blend.apply(c, layer.color_at(kappa), rho)
+                    let color = layer.color_source.apply(layer.color_at(kappa), base);
+                    layer.blend.apply(c, color, rho)
                 }
                 LightSource::Sun => one(c, lit.sun.as_ref()),
                 LightSource::Channel(k) => {
@@ -126,6 +144,7 @@ impl Badf {
                 LightSource::AllLights => per_light(c, &lit.points, &lit.spots, one),
             };
         }
+        c[3] = (c[3] * base.a).clamp(0.0, 1.0);
         c
     }
 
@@ -222,8 +241,9 @@ impl Geometry {
         kappa: f64,
         sample: Option<&LightSample>,
         lit: &LitPoint,
+        base: Rgba,
     ) -> [f64; 4] {
-        let color = layer.color_at(kappa);
+        let color = layer.color_source.apply(layer.color_at(kappa), base);
         let Some(s) = sample else {
             return layer.blend.apply(c, color, 0.0);
         };

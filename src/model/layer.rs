@@ -121,6 +121,42 @@ impl Channel for f64 {
     const ONE: Self = 1.0;
 }
 
+/// Where a layer's colour comes from (issue 15: textured models).
+///
+/// A BADF decides how light and shape shade a surface; on a textured model the colour of the
+/// object comes from its base colour (factor × texture × vertex colour). A layer whose source
+/// is [`ColorSource::TimesBase`] multiplies its colour's RGB (the convex and concave colours
+/// too, with shape features; the keyed colour, with keys) by the surface's base colour,
+/// display-referred sRGB; its alpha (the layer's coverage) is its own.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Reflect, Serialize, Deserialize)]
+#[repr(u32)]
+pub enum ColorSource {
+    /// The layer's own colour (the paper's layers).
+    #[default]
+    Own = 0,
+    /// The layer's colour × the surface's base colour (RGB only).
+    TimesBase = 1,
+}
+
+impl ColorSource {
+    /// Both sources, in declaration order (the discriminant is the shader's code).
+    pub const ALL: [ColorSource; 2] = [Self::Own, Self::TimesBase];
+
+    /// `color` as this source makes it on a surface of base colour `base` (display-referred
+    /// sRGB; its alpha is not used).
+    pub fn apply(self, color: Rgba, base: Rgba) -> Rgba {
+        match self {
+            Self::Own => color,
+            Self::TimesBase => Rgba::new(
+                color.r * base.r,
+                color.g * base.g,
+                color.b * base.b,
+                color.a,
+            ),
+        }
+    }
+}
+
 /// One BADF layer: a directional light with its own shading function and colour.
 #[derive(Clone, Debug, PartialEq, Reflect, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -145,6 +181,13 @@ pub struct Layer {
     /// a scene light, and how the layer responds to it (see [`SceneLight`](super::SceneLight)).
     #[serde(default)]
     pub scene: SceneLight,
+    /// Where the colour comes from: the layer's own (default) or × the surface's base colour.
+    #[serde(default, skip_serializing_if = "is_own")]
+    pub color_source: ColorSource,
+}
+
+fn is_own(source: &ColorSource) -> bool {
+    *source == ColorSource::Own
 }
 
 impl Layer {
@@ -164,6 +207,7 @@ impl Layer {
             blend,
             shape: None,
             scene: SceneLight::default(),
+            color_source: ColorSource::Own,
         };
         layer.validate()?;
         Ok(layer)
@@ -179,6 +223,7 @@ impl Layer {
             blend: Blend::Alpha,
             shape: None,
             scene: SceneLight::default(),
+            color_source: ColorSource::Own,
         }
     }
 
@@ -203,6 +248,12 @@ impl Layer {
     /// The colour c_i(κ) at curvature `kappa` (Eq. 7); the plain colour without shape features.
     pub fn color_at(&self, kappa: f64) -> Rgba {
         self.shape.map_or(self.color, |s| s.color(kappa))
+    }
+
+    /// The same layer taking its colour from `source`.
+    pub fn with_color_source(mut self, source: ColorSource) -> Self {
+        self.color_source = source;
+        self
     }
 
     /// ρ_i = α_i(u − T_i(κ)) for the unwarped parametrization `u` (rad) (Eq. 8).

@@ -22,7 +22,7 @@ pub use keys::{
     DEFAULT_KEY_LEVEL, KEY_RESOLUTION, Key, KeySource, Keys, LayerKey, MAX_KEY_LEVEL, MAX_KEYS,
     key_directions,
 };
-pub use layer::{Blend, Channel, Layer, ShadingType};
+pub use layer::{Blend, Channel, ColorSource, Layer, ShadingType};
 pub use light::{
     DEFAULT_REFERENCE_ILLUMINANCE, LightKind, LightSample, LightSource, LitPoint, MAX_CHANNELS,
     ModelLight, SceneLight, distance_attenuation, spot_attenuation,

@@ -92,6 +92,7 @@ impl LayerDef {
                 intensity: self.intensity,
                 shadows: self.shadows,
             },
+            color_source: self.color_source,
         }
     }
 }
@@ -199,6 +200,7 @@ impl PresetFile {
                 tint: l.scene.tint,
                 intensity: l.scene.intensity,
                 shadows: l.scene.shadows,
+                color_source: l.color_source,
             })
             .collect();
         let keys = (!p.keys.is_empty()).then(|| KeysDef {

@@ -8,7 +8,7 @@ use bevy::color::{ColorToPacked, Srgba};
 use serde::de::{self, SeqAccess, Visitor};
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
-use crate::model::{Blend, FrameSpace, KeySource, LightSource, ShadingType};
+use crate::model::{Blend, ColorSource, FrameSpace, KeySource, LightSource, ShadingType};
 
 /// The format version this build reads and writes.
 pub const FORMAT_VERSION: u32 = 1;
@@ -92,6 +92,10 @@ pub struct LayerDef {
     /// With a scene light: receive its shadows (default true).
     #[serde(default = "yes", skip_serializing_if = "is_true")]
     pub shadows: bool,
+    /// Where the colour comes from: `Own` (default: `color`) or `TimesBase` (`color` × the
+    /// surface's base colour: a textured model's factor × texture × vertex colour).
+    #[serde(default, skip_serializing_if = "is_default")]
+    pub color_source: ColorSource,
 }
 
 /// A layer's shape features (Eqs. 7–8): colour and shading extent follow the curvature κ.

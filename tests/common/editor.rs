@@ -24,5 +24,6 @@ pub fn highlight() -> Layer {
         blend: Blend::Add,
         shape: None,
         scene: Default::default(),
+        color_source: Default::default(),
     }
 }

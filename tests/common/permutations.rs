@@ -79,6 +79,7 @@ pub fn example(key: K) -> (Badf, IlluminationFrame, Keys) {
                 concave: palette[(i + 3) % 4].map(|x| x * 0.5),
             }),
             scene: scene_light(key, i, n),
+            color_source: Default::default(),
         })
         .collect();
     let badf = Badf {
