@@ -10,9 +10,10 @@ use bevy::render::storage::ShaderBuffer;
 use bevy::shader::ShaderRef;
 
 use super::pipeline_key::BadfPipelineKey;
+use super::surface::BadfSurface;
 use crate::curvature::CURVATURE_TEXTURE;
 use crate::lights::SCENE_LIGHTS;
-use crate::model::{Badf, BadfError, IlluminationFrame, Keys};
+use crate::model::{Badf, BadfError, ColorSource, IlluminationFrame, Keys, Range, Unit, check};
 
 /// The vertex shader of keyed materials whose key direction is constant per draw
 /// (`shaders/badf_vertex.wgsl`: Bevy's mesh vertex stage plus the draw's key weights).
@@ -26,7 +27,8 @@ pub const BADF_VERTEX_SHADER: Handle<Shader> = uuid_handle!("c8e0a3f2-6d1b-4e8a-
 /// target's rounding.
 ///
 /// Works with any mesh Bevy's default mesh pipeline draws (skinned, morphed, instanced): only
-/// the fragment shader is replaced. Only the normal is read from the mesh.
+/// the fragment shader is replaced. The normal is read from the mesh, and, where the surface
+/// uses them, the first UV set (textures) and the vertex colours (× the base colour).
 ///
 /// Every change is validated ([`BadfMaterial::validate`]) when the asset is added or modified:
 /// an invalid BADF or key set is logged with its field and range and replaced by the last
@@ -34,8 +36,10 @@ pub const BADF_VERTEX_SHADER: Handle<Shader> = uuid_handle!("c8e0a3f2-6d1b-4e8a-
 ///
 /// Its bindings (its `AsBindGroup`, in `material/bind_group.rs`): 0 the uniform
 /// ([`BadfUniform`](super::BadfUniform)), 1 the key table (a uniform buffer), 2 the key
-/// weights, 3 κ and 4 the scene lights (data textures) — uniforms and textures only, so the
-/// material binds under WebGL2-class limits.
+/// weights, 3 κ and 4 the scene lights (data textures), 5 the surface
+/// ([`BadfSurfaceUniform`](super::BadfSurfaceUniform)), 6–7 the base colour texture and its
+/// sampler, 8–9 the emissive texture and its sampler — uniforms, textures and samplers only,
+/// so the material binds under WebGL2-class limits.
 #[derive(Asset, Reflect, Debug, Clone, PartialEq)]
 #[reflect(Debug, Clone)]
 pub struct BadfMaterial {
@@ -44,7 +48,13 @@ pub struct BadfMaterial {
     /// The illumination frame. Written each frame by an entity's
     /// `IlluminationFrameSource` (`crate::frame`) if it has one.
     pub frame: IlluminationFrame,
-    /// Opaque (default) or blended by the composite's alpha ([`AlphaMode::Blend`], …).
+    /// The textured model's inputs: base colour (factor × texture × vertex colour), emissive,
+    /// UV transform ([`BadfSurface`]; the default is a white surface, which changes nothing).
+    pub surface: BadfSurface,
+    /// glTF's three modes: [`AlphaMode::Opaque`] (default); [`AlphaMode::Mask`]`(cut_off)`,
+    /// cut-off in `[0, 1]`: fragments whose base alpha is below it are discarded in every pass
+    /// (shadows included); [`AlphaMode::Blend`]: blended by the composite's alpha × the base
+    /// alpha. Bevy's other modes are handed to Bevy's pipeline as they are.
     pub alpha_mode: AlphaMode,
     /// Draw back faces too (their normal is flipped towards the viewer).
     pub double_sided: bool,
@@ -94,7 +104,33 @@ impl BadfMaterial {
     /// Validates the material's BADF and keys ([`crate::model::validate`]: ranges, the level,
     /// key count, directions and spacing, every layer at every key).
     pub fn validate(&self) -> Result<(), BadfError> {
-        crate::model::validate(&self.badf, &self.keys)
+        crate::model::validate(&self.badf, &self.keys)?;
+        self.surface.validate()?;
+        if let AlphaMode::Mask(cut_off) = self.alpha_mode {
+            check(
+                "alpha_mode.cut_off",
+                f64::from(cut_off),
+                Range::new(0.0, 1.0, Unit::Number),
+            )?;
+        }
+        Ok(())
+    }
+
+    /// Whether the shader reads the base colour: some layer takes it
+    /// ([`ColorSource::TimesBase`](crate::model::ColorSource::TimesBase)), or the alpha mode
+    /// uses its alpha (mask, blend).
+    pub fn reads_base_color(&self) -> bool {
+        self.badf
+            .layers
+            .iter()
+            .any(|l| l.color_source == ColorSource::TimesBase)
+            || !matches!(self.alpha_mode, AlphaMode::Opaque)
+    }
+
+    /// The same material on `surface`.
+    pub fn with_surface(mut self, surface: BadfSurface) -> Self {
+        self.surface = surface;
+        self
     }
 
     /// Whether a layer has shape features, or a key gives it some.
@@ -148,6 +184,7 @@ impl From<Badf> for BadfMaterial {
             curvature: badf.uses_shape().then_some(CURVATURE_TEXTURE),
             badf,
             frame: IlluminationFrame::WORLD,
+            surface: BadfSurface::default(),
             alpha_mode: AlphaMode::Opaque,
             double_sided: false,
             keys: Keys::default(),
@@ -167,6 +204,13 @@ impl From<&BadfMaterial> for BadfPipelineKey {
             .with_keys_per_pixel(material.keys.source.per_pixel())
             .with_debug_curvature(material.debug_view == BadfDebugView::Curvature)
             .with_double_sided(material.double_sided)
+            .with_surface(
+                material.reads_base_color(),
+                material.surface.base_color_texture.is_some(),
+                material.surface.is_emissive(),
+                material.surface.emissive_texture.is_some(),
+                matches!(material.alpha_mode, AlphaMode::Mask(_)),
+            )
     }
 }
 
@@ -174,6 +218,13 @@ impl Material for BadfMaterial {
     fn fragment_shader() -> ShaderRef {
         ShaderRef::Path(
             bevy::asset::AssetPath::from_path_buf(embedded_path!("shaders/badf_material.wgsl"))
+                .with_source("embedded"),
+        )
+    }
+
+    fn prepass_fragment_shader() -> ShaderRef {
+        ShaderRef::Path(
+            bevy::asset::AssetPath::from_path_buf(embedded_path!("shaders/badf_prepass.wgsl"))
                 .with_source("embedded"),
         )
     }

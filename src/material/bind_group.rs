@@ -10,6 +10,9 @@
 //! | 2 | the key weights (data texture; Bevy's 1×1 fallback without keys) | vertex, fragment |
 //! | 3 | κ from the curvature pass (`R32Float`; the fallback when not read) | fragment |
 //! | 4 | the scene-lights table (data texture, shared) | fragment |
+//! | 5 | [`BadfSurfaceUniform`]: base colour, emissive, UV transform, cut-off | fragment |
+//! | 6, 7 | the base colour texture and its sampler (Bevy's white fallback without one) | fragment |
+//! | 8, 9 | the emissive texture and its sampler (the same fallback) | fragment |
 
 use core::num::NonZeroU64;
 
@@ -20,7 +23,8 @@ use bevy::render::render_asset::RenderAssets;
 use bevy::render::render_resource::{
     AsBindGroup, AsBindGroupError, BindGroupLayout, BindGroupLayoutEntry, BindingResources,
     BindingType, BufferBindingType, BufferInitDescriptor, BufferUsages, OwnedBindingResource,
-    ShaderStages, ShaderType, TextureSampleType, TextureViewDimension, UnpreparedBindGroup, encase,
+    SamplerBindingType, ShaderStages, ShaderType, TextureSampleType, TextureViewDimension,
+    UnpreparedBindGroup, encase,
 };
 use bevy::render::renderer::RenderDevice;
 use bevy::render::storage::GpuShaderBuffer;
@@ -29,7 +33,23 @@ use bevy::render::texture::{FallbackImage, GpuImage};
 use super::BadfMaterial;
 use super::key_table::{BadfKeyTable, NO_KEY_TABLE};
 use super::pipeline_key::BadfPipelineKey;
+use super::surface::BadfSurfaceUniform;
 use super::uniform::{BadfUniform, prepare};
+
+/// A uniform buffer holding `value`.
+fn uniform_buffer(
+    render_device: &RenderDevice,
+    label: &'static str,
+    value: &(impl ShaderType + encase::internal::WriteInto),
+) -> bevy::render::render_resource::Buffer {
+    let mut bytes = encase::UniformBuffer::new(Vec::new());
+    bytes.write(value).expect("a uniform always encodes");
+    render_device.create_buffer_with_data(&BufferInitDescriptor {
+        label: Some(label),
+        usage: BufferUsages::UNIFORM,
+        contents: bytes.as_ref(),
+    })
+}
 
 impl AsBindGroup for BadfMaterial {
     type Data = BadfPipelineKey;
@@ -77,15 +97,46 @@ impl AsBindGroup for BadfMaterial {
         let weights = texture(self.key_weights.as_ref())?;
         let curvature = texture(self.curvature.as_ref())?;
         let scene_lights = texture(Some(&self.scene_lights))?;
-        let mut bytes = encase::UniformBuffer::new(Vec::new());
-        bytes
-            .write(&prepare(&self.badf, &self.frame))
-            .expect("a BadfUniform always encodes");
-        let uniform = render_device.create_buffer_with_data(&BufferInitDescriptor {
-            label: Some("badf_uniform"),
-            usage: BufferUsages::UNIFORM,
-            contents: bytes.as_ref(),
-        });
+        // A surface texture and its own sampler (as imported); Bevy's white fallback without
+        // one. A texture that failed to load never arrives: the factor alone is drawn
+        // (`warn_missing_textures` names it).
+        let surface_texture = |handle: Option<&Handle<Image>>| {
+            let gpu = match handle {
+                Some(h) => images.get(h).ok_or(AsBindGroupError::RetryNextUpdate)?,
+                None => &fallback.d2,
+            };
+            Ok::<_, AsBindGroupError>((
+                OwnedBindingResource::TextureView(
+                    TextureViewDimension::D2,
+                    gpu.texture_view.clone(),
+                ),
+                OwnedBindingResource::Sampler(SamplerBindingType::Filtering, gpu.sampler.clone()),
+            ))
+        };
+        let key = BadfPipelineKey::from(self);
+        let surface_inputs = &self.surface;
+        let (base_texture, base_sampler) = surface_texture(
+            surface_inputs
+                .base_color_texture
+                .as_ref()
+                .filter(|_| key.contains(BadfPipelineKey::BASE_COLOR_TEXTURE)),
+        )?;
+        let (emissive_texture, emissive_sampler) = surface_texture(
+            surface_inputs
+                .emissive_texture
+                .as_ref()
+                .filter(|_| key.contains(BadfPipelineKey::EMISSIVE_TEXTURE)),
+        )?;
+        let uniform = uniform_buffer(
+            render_device,
+            "badf_uniform",
+            &prepare(&self.badf, &self.frame),
+        );
+        let surface = uniform_buffer(
+            render_device,
+            "badf_surface",
+            &BadfSurfaceUniform::new(&self.surface, self.alpha_mode),
+        );
         Ok(UnpreparedBindGroup {
             bindings: BindingResources(vec![
                 (0, OwnedBindingResource::Buffer(uniform)),
@@ -93,6 +144,11 @@ impl AsBindGroup for BadfMaterial {
                 (2, weights),
                 (3, curvature),
                 (4, scene_lights),
+                (5, OwnedBindingResource::Buffer(surface)),
+                (6, base_texture),
+                (7, base_sampler),
+                (8, emissive_texture),
+                (9, emissive_sampler),
             ]),
         })
     }
@@ -112,22 +168,36 @@ impl AsBindGroup for BadfMaterial {
             },
             count: None,
         };
-        let texture = |binding, visibility| BindGroupLayoutEntry {
+        let texture = |binding, visibility, filterable| BindGroupLayoutEntry {
             binding,
             visibility,
             ty: BindingType::Texture {
-                sample_type: TextureSampleType::Float { filterable: false },
+                sample_type: TextureSampleType::Float { filterable },
                 view_dimension: TextureViewDimension::D2,
                 multisampled: false,
             },
             count: None,
         };
+        let sampler = |binding| BindGroupLayoutEntry {
+            binding,
+            visibility: ShaderStages::FRAGMENT,
+            ty: BindingType::Sampler(SamplerBindingType::Filtering),
+            count: None,
+        };
+        let fragment = ShaderStages::FRAGMENT;
+        let mut surface = uniform(5, BadfSurfaceUniform::min_size());
+        surface.visibility = fragment;
         vec![
             uniform(0, BadfUniform::min_size()),
             uniform(1, BadfKeyTable::min_size()),
-            texture(2, both),
-            texture(3, ShaderStages::FRAGMENT),
-            texture(4, ShaderStages::FRAGMENT),
+            texture(2, both, false),
+            texture(3, fragment, false),
+            texture(4, fragment, false),
+            surface,
+            texture(6, fragment, true),
+            sampler(7),
+            texture(8, fragment, true),
+            sampler(9),
         ]
     }
 }

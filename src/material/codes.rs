@@ -16,7 +16,8 @@ use super::uniform::{
 };
 use crate::lights::LightKindCode;
 use crate::model::{
-    Blend, FrameSpace, KeySource, LightSource, MAX_CHANNELS, MAX_KEYS, MAX_LAYERS, ShadingType,
+    Blend, ColorSource, FrameSpace, KeySource, LightSource, MAX_CHANNELS, MAX_KEYS, MAX_LAYERS,
+    ShadingType,
 };
 
 /// The generated `bevy_badf::codes` WGSL library ([`wgsl`]).
@@ -43,7 +44,7 @@ fn codes<T: Debug + Copy>(out: &mut String, prefix: &str, all: &[T], code: impl 
 }
 
 /// The text of the `bevy_badf::codes` library: `SHADING_*`, `BLEND_*`, `KEY_SOURCE_*`,
-/// `SPACE_*`, `LIGHT_SOURCE_*` and `LIGHT_KIND_*` codes, the `SCENE_*` response flags, the
+/// `SPACE_*`, `LIGHT_SOURCE_*`, `LIGHT_KIND_*` and `COLOR_SOURCE_*` codes, the `SCENE_*` response flags, the
 /// `KEY_FIELD_*` flags,
 /// `MAX_LAYERS`, `MAX_KEYS`, `MAX_KEY_ENTRIES` (`MAX_KEYS × MAX_LAYERS`), `MAX_CHANNELS`, `PI`, `STEP_WIDTH`, `MAX_EXPONENT` and
 /// `MAX_TRANSITION_ARGUMENT`.
@@ -58,6 +59,7 @@ pub fn wgsl() -> String {
     codes(&mut s, "SPACE", &FrameSpace::ALL, |x| x as u32);
     codes(&mut s, "LIGHT_SOURCE", &LightSource::ALL, LightSource::code);
     codes(&mut s, "LIGHT_KIND", &LightKindCode::ALL, |x| x as u32);
+    codes(&mut s, "COLOR_SOURCE", &ColorSource::ALL, |x| x as u32);
     for (name, bit) in [
         ("SCENE_TINT", SCENE_TINT),
         ("SCENE_INTENSITY", SCENE_INTENSITY),

@@ -1,7 +1,7 @@
 //! [`BadfMaterial`]: a BADF as a Bevy [`Material`], with WGSL libraries that mirror the model
 //! module for module (`frame.wgsl` ↔ `model/frame.rs`, `profile.wgsl` ↔ `model/profile.rs`,
 //! `layer.wgsl` ↔ `model/layer.rs`, `color.wgsl` ↔ `model/color.rs`, `badf.wgsl` ↔
-//! `model/badf.rs`, `keys.wgsl` ↔ `keys/sphere.rs`, `keys/weights.rs` and `model/keys.rs`), the
+//! `model/badf.rs`, `surface.wgsl` ↔ `material/surface.rs`, `keys.wgsl` ↔ `keys/sphere.rs`, `keys/weights.rs` and `model/keys.rs`), the
 //! numbers they share generated from Rust ([`codes`]), and the f32 preparation
 //! ([`prepare`]) and its CPU mirror ([`eval_prepared`]).
 //!
@@ -19,6 +19,7 @@ mod key_table;
 mod keyed;
 mod mirror;
 mod pipeline_key;
+mod surface;
 mod uniform;
 mod validate;
 
@@ -38,6 +39,7 @@ pub use key_table::{
 pub use keyed::{BadfKeys, KeyWeightCache, apply_key_components, update_key_weights};
 pub use mirror::{eval_prepared, eval_prepared_with_curvature};
 pub use pipeline_key::BadfPipelineKey;
+pub use surface::{BadfSurface, BadfSurfaceUniform, MAX_EMISSIVE, SurfaceSample};
 pub use uniform::{
     BadfLayerUniform, BadfUniform, MAX_EXPONENT, MAX_TRANSITION_ARGUMENT, SCENE_INTENSITY,
     SCENE_SHADOWS, SCENE_TINT, STEP_WIDTH, prepare,
@@ -119,7 +121,9 @@ fn register_shaders(app: &mut App) {
     load_shader_library!(app, "shaders/scene_lights.wgsl");
     load_shader_library!(app, "shaders/badf.wgsl");
     load_shader_library!(app, "shaders/vertex_io.wgsl");
+    load_shader_library!(app, "shaders/surface.wgsl");
     embedded_asset!(app, "shaders/badf_material.wgsl");
+    embedded_asset!(app, "shaders/badf_prepass.wgsl");
     app.world_mut()
         .resource_mut::<Assets<Shader>>()
         .insert(

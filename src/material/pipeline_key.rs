@@ -59,6 +59,18 @@ bitflags::bitflags! {
         /// looked up in every fragment. Without it the vertex stage finds them once per draw
         /// (the `BADF_KEYS_PER_DRAW` def, and the crate's vertex shader).
         const KEYS_PER_PIXEL = 1 << 18;
+        /// The base colour is read (a `TimesBase` layer, or a mask or blend alpha mode): the
+        /// surface's factor, × the vertex colours where the mesh has them.
+        const BASE_COLOR = 1 << 19;
+        /// With `BASE_COLOR`: × the base colour texture.
+        const BASE_COLOR_TEXTURE = 1 << 20;
+        /// The emissive colour (not black) is added.
+        const EMISSIVE = 1 << 21;
+        /// With `EMISSIVE`: × the emissive texture.
+        const EMISSIVE_TEXTURE = 1 << 22;
+        /// With `BASE_COLOR`: fragments whose base alpha is below the cut-off are discarded
+        /// (`AlphaMode::Mask`; in the prepass and shadow passes too).
+        const ALPHA_MASK = 1 << 23;
     }
 }
 
@@ -129,6 +141,24 @@ impl BadfPipelineKey {
         self.with_if(Self::DEBUG_CURVATURE, debug)
     }
 
+    /// The same key with the surface inputs a material uses: the base colour (when
+    /// `base_color`), its texture (when also `base_texture`), the alpha mask (when also
+    /// `mask`), emissive (when `emissive`) and its texture (when also `emissive_texture`).
+    pub fn with_surface(
+        self,
+        base_color: bool,
+        base_texture: bool,
+        emissive: bool,
+        emissive_texture: bool,
+        mask: bool,
+    ) -> Self {
+        self.with_if(Self::BASE_COLOR, base_color)
+            .with_if(Self::BASE_COLOR_TEXTURE, base_color && base_texture)
+            .with_if(Self::ALPHA_MASK, base_color && mask)
+            .with_if(Self::EMISSIVE, emissive)
+            .with_if(Self::EMISSIVE_TEXTURE, emissive && emissive_texture)
+    }
+
     /// The same key for a double-sided material (when `double_sided`).
     pub fn with_double_sided(self, double_sided: bool) -> Self {
         self.with_if(Self::DOUBLE_SIDED, double_sided)
@@ -150,7 +180,8 @@ impl BadfPipelineKey {
     /// (channels, per-light layers) and `BADF_CLUSTERED_SHADOWS` where a point or spot light's
     /// shadow may be read (a channel layer with shadows, a per-light layer with shadows), and
     /// `BADF_ANY_SHADOWS` with either shadow flag, `BADF_KEYS_PER_DRAW` for keys without
-    /// `KEYS_PER_PIXEL`.
+    /// `KEYS_PER_PIXEL`, and `BADF_SURFACE` where the surface is read (`BASE_COLOR` or
+    /// `EMISSIVE`).
     pub fn shader_defs(&self) -> Vec<ShaderDefVal> {
         let mut defs: Vec<ShaderDefVal> = self
             .difference(Self::DOUBLE_SIDED)
@@ -174,6 +205,9 @@ impl BadfPipelineKey {
         }
         if self.keys_per_draw() {
             defs.push("BADF_KEYS_PER_DRAW".into());
+        }
+        if self.intersects(Self::BASE_COLOR | Self::EMISSIVE) {
+            defs.push("BADF_SURFACE".into());
         }
         defs
     }

@@ -42,8 +42,8 @@ pub struct BadfLayerUniform {
     pub concave: Vec4,
     /// (shape slope s, shape offset t (rad), 0, 0); zero without shape features.
     pub shape: Vec4,
-    /// The light's source: (source code, channel, response flags `SCENE_TINT |
-    /// SCENE_INTENSITY | SCENE_SHADOWS`, 0).
+    /// Where the light and colour come from: (light source code, channel, response flags
+    /// `SCENE_TINT | SCENE_INTENSITY | SCENE_SHADOWS`, colour source code).
     pub scene: UVec4,
 }
 
@@ -117,7 +117,7 @@ fn prepare_layer(layer: &Layer, frame: &IlluminationFrame) -> BadfLayerUniform {
             space as u32,
             step as u32,
         ),
-        scene: scene_row(&layer.scene),
+        scene: scene_row(&layer.scene).with_w(layer.color_source as u32),
     }
 }
 

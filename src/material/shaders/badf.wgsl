@@ -3,6 +3,9 @@
 #define_import_path bevy_badf::badf
 
 #import bevy_badf::codes::MAX_LAYERS
+#ifdef BADF_BASE_COLOR
+#import bevy_badf::codes::COLOR_SOURCE_TIMES_BASE
+#endif
 #import bevy_badf::layer::{BadfLayer, Geometry, layer_angle, blend, shape_at}
 #import bevy_badf::profile::profile
 #ifdef BADF_KEYS
@@ -30,7 +33,7 @@ struct BadfUniform {
 @group(#{MATERIAL_BIND_GROUP}) @binding(0) var<uniform> badf: BadfUniform;
 
 // A layer's colour c(κ) and the warp T(κ) (Eqs. 7–8; the plain colour and 0 without shape
-// features).
+// features), × the base colour for a TimesBase layer.
 struct Look {
     color: vec4<f32>,
     warp: f32,
@@ -45,6 +48,11 @@ fn look(layer: BadfLayer, g: Geometry) -> Look {
 #else
     out.color = layer.color;
     out.warp = 0.0;
+#endif
+#ifdef BADF_BASE_COLOR
+    if layer.scene.w == COLOR_SOURCE_TIMES_BASE {
+        out.color = vec4<f32>(out.color.rgb * g.base.rgb, out.color.a);
+    }
 #endif
     return out;
 }
@@ -111,7 +119,7 @@ fn apply_lit(c: vec4<f32>, layer: BadfLayer, g: Geometry) -> vec4<f32> {
 }
 #endif
 
-// ρ_A(n, v, κ) = C_L: display-referred sRGB, straight alpha.
+// ρ_A(n, v, κ) = C_L: display-referred sRGB, straight alpha (× the base alpha on a surface).
 fn composite(g: Geometry) -> vec4<f32> {
     var c = badf.background;
 #ifdef BADF_HAS_LAYERS
@@ -132,6 +140,9 @@ fn composite(g: Geometry) -> vec4<f32> {
         let rho = profile(layer_angle(layer, g) - lk.warp, layer.profile, layer.mode.w);
         c = blend(c, lk.color, layer.mode.y, rho);
     }
+#endif
+#ifdef BADF_BASE_COLOR
+    c.a = c.a * g.base.a;
 #endif
     return c;
 }

@@ -1,10 +1,14 @@
-// The fragment shader of BadfMaterial: builds the shading geometry (mirrors
-// material::eval_prepared) and writes the BADF composite in linear light.
+// The fragment shader of BadfMaterial: reads the textured surface (material::BadfSurface),
+// builds the shading geometry (mirrors material::eval_prepared) and writes the BADF composite in
+// linear light, plus the surface's emission.
 
 #import bevy_pbr::forward_io::VertexOutput
 #import bevy_pbr::mesh_view_bindings::view
 #import bevy_badf::badf::composite
-#import bevy_badf::color::srgb_to_linear
+#import bevy_badf::color::{linear_to_srgb, srgb_to_linear}
+#ifdef BADF_SURFACE
+#import bevy_badf::surface::{base_color, emissive, masked}
+#endif
 #import bevy_badf::frame::safe_normalize
 #import bevy_badf::layer::Geometry
 #ifdef BADF_KEYS_PER_DRAW
@@ -35,6 +39,32 @@ fn fragment(in: BadfVertexOutput, @builtin(front_facing) is_front: bool) -> @loc
 @fragment
 fn fragment(in: VertexOutput, @builtin(front_facing) is_front: bool) -> @location(0) vec4<f32> {
 #endif
+#ifdef BADF_SURFACE
+    // The textured surface, sampled first (textureSample needs uniform control flow).
+#ifdef VERTEX_UVS_A
+    let uv = in.uv;
+    let has_uv = true;
+#else
+    let uv = vec2<f32>(0.0);
+    let has_uv = false;
+#endif
+#ifdef VERTEX_COLORS
+    let vertex_color = in.color;
+#else
+    let vertex_color = vec4<f32>(1.0);
+#endif
+#ifdef BADF_BASE_COLOR
+    let base = base_color(uv, has_uv, vertex_color);
+#endif
+#ifdef BADF_EMISSIVE
+    let emitted = emissive(uv, has_uv);
+#endif
+#ifdef BADF_ALPHA_MASK
+    if masked(base.a) {
+        discard;
+    }
+#endif
+#endif
     // The camera's backward axis (+Z of view space) in world space.
     let back = safe_normalize(view.world_from_view[2].xyz, vec3<f32>(0.0, 0.0, 1.0));
     var to_eye = back;
@@ -50,6 +80,10 @@ fn fragment(in: VertexOutput, @builtin(front_facing) is_front: bool) -> @locatio
     var g: Geometry;
     g.n = n;
     g.v = v;
+#ifdef BADF_BASE_COLOR
+    // The base colour as the layers take it: display-referred sRGB.
+    g.base = vec4<f32>(linear_to_srgb(saturate(base.rgb)), saturate(base.a));
+#endif
 #ifdef BADF_VIEW_SPACE
     let view_from_world = mat3x3<f32>(
         view.view_from_world[0].xyz,
@@ -96,6 +130,11 @@ fn fragment(in: VertexOutput, @builtin(front_facing) is_front: bool) -> @locatio
     return vec4<f32>(srgb_to_linear(debug_color(g.kappa)), 1.0);
 #else
     let c = composite(g);
+#ifdef BADF_EMISSIVE
+    // Emission in linear light, after the composite and unclamped (HDR: bloom sees it).
+    return vec4<f32>(srgb_to_linear(c.rgb) + emitted, c.a);
+#else
     return vec4<f32>(srgb_to_linear(c.rgb), c.a);
+#endif
 #endif
 }

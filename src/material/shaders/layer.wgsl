@@ -25,7 +25,8 @@ struct BadfLayer {
     concave: vec4<f32>,
     // (shape slope s, shape offset t (rad), 0, 0).
     shape: vec4<f32>,
-    // (light source code LIGHT_SOURCE_*, channel, SCENE_* response flags, 0).
+    // (light source code LIGHT_SOURCE_*, channel, SCENE_* response flags, colour source code
+    // COLOR_SOURCE_*).
     scene: vec4<u32>,
 }
 
@@ -60,6 +61,10 @@ struct Geometry {
 #endif
     // The view-centred mean curvature κ from the curvature pass (only with BADF_SHAPE).
     kappa: f32,
+#ifdef BADF_BASE_COLOR
+    // The surface's base colour, display-referred sRGB, straight alpha (material::BadfSurface).
+    base: vec4<f32>,
+#endif
 #ifdef BADF_LIT
     // The shading point for scene lights, the lights of its cluster, and the sun there
     // (looked up once per fragment, with its shadow, for every layer bound to it).

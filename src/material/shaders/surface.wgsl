@@ -1,0 +1,62 @@
+// Mirrors src/material/surface.rs: the textured model's base colour (factor × texture × vertex
+// colour, linear), its alpha cut-off and its emissive colour (factor × texture, linear).
+#define_import_path bevy_badf::surface
+
+// The surface inputs; see material::BadfSurfaceUniform.
+struct BadfSurface {
+    // Base colour factor, linear RGBA.
+    base_color: vec4<f32>,
+    // Emissive factor, linear RGB (w unused).
+    emissive: vec4<f32>,
+    // uv' = (uv_transform · (uv, 1)).xy for both textures.
+    uv_transform: mat3x3<f32>,
+    // AlphaMode::Mask's cut-off.
+    alpha_cutoff: f32,
+}
+
+@group(#{MATERIAL_BIND_GROUP}) @binding(5) var<uniform> surface: BadfSurface;
+#ifdef BADF_BASE_COLOR_TEXTURE
+@group(#{MATERIAL_BIND_GROUP}) @binding(6) var base_color_texture: texture_2d<f32>;
+@group(#{MATERIAL_BIND_GROUP}) @binding(7) var base_color_sampler: sampler;
+#endif
+#ifdef BADF_EMISSIVE_TEXTURE
+@group(#{MATERIAL_BIND_GROUP}) @binding(8) var emissive_texture: texture_2d<f32>;
+@group(#{MATERIAL_BIND_GROUP}) @binding(9) var emissive_sampler: sampler;
+#endif
+
+// The texture coordinate of the mesh's first UV set under the UV transform.
+fn surface_uv(uv: vec2<f32>) -> vec2<f32> {
+    return (surface.uv_transform * vec3<f32>(uv, 1.0)).xy;
+}
+
+// Base colour, linear RGBA: the factor × the texture at `uv` (with BADF_BASE_COLOR_TEXTURE and
+// `has_uv`) × `vertex_color` (white without vertex colours). Sampled in uniform control flow
+// (before any discard), as textureSample requires.
+fn base_color(uv: vec2<f32>, has_uv: bool, vertex_color: vec4<f32>) -> vec4<f32> {
+    var base = surface.base_color * vertex_color;
+#ifdef BADF_BASE_COLOR_TEXTURE
+    let texel = textureSample(base_color_texture, base_color_sampler, surface_uv(uv));
+    if has_uv {
+        base = base * texel;
+    }
+#endif
+    return base;
+}
+
+// Whether a fragment of base alpha `alpha` is cut out (AlphaMode::Mask).
+fn masked(alpha: f32) -> bool {
+    return alpha < surface.alpha_cutoff;
+}
+
+// Emissive radiance, linear RGB: the factor × the texture at `uv` (with BADF_EMISSIVE_TEXTURE
+// and `has_uv`).
+fn emissive(uv: vec2<f32>, has_uv: bool) -> vec3<f32> {
+    var e = surface.emissive.rgb;
+#ifdef BADF_EMISSIVE_TEXTURE
+    let texel = textureSample(emissive_texture, emissive_sampler, surface_uv(uv));
+    if has_uv {
+        e = e * texel.rgb;
+    }
+#endif
+    return e;
+}
