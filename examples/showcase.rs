@@ -311,22 +311,22 @@ fn setup(
     // The meadow and the square's paving.
     commands.spawn(part(
         Plane3d::default().mesh().size(200.0, 200.0).into(),
-        ground_look.material_for(srgb(0.36, 0.55, 0.24)),
+        ground_look.material_for_color(srgb(0.36, 0.55, 0.24)),
         Transform::default(),
     ));
     commands.spawn(part(
         Cylinder::new(3.4, 0.06).mesh().resolution(96).into(),
-        ground_look.material_for(srgb(0.62, 0.58, 0.52)),
+        ground_look.material_for_color(srgb(0.62, 0.58, 0.52)),
         Transform::from_xyz(0.0, 0.03, 0.0),
     ));
     // The pedestal; the toy stands on it (spawned below).
     commands.spawn(part(
         Cylinder::new(0.75, 0.35).mesh().resolution(64).into(),
-        lit.material_for(srgb(0.7, 0.68, 0.64)),
+        lit.material_for_color(srgb(0.7, 0.68, 0.64)),
         Transform::from_xyz(0.0, 0.175, 0.0),
     ));
     // Crates by the first torch.
-    let wood = lit.material_for(srgb(0.62, 0.42, 0.24));
+    let wood = lit.material_for_color(srgb(0.62, 0.42, 0.24));
     for (pos, yaw, size) in [
         (Vec3::new(-3.0, 0.3, 1.0), 0.3, 0.6),
         (Vec3::new(-2.35, 0.25, 0.35), -0.2, 0.5),
@@ -342,12 +342,12 @@ fn setup(
     for (x, z, s) in [(-5.4, -2.6, 1.0), (5.8, -1.4, 1.15), (-7.2, -0.6, 0.9)] {
         commands.spawn(part(
             meshes::cylinder(32),
-            lit.material_for(srgb(0.45, 0.3, 0.18)),
+            lit.material_for_color(srgb(0.45, 0.3, 0.18)),
             Transform::from_xyz(x, 0.9 * s, z).with_scale(Vec3::new(0.18, 0.9, 0.18) * s),
         ));
         commands.spawn(part(
             meshes::blob(64, 32),
-            lit.material_for(srgb(0.25, 0.55, 0.2)),
+            lit.material_for_color(srgb(0.25, 0.55, 0.2)),
             Transform::from_xyz(x, 2.4 * s, z).with_scale(Vec3::splat(1.0 * s)),
         ));
     }
@@ -359,14 +359,14 @@ fn setup(
     ] {
         commands.spawn(part(
             meshes::blob(48, 24),
-            lit.material_for(srgb(0.55, 0.55, 0.58)),
+            lit.material_for_color(srgb(0.55, 0.55, 0.58)),
             Transform::from_translation(pos).with_scale(scale),
         ));
     }
     // Bushes along a dirt path that leads to the square, and barrels by the second torch.
     commands.spawn(part(
         Cuboid::new(1.3, 0.04, 8.0).into(),
-        ground_look.material_for(srgb(0.55, 0.43, 0.3)),
+        ground_look.material_for_color(srgb(0.55, 0.43, 0.3)),
         Transform::from_xyz(0.0, 0.02, 7.2),
     ));
     for (x, z, s) in [
@@ -377,7 +377,7 @@ fn setup(
     ] {
         commands.spawn(part(
             meshes::blob(48, 24),
-            lit.material_for(srgb(0.2, 0.46, 0.17)),
+            lit.material_for_color(srgb(0.2, 0.46, 0.17)),
             Transform::from_xyz(x, 0.3 * s, z).with_scale(Vec3::new(1.0, 0.75, 0.9) * s),
         ));
     }
@@ -416,7 +416,7 @@ fn setup(
             Vec3::new(0.4, 0.55, 0.4),
         ),
     ];
-    let plinth = lit.material_for(srgb(0.6, 0.58, 0.56));
+    let plinth = lit.material_for_color(srgb(0.6, 0.58, 0.56));
     let n = shapes.len();
     for (i, ((mesh, rotation, scale), preset)) in
         shapes.into_iter().zip(&presets.statues).enumerate()
@@ -447,7 +447,7 @@ fn setup(
     }
 
     // Two torches: a pole, a flame and a warm point light in it (the first casts shadows).
-    let pole = lit.material_for(srgb(0.3, 0.2, 0.12));
+    let pole = lit.material_for_color(srgb(0.3, 0.2, 0.12));
     for (i, (x, z, color)) in [
         (-2.2, 1.7, srgb(1.0, 0.52, 0.18)),
         (2.5, -1.3, srgb(1.0, 0.4, 0.1)),

@@ -1,29 +1,20 @@
 //! The glTF workflow: a spawned glTF scene with [`BadfScene`] gets BADF materials on every
-//! mesh, each keeping its `StandardMaterial` base colour in the diffuse layers (the showcase
-//! example renders one).
+//! mesh, each on its `StandardMaterial`'s surface, its diffuse layers taking the base colour
+//! (the showcase example renders one).
 
 use bevy::prelude::*;
 use bevy::world_serialization::WorldAssetRoot;
 use bevy_badf::frame::IlluminationFrameSource;
 use bevy_badf::headless::Headless;
 use bevy_badf::material::BadfMaterial;
-use bevy_badf::model::{Blend, Rgba};
+use bevy_badf::model::{Blend, ColorSource, Rgba};
 use bevy_badf::preset::parse_preset;
 use bevy_badf::scene::{BadfScene, BaseColorLayers};
 
 /// The base colour factors `assets/models/toy.gltf` gives its two parts: linear, as glTF
-/// defines them. The layers get their sRGB encoding (BADF colours are display-referred).
+/// defines them (the surface's factor; the shader takes its sRGB encoding).
 const BODY: [f32; 3] = [0.80, 0.22, 0.16];
 const HEAD: [f32; 3] = [0.16, 0.55, 0.70];
-
-fn srgb([r, g, b]: [f32; 3]) -> [f64; 3] {
-    let c = Color::linear_rgb(r, g, b).to_srgba();
-    [c.red, c.green, c.blue].map(f64::from)
-}
-
-fn near(a: Rgba, rgb: [f64; 3]) -> bool {
-    (a.r - rgb[0]).abs() < 1e-6 && (a.g - rgb[1]).abs() < 1e-6 && (a.b - rgb[2]).abs() < 1e-6
-}
 
 #[test]
 fn a_gltf_scene_gets_badf_materials_with_its_base_colours() {
@@ -69,17 +60,21 @@ fn a_gltf_scene_gets_badf_materials_with_its_base_colours() {
     for (entity, handle) in &converted {
         let m = materials.get(handle).unwrap();
         assert_eq!(m.badf.layers.len(), preset.badf.layers.len());
-        // The two diffuse alpha layers take the base colour (alpha kept), the rest do not.
+        // The two diffuse alpha layers take the base colour (× their own colour, which is
+        // kept), the rest do not.
         for (i, (got, template)) in m.badf.layers.iter().zip(&preset.badf.layers).enumerate() {
             let takes = BaseColorLayers::Diffuse.applies(&preset.badf, i);
             assert_eq!(takes, i < 2 && template.blend == Blend::Alpha, "layer {i}");
-            if takes {
-                assert_eq!(got.color.a, template.color.a, "layer {i} keeps its alpha");
-                seen.push(got.color);
+            let source = if takes {
+                ColorSource::TimesBase
             } else {
-                assert_eq!(got.color, template.color, "layer {i} is unchanged");
-            }
+                ColorSource::Own
+            };
+            assert_eq!(got.color_source, source, "layer {i}");
+            assert_eq!(got.color, template.color, "layer {i} keeps its colour");
         }
+        // The base colour factor is the surface's, linear as glTF gives it.
+        seen.push(m.surface.base_color.to_linear().to_f32_array());
         assert!(
             app.world()
                 .get::<IlluminationFrameSource>(*entity)
@@ -87,8 +82,12 @@ fn a_gltf_scene_gets_badf_materials_with_its_base_colours() {
             "the root's frame source is copied"
         );
     }
-    assert!(seen.iter().any(|c| near(*c, srgb(BODY))), "{seen:?}");
-    assert!(seen.iter().any(|c| near(*c, srgb(HEAD))), "{seen:?}");
+    for part in [BODY, HEAD] {
+        assert!(
+            seen.iter().any(|c| c[..3] == part[..] && c[3] == 1.0),
+            "{part:?} in {seen:?}"
+        );
+    }
     let _ = root;
 }
 
@@ -134,5 +133,7 @@ fn a_hierarchy_already_spawned_is_converted_when_the_component_is_added() {
         .resource::<Assets<BadfMaterial>>()
         .get(handles[0])
         .unwrap();
-    assert!(near(m.badf.layers[0].color, [1.0, 0.0, 0.0]));
+    assert_eq!(m.badf.layers[0].color, Rgba::WHITE);
+    assert_eq!(m.badf.layers[0].color_source, ColorSource::TimesBase);
+    assert_eq!(m.surface.base_color, Color::srgb(1.0, 0.0, 0.0));
 }

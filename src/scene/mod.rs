@@ -1,6 +1,8 @@
 //! Bringing models in: [`BadfScene`] gives every mesh below an entity — a spawned glTF scene, or
-//! any hierarchy — a [`BadfMaterial`] made from one BADF, keeping each mesh's own
-//! `StandardMaterial` base colour as the colour of the layers where a base colour makes sense.
+//! any hierarchy — a [`BadfMaterial`] made from one BADF on each mesh's own surface: its
+//! `StandardMaterial`'s base colour (factor and texture), emissive (factor and texture), UV
+//! transform, alpha mode and sidedness. The layers where a base colour makes sense take it
+//! ([`BaseColorLayers`]: their colour × the base colour).
 //!
 //! ```no_run
 //! use bevy::prelude::*;
@@ -29,31 +31,42 @@ use bevy::platform::collections::HashMap;
 use bevy::prelude::*;
 
 use crate::frame::IlluminationFrameSource;
-use crate::material::BadfMaterial;
-use crate::model::{Badf, Blend, IlluminationFrame, Keys, Rgba, ShadingType};
+use crate::material::{BadfMaterial, BadfSurface};
+use crate::model::{Badf, Blend, ColorSource, IlluminationFrame, Keys, ShadingType};
 
-/// Which layers of a [`BadfScene`]'s BADF take the mesh's base colour.
+/// Which layers of a [`BadfScene`]'s BADF take the mesh's base colour (their
+/// [`ColorSource`] becomes [`ColorSource::TimesBase`]: the layer's colour × the base colour).
 #[derive(Clone, Debug, Default, PartialEq, Reflect)]
 pub enum BaseColorLayers {
-    /// The layers that paint the object's own colour: diffuse layers without shape features
-    /// that add or alpha-blend (not highlights, rims, multiplied shadows or subtracted tints).
+    /// The layers the BADF itself marks `TimesBase` (a preset made for textured models says
+    /// which); if it marks none, the layers that paint the object's own colour: diffuse layers
+    /// without shape features that add or alpha-blend (not highlights, rims, multiplied
+    /// shadows or subtracted tints).
     #[default]
     Diffuse,
-    /// These layers (indices, bottom first).
+    /// These layers (indices, bottom first), and those the BADF marks.
     Only(Vec<usize>),
-    /// None: every mesh gets the BADF as it is.
+    /// Only those the BADF marks.
     None,
 }
 
 impl BaseColorLayers {
     /// Whether layer `index` of `badf` takes the base colour.
     pub fn applies(&self, badf: &Badf, index: usize) -> bool {
+        let Some(layer) = badf.layers.get(index) else {
+            return false;
+        };
+        let marked = |l: &crate::model::Layer| l.color_source == ColorSource::TimesBase;
+        if marked(layer) {
+            return true;
+        }
         match self {
-            Self::Diffuse => badf.layers.get(index).is_some_and(|l| {
-                l.shading == ShadingType::Diffuse
-                    && l.shape.is_none()
-                    && matches!(l.blend, Blend::Add | Blend::Alpha)
-            }),
+            Self::Diffuse => {
+                !badf.layers.iter().any(marked)
+                    && layer.shading == ShadingType::Diffuse
+                    && layer.shape.is_none()
+                    && matches!(layer.blend, Blend::Add | Blend::Alpha)
+            }
             Self::Only(list) => list.contains(&index),
             Self::None => false,
         }
@@ -64,7 +77,8 @@ impl BaseColorLayers {
 /// [`BadfScene::badf`]; see the [module docs](self).
 #[derive(Component, Clone, Debug, Reflect)]
 pub struct BadfScene {
-    /// The BADF every mesh gets (before base colours are put in).
+    /// The BADF every mesh gets (its base-colour layers marked, see
+    /// [`BadfScene::base_color_layers`]).
     pub badf: Badf,
     /// The illumination frame of the new materials.
     pub frame: IlluminationFrame,
@@ -95,27 +109,77 @@ impl BadfScene {
         }
     }
 
-    /// The material for a mesh whose `StandardMaterial` has `base_color`: the chosen layers
-    /// take its sRGB encoding (BADF colours are display-referred; glTF's base colour factors
-    /// are linear), with their own alpha times the base colour's.
-    pub fn material_for(&self, base_color: Color) -> BadfMaterial {
-        let srgb = base_color.to_srgba();
+    /// The BADF with the base-colour layers marked [`ColorSource::TimesBase`] (their colours
+    /// kept, so one BADF serves every mesh of a model).
+    pub fn marked_badf(&self) -> Badf {
         let mut badf = self.badf.clone();
         for i in 0..badf.layers.len() {
             if self.base_color_layers.applies(&self.badf, i) {
-                let a = badf.layers[i].color.a;
-                badf.layers[i].color = Rgba::new(
-                    f64::from(srgb.red).clamp(0.0, 1.0),
-                    f64::from(srgb.green).clamp(0.0, 1.0),
-                    f64::from(srgb.blue).clamp(0.0, 1.0),
-                    (a * f64::from(srgb.alpha)).clamp(0.0, 1.0),
-                );
+                badf.layers[i].color_source = ColorSource::TimesBase;
             }
         }
-        let mut m = BadfMaterial::from(badf).with_frame(self.frame);
+        badf
+    }
+
+    /// The material for a mesh whose material is `standard` (what Bevy's glTF loader made of
+    /// a glTF material): [`BadfScene::marked_badf`] on its surface (base colour factor and
+    /// texture, emissive factor and texture, UV transform: [`BadfSurface::from_standard`]),
+    /// with its alpha mode and sidedness. What a BADF does not take — normal, occlusion,
+    /// metallic-roughness, transmission, clearcoat and other PBR maps — is listed by
+    /// [`unused_inputs`].
+    pub fn material_for(&self, standard: &StandardMaterial) -> BadfMaterial {
+        let mut m = BadfMaterial::from(self.marked_badf())
+            .with_frame(self.frame)
+            .with_surface(BadfSurface::from_standard(standard));
+        m.alpha_mode = standard.alpha_mode;
+        m.double_sided = standard.double_sided || standard.cull_mode.is_none();
         m.keys = self.keys.clone();
         m
     }
+
+    /// The material for an untextured mesh of base colour `base_color` (linear, as
+    /// `StandardMaterial::base_color`): [`BadfScene::material_for`] a default
+    /// `StandardMaterial` of that colour.
+    pub fn material_for_color(&self, base_color: Color) -> BadfMaterial {
+        self.material_for(&StandardMaterial {
+            base_color,
+            ..default()
+        })
+    }
+}
+
+/// The inputs of `standard` a [`BadfMaterial`] does not take (empty when it takes them all):
+/// what [`BadfScene`] warns about, once per material.
+pub fn unused_inputs(standard: &StandardMaterial) -> Vec<&'static str> {
+    let mut unused = Vec::new();
+    let mut note = |on: bool, what| {
+        if on {
+            unused.push(what);
+        }
+    };
+    note(standard.normal_map_texture.is_some(), "normal map");
+    note(standard.occlusion_texture.is_some(), "occlusion texture");
+    note(
+        standard.specular_transmission > 0.0 || standard.diffuse_transmission > 0.0,
+        "transmission (KHR_materials_transmission)",
+    );
+    note(
+        standard.clearcoat > 0.0,
+        "clearcoat (KHR_materials_clearcoat)",
+    );
+    note(
+        standard.anisotropy_strength > 0.0,
+        "anisotropy (KHR_materials_anisotropy)",
+    );
+    note(standard.depth_map.is_some(), "depth (parallax) map");
+    note(
+        !matches!(
+            standard.alpha_mode,
+            AlphaMode::Opaque | AlphaMode::Mask(_) | AlphaMode::Blend
+        ),
+        "an alpha mode other than glTF's OPAQUE, MASK and BLEND",
+    );
+    unused
 }
 
 /// Adds the conversion of [`BadfScene`] hierarchies; part of [`BadfPlugin`](crate::BadfPlugin).
@@ -167,12 +231,25 @@ fn convert_new_meshes(
             let Ok(std_handle) = meshes.get(entity) else {
                 continue;
             };
-            let base = standard
-                .get(&std_handle.0)
-                .map_or(Color::WHITE, |m| m.base_color);
             let handle = made
                 .entry(std_handle.0.id())
-                .or_insert_with(|| badf_materials.add(scene.material_for(base)))
+                .or_insert_with(|| {
+                    let fallback = StandardMaterial::default();
+                    let m = standard.get(&std_handle.0).unwrap_or(&fallback);
+                    let unused = unused_inputs(m);
+                    if !unused.is_empty() {
+                        let name = std_handle
+                            .0
+                            .path()
+                            .map_or_else(|| format!("{:?}", std_handle.0.id()), |p| p.to_string());
+                        warn!(
+                            "BadfScene: material {name} has inputs a BADF does not use: {}; \
+                             drawn without them",
+                            unused.join(", ")
+                        );
+                    }
+                    badf_materials.add(scene.material_for(m))
+                })
                 .clone();
             let mut e = commands.entity(entity);
             e.remove::<MeshMaterial3d<StandardMaterial>>()
