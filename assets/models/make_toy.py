@@ -42,35 +42,40 @@ def superellipsoid(size, center, e=0.25, sectors=32, stacks=16):
             idx += [a, b, a + 1, a + 1, b, b + 1]
     return pos, nor, idx
 
-parts = [
-    ("Body", superellipsoid((0.55, 0.45, 0.4), (0.0, -0.25, 0.0)), [0.80, 0.22, 0.16, 1.0]),
-    ("Head", uv_sphere(0.38, (0.0, 0.55, 0.0)), [0.16, 0.55, 0.70, 1.0]),
-]
-blob, views, accessors, meshes, materials, nodes = b"", [], [], [], [], []
-for k, (name, (pos, nor, idx), color) in enumerate(parts):
-    for data, kind, comp, target in (
-        (pos, "VEC3", 5126, 34962), (nor, "VEC3", 5126, 34962), (idx, "SCALAR", 5125, 34963)):
-        raw = b"".join(struct.pack("<3f", *v) for v in data) if kind == "VEC3" \
-            else struct.pack(f"<{len(data)}I", *data)
-        views.append({"buffer": 0, "byteOffset": len(blob), "byteLength": len(raw), "target": target})
-        acc = {"bufferView": len(views) - 1, "componentType": comp, "count": len(data), "type": kind}
-        if kind == "VEC3" and data is pos:
-            acc["min"] = [min(v[i] for v in data) for i in range(3)]
-            acc["max"] = [max(v[i] for v in data) for i in range(3)]
-        accessors.append(acc)
-        blob += raw
-    a = 3 * k
-    meshes.append({"name": name, "primitives": [{"attributes": {"POSITION": a, "NORMAL": a + 1},
-                                                "indices": a + 2, "material": k}]})
-    materials.append({"name": name, "pbrMetallicRoughness": {"baseColorFactor": color,
-                                                             "metallicFactor": 0.0}})
-    nodes.append({"name": name, "mesh": k})
-doc = {
-    "asset": {"version": "2.0", "generator": "bevy_badf make_toy.py"},
-    "scene": 0, "scenes": [{"nodes": [0, 1]}], "nodes": nodes, "meshes": meshes,
-    "materials": materials, "accessors": accessors, "bufferViews": views,
-    "buffers": [{"byteLength": len(blob),
-                 "uri": "data:application/octet-stream;base64," + base64.b64encode(blob).decode()}],
-}
-with open("toy.gltf", "w") as f:
-    json.dump(doc, f)
+def main():
+    parts = [
+        ("Body", superellipsoid((0.55, 0.45, 0.4), (0.0, -0.25, 0.0)), [0.80, 0.22, 0.16, 1.0]),
+        ("Head", uv_sphere(0.38, (0.0, 0.55, 0.0)), [0.16, 0.55, 0.70, 1.0]),
+    ]
+    blob, views, accessors, meshes, materials, nodes = b"", [], [], [], [], []
+    for k, (name, (pos, nor, idx), color) in enumerate(parts):
+        for data, kind, comp, target in (
+            (pos, "VEC3", 5126, 34962), (nor, "VEC3", 5126, 34962), (idx, "SCALAR", 5125, 34963)):
+            raw = b"".join(struct.pack("<3f", *v) for v in data) if kind == "VEC3" \
+                else struct.pack(f"<{len(data)}I", *data)
+            views.append({"buffer": 0, "byteOffset": len(blob), "byteLength": len(raw), "target": target})
+            acc = {"bufferView": len(views) - 1, "componentType": comp, "count": len(data), "type": kind}
+            if kind == "VEC3" and data is pos:
+                acc["min"] = [min(v[i] for v in data) for i in range(3)]
+                acc["max"] = [max(v[i] for v in data) for i in range(3)]
+            accessors.append(acc)
+            blob += raw
+        a = 3 * k
+        meshes.append({"name": name, "primitives": [{"attributes": {"POSITION": a, "NORMAL": a + 1},
+                                                    "indices": a + 2, "material": k}]})
+        materials.append({"name": name, "pbrMetallicRoughness": {"baseColorFactor": color,
+                                                                 "metallicFactor": 0.0}})
+        nodes.append({"name": name, "mesh": k})
+    doc = {
+        "asset": {"version": "2.0", "generator": "bevy_badf make_toy.py"},
+        "scene": 0, "scenes": [{"nodes": [0, 1]}], "nodes": nodes, "meshes": meshes,
+        "materials": materials, "accessors": accessors, "bufferViews": views,
+        "buffers": [{"byteLength": len(blob),
+                     "uri": "data:application/octet-stream;base64," + base64.b64encode(blob).decode()}],
+    }
+    with open("toy.gltf", "w") as f:
+        json.dump(doc, f)
+
+
+if __name__ == "__main__":
+    main()

@@ -22,7 +22,9 @@ use crate::BadfPlugin;
 mod compare;
 mod lit;
 pub mod random;
+pub mod raster;
 mod swatch;
+pub mod texture;
 pub use compare::{
     CompareError, Comparison, MAX_DESCRIBED, Tolerance, compare, compare_lit, compare_sheet,
     compare_sheet_with_curvature,
@@ -92,6 +94,11 @@ impl Headless {
     /// files there load by their relative path.
     pub fn with_asset_root(root: impl Into<String>) -> Self {
         Self::build(true, Some(root.into()), false)
+    }
+
+    /// As [`Headless::with_asset_root`] without Bevy's `LogPlugin` (see [`Headless::quiet`]).
+    pub fn quiet_with_asset_root(root: impl Into<String>) -> Self {
+        Self::build(false, Some(root.into()), false)
     }
 
     /// A quiet app whose assets load from `root` and reload when their files change (needs

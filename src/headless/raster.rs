@@ -1,0 +1,240 @@
+//! A CPU rasterizer for the reference of arbitrary meshes (a loaded glTF model, not only the
+//! swatch spheres): the triangles of each mesh under an orthographic camera looking down −Z,
+//! sampled at pixel centres, with every attribute the shader reads interpolated in f64 as the
+//! GPU interpolates it (linearly in screen space, which is perspective-correct under an
+//! orthographic camera). Each pixel gets every fragment that covers it, nearest first, so a
+//! reference can look through masked or blended surfaces.
+
+use bevy::math::{DAffine3, DMat3, DVec2, DVec3};
+use bevy::mesh::{Indices, VertexAttributeValues};
+use bevy::prelude::*;
+
+/// An orthographic view down −Z: `width` × `height` pixels showing the world rectangle
+/// centred on `center` (x, y), `pixels_per_unit` pixels per world unit. Pixel (0, 0) is the top
+/// left; the pixel (px, py) has its centre at `center + ((px + ½ − width/2), −(py + ½ −
+/// height/2)) / pixels_per_unit`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct OrthoView {
+    /// Image width, pixels.
+    pub width: u32,
+    /// Image height, pixels.
+    pub height: u32,
+    /// World x, y at the image centre.
+    pub center: DVec2,
+    /// Pixels per world unit (> 0).
+    pub pixels_per_unit: f64,
+}
+
+impl OrthoView {
+    /// The world (x, y) of a screen position in pixels (y down).
+    pub fn world_xy(&self, sx: f64, sy: f64) -> DVec2 {
+        DVec2::new(
+            self.center.x + (sx - f64::from(self.width) / 2.0) / self.pixels_per_unit,
+            self.center.y - (sy - f64::from(self.height) / 2.0) / self.pixels_per_unit,
+        )
+    }
+
+    /// The screen position in pixels (y down) of world (x, y).
+    pub fn screen(&self, p: DVec3) -> DVec2 {
+        DVec2::new(
+            (p.x - self.center.x) * self.pixels_per_unit + f64::from(self.width) / 2.0,
+            (self.center.y - p.y) * self.pixels_per_unit + f64::from(self.height) / 2.0,
+        )
+    }
+
+    /// World-space width and height of the view.
+    pub fn world_size(&self) -> DVec2 {
+        DVec2::new(f64::from(self.width), f64::from(self.height)) / self.pixels_per_unit
+    }
+}
+
+/// One mesh to rasterize: its vertex data (as the GPU gets it) and where it is.
+#[derive(Clone, Debug)]
+pub struct RasterMesh {
+    /// Which mesh this is (returned with each fragment: an index into the caller's list).
+    pub id: usize,
+    /// Local positions.
+    pub positions: Vec<DVec3>,
+    /// Local normals.
+    pub normals: Vec<DVec3>,
+    /// First UV set, if the mesh has one.
+    pub uvs: Option<Vec<DVec2>>,
+    /// Vertex colours (linear RGBA), if the mesh has them.
+    pub colors: Option<Vec<[f64; 4]>>,
+    /// Triangle list.
+    pub indices: Vec<u32>,
+    /// World from local.
+    pub transform: DAffine3,
+}
+
+impl RasterMesh {
+    /// The vertex data of a Bevy `mesh` (a triangle list with positions and normals; UVs and
+    /// colours where it has them) at `transform`; `None` for a mesh without positions or
+    /// normals.
+    pub fn from_mesh(id: usize, mesh: &Mesh, transform: &GlobalTransform) -> Option<Self> {
+        let vec3s = |attr| match mesh.attribute(attr)? {
+            VertexAttributeValues::Float32x3(v) => Some(
+                v.iter()
+                    .map(|&p| Vec3::from(p).as_dvec3())
+                    .collect::<Vec<_>>(),
+            ),
+            _ => None,
+        };
+        let positions = vec3s(Mesh::ATTRIBUTE_POSITION)?;
+        let normals = vec3s(Mesh::ATTRIBUTE_NORMAL)?;
+        let uvs = match mesh.attribute(Mesh::ATTRIBUTE_UV_0) {
+            Some(VertexAttributeValues::Float32x2(v)) => {
+                Some(v.iter().map(|&p| Vec2::from(p).as_dvec2()).collect())
+            }
+            _ => None,
+        };
+        let colors = match mesh.attribute(Mesh::ATTRIBUTE_COLOR) {
+            Some(VertexAttributeValues::Float32x4(v)) => {
+                Some(v.iter().map(|c| c.map(f64::from)).collect())
+            }
+            _ => None,
+        };
+        let indices = match mesh.indices() {
+            Some(Indices::U32(i)) => i.clone(),
+            Some(Indices::U16(i)) => i.iter().map(|&x| u32::from(x)).collect(),
+            None => (0..positions.len() as u32).collect(),
+        };
+        let a = transform.affine();
+        Some(Self {
+            id,
+            positions,
+            normals,
+            uvs,
+            colors,
+            indices,
+            transform: DAffine3::from_mat3_translation(
+                DMat3::from_cols(
+                    a.matrix3.x_axis.as_dvec3(),
+                    a.matrix3.y_axis.as_dvec3(),
+                    a.matrix3.z_axis.as_dvec3(),
+                ),
+                a.translation.as_dvec3(),
+            ),
+        })
+    }
+}
+
+/// One fragment: a triangle of a mesh covering a pixel centre, its attributes there.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Fragment {
+    /// The mesh's [`RasterMesh::id`].
+    pub mesh: usize,
+    /// World position.
+    pub position: DVec3,
+    /// World normal, interpolated from the vertices' unit world normals (not renormalized).
+    pub normal: DVec3,
+    /// UV, if the mesh has them.
+    pub uv: Option<DVec2>,
+    /// Vertex colour, if the mesh has them.
+    pub color: Option<[f64; 4]>,
+    /// Whether the triangle faces the camera (counter-clockwise seen from +Z).
+    pub front: bool,
+    /// Distance from the pixel centre to the nearest edge of the triangle that is an edge of
+    /// the surface as seen (not shared with a triangle of the same mesh facing the same way:
+    /// a silhouette, a boundary or a fold), pixels; infinite for a triangle without one.
+    pub edge_distance: f64,
+}
+
+/// Every fragment of every mesh at every pixel centre of `view`, nearest (largest z) first:
+/// `width × height` lists, row-major from the top left.
+pub fn rasterize(meshes: &[RasterMesh], view: &OrthoView) -> Vec<Vec<Fragment>> {
+    let (w, h) = (view.width as usize, view.height as usize);
+    let mut out: Vec<Vec<Fragment>> = vec![Vec::new(); w * h];
+    for m in meshes {
+        let normal_matrix = m.transform.matrix3.inverse().transpose();
+        let world: Vec<DVec3> = m
+            .positions
+            .iter()
+            .map(|&p| m.transform.transform_point3(p))
+            .collect();
+        let normals: Vec<DVec3> = m
+            .normals
+            .iter()
+            .map(|&n| (normal_matrix * n).normalize_or_zero())
+            .collect();
+        let facing: Vec<Option<bool>> = m
+            .indices
+            .chunks_exact(3)
+            .map(|tri| {
+                let [sa, sb, sc] = [tri[0], tri[1], tri[2]].map(|i| view.screen(world[i as usize]));
+                // Signed area on screen (y down): negative for counter-clockwise in world xy.
+                let area = (sb - sa).perp_dot(sc - sa);
+                (area.abs() >= 1e-12).then_some(area < 0.0)
+            })
+            .collect();
+        // Edges by their end points' positions (a seam's split vertices are one edge), with
+        // how many triangles of each facing share them.
+        let key = |i: u32, j: u32| {
+            let q = |p: DVec3| (p * 1e6).round().as_i64vec3().to_array();
+            let (x, y) = (q(world[i as usize]), q(world[j as usize]));
+            if x < y { (x, y) } else { (y, x) }
+        };
+        let mut shared = bevy::platform::collections::HashMap::<_, [u32; 2]>::default();
+        for (tri, f) in m.indices.chunks_exact(3).zip(&facing) {
+            let Some(front) = *f else { continue };
+            for (i, j) in [(tri[1], tri[2]), (tri[2], tri[0]), (tri[0], tri[1])] {
+                shared.entry(key(i, j)).or_default()[usize::from(front)] += 1;
+            }
+        }
+        for (tri, f) in m.indices.chunks_exact(3).zip(&facing) {
+            let Some(front) = *f else { continue };
+            let [a, b, c] = [tri[0], tri[1], tri[2]].map(|i| i as usize);
+            let (pa, pb, pc) = (world[a], world[b], world[c]);
+            let (sa, sb, sc) = (view.screen(pa), view.screen(pb), view.screen(pc));
+            let area = (sb - sa).perp_dot(sc - sa);
+            let outline = [(tri[1], tri[2]), (tri[2], tri[0]), (tri[0], tri[1])]
+                .map(|(i, j)| shared[&key(i, j)][usize::from(front)] < 2);
+            let min = sa.min(sb).min(sc).floor().max(DVec2::ZERO);
+            let max = sa
+                .max(sb)
+                .max(sc)
+                .ceil()
+                .min(DVec2::new(w as f64, h as f64));
+            let edges = [(sb, sc), (sc, sa), (sa, sb)];
+            for py in min.y as usize..max.y as usize {
+                for px in min.x as usize..max.x as usize {
+                    let p = DVec2::new(px as f64 + 0.5, py as f64 + 0.5);
+                    let l = edges.map(|(e0, e1)| (e1 - e0).perp_dot(p - e0) / area);
+                    if l.iter().any(|&x| x < 0.0) {
+                        continue;
+                    }
+                    let edge_distance = edges
+                        .iter()
+                        .zip(l)
+                        .zip(outline)
+                        .filter(|(_, on_outline)| *on_outline)
+                        .map(|((&(e0, e1), li), _)| li * area.abs() / (e1 - e0).length())
+                        .fold(f64::INFINITY, f64::min);
+                    let lerp3 = |x: DVec3, y: DVec3, z: DVec3| x * l[0] + y * l[1] + z * l[2];
+                    let uv = m
+                        .uvs
+                        .as_ref()
+                        .map(|uv| uv[a] * l[0] + uv[b] * l[1] + uv[c] * l[2]);
+                    let color = m.colors.as_ref().map(|col| {
+                        core::array::from_fn(|k| {
+                            col[a][k] * l[0] + col[b][k] * l[1] + col[c][k] * l[2]
+                        })
+                    });
+                    out[py * w + px].push(Fragment {
+                        mesh: m.id,
+                        position: lerp3(pa, pb, pc),
+                        normal: lerp3(normals[a], normals[b], normals[c]),
+                        uv,
+                        color,
+                        front,
+                        edge_distance,
+                    });
+                }
+            }
+        }
+    }
+    for list in &mut out {
+        list.sort_by(|x, y| y.position.z.total_cmp(&x.position.z));
+    }
+    out
+}

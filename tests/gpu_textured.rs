@@ -1,0 +1,304 @@
+//! A textured glTF model against the f64 reference: `assets/models/textured_toy.glb`
+//! (`make_textured_toy.py`: a PNG base colour with an alpha mask on a double-sided body, a
+//! JPEG base colour × vertex colours with an emissive texture under a UV transform, a blended
+//! card) converted by `BadfScene` with the `game_toon` preset, rendered, and compared per
+//! pixel with the reference, which rasterizes the same meshes and samples the same textures
+//! on the CPU (`bevy_badf::headless::{raster, texture}`).
+
+use bevy::camera::{RenderTarget, ScalingMode};
+use bevy::core_pipeline::tonemapping::{DebandDither, Tonemapping};
+use bevy::math::{DQuat, DVec2, DVec3};
+use bevy::prelude::*;
+use bevy::world_serialization::WorldAssetRoot;
+use bevy_badf::headless::raster::{Fragment, OrthoView, RasterMesh, rasterize};
+use bevy_badf::headless::texture::sample_nearest;
+use bevy_badf::headless::{Headless, target_image};
+use bevy_badf::material::BadfMaterial;
+use bevy_badf::model::{EvalContext, IlluminationFrame, LitPoint, linear_to_srgb};
+use bevy_badf::preset::parse_preset;
+use bevy_badf::scene::BadfScene;
+
+/// The view of the whole model: 100 pixels per unit.
+const VIEW: OrthoView = OrthoView {
+    width: 360,
+    height: 220,
+    center: DVec2::new(0.45, 0.1),
+    pixels_per_unit: 100.0,
+};
+
+/// Pixels nearer than this to a triangle edge of a silhouette, or to a texel edge (in texels),
+/// are not compared: there coverage or the texel picked depends on rasterization rules.
+const EDGE_PIXELS: f64 = 1.5;
+const EDGE_TEXELS: f64 = 0.05;
+/// Fragments of two meshes nearer than this in depth (world units) are not compared.
+const DEPTH_MARGIN: f64 = 0.02;
+
+/// What the reference found at one pixel.
+enum Expected {
+    /// Compare with this sRGB value (0–1).
+    Value([f64; 3], Kind),
+    /// Too near an edge to compare.
+    Skip,
+}
+
+/// What a compared pixel shows, to count that every case was compared.
+#[derive(Clone, Copy, PartialEq, Eq, Hash, Debug)]
+enum Kind {
+    Opaque,
+    /// A surface seen through a masked-out texel of a nearer one.
+    ThroughMask,
+    /// The background seen through masked-out texels only.
+    Background,
+    Emissive,
+    Blended,
+}
+
+struct Model {
+    meshes: Vec<RasterMesh>,
+    materials: Vec<BadfMaterial>,
+}
+
+fn load() -> (Headless, Handle<Image>, Model) {
+    let text = std::fs::read_to_string("assets/presets/game_toon.badf.ron").unwrap();
+    let preset = parse_preset(&text, "game_toon.badf.ron").unwrap();
+    let mut app = Headless::quiet_with_asset_root("assets");
+    let scene = app
+        .world()
+        .resource::<AssetServer>()
+        .load(GltfAssetLabel::Scene(0).from_asset("models/textured_toy.glb"));
+    app.world_mut()
+        .spawn((WorldAssetRoot(scene), BadfScene::from_preset(&preset)));
+    let target = app
+        .world_mut()
+        .resource_mut::<Assets<Image>>()
+        .add(target_image(VIEW.width, VIEW.height));
+    let size = VIEW.world_size().as_vec2();
+    app.world_mut().spawn((
+        Camera3d::default(),
+        Camera {
+            clear_color: ClearColorConfig::Custom(Color::BLACK),
+            ..default()
+        },
+        RenderTarget::Image(target.clone().into()),
+        Projection::from(OrthographicProjection {
+            scaling_mode: ScalingMode::Fixed {
+                width: size.x,
+                height: size.y,
+            },
+            near: -10.0,
+            far: 10.0,
+            ..OrthographicProjection::default_3d()
+        }),
+        Transform::from_xyz(VIEW.center.x as f32, VIEW.center.y as f32, 5.0),
+        Tonemapping::None,
+        DebandDither::Disabled,
+        Msaa::Off,
+    ));
+    for _ in 0..2000 {
+        app.update();
+        let world = app.world_mut();
+        let converted = world
+            .query::<&MeshMaterial3d<BadfMaterial>>()
+            .iter(world)
+            .count();
+        let textures_loaded = {
+            let server = world.resource::<AssetServer>();
+            world
+                .resource::<Assets<BadfMaterial>>()
+                .iter()
+                .all(|(_, m)| {
+                    [&m.surface.base_color_texture, &m.surface.emissive_texture]
+                        .into_iter()
+                        .flatten()
+                        .all(|t| server.is_loaded(t))
+                })
+        };
+        if converted == 3 && textures_loaded {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    let world = app.world_mut();
+    let mut meshes = Vec::new();
+    let mut materials = Vec::new();
+    let mut q = world.query::<(&Mesh3d, &MeshMaterial3d<BadfMaterial>, &GlobalTransform)>();
+    let found: Vec<_> = q
+        .iter(world)
+        .map(|(m, mat, t)| (m.0.clone(), mat.0.clone(), *t))
+        .collect();
+    assert_eq!(found.len(), 3, "the body, head and card are converted");
+    for (mesh, material, transform) in found {
+        let mesh = world.resource::<Assets<Mesh>>().get(&mesh).unwrap();
+        let id = meshes.len();
+        meshes.push(RasterMesh::from_mesh(id, mesh, &transform).expect("positions and normals"));
+        materials.push(
+            world
+                .resource::<Assets<BadfMaterial>>()
+                .get(&material)
+                .unwrap()
+                .clone(),
+        );
+    }
+    (app, target, Model { meshes, materials })
+}
+
+/// The linear RGBA a fragment's material writes there, or `None` where it is masked out or
+/// cannot be compared (a texel edge); `Some(Err(()))` when masked.
+fn shade(
+    model: &Model,
+    images: &Assets<Image>,
+    f: &Fragment,
+) -> Option<Result<([f64; 4], bool), ()>> {
+    let m = &model.materials[f.mesh];
+    let uv = f.uv.map(|uv| {
+        let t = m.surface.uv_transform;
+        let p = t.transform_point2(uv.as_vec2());
+        p.as_dvec2()
+    });
+    let read = |texture: &Option<Handle<Image>>| {
+        texture.as_ref().map(|h| {
+            let s = sample_nearest(images.get(h).expect("texture loaded"), uv.expect("UVs"))
+                .expect("a nearest-filtered, readable texture");
+            (s.rgba, s.edge)
+        })
+    };
+    let base = read(&m.surface.base_color_texture);
+    let emissive = read(&m.surface.emissive_texture);
+    if [base, emissive]
+        .iter()
+        .flatten()
+        .any(|(_, e)| *e < EDGE_TEXELS)
+    {
+        return None;
+    }
+    let s = m
+        .surface
+        .reference(base.map(|b| b.0), f.color, emissive.map(|e| e.0));
+    if let AlphaMode::Mask(cut) = m.alpha_mode
+        && s.base_linear[3] < f64::from(cut)
+    {
+        return Some(Err(()));
+    }
+    let n = if f.front { f.normal } else { -f.normal };
+    let ctx = EvalContext {
+        frame: IlluminationFrame::WORLD,
+        world_from_view: DQuat::IDENTITY,
+    };
+    let c = m
+        .badf
+        .eval_surface(n, DVec3::Z, 0.0, &ctx, &LitPoint::default(), s.base_srgb());
+    Some(Ok((
+        s.output_linear(c),
+        s.emissive.iter().any(|&e| e > 0.0),
+    )))
+}
+
+fn expected(model: &Model, images: &Assets<Image>, fragments: &[Fragment]) -> Expected {
+    let mut through_mask = false;
+    for f in fragments {
+        let m = &model.materials[f.mesh];
+        if !f.front && !m.double_sided {
+            continue;
+        }
+        // At a silhouette the pixel may belong to either side; where two surfaces cross
+        // (the head in the body) either may be nearer.
+        let crossing = fragments
+            .iter()
+            .any(|g| g.mesh != f.mesh && (g.position.z - f.position.z).abs() < DEPTH_MARGIN);
+        if f.edge_distance < EDGE_PIXELS || crossing {
+            return Expected::Skip;
+        }
+        match shade(model, images, f) {
+            None => return Expected::Skip,
+            Some(Err(())) => {
+                through_mask = true;
+                continue;
+            }
+            Some(Ok((out, emissive))) => {
+                let (lin, kind) = if m.alpha_mode == AlphaMode::Blend {
+                    // Over the black background (nothing lies behind the card).
+                    (
+                        (0..3).map(|k| out[k] * out[3]).collect::<Vec<_>>(),
+                        Kind::Blended,
+                    )
+                } else {
+                    let kind = if through_mask {
+                        Kind::ThroughMask
+                    } else if emissive {
+                        Kind::Emissive
+                    } else {
+                        Kind::Opaque
+                    };
+                    (out[..3].to_vec(), kind)
+                };
+                let srgb = [0, 1, 2].map(|k| linear_to_srgb(lin[k].clamp(0.0, 1.0)));
+                return Expected::Value(srgb, kind);
+            }
+        }
+    }
+    if through_mask {
+        Expected::Value([0.0; 3], Kind::Background)
+    } else {
+        Expected::Skip
+    }
+}
+
+#[test]
+fn a_textured_masked_emissive_blended_gltf_model_matches_the_reference() {
+    let (mut app, target, model) = load();
+    let image = app.capture(&target).unwrap();
+    let data = image.data.as_ref().unwrap();
+    if let Ok(path) = std::env::var("BADF_DUMP") {
+        image::save_buffer(
+            &path,
+            data,
+            VIEW.width,
+            VIEW.height,
+            image::ColorType::Rgba8,
+        )
+        .unwrap();
+    }
+    let images = app.world().resource::<Assets<Image>>();
+    let fragments = rasterize(&model.meshes, &VIEW);
+    let mut counts = std::collections::HashMap::<_, usize>::new();
+    let mut max_err = 0.0f64;
+    let mut failures = Vec::new();
+    for (i, frags) in fragments.iter().enumerate() {
+        let Expected::Value(want, kind) = expected(&model, images, frags) else {
+            continue;
+        };
+        *counts.entry(kind).or_default() += 1;
+        let got = &data[4 * i..4 * i + 3];
+        let err = (0..3)
+            .map(|k| (f64::from(got[k]) - want[k] * 255.0).abs())
+            .fold(0.0, f64::max);
+        max_err = max_err.max(err);
+        if err > 2.0 && failures.len() < 20 {
+            let (x, y) = (i as u32 % VIEW.width, i as u32 / VIEW.width);
+            failures.push(format!(
+                "({x}, {y}) {kind:?}: GPU {got:?}, reference {:?}",
+                want.map(|w| w * 255.0)
+            ));
+        }
+    }
+    let total: usize = counts.values().sum();
+    println!("compared {total} pixels {counts:?}: max error {max_err:.3}/255");
+    assert!(
+        failures.is_empty(),
+        "pixels off by more than 2/255:\n{}",
+        failures.join("\n")
+    );
+    for (kind, at_least) in [
+        (Kind::Opaque, 5000),
+        (Kind::ThroughMask, 200),
+        (Kind::Background, 20),
+        (Kind::Emissive, 300),
+        (Kind::Blended, 3000),
+    ] {
+        let n = counts.get(&kind).copied().unwrap_or(0);
+        assert!(
+            n >= at_least,
+            "{n} {kind:?} pixels compared, fewer than {at_least}"
+        );
+    }
+}
