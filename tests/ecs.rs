@@ -13,7 +13,7 @@ use bevy::render::storage::ShaderBuffer;
 use bevy_badf::curvature::{CurvaturePass, CurvatureSettings, ReadsCurvature};
 use bevy_badf::frame::IlluminationFrameSource;
 use bevy_badf::material::{
-    BadfKeys, BadfMaterial, LastGoodBadfs, apply_key_components, keep_last_good_badf,
+    BadfKeys, BadfMaterial, BadfSurface, LastGoodBadfs, apply_key_components, keep_last_good_badf,
     mark_curvature_readers, update_key_tables,
 };
 use bevy_badf::model::*;
@@ -138,8 +138,8 @@ fn an_invalid_edit_is_undone_and_the_last_good_badf_kept() {
     let handle = add(&mut app, BadfMaterial::new(good.clone()).unwrap());
     app.update();
     let last = app.world().resource::<LastGoodBadfs>();
-    assert_eq!(last.get(handle.id()).map(|(b, _)| b), Some(&good));
-    let edits: [fn(&mut BadfMaterial); 4] = [
+    assert_eq!(last.get(handle.id()).map(|s| &s.badf), Some(&good));
+    let edits: [fn(&mut BadfMaterial); 8] = [
         |m| m.badf.layers[0].profile.cut_off = f64::NAN,
         |m| m.badf.layers[1].profile.fall_off = 3.0,
         |m| m.badf.layers[0].light = DVec3::ZERO,
@@ -149,6 +149,10 @@ fn an_invalid_edit_is_undone_and_the_last_good_badf_kept() {
                 layers: vec![],
             }]
         },
+        |m| m.surface.emissive = LinearRgba::rgb(f32::NAN, 0.0, 0.0),
+        |m| m.surface.base_color = Color::linear_rgba(0.5, 0.5, 0.5, 2.0),
+        |m| m.surface.uv_transform.translation.x = f32::INFINITY,
+        |m| m.alpha_mode = AlphaMode::Mask(-0.5),
     ];
     for (i, edit) in edits.into_iter().enumerate() {
         edit(
@@ -162,6 +166,8 @@ fn an_invalid_edit_is_undone_and_the_last_good_badf_kept() {
         let m = material(&app, &handle);
         assert_eq!(m.badf, good, "edit {i} was kept");
         assert!(m.keys.is_empty(), "edit {i} was kept");
+        assert_eq!(m.surface, BadfSurface::default(), "edit {i} was kept");
+        assert_eq!(m.alpha_mode, AlphaMode::Opaque, "edit {i} was kept");
     }
     // A valid edit is kept and becomes the last good state.
     let mut recolored = good.clone();
@@ -174,7 +180,7 @@ fn an_invalid_edit_is_undone_and_the_last_good_badf_kept() {
     app.update();
     assert_eq!(material(&app, &handle).badf, recolored);
     let last = app.world().resource::<LastGoodBadfs>();
-    assert_eq!(last.get(handle.id()).map(|(b, _)| b), Some(&recolored));
+    assert_eq!(last.get(handle.id()).map(|s| &s.badf), Some(&recolored));
 }
 
 #[test]

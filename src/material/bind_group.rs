@@ -34,6 +34,7 @@ use super::BadfMaterial;
 use super::key_table::{BadfKeyTable, NO_KEY_TABLE};
 use super::pipeline_key::BadfPipelineKey;
 use super::surface::BadfSurfaceUniform;
+use super::textures::{FailedSurfaceTextures, is_surface_texture};
 use super::uniform::{BadfUniform, prepare};
 
 /// A uniform buffer holding `value`.
@@ -57,6 +58,7 @@ impl AsBindGroup for BadfMaterial {
         SRes<RenderAssets<GpuImage>>,
         SRes<FallbackImage>,
         SRes<RenderAssets<GpuShaderBuffer>>,
+        Option<SRes<FailedSurfaceTextures>>,
     );
 
     fn label() -> &'static str {
@@ -71,7 +73,7 @@ impl AsBindGroup for BadfMaterial {
         &self,
         _layout: &BindGroupLayout,
         render_device: &RenderDevice,
-        (images, fallback, buffers): &mut SystemParamItem<'_, '_, Self::Param>,
+        (images, fallback, buffers, failed): &mut SystemParamItem<'_, '_, Self::Param>,
         _force_no_bindless: bool,
     ) -> Result<UnpreparedBindGroup, AsBindGroupError> {
         // An image or buffer not on the GPU yet: try again next frame (as the derive does).
@@ -98,11 +100,26 @@ impl AsBindGroup for BadfMaterial {
         let curvature = texture(self.curvature.as_ref())?;
         let scene_lights = texture(Some(&self.scene_lights))?;
         // A surface texture and its own sampler (as imported); Bevy's white fallback without
-        // one. A texture that failed to load never arrives: the factor alone is drawn
-        // (`warn_missing_textures` names it).
+        // one, and for one that failed to load or is not a colour texture: the factor alone
+        // is drawn (`check_surface_textures` names it).
         let surface_texture = |handle: Option<&Handle<Image>>| {
+            let failed = |h: &Handle<Image>| failed.as_ref().is_some_and(|f| f.0.contains(&h.id()));
             let gpu = match handle {
-                Some(h) => images.get(h).ok_or(AsBindGroupError::RetryNextUpdate)?,
+                Some(h) if failed(h) => &fallback.d2,
+                Some(h) => {
+                    let gpu = images.get(h).ok_or(AsBindGroupError::RetryNextUpdate)?;
+                    let view_2d = gpu
+                        .texture_view_descriptor
+                        .as_ref()
+                        .and_then(|d| d.dimension)
+                        .is_none_or(|d| d == TextureViewDimension::D2);
+                    if is_surface_texture(&gpu.texture_descriptor) && view_2d {
+                        gpu
+                    } else {
+                        // Not a colour texture (`check_surface_textures` names it).
+                        &fallback.d2
+                    }
+                }
                 None => &fallback.d2,
             };
             Ok::<_, AsBindGroupError>((

@@ -20,6 +20,7 @@ mod keyed;
 mod mirror;
 mod pipeline_key;
 mod surface;
+mod textures;
 mod uniform;
 mod validate;
 
@@ -40,11 +41,14 @@ pub use keyed::{BadfKeys, KeyWeightCache, apply_key_components, update_key_weigh
 pub use mirror::{eval_prepared, eval_prepared_with_curvature};
 pub use pipeline_key::BadfPipelineKey;
 pub use surface::{BadfSurface, BadfSurfaceUniform, MAX_EMISSIVE, SurfaceSample};
+pub use textures::{
+    FailedSurfaceTextures, TextureChecks, check_surface_textures, is_surface_texture,
+};
 pub use uniform::{
     BadfLayerUniform, BadfUniform, MAX_EXPONENT, MAX_TRANSITION_ARGUMENT, SCENE_INTENSITY,
     SCENE_SHADOWS, SCENE_TINT, STEP_WIDTH, prepare,
 };
-pub use validate::{LastGoodBadfs, keep_last_good_badf};
+pub use validate::{LastGoodBadfs, ValidatedState, keep_last_good_badf};
 
 /// Ordering of the material's main-world systems (all in `PostUpdate`).
 #[derive(SystemSet, Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -77,7 +81,11 @@ impl Plugin for BadfMaterialPlugin {
             .resource_mut::<Assets<ShaderBuffer>>()
             .insert(&NO_KEY_TABLE, BadfKeyTable::default().buffer(false))
             .expect("a uuid handle can always be inserted");
+        app.add_plugins(bevy::render::extract_resource::ExtractResourcePlugin::<
+            FailedSurfaceTextures,
+        >::default());
         app.init_resource::<LastGoodBadfs>()
+            .init_resource::<FailedSurfaceTextures>()
             .init_resource::<KeyWeightCache>()
             .register_asset_reflect::<BadfMaterial>()
             .register_type::<BadfKeys>()
@@ -101,6 +109,7 @@ impl Plugin for BadfMaterialPlugin {
                         bind_curvature_texture,
                         mark_curvature_readers,
                         warn_absent_lights,
+                        check_surface_textures,
                     )
                         .chain()
                         .in_set(BadfMaterialSystems::Maintain),

@@ -1,0 +1,177 @@
+//! Bad surface textures get a defined look, never a panic: a texture that fails to load, or
+//! whose format or shape a colour texture cannot have (an integer, depth or non-filterable
+//! format, an array, cube or 3D texture), is bound as Bevy's white fallback — the factor alone
+//! is drawn — with one warning naming the asset; so is a texture on a mesh without UVs. A
+//! texture that loads later (a fixed file, hot-reloaded) is used from then on.
+
+use bevy::platform::collections::{HashMap, HashSet};
+use bevy::prelude::*;
+use bevy::render::extract_resource::ExtractResource;
+use bevy::render::render_resource::{TextureDescriptor, TextureDimension, TextureSampleType};
+
+use super::BadfMaterial;
+
+/// The surface textures that failed to load: bound as the fallback (the factor alone). Kept in
+/// the main world by [`check_surface_textures`] and extracted to the render world.
+#[derive(Resource, Clone, Debug, Default, PartialEq, Eq, ExtractResource)]
+pub struct FailedSurfaceTextures(pub HashSet<AssetId<Image>>);
+
+/// Whether a texture of this description can be a surface (colour) texture: 2D, one layer, a
+/// filterable float format.
+pub fn is_surface_texture(d: &TextureDescriptor<'static>) -> bool {
+    d.dimension == TextureDimension::D2
+        && d.size.depth_or_array_layers == 1
+        && matches!(
+            d.format.sample_type(None, None),
+            Some(TextureSampleType::Float { filterable: true })
+        )
+}
+
+/// The surface textures of `m`, with what each is.
+fn textures(m: &BadfMaterial) -> impl Iterator<Item = (&'static str, AssetId<Image>)> + '_ {
+    [
+        ("base colour texture", &m.surface.base_color_texture),
+        ("emissive texture", &m.surface.emissive_texture),
+    ]
+    .into_iter()
+    .filter_map(|(what, h)| h.as_ref().map(|h| (what, h.id())))
+}
+
+/// A texture's name for a warning: its path, or its id for one made in code.
+fn name(server: &AssetServer, id: AssetId<Image>) -> String {
+    server
+        .get_path(id)
+        .map_or_else(|| format!("{id:?}"), |p| p.to_string())
+}
+
+/// An entity drawn with a BADF material: its mesh and material.
+type DrawnMesh = (&'static Mesh3d, &'static MeshMaterial3d<BadfMaterial>);
+/// Its mesh or material changed (or it was spawned).
+type ChangedDrawnMesh = Or<(Changed<Mesh3d>, Changed<MeshMaterial3d<BadfMaterial>>)>;
+
+/// What [`check_surface_textures`] remembers between frames.
+#[derive(Default)]
+pub struct TextureChecks {
+    /// Textures not yet loaded (nor failed), with what they are.
+    pending: HashMap<AssetId<Image>, &'static str>,
+    /// Textures already warned about.
+    warned: HashSet<AssetId<Image>>,
+    /// Mesh–material pairs whose UVs were checked (or are waiting for the mesh to load).
+    meshes_checked: HashSet<(AssetId<Mesh>, AssetId<BadfMaterial>)>,
+    meshes_pending: Vec<(AssetId<Mesh>, AssetId<BadfMaterial>)>,
+}
+
+/// Finds the surface textures that failed to load or cannot be sampled as colour textures,
+/// and meshes without UVs under a textured material; warns once for each. A
+/// [`BadfMaterialPlugin`](super::BadfMaterialPlugin) system in `PostUpdate`.
+#[allow(clippy::too_many_arguments)]
+pub fn check_surface_textures(
+    mut material_events: MessageReader<AssetEvent<BadfMaterial>>,
+    mut image_events: MessageReader<AssetEvent<Image>>,
+    mut materials: ResMut<Assets<BadfMaterial>>,
+    images: Res<Assets<Image>>,
+    meshes: Res<Assets<Mesh>>,
+    server: Res<AssetServer>,
+    mut failed: ResMut<FailedSurfaceTextures>,
+    drawn: Query<DrawnMesh, ChangedDrawnMesh>,
+    mut checks: Local<TextureChecks>,
+) {
+    for event in material_events.read() {
+        if let AssetEvent::Added { id } | AssetEvent::Modified { id } = *event
+            && let Some(m) = materials.get(id)
+        {
+            for (what, texture) in textures(m) {
+                checks.pending.entry(texture).or_insert(what);
+            }
+        }
+    }
+    // A texture that failed and has now loaded (a fixed file): the materials using it are
+    // prepared again, with it.
+    let mut recovered = HashSet::new();
+    for event in image_events.read() {
+        if let AssetEvent::Added { id } | AssetEvent::Modified { id } = *event
+            && failed.0.contains(&id)
+        {
+            recovered.insert(id);
+        }
+    }
+    if !recovered.is_empty() {
+        failed.0.retain(|id| !recovered.contains(id));
+        let users: Vec<_> = materials
+            .iter()
+            .filter(|(_, m)| textures(m).any(|(_, t)| recovered.contains(&t)))
+            .map(|(id, _)| id)
+            .collect();
+        for id in users {
+            materials.get_mut(id);
+        }
+        for id in recovered {
+            checks.warned.remove(&id);
+            checks.pending.insert(id, "surface texture");
+        }
+    }
+    let pending: Vec<_> = checks
+        .pending
+        .iter()
+        .map(|(id, what)| (*id, *what))
+        .collect();
+    for (id, what) in pending {
+        if let Some(image) = images.get(id) {
+            checks.pending.remove(&id);
+            if !is_surface_texture(&image.texture_descriptor) && checks.warned.insert(id) {
+                let d = &image.texture_descriptor;
+                warn!(
+                    "BadfMaterial: {what} {} is a {:?} {:?} texture with {} layers, not a 2D \
+                     colour texture of a filterable float format; drawing the factor alone",
+                    name(&server, id),
+                    d.dimension,
+                    d.format,
+                    d.size.depth_or_array_layers,
+                );
+            }
+        } else if let Some(bevy::asset::LoadState::Failed(err)) = server.get_load_state(id) {
+            checks.pending.remove(&id);
+            failed.0.insert(id);
+            if checks.warned.insert(id) {
+                warn!(
+                    "BadfMaterial: {what} {} failed to load ({err}); drawing the factor alone",
+                    name(&server, id)
+                );
+            }
+        } else if server.get_load_state(id).is_none() {
+            // Neither loading nor loaded: a handle to an image that was never added.
+            checks.pending.remove(&id);
+            failed.0.insert(id);
+            if checks.warned.insert(id) {
+                warn!(
+                    "BadfMaterial: {what} {} is not an image asset; drawing the factor alone",
+                    name(&server, id)
+                );
+            }
+        }
+    }
+    for (mesh, material) in &drawn {
+        let pair = (mesh.0.id(), material.0.id());
+        if checks.meshes_checked.insert(pair) {
+            checks.meshes_pending.push(pair);
+        }
+    }
+    let waiting = core::mem::take(&mut checks.meshes_pending);
+    for (mesh_id, material_id) in waiting {
+        let (Some(mesh), Some(m)) = (meshes.get(mesh_id), materials.get(material_id)) else {
+            checks.meshes_pending.push((mesh_id, material_id));
+            continue;
+        };
+        if !mesh.contains_attribute(Mesh::ATTRIBUTE_UV_0)
+            && let Some((what, _)) = textures(m).next()
+        {
+            let mesh_name = server
+                .get_path(mesh_id)
+                .map_or_else(|| format!("{mesh_id:?}"), |p| p.to_string());
+            warn!(
+                "BadfMaterial: mesh {mesh_name} has no UVs (ATTRIBUTE_UV_0) for its material's \
+                 {what}; drawing the factor alone"
+            );
+        }
+    }
+}
