@@ -301,3 +301,118 @@ fn point_and_spot_shadows_split_a_swatch() {
     compare(&mut app, &as_spot);
     println!("point and spot shadows: max error {worst:.3}/255");
 }
+
+/// Masked fragments cast no shadow: a plate above the whole swatch whose base colour texture is
+/// opaque over x < centre and cut out (alpha 0 under `AlphaMode::Mask`) over x > centre casts
+/// the shadow of its opaque half only — the same as the half plate of
+/// `a_plate_shadows_half_a_swatch` — because the shadow pass runs the material's mask.
+#[test]
+fn a_masked_plate_casts_the_shadow_of_its_opaque_half() {
+    use bevy::asset::RenderAssetUsages;
+    use bevy::image::ImageSampler;
+    use bevy::mesh::VertexAttributeValues;
+    use bevy::render::render_resource::{Extent3d, TextureDimension, TextureFormat};
+    let badfs = vec![one_layer(lit_layer(
+        LightSource::Sun,
+        Profile::HALF_LAMBERT,
+        false,
+        false,
+    ))];
+    let sheet = SwatchSheet::for_count(1, 96);
+    let mut app = app();
+    let scene = sheet.spawn_badfs(app.world_mut(), &badfs).unwrap();
+    let world = app.world_mut();
+    world.spawn((
+        DirectionalLight {
+            shadow_maps_enabled: true,
+            ..default()
+        },
+        Transform::from_rotation(Quat::from_rotation_arc(Vec3::Z, Vec3::Y)),
+    ));
+    // The plate: x ∈ [c − 2, c + 2] at y = 3, its texture's two texels split at x = c.
+    let c = sheet.center(0);
+    let plane = Mesh::from(Plane3d::new(Vec3::Y, Vec2::new(2.0, 3.0)));
+    let u_at_min_x = match (
+        plane.attribute(Mesh::ATTRIBUTE_POSITION),
+        plane.attribute(Mesh::ATTRIBUTE_UV_0),
+    ) {
+        (Some(VertexAttributeValues::Float32x3(p)), Some(VertexAttributeValues::Float32x2(uv))) => {
+            let i = (0..p.len())
+                .min_by(|&a, &b| p[a][0].total_cmp(&p[b][0]))
+                .unwrap();
+            uv[i][0]
+        }
+        _ => panic!("a plane has positions and UVs"),
+    };
+    let (opaque, cut) = ([230u8, 230, 230, 255], [230u8, 230, 230, 0]);
+    let texels = if u_at_min_x < 0.5 {
+        [opaque, cut]
+    } else {
+        [cut, opaque]
+    };
+    let mut texture = Image::new(
+        Extent3d {
+            width: 2,
+            height: 1,
+            depth_or_array_layers: 1,
+        },
+        TextureDimension::D2,
+        texels.concat(),
+        TextureFormat::Rgba8UnormSrgb,
+        RenderAssetUsages::default(),
+    );
+    texture.sampler = ImageSampler::nearest();
+    let texture = world.resource_mut::<Assets<Image>>().add(texture);
+    let mut plate = BadfMaterial::new(one_layer(Layer::fill(Rgba::WHITE)))
+        .unwrap()
+        .with_surface(bevy_badf::material::BadfSurface {
+            base_color_texture: Some(texture),
+            ..default()
+        });
+    plate.alpha_mode = AlphaMode::Mask(0.5);
+    let plate = world.resource_mut::<Assets<BadfMaterial>>().add(plate);
+    let plane = world.resource_mut::<Assets<Mesh>>().add(plane);
+    world.spawn((
+        Mesh3d(plane),
+        MeshMaterial3d(plate),
+        Transform::from_xyz(c.x, 3.0, 0.0),
+    ));
+    let centres = vec![c];
+    let lights = SheetLights {
+        sun: Some(ModelLight {
+            kind: LightKind::Directional {
+                direction_to_light: DVec3::Y,
+            },
+            color: [1.0; 3],
+            intensity: 10_000.0,
+        }),
+        visibility: Some(Box::new(move |_, p: DVec3| {
+            // Lit unless under the plate's opaque half (x < centre.x) or facing away.
+            let c = nearest_centre(&centres, p);
+            if p.y - c.y < 0.0 || p.x < c.x {
+                0.0
+            } else {
+                1.0
+            }
+        })),
+        ..default()
+    };
+    let region = move |shadowed: bool| {
+        move |px: u32, py: u32| {
+            let n = swatch_normal(&sheet, px, py);
+            n.y > 0.12 && if shadowed { n.x < -0.06 } else { n.x > 0.06 }
+        }
+    };
+    let min = sheet.interior_pixels(0.95) * 15 / 100;
+    let shadowed = check(&mut app, &scene, &sheet, &badfs, &lights, region(true), min);
+    let lit = check(
+        &mut app,
+        &scene,
+        &sheet,
+        &badfs,
+        &lights,
+        region(false),
+        min,
+    );
+    println!("masked plate: max error {:.3}/255", shadowed.max(lit));
+}

@@ -3,18 +3,24 @@
 //! JPEG base colour × vertex colours with an emissive texture under a UV transform, a blended
 //! card) converted by `BadfScene` with the `game_toon` preset, rendered, and compared per
 //! pixel with the reference, which rasterizes the same meshes and samples the same textures
-//! on the CPU (`bevy_badf::headless::{raster, texture}`).
+//! on the CPU (`bevy_badf::headless::{raster, texture}`); and bad textures, which draw the
+//! factor alone.
 
+use bevy::asset::RenderAssetUsages;
 use bevy::camera::{RenderTarget, ScalingMode};
 use bevy::core_pipeline::tonemapping::{DebandDither, Tonemapping};
+use bevy::image::ImageSampler;
 use bevy::math::{DQuat, DVec2, DVec3};
 use bevy::prelude::*;
+use bevy::render::render_resource::{Extent3d, TextureDimension, TextureFormat};
 use bevy::world_serialization::WorldAssetRoot;
 use bevy_badf::headless::raster::{Fragment, OrthoView, RasterMesh, rasterize};
 use bevy_badf::headless::texture::sample_nearest;
-use bevy_badf::headless::{Headless, target_image};
-use bevy_badf::material::BadfMaterial;
-use bevy_badf::model::{EvalContext, IlluminationFrame, LitPoint, linear_to_srgb};
+use bevy_badf::headless::{Headless, SwatchSheet, Tolerance, compare_surfaces, target_image};
+use bevy_badf::material::{BadfMaterial, BadfSurface, FailedSurfaceTextures};
+use bevy_badf::model::{
+    Badf, ColorSource, EvalContext, IlluminationFrame, Layer, LitPoint, Rgba, linear_to_srgb,
+};
 use bevy_badf::preset::parse_preset;
 use bevy_badf::scene::BadfScene;
 
@@ -301,4 +307,104 @@ fn a_textured_masked_emissive_blended_gltf_model_matches_the_reference() {
             "{n} {kind:?} pixels compared, fewer than {at_least}"
         );
     }
+}
+
+/// A 1×1 image of `texel` in `format` (`layers` deep), nearest-filtered.
+fn image(bytes: Vec<u8>, format: TextureFormat, layers: u32) -> Image {
+    let mut image = Image::new(
+        Extent3d {
+            width: 1,
+            height: 1,
+            depth_or_array_layers: layers,
+        },
+        TextureDimension::D2,
+        bytes,
+        format,
+        RenderAssetUsages::default(),
+    );
+    image.sampler = ImageSampler::nearest();
+    image
+}
+
+/// A texture that fails to load, one of an integer format, an array texture, and (once the
+/// mesh loses its UVs) every texture: the factor alone is drawn, no panic; a good texture
+/// beside them is drawn, so the comparison tells the two apart.
+#[test]
+fn bad_textures_draw_the_factor_alone() {
+    let mut app = Headless::quiet_with_asset_root("assets");
+    let factor = Color::linear_rgb(0.7, 0.35, 0.2);
+    let texel = [90u8, 200, 160, 255];
+    let world = app.world_mut();
+    let missing: Handle<Image> = world
+        .resource::<AssetServer>()
+        .load("models/no_such_texture.png");
+    let mut images = world.resource_mut::<Assets<Image>>();
+    let textures = [
+        missing.clone(),
+        images.add(image(vec![7; 4], TextureFormat::R32Uint, 1)),
+        images.add(image(vec![9; 8], TextureFormat::Rgba8UnormSrgb, 2)),
+        images.add(image(texel.to_vec(), TextureFormat::Rgba8UnormSrgb, 1)),
+    ];
+    // One layer: the base colour, alpha-blended over the background (its colour × the base).
+    let badf = Badf::new(
+        Rgba::rgb(0.1, 0.1, 0.1),
+        vec![Layer::fill(Rgba::WHITE).with_color_source(ColorSource::TimesBase)],
+    )
+    .unwrap();
+    let materials: Vec<BadfMaterial> = textures
+        .iter()
+        .map(|t| {
+            BadfMaterial::new(badf.clone())
+                .unwrap()
+                .with_surface(BadfSurface {
+                    base_color: factor,
+                    base_color_texture: Some(t.clone()),
+                    ..default()
+                })
+        })
+        .collect();
+    let sheet = SwatchSheet::for_count(materials.len(), 32);
+    let scene = sheet.spawn(app.world_mut(), materials.clone());
+    let decoded = Color::srgba_u8(texel[0], texel[1], texel[2], texel[3])
+        .to_linear()
+        .to_f32_array()
+        .map(f64::from);
+    let compare = |app: &mut Headless, good: Option<[f64; 4]>| {
+        let image = app.capture(&scene.target).unwrap();
+        let cmp = compare_surfaces(
+            &image,
+            &sheet,
+            Tolerance {
+                max_r: 0.9,
+                delta: 1e-3,
+                color: 2.0 / 255.0,
+            },
+            &[],
+            |_, _| true,
+            None,
+            |_| Some((badf.clone(), EvalContext::default())),
+            |i| {
+                let t = if i == 3 { good } else { None };
+                materials[i as usize].surface.reference(t, None, None)
+            },
+        )
+        .unwrap();
+        cmp.assert_clean(4 * sheet.interior_pixels(0.9));
+        cmp
+    };
+    let cmp = compare(&mut app, Some(decoded));
+    println!(
+        "bad textures: {} pixels compared, max error {:.3}/255",
+        cmp.pixels, cmp.max_err
+    );
+    let failed = app.world().resource::<FailedSurfaceTextures>();
+    assert!(failed.0.contains(&missing.id()), "the failed load is known");
+    assert_eq!(failed.0.len(), 1, "only it failed to load");
+    // Without UVs every texture is left out.
+    let mut meshes = app.world_mut().resource_mut::<Assets<Mesh>>();
+    meshes
+        .get_mut(&scene.mesh)
+        .unwrap()
+        .remove_attribute(Mesh::ATTRIBUTE_UV_0);
+    compare(&mut app, None);
 }

@@ -289,7 +289,7 @@ mod permutations;
 fn key_of_every_permutation_example_is_that_permutation() {
     use bevy_badf::material::BadfPipelineKey;
     let keys = BadfPipelineKey::permutations();
-    assert_eq!(keys.len(), 749);
+    assert_eq!(keys.len(), 777);
     let distinct: std::collections::HashSet<_> = keys.iter().collect();
     assert_eq!(distinct.len(), keys.len(), "permutations repeat");
     for key in &keys {
@@ -299,11 +299,23 @@ fn key_of_every_permutation_example_is_that_permutation() {
             || k.keys
                 .iter()
                 .any(|k| k.layers.iter().any(|l| l.keys_shape()));
+        let m = permutations::placeholder_surface(
+            *key,
+            bevy_badf::material::BadfMaterial::from(badf.clone()),
+        );
+        let s = &m.surface;
         assert_eq!(
             BadfPipelineKey::new(&badf, &frame)
                 .with_shape(shaped)
                 .with_keys(!k.is_empty())
-                .with_keys_per_pixel(k.source.per_pixel()),
+                .with_keys_per_pixel(k.source.per_pixel())
+                .with_surface(
+                    m.reads_base_color(),
+                    s.base_color_texture.is_some(),
+                    s.is_emissive(),
+                    s.emissive_texture.is_some(),
+                    matches!(m.alpha_mode, bevy::prelude::AlphaMode::Mask(_)),
+                ),
             *key
         );
     }

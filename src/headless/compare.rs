@@ -5,7 +5,8 @@ use bevy::image::Image;
 use bevy::math::DVec3;
 
 use super::{SheetLights, SwatchSheet};
-use crate::model::{Badf, EvalContext, LitPoint};
+use crate::material::SurfaceSample;
+use crate::model::{Badf, EvalContext, LitPoint, linear_to_srgb};
 
 /// At most this many failing pixels are described in [`Comparison::failures`] (all are
 /// counted in [`Comparison::outside`]).
@@ -154,6 +155,26 @@ pub fn compare_lit(
     lights: Option<&SheetLights>,
     reference: impl Fn(u32) -> Option<(Badf, EvalContext)>,
 ) -> Result<Comparison, CompareError> {
+    let plain = |_| SurfaceSample::PLAIN;
+    compare_surfaces(
+        image, sheet, tolerance, kappa, include, lights, reference, plain,
+    )
+}
+
+/// [`compare_lit`] on swatches with a constant surface each (`surface(swatch)`, asked only for
+/// the swatches with a reference: a base colour factor, 1×1 textures, emission): the reference is [`Badf::eval_surface`] on its base colour,
+/// plus its emission in linear light, clamped and sRGB-encoded as the target stores it.
+#[allow(clippy::too_many_arguments)]
+pub fn compare_surfaces(
+    image: &Image,
+    sheet: &SwatchSheet,
+    tolerance: Tolerance,
+    kappa: &[f32],
+    include: impl Fn(u32, u32) -> bool,
+    lights: Option<&SheetLights>,
+    reference: impl Fn(u32) -> Option<(Badf, EvalContext)>,
+    surface: impl Fn(u32) -> SurfaceSample,
+) -> Result<Comparison, CompareError> {
     let (w, h) = sheet.size();
     let data = image.data.as_deref().unwrap_or_default();
     let expected = (w * h * 4) as usize;
@@ -172,6 +193,15 @@ pub fn compare_lit(
         ..Default::default()
     };
     let cache: Vec<Option<(Badf, EvalContext)>> = (0..swatches as u32).map(&reference).collect();
+    let surfaces: Vec<SurfaceSample> = (0..swatches as u32)
+        .map(|i| {
+            if cache[i as usize].is_some() {
+                surface(i)
+            } else {
+                SurfaceSample::PLAIN
+            }
+        })
+        .collect();
     for py in 0..h {
         for px in 0..w {
             let Some((i, n)) = sheet.normal_at(px, py, tolerance.max_r) else {
@@ -193,7 +223,8 @@ pub fn compare_lit(
                 l.at(centre + ctx.world_from_view * n)
             });
             let pixel = Pixel { px, py, i, n, k };
-            cmp.add(&pixel, got, (badf, ctx, &lit), tolerance);
+            let look = (badf, ctx, &lit, &surfaces[i as usize]);
+            cmp.add(&pixel, got, look, tolerance);
         }
     }
     if cmp.pixels == 0 {
@@ -215,10 +246,10 @@ struct Pixel {
 
 impl Comparison {
     fn add(&mut self, p: &Pixel, got: [f64; 3], look: Look, t: Tolerance) {
-        let (badf, ctx, lit) = look;
+        let ctx = look.1;
         // The sheet's normal is in view space: into world space by the camera's rotation.
         let (n, v) = (ctx.world_from_view * p.n, ctx.world_from_view * DVec3::Z);
-        let want = badf.eval_lit(n, v, p.k, ctx, lit);
+        let want = value(look, n, v, p.k);
         let (lo, hi) = range(look, n, v, p.k, t.delta);
         self.pixels += 1;
         self.per_swatch[p.i as usize] += 1;
@@ -244,12 +275,30 @@ impl Comparison {
     }
 }
 
-/// What a pixel is compared with: the BADF, where it is evaluated, and its scene lights.
-type Look<'a> = (&'a Badf, &'a EvalContext, &'a LitPoint);
+/// What a pixel is compared with: the BADF, where it is evaluated, its scene lights and its
+/// surface.
+type Look<'a> = (&'a Badf, &'a EvalContext, &'a LitPoint, &'a SurfaceSample);
+
+/// The sRGB value the target stores for `look` at normal `n`, view `v`, curvature `kappa`: the
+/// composite itself on a plain surface.
+fn value(look: Look, n: DVec3, v: DVec3, kappa: f64) -> [f64; 4] {
+    let (badf, ctx, lit, surface) = look;
+    if *surface == SurfaceSample::PLAIN {
+        return badf.eval_lit(n, v, kappa, ctx, lit);
+    }
+    let c = badf.eval_surface(n, v, kappa, ctx, lit, surface.base_srgb());
+    let out = surface.output_linear(c);
+    [0, 1, 2]
+        .map(|k| linear_to_srgb(out[k].clamp(0.0, 1.0)))
+        .into_iter()
+        .chain([out[3]])
+        .collect::<Vec<_>>()
+        .try_into()
+        .expect("four channels")
+}
 
 /// The reference's range over normals within `delta` rad of `n`, at curvature `kappa`.
 fn range(look: Look, n: DVec3, v: DVec3, kappa: f64, delta: f64) -> ([f64; 3], [f64; 3]) {
-    let (badf, ctx, lit) = look;
     let mut lo = [f64::MAX; 3];
     let mut hi = [f64::MIN; 3];
     let t1 = n.any_orthonormal_vector();
@@ -261,7 +310,7 @@ fn range(look: Look, n: DVec3, v: DVec3, kappa: f64, delta: f64) -> ([f64; 3], [
             let a = core::f64::consts::TAU * (k - 1) as f64 / 8.0;
             n + delta * (a.cos() * t1 + a.sin() * t2)
         };
-        let c = badf.eval_lit(m, v, kappa, ctx, lit);
+        let c = value(look, m, v, kappa);
         for j in 0..3 {
             lo[j] = lo[j].min(c[j]);
             hi[j] = hi[j].max(c[j]);

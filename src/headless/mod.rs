@@ -27,7 +27,7 @@ mod swatch;
 pub mod texture;
 pub use compare::{
     CompareError, Comparison, MAX_DESCRIBED, Tolerance, compare, compare_lit, compare_sheet,
-    compare_sheet_with_curvature,
+    compare_sheet_with_curvature, compare_surfaces,
 };
 pub use lit::{LightRef, SheetLights, Visibility};
 pub use swatch::{SwatchScene, SwatchSheet};

@@ -217,8 +217,9 @@ impl BadfPipelineKey {
     /// of shading types × each non-empty set of blends × (view space or not, where a screen
     /// layer does not force it) × (keys or not) × (shape features or not): 1 + (3·2 + 4)·15·2·2
     /// = 601; with all four blends, keys per pixel too (`KEYS_PER_PIXEL`; the weights' code
-    /// does not depend on the blends): 20 more; and the 128
-    /// [`BadfPipelineKey::lit_permutations`]: 749.
+    /// does not depend on the blends): 20 more; the 128
+    /// [`BadfPipelineKey::lit_permutations`] and the 28
+    /// [`BadfPipelineKey::surface_permutations`]: 777.
     pub fn permutations() -> Vec<Self> {
         let mut keys = vec![Self::empty()];
         for shadings in 1u32..8 {
@@ -244,7 +245,46 @@ impl BadfPipelineKey {
             }
         }
         keys.extend(Self::lit_permutations());
+        keys.extend(Self::surface_permutations());
         keys
+    }
+
+    /// The permutations with a textured surface: each of 7 sets of the surface flags (the
+    /// base colour; with its texture; with the mask; with both; emissive; with its texture;
+    /// all five) × 4 BADFs (every shading type and blend unlit, the same keyed and shaped,
+    /// the same lit by the sun with shadows, and that keyed and shaped): 28. The surface code
+    /// does not depend on the layers' code but where the vertex stage (keys per draw) or the
+    /// lights are.
+    pub fn surface_permutations() -> Vec<Self> {
+        let all = Self::HAS_LAYERS
+            | Self::from_bits_retain(0b111 << SHADING_BIT)
+            | Self::from_bits_retain(0b1111 << BLEND_BIT)
+            | Self::VIEW_SPACE;
+        let bases = [
+            all,
+            all.with_shape(true).with_keys(true),
+            all | Self::SUN | Self::SHADOWS,
+            (all | Self::SUN | Self::SHADOWS)
+                .with_shape(true)
+                .with_keys(true),
+        ];
+        let surfaces = [
+            Self::BASE_COLOR,
+            Self::BASE_COLOR | Self::BASE_COLOR_TEXTURE,
+            Self::BASE_COLOR | Self::ALPHA_MASK,
+            Self::BASE_COLOR | Self::BASE_COLOR_TEXTURE | Self::ALPHA_MASK,
+            Self::EMISSIVE,
+            Self::EMISSIVE | Self::EMISSIVE_TEXTURE,
+            Self::BASE_COLOR
+                | Self::BASE_COLOR_TEXTURE
+                | Self::ALPHA_MASK
+                | Self::EMISSIVE
+                | Self::EMISSIVE_TEXTURE,
+        ];
+        bases
+            .into_iter()
+            .flat_map(|base| surfaces.map(|surface| base | surface))
+            .collect()
     }
 
     /// The permutations with scene lights: `SUN`, `CHANNELS`, `PER_LIGHT` and all three, each

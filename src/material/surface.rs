@@ -148,6 +148,12 @@ pub struct SurfaceSample {
 }
 
 impl SurfaceSample {
+    /// A white, non-emissive surface: the BADF alone.
+    pub const PLAIN: Self = Self {
+        base_linear: [1.0; 4],
+        emissive: [0.0; 3],
+    };
+
     /// The base colour as the BADF takes it: display-referred sRGB, straight alpha.
     pub fn base_srgb(&self) -> crate::model::Rgba {
         let [r, g, b, a] = self.base_linear.map(|x| x.clamp(0.0, 1.0));

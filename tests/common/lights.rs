@@ -4,7 +4,7 @@
 use bevy::math::DVec3;
 use bevy::prelude::*;
 use bevy_badf::headless::{
-    Headless, SheetLights, SwatchScene, SwatchSheet, Tolerance, compare_lit,
+    Headless, SheetLights, SwatchScene, SwatchSheet, Tolerance, compare_lit, compare_surfaces,
 };
 use bevy_badf::lights::BadfLightChannel;
 use bevy_badf::model::*;
@@ -248,17 +248,25 @@ pub struct PermutationSheet {
     pub scene: SwatchScene,
     pub lights: SheetLights,
     pub references: Vec<(Badf, EvalContext)>,
+    /// Each swatch's surface (`permutations::with_surface`).
+    pub surfaces: Vec<bevy_badf::material::SurfaceSample>,
 }
 
 impl PermutationSheet {
     /// Spawns the swatches of `keys` and their lights in `app`.
     pub fn spawn(app: &mut Headless, keys: Vec<bevy_badf::material::BadfPipelineKey>) -> Self {
         let sheet = SwatchSheet::for_count(keys.len(), 32);
+        let mut surfaces = Vec::new();
         let (materials, references): (Vec<_>, Vec<_>) = keys
             .iter()
-            .map(|k| {
-                let (b, f, k) = super::permutations::example(*k);
-                super::swatch_case(&b, f, &k)
+            .map(|key| {
+                let (b, f, k) = super::permutations::example(*key);
+                let (material, reference) = super::swatch_case(&b, f, &k);
+                let mut images = app.world_mut().resource_mut::<Assets<Image>>();
+                let (material, surface) =
+                    super::permutations::with_surface(*key, material, &mut images);
+                surfaces.push(surface);
+                (material, reference)
             })
             .unzip();
         let scene = sheet.spawn(app.world_mut(), materials);
@@ -269,6 +277,7 @@ impl PermutationSheet {
             scene,
             lights,
             references,
+            surfaces,
         }
     }
 
@@ -289,7 +298,7 @@ impl PermutationSheet {
             delta: 6e-3,
             color: TOL,
         };
-        let cmp = compare_lit(
+        let cmp = compare_surfaces(
             image,
             &self.sheet,
             tolerance,
@@ -297,6 +306,7 @@ impl PermutationSheet {
             |_, _| true,
             Some(&self.lights),
             |i| self.references.get(i as usize).cloned(),
+            |i| self.surfaces[i as usize],
         )
         .unwrap();
         cmp.assert_clean(self.keys.len() * self.sheet.interior_pixels(0.9));

@@ -1,7 +1,12 @@
 //! A BADF for every shader permutation: the fixture of the permutation tests.
 
+use bevy::asset::RenderAssetUsages;
+use bevy::image::{Image, ImageSampler};
 use bevy::math::{DQuat, DVec3};
+use bevy::prelude::{AlphaMode, Assets, Color, ColorToComponents, Handle, LinearRgba};
+use bevy::render::render_resource::{Extent3d, TextureDimension, TextureFormat};
 use bevy_badf::material::BadfPipelineKey as K;
+use bevy_badf::material::{BadfMaterial, BadfSurface, SurfaceSample};
 use bevy_badf::model::*;
 
 /// The light of layer `i` of `n` for `key`: with `SUN` the first layer follows the sun, with
@@ -79,7 +84,12 @@ pub fn example(key: K) -> (Badf, IlluminationFrame, Keys) {
                 concave: palette[(i + 3) % 4].map(|x| x * 0.5),
             }),
             scene: scene_light(key, i, n),
-            color_source: Default::default(),
+            // With BASE_COLOR the first and third layers take the base colour.
+            color_source: if key.contains(K::BASE_COLOR) && i % 2 == 0 {
+                ColorSource::TimesBase
+            } else {
+                ColorSource::Own
+            },
         })
         .collect();
     let badf = Badf {
@@ -118,4 +128,82 @@ pub fn example(key: K) -> (Badf, IlluminationFrame, Keys) {
         ];
     }
     (badf, frame, keys)
+}
+
+/// The base colour factor of the surface permutations (linear).
+const BASE_FACTOR: [f32; 4] = [0.8, 0.6, 0.9, 1.0];
+/// Their 1×1 base colour texture (sRGB bytes: constant over the swatch, whatever the UV).
+const BASE_TEXEL: [u8; 4] = [200, 150, 90, 255];
+/// Their emissive factor (linear) and 1×1 emissive texture (sRGB bytes).
+const EMISSIVE_FACTOR: [f32; 3] = [0.3, 0.2, 0.05];
+const EMISSIVE_TEXEL: [u8; 4] = [255, 128, 64, 255];
+
+fn texel_image(texel: [u8; 4]) -> Image {
+    let mut image = Image::new(
+        Extent3d::default(),
+        TextureDimension::D2,
+        texel.to_vec(),
+        TextureFormat::Rgba8UnormSrgb,
+        RenderAssetUsages::default(),
+    );
+    image.sampler = ImageSampler::nearest();
+    image
+}
+
+/// `material` on the surface `key` asks for (its `BASE_COLOR`, `BASE_COLOR_TEXTURE`,
+/// `ALPHA_MASK`, `EMISSIVE` and `EMISSIVE_TEXTURE` flags; the mask cuts nothing out), with the
+/// textures added to `images`; and that surface's reference.
+pub fn with_surface(
+    key: K,
+    mut material: BadfMaterial,
+    images: &mut Assets<Image>,
+) -> (BadfMaterial, SurfaceSample) {
+    let mut surface = BadfSurface::default();
+    let mut texel = None;
+    let mut emissive_texel = None;
+    let decode = |t: [u8; 4]| {
+        Color::srgba_u8(t[0], t[1], t[2], t[3])
+            .to_linear()
+            .to_f32_array()
+            .map(f64::from)
+    };
+    if key.contains(K::BASE_COLOR) {
+        surface.base_color = Color::linear_rgba(
+            BASE_FACTOR[0],
+            BASE_FACTOR[1],
+            BASE_FACTOR[2],
+            BASE_FACTOR[3],
+        );
+    }
+    if key.contains(K::BASE_COLOR_TEXTURE) {
+        surface.base_color_texture = Some(images.add(texel_image(BASE_TEXEL)));
+        texel = Some(decode(BASE_TEXEL));
+    }
+    if key.contains(K::ALPHA_MASK) {
+        material.alpha_mode = AlphaMode::Mask(0.5);
+    }
+    if key.contains(K::EMISSIVE) {
+        let [r, g, b] = EMISSIVE_FACTOR;
+        surface.emissive = LinearRgba::rgb(r, g, b);
+    }
+    if key.contains(K::EMISSIVE_TEXTURE) {
+        surface.emissive_texture = Some(images.add(texel_image(EMISSIVE_TEXEL)));
+        emissive_texel = Some(decode(EMISSIVE_TEXEL));
+    }
+    let reference = surface.reference(texel, None, emissive_texel);
+    (material.with_surface(surface), reference)
+}
+
+/// A surface with the flags of `key`, its textures as placeholder handles: for the model
+/// tests, which need no images.
+pub fn placeholder_surface(key: K, material: BadfMaterial) -> BadfMaterial {
+    let mut images = Assets::<Image>::default();
+    let (mut m, _) = with_surface(key, material, &mut images);
+    if m.surface.base_color_texture.is_some() {
+        m.surface.base_color_texture = Some(Handle::default());
+    }
+    if m.surface.emissive_texture.is_some() {
+        m.surface.emissive_texture = Some(Handle::default());
+    }
+    m
 }
