@@ -124,7 +124,9 @@ fn main() -> Result<(), String> {
         ..
     } = Args::parse();
     let wanted = |v: &Variant| {
-        only.is_empty() || matches!(v, Variant::Standard(_)) || only.iter().any(|o| v.name() == *o)
+        only.is_empty()
+            || matches!(v, Variant::Standard(_) | Variant::StandardTextured)
+            || only.iter().any(|o| v.name() == *o)
     };
     let mut csv = String::from(
         "width,height,variant,median_ms,p10_ms,p90_ms,ratio_to_standard,gpu_ms_per_pass,shader_defs,passes\n",
@@ -139,7 +141,7 @@ fn main() -> Result<(), String> {
         let mut base = f64::NAN;
         for v in variants().into_iter().filter(wanted) {
             let m = run(v, (w, h), meshes, warmup, frames)?;
-            if let Variant::Standard(_) = v {
+            if let Variant::Standard(_) | Variant::StandardTextured = v {
                 base = m.median;
             }
             let ratio = m.median / base;

@@ -3,7 +3,12 @@
 //!
 //! ```text
 //! cargo run --release --all-features --example gallery -- [--out gallery.png] [--presets DIR] [--cell N]
+//!     [--gltf PATH.glb]
 //! ```
+//!
+//! `--gltf` adds a fourth column: the glTF file's whole default scene with each preset
+//! (`BadfScene`: every mesh keeps its textures, emission and alpha; the preset's base-colour
+//! layers take its base colour).
 //!
 //! `--help` lists the options with their ranges and defaults.
 //!
@@ -22,6 +27,13 @@ use bevy_badf::material::BadfMaterial;
 use bevy_badf::preset::{Preset, parse_preset};
 use clap::{Parser, value_parser};
 use font8x8::UnicodeFonts;
+
+#[cfg(feature = "gltf")]
+#[path = "support/gltf_scene.rs"]
+#[allow(dead_code)] // each example uses part of it
+mod gltf_scene;
+#[cfg(feature = "gltf")]
+use gltf_scene::spawn_gltf_scene;
 
 /// Renders every preset in a folder on a sphere, a torus and a blob into one labelled contact
 /// sheet (PNG).
@@ -42,6 +54,9 @@ struct Args {
         default_value_t = 160
     )]
     cell: u32,
+    /// A glTF model (.gltf or .glb) drawn with every preset in an extra column
+    #[arg(long, value_name = "FILE")]
+    gltf: Option<PathBuf>,
 }
 
 fn main() -> ExitCode {
@@ -59,9 +74,23 @@ fn run() -> Result<(), String> {
         out,
         presets: dir,
         cell,
+        gltf,
     } = Args::parse();
     let presets = load_all(&dir)?;
-    let mut app = Headless::new();
+    // A glTF model loads through the asset server, rooted at its folder.
+    let (mut app, model) = match &gltf {
+        Some(path) => {
+            let full = std::fs::canonicalize(path)
+                .map_err(|e| format!("--gltf {}: {e}", path.display()))?;
+            let root = full.parent().map(|p| p.to_string_lossy().into_owned());
+            let file = full.file_name().map(|f| f.to_string_lossy().into_owned());
+            (
+                Headless::with_asset_root(root.unwrap_or_else(|| ".".into())),
+                file,
+            )
+        }
+        None => (Headless::new(), None),
+    };
     let meshes = {
         let mut m = app.world_mut().resource_mut::<Assets<Mesh>>();
         [
@@ -90,7 +119,7 @@ fn run() -> Result<(), String> {
     let mut rows = Vec::new();
     for (i, (file, preset)) in presets.iter().enumerate() {
         let start = Instant::now();
-        let image = render_row(&mut app, &meshes, preset, cell)?;
+        let image = render_row(&mut app, &meshes, model.as_deref(), preset, cell)?;
         println!(
             "[{:>2}/{}] {:<28} {} ({} ms)",
             i + 1,
@@ -144,10 +173,12 @@ fn load_all(dir: &std::path::Path) -> Result<Vec<(String, Preset)>, String> {
         .collect()
 }
 
-/// One preset on the three meshes, side by side: a `3·cell × cell` image.
+/// One preset on the three meshes (and the glTF `model`), side by side: a `3·cell × cell`
+/// (`4·cell × cell`) image.
 fn render_row(
     app: &mut Headless,
     meshes: &[Handle<Mesh>; 3],
+    model: Option<&str>,
     preset: &Preset,
     cell: u32,
 ) -> Result<image::RgbaImage, String> {
@@ -159,7 +190,7 @@ fn render_row(
     // The swatch sheet's layout and camera (three 2-unit cells seen from +Z), with a grey
     // background and MSAA for the picture.
     let sheet = SwatchSheet {
-        cols: 3,
+        cols: 3 + u32::from(model.is_some()),
         rows: 1,
         cell,
     };
@@ -169,6 +200,10 @@ fn render_row(
         .resource_mut::<Assets<Image>>()
         .add(target_image(w, h));
     let material = world.resource_mut::<Assets<BadfMaterial>>().add(material);
+    #[cfg(not(feature = "gltf"))]
+    if model.is_some() {
+        return Err("--gltf needs the crate's `gltf` feature (on by default)".into());
+    }
     let mut spawned = Vec::new();
     for (k, mesh) in meshes.iter().enumerate() {
         // Each mesh inside its cell: the blob reaches radius ~1.4, the torus 1.
@@ -202,6 +237,20 @@ fn render_row(
             ))
             .id(),
     );
+    #[cfg(feature = "gltf")]
+    if let Some(file) = model {
+        // The model in the fourth cell, its bounding sphere scaled to radius 0.9.
+        let look = bevy_badf::scene::BadfScene::from_preset(preset);
+        let scene = spawn_gltf_scene(app, file, look, Transform::IDENTITY)
+            .map_err(|e| format!("--gltf {e}"))?;
+        let (c, r) = scene.bounds;
+        let s = 0.9 / r;
+        let at = sheet.center(3).extend(0.0);
+        app.world_mut()
+            .entity_mut(scene.root)
+            .insert(Transform::from_translation(at - c * s).with_scale(Vec3::splat(s)));
+        spawned.push(scene.root);
+    }
     let image = app.capture(&target).map_err(|e| e.to_string());
     for e in spawned {
         app.world_mut().despawn(e);
@@ -215,7 +264,9 @@ fn render_row(
 /// Rows of (label, image), two presets per sheet row, each with its label above it.
 fn contact_sheet(rows: &[(String, image::RgbaImage)], cell: u32) -> image::RgbaImage {
     let (per_row, label_h, pad) = (2u32, 24u32, 8u32);
-    let block_w = 3 * cell + pad;
+    // Three cells a row, four with a glTF model.
+    let row_w = rows.first().map_or(3 * cell, |(_, img)| img.width());
+    let block_w = row_w + pad;
     let block_h = cell + label_h;
     let sheet_rows = (rows.len() as u32).div_ceil(per_row);
     let mut sheet = image::RgbaImage::from_pixel(

@@ -2,7 +2,7 @@
 //!
 //! ```text
 //! cargo run --release --all-features --example render -- --preset FILE --out FILE.png [--size N]
-//!     [--mesh sphere|torus|blob|bowl|PATH.gltf] [--swatch]
+//!     [--mesh sphere|torus|blob|bowl|PATH.gltf|PATH.glb] [--swatch]
 //!     [--aov curvature|normal] [--debug-view curvature] [--kappa-scale S] [--radius R]
 //! ```
 //!
@@ -16,7 +16,10 @@
 //! with its illumination frame and keys. `--swatch` is the material-preview view: an orthographic camera looking down −Z at
 //! a unit sphere whose silhouette fills the square image, illumination frame = world, so the
 //! pixel centred at (x, y) ∈ [−1, 1]² (y up) shows the normal (x, y, √(1 − x² − y²)) seen from
-//! +Z. Otherwise the mesh is seen in perspective from +Z.
+//! +Z. Otherwise the mesh is seen in perspective from +Z; a glTF file's whole default scene is
+//! drawn (every mesh, framed), its materials converted by `BadfScene` with the preset's BADF
+//! (each mesh keeps its textures, emission, alpha mode and sidedness; the preset's base-colour
+//! layers take its base colour).
 //!
 //! `--help` lists the options with their ranges and defaults.
 
@@ -32,8 +35,16 @@ use bevy_badf::curvature::{CurvatureAov, CurvatureSettings, MAX_RADIUS};
 use bevy_badf::headless::{Headless, SwatchSheet, target_image};
 use bevy_badf::material::{BadfDebugView, BadfMaterial};
 use bevy_badf::preset::{Preset, parse_preset};
+use bevy_badf::scene::BadfScene;
 use clap::builder::{PossibleValuesParser, TypedValueParser as _};
 use clap::{Parser, ValueEnum, value_parser};
+
+#[cfg(feature = "gltf")]
+#[path = "support/gltf_scene.rs"]
+#[allow(dead_code)] // each example uses part of it
+mod gltf_scene;
+#[cfg(feature = "gltf")]
+use gltf_scene::spawn_gltf_scene;
 
 /// Renders one BADF preset headless to a PNG (or one of the curvature pass's outputs to an
 /// OpenEXR file).
@@ -54,8 +65,8 @@ struct Args {
         default_value_t = 512
     )]
     size: u32,
-    /// The mesh: sphere, torus, blob, bowl (generated) or a PATH.gltf / .glb file (its first
-    /// primitive)
+    /// The mesh: sphere, torus, blob, bowl (generated) or a PATH.gltf / .glb file (its whole
+    /// default scene, converted by `BadfScene`)
     #[arg(long, value_name = "MESH", default_value = "sphere")]
     mesh: String,
     /// The material-preview view instead of --mesh: a unit sphere filling the image, seen
@@ -224,29 +235,36 @@ fn write_aov(
     Ok(())
 }
 
-/// The mesh seen in perspective from +Z, framed by its bounding sphere; returns the target
-/// and the camera.
+/// The mesh (or the glTF file's whole scene) seen in perspective from +Z, framed by its
+/// bounding sphere; returns the target and the camera.
 fn spawn_mesh_view(
     app: &mut Headless,
     args: &Args,
     material: BadfMaterial,
 ) -> Result<(Handle<Image>, Entity), String> {
-    let mesh = load_mesh(app, &args.mesh)?;
+    let (center, radius) = match generated_mesh(&args.mesh) {
+        Some(mesh) => {
+            let world = app.world_mut();
+            let bounds = bounding_sphere(Some(&mesh));
+            let mesh = world.resource_mut::<Assets<Mesh>>().add(mesh);
+            let material = world.resource_mut::<Assets<BadfMaterial>>().add(material);
+            world.spawn((
+                Mesh3d(mesh),
+                MeshMaterial3d(material),
+                Transform::from_rotation(if args.mesh == "torus" {
+                    Quat::from_rotation_x(0.9)
+                } else {
+                    Quat::IDENTITY
+                }),
+            ));
+            bounds
+        }
+        None => spawn_gltf(app, &args.mesh, material)?,
+    };
     let world = app.world_mut();
-    let (center, radius) = bounding_sphere(world.resource::<Assets<Mesh>>().get(&mesh));
     let target = world
         .resource_mut::<Assets<Image>>()
         .add(target_image(args.size, args.size));
-    let material = world.resource_mut::<Assets<BadfMaterial>>().add(material);
-    world.spawn((
-        Mesh3d(mesh),
-        MeshMaterial3d(material),
-        Transform::from_rotation(if args.mesh == "torus" {
-            Quat::from_rotation_x(0.9)
-        } else {
-            Quat::IDENTITY
-        }),
-    ));
     let fov = 30f32.to_radians();
     let distance = radius / (fov * 0.5).sin() * 1.05;
     let camera = world
@@ -279,57 +297,61 @@ fn bounding_sphere(mesh: Option<&Mesh>) -> (Vec3, f32) {
     }
 }
 
-fn load_mesh(app: &mut Headless, name: &str) -> Result<Handle<Mesh>, String> {
-    let mesh = match name {
+/// A generated mesh by name; `None` for a file.
+fn generated_mesh(name: &str) -> Option<Mesh> {
+    Some(match name {
         "sphere" => bevy_badf::meshes::sphere(256, 128),
         "torus" => bevy_badf::meshes::torus(),
         "blob" => bevy_badf::meshes::blob(256, 128),
         "bowl" => bevy_badf::meshes::bowl(256, 128),
-        path => return load_gltf(app, path),
-    };
-    Ok(app.world_mut().resource_mut::<Assets<Mesh>>().add(mesh))
+        _ => return None,
+    })
 }
 
+/// The glTF file's default scene, every mesh converted by `BadfScene` with the preset's BADF
+/// (as `material` has it: frame, keys, debug view); returns its bounding sphere.
 #[cfg(feature = "gltf")]
-fn load_gltf(app: &mut Headless, path: &str) -> Result<Handle<Mesh>, String> {
-    use bevy::asset::LoadState;
-    use bevy::gltf::GltfAssetLabel;
-    if !(path.ends_with(".gltf") || path.ends_with(".glb")) {
-        return Err(format!(
-            "--mesh: `{path}` is not sphere, torus, blob, bowl or a .gltf/.glb file"
-        ));
-    }
+fn spawn_gltf(
+    app: &mut Headless,
+    path: &str,
+    material: BadfMaterial,
+) -> Result<(Vec3, f32), String> {
     // The app's asset root is the file's folder (see `run`).
     let file = std::path::Path::new(path)
         .file_name()
         .map(|f| f.to_string_lossy().into_owned())
         .ok_or(format!("--mesh: `{path}` has no file name"))?;
-    let handle: Handle<Mesh> = app.world_mut().resource::<AssetServer>().load(
-        GltfAssetLabel::Primitive {
-            mesh: 0,
-            primitive: 0,
-        }
-        .from_asset(file),
-    );
-    for _ in 0..2000 {
-        app.update();
-        match app
-            .world_mut()
-            .resource::<AssetServer>()
-            .load_state(&handle)
-        {
-            LoadState::Loaded => return Ok(handle),
-            LoadState::Failed(e) => return Err(format!("{path}: {e}")),
-            _ => std::thread::sleep(std::time::Duration::from_millis(5)),
+    let look = BadfScene {
+        frame: material.frame,
+        keys: material.keys.clone(),
+        ..BadfScene::new(material.badf.clone())
+    };
+    let scene = spawn_gltf_scene(app, &file, look, Transform::IDENTITY)
+        .map_err(|e| format!("--mesh: {e}"))?;
+    if material.debug_view != BadfDebugView::Off {
+        let world = app.world_mut();
+        let handles: Vec<_> = world
+            .query::<&MeshMaterial3d<BadfMaterial>>()
+            .iter(world)
+            .map(|m| m.0.clone())
+            .collect();
+        let mut materials = world.resource_mut::<Assets<BadfMaterial>>();
+        for h in handles {
+            if let Some(mut m) = materials.get_mut(&h) {
+                *m = m.clone().with_debug_view(material.debug_view);
+            }
         }
     }
-    Err(format!(
-        "{path}: not loaded after 2000 frames (see the log above)"
-    ))
+    println!("{path}: {} meshes", scene.meshes);
+    Ok(scene.bounds)
 }
 
 #[cfg(not(feature = "gltf"))]
-fn load_gltf(_app: &mut Headless, path: &str) -> Result<Handle<Mesh>, String> {
+fn spawn_gltf(
+    _app: &mut Headless,
+    path: &str,
+    _material: BadfMaterial,
+) -> Result<(Vec3, f32), String> {
     Err(format!(
         "--mesh: `{path}`: glTF needs the crate's `gltf` feature (on by default)"
     ))

@@ -68,9 +68,10 @@ fn bench_frame_smoke() {
         "{out}"
     );
     assert!(out.contains("prepass → curvature → main"), "{out}");
-    assert_eq!(out.matches("\n| BADF ").count(), 15, "{out}");
-    // The lit rows: a baseline with the same lights, and the scene-light defs.
-    assert_eq!(out.matches("\n| StandardMaterial ").count(), 3, "{out}");
+    assert_eq!(out.matches("\n| BADF ").count(), 16, "{out}");
+    // The lit and textured rows: a baseline with the same lights (or texture), and the
+    // scene-light (or texture) defs.
+    assert_eq!(out.matches("\n| StandardMaterial ").count(), 4, "{out}");
     let lit = |row: &str| {
         out.lines()
             .find(|l| l.starts_with(row))
@@ -102,6 +103,54 @@ fn bench_frame_smoke() {
             "{out}"
         );
     }
+    lit("| StandardMaterial + base colour texture |");
+    assert!(
+        lit("| BADF 4 layers + base colour texture |").contains("BASE_COLOR_TEXTURE"),
+        "{out}"
+    );
+}
+
+/// `render --mesh FILE.glb` draws the file's whole scene, and `gallery --gltf` adds it as a
+/// fourth column.
+#[cfg(feature = "gltf")]
+#[test]
+fn render_and_gallery_draw_a_whole_gltf_scene() {
+    let dir = std::env::temp_dir().join(format!("bevy_badf_gltf_{}", std::process::id()));
+    std::fs::create_dir_all(dir.join("presets")).unwrap();
+    let png = dir.join("toy.png").to_string_lossy().into_owned();
+    let out = run(
+        "render",
+        &[
+            "--preset",
+            "assets/presets/game_toon.badf.ron",
+            "--mesh",
+            "assets/models/textured_toy.glb",
+            "--size",
+            "96",
+            "--out",
+            &png,
+        ],
+    );
+    assert!(out.contains("textured_toy.glb: 3 meshes"), "{out}");
+    let image = image::open(&png).unwrap().to_rgba8();
+    assert_eq!(image.dimensions(), (96, 96));
+    std::fs::copy(
+        "assets/presets/game_toon.badf.ron",
+        dir.join("presets/game_toon.badf.ron"),
+    )
+    .unwrap();
+    let sheet = dir.join("sheet.png").to_string_lossy().into_owned();
+    let presets = dir.join("presets").to_string_lossy().into_owned();
+    let args = ["--presets", &presets, "--cell", "32", "--out", &sheet];
+    run(
+        "gallery",
+        &[&args[..], &["--gltf", "assets/models/textured_toy.glb"]].concat(),
+    );
+    // Two blocks per sheet row of four 32-pixel cells and an 8-pixel gap (three cells
+    // without the model).
+    let (w, _) = image::image_dimensions(&sheet).unwrap();
+    assert_eq!(w, 2 * (4 * 32 + 8) + 8);
+    std::fs::remove_dir_all(&dir).ok();
 }
 
 #[test]

@@ -2,7 +2,8 @@
 //! `StandardMaterial` baseline and BADFs of 1–16 layers, with and without shape features and
 //! keys), each drawn on a grid of spheres under one directional light — and, with the same
 //! lights for both, under a shadow-casting sun and under that sun with 8 point lights, where
-//! the BADF's layers are bound to the scene's lights.
+//! the BADF's layers are bound to the scene's lights; and both with the same base colour
+//! texture.
 
 use bevy::camera::RenderTarget;
 use bevy::core_pipeline::prepass::NormalPrepass;
@@ -10,7 +11,7 @@ use bevy::core_pipeline::tonemapping::{DebandDither, Tonemapping};
 use bevy::prelude::*;
 use bevy_badf::curvature::{CurvaturePass, CurvatureSettings};
 use bevy_badf::headless::{Headless, target_image};
-use bevy_badf::material::{BadfMaterial, BadfPipelineKey};
+use bevy_badf::material::{BadfMaterial, BadfPipelineKey, BadfSurface};
 use bevy_badf::model::*;
 
 /// The scene's lights.
@@ -53,6 +54,9 @@ pub enum KeyMode {
 pub enum Variant {
     /// Bevy's `StandardMaterial`: the baseline, under `lights`.
     Standard(Lights),
+    /// The same with a base colour texture (256×256, linear filtering), the baseline of the
+    /// textured BADF.
+    StandardTextured,
     /// A BADF of `layers` layers (a mix of shading types and blends).
     Badf {
         /// Number of layers, 1..=16.
@@ -65,6 +69,8 @@ pub enum Variant {
         keys: KeyMode,
         /// The lights, and the layers bound to them.
         lights: Lights,
+        /// With the base colour texture of `StandardTextured` (its diffuse layers ×).
+        textured: bool,
     },
 }
 
@@ -74,14 +80,16 @@ impl Variant {
         match self {
             Variant::Standard(Lights::Sun) => "StandardMaterial + 1 directional light".into(),
             Variant::Standard(lights) => format!("StandardMaterial{}", lights.label()),
+            Variant::StandardTextured => "StandardMaterial + base colour texture".into(),
             Variant::Badf {
                 layers,
                 shape,
                 radius,
                 keys,
                 lights,
+                textured,
             } => format!(
-                "BADF {layers} layer{}{}{}{}{}",
+                "BADF {layers} layer{}{}{}{}{}{}",
                 if *layers == 1 { "" } else { "s" },
                 if *shape { " + shape" } else { "" },
                 radius.map_or(String::new(), |r| format!(" (radius {r})")),
@@ -90,7 +98,12 @@ impl Variant {
                     KeyMode::PerDraw => " + keys",
                     KeyMode::PerPixel => " + keys per pixel",
                 },
-                lights.label()
+                lights.label(),
+                if *textured {
+                    " + base colour texture"
+                } else {
+                    ""
+                }
             ),
         }
     }
@@ -104,6 +117,7 @@ pub fn variants() -> Vec<Variant> {
         radius: None,
         keys,
         lights,
+        textured: false,
     };
     let mut v = vec![Variant::Standard(Lights::Sun)];
     for layers in [1, 2, 4, 8, 16] {
@@ -122,13 +136,51 @@ pub fn variants() -> Vec<Variant> {
             radius: Some(radius),
             keys: KeyMode::Off,
             lights: Lights::Sun,
+            textured: false,
         });
     }
+    // Textures: the same texture for both.
+    v.push(Variant::StandardTextured);
+    v.push(Variant::Badf {
+        layers: 4,
+        shape: false,
+        radius: None,
+        keys: KeyMode::Off,
+        lights: Lights::Sun,
+        textured: true,
+    });
     for lights in [Lights::SunShadows, Lights::SunShadowsPoints] {
         v.push(Variant::Standard(lights));
         v.push(badf(4, false, KeyMode::Off, lights));
     }
     v
+}
+
+/// A 256×256 sRGB checker of two colours in 8×8-texel squares, sampled with Bevy's default
+/// (linear) sampler.
+fn checker_texture() -> Image {
+    let n = 256u32;
+    let data = (0..n * n)
+        .flat_map(|i| {
+            let (x, y) = (i % n / 8, i / n / 8);
+            if (x + y) % 2 == 0 {
+                [230, 190, 120, 255]
+            } else {
+                [70, 110, 170, 255]
+            }
+        })
+        .collect();
+    Image::new(
+        bevy::render::render_resource::Extent3d {
+            width: n,
+            height: n,
+            depth_or_array_layers: 1,
+        },
+        bevy::render::render_resource::TextureDimension::D2,
+        data,
+        bevy::render::render_resource::TextureFormat::Rgba8UnormSrgb,
+        bevy::asset::RenderAssetUsages::default(),
+    )
 }
 
 /// `n` layers cycling through the shading types and blends (a realistic mix); with scene
@@ -275,13 +327,20 @@ fn spawn(
     };
     let lights = match variant {
         Variant::Standard(lights) | Variant::Badf { lights, .. } => lights,
+        Variant::StandardTextured => Lights::Sun,
     };
+    let texture = matches!(
+        variant,
+        Variant::StandardTextured | Variant::Badf { textured: true, .. }
+    )
+    .then(|| world.resource_mut::<Assets<Image>>().add(checker_texture()));
     match variant {
-        Variant::Standard(_) => {
+        Variant::Standard(_) | Variant::StandardTextured => {
             let material = world
                 .resource_mut::<Assets<StandardMaterial>>()
                 .add(StandardMaterial {
                     base_color: Color::srgb(0.8, 0.5, 0.3),
+                    base_color_texture: texture,
                     perceptual_roughness: 0.5,
                     ..default()
                 });
@@ -300,8 +359,21 @@ fn spawn(
             lights,
             ..
         } => {
-            let mut m =
-                BadfMaterial::new(badf(layers, shape, lights)).map_err(|e| e.to_string())?;
+            let mut b = badf(layers, shape, lights);
+            if texture.is_some() {
+                // The diffuse layers take the base colour.
+                for l in &mut b.layers {
+                    if l.shading == ShadingType::Diffuse {
+                        l.color_source = ColorSource::TimesBase;
+                    }
+                }
+            }
+            let mut m = BadfMaterial::new(b)
+                .map_err(|e| e.to_string())?
+                .with_surface(BadfSurface {
+                    base_color_texture: texture,
+                    ..default()
+                });
             let source = match keyed {
                 KeyMode::Off => None,
                 KeyMode::PerDraw => Some(KeySource::LightInView),
