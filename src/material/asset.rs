@@ -58,6 +58,9 @@ pub struct BadfMaterial {
     pub alpha_mode: AlphaMode,
     /// Draw back faces too (their normal is flipped towards the viewer).
     pub double_sided: bool,
+    /// Whether the camera's `DistanceFog` applies (as `StandardMaterial::fog_enabled`;
+    /// default true).
+    pub fog_enabled: bool,
     /// Key directions (Section 3.4): the layers' values at a few directions, interpolated in
     /// between by biharmonic weights. Empty: no directional control. Written by an entity's
     /// [`BadfKeys`](super::BadfKeys) if it has one.
@@ -187,6 +190,7 @@ impl From<Badf> for BadfMaterial {
             surface: BadfSurface::default(),
             alpha_mode: AlphaMode::Opaque,
             double_sided: false,
+            fog_enabled: true,
             keys: Keys::default(),
             key_table: None,
             key_weights: None,

@@ -10,7 +10,7 @@
 //! | 2 | the key weights (data texture; Bevy's 1×1 fallback without keys) | vertex, fragment |
 //! | 3 | κ from the curvature pass (`R32Float`; the fallback when not read) | fragment |
 //! | 4 | the scene-lights table (data texture, shared) | fragment |
-//! | 5 | [`BadfSurfaceUniform`]: base colour, emissive, UV transform, cut-off | fragment |
+//! | 5 | [`BadfSurfaceUniform`]: base colour, emissive, UV transform, cut-off, fog | fragment |
 //! | 6, 7 | the base colour texture and its sampler (Bevy's white fallback without one) | fragment |
 //! | 8, 9 | the emissive texture and its sampler (the same fallback) | fragment |
 
@@ -152,7 +152,7 @@ impl AsBindGroup for BadfMaterial {
         let surface = uniform_buffer(
             render_device,
             "badf_surface",
-            &BadfSurfaceUniform::new(&self.surface, self.alpha_mode),
+            &BadfSurfaceUniform::new(&self.surface, self.alpha_mode, self.fog_enabled),
         );
         Ok(UnpreparedBindGroup {
             bindings: BindingResources(vec![

@@ -1,7 +1,7 @@
 //! [`BadfMaterial`]: a BADF as a Bevy [`Material`], with WGSL libraries that mirror the model
 //! module for module (`frame.wgsl` ↔ `model/frame.rs`, `profile.wgsl` ↔ `model/profile.rs`,
 //! `layer.wgsl` ↔ `model/layer.rs`, `color.wgsl` ↔ `model/color.rs`, `badf.wgsl` ↔
-//! `model/badf.rs`, `surface.wgsl` ↔ `material/surface.rs`, `keys.wgsl` ↔ `keys/sphere.rs`, `keys/weights.rs` and `model/keys.rs`), the
+//! `model/badf.rs`, `surface.wgsl` ↔ `material/surface.rs`, `fog.wgsl` ↔ `material/fog.rs`, `keys.wgsl` ↔ `keys/sphere.rs`, `keys/weights.rs` and `model/keys.rs`), the
 //! numbers they share generated from Rust ([`codes`]), and the f32 preparation
 //! ([`prepare`]) and its CPU mirror ([`eval_prepared`]).
 //!
@@ -15,6 +15,7 @@ mod bind_group;
 pub mod codes;
 mod curvature;
 mod data_texture;
+mod fog;
 mod key_table;
 mod keyed;
 mod mirror;
@@ -33,6 +34,7 @@ pub use absent_lights::{ABSENCE_GRACE_SECONDS, AbsentLights, warn_absent_lights}
 pub use asset::{BADF_VERTEX_SHADER, BadfDebugView, BadfMaterial};
 pub use curvature::{bind_curvature_texture, mark_curvature_readers};
 pub use data_texture::{DATA_TEXTURE_WIDTH, data_image, texel_values};
+pub use fog::fog_reference;
 pub use key_table::{
     BadfKeyTable, KEY_FIELD_COLOR, KEY_FIELD_CONCAVE, KEY_FIELD_LIGHT, KEY_FIELD_PROFILE,
     KEY_FIELD_SHAPE, KeyLayerUniform, NO_KEY_TABLE, prepare_keys, update_key_tables,
@@ -40,7 +42,7 @@ pub use key_table::{
 pub use keyed::{BadfKeys, KeyWeightCache, apply_key_components, update_key_weights};
 pub use mirror::{eval_prepared, eval_prepared_with_curvature};
 pub use pipeline_key::BadfPipelineKey;
-pub use surface::{BadfSurface, BadfSurfaceUniform, MAX_EMISSIVE, SurfaceSample};
+pub use surface::{BadfSurface, BadfSurfaceUniform, MAX_EMISSIVE, SURFACE_FOG, SurfaceSample};
 pub use textures::{
     FailedSurfaceTextures, TextureChecks, check_surface_textures, is_surface_texture,
 };
@@ -131,6 +133,7 @@ fn register_shaders(app: &mut App) {
     load_shader_library!(app, "shaders/badf.wgsl");
     load_shader_library!(app, "shaders/vertex_io.wgsl");
     load_shader_library!(app, "shaders/surface.wgsl");
+    load_shader_library!(app, "shaders/fog.wgsl");
     embedded_asset!(app, "shaders/badf_material.wgsl");
     embedded_asset!(app, "shaders/badf_prepass.wgsl");
     app.world_mut()

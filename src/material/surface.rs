@@ -182,13 +182,18 @@ pub struct BadfSurfaceUniform {
     pub uv_transform: Mat3,
     /// Alpha cut-off of `AlphaMode::Mask`, in `[0, 1]` (0.5 otherwise, unused).
     pub alpha_cutoff: f32,
+    /// [`SURFACE_FOG`]: the camera's distance fog applies.
+    pub flags: u32,
 }
 
+/// `BadfSurfaceUniform::flags`: the camera's distance fog applies to the material.
+pub const SURFACE_FOG: u32 = 1;
+
 impl BadfSurfaceUniform {
-    /// The uniform of `surface` under `alpha_mode`. Sanitised rather than trusted (an invalid
+    /// The uniform of `surface` under `alpha_mode`, fogged when `fog`. Sanitised rather than trusted (an invalid
     /// surface is logged by validation): NaN becomes 0 (the cut-off 0.5, the transform the
     /// identity) and ranges are clamped, so no NaN reaches a shader.
-    pub fn new(surface: &BadfSurface, alpha_mode: AlphaMode) -> Self {
+    pub fn new(surface: &BadfSurface, alpha_mode: AlphaMode, fog: bool) -> Self {
         let unit = |x: f32| if x.is_nan() { 0.0 } else { x.clamp(0.0, 1.0) };
         let emissive = |x: f32| {
             if x.is_nan() {
@@ -218,6 +223,7 @@ impl BadfSurfaceUniform {
             emissive: Vec4::new(emissive(e.red), emissive(e.green), emissive(e.blue), 0.0),
             uv_transform: Mat3::from(transform),
             alpha_cutoff,
+            flags: if fog { SURFACE_FOG } else { 0 },
         }
     }
 }

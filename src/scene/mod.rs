@@ -124,7 +124,7 @@ impl BadfScene {
     /// The material for a mesh whose material is `standard` (what Bevy's glTF loader made of
     /// a glTF material): [`BadfScene::marked_badf`] on its surface (base colour factor and
     /// texture, emissive factor and texture, UV transform: [`BadfSurface::from_standard`]),
-    /// with its alpha mode and sidedness. What a BADF does not take — normal, occlusion,
+    /// with its alpha mode, sidedness and fog flag. What a BADF does not take — normal, occlusion,
     /// metallic-roughness, transmission, clearcoat and other PBR maps — is listed by
     /// [`unused_inputs`].
     pub fn material_for(&self, standard: &StandardMaterial) -> BadfMaterial {
@@ -133,6 +133,7 @@ impl BadfScene {
             .with_surface(BadfSurface::from_standard(standard));
         m.alpha_mode = standard.alpha_mode;
         m.double_sided = standard.double_sided || standard.cull_mode.is_none();
+        m.fog_enabled = standard.fog_enabled;
         m.keys = self.keys.clone();
         m
     }

@@ -9,6 +9,11 @@
 #ifdef BADF_SURFACE
 #import bevy_badf::surface::{base_color, emissive, masked}
 #endif
+#ifdef DISTANCE_FOG
+#import bevy_badf::codes::SURFACE_FOG
+#import bevy_badf::fog::apply_fog
+#import bevy_badf::surface::surface
+#endif
 #import bevy_badf::frame::safe_normalize
 #import bevy_badf::layer::Geometry
 #ifdef BADF_KEYS_PER_DRAW
@@ -130,11 +135,17 @@ fn fragment(in: VertexOutput, @builtin(front_facing) is_front: bool) -> @locatio
     return vec4<f32>(srgb_to_linear(debug_color(g.kappa)), 1.0);
 #else
     let c = composite(g);
+    var out = vec4<f32>(srgb_to_linear(c.rgb), c.a);
 #ifdef BADF_EMISSIVE
     // Emission in linear light, after the composite and unclamped (HDR: bloom sees it).
-    return vec4<f32>(srgb_to_linear(c.rgb) + emitted, c.a);
-#else
-    return vec4<f32>(srgb_to_linear(c.rgb), c.a);
+    out = vec4<f32>(out.rgb + emitted, out.a);
 #endif
+#ifdef DISTANCE_FOG
+    // The camera's distance fog, as on a StandardMaterial.
+    if (surface.flags & SURFACE_FOG) != 0u {
+        out = apply_fog(out, in.world_position.xyz, in.position.xy);
+    }
+#endif
+    return out;
 #endif
 }

@@ -1,5 +1,6 @@
 // Mirrors src/material/surface.rs: the textured model's base colour (factor × texture × vertex
-// colour, linear), its alpha cut-off and its emissive colour (factor × texture, linear).
+// colour, linear), its alpha cut-off and its emissive colour (factor × texture, linear), and
+// whether fog applies.
 #define_import_path bevy_badf::surface
 
 // The surface inputs; see material::BadfSurfaceUniform.
@@ -12,6 +13,8 @@ struct BadfSurface {
     uv_transform: mat3x3<f32>,
     // AlphaMode::Mask's cut-off.
     alpha_cutoff: f32,
+    // SURFACE_FOG: the camera's distance fog applies.
+    flags: u32,
 }
 
 @group(#{MATERIAL_BIND_GROUP}) @binding(5) var<uniform> surface: BadfSurface;
