@@ -1,0 +1,185 @@
+//! BADF materials under the cameras games use, against the f64 reference: distance fog (as
+//! on `StandardMaterial`, off per material), an HDR camera with MSAA, and a camera whose opaque
+//! materials render deferred (BADF materials draw forward there).
+
+mod common;
+
+use bevy::camera::Hdr;
+use bevy::core_pipeline::prepass::{DeferredPrepass, DepthPrepass};
+use bevy::pbr::{DefaultOpaqueRendererMethod, DistanceFog, FogFalloff};
+use bevy::prelude::*;
+use bevy_badf::headless::{Headless, SwatchSheet, Tolerance, compare};
+use bevy_badf::material::{BadfMaterial, fog_reference};
+use bevy_badf::model::*;
+
+/// A smooth look (no hard step, so every interior pixel is compared exactly): a half-Lambert
+/// fill and a soft highlight.
+fn smooth() -> Badf {
+    Badf::new(
+        Rgba::rgb(0.1, 0.1, 0.15),
+        vec![
+            Layer::new(
+                bevy::math::DVec3::new(-0.4, 0.6, 0.7),
+                ShadingType::Diffuse,
+                Profile::HALF_LAMBERT,
+                Rgba::rgb(0.85, 0.55, 0.3),
+                Blend::Alpha,
+            )
+            .unwrap(),
+            Layer::new(
+                bevy::math::DVec3::new(-0.3, 0.5, 0.8),
+                ShadingType::Specular,
+                Profile::new(0.0, 0.3, 0.9).unwrap(),
+                Rgba::new(1.0, 1.0, 0.9, 0.7),
+                Blend::Add,
+            )
+            .unwrap(),
+        ],
+    )
+    .unwrap()
+}
+
+fn tolerance() -> Tolerance {
+    Tolerance {
+        max_r: 0.95,
+        delta: 2e-3,
+        color: 2.0 / 255.0,
+    }
+}
+
+/// Linear fog from 4.3 to 5.5 units (the swatches lie 4–5 units from the camera): the fogged
+/// swatch matches the reference fogged at each pixel's distance, the one with
+/// `fog_enabled: false` the plain reference; both are compared pixel by pixel.
+#[test]
+fn distance_fog_applies_as_on_standard_material() {
+    let mut app = Headless::quiet();
+    let badf = smooth();
+    let fogged = BadfMaterial::new(badf.clone()).unwrap();
+    let mut clear = fogged.clone();
+    clear.fog_enabled = false;
+    let sheet = SwatchSheet::for_count(2, 96);
+    let scene = sheet.spawn(app.world_mut(), vec![fogged, clear]);
+    let fog = DistanceFog {
+        color: Color::srgb(0.6, 0.7, 0.8),
+        falloff: FogFalloff::Linear {
+            start: 4.3,
+            end: 5.5,
+        },
+        ..default()
+    };
+    app.world_mut().entity_mut(scene.camera).insert(fog.clone());
+    let image = app.capture(&scene.target).unwrap();
+    let data = image.data.as_ref().unwrap();
+    let (w, h) = sheet.size();
+    let camera = bevy::math::DVec3::new(0.0, 0.0, 5.0);
+    let ctx = EvalContext::default();
+    let mut compared = [0usize; 2];
+    let mut max_err = 0.0f64;
+    let mut fog_moved = 0usize;
+    for py in 0..h {
+        for px in 0..w {
+            let Some((i, n)) = sheet.normal_at(px, py, 0.95) else {
+                continue;
+            };
+            let c = badf.eval(n, bevy::math::DVec3::Z, &ctx);
+            let centre = sheet.center(i).as_dvec2().extend(0.0);
+            let distance = (centre + n - camera).length();
+            let lin = [0, 1, 2].map(|k| srgb_to_linear(c[k]));
+            let out = if i == 0 {
+                fog_reference(&fog, lin, distance, [0.0; 3])
+            } else {
+                lin
+            };
+            let want = out.map(|x| linear_to_srgb(x.clamp(0.0, 1.0)));
+            let o = ((py * w + px) * 4) as usize;
+            let err = (0..3)
+                .map(|k| (f64::from(data[o + k]) - want[k] * 255.0).abs())
+                .fold(0.0, f64::max);
+            assert!(
+                err <= 2.0,
+                "swatch {i} pixel ({px}, {py}) at {distance:.3}: GPU {:?}, reference {:?}",
+                &data[o..o + 3],
+                want.map(|x| x * 255.0)
+            );
+            max_err = max_err.max(err);
+            compared[i as usize] += 1;
+            fog_moved +=
+                usize::from(i == 0 && (0..3).any(|k| (want[k] - c[k]).abs() > 10.0 / 255.0));
+        }
+    }
+    let interior = sheet.interior_pixels(0.95);
+    assert_eq!(
+        compared,
+        [interior, interior],
+        "every interior pixel compared"
+    );
+    assert!(
+        fog_moved > interior / 2,
+        "the fog changes most of the fogged swatch ({fog_moved})"
+    );
+    println!("fog: {compared:?} pixels compared, max error {max_err:.3}/255");
+}
+
+/// An HDR camera with 4× MSAA (and no tonemapping) draws what the LDR camera draws: the
+/// reference, within 2/255, on every interior pixel.
+#[test]
+fn an_hdr_camera_with_msaa_draws_the_reference() {
+    let mut app = Headless::quiet();
+    let badf = smooth();
+    let sheet = SwatchSheet::for_count(1, 96);
+    let scene = sheet.spawn(
+        app.world_mut(),
+        vec![BadfMaterial::new(badf.clone()).unwrap()],
+    );
+    app.world_mut()
+        .entity_mut(scene.camera)
+        .insert((Hdr, Msaa::Sample4));
+    let image = app.capture(&scene.target).unwrap();
+    let cmp = compare(
+        &image,
+        &sheet,
+        tolerance(),
+        &[],
+        |_, _| true,
+        |_| Some((badf.clone(), EvalContext::default())),
+    )
+    .unwrap();
+    cmp.assert_clean(sheet.interior_pixels(0.95));
+    println!(
+        "HDR + MSAA: {} pixels, max error {:.3}/255",
+        cmp.pixels, cmp.max_err
+    );
+}
+
+/// With deferred rendering as the default opaque method and a deferred prepass on the camera,
+/// a BADF material still draws (forward) and matches the reference.
+#[test]
+fn a_deferred_camera_draws_badf_materials_forward() {
+    let mut app = Headless::quiet();
+    app.world_mut()
+        .insert_resource(DefaultOpaqueRendererMethod::deferred());
+    let badf = smooth();
+    let sheet = SwatchSheet::for_count(1, 96);
+    let scene = sheet.spawn(
+        app.world_mut(),
+        vec![BadfMaterial::new(badf.clone()).unwrap()],
+    );
+    app.world_mut()
+        .entity_mut(scene.camera)
+        .insert((DepthPrepass, DeferredPrepass));
+    let image = app.capture(&scene.target).unwrap();
+    let cmp = compare(
+        &image,
+        &sheet,
+        tolerance(),
+        &[],
+        |_, _| true,
+        |_| Some((badf.clone(), EvalContext::default())),
+    )
+    .unwrap();
+    cmp.assert_clean(sheet.interior_pixels(0.95));
+    println!(
+        "deferred camera: {} pixels, max error {:.3}/255",
+        cmp.pixels, cmp.max_err
+    );
+}
