@@ -12,7 +12,8 @@
 //! shadows) and a band added per point and spot light, so the torches light the square at
 //! night. Five statues on plinths keep the paper's looks (Figure 1, cartoon, beetle sheen,
 //! Gooch, rim light) in an illumination frame that follows the sun, each with the per-light
-//! layer added on top. An orbit camera, the time of day and the frame time are on screen.
+//! layer added on top. The statues and the toy have ink outlines (`bevy_mod_outline`). An orbit
+//! camera, the time of day and the frame time are on screen.
 //!
 //! ```sh
 //! cargo run --release --all-features --example showcase -- [--time HOURS] [--day-length SECONDS] [--paused] [--frames N] [--screenshot showcase.png]
@@ -42,6 +43,7 @@ use bevy_badf::model::{Badf, Blend, Layer, LightSource, Profile, Rgba, ShadingTy
 use bevy_badf::preset::{Preset, parse_preset};
 use bevy_badf::scene::BadfScene;
 use bevy_egui::{EguiContexts, EguiPlugin, EguiPrimaryContextPass, egui};
+use bevy_mod_outline::{OutlinePlugin, OutlineVolume, PropagateOutline};
 use clap::Parser;
 
 use windowed::{AutoExit, Orbit};
@@ -192,6 +194,8 @@ fn main() -> AppExit {
             BadfPlugin,
             EguiPlugin::default(),
             FrameTimeDiagnosticsPlugin::default(),
+            // Ink outlines on the characters (bevy_mod_outline; BADF meshes need nothing more).
+            OutlinePlugin::EXTRUDE_VERTEX,
         ))
         .insert_resource(cli.auto)
         .insert_resource(presets)
@@ -443,6 +447,7 @@ fn setup(
                     .with_scale(scale),
             ),
             IlluminationFrameSource::light(sun),
+            ink_outline(),
         ));
     }
 
@@ -534,7 +539,19 @@ fn setup(
         Transform::from_xyz(0.0, 0.35 + 0.7 * 1.1, 0.0)
             .with_rotation(Quat::from_rotation_y(0.5))
             .with_scale(Vec3::splat(1.1)),
+        // Every part of the model inherits the root's outline.
+        ink_outline(),
+        PropagateOutline,
     ));
+}
+
+/// The characters' outline: dark ink, 2.5 logical pixels.
+fn ink_outline() -> OutlineVolume {
+    OutlineVolume {
+        visible: true,
+        width: 2.5,
+        colour: Color::srgb(0.06, 0.05, 0.08),
+    }
 }
 
 /// The sun's elevation above the horizon (rad) at `hour`: it rises in the east (+X) at 6,
