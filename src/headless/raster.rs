@@ -61,6 +61,8 @@ pub struct RasterMesh {
     pub uvs: Option<Vec<DVec2>>,
     /// Vertex colours (linear RGBA), if the mesh has them.
     pub colors: Option<Vec<[f64; 4]>>,
+    /// Local tangents (xyz, handedness w), if the mesh has them.
+    pub tangents: Option<Vec<[f64; 4]>>,
     /// Triangle list.
     pub indices: Vec<u32>,
     /// World from local.
@@ -94,6 +96,12 @@ impl RasterMesh {
             }
             _ => None,
         };
+        let tangents = match mesh.attribute(Mesh::ATTRIBUTE_TANGENT) {
+            Some(VertexAttributeValues::Float32x4(v)) => {
+                Some(v.iter().map(|c| c.map(f64::from)).collect())
+            }
+            _ => None,
+        };
         let indices = match mesh.indices() {
             Some(Indices::U32(i)) => i.clone(),
             Some(Indices::U16(i)) => i.iter().map(|&x| u32::from(x)).collect(),
@@ -106,6 +114,7 @@ impl RasterMesh {
             normals,
             uvs,
             colors,
+            tangents,
             indices,
             transform: DAffine3::from_mat3_translation(
                 DMat3::from_cols(
@@ -132,6 +141,10 @@ pub struct Fragment {
     pub uv: Option<DVec2>,
     /// Vertex colour, if the mesh has them.
     pub color: Option<[f64; 4]>,
+    /// World tangent (xyz interpolated from the vertices' unit world tangents, not
+    /// renormalized; w the handedness, × the sign of the transform's determinant), if the mesh
+    /// has them.
+    pub tangent: Option<[f64; 4]>,
     /// Whether the triangle faces the camera (counter-clockwise seen from +Z).
     pub front: bool,
     /// Distance from the pixel centre to the nearest edge of the triangle that is an edge of
@@ -157,6 +170,17 @@ pub fn rasterize(meshes: &[RasterMesh], view: &OrthoView) -> Vec<Vec<Fragment>> 
             .iter()
             .map(|&n| (normal_matrix * n).normalize_or_zero())
             .collect();
+        // As Bevy's `mesh_tangent_local_to_world`.
+        let handedness = m.transform.matrix3.determinant().signum();
+        let tangents: Option<Vec<[f64; 4]>> = m.tangents.as_ref().map(|t| {
+            t.iter()
+                .map(|t| {
+                    let x =
+                        (m.transform.matrix3 * DVec3::new(t[0], t[1], t[2])).normalize_or_zero();
+                    [x.x, x.y, x.z, t[3] * handedness]
+                })
+                .collect()
+        });
         let facing: Vec<Option<bool>> = m
             .indices
             .chunks_exact(3)
@@ -220,12 +244,16 @@ pub fn rasterize(meshes: &[RasterMesh], view: &OrthoView) -> Vec<Vec<Fragment>> 
                             col[a][k] * l[0] + col[b][k] * l[1] + col[c][k] * l[2]
                         })
                     });
+                    let tangent = tangents.as_ref().map(|t| {
+                        core::array::from_fn(|k| t[a][k] * l[0] + t[b][k] * l[1] + t[c][k] * l[2])
+                    });
                     out[py * w + px].push(Fragment {
                         mesh: m.id,
                         position: lerp3(pa, pb, pc),
                         normal: lerp3(normals[a], normals[b], normals[c]),
                         uv,
                         color,
+                        tangent,
                         front,
                         edge_distance,
                     });

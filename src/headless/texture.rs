@@ -75,3 +75,33 @@ pub fn sample_nearest(image: &Image, uv: DVec2) -> Result<TexelSample, SampleErr
     let rgba = color.to_linear().to_f32_array().map(f64::from);
     Ok(TexelSample { rgba, edge })
 }
+
+/// As [`sample_nearest`] for a data texture (a normal map): the texel's stored values, not
+/// decoded (an 8-bit channel as `byte / 255`).
+///
+/// # Errors
+/// As [`sample_nearest`]; [`SampleError::Unreadable`] unless the image is 8-bit RGBA.
+pub fn sample_nearest_raw(image: &Image, uv: DVec2) -> Result<TexelSample, SampleError> {
+    let decoded = sample_nearest(image, uv)?;
+    let ImageSampler::Descriptor(d) = &image.sampler else {
+        return Err(SampleError::NotNearest);
+    };
+    let (w, h) = (image.width(), image.height());
+    let t = uv * DVec2::new(f64::from(w), f64::from(h));
+    let x = address(d.address_mode_u, t.x.floor() as i64, w);
+    let y = address(d.address_mode_v, t.y.floor() as i64, h);
+    let format = image.texture_descriptor.format;
+    let bytes = image
+        .pixel_bytes(bevy::math::UVec3::new(x, y, 0))
+        .ok()
+        .filter(|b| b.len() == 4)
+        .ok_or_else(|| SampleError::Unreadable {
+            x,
+            y,
+            reason: format!("{format:?} is not 8-bit RGBA"),
+        })?;
+    Ok(TexelSample {
+        rgba: core::array::from_fn(|k| f64::from(bytes[k]) / 255.0),
+        edge: decoded.edge,
+    })
+}

@@ -215,6 +215,7 @@ impl From<&BadfMaterial> for BadfPipelineKey {
                 material.surface.emissive_texture.is_some(),
                 matches!(material.alpha_mode, AlphaMode::Mask(_)),
             )
+            .with_normal_map(material.surface.normal_map_texture.is_some())
     }
 }
 

@@ -13,6 +13,7 @@
 //! | 5 | [`BadfSurfaceUniform`]: base colour, emissive, UV transform, cut-off, fog | fragment |
 //! | 6, 7 | the base colour texture and its sampler (Bevy's white fallback without one) | fragment |
 //! | 8, 9 | the emissive texture and its sampler (the same fallback) | fragment |
+//! | 10, 11 | the normal map and its sampler (the same fallback, never read) | fragment |
 
 use core::num::NonZeroU64;
 
@@ -144,6 +145,12 @@ impl AsBindGroup for BadfMaterial {
                 .as_ref()
                 .filter(|_| key.contains(BadfPipelineKey::EMISSIVE_TEXTURE)),
         )?;
+        let (normal_map, normal_map_sampler) = surface_texture(
+            surface_inputs
+                .normal_map_texture
+                .as_ref()
+                .filter(|_| key.contains(BadfPipelineKey::NORMAL_MAP)),
+        )?;
         let uniform = uniform_buffer(
             render_device,
             "badf_uniform",
@@ -166,6 +173,8 @@ impl AsBindGroup for BadfMaterial {
                 (7, base_sampler),
                 (8, emissive_texture),
                 (9, emissive_sampler),
+                (10, normal_map),
+                (11, normal_map_sampler),
             ]),
         })
     }
@@ -215,6 +224,8 @@ impl AsBindGroup for BadfMaterial {
             sampler(7),
             texture(8, fragment, true),
             sampler(9),
+            texture(10, fragment, true),
+            sampler(11),
         ]
     }
 }

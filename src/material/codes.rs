@@ -11,7 +11,7 @@ use bevy::prelude::*;
 use super::key_table::{
     KEY_FIELD_COLOR, KEY_FIELD_CONCAVE, KEY_FIELD_LIGHT, KEY_FIELD_PROFILE, KEY_FIELD_SHAPE,
 };
-use super::surface::SURFACE_FOG;
+use super::surface::{SURFACE_FLIP_NORMAL_MAP_Y, SURFACE_FOG};
 use super::uniform::{
     MAX_EXPONENT, MAX_TRANSITION_ARGUMENT, SCENE_INTENSITY, SCENE_SHADOWS, SCENE_TINT, STEP_WIDTH,
 };
@@ -45,7 +45,7 @@ fn codes<T: Debug + Copy>(out: &mut String, prefix: &str, all: &[T], code: impl 
 }
 
 /// The text of the `bevy_badf::codes` library: `SHADING_*`, `BLEND_*`, `KEY_SOURCE_*`,
-/// `SPACE_*`, `LIGHT_SOURCE_*`, `LIGHT_KIND_*` and `COLOR_SOURCE_*` codes, `SURFACE_FOG`, the `SCENE_*` response flags, the
+/// `SPACE_*`, `LIGHT_SOURCE_*`, `LIGHT_KIND_*` and `COLOR_SOURCE_*` codes, the `SURFACE_*` flags, the `SCENE_*` response flags, the
 /// `KEY_FIELD_*` flags,
 /// `MAX_LAYERS`, `MAX_KEYS`, `MAX_KEY_ENTRIES` (`MAX_KEYS × MAX_LAYERS`), `MAX_CHANNELS`, `PI`, `STEP_WIDTH`, `MAX_EXPONENT` and
 /// `MAX_TRANSITION_ARGUMENT`.
@@ -63,6 +63,7 @@ pub fn wgsl() -> String {
     codes(&mut s, "COLOR_SOURCE", &ColorSource::ALL, |x| x as u32);
     for (name, bit) in [
         ("SURFACE_FOG", SURFACE_FOG),
+        ("SURFACE_FLIP_NORMAL_MAP_Y", SURFACE_FLIP_NORMAL_MAP_Y),
         ("SCENE_TINT", SCENE_TINT),
         ("SCENE_INTENSITY", SCENE_INTENSITY),
         ("SCENE_SHADOWS", SCENE_SHADOWS),

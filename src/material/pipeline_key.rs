@@ -71,6 +71,9 @@ bitflags::bitflags! {
         /// With `BASE_COLOR`: fragments whose base alpha is below the cut-off are discarded
         /// (`AlphaMode::Mask`; in the prepass and shadow passes too).
         const ALPHA_MASK = 1 << 23;
+        /// A tangent-space normal map perturbs the normal (where the mesh has UVs and
+        /// tangents).
+        const NORMAL_MAP = 1 << 24;
     }
 }
 
@@ -159,6 +162,14 @@ impl BadfPipelineKey {
             .with_if(Self::EMISSIVE_TEXTURE, emissive && emissive_texture)
     }
 
+    /// The same key with a normal map (when `normal_map` and the key has layers).
+    pub fn with_normal_map(self, normal_map: bool) -> Self {
+        self.with_if(
+            Self::NORMAL_MAP,
+            normal_map && self.contains(Self::HAS_LAYERS),
+        )
+    }
+
     /// The same key for a double-sided material (when `double_sided`).
     pub fn with_double_sided(self, double_sided: bool) -> Self {
         self.with_if(Self::DOUBLE_SIDED, double_sided)
@@ -180,8 +191,8 @@ impl BadfPipelineKey {
     /// (channels, per-light layers) and `BADF_CLUSTERED_SHADOWS` where a point or spot light's
     /// shadow may be read (a channel layer with shadows, a per-light layer with shadows), and
     /// `BADF_ANY_SHADOWS` with either shadow flag, `BADF_KEYS_PER_DRAW` for keys without
-    /// `KEYS_PER_PIXEL`, and `BADF_SURFACE` where the surface is read (`BASE_COLOR` or
-    /// `EMISSIVE`).
+    /// `KEYS_PER_PIXEL`, and `BADF_SURFACE` where the surface is read (`BASE_COLOR`,
+    /// `EMISSIVE` or `NORMAL_MAP`).
     pub fn shader_defs(&self) -> Vec<ShaderDefVal> {
         let mut defs: Vec<ShaderDefVal> = self
             .difference(Self::DOUBLE_SIDED)
@@ -206,7 +217,7 @@ impl BadfPipelineKey {
         if self.keys_per_draw() {
             defs.push("BADF_KEYS_PER_DRAW".into());
         }
-        if self.intersects(Self::BASE_COLOR | Self::EMISSIVE) {
+        if self.intersects(Self::BASE_COLOR | Self::EMISSIVE | Self::NORMAL_MAP) {
             defs.push("BADF_SURFACE".into());
         }
         defs
@@ -218,8 +229,8 @@ impl BadfPipelineKey {
     /// layer does not force it) × (keys or not) × (shape features or not): 1 + (3·2 + 4)·15·2·2
     /// = 601; with all four blends, keys per pixel too (`KEYS_PER_PIXEL`; the weights' code
     /// does not depend on the blends): 20 more; the 128
-    /// [`BadfPipelineKey::lit_permutations`] and the 28
-    /// [`BadfPipelineKey::surface_permutations`]: 777.
+    /// [`BadfPipelineKey::lit_permutations`] and the 32
+    /// [`BadfPipelineKey::surface_permutations`]: 781.
     pub fn permutations() -> Vec<Self> {
         let mut keys = vec![Self::empty()];
         for shadings in 1u32..8 {
@@ -249,10 +260,10 @@ impl BadfPipelineKey {
         keys
     }
 
-    /// The permutations with a textured surface: each of 7 sets of the surface flags (the
+    /// The permutations with a textured surface: each of 8 sets of the surface flags (the
     /// base colour; with its texture; with the mask; with both; emissive; with its texture;
-    /// all five) × 4 BADFs (every shading type and blend unlit, the same keyed and shaped,
-    /// the same lit by the sun with shadows, and that keyed and shaped): 28. The surface code
+    /// the normal map; all six) × 4 BADFs (every shading type and blend unlit, the same keyed
+    /// and shaped, the same lit by the sun with shadows, and that keyed and shaped): 32. The surface code
     /// does not depend on the layers' code but where the vertex stage (keys per draw) or the
     /// lights are.
     pub fn surface_permutations() -> Vec<Self> {
@@ -275,11 +286,13 @@ impl BadfPipelineKey {
             Self::BASE_COLOR | Self::BASE_COLOR_TEXTURE | Self::ALPHA_MASK,
             Self::EMISSIVE,
             Self::EMISSIVE | Self::EMISSIVE_TEXTURE,
+            Self::NORMAL_MAP,
             Self::BASE_COLOR
                 | Self::BASE_COLOR_TEXTURE
                 | Self::ALPHA_MASK
                 | Self::EMISSIVE
-                | Self::EMISSIVE_TEXTURE,
+                | Self::EMISSIVE_TEXTURE
+                | Self::NORMAL_MAP,
         ];
         bases
             .into_iter()

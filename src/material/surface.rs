@@ -1,6 +1,6 @@
 //! The surface a BADF shades on a textured model (glTF's core material inputs): the base colour
-//! (factor × texture × vertex colour), the emissive colour (factor × texture), the UV transform
-//! and the alpha cut-off; [`BadfSurfaceUniform`], their GPU layout at `@binding(5)` (mirrored
+//! (factor × texture × vertex colour), the emissive colour (factor × texture), the normal map,
+//! the UV transform and the alpha cut-off; [`BadfSurfaceUniform`], their GPU layout at `@binding(5)` (mirrored
 //! by `shaders/surface.wgsl`); and [`BadfSurface::reference`], the f64 value the shader's is
 //! compared with.
 //!
@@ -12,7 +12,7 @@
 //! glTF defines it); the emissive colour is added to the composite in linear light, unclamped,
 //! so an HDR camera's bloom sees it.
 
-use bevy::math::{Affine2, Mat3, Vec4};
+use bevy::math::{Affine2, DVec3, Mat3, Vec4};
 use bevy::prelude::*;
 use bevy::render::render_resource::ShaderType;
 
@@ -41,7 +41,15 @@ pub struct BadfSurface {
     /// Emissive texture (sRGB), multiplied into the factor (only read when the factor is not
     /// black).
     pub emissive_texture: Option<Handle<Image>>,
-    /// The UV transform of both textures (glTF `KHR_texture_transform`, as Bevy imports it):
+    /// Tangent-space normal map (linear RGB, glTF's convention: +Y (green) up; mikktspace
+    /// tangents, which Bevy's glTF loader generates when a mesh lacks them). The mapped normal
+    /// drives u for every layer. Needs the mesh's first UV set and tangents; without them the
+    /// geometric normal is used. The curvature pass still measures κ on the geometric normal.
+    pub normal_map_texture: Option<Handle<Image>>,
+    /// Flip the normal map's green channel (maps authored for DirectX, +Y down), as
+    /// `StandardMaterial::flip_normal_map_y`.
+    pub flip_normal_map_y: bool,
+    /// The UV transform of every texture (glTF `KHR_texture_transform`, as Bevy imports it):
     /// `uv' = uv_transform · uv`. Finite; identity by default.
     pub uv_transform: Affine2,
 }
@@ -53,6 +61,8 @@ impl Default for BadfSurface {
             base_color_texture: None,
             emissive: LinearRgba::BLACK,
             emissive_texture: None,
+            normal_map_texture: None,
+            flip_normal_map_y: false,
             uv_transform: Affine2::IDENTITY,
         }
     }
@@ -66,6 +76,8 @@ impl BadfSurface {
             base_color_texture: m.base_color_texture.clone(),
             emissive: m.emissive,
             emissive_texture: m.emissive_texture.clone(),
+            normal_map_texture: m.normal_map_texture.clone(),
+            flip_normal_map_y: m.flip_normal_map_y,
             uv_transform: m.uv_transform,
         }
     }
@@ -182,12 +194,30 @@ pub struct BadfSurfaceUniform {
     pub uv_transform: Mat3,
     /// Alpha cut-off of `AlphaMode::Mask`, in `[0, 1]` (0.5 otherwise, unused).
     pub alpha_cutoff: f32,
-    /// [`SURFACE_FOG`]: the camera's distance fog applies.
+    /// [`SURFACE_FOG`]: the camera's distance fog applies; [`SURFACE_FLIP_NORMAL_MAP_Y`]: the
+    /// normal map's green channel is flipped.
     pub flags: u32,
 }
 
 /// `BadfSurfaceUniform::flags`: the camera's distance fog applies to the material.
 pub const SURFACE_FOG: u32 = 1;
+/// `BadfSurfaceUniform::flags`: the normal map's green channel is flipped.
+pub const SURFACE_FLIP_NORMAL_MAP_Y: u32 = 2;
+
+/// The mapped normal of a tangent-space normal map, in f64, as the shader (and Bevy's
+/// `apply_normal_mapping`) computes it: the texel `texel` (`[0, 1]` per channel) to `Nt = 2 ·
+/// texel − 1` (green flipped when `flip_y`), then `normalize(Nt.x T + Nt.y B + Nt.z N)` with
+/// the interpolated, not renormalized, world normal `n`, tangent `t.xyz` and bitangent `B =
+/// t.w (N × T)` (mikktspace). Zero when the result is.
+pub fn mapped_normal(n: DVec3, t: [f64; 4], texel: [f64; 3], flip_y: bool) -> DVec3 {
+    let tangent = DVec3::new(t[0], t[1], t[2]);
+    let bitangent = t[3] * n.cross(tangent);
+    let mut nt = DVec3::from_array(texel) * 2.0 - DVec3::ONE;
+    if flip_y {
+        nt.y = -nt.y;
+    }
+    (nt.x * tangent + nt.y * bitangent + nt.z * n).normalize_or_zero()
+}
 
 impl BadfSurfaceUniform {
     /// The uniform of `surface` under `alpha_mode`, fogged when `fog`. Sanitised rather than trusted (an invalid
@@ -223,7 +253,12 @@ impl BadfSurfaceUniform {
             emissive: Vec4::new(emissive(e.red), emissive(e.green), emissive(e.blue), 0.0),
             uv_transform: Mat3::from(transform),
             alpha_cutoff,
-            flags: if fog { SURFACE_FOG } else { 0 },
+            flags: if fog { SURFACE_FOG } else { 0 }
+                | if surface.flip_normal_map_y {
+                    SURFACE_FLIP_NORMAL_MAP_Y
+                } else {
+                    0
+                },
         }
     }
 }

@@ -32,6 +32,7 @@ fn textures(m: &BadfMaterial) -> impl Iterator<Item = (&'static str, AssetId<Ima
     [
         ("base colour texture", &m.surface.base_color_texture),
         ("emissive texture", &m.surface.emissive_texture),
+        ("normal map", &m.surface.normal_map_texture),
     ]
     .into_iter()
     .filter_map(|(what, h)| h.as_ref().map(|h| (what, h.id())))
@@ -162,15 +163,27 @@ pub fn check_surface_textures(
             checks.meshes_pending.push((mesh_id, material_id));
             continue;
         };
+        let mesh_name = || {
+            server
+                .get_path(mesh_id)
+                .map_or_else(|| format!("{mesh_id:?}"), |p| p.to_string())
+        };
         if !mesh.contains_attribute(Mesh::ATTRIBUTE_UV_0)
             && let Some((what, _)) = textures(m).next()
         {
-            let mesh_name = server
-                .get_path(mesh_id)
-                .map_or_else(|| format!("{mesh_id:?}"), |p| p.to_string());
             warn!(
-                "BadfMaterial: mesh {mesh_name} has no UVs (ATTRIBUTE_UV_0) for its material's \
-                 {what}; drawing the factor alone"
+                "BadfMaterial: mesh {} has no UVs (ATTRIBUTE_UV_0) for its material's {what}; \
+                 drawing the factor alone (the geometric normal for a normal map)",
+                mesh_name()
+            );
+        } else if m.surface.normal_map_texture.is_some()
+            && !mesh.contains_attribute(Mesh::ATTRIBUTE_TANGENT)
+        {
+            warn!(
+                "BadfMaterial: mesh {} has no tangents for its material's normal map (Bevy's \
+                 glTF loader generates them; for other meshes call Mesh::generate_tangents); \
+                 drawing the geometric normal",
+                mesh_name()
             );
         }
     }

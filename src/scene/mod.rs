@@ -123,8 +123,9 @@ impl BadfScene {
 
     /// The material for a mesh whose material is `standard` (what Bevy's glTF loader made of
     /// a glTF material): [`BadfScene::marked_badf`] on its surface (base colour factor and
-    /// texture, emissive factor and texture, UV transform: [`BadfSurface::from_standard`]),
-    /// with its alpha mode, sidedness and fog flag. What a BADF does not take — normal, occlusion,
+    /// texture, emissive factor and texture, normal map, UV transform:
+    /// [`BadfSurface::from_standard`]),
+    /// with its alpha mode, sidedness and fog flag. What a BADF does not take — occlusion,
     /// metallic-roughness, transmission, clearcoat and other PBR maps — is listed by
     /// [`unused_inputs`].
     pub fn material_for(&self, standard: &StandardMaterial) -> BadfMaterial {
@@ -158,7 +159,6 @@ pub fn unused_inputs(standard: &StandardMaterial) -> Vec<&'static str> {
             unused.push(what);
         }
     };
-    note(standard.normal_map_texture.is_some(), "normal map");
     note(standard.occlusion_texture.is_some(), "occlusion texture");
     note(
         standard.specular_transmission > 0.0 || standard.diffuse_transmission > 0.0,

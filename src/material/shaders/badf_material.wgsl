@@ -9,6 +9,9 @@
 #ifdef BADF_SURFACE
 #import bevy_badf::surface::{base_color, emissive, masked}
 #endif
+#ifdef BADF_NORMAL_MAP
+#import bevy_badf::surface::{mapped_normal, normal_map_texel}
+#endif
 #ifdef DISTANCE_FOG
 #import bevy_badf::codes::SURFACE_FOG
 #import bevy_badf::fog::apply_fog
@@ -64,6 +67,9 @@ fn fragment(in: VertexOutput, @builtin(front_facing) is_front: bool) -> @locatio
 #ifdef BADF_EMISSIVE
     let emitted = emissive(uv, has_uv);
 #endif
+#ifdef BADF_NORMAL_MAP
+    let normal_texel = normal_map_texel(uv);
+#endif
 #ifdef BADF_ALPHA_MASK
     if masked(base.a) {
         discard;
@@ -79,6 +85,14 @@ fn fragment(in: VertexOutput, @builtin(front_facing) is_front: bool) -> @locatio
     }
     let v = safe_normalize(to_eye, back);
     var n = safe_normalize(in.world_normal, v);
+#ifdef BADF_NORMAL_MAP
+#ifdef VERTEX_TANGENTS
+#ifdef VERTEX_UVS_A
+    // The mapped normal (without UVs or tangents: the geometric one).
+    n = safe_normalize(mapped_normal(in.world_normal, in.world_tangent, normal_texel), n);
+#endif
+#endif
+#endif
     if !is_front {
         n = -n;
     }

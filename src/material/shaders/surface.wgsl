@@ -1,7 +1,11 @@
 // Mirrors src/material/surface.rs: the textured model's base colour (factor × texture × vertex
-// colour, linear), its alpha cut-off and its emissive colour (factor × texture, linear), and
-// whether fog applies.
+// colour, linear), its alpha cut-off, its emissive colour (factor × texture, linear), its
+// normal map, and whether fog applies.
 #define_import_path bevy_badf::surface
+
+#ifdef BADF_NORMAL_MAP
+#import bevy_badf::codes::SURFACE_FLIP_NORMAL_MAP_Y
+#endif
 
 // The surface inputs; see material::BadfSurfaceUniform.
 struct BadfSurface {
@@ -25,6 +29,29 @@ struct BadfSurface {
 #ifdef BADF_EMISSIVE_TEXTURE
 @group(#{MATERIAL_BIND_GROUP}) @binding(8) var emissive_texture: texture_2d<f32>;
 @group(#{MATERIAL_BIND_GROUP}) @binding(9) var emissive_sampler: sampler;
+#endif
+#ifdef BADF_NORMAL_MAP
+@group(#{MATERIAL_BIND_GROUP}) @binding(10) var normal_map_texture: texture_2d<f32>;
+@group(#{MATERIAL_BIND_GROUP}) @binding(11) var normal_map_sampler: sampler;
+
+// The normal map's texel at `uv` (sampled in uniform control flow).
+fn normal_map_texel(uv: vec2<f32>) -> vec3<f32> {
+    return textureSample(normal_map_texture, normal_map_sampler, surface_uv(uv)).rgb;
+}
+
+// The mapped normal (mikktspace, as Bevy's apply_normal_mapping): Nt = 2 texel − 1 (green
+// flipped with SURFACE_FLIP_NORMAL_MAP_Y), then normalize(Nt.x T + Nt.y B + Nt.z N) with the
+// interpolated world normal and tangent, not renormalized, and B = t.w (N × T).
+fn mapped_normal(world_normal: vec3<f32>, world_tangent: vec4<f32>, texel: vec3<f32>) -> vec3<f32> {
+    let n = world_normal;
+    let t = world_tangent.xyz;
+    let b = world_tangent.w * cross(n, t);
+    var nt = texel * 2.0 - 1.0;
+    if (surface.flags & SURFACE_FLIP_NORMAL_MAP_Y) != 0u {
+        nt.y = -nt.y;
+    }
+    return nt.x * t + nt.y * b + nt.z * n;
+}
 #endif
 
 // The texture coordinate of the mesh's first UV set under the UV transform.
