@@ -1,10 +1,10 @@
 //! A textured glTF model against the f64 reference: `assets/models/textured_toy.glb`
-//! (`make_textured_toy.py`: a PNG base colour with an alpha mask on a double-sided body, a
-//! JPEG base colour × vertex colours with an emissive texture under a UV transform, a blended
-//! card) converted by `BadfScene` with the `game_toon` preset, rendered, and compared per
-//! pixel with the reference, which rasterizes the same meshes and samples the same textures
-//! on the CPU (`bevy_badf::headless::{raster, texture}`); and bad textures, which draw the
-//! factor alone.
+//! (`make_textured_toy.py`: a PNG base colour with an alpha mask on a double-sided body; a
+//! JPEG base colour × vertex colours with an emissive texture and a normal map under a UV
+//! transform; a blended card) converted by `BadfScene` with the `game_toon` preset, rendered,
+//! and compared per pixel with the reference, which rasterizes the same meshes and samples the
+//! same textures on the CPU (`bevy_badf::headless::{raster, texture}`); and bad textures,
+//! which draw the factor alone.
 
 use bevy::asset::RenderAssetUsages;
 use bevy::camera::{RenderTarget, ScalingMode};
@@ -15,9 +15,9 @@ use bevy::prelude::*;
 use bevy::render::render_resource::{Extent3d, TextureDimension, TextureFormat};
 use bevy::world_serialization::WorldAssetRoot;
 use bevy_badf::headless::raster::{Fragment, OrthoView, RasterMesh, rasterize};
-use bevy_badf::headless::texture::sample_nearest;
+use bevy_badf::headless::texture::{sample_nearest, sample_nearest_raw};
 use bevy_badf::headless::{Headless, SwatchSheet, Tolerance, compare_surfaces, target_image};
-use bevy_badf::material::{BadfMaterial, BadfSurface, FailedSurfaceTextures};
+use bevy_badf::material::{BadfMaterial, BadfSurface, FailedSurfaceTextures, mapped_normal};
 use bevy_badf::model::{
     Badf, ColorSource, EvalContext, IlluminationFrame, Layer, LitPoint, Rgba, linear_to_srgb,
 };
@@ -56,6 +56,8 @@ enum Kind {
     /// The background seen through masked-out texels only.
     Background,
     Emissive,
+    /// On the normal-mapped head, where the map tilts the normal.
+    Bumped,
     Blended,
 }
 
@@ -148,29 +150,41 @@ fn load() -> (Headless, Handle<Image>, Model) {
     (app, target, Model { meshes, materials })
 }
 
-/// The linear RGBA a fragment's material writes there, or `None` where it is masked out or
-/// cannot be compared (a texel edge); `Some(Err(()))` when masked.
-fn shade(
-    model: &Model,
-    images: &Assets<Image>,
-    f: &Fragment,
-) -> Option<Result<([f64; 4], bool), ()>> {
+/// What a fragment's material writes there: linear RGBA, whether it emits, and whether its
+/// normal map tilts the normal.
+struct Shaded {
+    out: [f64; 4],
+    emissive: bool,
+    bumped: bool,
+}
+
+/// The fragment shaded by its material: `None` where it cannot be compared (a texel edge),
+/// `Some(Err(()))` where the mask cuts it out.
+fn shade(model: &Model, images: &Assets<Image>, f: &Fragment) -> Option<Result<Shaded, ()>> {
     let m = &model.materials[f.mesh];
     let uv = f.uv.map(|uv| {
         let t = m.surface.uv_transform;
         let p = t.transform_point2(uv.as_vec2());
         p.as_dvec2()
     });
-    let read = |texture: &Option<Handle<Image>>| {
+    let read = |texture: &Option<Handle<Image>>, raw: bool| {
         texture.as_ref().map(|h| {
-            let s = sample_nearest(images.get(h).expect("texture loaded"), uv.expect("UVs"))
-                .expect("a nearest-filtered, readable texture");
+            let image = images.get(h).expect("texture loaded");
+            let uv = uv.expect("UVs");
+            // A normal map is data: its bytes, not decoded.
+            let s = if raw {
+                sample_nearest_raw(image, uv)
+            } else {
+                sample_nearest(image, uv)
+            }
+            .expect("a nearest-filtered, readable texture");
             (s.rgba, s.edge)
         })
     };
-    let base = read(&m.surface.base_color_texture);
-    let emissive = read(&m.surface.emissive_texture);
-    if [base, emissive]
+    let base = read(&m.surface.base_color_texture, false);
+    let emissive = read(&m.surface.emissive_texture, false);
+    let bumps = read(&m.surface.normal_map_texture, true);
+    if [base, emissive, bumps]
         .iter()
         .flatten()
         .any(|(_, e)| *e < EDGE_TEXELS)
@@ -185,7 +199,17 @@ fn shade(
     {
         return Some(Err(()));
     }
-    let n = if f.front { f.normal } else { -f.normal };
+    // The mapped normal where the mesh has tangents (Bevy's loader made them), flipped on back
+    // faces as the geometric one is.
+    let (n, bumped) = match (bumps, f.tangent) {
+        (Some((texel, _)), Some(t)) => {
+            let texel = [texel[0], texel[1], texel[2]];
+            let n = mapped_normal(f.normal, t, texel, m.surface.flip_normal_map_y);
+            (n, n.angle_between(f.normal) > 0.1)
+        }
+        _ => (f.normal, false),
+    };
+    let n = if f.front { n } else { -n };
     let ctx = EvalContext {
         frame: IlluminationFrame::WORLD,
         world_from_view: DQuat::IDENTITY,
@@ -193,10 +217,11 @@ fn shade(
     let c = m
         .badf
         .eval_surface(n, DVec3::Z, 0.0, &ctx, &LitPoint::default(), s.base_srgb());
-    Some(Ok((
-        s.output_linear(c),
-        s.emissive.iter().any(|&e| e > 0.0),
-    )))
+    Some(Ok(Shaded {
+        out: s.output_linear(c),
+        emissive: s.emissive.iter().any(|&e| e > 0.0),
+        bumped,
+    }))
 }
 
 fn expected(model: &Model, images: &Assets<Image>, fragments: &[Fragment]) -> Expected {
@@ -220,7 +245,11 @@ fn expected(model: &Model, images: &Assets<Image>, fragments: &[Fragment]) -> Ex
                 through_mask = true;
                 continue;
             }
-            Some(Ok((out, emissive))) => {
+            Some(Ok(Shaded {
+                out,
+                emissive,
+                bumped,
+            })) => {
                 let (lin, kind) = if m.alpha_mode == AlphaMode::Blend {
                     // Over the black background (nothing lies behind the card).
                     (
@@ -232,6 +261,8 @@ fn expected(model: &Model, images: &Assets<Image>, fragments: &[Fragment]) -> Ex
                         Kind::ThroughMask
                     } else if emissive {
                         Kind::Emissive
+                    } else if bumped {
+                        Kind::Bumped
                     } else {
                         Kind::Opaque
                     };
@@ -299,6 +330,7 @@ fn a_textured_masked_emissive_blended_gltf_model_matches_the_reference() {
         (Kind::ThroughMask, 200),
         (Kind::Background, 20),
         (Kind::Emissive, 300),
+        (Kind::Bumped, 1000),
         (Kind::Blended, 3000),
     ] {
         let n = counts.get(&kind).copied().unwrap_or(0);

@@ -79,7 +79,7 @@ fn permutations_render_like_the_reference_under_webgl2_limits() {
         .iter()
         .filter(|k| k.contains(K::KEYS_PER_PIXEL))
         .count();
-    assert_eq!((keys.len(), keyed, per_pixel), (93, 40, 20));
+    assert_eq!((keys.len(), keyed, per_pixel), (117, 48, 20));
     let mut app = webgl2_app();
     let p = common::lights::PermutationSheet::spawn(&mut app, keys);
     let (image, kappa) = capture_with_kappa(&mut app, &p.sheet, &p.scene, p.curvature());

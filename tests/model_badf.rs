@@ -289,7 +289,7 @@ mod permutations;
 fn key_of_every_permutation_example_is_that_permutation() {
     use bevy_badf::material::BadfPipelineKey;
     let keys = BadfPipelineKey::permutations();
-    assert_eq!(keys.len(), 777);
+    assert_eq!(keys.len(), 781);
     let distinct: std::collections::HashSet<_> = keys.iter().collect();
     assert_eq!(distinct.len(), keys.len(), "permutations repeat");
     for key in &keys {
@@ -315,7 +315,8 @@ fn key_of_every_permutation_example_is_that_permutation() {
                     s.is_emissive(),
                     s.emissive_texture.is_some(),
                     matches!(m.alpha_mode, bevy::prelude::AlphaMode::Mask(_)),
-                ),
+                )
+                .with_normal_map(s.normal_map_texture.is_some()),
             *key
         );
     }

@@ -9,7 +9,8 @@ Three parts, each exercising glTF material inputs a BADF takes (`bevy_badf::mate
   alphaMode MASK (cut-off 0.5), double-sided (the inside shows through the holes), a base
   colour factor.
 * Head: a sphere, its base colour a JPEG (8×8 stripes) × vertex colours (COLOR_0, a gradient),
-  an emissive PNG (one lit patch) × emissiveFactor, both under one KHR_texture_transform.
+  an emissive PNG (one lit patch) × emissiveFactor and a normal map (columns tilted ±35°, rows ±20°; no
+  tangents in the file: Bevy's loader generates them), all under one KHR_texture_transform.
 * Card: a quad, alphaMode BLEND, its alpha from a 4×4 PNG.
 Every sampler is NEAREST with REPEAT wrapping, so the CPU reference reads the same texel as the
 GPU away from texel edges."""
@@ -56,6 +57,16 @@ glow = Image.new("RGB", (8, 8), (0, 0, 0))
 for y in range(3, 6):
     for x in range(5, 7):
         glow.putpixel((x, y), (255, 230, 120))
+# Head normal map (tangent space, +Y up): columns tilted ±35° along the tangent (x), rows
+# ±20° along the bitangent (y).
+bumps = Image.new("RGB", (8, 8))
+for y in range(8):
+    for x in range(8):
+        a = math.tan(math.radians([35, 0, -35, 0][x % 4]))
+        b = math.tan(math.radians([20, -20][y % 2]))
+        l = math.sqrt(a * a + b * b + 1.0)
+        n = (a / l, b / l, 1.0 / l)
+        bumps.putpixel((x, y), tuple(round((c * 0.5 + 0.5) * 255) for c in n))
 # Card alpha.
 card = Image.new("RGBA", (4, 4))
 for y in range(4):
@@ -63,7 +74,7 @@ for y in range(4):
         card.putpixel((x, y), (255, 120, 40, [64, 128, 192, 255][x]))
 
 images = [("image/png", png(body)), ("image/jpeg", jpeg(head)), ("image/png", png(glow)),
-          ("image/png", png(card))]
+          ("image/png", png(card)), ("image/png", png(bumps))]
 
 b_pos, b_nor, b_idx, b_uv = with_uv(superellipsoid((0.55, 0.45, 0.4), (0.0, -0.25, 0.0)))
 h_pos, h_nor, h_idx, h_uv = with_uv(uv_sphere(0.38, (0.0, 0.55, 0.0)))
@@ -121,6 +132,7 @@ materials = [
      "pbrMetallicRoughness": {"baseColorTexture": {"index": 1, "extensions": transform},
                               "metallicFactor": 0.0},
      "emissiveTexture": {"index": 2, "extensions": transform},
+     "normalTexture": {"index": 4, "extensions": transform},
      "emissiveFactor": [1.0, 0.8, 0.6]},
     {"name": "Card", "alphaMode": "BLEND",
      "pbrMetallicRoughness": {"baseColorTexture": {"index": 3}, "metallicFactor": 0.0}},

@@ -270,6 +270,18 @@ impl PermutationSheet {
             })
             .unzip();
         let scene = sheet.spawn(app.world_mut(), materials);
+        if keys
+            .iter()
+            .any(|k| k.contains(bevy_badf::material::BadfPipelineKey::NORMAL_MAP))
+        {
+            // Tangents, so the normal-mapped permutations run their TBN code.
+            let mut meshes = app.world_mut().resource_mut::<Assets<Mesh>>();
+            meshes
+                .get_mut(&scene.mesh)
+                .expect("the sheet's sphere")
+                .generate_tangents()
+                .expect("the sphere has UVs, normals and indices");
+        }
         let lights = light_the_lit_permutations(app, &sheet, &keys);
         Self {
             keys,

@@ -151,8 +151,9 @@ fn texel_image(texel: [u8; 4]) -> Image {
 }
 
 /// `material` on the surface `key` asks for (its `BASE_COLOR`, `BASE_COLOR_TEXTURE`,
-/// `ALPHA_MASK`, `EMISSIVE` and `EMISSIVE_TEXTURE` flags; the mask cuts nothing out), with the
-/// textures added to `images`; and that surface's reference.
+/// `ALPHA_MASK`, `EMISSIVE`, `EMISSIVE_TEXTURE` and `NORMAL_MAP` flags; the mask cuts nothing
+/// out, the normal map is flat), with the textures added to `images`; and that surface's
+/// reference.
 pub fn with_surface(
     key: K,
     mut material: BadfMaterial,
@@ -190,6 +191,23 @@ pub fn with_surface(
         surface.emissive_texture = Some(images.add(texel_image(EMISSIVE_TEXEL)));
         emissive_texel = Some(decode(EMISSIVE_TEXEL));
     }
+    if key.contains(K::NORMAL_MAP) {
+        // A flat texel, exact in half floats (0.5 = 0x3800, 1.0 = 0x3c00): the mapped normal
+        // is the geometric one.
+        let bytes = [0x3800u16, 0x3800, 0x3c00, 0x3c00]
+            .iter()
+            .flat_map(|x| x.to_le_bytes())
+            .collect();
+        let mut image = Image::new(
+            Extent3d::default(),
+            TextureDimension::D2,
+            bytes,
+            TextureFormat::Rgba16Float,
+            RenderAssetUsages::default(),
+        );
+        image.sampler = ImageSampler::nearest();
+        surface.normal_map_texture = Some(images.add(image));
+    }
     let reference = surface.reference(texel, None, emissive_texel);
     (material.with_surface(surface), reference)
 }
@@ -204,6 +222,9 @@ pub fn placeholder_surface(key: K, material: BadfMaterial) -> BadfMaterial {
     }
     if m.surface.emissive_texture.is_some() {
         m.surface.emissive_texture = Some(Handle::default());
+    }
+    if m.surface.normal_map_texture.is_some() {
+        m.surface.normal_map_texture = Some(Handle::default());
     }
     m
 }
