@@ -324,3 +324,51 @@ fn cameras_that_see_a_kappa_reader_run_the_pass_with_valid_settings() {
     assert_eq!(has(&app, seeing), (false, false, false));
     assert_eq!(has(&app, own), (false, true, false));
 }
+
+/// A surface texture that is not there is known as failed (the factor alone is drawn); when
+/// the image arrives the failure is forgotten and the material is touched, so it is prepared
+/// again with the texture.
+#[test]
+fn a_failed_surface_texture_recovers_when_its_image_arrives() {
+    use bevy_badf::material::{FailedSurfaceTextures, check_surface_textures};
+    let mut app = bare_app();
+    app.init_asset::<Mesh>()
+        .init_resource::<FailedSurfaceTextures>()
+        .add_systems(PostUpdate, check_surface_textures.after(AssetEventSystems));
+    let texture = app
+        .world_mut()
+        .resource_mut::<Assets<Image>>()
+        .reserve_handle();
+    let m = BadfMaterial::new(common::base())
+        .unwrap()
+        .with_surface(BadfSurface {
+            base_color_texture: Some(texture.clone()),
+            ..default()
+        });
+    let handle = add(&mut app, m);
+    app.update();
+    app.update();
+    let failed = |app: &App| {
+        app.world()
+            .resource::<FailedSurfaceTextures>()
+            .0
+            .contains(&texture.id())
+    };
+    assert!(failed(&app), "a handle to no image is a failed texture");
+    app.world_mut()
+        .resource_mut::<Assets<Image>>()
+        .insert(&texture, Image::default())
+        .unwrap();
+    // The update that sees the image touches the material; the next one delivers the event.
+    app.update();
+    assert!(
+        !failed(&app),
+        "the failure is forgotten once the image is there"
+    );
+    app.update();
+    assert_eq!(
+        modified(&app, &handle),
+        1,
+        "the material is touched once, to be prepared again"
+    );
+}

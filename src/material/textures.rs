@@ -104,7 +104,10 @@ pub fn check_surface_textures(
             .map(|(id, _)| id)
             .collect();
         for id in users {
-            materials.get_mut(id);
+            if let Some(mut m) = materials.get_mut(id) {
+                // Touched (a `Modified` event): the render world prepares it again.
+                let _: &mut BadfMaterial = &mut m;
+            }
         }
         for id in recovered {
             checks.warned.remove(&id);
