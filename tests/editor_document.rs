@@ -471,14 +471,14 @@ fn a_bound_presets_binding_is_changed_in_place_and_removed_with_its_flags() {
     assert_eq!(comments(&text), comments(&original), "{text}");
     let (o, t): (Vec<&str>, Vec<&str>) = (original.lines().collect(), text.lines().collect());
     let changed: Vec<usize> = (0..o.len()).filter(|&i| o[i] != t[i]).collect();
-    assert_eq!(changed, [17, 20], "{text}");
+    assert_eq!(changed, [18, 21], "{text}");
     check(
-        t[17],
+        t[18],
         &["(offset: 0.0, fall_off: 90.0"],
         &["source", "shadows"],
     );
     check(
-        t[20],
+        t[21],
         &["(source: PointLights, intensity: false, offset: 78.0"],
         &[],
     );
