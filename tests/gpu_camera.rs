@@ -121,20 +121,22 @@ fn distance_fog_applies_as_on_standard_material() {
     println!("fog: {compared:?} pixels compared, max error {max_err:.3}/255");
 }
 
-/// An HDR camera with 4× MSAA (and no tonemapping) draws what the LDR camera draws: the
-/// reference, within 2/255, on every interior pixel.
-#[test]
-fn an_hdr_camera_with_msaa_draws_the_reference() {
+/// One swatch of the smooth look seen by a camera with `camera` added (and `app` set up by
+/// `setup`): every interior pixel matches the reference within 2/255.
+fn swatch_matches_the_reference(
+    label: &str,
+    setup: impl FnOnce(&mut Headless),
+    camera: impl Bundle,
+) {
     let mut app = Headless::quiet();
+    setup(&mut app);
     let badf = smooth();
     let sheet = SwatchSheet::for_count(1, 96);
     let scene = sheet.spawn(
         app.world_mut(),
         vec![BadfMaterial::new(badf.clone()).unwrap()],
     );
-    app.world_mut()
-        .entity_mut(scene.camera)
-        .insert((Hdr, Msaa::Sample4));
+    app.world_mut().entity_mut(scene.camera).insert(camera);
     let image = app.capture(&scene.target).unwrap();
     let cmp = compare(
         &image,
@@ -147,47 +149,35 @@ fn an_hdr_camera_with_msaa_draws_the_reference() {
     .unwrap();
     cmp.assert_clean(sheet.interior_pixels(0.95));
     println!(
-        "HDR + MSAA: {} pixels, max error {:.3}/255",
+        "{label}: {} pixels, max error {:.3}/255",
         cmp.pixels, cmp.max_err
     );
+}
+
+/// An HDR camera with 4× MSAA (and no tonemapping) draws what the LDR camera draws: the
+/// reference, within 2/255, on every interior pixel.
+#[test]
+fn an_hdr_camera_with_msaa_draws_the_reference() {
+    swatch_matches_the_reference("HDR + MSAA", |_| {}, (Hdr, Msaa::Sample4));
 }
 
 /// With deferred rendering as the default opaque method and a deferred prepass on the camera,
 /// a BADF material still draws (forward) and matches the reference.
 #[test]
 fn a_deferred_camera_draws_badf_materials_forward() {
-    let mut app = Headless::quiet();
-    app.world_mut()
-        .insert_resource(DefaultOpaqueRendererMethod::deferred());
-    let badf = smooth();
-    let sheet = SwatchSheet::for_count(1, 96);
-    let scene = sheet.spawn(
-        app.world_mut(),
-        vec![BadfMaterial::new(badf.clone()).unwrap()],
-    );
-    app.world_mut()
-        .entity_mut(scene.camera)
-        .insert((DepthPrepass, DeferredPrepass));
-    let image = app.capture(&scene.target).unwrap();
-    let cmp = compare(
-        &image,
-        &sheet,
-        tolerance(),
-        &[],
-        |_, _| true,
-        |_| Some((badf.clone(), EvalContext::default())),
-    )
-    .unwrap();
-    cmp.assert_clean(sheet.interior_pixels(0.95));
-    println!(
-        "deferred camera: {} pixels, max error {:.3}/255",
-        cmp.pixels, cmp.max_err
+    swatch_matches_the_reference(
+        "deferred camera",
+        |app| {
+            app.world_mut()
+                .insert_resource(DefaultOpaqueRendererMethod::deferred());
+        },
+        (DepthPrepass, DeferredPrepass),
     );
 }
 
-#[test]
 /// `bevy_mod_outline` on a BADF mesh: the outline ring around the silhouette in its colour, the
 /// BADF inside it (the reference) and the background beyond.
+#[test]
 fn an_outlined_badf_mesh_renders_its_outline_and_its_badf() {
     use bevy_mod_outline::{OutlinePlugin, OutlineVolume};
     let mut app = Headless::quiet_with(|app| {

@@ -1,8 +1,8 @@
 //! Bringing models in: [`BadfScene`] gives every mesh below an entity — a spawned glTF scene, or
 //! any hierarchy — a [`BadfMaterial`] made from one BADF on each mesh's own surface: its
-//! `StandardMaterial`'s base colour (factor and texture), emissive (factor and texture), UV
-//! transform, alpha mode and sidedness. The layers where a base colour makes sense take it
-//! ([`BaseColorLayers`]: their colour × the base colour).
+//! `StandardMaterial`'s base colour (factor and texture), emissive (factor and texture), normal
+//! map, UV transform, alpha mode, sidedness and fog flag. The layers where a base colour makes
+//! sense take it ([`BaseColorLayers`]: their colour × the base colour).
 //!
 //! ```no_run
 //! use bevy::prelude::*;
@@ -124,8 +124,7 @@ impl BadfScene {
     /// The material for a mesh whose material is `standard` (what Bevy's glTF loader made of
     /// a glTF material): [`BadfScene::marked_badf`] on its surface (base colour factor and
     /// texture, emissive factor and texture, normal map, UV transform:
-    /// [`BadfSurface::from_standard`]),
-    /// with its alpha mode, sidedness and fog flag. What a BADF does not take — occlusion,
+    /// [`BadfSurface::from_standard`]), with its alpha mode, sidedness and fog flag. What a BADF does not take — occlusion,
     /// metallic-roughness, transmission, clearcoat and other PBR maps — is listed by
     /// [`unused_inputs`].
     pub fn material_for(&self, standard: &StandardMaterial) -> BadfMaterial {
