@@ -43,8 +43,8 @@ pub use keyed::{BadfKeys, KeyWeightCache, apply_key_components, update_key_weigh
 pub use mirror::{eval_prepared, eval_prepared_with_curvature};
 pub use pipeline_key::BadfPipelineKey;
 pub use surface::{
-    BadfSurface, BadfSurfaceUniform, MAX_EMISSIVE, SURFACE_FLIP_NORMAL_MAP_Y, SURFACE_FOG,
-    SurfaceSample, mapped_normal,
+    BadfSurface, BadfSurfaceUniform, MAX_EMISSIVE, SURFACE_CURVATURE_FROM_NORMAL_MAP,
+    SURFACE_FLIP_NORMAL_MAP_Y, SURFACE_FOG, SurfaceSample, mapped_normal,
 };
 pub use textures::{
     FailedSurfaceTextures, TextureChecks, check_surface_textures, is_surface_texture,

@@ -43,9 +43,13 @@ pub struct BadfSurface {
     pub emissive_texture: Option<Handle<Image>>,
     /// Tangent-space normal map (linear RGB, glTF's convention: +Y (green) up; mikktspace
     /// tangents, which Bevy's glTF loader generates when a mesh lacks them). The mapped normal
-    /// drives u for every layer. Needs the mesh's first UV set and tangents; without them the
-    /// geometric normal is used. The curvature pass still measures κ on the geometric normal.
+    /// drives u for every layer, and κ where [`BadfSurface::curvature_from_normal_map`]. Needs
+    /// the mesh's first UV set and tangents; without them the geometric normal is used.
     pub normal_map_texture: Option<Handle<Image>>,
+    /// With a normal map: the prepass writes the mapped normal, so the curvature pass (and the
+    /// shape features) see the surface's detail (default true); false keeps κ on the
+    /// geometric normal.
+    pub curvature_from_normal_map: bool,
     /// Flip the normal map's green channel (maps authored for DirectX, +Y down), as
     /// `StandardMaterial::flip_normal_map_y`.
     pub flip_normal_map_y: bool,
@@ -62,6 +66,7 @@ impl Default for BadfSurface {
             emissive: LinearRgba::BLACK,
             emissive_texture: None,
             normal_map_texture: None,
+            curvature_from_normal_map: true,
             flip_normal_map_y: false,
             uv_transform: Affine2::IDENTITY,
         }
@@ -77,6 +82,7 @@ impl BadfSurface {
             emissive: m.emissive,
             emissive_texture: m.emissive_texture.clone(),
             normal_map_texture: m.normal_map_texture.clone(),
+            curvature_from_normal_map: true,
             flip_normal_map_y: m.flip_normal_map_y,
             uv_transform: m.uv_transform,
         }
@@ -195,7 +201,8 @@ pub struct BadfSurfaceUniform {
     /// Alpha cut-off of `AlphaMode::Mask`, in `[0, 1]` (0.5 otherwise, unused).
     pub alpha_cutoff: f32,
     /// [`SURFACE_FOG`]: the camera's distance fog applies; [`SURFACE_FLIP_NORMAL_MAP_Y`]: the
-    /// normal map's green channel is flipped.
+    /// normal map's green channel is flipped; [`SURFACE_CURVATURE_FROM_NORMAL_MAP`]: the
+    /// prepass writes the mapped normal.
     pub flags: u32,
 }
 
@@ -203,6 +210,8 @@ pub struct BadfSurfaceUniform {
 pub const SURFACE_FOG: u32 = 1;
 /// `BadfSurfaceUniform::flags`: the normal map's green channel is flipped.
 pub const SURFACE_FLIP_NORMAL_MAP_Y: u32 = 2;
+/// `BadfSurfaceUniform::flags`: the prepass writes the mapped normal (κ sees the normal map).
+pub const SURFACE_CURVATURE_FROM_NORMAL_MAP: u32 = 4;
 
 /// The mapped normal of a tangent-space normal map, in f64, as the shader (and Bevy's
 /// `apply_normal_mapping`) computes it: the texel `texel` (`[0, 1]` per channel) to `Nt = 2 ·
@@ -256,6 +265,11 @@ impl BadfSurfaceUniform {
             flags: if fog { SURFACE_FOG } else { 0 }
                 | if surface.flip_normal_map_y {
                     SURFACE_FLIP_NORMAL_MAP_Y
+                } else {
+                    0
+                }
+                | if surface.curvature_from_normal_map {
+                    SURFACE_CURVATURE_FROM_NORMAL_MAP
                 } else {
                     0
                 },

@@ -1,6 +1,7 @@
 // The prepass and shadow-pass fragment shader of BadfMaterial: Bevy's default prepass fragment
 // (bevy_pbr/src/prepass/prepass.wgsl: normals, motion vectors, unclipped depth), plus the alpha
-// mask of material::BadfSurface, so masked fragments leave no depth, normal or shadow. Bevy runs
+// mask of material::BadfSurface, so masked fragments leave no depth, normal or shadow, and its
+// normal map's normal (with SURFACE_CURVATURE_FROM_NORMAL_MAP), so κ sees surface detail. Bevy runs
 // it where its own would run, and for a masked material's depth-only and shadow passes.
 
 #import bevy_pbr::prepass_io::{VertexOutput, FragmentOutput}
@@ -10,6 +11,10 @@
 #endif
 #ifdef BADF_ALPHA_MASK
 #import bevy_badf::surface::{base_color, masked}
+#endif
+#ifdef BADF_NORMAL_MAP
+#import bevy_badf::codes::SURFACE_CURVATURE_FROM_NORMAL_MAP
+#import bevy_badf::surface::{mapped_normal, normal_map_texel, surface}
 #endif
 
 // Discards a fragment the mask cuts out (base alpha below the cut-off).
@@ -36,11 +41,26 @@ fn alpha_discard(in: VertexOutput) {
 #ifdef PREPASS_FRAGMENT
 @fragment
 fn fragment(in: VertexOutput) -> FragmentOutput {
+#ifdef NORMAL_PREPASS
+    var normal = in.world_normal;
+#ifdef BADF_NORMAL_MAP
+#ifdef VERTEX_TANGENTS
+#ifdef VERTEX_UVS_A
+    // The mapped normal, so the curvature pass sees the surface's detail (sampled before any
+    // discard: textureSample needs uniform control flow).
+    let texel = normal_map_texel(in.uv);
+    if (surface.flags & SURFACE_CURVATURE_FROM_NORMAL_MAP) != 0u {
+        normal = normalize(mapped_normal(in.world_normal, in.world_tangent, texel));
+    }
+#endif
+#endif
+#endif
+#endif
     alpha_discard(in);
     var out: FragmentOutput;
 
 #ifdef NORMAL_PREPASS
-    out.normal = vec4(in.world_normal * 0.5 + vec3(0.5), 1.0);
+    out.normal = vec4(normal * 0.5 + vec3(0.5), 1.0);
 #endif
 
 #ifdef UNCLIPPED_DEPTH_ORTHO_EMULATION
