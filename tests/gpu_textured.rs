@@ -341,7 +341,7 @@ fn a_textured_masked_emissive_blended_gltf_model_matches_the_reference() {
     }
 }
 
-/// A 1×1 image of `texel` in `format` (`layers` deep), nearest-filtered.
+/// A 1×1 image of `bytes` in `format` (`layers` deep), nearest-filtered.
 fn image(bytes: Vec<u8>, format: TextureFormat, layers: u32) -> Image {
     let mut image = Image::new(
         Extent3d {
@@ -439,4 +439,93 @@ fn bad_textures_draw_the_factor_alone() {
         .unwrap()
         .remove_attribute(Mesh::ATTRIBUTE_UV_0);
     compare(&mut app, None);
+}
+
+/// The curvature pass sees the normal map: with `curvature_from_normal_map` the normals it uses
+/// (its normal AOV) are the mapped ones — tilted from the sphere's by the map's constant
+/// tangent-space tilt, acos(0.8) = 36.9° — and without it the sphere's own.
+#[test]
+fn the_curvature_pass_measures_the_mapped_normal() {
+    use bevy_badf::curvature::CurvatureAov;
+    // Nt = (0.6, 0, 0.8): the texel (0.8, 0.5, 0.9) in half floats.
+    let half = |x: f32| -> u16 {
+        // Exact for these values: sign 0, exponent and 10-bit mantissa.
+        let bits = x.to_bits();
+        let exp = ((bits >> 23) & 0xff) as i32 - 127 + 15;
+        ((exp as u16) << 10) | ((bits >> 13) & 0x3ff) as u16
+    };
+    let texel: Vec<u8> = [0.8f32, 0.5, 0.9, 1.0]
+        .iter()
+        .flat_map(|&x| half(x).to_le_bytes())
+        .collect();
+    let shaped = Badf::new(
+        Rgba::BLACK,
+        vec![
+            Layer::fill(Rgba::WHITE).with_shape(bevy_badf::model::Shape {
+                slope: 1.0,
+                offset: 0.2,
+                convex: Rgba::WHITE,
+                concave: Rgba::rgb(0.2, 0.2, 0.2),
+            }),
+        ],
+    )
+    .unwrap();
+    let mut angles = Vec::new();
+    for from_map in [true, false] {
+        let mut app = Headless::quiet();
+        let map = app.world_mut().resource_mut::<Assets<Image>>().add(image(
+            texel.clone(),
+            TextureFormat::Rgba16Float,
+            1,
+        ));
+        let material = BadfMaterial::new(shaped.clone())
+            .unwrap()
+            .with_surface(BadfSurface {
+                normal_map_texture: Some(map),
+                curvature_from_normal_map: from_map,
+                ..default()
+            });
+        let sheet = SwatchSheet::single(64);
+        let scene = sheet.spawn(app.world_mut(), vec![material]);
+        app.world_mut()
+            .resource_mut::<Assets<Mesh>>()
+            .get_mut(&scene.mesh)
+            .unwrap()
+            .generate_tangents()
+            .unwrap();
+        let (w, h) = sheet.size();
+        let aov = CurvatureAov::new(&mut app.world_mut().resource_mut::<Assets<Image>>(), w, h);
+        app.world_mut().entity_mut(scene.camera).insert(aov.clone());
+        app.capture(&scene.target).unwrap();
+        let normals = app.read_f32(&aov.normal).unwrap();
+        let mut tilt = Vec::new();
+        for py in 0..h {
+            for px in 0..w {
+                let Some((_, n)) = sheet.normal_at(px, py, 0.8) else {
+                    continue;
+                };
+                let o = 4 * (py * w + px) as usize;
+                let got = bevy::math::DVec3::new(
+                    f64::from(normals[o]),
+                    f64::from(normals[o + 1]),
+                    f64::from(normals[o + 2]),
+                );
+                tilt.push(got.angle_between(n).to_degrees());
+            }
+        }
+        assert!(tilt.len() > 2000, "{} pixels", tilt.len());
+        let (lo, hi) = tilt
+            .iter()
+            .fold((f64::MAX, f64::MIN), |(a, b), &t| (a.min(t), b.max(t)));
+        angles.push((from_map, tilt.len(), lo, hi));
+    }
+    println!("normal AOV tilt from the sphere's normal (from map, pixels, min°, max°): {angles:?}");
+    let expected = 0.8f64.acos().to_degrees();
+    let (_, _, lo, hi) = angles[0];
+    assert!(
+        lo > expected - 1.5 && hi < expected + 1.5,
+        "mapped: {lo:.2}–{hi:.2}°, not {expected:.2}°"
+    );
+    let (_, _, _, hi) = angles[1];
+    assert!(hi < 1.0, "geometric: up to {hi:.2}°");
 }
