@@ -100,24 +100,22 @@ impl AsBindGroup for BadfMaterial {
         let weights = texture(self.key_weights.as_ref())?;
         let curvature = texture(self.curvature.as_ref())?;
         let scene_lights = texture(Some(&self.scene_lights))?;
-        // A surface texture and its own sampler (as imported); Bevy's white fallback without
-        // one, and for one that failed to load or is not a colour texture: the factor alone
-        // is drawn (`check_surface_textures` names it).
-        let surface_texture = |handle: Option<&Handle<Image>>| {
-            let failed = |h: &Handle<Image>| failed.as_ref().is_some_and(|f| f.0.contains(&h.id()));
-            let gpu = match handle {
-                Some(h) if failed(h) => &fallback.d2,
+        // A surface texture and its own sampler (as imported), where `flag` says the shader
+        // reads it; Bevy's white fallback otherwise, and for one that failed to load or is not
+        // a colour texture: the factor alone is drawn (`check_surface_textures` names it).
+        let key = BadfPipelineKey::from(self);
+        let surface_texture = |handle: &Option<Handle<Image>>, flag| {
+            let gpu = match handle.as_ref().filter(|_| key.contains(flag)) {
+                Some(h) if failed.as_ref().is_some_and(|f| f.0.contains(&h.id())) => &fallback.d2,
                 Some(h) => {
                     let gpu = images.get(h).ok_or(AsBindGroupError::RetryNextUpdate)?;
-                    let view_2d = gpu
+                    let view = gpu
                         .texture_view_descriptor
                         .as_ref()
-                        .and_then(|d| d.dimension)
-                        .is_none_or(|d| d == TextureViewDimension::D2);
-                    if is_surface_texture(&gpu.texture_descriptor) && view_2d {
+                        .and_then(|v| v.dimension);
+                    if is_surface_texture(&gpu.texture_descriptor, view) {
                         gpu
                     } else {
-                        // Not a colour texture (`check_surface_textures` names it).
                         &fallback.d2
                     }
                 }
@@ -131,26 +129,13 @@ impl AsBindGroup for BadfMaterial {
                 OwnedBindingResource::Sampler(SamplerBindingType::Filtering, gpu.sampler.clone()),
             ))
         };
-        let key = BadfPipelineKey::from(self);
-        let surface_inputs = &self.surface;
-        let (base_texture, base_sampler) = surface_texture(
-            surface_inputs
-                .base_color_texture
-                .as_ref()
-                .filter(|_| key.contains(BadfPipelineKey::BASE_COLOR_TEXTURE)),
-        )?;
-        let (emissive_texture, emissive_sampler) = surface_texture(
-            surface_inputs
-                .emissive_texture
-                .as_ref()
-                .filter(|_| key.contains(BadfPipelineKey::EMISSIVE_TEXTURE)),
-        )?;
-        let (normal_map, normal_map_sampler) = surface_texture(
-            surface_inputs
-                .normal_map_texture
-                .as_ref()
-                .filter(|_| key.contains(BadfPipelineKey::NORMAL_MAP)),
-        )?;
+        let s = &self.surface;
+        let (base_texture, base_sampler) =
+            surface_texture(&s.base_color_texture, BadfPipelineKey::BASE_COLOR_TEXTURE)?;
+        let (emissive_texture, emissive_sampler) =
+            surface_texture(&s.emissive_texture, BadfPipelineKey::EMISSIVE_TEXTURE)?;
+        let (normal_map, normal_map_sampler) =
+            surface_texture(&s.normal_map_texture, BadfPipelineKey::NORMAL_MAP)?;
         let uniform = uniform_buffer(
             render_device,
             "badf_uniform",

@@ -7,7 +7,9 @@
 use bevy::platform::collections::{HashMap, HashSet};
 use bevy::prelude::*;
 use bevy::render::extract_resource::ExtractResource;
-use bevy::render::render_resource::{TextureDescriptor, TextureDimension, TextureSampleType};
+use bevy::render::render_resource::{
+    TextureDescriptor, TextureDimension, TextureSampleType, TextureViewDimension,
+};
 
 use super::BadfMaterial;
 
@@ -16,15 +18,20 @@ use super::BadfMaterial;
 #[derive(Resource, Clone, Debug, Default, PartialEq, Eq, ExtractResource)]
 pub struct FailedSurfaceTextures(pub HashSet<AssetId<Image>>);
 
-/// Whether a texture of this description can be a surface (colour) texture: 2D, one layer, a
-/// filterable float format.
-pub fn is_surface_texture(d: &TextureDescriptor<'static>) -> bool {
+/// Whether a texture of this description (and view dimension, if it has its own view) can be
+/// a surface (colour) texture: 2D, one layer, a filterable float format, viewed as 2D. The main
+/// world asks it of an `Image`, the bind group of a `GpuImage`: the same descriptors.
+pub fn is_surface_texture(
+    d: &TextureDescriptor<'static>,
+    view: Option<TextureViewDimension>,
+) -> bool {
     d.dimension == TextureDimension::D2
         && d.size.depth_or_array_layers == 1
         && matches!(
             d.format.sample_type(None, None),
             Some(TextureSampleType::Float { filterable: true })
         )
+        && view.is_none_or(|dim| dim == TextureViewDimension::D2)
 }
 
 /// The surface textures of `m`, with what each is.
@@ -122,7 +129,14 @@ pub fn check_surface_textures(
     for (id, what) in pending {
         if let Some(image) = images.get(id) {
             checks.pending.remove(&id);
-            if !is_surface_texture(&image.texture_descriptor) && checks.warned.insert(id) {
+            let usable = is_surface_texture(
+                &image.texture_descriptor,
+                image
+                    .texture_view_descriptor
+                    .as_ref()
+                    .and_then(|v| v.dimension),
+            );
+            if !usable && checks.warned.insert(id) {
                 let d = &image.texture_descriptor;
                 warn!(
                     "BadfMaterial: {what} {} is a {:?} {:?} texture with {} layers, not a 2D \
