@@ -183,20 +183,7 @@ fn an_outlined_badf_mesh_renders_its_outline_and_its_badf() {
     let mut app = Headless::quiet_with(|app| {
         app.add_plugins(OutlinePlugin::EXTRUDE_VERTEX);
     });
-    let badf = Badf::new(
-        Rgba::rgb(0.1, 0.1, 0.15),
-        vec![
-            Layer::new(
-                bevy::math::DVec3::new(-0.4, 0.6, 0.7),
-                ShadingType::Diffuse,
-                Profile::HALF_LAMBERT,
-                Rgba::rgb(0.85, 0.55, 0.3),
-                Blend::Alpha,
-            )
-            .unwrap(),
-        ],
-    )
-    .unwrap();
+    let badf = smooth();
     // One swatch in a sheet twice as wide: the outline has room on the empty side.
     let sheet = SwatchSheet {
         cols: 2,

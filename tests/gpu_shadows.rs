@@ -37,19 +37,40 @@ fn a_plate_shadows_half_a_swatch() {
     let scene = sheet.spawn_badfs(app.world_mut(), &badfs).unwrap();
     // The sun straight above (+Y); a plate above the sheet covers x < 0 of every swatch,
     // outside the camera's view (the swatches span y ∈ [−1, 1]).
-    let up = Quat::from_rotation_arc(Vec3::Z, Vec3::Y);
     let world = app.world_mut();
+    spawn_sun_above(world);
+    for i in 0..2 {
+        plate_left_of(world, sheet.center(i).x, 1.0);
+    }
+    let max = compare_halves_under_a_left_plate(&mut app, &scene, &sheet, &badfs);
+    println!("shadowed plate: max error {max:.3}/255");
+}
+
+/// A shadow-casting sun straight above (+Y).
+fn spawn_sun_above(world: &mut World) {
     world.spawn((
         DirectionalLight {
             shadow_maps_enabled: true,
             ..default()
         },
-        Transform::from_rotation(up),
+        Transform::from_rotation(Quat::from_rotation_arc(Vec3::Z, Vec3::Y)),
     ));
-    for i in 0..2 {
-        plate_left_of(world, sheet.center(i).x, 1.0);
-    }
-    let centres: Vec<Vec2> = (0..2).map(|i| sheet.center(i)).collect();
+}
+
+/// Compares every swatch of `sheet` lit by [`spawn_sun_above`] with something casting a
+/// shadow over the left half (x < centre) of each: the half that faces the sun (n·l = n.y >
+/// 0.12; the other half is in the sphere's own shadow, which the shadow map's normal bias
+/// softens at the terminator), in the shadow (x < −0.06, V = 0) and on the lit side
+/// (x > 0.06, V = 1) separately, so each is known to hold ≥ 15 % of the swatches' pixels; 6 %
+/// of the swatch around the shadow's edge, where the filter blurs, is left out. Returns the
+/// max error (1/255).
+fn compare_halves_under_a_left_plate(
+    app: &mut Headless,
+    scene: &bevy_badf::headless::SwatchScene,
+    sheet: &SwatchSheet,
+    badfs: &[Badf],
+) -> f64 {
+    let centres: Vec<Vec2> = (0..badfs.len() as u32).map(|i| sheet.center(i)).collect();
     let lights = SheetLights {
         sun: Some(ModelLight {
             kind: LightKind::Directional {
@@ -59,38 +80,27 @@ fn a_plate_shadows_half_a_swatch() {
             intensity: 10_000.0,
         }),
         visibility: Some(Box::new(move |_, p: DVec3| {
-            // Lit unless under the plate (x < centre.x of the swatch) or facing away.
+            // Lit unless under the shadow (x < centre.x of the swatch) or facing away.
             let c = nearest_centre(&centres, p);
-            let on_sphere = p - c;
-            let under = p.x < c.x;
-            if on_sphere.y < 0.0 || under { 0.0 } else { 1.0 }
+            if p.y - c.y < 0.0 || p.x < c.x {
+                0.0
+            } else {
+                1.0
+            }
         })),
         ..default()
     };
-    // Compare the half that faces the sun (n·l = n.y > 0.12; the other half is in the
-    // sphere's own shadow, which the shadow map's normal bias softens at the terminator),
-    // the plate's shadow (x < −0.06) and the lit side (x > 0.06) separately, so each is
-    // known to hold pixels; 6 % of the swatch around the shadow's edge (x = centre), where the
-    // filter blurs, is left out.
+    let sheet = *sheet;
     let region = move |shadowed: bool| {
         move |px: u32, py: u32| {
             let n = swatch_normal(&sheet, px, py);
             n.y > 0.12 && if shadowed { n.x < -0.06 } else { n.x > 0.06 }
         }
     };
-    let min = 2 * sheet.interior_pixels(0.95) * 15 / 100;
-    let shadowed = check(&mut app, &scene, &sheet, &badfs, &lights, region(true), min);
-    let lit = check(
-        &mut app,
-        &scene,
-        &sheet,
-        &badfs,
-        &lights,
-        region(false),
-        min,
-    );
-    let max = shadowed.max(lit);
-    println!("shadowed plate: max error {max:.3}/255");
+    let min = badfs.len() * sheet.interior_pixels(0.95) * 15 / 100;
+    let shadowed = check(app, scene, &sheet, badfs, &lights, region(true), min);
+    let lit = check(app, scene, &sheet, badfs, &lights, region(false), min);
+    shadowed.max(lit)
 }
 
 /// No shadow acne with Bevy's default bias: a sphere lit by a shadow-casting sun at grazing
@@ -322,13 +332,7 @@ fn a_masked_plate_casts_the_shadow_of_its_opaque_half() {
     let mut app = app();
     let scene = sheet.spawn_badfs(app.world_mut(), &badfs).unwrap();
     let world = app.world_mut();
-    world.spawn((
-        DirectionalLight {
-            shadow_maps_enabled: true,
-            ..default()
-        },
-        Transform::from_rotation(Quat::from_rotation_arc(Vec3::Z, Vec3::Y)),
-    ));
+    spawn_sun_above(world);
     // The plate: x ∈ [c − 2, c + 2] at y = 3, its texture's two texels split at x = c.
     let c = sheet.center(0);
     let plane = Mesh::from(Plane3d::new(Vec3::Y, Vec2::new(2.0, 3.0)));
@@ -377,42 +381,6 @@ fn a_masked_plate_casts_the_shadow_of_its_opaque_half() {
         MeshMaterial3d(plate),
         Transform::from_xyz(c.x, 3.0, 0.0),
     ));
-    let centres = vec![c];
-    let lights = SheetLights {
-        sun: Some(ModelLight {
-            kind: LightKind::Directional {
-                direction_to_light: DVec3::Y,
-            },
-            color: [1.0; 3],
-            intensity: 10_000.0,
-        }),
-        visibility: Some(Box::new(move |_, p: DVec3| {
-            // Lit unless under the plate's opaque half (x < centre.x) or facing away.
-            let c = nearest_centre(&centres, p);
-            if p.y - c.y < 0.0 || p.x < c.x {
-                0.0
-            } else {
-                1.0
-            }
-        })),
-        ..default()
-    };
-    let region = move |shadowed: bool| {
-        move |px: u32, py: u32| {
-            let n = swatch_normal(&sheet, px, py);
-            n.y > 0.12 && if shadowed { n.x < -0.06 } else { n.x > 0.06 }
-        }
-    };
-    let min = sheet.interior_pixels(0.95) * 15 / 100;
-    let shadowed = check(&mut app, &scene, &sheet, &badfs, &lights, region(true), min);
-    let lit = check(
-        &mut app,
-        &scene,
-        &sheet,
-        &badfs,
-        &lights,
-        region(false),
-        min,
-    );
-    println!("masked plate: max error {:.3}/255", shadowed.max(lit));
+    let max = compare_halves_under_a_left_plate(&mut app, &scene, &sheet, &badfs);
+    println!("masked plate: max error {max:.3}/255");
 }
