@@ -22,6 +22,7 @@ pub mod loader;
 pub mod material;
 pub mod meshes;
 pub mod model;
+pub mod output;
 pub mod preset;
 pub mod scene;
 
@@ -64,6 +65,7 @@ impl Plugin for BadfPlugin {
         app.add_plugins((
             curvature::CurvaturePlugin,
             lights::BadfLightsPlugin,
+            output::BadfOutputPlugin,
             material::BadfMaterialPlugin,
             frame::IlluminationFramePlugin,
             loader::BadfPresetPlugin,

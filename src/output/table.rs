@@ -1,0 +1,321 @@
+//! The inverse-tonemapping texture every BADF material binds, and the system that fills it for
+//! the cameras' tonemappers and warns where a tonemapper cannot show every authored colour.
+
+use bevy::asset::{RenderAssetUsages, uuid_handle};
+use bevy::camera::Hdr;
+use bevy::core_pipeline::tonemapping::{Tonemapping, TonemappingLuts};
+use bevy::math::DVec3;
+use bevy::prelude::*;
+use bevy::render::render_resource::{Extent3d, TextureDimension, TextureFormat};
+use bevy::render::view::ColorGrading;
+use bevy::tasks::{AsyncComputeTaskPool, Task, block_on, futures_lite::future};
+
+use super::inverse::{InverseTable, TABLE_SIZE, TABLE_TONEMAPPERS, analytic_inverse, table_slab};
+use super::tonemap::{ToneLuts, tonemap, tonemapper_code, uses_lut};
+use super::{BadfOutput, BadfOutputWarnings};
+use crate::material::BadfMaterial;
+use crate::model::{linear_to_srgb, srgb_to_linear};
+
+/// The 3D data texture every BADF material binds at `@binding(12)` (`Rgba32Float`, read with
+/// `textureLoad`): [`TABLE_SIZE`]² × (4 · [`TABLE_SIZE`] + 1) texels — one slab of
+/// [`TABLE_SIZE`] slices per table tonemapper ([`TABLE_TONEMAPPERS`] order; zeros until a
+/// camera uses it), then one slice whose first texel's x is the HDR cameras' tonemapper code
+/// and whose texel `1 + slab` has x = 1 once that slab is filled (until then the shader writes
+/// the composite unchanged).
+pub const INVERSE_TONEMAPPING: Handle<Image> = uuid_handle!("8f4c2b1e-3a7d-4e59-b6c0-9d2e1f7a5c38");
+
+/// The texture's bytes for `tables` (each in its slab) and the HDR cameras' tonemapper code.
+pub fn inverse_tonemapping_image(tables: &[InverseTable], hdr_code: u32) -> Image {
+    let n = TABLE_SIZE;
+    let depth = TABLE_TONEMAPPERS.len() * n + 1;
+    let mut data = vec![0.0f32; n * n * depth * 4];
+    for t in tables {
+        let Some(slab) = table_slab(t.tonemapping) else {
+            continue;
+        };
+        for (i, e) in t.e.iter().enumerate() {
+            let o = (slab * n * n * n + i) * 4;
+            data[o..o + 3].copy_from_slice(e);
+        }
+        data[(TABLE_TONEMAPPERS.len() * n * n * n + 1 + slab) * 4] = 1.0;
+    }
+    data[(TABLE_TONEMAPPERS.len() * n * n * n) * 4] = hdr_code as f32;
+    Image::new(
+        Extent3d {
+            width: n as u32,
+            height: n as u32,
+            depth_or_array_layers: depth as u32,
+        },
+        TextureDimension::D3,
+        bytemuck::cast_slice(&data).to_vec(),
+        TextureFormat::Rgba32Float,
+        RenderAssetUsages::RENDER_WORLD | RenderAssetUsages::MAIN_WORLD,
+    )
+}
+
+/// How well the authored output can show colours under a tonemapper: how far the tonemapper
+/// falls short of the whole sRGB cube, and how far its inverse errs inside its range.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Shortfall {
+    /// Largest error over a [`TABLE_SIZE`]³ grid of the sRGB cube between a colour and what
+    /// the authored output shows for it, 1/255 (sRGB-encoded, largest channel): mostly
+    /// colours the tonemapper cannot show.
+    pub max: f64,
+    /// The colour (sRGB-encoded) where it is.
+    pub worst: DVec3,
+    /// Largest error, 1/255, over colours the tonemapper can show (those an exact solve
+    /// reaches): the table's interpolation error ([`InverseTable::interpolation_error`]);
+    /// 0 for the closed forms, which are exact there.
+    pub inside: f64,
+}
+
+impl Shortfall {
+    /// Whether the shortfall is within [`SHORTFALL_BUDGET`] both over the cube and inside
+    /// the range.
+    pub fn within_budget(&self) -> bool {
+        self.max <= SHORTFALL_BUDGET && self.inside <= SHORTFALL_BUDGET
+    }
+}
+
+/// Colours [`shortfall`] samples inside a table tonemapper's range.
+pub const INSIDE_SAMPLES: usize = 4000;
+
+/// The shortfall of `t`: over the [`TABLE_SIZE`]³ grid of the sRGB cube, the colour shown for
+/// each grid colour through [`analytic_inverse`] (for a table tonemapper: its grid residual,
+/// and its interpolation error inside its range over [`INSIDE_SAMPLES`] colours). `None`
+/// when `t` cannot be modelled (a missing LUT or table).
+pub fn shortfall(
+    t: Tonemapping,
+    luts: &ToneLuts,
+    table: Option<&InverseTable>,
+) -> Option<Shortfall> {
+    if let Some(table) = table.filter(|x| x.tonemapping == t) {
+        return Some(Shortfall {
+            max: table.max_residual,
+            worst: table.worst,
+            inside: table.interpolation_error(luts, INSIDE_SAMPLES).0,
+        });
+    }
+    let n = TABLE_SIZE;
+    let mut out = Shortfall {
+        max: 0.0,
+        worst: DVec3::ZERO,
+        inside: 0.0,
+    };
+    for z in 0..n {
+        for y in 0..n {
+            for x in 0..n {
+                let g = DVec3::new(x as f64, y as f64, z as f64) / (n - 1) as f64;
+                let c = DVec3::from(g.to_array().map(srgb_to_linear));
+                let shown =
+                    tonemap(t, analytic_inverse(t, c)?, luts)?.clamp(DVec3::ZERO, DVec3::ONE);
+                let err = (DVec3::from(shown.to_array().map(linear_to_srgb)) - g)
+                    .abs()
+                    .max_element()
+                    * 255.0;
+                if err > out.max {
+                    out.max = err;
+                    out.worst = g;
+                }
+            }
+        }
+    }
+    Some(out)
+}
+
+/// A table built off the frame, with its shortfall.
+type BuiltTable = (InverseTable, Option<Shortfall>);
+
+/// What the output knows (a resource): the tables built, the tonemappers looked at and their
+/// shortfalls, the HDR cameras' tonemapper.
+#[derive(Resource, Debug)]
+pub struct BadfOutputState {
+    /// The inverse tables built so far.
+    pub tables: Vec<InverseTable>,
+    /// Every tonemapper a camera has used since start, with its shortfall (`None`: it cannot
+    /// be modelled — its LUT is missing).
+    pub seen: Vec<(Tonemapping, Option<Shortfall>)>,
+    /// The tonemapper of the HDR cameras and of LDR ones without a `Tonemapping` (`None`
+    /// for those; the first one's, by entity, when they differ).
+    pub hdr: Tonemapping,
+    /// Tables being built off the frame (on the async compute pool), with the camera that
+    /// asked first.
+    pending: Vec<(Tonemapping, Entity, Task<Option<BuiltTable>>)>,
+    /// What was last written to the texture: the HDR code and the number of tables.
+    written: Option<(u32, usize)>,
+}
+
+impl Default for BadfOutputState {
+    fn default() -> Self {
+        Self {
+            tables: Vec::new(),
+            seen: Vec::new(),
+            hdr: Tonemapping::None,
+            pending: Vec::new(),
+            written: None,
+        }
+    }
+}
+
+impl BadfOutputState {
+    /// Whether the authored output under `t` is in place: a closed-form tonemapper, or a
+    /// table tonemapper whose table is built (until then, and for a tonemapper whose LUT is
+    /// missing, the composite is written unchanged).
+    pub fn ready(&self, t: Tonemapping) -> bool {
+        table_slab(t).is_none() || self.tables.iter().any(|x| x.tonemapping == t)
+    }
+}
+
+/// The largest shortfall, 1/255, a tonemapper may have without a warning: the crate's budget
+/// for a GPU pixel against its reference.
+pub const SHORTFALL_BUDGET: f64 = 2.0;
+
+/// What [`update_inverse_tonemapping`] reads of a camera: its entity, whether it is active,
+/// its tonemapper, whether it is HDR, and its grading.
+pub type OutputCamera = (
+    Entity,
+    &'static Camera,
+    Option<&'static Tonemapping>,
+    Has<Hdr>,
+    Option<&'static ColorGrading>,
+);
+
+/// Warns once when `t`'s shortfall is over [`SHORTFALL_BUDGET`] (over the cube or inside its
+/// range).
+fn note_shortfall(
+    warnings: &mut BadfOutputWarnings,
+    entity: Entity,
+    t: Tonemapping,
+    s: Option<Shortfall>,
+) {
+    if let Some(s) = s.filter(|s| !s.within_budget()) {
+        let w = s.worst * 255.0;
+        warnings.warn_once(format!(
+            "camera {entity}: Tonemapping::{t:?} cannot show every authored BADF colour on HDR \
+             cameras: up to {:.1}/255 off over the sRGB cube (the worst near sRGB ({:.0}, {:.0}, \
+             {:.0})), {:.1}/255 inside its range; docs/output.md lists each tonemapper's error — \
+             an LDR camera (no `Hdr`) shows authored colours under every tonemapper, and \
+             Tonemapping::None, Reinhard and ReinhardLuminance on HDR ones too",
+            s.max, w.x, w.y, w.z, s.inside
+        ));
+    }
+}
+
+/// Fills [`INVERSE_TONEMAPPING`] for every tonemapper an active camera uses (building a
+/// table on the async compute pool the first time one needs it), writes the HDR cameras' tonemapper, and warns once
+/// ([`BadfOutputWarnings`]) for each tonemapper that cannot show every authored colour within
+/// [`SHORTFALL_BUDGET`], for HDR cameras with different tonemappers, and for colour grading
+/// the authored output does not undo. Nothing happens while no material is authored.
+pub fn update_inverse_tonemapping(
+    cameras: Query<OutputCamera>,
+    materials: Res<Assets<BadfMaterial>>,
+    luts: Option<Res<TonemappingLuts>>,
+    mut images: ResMut<Assets<Image>>,
+    mut state: ResMut<BadfOutputState>,
+    mut warnings: ResMut<BadfOutputWarnings>,
+) {
+    if !materials
+        .iter()
+        .any(|(_, m)| m.output == BadfOutput::Authored)
+    {
+        return;
+    }
+    let mut active: Vec<_> = cameras.iter().filter(|c| c.1.is_active).collect();
+    active.sort_by_key(|c| c.0);
+    let mut decoded: Option<ToneLuts> = None;
+    let mut built = false;
+    for &(entity, _, tonemapping, hdr, grading) in &active {
+        let t = tonemapping.copied().unwrap_or(Tonemapping::None);
+        if let Some(g) = grading {
+            let sections = g.all_sections().any(|s| *s != default());
+            let global = g.global.hue != 0.0 || g.global.temperature != 0.0 || g.global.tint != 0.0;
+            if sections || (global && hdr) {
+                warnings.warn_once(format!(
+                    "camera {entity}: its ColorGrading has {} — the BADF authored output undoes \
+                     only the exposure and the post saturation, so authored colours shift there",
+                    if sections {
+                        "sectional grading (shadows, midtones, highlights)"
+                    } else {
+                        "hue, temperature or tint"
+                    }
+                ));
+            }
+        }
+        if state.seen.iter().any(|s| s.0 == t) || state.pending.iter().any(|p| p.0 == t) {
+            continue;
+        }
+        let luts = decoded.get_or_insert_with(|| {
+            luts.as_deref()
+                .map_or_else(ToneLuts::default, |l| ToneLuts::from_assets(l, &images))
+        });
+        if uses_lut(t) && luts.for_tonemapper(t).is_none() {
+            warnings.warn_once(format!(
+                "camera {entity}: Tonemapping::{t:?} needs bevy's `tonemapping_luts` feature \
+                 (its LUT is not loaded); the BADF authored output cannot undo it"
+            ));
+            state.seen.push((t, None));
+            continue;
+        }
+        if table_slab(t).is_some() {
+            // ~0.3–4 s of CPU (release): off the frame.
+            let luts = luts.clone();
+            let task = AsyncComputeTaskPool::get().spawn(async move {
+                let start = std::time::Instant::now();
+                let table = InverseTable::build(t, &luts)?;
+                let s = shortfall(t, &luts, Some(&table));
+                debug!(
+                    "bevy_badf: inverse table for Tonemapping::{t:?} built in {:.0} ms",
+                    start.elapsed().as_secs_f64() * 1e3
+                );
+                Some((table, s))
+            });
+            state.pending.push((t, entity, task));
+            continue;
+        }
+        let s = shortfall(t, luts, None);
+        note_shortfall(&mut warnings, entity, t, s);
+        state.seen.push((t, s));
+    }
+    // Tables finished since the last frame.
+    let mut i = 0;
+    while i < state.pending.len() {
+        if !state.pending[i].2.is_finished() {
+            i += 1;
+            continue;
+        }
+        let (t, entity, mut task) = state.pending.swap_remove(i);
+        let done = block_on(future::poll_once(&mut task)).expect("a finished task");
+        let s = done.as_ref().and_then(|d| d.1);
+        note_shortfall(&mut warnings, entity, t, s);
+        state.seen.push((t, s));
+        if let Some((table, _)) = done {
+            state.tables.push(table);
+            built = true;
+        }
+    }
+    // The views that do not tonemap in the fragment: HDR ones, and LDR ones without a
+    // tonemapper (which tonemap nothing).
+    let hdr: Vec<_> = active.iter().filter(|c| c.3 || c.2.is_none()).collect();
+    let hdr_tonemapping = hdr.first().map_or(Tonemapping::None, |c| {
+        c.2.copied().unwrap_or(Tonemapping::None)
+    });
+    if let Some(other) = hdr
+        .iter()
+        .find(|c| c.2.copied().unwrap_or(Tonemapping::None) != hdr_tonemapping)
+    {
+        warnings.warn_once(format!(
+            "HDR cameras {} and {} use different tonemappers; BADF materials in the authored \
+             output undo {}'s (Tonemapping::{hdr_tonemapping:?}) on every HDR camera",
+            hdr[0].0, other.0, hdr[0].0
+        ));
+    }
+    state.hdr = hdr_tonemapping;
+    let now = (tonemapper_code(hdr_tonemapping), state.tables.len());
+    if built || state.written != Some(now) {
+        state.written = Some(now);
+        let image = inverse_tonemapping_image(&state.tables, now.0);
+        if let Some(mut i) = images.get_mut(&INVERSE_TONEMAPPING) {
+            i.data = image.data;
+        }
+    }
+}
