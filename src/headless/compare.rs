@@ -6,7 +6,7 @@ use bevy::math::DVec3;
 
 use super::{SheetLights, SwatchSheet};
 use crate::material::SurfaceSample;
-use crate::model::{Badf, EvalContext, LitPoint, linear_to_srgb};
+use crate::model::{Badf, EvalContext, LitPoint, linear_to_srgb, srgb_to_linear};
 
 /// At most this many failing pixels are described in [`Comparison::failures`] (all are
 /// counted in [`Comparison::outside`]).
@@ -175,6 +175,48 @@ pub fn compare_surfaces(
     reference: impl Fn(u32) -> Option<(Badf, EvalContext)>,
     surface: impl Fn(u32) -> SurfaceSample,
 ) -> Result<Comparison, CompareError> {
+    compare_all(
+        image, sheet, tolerance, kappa, include, lights, reference, surface, None,
+    )
+}
+
+/// [`compare_sheet_with_curvature`] through a camera's display transform: the reference at
+/// each pixel is `display(linear composite)` (linear in, linear out; then clamped and
+/// sRGB-encoded as the target stores it) — a tonemapped camera's view of the sheet.
+pub fn compare_displayed(
+    image: &Image,
+    sheet: &SwatchSheet,
+    tolerance: Tolerance,
+    kappa: &[f32],
+    display: &dyn Fn(DVec3) -> DVec3,
+    reference: impl Fn(u32) -> Option<(Badf, EvalContext)>,
+) -> Result<Comparison, CompareError> {
+    let plain = |_| SurfaceSample::PLAIN;
+    compare_all(
+        image,
+        sheet,
+        tolerance,
+        kappa,
+        |_, _| true,
+        None,
+        reference,
+        plain,
+        Some(display),
+    )
+}
+
+#[allow(clippy::too_many_arguments)]
+fn compare_all(
+    image: &Image,
+    sheet: &SwatchSheet,
+    tolerance: Tolerance,
+    kappa: &[f32],
+    include: impl Fn(u32, u32) -> bool,
+    lights: Option<&SheetLights>,
+    reference: impl Fn(u32) -> Option<(Badf, EvalContext)>,
+    surface: impl Fn(u32) -> SurfaceSample,
+    display: Option<&dyn Fn(DVec3) -> DVec3>,
+) -> Result<Comparison, CompareError> {
     let (w, h) = sheet.size();
     let data = image.data.as_deref().unwrap_or_default();
     let expected = (w * h * 4) as usize;
@@ -223,7 +265,7 @@ pub fn compare_surfaces(
                 l.at(centre + ctx.world_from_view * n)
             });
             let pixel = Pixel { px, py, i, n, k };
-            let look = (badf, ctx, &lit, &surfaces[i as usize]);
+            let look = (badf, ctx, &lit, &surfaces[i as usize], display);
             cmp.add(&pixel, got, look, tolerance);
         }
     }
@@ -275,14 +317,34 @@ impl Comparison {
     }
 }
 
-/// What a pixel is compared with: the BADF, where it is evaluated, its scene lights and its
-/// surface.
-type Look<'a> = (&'a Badf, &'a EvalContext, &'a LitPoint, &'a SurfaceSample);
+/// What a pixel is compared with: the BADF, where it is evaluated, its scene lights, its
+/// surface and the camera's display transform (linear to linear; `None`: the identity).
+type Look<'a> = (
+    &'a Badf,
+    &'a EvalContext,
+    &'a LitPoint,
+    &'a SurfaceSample,
+    Option<&'a dyn Fn(DVec3) -> DVec3>,
+);
 
 /// The sRGB value the target stores for `look` at normal `n`, view `v`, curvature `kappa`: the
 /// composite itself on a plain surface.
 fn value(look: Look, n: DVec3, v: DVec3, kappa: f64) -> [f64; 4] {
-    let (badf, ctx, lit, surface) = look;
+    let stored = stored_value(look, n, v, kappa);
+    let Some(display) = look.4 else {
+        return stored;
+    };
+    let linear = DVec3::new(stored[0], stored[1], stored[2])
+        .to_array()
+        .map(srgb_to_linear);
+    let shown = display(DVec3::from(linear)).clamp(DVec3::ZERO, DVec3::ONE);
+    let [r, g, b] = shown.to_array().map(linear_to_srgb);
+    [r, g, b, stored[3]]
+}
+
+/// [`value`] before the display transform.
+fn stored_value(look: Look, n: DVec3, v: DVec3, kappa: f64) -> [f64; 4] {
+    let (badf, ctx, lit, surface, _) = look;
     if *surface == SurfaceSample::PLAIN {
         return badf.eval_lit(n, v, kappa, ctx, lit);
     }

@@ -26,8 +26,8 @@ pub mod raster;
 mod swatch;
 pub mod texture;
 pub use compare::{
-    CompareError, Comparison, MAX_DESCRIBED, Tolerance, compare, compare_lit, compare_sheet,
-    compare_sheet_with_curvature, compare_surfaces,
+    CompareError, Comparison, MAX_DESCRIBED, Tolerance, compare, compare_displayed, compare_lit,
+    compare_sheet, compare_sheet_with_curvature, compare_surfaces,
 };
 pub use lit::{LightRef, SheetLights, Visibility};
 pub use swatch::{SwatchScene, SwatchSheet};

@@ -22,9 +22,10 @@ pub const BADF_VERTEX_SHADER: Handle<Shader> = uuid_handle!("c8e0a3f2-6d1b-4e8a-
 /// A mesh material that shades with a layered BADF.
 ///
 /// Colours are display-referred sRGB and composited in that space (like an image editor); the
-/// shader converts the composite to linear light once at the end. With `Tonemapping::None`
-/// (and no dithering) on an sRGB target, a pixel stores the composite's value to within the
-/// target's rounding.
+/// shader converts the composite to linear light once at the end and, in the default
+/// [`BadfOutput::Authored`](crate::output::BadfOutput) output, undoes the camera's display
+/// transform, so that (without dithering) an sRGB target stores the composite's value to
+/// within the target's rounding, wherever the tonemapper can show it (`docs/output.md`).
 ///
 /// Works with any mesh Bevy's default mesh pipeline draws (skinned, morphed, instanced): only
 /// the fragment shader is replaced. The normal is read from the mesh, and, where the surface
@@ -38,7 +39,9 @@ pub const BADF_VERTEX_SHADER: Handle<Shader> = uuid_handle!("c8e0a3f2-6d1b-4e8a-
 /// ([`BadfUniform`](super::BadfUniform)), 1 the key table (a uniform buffer), 2 the key
 /// weights, 3 κ and 4 the scene lights (data textures), 5 the surface
 /// ([`BadfSurfaceUniform`](super::BadfSurfaceUniform)), 6–7 the base colour texture and its
-/// sampler, 8–9 the emissive texture and its sampler — uniforms, textures and samplers only,
+/// sampler, 8–9 the emissive texture and its sampler, 10–11 the normal map and its sampler, 12
+/// the inverse-tonemapping table ([`INVERSE_TONEMAPPING`](crate::output::INVERSE_TONEMAPPING))
+/// — uniforms, textures and samplers only,
 /// so the material binds under WebGL2-class limits.
 #[derive(Asset, Reflect, Debug, Clone, PartialEq)]
 #[reflect(Debug, Clone)]
@@ -58,6 +61,10 @@ pub struct BadfMaterial {
     pub alpha_mode: AlphaMode,
     /// Draw back faces too (their normal is flipped towards the viewer).
     pub double_sided: bool,
+    /// What the composite means to the camera's tonemapper and exposure
+    /// ([`BadfOutput`](crate::output::BadfOutput)): `Authored` (default), what the screen
+    /// shows; `Scene`, linear radiance tonemapped like an unlit `StandardMaterial`.
+    pub output: crate::output::BadfOutput,
     /// Whether the camera's `DistanceFog` applies (as `StandardMaterial::fog_enabled`;
     /// default true).
     pub fog_enabled: bool,
@@ -191,6 +198,7 @@ impl From<Badf> for BadfMaterial {
             alpha_mode: AlphaMode::Opaque,
             double_sided: false,
             fog_enabled: true,
+            output: crate::output::BadfOutput::Authored,
             keys: Keys::default(),
             key_table: None,
             key_weights: None,
@@ -216,6 +224,10 @@ impl From<&BadfMaterial> for BadfPipelineKey {
                 matches!(material.alpha_mode, AlphaMode::Mask(_)),
             )
             .with_normal_map(material.surface.normal_map_texture.is_some())
+            .with_if(
+                BadfPipelineKey::SCENE_OUTPUT,
+                material.output == crate::output::BadfOutput::Scene,
+            )
     }
 }
 
@@ -244,7 +256,12 @@ impl Material for BadfMaterial {
         _layout: &MeshVertexBufferLayoutRef,
         key: MaterialPipelineKey<Self>,
     ) -> Result<(), SpecializedMeshPipelineError> {
-        let defs = key.bind_group_data.shader_defs();
+        let mut defs = key.bind_group_data.shader_defs();
+        defs.extend(crate::output::shader_defs(
+            key.bind_group_data.contains(BadfPipelineKey::SCENE_OUTPUT),
+            key.bind_group_data.contains(BadfPipelineKey::EMISSIVE),
+            key.mesh_key,
+        ));
         // Keys constant per draw: the weights come from the crate's vertex stage, in the main
         // pass only (the prepass and shadow passes keep their own vertex shaders).
         if key.bind_group_data.keys_per_draw()

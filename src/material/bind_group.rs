@@ -14,6 +14,7 @@
 //! | 6, 7 | the base colour texture and its sampler (Bevy's white fallback without one) | fragment |
 //! | 8, 9 | the emissive texture and its sampler (the same fallback) | fragment |
 //! | 10, 11 | the normal map and its sampler (the same fallback, never read) | fragment |
+//! | 12 | the inverse-tonemapping table (3D data texture, shared; [`INVERSE_TONEMAPPING`]) | fragment |
 
 use core::num::NonZeroU64;
 
@@ -37,6 +38,7 @@ use super::pipeline_key::BadfPipelineKey;
 use super::surface::BadfSurfaceUniform;
 use super::textures::{FailedSurfaceTextures, is_surface_texture};
 use super::uniform::{BadfUniform, prepare};
+use crate::output::INVERSE_TONEMAPPING;
 
 /// A uniform buffer holding `value`.
 fn uniform_buffer(
@@ -136,6 +138,14 @@ impl AsBindGroup for BadfMaterial {
             surface_texture(&s.emissive_texture, BadfPipelineKey::EMISSIVE_TEXTURE)?;
         let (normal_map, normal_map_sampler) =
             surface_texture(&s.normal_map_texture, BadfPipelineKey::NORMAL_MAP)?;
+        let inverse_tonemapping = OwnedBindingResource::TextureView(
+            TextureViewDimension::D3,
+            images
+                .get(&INVERSE_TONEMAPPING)
+                .ok_or(AsBindGroupError::RetryNextUpdate)?
+                .texture_view
+                .clone(),
+        );
         let uniform = uniform_buffer(
             render_device,
             "badf_uniform",
@@ -160,6 +170,7 @@ impl AsBindGroup for BadfMaterial {
                 (9, emissive_sampler),
                 (10, normal_map),
                 (11, normal_map_sampler),
+                (12, inverse_tonemapping),
             ]),
         })
     }
@@ -211,6 +222,16 @@ impl AsBindGroup for BadfMaterial {
             sampler(9),
             texture(10, fragment, true),
             sampler(11),
+            BindGroupLayoutEntry {
+                binding: 12,
+                visibility: fragment,
+                ty: BindingType::Texture {
+                    sample_type: TextureSampleType::Float { filterable: false },
+                    view_dimension: TextureViewDimension::D3,
+                    multisampled: false,
+                },
+                count: None,
+            },
         ]
     }
 }

@@ -83,6 +83,7 @@ pub fn wgsl() -> String {
     ] {
         s.push_str(&format!("const {name}: u32 = {bit}u;\n"));
     }
+    s.push_str(&crate::output::codes_wgsl());
     s.push_str(&format!("const MAX_CHANNELS: u32 = {MAX_CHANNELS}u;\n"));
     s.push_str(&format!("const MAX_LAYERS: u32 = {MAX_LAYERS}u;\n"));
     s.push_str(&format!("const MAX_KEYS: u32 = {MAX_KEYS}u;\n"));

@@ -76,6 +76,9 @@ impl Plugin for BadfMaterialPlugin {
         if !app.is_plugin_added::<crate::lights::BadfLightsPlugin>() {
             app.add_plugins(crate::lights::BadfLightsPlugin);
         }
+        if !app.is_plugin_added::<crate::output::BadfOutputPlugin>() {
+            app.add_plugins(crate::output::BadfOutputPlugin);
+        }
         register_shaders(app);
         app.add_plugins(MaterialPlugin::<BadfMaterial>::default());
         if !app.world().contains_resource::<Assets<ShaderBuffer>>() {

@@ -74,6 +74,9 @@ bitflags::bitflags! {
         /// A tangent-space normal map perturbs the normal (where the mesh has UVs and
         /// tangents).
         const NORMAL_MAP = 1 << 24;
+        /// The composite is scene-referred radiance
+        /// ([`BadfOutput::Scene`](crate::output::BadfOutput::Scene)), not the authored colour.
+        const SCENE_OUTPUT = 1 << 25;
     }
 }
 
@@ -175,7 +178,7 @@ impl BadfPipelineKey {
         self.with_if(Self::DOUBLE_SIDED, double_sided)
     }
 
-    fn with_if(mut self, flag: Self, on: bool) -> Self {
+    pub(crate) fn with_if(mut self, flag: Self, on: bool) -> Self {
         self.set(flag, on);
         self
     }

@@ -1,6 +1,7 @@
 // The fragment shader of BadfMaterial: reads the textured surface (material::BadfSurface),
 // builds the shading geometry (mirrors material::eval_prepared) and writes the BADF composite in
-// linear light, plus the surface's emission.
+// linear light (for the authored output, as the stimulus the camera shows as it: crate::output),
+// plus the surface's emission; on LDR views, through the camera's display transform.
 
 #import bevy_pbr::forward_io::VertexOutput
 #import bevy_pbr::mesh_view_bindings::view
@@ -16,6 +17,13 @@
 #import bevy_badf::codes::SURFACE_FOG
 #import bevy_badf::fog::apply_fog
 #import bevy_badf::surface::surface
+#endif
+#ifdef BADF_OUTPUT_INVERSE
+#import bevy_badf::output::authored_stimulus
+#endif
+#ifdef TONEMAP_IN_SHADER
+#import bevy_core_pipeline::tonemapping::{tone_mapping, screen_space_dither}
+#import bevy_render::maths::powsafe
 #endif
 #import bevy_badf::frame::safe_normalize
 #import bevy_badf::layer::Geometry
@@ -150,6 +158,10 @@ fn fragment(in: VertexOutput, @builtin(front_facing) is_front: bool) -> @locatio
 #else
     let c = composite(g);
     var out = vec4<f32>(srgb_to_linear(c.rgb), c.a);
+#ifdef BADF_OUTPUT_INVERSE
+    // The authored colour, as the stimulus the camera's display transform shows as it.
+    out = vec4<f32>(authored_stimulus(out.rgb), out.a);
+#endif
 #ifdef BADF_EMISSIVE
     // Emission in linear light, after the composite and unclamped (HDR: bloom sees it).
     out = vec4<f32>(out.rgb + emitted, out.a);
@@ -159,6 +171,18 @@ fn fragment(in: VertexOutput, @builtin(front_facing) is_front: bool) -> @locatio
     if (surface.flags & SURFACE_FOG) != 0u {
         out = apply_fog(out, in.world_position.xyz, in.position.xy);
     }
+#endif
+#ifdef TONEMAP_IN_SHADER
+    // An LDR view: its display transform runs here, as in a StandardMaterial's fragment
+    // (BADF_OUTPUT_AS_AUTHORED: the authored colour is what it would give back).
+#ifndef BADF_OUTPUT_AS_AUTHORED
+    out = tone_mapping(out, view.color_grading);
+#endif
+#ifdef DEBAND_DITHER
+    var dithered = powsafe(out.rgb, 1.0 / 2.2);
+    dithered += screen_space_dither(in.position.xy);
+    out = vec4<f32>(powsafe(dithered, 2.2), out.a);
+#endif
 #endif
     return out;
 #endif
