@@ -372,3 +372,72 @@ fn a_failed_surface_texture_recovers_when_its_image_arrives() {
         "the material is touched once, to be prepared again"
     );
 }
+
+/// The output's system on a bare app: the HDR cameras' tonemapper goes into the table (the
+/// first HDR camera's, by entity order), and each cause is warned about once however many frames
+/// run — HDR cameras that disagree, a LUT tonemapper without its LUT, sectional grading, a
+/// tonemapper that cannot show every colour (AcesFitted) — and nothing for one that can
+/// (Reinhard).
+#[test]
+fn the_output_system_writes_the_hdr_tonemapper_and_warns_once_per_cause() {
+    use bevy::camera::Hdr;
+    use bevy::core_pipeline::tonemapping::Tonemapping;
+    use bevy::render::view::{ColorGrading, ColorGradingSection};
+    use bevy_badf::output::{
+        BadfOutputPlugin, BadfOutputState, BadfOutputWarnings, INVERSE_TONEMAPPING, TABLE_SIZE,
+        TABLE_TONEMAPPERS, tonemapper_code,
+    };
+    let mut app = common::bare_app();
+    app.init_asset::<bevy::shader::Shader>()
+        .add_plugins(BadfOutputPlugin);
+    let badf = common::base();
+    // An authored material (kept alive: the system does nothing without one).
+    let _material = app
+        .world_mut()
+        .resource_mut::<Assets<BadfMaterial>>()
+        .add(BadfMaterial::new(badf).unwrap());
+    let grading = ColorGrading {
+        shadows: ColorGradingSection {
+            saturation: 0.5,
+            ..default()
+        },
+        ..default()
+    };
+    let world = app.world_mut();
+    let reinhard = world
+        .spawn((Camera::default(), Tonemapping::Reinhard, Hdr))
+        .id();
+    let aces = world
+        .spawn((Camera::default(), Tonemapping::AcesFitted, Hdr))
+        .id();
+    // The first HDR camera by entity order (`Ord for Entity`).
+    let first = if reinhard < aces {
+        Tonemapping::Reinhard
+    } else {
+        Tonemapping::AcesFitted
+    };
+    world.spawn((Camera::default(), Tonemapping::TonyMcMapface));
+    world.spawn((Camera::default(), Tonemapping::None, grading));
+    for _ in 0..3 {
+        app.update();
+    }
+    let world = app.world();
+    let state = world.resource::<BadfOutputState>();
+    assert_eq!(state.hdr, first);
+    let image = world
+        .resource::<Assets<Image>>()
+        .get(&INVERSE_TONEMAPPING)
+        .unwrap();
+    let texels: &[f32] = bytemuck::cast_slice(image.data.as_ref().unwrap());
+    let n = TABLE_SIZE;
+    let code = texels[TABLE_TONEMAPPERS.len() * n * n * n * 4];
+    assert_eq!(code, tonemapper_code(first) as f32);
+    let warnings = &world.resource::<BadfOutputWarnings>().0;
+    let count = |needle: &str| warnings.iter().filter(|w| w.contains(needle)).count();
+    assert_eq!(count("use different tonemappers"), 1, "{warnings:#?}");
+    assert_eq!(count("needs bevy's `tonemapping_luts`"), 1, "{warnings:#?}");
+    assert_eq!(count("sectional grading"), 1, "{warnings:#?}");
+    assert_eq!(count("Tonemapping::AcesFitted cannot"), 1, "{warnings:#?}");
+    assert_eq!(count("Tonemapping::Reinhard cannot"), 0, "{warnings:#?}");
+    assert_eq!(warnings.len(), 4, "{warnings:#?}");
+}

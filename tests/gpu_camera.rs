@@ -253,3 +253,53 @@ fn an_outlined_badf_mesh_renders_its_outline_and_its_badf() {
         cmp.pixels, cmp.max_err
     );
 }
+
+/// Bloom on an HDR camera: an emissive BADF swatch (emission well above 1) spreads a halo over
+/// the background around it, where without bloom the background is exactly the clear colour;
+/// inside the swatch bloom only adds light (no interior pixel darker than without it).
+#[test]
+fn an_emissive_badf_blooms_on_an_hdr_camera() {
+    let mut app = Headless::quiet();
+    let mut glowing = BadfMaterial::new(smooth()).unwrap();
+    glowing.surface.emissive = LinearRgba::rgb(6.0, 4.0, 2.0);
+    let sheet = SwatchSheet::for_count(1, 96);
+    let scene = sheet.spawn(app.world_mut(), vec![glowing]);
+    app.world_mut().entity_mut(scene.camera).insert(Hdr);
+    let plain = app.capture(&scene.target).unwrap();
+    app.world_mut()
+        .entity_mut(scene.camera)
+        .insert(bevy::post_process::bloom::Bloom::NATURAL);
+    let bloomed = app.capture(&scene.target).unwrap();
+    let (plain, bloomed) = (plain.data.unwrap(), bloomed.data.unwrap());
+    let (w, h) = sheet.size();
+    let (mut background, mut haloed, mut interior, mut darker) = (0, 0, 0, 0);
+    for py in 0..h {
+        for px in 0..w {
+            let o = ((py * w + px) * 4) as usize;
+            let rgb = |d: &[u8]| [d[o], d[o + 1], d[o + 2]].map(i32::from);
+            let (a, b) = (rgb(&plain), rgb(&bloomed));
+            if sheet.normal_at(px, py, 0.95).is_some() {
+                interior += 1;
+                darker += usize::from((0..3).any(|c| b[c] < a[c] - 1));
+            } else if sheet.normal_at(px, py, 1.1).is_none() {
+                // Beyond the silhouette (and its antialiased edge): the clear colour without
+                // bloom, lit by the halo with it.
+                background += 1;
+                assert_eq!(a, [0, 0, 0], "pixel ({px},{py}) without bloom");
+                haloed += usize::from(b.iter().any(|&v| v >= 3));
+            }
+        }
+    }
+    println!(
+        "bloom: {haloed} of {background} background pixels haloed, {darker} of {interior} interior pixels darker"
+    );
+    assert!(
+        background > 1000 && interior > 5000,
+        "{background}, {interior}"
+    );
+    assert!(
+        haloed * 2 > background,
+        "only {haloed} of {background} background pixels haloed"
+    );
+    assert_eq!(darker, 0);
+}

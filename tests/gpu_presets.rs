@@ -1,10 +1,20 @@
 //! Every shipped preset loads, validates and renders on the Vulkan device like the f64
-//! reference (no NaN: every interior pixel within 2/255), and no two look the same.
+//! reference (no NaN: every interior pixel within 2/255), and no two look the same; under
+//! every tonemapper, HDR and LDR, the authored output shows the presets as authored.
 
 mod common;
 
+use bevy::camera::Hdr;
+use bevy::core_pipeline::tonemapping::{Tonemapping, TonemappingLuts};
+use bevy::math::DVec3;
+use bevy::prelude::*;
 use bevy_badf::curvature::CurvatureSettings;
-use bevy_badf::headless::{Headless, SwatchSheet};
+use bevy_badf::headless::{Headless, SwatchSheet, Tolerance, compare_displayed};
+use bevy_badf::material::BadfMaterial;
+use bevy_badf::output::{
+    ALL_TONEMAPPERS, BadfOutput, BadfOutputState, BadfOutputWarnings, DisplayTransform, ToneLuts,
+    authored_stimulus, uses_lut,
+};
 use bevy_badf::preset::parse_preset;
 
 #[test]
@@ -101,5 +111,205 @@ fn presets_round_trip_through_the_file_format() {
             "{name}"
         );
         assert_eq!(again.keys.keys.len(), p.keys.keys.len());
+    }
+}
+
+/// One camera state of the tonemapping test: its tonemapper, HDR or not, and the materials'
+/// output.
+struct Seen {
+    tonemapping: Tonemapping,
+    hdr: bool,
+    output: BadfOutput,
+    /// Pixels compared with the model and largest error there, 1/255.
+    model: (usize, f64),
+    /// Largest error against the composite itself (the authored colour), 1/255.
+    authored: f64,
+}
+
+/// Every preset, under every tonemapper Bevy offers, HDR and LDR, in both outputs:
+///
+/// - each pixel matches the f64 model of what the material writes and the camera then does
+///   (`authored_stimulus` and Bevy's `tone_mapping`, mirrored in `bevy_badf::output`) within
+///   2/255 — in HDR that camera transform is Bevy's own tonemapping pass, so this also checks
+///   the f64 mirror of Bevy's tonemappers the inverse tables are built on;
+/// - in the authored output, where the tonemapper can show the whole sRGB cube (its shortfall
+///   within the 2/255 budget), every pixel is the composite itself within 2/255.
+///
+/// Prints the table of docs/output.md (the authored output's largest error against the
+/// composite per tonemapper × HDR: every preset on HDR cameras, the first four on LDR ones).
+#[test]
+fn every_tonemapper_shows_the_authored_presets() {
+    let presets = common::presets::library();
+    let sheet = SwatchSheet::for_count(presets.len(), 48);
+    let mut app = Headless::quiet();
+    let (materials, refs) = common::presets::materials_and_references(&presets);
+    let scene = sheet.spawn(app.world_mut(), materials);
+    let settings = CurvatureSettings {
+        scale: 1.0 / sheet.rows as f32,
+        ..Default::default()
+    };
+    let tonemappers: Vec<Tonemapping> = ALL_TONEMAPPERS
+        .into_iter()
+        .filter(|t| cfg!(feature = "tonemapping_luts") || !uses_lut(*t))
+        .collect();
+    let tolerance = Tolerance {
+        max_r: 0.95,
+        delta: 3e-3,
+        color: 2.0 / 255.0,
+    };
+    let mut seen = Vec::new();
+    // Every preset through the HDR cameras' inverses (the table's HDR column); the first
+    // LDR_SWATCHES in the LDR authored output (the composite, written as it is) and the first
+    // SCENE_SWATCHES in the scene output. The others are hidden: each pipeline drawn costs a
+    // shader compile on the software rasterizer.
+    const LDR_SWATCHES: usize = 4;
+    const SCENE_SWATCHES: usize = 2;
+    let phases = [
+        (BadfOutput::Authored, true, presets.len()),
+        (BadfOutput::Authored, false, LDR_SWATCHES),
+        (BadfOutput::Scene, true, SCENE_SWATCHES),
+        (BadfOutput::Scene, false, SCENE_SWATCHES),
+    ];
+    for (output, hdr, compared) in phases {
+        for (i, handle) in scene.materials.iter().enumerate() {
+            let mut materials = app.world_mut().resource_mut::<Assets<BadfMaterial>>();
+            materials.get_mut(handle).unwrap().output = output;
+            let visibility = if i < compared {
+                Visibility::Inherited
+            } else {
+                Visibility::Hidden
+            };
+            app.world_mut()
+                .entity_mut(scene.swatches[i])
+                .insert(visibility);
+        }
+        let refs = &refs[..compared];
+        let all_pixels = compared * sheet.interior_pixels(0.95);
+        {
+            for &t in &tonemappers {
+                let mut camera = app.world_mut().entity_mut(scene.camera);
+                camera.insert(t);
+                if hdr {
+                    camera.insert(Hdr);
+                } else {
+                    camera.remove::<Hdr>();
+                }
+                // The inverse table is built off the frame: wait for it.
+                for _ in 0..600 {
+                    if app.world().resource::<BadfOutputState>().ready(t) {
+                        break;
+                    }
+                    app.update();
+                    std::thread::sleep(std::time::Duration::from_millis(20));
+                }
+                assert!(
+                    app.world().resource::<BadfOutputState>().ready(t),
+                    "{t:?}: no table"
+                );
+                let (image, kappa) =
+                    common::capture_with_curvature(&mut app, &sheet, &scene, settings);
+                let world = app.world();
+                let luts = ToneLuts::from_assets(
+                    world.resource::<TonemappingLuts>(),
+                    world.resource::<Assets<Image>>(),
+                );
+                let state = world.resource::<BadfOutputState>();
+                let table = state.tables.iter().find(|x| x.tonemapping == t);
+                let display = DisplayTransform::of_camera(Some(t), hdr, None);
+                // What the material writes, then what the camera makes of it.
+                let shown = |c: DVec3| {
+                    let written = match output {
+                        // An LDR view with nothing added: the composite, untouched.
+                        BadfOutput::Authored if !hdr => return c,
+                        BadfOutput::Authored => authored_stimulus(&display, c, table)
+                            .expect("every tonemapper has its inverse"),
+                        BadfOutput::Scene => c,
+                    };
+                    display.apply(written, &luts).expect("every LUT is loaded")
+                };
+                let model = compare_displayed(&image, &sheet, tolerance, &kappa, &shown, |i| {
+                    refs.get(i as usize).cloned()
+                })
+                .unwrap();
+                let label = format!("{t:?}, hdr {hdr}, {output:?}");
+                println!("{label}: {} px, max {:.3}/255", model.pixels, model.max_err);
+                model.assert_clean(all_pixels);
+                let loose = Tolerance {
+                    color: 1.0,
+                    ..tolerance
+                };
+                let authored = compare_displayed(&image, &sheet, loose, &kappa, &|c| c, |i| {
+                    refs.get(i as usize).cloned()
+                })
+                .unwrap();
+                let shortfall = state
+                    .seen
+                    .iter()
+                    .find(|s| s.0 == t)
+                    .and_then(|s| s.1)
+                    .expect("the tonemapper was looked at");
+                if output == BadfOutput::Authored && shortfall.within_budget() {
+                    assert!(
+                        authored.max_err <= 2.0,
+                        "{label}: the authored colour is {:.3}/255 off",
+                        authored.max_err
+                    );
+                }
+                seen.push(Seen {
+                    tonemapping: t,
+                    hdr,
+                    output,
+                    model: (model.pixels, model.max_err),
+                    authored: authored.max_err,
+                });
+            }
+        }
+    }
+    let state = app.world().resource::<BadfOutputState>();
+    let shortfall_of = |t: Tonemapping| {
+        state
+            .seen
+            .iter()
+            .find(|s| s.0 == t)
+            .and_then(|s| s.1)
+            .expect("every tonemapper was looked at and modelled")
+    };
+    println!(
+        "\n| tonemapper | over the sRGB cube | inside its range | LDR | HDR |\n\
+         | --- | --- | --- | --- | --- |"
+    );
+    for &t in &tonemappers {
+        let row = |hdr| {
+            seen.iter()
+                .find(|s| s.tonemapping == t && s.hdr == hdr && s.output == BadfOutput::Authored)
+                .map_or(f64::NAN, |s| s.authored)
+        };
+        let s = shortfall_of(t);
+        println!(
+            "| {t:?} | {:.2}/255 | {:.2}/255 | {:.2}/255 | {:.2}/255 |",
+            s.max,
+            s.inside,
+            row(false),
+            row(true)
+        );
+    }
+    // Both outputs, both kinds of view, every tonemapper: each compared every pixel.
+    assert_eq!(seen.len(), tonemappers.len() * 4);
+    let interior = sheet.interior_pixels(0.95);
+    for s in &seen {
+        let swatches = match (s.output, s.hdr) {
+            (BadfOutput::Scene, _) => SCENE_SWATCHES,
+            (BadfOutput::Authored, false) => LDR_SWATCHES,
+            (BadfOutput::Authored, true) => presets.len(),
+        };
+        assert_eq!(s.model.0, interior * swatches);
+    }
+    // One warning for each tonemapper that falls short of the budget, and none for the others.
+    let warnings = &app.world().resource::<BadfOutputWarnings>().0;
+    for &t in &tonemappers {
+        let short = !shortfall_of(t).within_budget();
+        let name = format!("Tonemapping::{t:?} cannot");
+        let given = warnings.iter().filter(|w| w.contains(&name)).count();
+        assert_eq!(given, usize::from(short), "{t:?}: {warnings:#?}");
     }
 }
