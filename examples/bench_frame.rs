@@ -125,7 +125,7 @@ fn main() -> Result<(), String> {
     } = Args::parse();
     let wanted = |v: &Variant| {
         only.is_empty()
-            || matches!(v, Variant::Standard(_) | Variant::StandardTextured)
+            || matches!(v, Variant::Standard(_) | Variant::StandardTextured(_))
             || only.iter().any(|o| v.name() == *o)
     };
     let mut csv = String::from(
@@ -141,7 +141,7 @@ fn main() -> Result<(), String> {
         let mut base = f64::NAN;
         for v in variants().into_iter().filter(wanted) {
             let m = run(v, (w, h), meshes, warmup, frames)?;
-            if let Variant::Standard(_) | Variant::StandardTextured = v {
+            if let Variant::Standard(_) | Variant::StandardTextured(_) = v {
                 base = m.median;
             }
             let ratio = m.median / base;

@@ -68,10 +68,10 @@ fn bench_frame_smoke() {
         "{out}"
     );
     assert!(out.contains("prepass → curvature → main"), "{out}");
-    assert_eq!(out.matches("\n| BADF ").count(), 16, "{out}");
+    assert_eq!(out.matches("\n| BADF ").count(), 17, "{out}");
     // The lit and textured rows: a baseline with the same lights (or texture), and the
     // scene-light (or texture) defs.
-    assert_eq!(out.matches("\n| StandardMaterial ").count(), 4, "{out}");
+    assert_eq!(out.matches("\n| StandardMaterial ").count(), 5, "{out}");
     let lit = |row: &str| {
         out.lines()
             .find(|l| l.starts_with(row))

@@ -3,7 +3,7 @@
 //! keys), each drawn on a grid of spheres under one directional light — and, with the same
 //! lights for both, under a shadow-casting sun and under that sun with 8 point lights, where
 //! the BADF's layers are bound to the scene's lights; and both with the same base colour
-//! texture.
+//! texture, and with it and the same normal map.
 
 use bevy::camera::RenderTarget;
 use bevy::core_pipeline::prepass::NormalPrepass;
@@ -49,14 +49,34 @@ pub enum KeyMode {
     PerPixel,
 }
 
+/// The textures both materials of a textured comparison get.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Textures {
+    /// None.
+    Off,
+    /// A base colour texture (256×256 sRGB checker, linear filtering).
+    BaseColor,
+    /// That and a tangent-space normal map (256×256, bumps; the spheres get tangents).
+    BaseColorNormalMap,
+}
+
+impl Textures {
+    fn label(self) -> &'static str {
+        match self {
+            Textures::Off => "",
+            Textures::BaseColor => " + base colour texture",
+            Textures::BaseColorNormalMap => " + base colour texture + normal map",
+        }
+    }
+}
+
 /// What the spheres are drawn with.
 #[derive(Clone, Copy, Debug)]
 pub enum Variant {
     /// Bevy's `StandardMaterial`: the baseline, under `lights`.
     Standard(Lights),
-    /// The same with a base colour texture (256×256, linear filtering), the baseline of the
-    /// textured BADF.
-    StandardTextured,
+    /// The same with textures ([`Textures`], not `Off`), the baseline of the textured BADF.
+    StandardTextured(Textures),
     /// A BADF of `layers` layers (a mix of shading types and blends).
     Badf {
         /// Number of layers, 1..=16.
@@ -69,8 +89,8 @@ pub enum Variant {
         keys: KeyMode,
         /// The lights, and the layers bound to them.
         lights: Lights,
-        /// With the base colour texture of `StandardTextured` (its diffuse layers ×).
-        textured: bool,
+        /// With the textures of `StandardTextured` (its diffuse layers × the base colour).
+        textured: Textures,
     },
 }
 
@@ -80,7 +100,7 @@ impl Variant {
         match self {
             Variant::Standard(Lights::Sun) => "StandardMaterial + 1 directional light".into(),
             Variant::Standard(lights) => format!("StandardMaterial{}", lights.label()),
-            Variant::StandardTextured => "StandardMaterial + base colour texture".into(),
+            Variant::StandardTextured(t) => format!("StandardMaterial{}", t.label()),
             Variant::Badf {
                 layers,
                 shape,
@@ -99,11 +119,7 @@ impl Variant {
                     KeyMode::PerPixel => " + keys per pixel",
                 },
                 lights.label(),
-                if *textured {
-                    " + base colour texture"
-                } else {
-                    ""
-                }
+                textured.label()
             ),
         }
     }
@@ -117,7 +133,7 @@ pub fn variants() -> Vec<Variant> {
         radius: None,
         keys,
         lights,
-        textured: false,
+        textured: Textures::Off,
     };
     let mut v = vec![Variant::Standard(Lights::Sun)];
     for layers in [1, 2, 4, 8, 16] {
@@ -136,19 +152,21 @@ pub fn variants() -> Vec<Variant> {
             radius: Some(radius),
             keys: KeyMode::Off,
             lights: Lights::Sun,
-            textured: false,
+            textured: Textures::Off,
         });
     }
-    // Textures: the same texture for both.
-    v.push(Variant::StandardTextured);
-    v.push(Variant::Badf {
-        layers: 4,
-        shape: false,
-        radius: None,
-        keys: KeyMode::Off,
-        lights: Lights::Sun,
-        textured: true,
-    });
+    // Textures: the same textures for both.
+    for textured in [Textures::BaseColor, Textures::BaseColorNormalMap] {
+        v.push(Variant::StandardTextured(textured));
+        v.push(Variant::Badf {
+            layers: 4,
+            shape: false,
+            radius: None,
+            keys: KeyMode::Off,
+            lights: Lights::Sun,
+            textured,
+        });
+    }
     for lights in [Lights::SunShadows, Lights::SunShadowsPoints] {
         v.push(Variant::Standard(lights));
         v.push(badf(4, false, KeyMode::Off, lights));
@@ -179,6 +197,33 @@ fn checker_texture() -> Image {
         bevy::render::render_resource::TextureDimension::D2,
         data,
         bevy::render::render_resource::TextureFormat::Rgba8UnormSrgb,
+        bevy::asset::RenderAssetUsages::default(),
+    )
+}
+
+/// A 256×256 tangent-space normal map (glTF convention, linear): a grid of round bumps,
+/// 16×16 texels each.
+fn bump_normal_map() -> Image {
+    let n = 256u32;
+    let data = (0..n * n)
+        .flat_map(|i| {
+            let (x, y) = ((i % n) as f32, (i / n) as f32);
+            let (u, v) = ((x % 16.0) / 8.0 - 1.0, (y % 16.0) / 8.0 - 1.0);
+            let slope = 0.6 * (1.0 - (u * u + v * v).min(1.0));
+            let normal = Vec3::new(-slope * u, -slope * v, 1.0).normalize();
+            let enc = |c: f32| ((c * 0.5 + 0.5) * 255.0).round() as u8;
+            [enc(normal.x), enc(normal.y), enc(normal.z), 255]
+        })
+        .collect();
+    Image::new(
+        bevy::render::render_resource::Extent3d {
+            width: n,
+            height: n,
+            depth_or_array_layers: 1,
+        },
+        bevy::render::render_resource::TextureDimension::D2,
+        data,
+        bevy::render::render_resource::TextureFormat::Rgba8Unorm,
         bevy::asset::RenderAssetUsages::default(),
     )
 }
@@ -312,9 +357,15 @@ fn spawn(
     let target = world
         .resource_mut::<Assets<Image>>()
         .add(target_image(w, h));
-    let mesh = world
-        .resource_mut::<Assets<Mesh>>()
-        .add(Sphere::new(0.45).mesh().uv(64, 32));
+    let textures = match variant {
+        Variant::StandardTextured(t) | Variant::Badf { textured: t, .. } => t,
+        Variant::Standard(_) => Textures::Off,
+    };
+    let mut sphere = Sphere::new(0.45).mesh().uv(64, 32);
+    if textures == Textures::BaseColorNormalMap {
+        sphere.generate_tangents().map_err(|e| e.to_string())?;
+    }
+    let mesh = world.resource_mut::<Assets<Mesh>>().add(sphere);
     let cols = (meshes as f32).sqrt().ceil() as u32;
     let mut defs = Some(String::from("PBR (bevy_pbr::pbr)"));
     let spawn_at = |i: u32| {
@@ -327,20 +378,20 @@ fn spawn(
     };
     let lights = match variant {
         Variant::Standard(lights) | Variant::Badf { lights, .. } => lights,
-        Variant::StandardTextured => Lights::Sun,
+        Variant::StandardTextured(_) => Lights::Sun,
     };
-    let texture = matches!(
-        variant,
-        Variant::StandardTextured | Variant::Badf { textured: true, .. }
-    )
-    .then(|| world.resource_mut::<Assets<Image>>().add(checker_texture()));
+    let texture = (textures != Textures::Off)
+        .then(|| world.resource_mut::<Assets<Image>>().add(checker_texture()));
+    let normal_map = (textures == Textures::BaseColorNormalMap)
+        .then(|| world.resource_mut::<Assets<Image>>().add(bump_normal_map()));
     match variant {
-        Variant::Standard(_) | Variant::StandardTextured => {
+        Variant::Standard(_) | Variant::StandardTextured(_) => {
             let material = world
                 .resource_mut::<Assets<StandardMaterial>>()
                 .add(StandardMaterial {
                     base_color: Color::srgb(0.8, 0.5, 0.3),
                     base_color_texture: texture,
+                    normal_map_texture: normal_map.clone(),
                     perceptual_roughness: 0.5,
                     ..default()
                 });
@@ -372,6 +423,7 @@ fn spawn(
                 .map_err(|e| e.to_string())?
                 .with_surface(BadfSurface {
                     base_color_texture: texture,
+                    normal_map_texture: normal_map,
                     ..default()
                 });
             let source = match keyed {
