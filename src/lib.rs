@@ -35,6 +35,8 @@ mod doc_examples {
     struct Curvature;
     #[doc = include_str!("../docs/presets.md")]
     struct Presets;
+    #[doc = include_str!("../docs/output.md")]
+    struct Output;
 }
 
 /// Everything an app needs to use BADFs.
@@ -49,13 +51,15 @@ pub mod prelude {
         Badf, BadfError, Blend, FrameSpace, IlluminationFrame, Key, KeySource, Keys, Layer,
         LayerKey, LightSource, Profile, Rgba, SceneLight, ShadingType, Shape,
     };
+    pub use crate::output::BadfOutput;
     pub use crate::scene::{BadfScene, BaseColorLayers};
     pub use bevy::math::{DQuat, DVec3};
 }
 
-/// Everything: [`curvature::CurvaturePlugin`], [`material::BadfMaterialPlugin`] (the
-/// material, its validation, keys and κ binding; it needs the curvature plugin and adds it if
-/// absent), [`frame::IlluminationFramePlugin`], [`loader::BadfPresetPlugin`] (`*.badf.ron`
+/// Everything: [`curvature::CurvaturePlugin`], [`lights::BadfLightsPlugin`],
+/// [`output::BadfOutputPlugin`] (the camera's display transform),
+/// [`material::BadfMaterialPlugin`] (the material, its validation, keys and κ binding; it needs
+/// the curvature, lights and output plugins and adds them if absent), [`frame::IlluminationFramePlugin`], [`loader::BadfPresetPlugin`] (`*.badf.ron`
 /// assets) and [`scene::BadfScenePlugin`] (glTF scenes). An app may add the subsystem plugins
 /// it wants instead.
 pub struct BadfPlugin;

@@ -162,6 +162,46 @@ fn raw_inverse(t: Tonemapping, y: DVec3) -> Option<DVec3> {
     })
 }
 
+/// A fixed pseudo-random sequence of colours of the sRGB cube (sRGB-encoded), for the
+/// measurements inside a tonemapper's range.
+fn cube_samples(n: usize) -> impl Iterator<Item = DVec3> {
+    let mut state = 0x2545_f491_4f6c_dd1d_u64;
+    let mut next = move || {
+        state = state
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1_442_695_040_888_963_407);
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    };
+    (0..n).map(move |_| DVec3::new(next(), next(), next()))
+}
+
+/// How well a closed-form inverse does inside its tonemapper's range: over `samples` colours
+/// of the sRGB cube (the sequence [`InverseTable::interpolation_error`] uses) that the
+/// unclipped inverse reaches (within [`CLIP_TOLERANCE`]), the largest error (1/255,
+/// sRGB-encoded, largest channel) of what [`analytic_inverse`]'s stimulus shows, and how many
+/// such colours there were; `None` for a table tonemapper.
+pub fn analytic_inside_error(t: Tonemapping, samples: usize) -> Option<(f64, usize)> {
+    let luts = ToneLuts::default();
+    let enc = |c: DVec3| {
+        DVec3::from(
+            c.clamp(DVec3::ZERO, DVec3::ONE)
+                .to_array()
+                .map(linear_to_srgb),
+        )
+    };
+    let (mut worst, mut inside) = (0.0f64, 0usize);
+    for g in cube_samples(samples) {
+        let y = DVec3::from(g.to_array().map(srgb_to_linear));
+        if !reaches(t, raw_inverse(t, y)?, y) {
+            continue;
+        }
+        inside += 1;
+        let shown = tonemap(t, analytic_inverse(t, y)?, &luts)?;
+        worst = worst.max((enc(shown) - g).abs().max_element() * 255.0);
+    }
+    Some((worst, inside))
+}
+
 /// Whether stimulus x shows as y under `t` (within [`CLIP_TOLERANCE`]).
 fn reaches(t: Tonemapping, x: DVec3, y: DVec3) -> bool {
     let luts = ToneLuts::default();
@@ -419,16 +459,8 @@ impl InverseTable {
     pub fn interpolation_error(&self, luts: &ToneLuts, samples: usize) -> (f64, usize) {
         let t = self.tonemapping;
         let enc = Encoding::of(t);
-        let mut state = 0x2545_f491_4f6c_dd1d_u64;
-        let mut next = || {
-            state = state
-                .wrapping_mul(6_364_136_223_846_793_005)
-                .wrapping_add(1_442_695_040_888_963_407);
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        };
         let (mut worst, mut inside) = (0.0f64, 0usize);
-        for _ in 0..samples {
-            let g = DVec3::new(next(), next(), next());
+        for g in cube_samples(samples) {
             let e = self.sample(g);
             if residual(t, enc, g, solve(t, enc, g, e, luts), luts) > REACHED {
                 continue;

@@ -35,7 +35,7 @@ use bevy::shader::ShaderDefVal;
 
 pub use inverse::{
     CLIP_STEPS, CLIP_TOLERANCE, Encoding, InverseTable, MAX_DISPLAY, MAX_RATIONAL, TABLE_SIZE,
-    TABLE_TONEMAPPERS, analytic_inverse, authored_stimulus, table_slab,
+    TABLE_TONEMAPPERS, analytic_inside_error, analytic_inverse, authored_stimulus, table_slab,
 };
 pub use table::{
     BadfOutputState, INSIDE_SAMPLES, INVERSE_TONEMAPPING, OutputCamera, SHORTFALL_BUDGET,

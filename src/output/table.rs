@@ -10,7 +10,10 @@ use bevy::render::render_resource::{Extent3d, TextureDimension, TextureFormat};
 use bevy::render::view::ColorGrading;
 use bevy::tasks::{AsyncComputeTaskPool, Task, block_on, futures_lite::future};
 
-use super::inverse::{InverseTable, TABLE_SIZE, TABLE_TONEMAPPERS, analytic_inverse, table_slab};
+use super::inverse::{
+    InverseTable, TABLE_SIZE, TABLE_TONEMAPPERS, analytic_inside_error, analytic_inverse,
+    table_slab,
+};
 use super::tonemap::{ToneLuts, tonemap, tonemapper_code, uses_lut};
 use super::{BadfOutput, BadfOutputWarnings};
 use crate::material::BadfMaterial;
@@ -63,9 +66,9 @@ pub struct Shortfall {
     pub max: f64,
     /// The colour (sRGB-encoded) where it is.
     pub worst: DVec3,
-    /// Largest error, 1/255, over colours the tonemapper can show (those an exact solve
-    /// reaches): the table's interpolation error ([`InverseTable::interpolation_error`]);
-    /// 0 for the closed forms, which are exact there.
+    /// Largest error, 1/255, over [`INSIDE_SAMPLES`] colours the tonemapper can show: the
+    /// table's interpolation error ([`InverseTable::interpolation_error`]), or the closed
+    /// form's round trip ([`analytic_inside_error`]).
     pub inside: f64,
 }
 
@@ -100,7 +103,7 @@ pub fn shortfall(
     let mut out = Shortfall {
         max: 0.0,
         worst: DVec3::ZERO,
-        inside: 0.0,
+        inside: analytic_inside_error(t, INSIDE_SAMPLES)?.0,
     };
     for z in 0..n {
         for y in 0..n {
