@@ -27,7 +27,6 @@ mod windowed;
 
 use std::f32::consts::{FRAC_PI_2, TAU};
 
-use bevy::core_pipeline::tonemapping::Tonemapping;
 use bevy::diagnostic::{DiagnosticsStore, FrameTimeDiagnosticsPlugin};
 use bevy::light::{CascadeShadowConfigBuilder, NotShadowCaster};
 use bevy::math::DVec3;
@@ -292,12 +291,9 @@ fn setup(
         pitch: 0.3,
         spin: if day.paused { 0.0 } else { SPIN },
     };
-    commands.spawn((
-        Camera3d::default(),
-        Tonemapping::None,
-        orbit.transform(),
-        orbit,
-    ));
+    // Bevy's default camera (LDR, TonyMcMapface): the authored output shows the looks as
+    // authored (docs/output.md).
+    commands.spawn((Camera3d::default(), orbit.transform(), orbit));
 
     let game = &presets.game;
     let lit = BadfScene::from_preset(game);

@@ -4,7 +4,7 @@
 //! tonemapper has an inverse in closed form (None, Reinhard, ReinhardLuminance, AcesFitted,
 //! KhronosPbrNeutral); a precomputed table ([`InverseTable`]) for the LUT-based ones and
 //! SomewhatBoringDisplayTransform. Colours a tonemapper cannot show (brighter or more
-//! saturated than its output range) come out as the nearest it can.
+//! saturated than its output range) are clipped towards the grey of their luminance first.
 
 use bevy::core_pipeline::tonemapping::Tonemapping;
 use bevy::math::DVec3;
@@ -244,7 +244,8 @@ pub fn analytic_inverse(t: Tonemapping, y: DVec3) -> Option<DVec3> {
 
 /// The stored inverse of one table tonemapper: for each point g of a [`TABLE_SIZE`]³ grid
 /// over the sRGB-encoded display cube, the encoded stimulus e ([`Encoding`]) whose displayed
-/// colour is nearest g (in sRGB units, as the 8-bit target stores it).
+/// colour is g (least squares in sRGB units, as the 8-bit target stores it), or, where the
+/// tonemapper cannot show g, the most saturated colour between g and its grey it can show.
 #[derive(Clone, Debug, PartialEq)]
 pub struct InverseTable {
     /// The tonemapper.

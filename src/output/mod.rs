@@ -11,8 +11,9 @@
 //!   BlenderFilmic, and for SomewhatBoringDisplayTransform), its post saturation and exposure
 //!   undone. On an LDR camera the composite is written as it is (the tonemapper and its
 //!   inverse cancel), unless emission or fog is added to it. Colours the tonemapper cannot
-//!   show come out as the nearest it can: [`BadfOutputWarnings`] says, once per tonemapper,
-//!   how far off that is (the table in `docs/output.md` has each one's error).
+//!   show are clipped towards the grey of their luminance (hue and brightness kept) to the
+//!   most saturated one it can: [`BadfOutputWarnings`] says, once per tonemapper, how far off
+//!   that is (the table in `docs/output.md` has each one's error).
 //! - [`BadfOutput::Scene`]: the composite is linear radiance, tonemapped like a
 //!   `StandardMaterial`'s (exactly as an unlit one of the composite's colour), for scenes that
 //!   mix BADF and PBR objects under one exposure.

@@ -163,7 +163,7 @@ impl Default for BadfOutputState {
 impl BadfOutputState {
     /// Whether the authored output under `t` is in place: a closed-form tonemapper, or a
     /// table tonemapper whose table is built (until then, and for a tonemapper whose LUT is
-    /// missing, the composite is written unchanged).
+    /// missing, the shader does not undo the tonemapper).
     pub fn ready(&self, t: Tonemapping) -> bool {
         table_slab(t).is_none() || self.tables.iter().any(|x| x.tonemapping == t)
     }
