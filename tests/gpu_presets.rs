@@ -126,7 +126,9 @@ struct Seen {
     authored: f64,
 }
 
-/// Every preset, under every tonemapper Bevy offers, HDR and LDR, in both outputs:
+/// The gallery presets under every tonemapper Bevy offers, HDR and LDR, in both outputs (every
+/// preset in the authored output on HDR cameras, the first 4 on LDR ones, the first 2 in
+/// the scene output):
 ///
 /// - each pixel matches the f64 model of what the material writes and the camera then does
 ///   (`authored_stimulus` and Bevy's `tone_mapping`, mirrored in `bevy_badf::output`) within
@@ -249,11 +251,12 @@ fn every_tonemapper_shows_the_authored_presets() {
                     .and_then(|s| s.1)
                     .expect("the tonemapper was looked at");
                 if output == BadfOutput::Authored && shortfall.within_budget() {
-                    assert!(
-                        authored.max_err <= 2.0,
-                        "{label}: the authored colour is {:.3}/255 off",
-                        authored.max_err
-                    );
+                    // The composite itself, every pixel (hard steps within their range).
+                    compare_displayed(&image, &sheet, tolerance, &kappa, &|c| c, |i| {
+                        refs.get(i as usize).cloned()
+                    })
+                    .unwrap()
+                    .assert_clean(all_pixels);
                 }
                 seen.push(Seen {
                     tonemapping: t,

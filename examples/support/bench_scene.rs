@@ -188,16 +188,10 @@ fn checker_texture() -> Image {
             }
         })
         .collect();
-    Image::new(
-        bevy::render::render_resource::Extent3d {
-            width: n,
-            height: n,
-            depth_or_array_layers: 1,
-        },
-        bevy::render::render_resource::TextureDimension::D2,
+    square_image(
+        n,
         data,
         bevy::render::render_resource::TextureFormat::Rgba8UnormSrgb,
-        bevy::asset::RenderAssetUsages::default(),
     )
 }
 
@@ -215,6 +209,19 @@ fn bump_normal_map() -> Image {
             [enc(normal.x), enc(normal.y), enc(normal.z), 255]
         })
         .collect();
+    square_image(
+        n,
+        data,
+        bevy::render::render_resource::TextureFormat::Rgba8Unorm,
+    )
+}
+
+/// An `n`×`n` RGBA8 texture of `data` in `format`.
+fn square_image(
+    n: u32,
+    data: Vec<u8>,
+    format: bevy::render::render_resource::TextureFormat,
+) -> Image {
     Image::new(
         bevy::render::render_resource::Extent3d {
             width: n,
@@ -223,7 +230,7 @@ fn bump_normal_map() -> Image {
         },
         bevy::render::render_resource::TextureDimension::D2,
         data,
-        bevy::render::render_resource::TextureFormat::Rgba8Unorm,
+        format,
         bevy::asset::RenderAssetUsages::default(),
     )
 }

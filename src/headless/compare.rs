@@ -205,6 +205,7 @@ pub fn compare_displayed(
     )
 }
 
+/// What every comparison runs: [`compare_surfaces`] with an optional display transform.
 #[allow(clippy::too_many_arguments)]
 fn compare_all(
     image: &Image,
