@@ -28,6 +28,7 @@
 //! counts as an HDR one with `Tonemapping::None`).
 
 mod inverse;
+mod inverse_table;
 mod table;
 mod tonemap;
 
@@ -35,8 +36,11 @@ use bevy::prelude::*;
 use bevy::shader::ShaderDefVal;
 
 pub use inverse::{
-    CLIP_STEPS, CLIP_TOLERANCE, Encoding, InverseTable, MAX_DISPLAY, MAX_RATIONAL, TABLE_SIZE,
-    TABLE_TONEMAPPERS, analytic_inside_error, analytic_inverse, authored_stimulus, table_slab,
+    CLIP_STEPS, CLIP_TOLERANCE, MAX_DISPLAY, analytic_inside_error, analytic_inverse,
+    authored_stimulus,
+};
+pub use inverse_table::{
+    Encoding, InverseTable, MAX_RATIONAL, TABLE_SIZE, TABLE_TONEMAPPERS, table_slab,
 };
 pub use table::{
     BadfOutputState, INSIDE_SAMPLES, INVERSE_TONEMAPPING, OutputCamera, SHORTFALL_BUDGET,

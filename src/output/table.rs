@@ -10,14 +10,12 @@ use bevy::render::render_resource::{Extent3d, TextureDimension, TextureFormat};
 use bevy::render::view::ColorGrading;
 use bevy::tasks::{AsyncComputeTaskPool, Task, block_on, futures_lite::future};
 
-use super::inverse::{
-    InverseTable, TABLE_SIZE, TABLE_TONEMAPPERS, analytic_inside_error, analytic_inverse,
-    table_slab,
-};
-use super::tonemap::{ToneLuts, tonemap, tonemapper_code, uses_lut};
+use super::inverse::{analytic_inside_error, analytic_inverse};
+use super::inverse_table::{InverseTable, TABLE_SIZE, TABLE_TONEMAPPERS, table_slab};
+use super::tonemap::{ToneLuts, encode_srgb, tonemap, tonemapper_code, uses_lut};
 use super::{BadfOutput, BadfOutputWarnings};
 use crate::material::BadfMaterial;
-use crate::model::{linear_to_srgb, srgb_to_linear};
+use crate::model::srgb_to_linear;
 
 /// The 3D data texture every BADF material binds at `@binding(12)` (`Rgba32Float`, read with
 /// `textureLoad`): [`TABLE_SIZE`]² × (4 · [`TABLE_SIZE`] + 1) texels — one slab of
@@ -110,12 +108,8 @@ pub fn shortfall(
             for x in 0..n {
                 let g = DVec3::new(x as f64, y as f64, z as f64) / (n - 1) as f64;
                 let c = DVec3::from(g.to_array().map(srgb_to_linear));
-                let shown =
-                    tonemap(t, analytic_inverse(t, c)?, luts)?.clamp(DVec3::ZERO, DVec3::ONE);
-                let err = (DVec3::from(shown.to_array().map(linear_to_srgb)) - g)
-                    .abs()
-                    .max_element()
-                    * 255.0;
+                let shown = encode_srgb(tonemap(t, analytic_inverse(t, c)?, luts)?);
+                let err = (shown - g).abs().max_element() * 255.0;
                 if err > out.max {
                     out.max = err;
                     out.worst = g;
@@ -226,7 +220,6 @@ pub fn update_inverse_tonemapping(
     let mut active: Vec<_> = cameras.iter().filter(|c| c.1.is_active).collect();
     active.sort_by_key(|c| c.0);
     let mut decoded: Option<ToneLuts> = None;
-    let mut built = false;
     for &(entity, _, tonemapping, hdr, grading) in &active {
         let t = tonemapping.copied().unwrap_or(Tonemapping::None);
         if let Some(g) = grading {
@@ -293,7 +286,6 @@ pub fn update_inverse_tonemapping(
         state.seen.push((t, s));
         if let Some((table, _)) = done {
             state.tables.push(table);
-            built = true;
         }
     }
     // The views that do not tonemap in the fragment: HDR ones, and LDR ones without a
@@ -314,7 +306,8 @@ pub fn update_inverse_tonemapping(
     }
     state.hdr = hdr_tonemapping;
     let now = (tonemapper_code(hdr_tonemapping), state.tables.len());
-    if built || state.written != Some(now) {
+    // A new table or HDR tonemapper changes `now`: the texture is rewritten only then.
+    if state.written != Some(now) {
         state.written = Some(now);
         let image = inverse_tonemapping_image(&state.tables, now.0);
         if let Some(mut i) = images.get_mut(&INVERSE_TONEMAPPING) {

@@ -38,7 +38,7 @@ pub fn luminance(c: DVec3) -> f64 {
 }
 
 /// `rows · c`: Bevy's WGSL writes these matrices as `c * mat3x3(rows…)`.
-fn rows(m: [[f64; 3]; 3], c: DVec3) -> DVec3 {
+pub(crate) fn rows(m: [[f64; 3]; 3], c: DVec3) -> DVec3 {
     DVec3::new(
         DVec3::from(m[0]).dot(c),
         DVec3::from(m[1]).dot(c),
@@ -130,31 +130,41 @@ impl Lut3d {
         })
     }
 
-    fn texel(&self, x: usize, y: usize, z: usize) -> DVec3 {
-        let t = self.texels[(z * self.size + y) * self.size + x];
-        DVec3::new(f64::from(t[0]), f64::from(t[1]), f64::from(t[2]))
-    }
-
     /// The LUT at `e ∈ [0, 1]³` (clamped), trilinear between texel centres: e = 0 is the
     /// first texel's centre and e = 1 the last's, as Bevy's `applyLUT3D` and Tony McMapface's
     /// lookup place them.
     pub fn sample(&self, e: DVec3) -> DVec3 {
-        let last = (self.size - 1) as f64;
-        let p = e.clamp(DVec3::ZERO, DVec3::ONE) * last;
-        let i = p.floor().min(DVec3::splat(last - 1.0));
-        let f = p - i;
-        let (x, y, z) = (i.x as usize, i.y as usize, i.z as usize);
-        let lerp = |a: DVec3, b: DVec3, t: f64| a + (b - a) * t;
-        let c00 = lerp(self.texel(x, y, z), self.texel(x + 1, y, z), f.x);
-        let c10 = lerp(self.texel(x, y + 1, z), self.texel(x + 1, y + 1, z), f.x);
-        let c01 = lerp(self.texel(x, y, z + 1), self.texel(x + 1, y, z + 1), f.x);
-        let c11 = lerp(
-            self.texel(x, y + 1, z + 1),
-            self.texel(x + 1, y + 1, z + 1),
-            f.x,
-        );
-        lerp(lerp(c00, c10, f.y), lerp(c01, c11, f.y), f.z)
+        trilinear(self.size, &self.texels, e)
     }
+}
+
+/// `grid` (`size`³ points of RGB, x fastest) at `p ∈ [0, 1]³` (clamped), trilinear: p = 0 is
+/// the first point and p = 1 the last. Bevy's LUTs and the inverse tables are both read so.
+pub(crate) fn trilinear(size: usize, grid: &[[f32; 3]], p: DVec3) -> DVec3 {
+    let last = (size - 1) as f64;
+    let p = p.clamp(DVec3::ZERO, DVec3::ONE) * last;
+    let i = p.floor().min(DVec3::splat(last - 1.0));
+    let f = p - i;
+    let (x, y, z) = (i.x as usize, i.y as usize, i.z as usize);
+    let at = |x: usize, y: usize, z: usize| {
+        let t = grid[(z * size + y) * size + x];
+        DVec3::new(f64::from(t[0]), f64::from(t[1]), f64::from(t[2]))
+    };
+    let lerp = |a: DVec3, b: DVec3, t: f64| a + (b - a) * t;
+    let c00 = lerp(at(x, y, z), at(x + 1, y, z), f.x);
+    let c10 = lerp(at(x, y + 1, z), at(x + 1, y + 1, z), f.x);
+    let c01 = lerp(at(x, y, z + 1), at(x + 1, y, z + 1), f.x);
+    let c11 = lerp(at(x, y + 1, z + 1), at(x + 1, y + 1, z + 1), f.x);
+    lerp(lerp(c00, c10, f.y), lerp(c01, c11, f.y), f.z)
+}
+
+/// Linear colour `c`, clamped to `[0, 1]`, sRGB-encoded (what an 8-bit sRGB target stores).
+pub(crate) fn encode_srgb(c: DVec3) -> DVec3 {
+    DVec3::from(
+        c.clamp(DVec3::ZERO, DVec3::ONE)
+            .to_array()
+            .map(crate::model::linear_to_srgb),
+    )
 }
 
 /// Bevy's three tonemapping LUTs, where decoded (`None`: that tonemapper cannot be modelled).

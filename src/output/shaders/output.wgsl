@@ -217,7 +217,6 @@ fn inverse_tonemap(t: u32, y_in: vec3<f32>) -> vec3<f32> {
         || t == TONEMAPPER_ACES_FITTED || t == TONEMAPPER_PBR_NEUTRAL {
         return analytic_inverse(t, y);
     }
-    let g = linear_to_srgb(min(y, vec3<f32>(1.0)));
     var slab = INVERSE_SLAB_TONY_MC_MAPFACE;
     if t == TONEMAPPER_SOMEWHAT_BORING {
         slab = INVERSE_SLAB_SOMEWHAT_BORING;
@@ -230,16 +229,14 @@ fn inverse_tonemap(t: u32, y_in: vec3<f32>) -> vec3<f32> {
         // Still being built (or its LUT is missing): the tonemapper is not undone.
         return y;
     }
-    if t == TONEMAPPER_TONY_MC_MAPFACE {
-        return decode_rational(table_at(INVERSE_SLAB_TONY_MC_MAPFACE, g));
-    } else if t == TONEMAPPER_SOMEWHAT_BORING {
-        return decode_rational(table_at(INVERSE_SLAB_SOMEWHAT_BORING, g));
-    } else if t == TONEMAPPER_AGX {
-        return decode_log2(table_at(INVERSE_SLAB_AGX, g), -10.0, 6.5);
+    // Encoding::of: the log2 ranges of AgX and Filmic, x / (1 + x) for the others.
+    let e = table_at(slab, linear_to_srgb(min(y, vec3<f32>(1.0))));
+    if t == TONEMAPPER_AGX {
+        return decode_log2(e, -10.0, 6.5);
     } else if t == TONEMAPPER_BLENDER_FILMIC {
-        return decode_log2(table_at(INVERSE_SLAB_BLENDER_FILMIC, g), -11.0, 12.0);
+        return decode_log2(e, -11.0, 12.0);
     }
-    return y;
+    return decode_rational(e);
 }
 
 // inverse::authored_stimulus: what to write for the artist's colour c (linear, display
