@@ -196,18 +196,14 @@ fn main() -> AppExit {
             // Ink outlines on the characters (bevy_mod_outline; BADF meshes need nothing more).
             OutlinePlugin::EXTRUDE_VERTEX,
         ))
-        .insert_resource(cli.auto)
+        .add_plugins(windowed::AutoExitPlugin(cli.auto))
         .insert_resource(presets)
         .insert_resource(day)
         .insert_resource(ClearColor(sky_color(elevation(day.hour))))
         .add_systems(Startup, setup)
         .add_systems(
             Update,
-            (
-                (time_keys, day_night, flicker).chain(),
-                windowed::orbit,
-                windowed::auto_exit,
-            ),
+            ((time_keys, day_night, flicker).chain(), windowed::orbit),
         )
         .add_systems(EguiPrimaryContextPass, overlay)
         .run()

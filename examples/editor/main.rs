@@ -105,7 +105,7 @@ fn main() -> AppExit {
         )
         .add_plugins((BadfPlugin, BadfEditorPlugin, EguiPlugin::default()))
         .insert_resource(BadfEditor::new(document))
-        .insert_resource(args.auto)
+        .add_plugins(windowed::AutoExitPlugin(args.auto))
         .insert_resource(mesh_source)
         .insert_resource(panels::UiState::new(args.preset.as_deref()))
         .init_resource::<viewport::ViewportState>()
@@ -122,7 +122,6 @@ fn main() -> AppExit {
                 lights::draw_lights,
                 viewport::shortcuts,
                 windowed::orbit,
-                windowed::auto_exit,
             )
                 .chain(),
         )

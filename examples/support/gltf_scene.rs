@@ -11,9 +11,6 @@ use bevy_badf::headless::Headless;
 use bevy_badf::material::BadfMaterial;
 use bevy_badf::scene::BadfScene;
 
-/// Frames the app may take to load and convert a model.
-const MAX_FRAMES: u32 = 3000;
-
 /// A spawned, converted glTF scene.
 pub struct GltfScene {
     /// The scene's root (it holds the `BadfScene`).
@@ -37,23 +34,17 @@ pub fn spawn_gltf_scene(
         return Err(format!("`{file}` is not a .gltf or .glb file"));
     }
     let gltf: Handle<Gltf> = app.world().resource::<AssetServer>().load(file.to_owned());
-    let mut frames = 0;
-    loop {
-        app.update();
-        let server = app.world().resource::<AssetServer>();
+    let mut failed = None;
+    app.run_until(&format!("{file} loading"), |world| {
+        let server = world.resource::<AssetServer>();
         if let LoadState::Failed(e) = server.load_state(&gltf) {
-            return Err(format!("{file}: {e}"));
+            failed = Some(format!("{file}: {e}"));
         }
-        if server.is_loaded_with_dependencies(&gltf) {
-            break;
-        }
-        frames += 1;
-        if frames > MAX_FRAMES {
-            return Err(format!(
-                "{file}: not loaded after {MAX_FRAMES} frames (see the log)"
-            ));
-        }
-        std::thread::sleep(std::time::Duration::from_millis(2));
+        failed.is_some() || server.is_loaded_with_dependencies(&gltf)
+    })
+    .map_err(|e| e.to_string())?;
+    if let Some(e) = failed {
+        return Err(e);
     }
     let scene = {
         let gltfs = app.world().resource::<Assets<Gltf>>();
@@ -69,16 +60,13 @@ pub fn spawn_gltf_scene(
         .world_mut()
         .spawn((WorldAssetRoot(scene), look, transform))
         .id();
-    for _ in 0..MAX_FRAMES {
-        app.update();
-        if let Some(done) = converted(app.world_mut(), root) {
-            return Ok(done);
-        }
-        std::thread::sleep(std::time::Duration::from_millis(2));
-    }
-    Err(format!(
-        "{file}: its scene was not converted after {MAX_FRAMES} frames"
-    ))
+    let mut done = None;
+    app.run_until(&format!("{file}'s scene converting"), |world| {
+        done = converted(world, root);
+        done.is_some()
+    })
+    .map_err(|e| e.to_string())?;
+    done.ok_or_else(|| format!("{file}: its scene was not converted"))
 }
 
 /// The scene below `root` once every mesh has a BADF material (and none is left

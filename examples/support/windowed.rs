@@ -27,11 +27,52 @@ pub struct AutoExit {
     pub screenshot: Option<PathBuf>,
 }
 
-/// Counts frames; at the last one asks for the screenshot, and exits once it is written (or
-/// at once without one). Gives up with an error after 60 s of waiting for the file.
-pub fn auto_exit(
+/// Runs [`AutoExit`]: inserts it, and counts its frames only once the renderer has no
+/// pipeline left to compile, so `--frames N` means N frames of the finished picture whatever
+/// the machine's speed (pipelines compile off the frame in a windowed app).
+pub struct AutoExitPlugin(pub AutoExit);
+
+impl Plugin for AutoExitPlugin {
+    fn build(&self, app: &mut App) {
+        let waiting = PipelinesWaiting::default();
+        app.insert_resource(self.0.clone())
+            .insert_resource(waiting.clone())
+            .add_systems(Update, auto_exit);
+        app.sub_app_mut(bevy::render::RenderApp)
+            .insert_resource(waiting)
+            .add_systems(bevy::render::Render, count_waiting_pipelines);
+    }
+}
+
+/// Pipelines the render world still has to compile (`usize::MAX` before it first counted):
+/// shared by both worlds.
+#[derive(Resource, Clone)]
+struct PipelinesWaiting(std::sync::Arc<std::sync::atomic::AtomicUsize>);
+
+impl Default for PipelinesWaiting {
+    fn default() -> Self {
+        Self(std::sync::Arc::new(usize::MAX.into()))
+    }
+}
+
+fn count_waiting_pipelines(
+    cache: Res<bevy::render::render_resource::PipelineCache>,
+    waiting: Res<PipelinesWaiting>,
+) {
+    let n = cache.waiting_pipelines().count();
+    waiting.0.store(n, std::sync::atomic::Ordering::Relaxed);
+}
+
+/// Counts frames once no pipeline is waiting; at the last one asks for the screenshot, and
+/// exits once it is written (or at once without one). Waits by progress: it gives up with an
+/// error only when the count of waiting pipelines has not changed for the headless stall
+/// limit (`bevy_badf::headless::stall_limit`, minutes), or when the file is still missing
+/// after 8 more frames and that limit — the encoding and writing run off the frame.
+fn auto_exit(
     auto: Res<AutoExit>,
+    waiting: Res<PipelinesWaiting>,
     mut frame: Local<u32>,
+    mut compiling: Local<Option<(usize, std::time::Instant)>>,
     mut asked: Local<Option<std::time::Instant>>,
     mut commands: Commands,
     mut exit: MessageWriter<AppExit>,
@@ -39,6 +80,23 @@ pub fn auto_exit(
     let Some(frames) = auto.frames else {
         return;
     };
+    let pending = waiting.0.load(std::sync::atomic::Ordering::Relaxed);
+    if pending > 0 && asked.is_none() {
+        match *compiling {
+            Some((n, since)) if n == pending => {
+                if since.elapsed() > bevy_badf::headless::stall_limit() {
+                    eprintln!(
+                        "{} pipelines still compiling after {} s without progress",
+                        pending,
+                        since.elapsed().as_secs()
+                    );
+                    exit.write(AppExit::error());
+                }
+            }
+            _ => *compiling = Some((pending, std::time::Instant::now())),
+        }
+        return;
+    }
     *frame += 1;
     if *frame < frames {
         return;
@@ -59,10 +117,12 @@ pub fn auto_exit(
                 // The file is written in one go after encoding; one more frame lets it close.
                 println!("saved {}", path.display());
                 exit.write(AppExit::Success);
-            } else if at.elapsed().as_secs() > 60 {
+            } else if *frame > frames + 8 && at.elapsed() > bevy_badf::headless::stall_limit() {
                 eprintln!(
-                    "the screenshot {} was not written within 60 s",
-                    path.display()
+                    "the screenshot {} was not written after {} frames and {} s",
+                    path.display(),
+                    *frame - frames,
+                    at.elapsed().as_secs()
                 );
                 exit.write(AppExit::error());
             }

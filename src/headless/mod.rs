@@ -8,13 +8,9 @@ use bevy::prelude::*;
 use bevy::render::RenderApp;
 use bevy::render::RenderPlugin;
 use bevy::render::pipelined_rendering::PipelinedRenderingPlugin;
-use bevy::render::render_resource::{
-    CachedPipeline, CachedPipelineState, PipelineCache, PipelineDescriptor, TextureFormat,
-    TextureUsages,
-};
+use bevy::render::render_resource::{TextureFormat, TextureUsages};
 use bevy::render::settings::{WgpuSettings, WgpuSettingsPriority};
 use bevy::render::view::screenshot::{Screenshot, ScreenshotCaptured};
-use bevy::shader::ShaderCacheError;
 use bevy::window::ExitCondition;
 
 use crate::BadfPlugin;
@@ -25,12 +21,14 @@ pub mod random;
 pub mod raster;
 mod swatch;
 pub mod texture;
+mod wait;
 pub use compare::{
     CompareError, Comparison, MAX_DESCRIBED, Tolerance, compare, compare_displayed, compare_lit,
     compare_sheet, compare_sheet_with_curvature, compare_surfaces,
 };
 pub use lit::{LightRef, SheetLights, Visibility};
 pub use swatch::{SwatchScene, SwatchSheet};
+pub use wait::{STALL_ENV, stall_limit};
 
 /// Why a headless render failed.
 #[derive(Debug, thiserror::Error)]
@@ -38,7 +36,7 @@ pub enum HeadlessError {
     /// A pipeline failed to compile or validate.
     #[error("pipeline error: {0}")]
     Pipeline(String),
-    /// The frame never became ready or was never captured.
+    /// Nothing advanced for the [`stall_limit`]: the message says what was pending.
     #[error("{0}")]
     Timeout(String),
 }
@@ -46,6 +44,8 @@ pub enum HeadlessError {
 /// A Bevy app with the renderer and [`BadfPlugin`], no window, stepped frame by frame.
 pub struct Headless {
     app: App,
+    /// How long a wait may see nothing advance (see [`stall_limit`]).
+    stall: std::time::Duration,
 }
 
 impl Default for Headless {
@@ -160,7 +160,17 @@ impl Headless {
         setup(&mut app);
         app.finish();
         app.cleanup();
-        Self { app }
+        Self {
+            app,
+            stall: stall_limit(),
+        }
+    }
+
+    /// Sets how long this app's waits ([`Headless::settle`], [`Headless::run_until`],
+    /// [`Headless::capture_next`], [`Headless::read_f32`]) may see nothing advance before they
+    /// fail; [`stall_limit`] by default.
+    pub fn set_stall_limit(&mut self, limit: std::time::Duration) {
+        self.stall = limit;
     }
 
     /// The app, to spawn a scene or change it between renders.
@@ -192,6 +202,10 @@ impl Headless {
 
     /// Captures the very next frame rendered into `target`, without waiting for pipelines:
     /// what a change made before this call looks like one frame later.
+    ///
+    /// Waits by progress (see [`stall_limit`]): each frame is waited for until the GPU has
+    /// finished it, and the capture fails only if the GPU stops finishing frames, or if the
+    /// screenshot has not arrived after 8 completed frames and the stall limit.
     pub fn capture_next(&mut self, target: &Handle<Image>) -> Result<Image, HeadlessError> {
         let slot: Arc<Mutex<Option<Image>>> = Arc::default();
         let out = slot.clone();
@@ -201,19 +215,35 @@ impl Headless {
             .observe(move |captured: On<ScreenshotCaptured>| {
                 *out.lock().expect("screenshot slot") = Some(captured.image.clone());
             });
-        // Read-back completes when the device has finished the frame: on a busy software
-        // renderer that can take more frames than usual, so wait by time, not by count.
-        let start = std::time::Instant::now();
+        self.wait_for_slot(&slot, "the screenshot")
+    }
+
+    /// Runs frames, each waited for on the GPU, until `slot` is filled by a read-back that was
+    /// requested before the first of them.
+    fn wait_for_slot<T>(
+        &mut self,
+        slot: &Mutex<Option<T>>,
+        what: &str,
+    ) -> Result<T, HeadlessError> {
+        let mut watch = wait::Watch::new(&self.app, self.stall);
         loop {
             self.app.update();
-            if let Some(image) = slot.lock().expect("screenshot slot").take() {
-                return Ok(image);
+            wait::wait_gpu(&self.app, watch.limit(), what)?;
+            if let Some(value) = slot.lock().expect("read-back slot").take() {
+                return Ok(value);
             }
-            if start.elapsed() > std::time::Duration::from_secs(60) {
-                return Err(HeadlessError::Timeout(
-                    "the screenshot was not captured within 60 s".into(),
-                ));
-            }
+            // The copy out of the mapped buffer runs on a task pool after the GPU is done:
+            // the first 8 completed frames count as progress, later ones do not, so a
+            // read-back that never arrives fails after the stall limit.
+            let early = watch.frames < 8;
+            watch.observe(&self.app, early);
+            watch.check(
+                &self.app,
+                &format!(
+                    "{what} was not read back after {} completed frames",
+                    watch.frames
+                ),
+            )?;
             std::thread::sleep(std::time::Duration::from_millis(1));
         }
     }
@@ -275,19 +305,7 @@ impl Headless {
                 *out.lock().expect("readback slot") = Some(done.data.clone());
             })
             .id();
-        let start = std::time::Instant::now();
-        let data = loop {
-            self.app.update();
-            if let Some(data) = slot.lock().expect("readback slot").take() {
-                break data;
-            }
-            if start.elapsed() > std::time::Duration::from_secs(60) {
-                return Err(HeadlessError::Timeout(
-                    "the image was not read back within 60 s".into(),
-                ));
-            }
-            std::thread::sleep(std::time::Duration::from_millis(1));
-        };
+        let data = self.wait_for_slot(&slot, "the image")?;
         self.app.world_mut().despawn(reader);
         let row = width * texel;
         let padded = row.div_ceil(256) * 256;
@@ -301,64 +319,60 @@ impl Headless {
 
     /// Runs at least `min_frames` frames, and more until no pipeline is waiting to compile and
     /// no key weights are being solved (then three more frames, for the solved materials to
-    /// be prepared and specialized).
+    /// be prepared and specialized). Fails on a pipeline error, or when nothing advanced for
+    /// the [`stall_limit`] (with what was still pending).
     pub fn settle(&mut self, min_frames: u32) -> Result<(), HeadlessError> {
         let mut quiet = 0;
-        for frame in 0..600 {
-            self.app.update();
-            let cache = self
-                .app
-                .sub_app(RenderApp)
-                .world()
-                .resource::<PipelineCache>();
-            for p in cache.pipelines() {
-                if let CachedPipelineState::Err(err) = &p.state {
-                    // A shader still loading is retried by the cache; anything else is final.
-                    if !matches!(
-                        err,
-                        ShaderCacheError::ShaderNotLoaded(_)
-                            | ShaderCacheError::ShaderImportNotYetAvailable
-                    ) {
-                        return Err(HeadlessError::Pipeline(format!("{err}")));
-                    }
-                }
+        let mut frame = 0;
+        self.advance_until("pipelines compiling, key weights solving", |app| {
+            if let Some(err) = wait::pipeline_error(app) {
+                return Err(err);
             }
-            let solving = self
-                .app
-                .world()
-                .resource::<crate::material::KeyWeightCache>()
-                .is_solving();
-            // Without compute (WebGL2-class limits) Bevy still queues compute pipelines whose
-            // shaders it never loads (its sparse buffer updates): those never finish.
-            let compute = self
-                .app
-                .sub_app(RenderApp)
-                .world()
-                .resource::<bevy::render::renderer::RenderDevice>()
-                .limits()
-                .max_compute_workgroups_per_dimension
-                > 0;
-            let pipelines: Vec<&CachedPipeline> = cache.pipelines().collect();
-            let waiting = cache.waiting_pipelines().any(|id| {
-                compute
-                    || pipelines.get(id).is_none_or(|p| {
-                        matches!(
-                            p.descriptor,
-                            PipelineDescriptor::RenderPipelineDescriptor(_)
-                        )
-                    })
-            });
+            let solving = wait::solving(app);
+            let waiting = !wait::waiting_render_pipelines(app).is_empty();
             quiet = if !waiting && !solving { quiet + 1 } else { 0 };
             if solving {
                 std::thread::sleep(std::time::Duration::from_millis(2));
             }
-            if frame + 1 >= min_frames && quiet >= 3 {
-                return Ok(());
-            }
+            frame += 1;
+            Ok(frame >= min_frames && quiet >= 3)
+        })
+        .map(|_| ())
+    }
+
+    /// Runs frames until `done` holds on the main world; returns how many it ran (0 when it
+    /// held before the first). Fails when nothing advanced for the [`stall_limit`] — no
+    /// pipeline, asset or key solve changed — naming `what` it waited for: for waits on
+    /// loads, conversions, hot reloads and off-frame builds, whatever the machine's speed.
+    pub fn run_until(
+        &mut self,
+        what: &str,
+        mut done: impl FnMut(&mut World) -> bool,
+    ) -> Result<u64, HeadlessError> {
+        if done(self.app.world_mut()) {
+            return Ok(0);
         }
-        Err(HeadlessError::Timeout(
-            "pipelines still compiling or key weights still solving after 600 frames".into(),
-        ))
+        self.advance_until(what, |app| Ok(done(app.world_mut())))
+    }
+
+    /// Runs a frame, then asks `step` whether to stop, until it says so or errs; a stall (see
+    /// [`stall_limit`]) is an error naming `what`.
+    fn advance_until(
+        &mut self,
+        what: &str,
+        mut step: impl FnMut(&mut App) -> Result<bool, HeadlessError>,
+    ) -> Result<u64, HeadlessError> {
+        let mut watch = wait::Watch::new(&self.app, self.stall);
+        loop {
+            self.app.update();
+            watch.observe(&self.app, false);
+            if step(&mut self.app)? {
+                return Ok(watch.frames);
+            }
+            watch.check(&self.app, what)?;
+            // Loads and solves run on other threads: leave them the cores.
+            std::thread::sleep(std::time::Duration::from_millis(1));
+        }
     }
 }
 
