@@ -8,6 +8,7 @@
 //! decides once per process whether storage buffers exist, so the compute side of the κ
 //! comparison runs in a child process.
 
+#[path = "suite/common/mod.rs"]
 mod common;
 
 use bevy::math::DVec3;
@@ -81,19 +82,20 @@ fn permutations_render_like_the_reference_under_webgl2_limits() {
         .count();
     assert_eq!((keys.len(), keyed, per_pixel), (117, 48, 20));
     let mut app = webgl2_app();
-    let p = common::lights::PermutationSheet::spawn(&mut app, keys);
-    let (image, kappa) = capture_with_kappa(&mut app, &p.sheet, &p.scene, p.curvature());
-    let shaped_pixels = kappa.iter().filter(|k| k.abs() > 0.5).count();
+    let mut shaped_pixels = 0;
+    let done = common::lights::PermutationSheet::render_in_batches(
+        &mut app,
+        &keys,
+        |app, p| capture_with_kappa(app, &p.sheet, &p.scene, p.curvature()),
+        |kappa| shaped_pixels += kappa.iter().filter(|k| k.abs() > 0.5).count(),
+    );
     assert!(
         shaped_pixels > 10_000,
         "κ barely written: {shaped_pixels} pixels"
     );
-    let cmp = p.compare(&image, &kappa);
     println!(
-        "webgl2 permutations: {} rendered ({keyed} keyed, {per_pixel} per pixel), {} pixels compared, max error {:.3}/255",
-        p.keys.len(),
-        cmp.pixels,
-        cmp.max_err
+        "webgl2 permutations: {} rendered in {} sheets ({keyed} keyed, {per_pixel} per pixel), {} pixels compared, max error {:.3}/255",
+        done.permutations, done.batches, done.pixels, done.max_err
     );
 }
 

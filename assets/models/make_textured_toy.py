@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Writes textured_toy.glb: the textured test model of `tests/gpu_textured.rs` (a glTF binary,
+"""Writes textured_toy.glb: the textured test model of `tests/suite/gpu_textured.rs` (a glTF binary,
 its images in buffer views, as exporters write them). Run from this folder:
 `python3 make_textured_toy.py` (needs Pillow, `python3 -m pip install pillow`, for the JPEG).
 

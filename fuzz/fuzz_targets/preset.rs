@@ -1,6 +1,6 @@
 //! Fuzzes the preset parser and validator: any bytes either load into a valid BADF or fail with
 //! an error that has a position and a message; nothing panics (the body of
-//! `tests/preset_fuzz.rs`).
+//! `tests/suite/preset_fuzz.rs`).
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;

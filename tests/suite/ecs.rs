@@ -2,7 +2,7 @@
 //! transforms, no renderer or GPU) — frame sources, key components and tables, last-good
 //! validation, which entities read κ and which cameras run the curvature pass.
 
-mod common;
+use crate::common;
 
 use bevy::asset::AssetEventSystems;
 use bevy::camera::visibility::VisibleEntities;

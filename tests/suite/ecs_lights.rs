@@ -2,7 +2,7 @@
 //! which lights carry channels, the table written in place and only on change, a moving sun
 //! that writes no material, and one warning per cause for bad input.
 
-mod common;
+use crate::common;
 
 use std::time::Duration;
 

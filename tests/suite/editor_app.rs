@@ -4,7 +4,7 @@
 //! and the unsaved-change protection.
 //! The GPU image of the edited swatch is compared with the f64 reference of the document.
 
-mod common;
+use crate::common;
 
 use bevy::math::{DQuat, DVec3, Vec3};
 use bevy::prelude::*;
@@ -328,16 +328,14 @@ fn a_key_is_added_at_the_current_direction_and_edited_there() {
     // At ω = key 0 the keyed material draws key 0's colour (weights solved off-frame).
     let text = doc.to_ron();
     assert!(text.contains("keys"), "{text}");
-    let mut image = None;
-    for _ in 0..200 {
-        let m = app.world().resource::<Assets<BadfMaterial>>();
-        if m.get(&scene.materials[0]).unwrap().keys_ready() {
-            image = Some(app.capture(&scene.target).unwrap());
-            break;
-        }
-        app.update();
-    }
-    let image = image.expect("key weights solved");
+    app.run_until("the key weights solved", |w| {
+        w.resource::<Assets<BadfMaterial>>()
+            .get(&scene.materials[0])
+            .unwrap()
+            .keys_ready()
+    })
+    .unwrap();
+    let image = app.capture(&scene.target).unwrap();
     let centre = ((64 * 128 + 64) * 4) as usize;
     let data = image.data.as_ref().unwrap();
     let keyed = doc_color_at_centre(&app);

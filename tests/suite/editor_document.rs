@@ -2,7 +2,7 @@
 //! invalid edits refused with their field, isocurve drags, the isocurves and ray picking on a
 //! mesh, and saving over a preset file keeping its comments and layout.
 
-mod common;
+use crate::common;
 
 use core::f64::consts::PI;
 use std::path::Path;

@@ -3,8 +3,6 @@
 //! opaque materials render deferred (BADF materials draw forward there), and outlines from
 //! `bevy_mod_outline`.
 
-mod common;
-
 use bevy::camera::Hdr;
 use bevy::core_pipeline::prepass::{DeferredPrepass, DepthPrepass};
 use bevy::pbr::{DefaultOpaqueRendererMethod, DistanceFog, FogFalloff};

@@ -2,7 +2,7 @@
 //! the formula): spheres, a bowl, a cylinder and a plane, orthographic and perspective, and
 //! silhouettes. Its behaviour in scenes is in `gpu_curvature_scenes.rs`.
 
-mod common;
+use crate::common;
 
 use bevy::prelude::*;
 use bevy_badf::curvature::CurvatureSettings;

@@ -1,7 +1,7 @@
 //! The curvature pass in scenes: it runs only for cameras that need it, MSAA and HDR cameras,
 //! the debug view, asking for its output, and invalid settings.
 
-mod common;
+use crate::common;
 
 use bevy::camera::RenderTarget;
 use bevy::core_pipeline::prepass::NormalPrepass;

@@ -3,7 +3,7 @@
 //! (also while their key weights are still being solved), zero and the maximum number of
 //! layers, the maximum number of keys.
 
-mod common;
+use crate::common;
 
 use bevy::asset::RenderAssetUsages;
 use bevy::math::DVec3;

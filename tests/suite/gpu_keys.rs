@@ -1,7 +1,7 @@
 //! GPU tests of directional control: keyed BADFs rendered on the Vulkan device match the f64
 //! reference (KeyedBadf) at the keys and in between, for each key source.
 
-mod common;
+use crate::common;
 
 use core::f64::consts::PI;
 

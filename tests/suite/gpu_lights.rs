@@ -3,7 +3,7 @@
 //! one frame to the next; point and spot lights with Bevy's falloff and cone, per-light layers
 //! and a channel; bad lights. Received shadows: `gpu_shadows.rs`.
 
-mod common;
+use crate::common;
 
 use bevy::math::DVec3;
 use bevy::prelude::*;

@@ -2,7 +2,7 @@
 //! reference (no NaN: every interior pixel within 2/255), and no two look the same; under
 //! every tonemapper, HDR and LDR, the authored output shows the presets as authored.
 
-mod common;
+use crate::common;
 
 use bevy::camera::Hdr;
 use bevy::core_pipeline::tonemapping::{Tonemapping, TonemappingLuts};
@@ -197,17 +197,10 @@ fn every_tonemapper_shows_the_authored_presets() {
                     camera.remove::<Hdr>();
                 }
                 // The inverse table is built off the frame: wait for it.
-                for _ in 0..600 {
-                    if app.world().resource::<BadfOutputState>().ready(t) {
-                        break;
-                    }
-                    app.update();
-                    std::thread::sleep(std::time::Duration::from_millis(20));
-                }
-                assert!(
-                    app.world().resource::<BadfOutputState>().ready(t),
-                    "{t:?}: no table"
-                );
+                app.run_until(&format!("{t:?}'s inverse table"), |w| {
+                    w.resource::<BadfOutputState>().ready(t)
+                })
+                .unwrap();
                 let (image, kappa) =
                     common::capture_with_curvature(&mut app, &sheet, &scene, settings);
                 let world = app.world();

@@ -2,7 +2,7 @@
 //! several cameras, shared (instanced), skinned and morphed meshes, and invalid edits that must
 //! not lose the last good look.
 
-mod common;
+use crate::common;
 
 use bevy::camera::visibility::NoFrustumCulling;
 use bevy::math::{DQuat, DVec3};

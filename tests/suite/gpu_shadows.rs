@@ -3,7 +3,7 @@
 //! lit pixels with V = 1, shadowed ones with V = 0, the edges left out by geometry — and no
 //! acne at grazing light.
 
-mod common;
+use crate::common;
 
 use bevy::math::DVec3;
 use bevy::prelude::*;

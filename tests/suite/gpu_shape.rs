@@ -2,7 +2,7 @@
 //! the κ the curvature pass produced, per pixel; and the pass in scenes with several cameras,
 //! render layers and a resized target.
 
-mod common;
+use crate::common;
 
 use core::f64::consts::PI;
 

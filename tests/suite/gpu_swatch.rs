@@ -1,7 +1,7 @@
 //! GPU tests (lavapipe or any Vulkan device): swatches rendered by `BadfMaterial`, read back
 //! and compared per pixel with the f64 reference.
 
-mod common;
+use crate::common;
 
 use core::f64::consts::PI;
 
@@ -183,19 +183,20 @@ fn swatches_match_the_f64_reference() {
 }
 
 /// Every shader permutation compiles, validates (wgpu/naga pipeline creation) and renders the
-/// reference.
+/// reference: in sheets of `PERMUTATION_BATCH`, each compared with its pixel count asserted.
 #[test]
 fn every_permutation_compiles_validates_and_matches() {
     let mut app = Headless::quiet();
-    let p = common::lights::PermutationSheet::spawn(&mut app, BadfPipelineKey::permutations());
-    let (image, kappa) =
-        common::capture_with_curvature(&mut app, &p.sheet, &p.scene, p.curvature());
-    let cmp = p.compare(&image, &kappa);
+    let keys = BadfPipelineKey::permutations();
+    let done = common::lights::PermutationSheet::render_in_batches(
+        &mut app,
+        &keys,
+        |app, p| common::capture_with_curvature(app, &p.sheet, &p.scene, p.curvature()),
+        |_| {},
+    );
     println!(
-        "permutations: {} rendered (shape features at κ ≈ 1, scene lights on the lit ones), {} pixels compared, max error {:.3}/255",
-        p.keys.len(),
-        cmp.pixels,
-        cmp.max_err
+        "permutations: {} rendered in {} sheets (shape features at κ ≈ 1, scene lights on the lit ones), {} pixels compared, max error {:.3}/255",
+        done.permutations, done.batches, done.pixels, done.max_err
     );
 }
 

@@ -5,7 +5,7 @@
 //! per pixel with the f64 reference at the κ the curvature pass measured. Deterministic (a
 //! fixed seed), so CI is repeatable.
 
-mod common;
+use crate::common;
 
 use bevy_badf::curvature::CurvatureSettings;
 use bevy_badf::headless::random::EdgeBiased;

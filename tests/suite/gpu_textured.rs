@@ -102,30 +102,24 @@ fn load() -> (Headless, Handle<Image>, Model) {
         DebandDither::Disabled,
         Msaa::Off,
     ));
-    for _ in 0..2000 {
-        app.update();
-        let world = app.world_mut();
+    app.run_until("the textured toy's conversion and textures", |world| {
         let converted = world
             .query::<&MeshMaterial3d<BadfMaterial>>()
             .iter(world)
             .count();
-        let textures_loaded = {
-            let server = world.resource::<AssetServer>();
-            world
-                .resource::<Assets<BadfMaterial>>()
-                .iter()
-                .all(|(_, m)| {
-                    [&m.surface.base_color_texture, &m.surface.emissive_texture]
-                        .into_iter()
-                        .flatten()
-                        .all(|t| server.is_loaded(t))
-                })
-        };
-        if converted == 3 && textures_loaded {
-            break;
-        }
-        std::thread::sleep(std::time::Duration::from_millis(5));
-    }
+        let server = world.resource::<AssetServer>();
+        let textures_loaded = world
+            .resource::<Assets<BadfMaterial>>()
+            .iter()
+            .all(|(_, m)| {
+                [&m.surface.base_color_texture, &m.surface.emissive_texture]
+                    .into_iter()
+                    .flatten()
+                    .all(|t| server.is_loaded(t))
+            });
+        converted == 3 && textures_loaded
+    })
+    .unwrap();
     let world = app.world_mut();
     let mut meshes = Vec::new();
     let mut materials = Vec::new();

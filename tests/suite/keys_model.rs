@@ -7,7 +7,7 @@ use bevy::math::{DQuat, DVec3};
 use bevy_badf::keys::{KeyedBadf, key_direction};
 use bevy_badf::model::*;
 
-mod common;
+use crate::common;
 use common::{base, front_back};
 
 #[test]

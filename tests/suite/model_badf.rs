@@ -282,8 +282,7 @@ fn reference_range(
     (lo, hi)
 }
 
-#[path = "common/permutations.rs"]
-mod permutations;
+use crate::common::permutations;
 
 #[test]
 fn key_of_every_permutation_example_is_that_permutation() {

@@ -2,9 +2,9 @@
 //! the material in use has the expected state, a broken edit keeps the last good look, and the
 //! picture on screen follows.
 
-mod common;
+use crate::common;
 
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 use bevy::asset::AssetLoadFailedEvent;
 use bevy::prelude::*;
@@ -20,20 +20,10 @@ fn look(color: &str, cut_off: f64) -> String {
     )
 }
 
-/// Runs frames until `done` holds (or 20 s pass); returns the frames it took.
-fn until(app: &mut Headless, mut done: impl FnMut(&mut World) -> bool) -> usize {
-    let start = Instant::now();
-    let mut frames = 0;
-    while !done(app.world_mut()) {
-        assert!(
-            start.elapsed() < Duration::from_secs(20),
-            "timed out after {frames} frames"
-        );
-        app.update();
-        frames += 1;
-        std::thread::sleep(Duration::from_millis(5));
-    }
-    frames
+/// Runs frames until `done` holds (failing only when nothing advances for the headless
+/// stall limit); returns the frames it took.
+fn until(app: &mut Headless, done: impl FnMut(&mut World) -> bool) -> u64 {
+    app.run_until("the preset file's change", done).unwrap()
 }
 
 #[test]

@@ -38,16 +38,12 @@ fn a_gltf_scene_gets_badf_materials_with_its_base_colours() {
         ))
         .id();
     let mut converted = Vec::new();
-    for _ in 0..600 {
-        app.update();
-        let world = app.world_mut();
+    app.run_until("the toy's two parts converted", |world| {
         let mut q = world.query::<(Entity, &MeshMaterial3d<BadfMaterial>, &ChildOf)>();
         converted = q.iter(world).map(|(e, m, _)| (e, m.0.clone())).collect();
-        if converted.len() == 2 {
-            break;
-        }
-        std::thread::sleep(std::time::Duration::from_millis(5));
-    }
+        converted.len() == 2
+    })
+    .unwrap();
     assert_eq!(converted.len(), 2, "both parts converted");
     let world = app.world_mut();
     let left = world

@@ -1,12 +1,14 @@
 //! Soak: every parameter of a keyed, shape-aware BADF, its illumination frame and the camera
 //! animated for many frames headless. No pixel leaves the reference, κ stays finite, GPU
-//! resources (pipelines, images, buffers, render-world entities) stop growing after warm-up,
-//! and the frame time stays steady.
+//! resources (pipelines, images, buffers, render-world entities) stop growing after warm-up.
+//! The time per 100-frame block is printed, not asserted: it depends on the machine and on
+//! what else runs beside the test (the suite runs two tests at a time); leaks show in the
+//! counts, which do not.
 //!
 //! CI runs a smoke version (`BADF_SOAK_FRAMES`, default 600); the full soak is
-//! `BADF_SOAK_FRAMES=10000 cargo test --release --all-features --test soak -- --nocapture`.
+//! `BADF_SOAK_FRAMES=10000 cargo test --release --all-features --test suite soak:: -- --nocapture`.
 
-mod common;
+use crate::common;
 
 use std::time::Instant;
 
@@ -210,15 +212,5 @@ fn animating_everything_for_many_frames_stays_correct_and_bounded() {
     );
     if let Some(warm) = warm {
         assert_eq!(warm, end, "GPU or asset resources grew after warm-up");
-    }
-    // Steady: no block after the first two is more than 3× the median block.
-    if block_ms.len() > 3 {
-        let mut sorted = block_ms[2..].to_vec();
-        sorted.sort_by(f64::total_cmp);
-        let median = sorted[sorted.len() / 2];
-        assert!(
-            block_ms[2..].iter().all(|&b| b <= 3.0 * median),
-            "frame time not steady: {block_ms:?}"
-        );
     }
 }

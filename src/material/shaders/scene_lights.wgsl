@@ -76,7 +76,7 @@ fn brightest(c: vec3<f32>) -> f32 {
 // light, over Bevy's (the light's `shadow_normal_bias` × texel size): × (1 + k (1 − n·l)).
 // Bevy's constant offset leaves speckles (acne) within ~5° above the terminator, which a
 // cartoon step there turns into dark pixels; twice the offset at grazing removes them
-// (tests/gpu_shadows.rs, no_shadow_acne_at_grazing_angles).
+// (tests/suite/gpu_shadows.rs, no_shadow_acne_at_grazing_angles).
 const SLOPE_NORMAL_BIAS: f32 = 1.0;
 
 // The normal given to Bevy's shadow lookups for a point with normal `n` lit from `l`.

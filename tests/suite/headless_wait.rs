@@ -1,0 +1,70 @@
+//! The headless waits wait for progress, not for a fixed time: a wait that sees nothing
+//! advance fails after the stall limit with what it waited for, a wait that keeps advancing
+//! outlives it, and a screenshot that never comes fails instead of hanging.
+
+use std::time::{Duration, Instant};
+
+use bevy::prelude::*;
+use bevy_badf::headless::{Headless, HeadlessError, target_image};
+
+#[test]
+fn a_wait_that_sees_nothing_advance_fails_naming_what_it_waited_for() {
+    let mut app = Headless::quiet();
+    app.settle(1).unwrap();
+    app.set_stall_limit(Duration::from_secs(1));
+    let start = Instant::now();
+    let err = app
+        .run_until("a condition that never holds", |_| false)
+        .expect_err("a stalled wait fails");
+    assert!(start.elapsed() >= Duration::from_secs(1));
+    let HeadlessError::Timeout(message) = err else {
+        panic!("not a timeout: {err}");
+    };
+    assert!(
+        message.starts_with("a condition that never holds: nothing advanced for 1.0 s"),
+        "{message}"
+    );
+    assert!(message.contains("no pipeline compiling"), "{message}");
+}
+
+#[test]
+fn a_wait_that_keeps_advancing_outlives_the_stall_limit() {
+    let mut app = Headless::quiet();
+    app.settle(1).unwrap();
+    let stall = Duration::from_secs(2);
+    app.set_stall_limit(stall);
+    // Each frame adds an image (an asset arriving, as a load would) and takes a tenth of the
+    // stall limit: the wait runs for three stall limits and still succeeds.
+    let start = Instant::now();
+    // The images are kept: an asset whose last handle drops is removed on the next frame.
+    let mut kept = Vec::new();
+    let frames = app
+        .run_until("images arriving", |world| {
+            kept.push(
+                world
+                    .resource_mut::<Assets<Image>>()
+                    .add(target_image(1, 1)),
+            );
+            std::thread::sleep(stall / 10);
+            start.elapsed() > 3 * stall
+        })
+        .expect("progress keeps the wait going");
+    assert!(frames >= 25, "{frames} frames");
+}
+
+#[test]
+fn a_screenshot_of_an_image_that_never_exists_fails_instead_of_hanging() {
+    let mut app = Headless::quiet();
+    app.settle(1).unwrap();
+    app.set_stall_limit(Duration::from_secs(1));
+    // A handle whose image is never added: no frame can capture it.
+    let target = app.world().resource::<Assets<Image>>().reserve_handle();
+    let err = app
+        .capture_next(&target)
+        .expect_err("the image never exists");
+    let message = err.to_string();
+    assert!(
+        message.starts_with("the screenshot was not read back after "),
+        "{message}"
+    );
+}
