@@ -8,7 +8,9 @@
 //!
 //! `--gltf` adds a fourth column: the glTF file's whole default scene with each preset
 //! (`BadfScene`: every mesh keeps its textures, emission and alpha; the preset's base-colour
-//! layers take its base colour).
+//! layers take its base colour). On the three generated meshes, a preset whose layers take a
+//! base colour (`TimesBase`, made for textured models) gets a clay base colour, so its look
+//! shows instead of plain white.
 //!
 //! `--help` lists the options with their ranges and defaults.
 //!
@@ -23,7 +25,8 @@ use std::time::Instant;
 use bevy::prelude::*;
 use bevy_badf::headless::{Headless, SwatchSheet, target_image};
 use bevy_badf::lights::{BadfLightChannel, BadfSun};
-use bevy_badf::material::BadfMaterial;
+use bevy_badf::material::{BadfMaterial, BadfSurface};
+use bevy_badf::model::ColorSource;
 use bevy_badf::preset::{Preset, parse_preset};
 use clap::{Parser, value_parser};
 use font8x8::UnicodeFonts;
@@ -34,6 +37,10 @@ use font8x8::UnicodeFonts;
 mod gltf_scene;
 #[cfg(feature = "gltf")]
 use gltf_scene::spawn_gltf_scene;
+
+/// The base colour of the swatch meshes for presets whose layers take the model's base
+/// colour (`ColorSource::TimesBase`): a warm clay.
+const SWATCH_BASE_COLOR: Color = Color::srgb(0.85, 0.55, 0.38);
 
 /// Renders every preset in a folder on a sphere, a torus and a blob into one labelled contact
 /// sheet (PNG).
@@ -182,11 +189,24 @@ fn render_row(
     preset: &Preset,
     cell: u32,
 ) -> Result<image::RgbaImage, String> {
-    let material = BadfMaterial::new(preset.badf.clone())
+    let mut material = BadfMaterial::new(preset.badf.clone())
         .map_err(|e| e.to_string())?
         .with_frame(preset.frame)
         .with_keys(preset.keys.clone())
         .map_err(|e| e.to_string())?;
+    // A preset made for textured models (`TimesBase` layers: their colour × the model's base
+    // colour) shows its look on the swatch meshes with a base colour of their own.
+    if preset
+        .badf
+        .layers
+        .iter()
+        .any(|l| l.color_source == ColorSource::TimesBase)
+    {
+        material = material.with_surface(BadfSurface {
+            base_color: SWATCH_BASE_COLOR,
+            ..default()
+        });
+    }
     // The swatch sheet's layout and camera (three 2-unit cells seen from +Z), with a grey
     // background and MSAA for the picture.
     let sheet = SwatchSheet {
