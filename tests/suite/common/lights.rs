@@ -167,8 +167,7 @@ pub fn light_the_lit_permutations(
     let spot_at = centre.extend(6.0);
     let spot_dir = Vec3::new(0.1, -0.2, -1.0).normalize();
     let world = app.world_mut();
-    let mut entities = Vec::new();
-    entities.push(
+    let entities = vec![
         world
             .spawn((
                 DirectionalLight {
@@ -179,8 +178,6 @@ pub fn light_the_lit_permutations(
                 Transform::from_rotation(sun_rotation),
             ))
             .id(),
-    );
-    entities.push(
         world
             .spawn((
                 PointLight {
@@ -193,8 +190,6 @@ pub fn light_the_lit_permutations(
                 BadfLightChannel(0),
             ))
             .id(),
-    );
-    entities.push(
         world
             .spawn((
                 PointLight {
@@ -206,8 +201,6 @@ pub fn light_the_lit_permutations(
                 Transform::from_translation(second),
             ))
             .id(),
-    );
-    entities.push(
         world
             .spawn((
                 SpotLight {
@@ -220,7 +213,7 @@ pub fn light_the_lit_permutations(
                 Transform::from_translation(spot_at).looking_to(spot_dir, Vec3::Y),
             ))
             .id(),
-    );
+    ];
     let linear = |c: Color| {
         let l = c.to_linear();
         [l.red, l.green, l.blue].map(f64::from)
