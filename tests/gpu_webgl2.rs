@@ -83,7 +83,7 @@ fn permutations_render_like_the_reference_under_webgl2_limits() {
     assert_eq!((keys.len(), keyed, per_pixel), (117, 48, 20));
     let mut app = webgl2_app();
     let mut shaped_pixels = 0;
-    let done = common::lights::PermutationSheet::render_in_batches(
+    let done = common::permutation_sheet::PermutationSheet::render_in_batches(
         &mut app,
         &keys,
         |app, p| capture_with_kappa(app, &p.sheet, &p.scene, p.curvature()),

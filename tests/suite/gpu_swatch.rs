@@ -188,7 +188,7 @@ fn swatches_match_the_f64_reference() {
 fn every_permutation_compiles_validates_and_matches() {
     let mut app = Headless::quiet();
     let keys = BadfPipelineKey::permutations();
-    let done = common::lights::PermutationSheet::render_in_batches(
+    let done = common::permutation_sheet::PermutationSheet::render_in_batches(
         &mut app,
         &keys,
         |app, p| common::capture_with_curvature(app, &p.sheet, &p.scene, p.curvature()),

@@ -9,6 +9,8 @@ pub mod curvature;
 pub mod editor;
 #[cfg(feature = "headless")]
 pub mod lights;
+#[cfg(feature = "headless")]
+pub mod permutation_sheet;
 
 /// The fast tier's app: minimal plugins, assets (materials, images, buffers) and transforms,
 /// no renderer or GPU.
