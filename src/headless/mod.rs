@@ -329,7 +329,7 @@ impl Headless {
                 return Err(err);
             }
             let solving = wait::solving(app);
-            let waiting = !wait::waiting_render_pipelines(app).is_empty();
+            let waiting = wait::waiting_pipeline_count(app) > 0;
             quiet = if !waiting && !solving { quiet + 1 } else { 0 };
             if solving {
                 std::thread::sleep(std::time::Duration::from_millis(2));

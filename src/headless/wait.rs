@@ -37,7 +37,7 @@ struct Snapshot {
     /// Pipelines in the cache, and those ready.
     pipelines: usize,
     ready: usize,
-    /// Render pipelines still queued or creating (see [`waiting_render_pipelines`]).
+    /// Pipelines still queued or creating (see [`each_waiting`]).
     waiting: usize,
     /// Key weights being solved off the frame.
     solving: bool,
@@ -129,10 +129,11 @@ pub(super) fn solving(app: &App) -> bool {
     app.world().resource::<KeyWeightCache>().is_solving()
 }
 
-/// The labels of the pipelines still waiting to compile. Without compute (WebGL2-class
-/// limits) Bevy still queues compute pipelines whose shaders it never loads (its sparse
-/// buffer updates): those never finish, and are not counted there.
-pub(super) fn waiting_render_pipelines(app: &App) -> Vec<String> {
+/// The descriptors (`None` for an unknown id) of the pipelines still waiting to compile, each
+/// given to `f`. Without compute (WebGL2-class limits) Bevy still queues compute pipelines
+/// whose shaders it never loads (its sparse buffer updates): those never finish, and are
+/// skipped.
+fn each_waiting(app: &App, mut f: impl FnMut(Option<&PipelineDescriptor>)) {
     let render = app.sub_app(RenderApp).world();
     let cache = render.resource::<PipelineCache>();
     let compute = render
@@ -140,20 +141,43 @@ pub(super) fn waiting_render_pipelines(app: &App) -> Vec<String> {
         .limits()
         .max_compute_workgroups_per_dimension
         > 0;
+    if cache.waiting_pipelines().next().is_none() {
+        return;
+    }
     let pipelines: Vec<_> = cache.pipelines().collect();
-    cache
-        .waiting_pipelines()
-        .filter_map(|id| match pipelines.get(id).map(|p| &p.descriptor) {
+    for id in cache.waiting_pipelines() {
+        match pipelines.get(id).map(|p| &p.descriptor) {
+            Some(d @ PipelineDescriptor::RenderPipelineDescriptor(_)) => f(Some(d)),
+            Some(d @ PipelineDescriptor::ComputePipelineDescriptor(_)) if compute => f(Some(d)),
+            Some(_) => {}
+            None => f(None),
+        }
+    }
+}
+
+/// How many pipelines are still waiting to compile (see [`each_waiting`]): checked every
+/// frame, so it allocates nothing.
+pub(super) fn waiting_pipeline_count(app: &App) -> usize {
+    let mut n = 0;
+    each_waiting(app, |_| n += 1);
+    n
+}
+
+/// The labels of the pipelines still waiting to compile, for a stall's message.
+fn waiting_labels(app: &App) -> Vec<String> {
+    let mut labels = Vec::new();
+    each_waiting(app, |d| {
+        labels.push(match d {
             Some(PipelineDescriptor::RenderPipelineDescriptor(d)) => {
-                Some(d.label.as_deref().unwrap_or("render pipeline").to_owned())
+                d.label.as_deref().unwrap_or("render pipeline").to_owned()
             }
-            Some(PipelineDescriptor::ComputePipelineDescriptor(d)) if compute => {
-                Some(d.label.as_deref().unwrap_or("compute pipeline").to_owned())
+            Some(PipelineDescriptor::ComputePipelineDescriptor(d)) => {
+                d.label.as_deref().unwrap_or("compute pipeline").to_owned()
             }
-            Some(_) => None,
-            None => Some(format!("pipeline {id}")),
+            None => "an unknown pipeline".to_owned(),
         })
-        .collect()
+    });
+    labels
 }
 
 fn snapshot(app: &App) -> Snapshot {
@@ -166,7 +190,7 @@ fn snapshot(app: &App) -> Snapshot {
             .pipelines()
             .filter(|p| matches!(p.state, CachedPipelineState::Ok(_)))
             .count(),
-        waiting: waiting_render_pipelines(app).len(),
+        waiting: waiting_pipeline_count(app),
         solving: solving(app),
         assets: [
             count(world.get_resource::<Assets<Image>>().map(|a| a.len())),
@@ -183,7 +207,7 @@ fn snapshot(app: &App) -> Snapshot {
 
 /// What is still pending, in words, for a stall's message.
 fn pending(app: &App) -> String {
-    let waiting = waiting_render_pipelines(app);
+    let waiting = waiting_labels(app);
     let mut parts = Vec::new();
     if !waiting.is_empty() {
         let shown: Vec<&str> = waiting.iter().take(5).map(String::as_str).collect();
