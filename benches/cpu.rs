@@ -174,14 +174,15 @@ fn key_systems_without_keys(c: &mut Criterion) {
 /// A sun turning every frame over 1 000 entities sharing 100 (or each with its own of 1 000)
 /// materials, whole main-world
 /// frames (`App::update`) of a bare app with the plugin's main-world systems: with no BADF
-/// systems (the baseline: transforms, assets), with today's `IlluminationFrameSource::Light`
-/// on every entity (each frame rewrites every material) and with the layers bound to the sun
+/// systems (the baseline: transforms, assets), with `IlluminationFrameSource::Light` on every
+/// entity (each frame publishes every entity's frame to the scene table, no material) and with
+/// the layers bound to the sun
 /// (`source: Sun`: the frame writes the scene-lights buffer, no material). The plugin's cost
 /// is the difference to the baseline; Bevy's own `MaterialPlugin` systems for the material
 /// (run by either) are shown apart.
 fn moving_sun(c: &mut Criterion) {
     use bevy::prelude::*;
-    use bevy_badf::frame::{IlluminationFramePlugin, IlluminationFrameSource};
+    use bevy_badf::frame::IlluminationFrameSource;
     use bevy_badf::material::{BadfMaterial, BadfMaterialPlugin};
 
     #[derive(Clone, Copy)]
@@ -206,7 +207,7 @@ fn moving_sun(c: &mut Criterion) {
                 app.add_plugins(MaterialPlugin::<BadfMaterial>::default());
             }
             _ => {
-                app.add_plugins((BadfMaterialPlugin, IlluminationFramePlugin));
+                app.add_plugins(BadfMaterialPlugin);
             }
         }
         let sun = app
@@ -255,7 +256,7 @@ fn moving_sun(c: &mut Criterion) {
             ("no BADF systems (baseline)", Variant::Baseline),
             ("Bevy's MaterialPlugin only", Variant::BevyMaterial),
             (
-                "IlluminationFrameSource::Light (before)",
+                "IlluminationFrameSource::Light (per entity)",
                 Variant::FrameSource,
             ),
             ("layers bound to the sun (after)", Variant::SunBound),

@@ -11,6 +11,7 @@
 //! `editor` example drives).
 
 pub mod curvature;
+pub mod data_texture;
 #[cfg(feature = "editor")]
 pub mod editor;
 pub mod frame;
@@ -25,6 +26,7 @@ pub mod model;
 pub mod output;
 pub mod preset;
 pub mod scene;
+pub mod scene_table;
 
 use bevy::prelude::*;
 
@@ -58,9 +60,11 @@ pub mod prelude {
 
 /// Everything: [`curvature::CurvaturePlugin`], [`lights::BadfLightsPlugin`],
 /// [`output::BadfOutputPlugin`] (the camera's display transform),
-/// [`material::BadfMaterialPlugin`] (the material, its validation, keys and κ binding; it needs
-/// the curvature, lights and output plugins and adds them if absent), [`frame::IlluminationFramePlugin`], [`loader::BadfPresetPlugin`] (`*.badf.ron`
-/// assets) and [`scene::BadfScenePlugin`] (glTF scenes). An app may add the subsystem plugins
+/// [`frame::IlluminationFramePlugin`] (per-entity frames; these two add
+/// [`scene_table::SceneTablePlugin`]), [`material::BadfMaterialPlugin`] (the material, its
+/// validation, keys and κ binding; it needs the curvature, lights, output and frame plugins and
+/// adds them if absent), [`loader::BadfPresetPlugin`] (`*.badf.ron` assets) and
+/// [`scene::BadfScenePlugin`] (glTF scenes). An app may add the subsystem plugins
 /// it wants instead.
 pub struct BadfPlugin;
 
@@ -70,8 +74,8 @@ impl Plugin for BadfPlugin {
             curvature::CurvaturePlugin,
             lights::BadfLightsPlugin,
             output::BadfOutputPlugin,
-            material::BadfMaterialPlugin,
             frame::IlluminationFramePlugin,
+            material::BadfMaterialPlugin,
             loader::BadfPresetPlugin,
             scene::BadfScenePlugin,
         ));

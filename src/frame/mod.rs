@@ -1,35 +1,56 @@
 //! Where an entity's illumination frame comes from: fixed in world space, following the
 //! camera, or following a [`DirectionalLight`] so a game's existing light rig drives the BADF.
+//! Per entity, in the render world: an entity's frame never writes its material.
 
-use bevy::asset::AssetEventSystems;
-use bevy::platform::collections::HashMap;
+mod row;
+mod slots;
+
 use bevy::prelude::*;
+use bevy::shader::load_shader_library;
 use bevy::transform::TransformSystems;
 
-use crate::material::BadfMaterial;
 use crate::model::IlluminationFrame;
+
+pub use row::entity_frame_row;
+pub use slots::FrameSlots;
 
 /// Adds [`IlluminationFrameSource`]; part of [`BadfPlugin`](crate::BadfPlugin).
 pub struct IlluminationFramePlugin;
 
+/// The frame sources' main-world system (in `PostUpdate`).
+#[derive(SystemSet, Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct IlluminationFrameSystems;
+
 impl Plugin for IlluminationFramePlugin {
     fn build(&self, app: &mut App) {
-        app.register_type::<IlluminationFrameSource>().add_systems(
-            PostUpdate,
-            apply_frame_sources
-                .after(TransformSystems::Propagate)
-                .before(AssetEventSystems),
-        );
+        if !app.is_plugin_added::<crate::scene_table::SceneTablePlugin>() {
+            app.add_plugins(crate::scene_table::SceneTablePlugin);
+        }
+        load_shader_library!(app, "shaders/entity_frame.wgsl");
+        app.register_type::<IlluminationFrameSource>()
+            .init_resource::<FrameSlots>()
+            .configure_sets(
+                PostUpdate,
+                IlluminationFrameSystems.after(TransformSystems::Propagate),
+            )
+            .add_systems(
+                PostUpdate,
+                slots::publish_entity_frames.in_set(IlluminationFrameSystems),
+            );
     }
 }
 
-/// The source of the illumination frame of this entity's [`BadfMaterial`].
+/// The source of this entity's illumination frame, in place of its material's
+/// [`BadfMaterial::frame`](crate::material::BadfMaterial::frame).
 ///
-/// Each frame (in `PostUpdate`, after transform propagation) the resolved frame is written into
-/// the entity's material when it differs, so changes show on the next rendered frame.
-/// Entities that share a material share its frame: if they name different frames, the first
-/// one wins and a warning is logged. Without this component a material keeps its own
-/// [`BadfMaterial::frame`].
+/// Per entity: entities that share a material may each follow their own light or frame, and
+/// each is drawn with its own. Each frame (in `PostUpdate`, after transform propagation) the
+/// resolved frame is published to the render world (the scene table, [`crate::scene_table`]),
+/// so changes show on the next rendered frame; no asset is written. The entity's `MeshTag`
+/// carries its slot there: the plugin sets it (tags with bit 31 set,
+/// [`ENTITY_FRAME_TAG`](crate::scene_table::ENTITY_FRAME_TAG)); an entity with a `MeshTag` of
+/// the app's own keeps its material's frame (one warning). At most
+/// [`ENTITY_FRAME_CAPACITY`](crate::scene_table::ENTITY_FRAME_CAPACITY) entities at once.
 #[derive(Component, Reflect, Clone, Copy, Debug, PartialEq)]
 #[reflect(Component, Debug, Clone)]
 pub enum IlluminationFrameSource {
@@ -75,46 +96,6 @@ impl IlluminationFrameSource {
                 let (_, rotation, _) = transforms.get(light).ok()?.to_scale_rotation_translation();
                 Some(IlluminationFrame::world(to_d(rotation * offset)))
             }
-        }
-    }
-}
-
-/// Writes each entity's resolved frame into its material (an
-/// [`IlluminationFramePlugin`] system, public for custom schedules and tests).
-pub fn apply_frame_sources(
-    sources: Query<(
-        Entity,
-        &IlluminationFrameSource,
-        &MeshMaterial3d<BadfMaterial>,
-    )>,
-    transforms: Query<&GlobalTransform>,
-    mut materials: ResMut<Assets<BadfMaterial>>,
-    mut warned: Local<bevy::platform::collections::HashSet<(Entity, Entity)>>,
-) {
-    let mut claimed: HashMap<AssetId<BadfMaterial>, (Entity, IlluminationFrame)> =
-        HashMap::default();
-    for (entity, source, material) in &sources {
-        let Some(frame) = source.resolve(&transforms) else {
-            if warned.insert((entity, entity)) {
-                warn!("{entity}: IlluminationFrameSource names a light without a transform");
-            }
-            continue;
-        };
-        let id = material.id();
-        if let Some((first, first_frame)) = claimed.get(&id) {
-            if *first_frame != frame && warned.insert((*first, entity)) {
-                warn!(
-                    "{entity} and {first} share a BadfMaterial but name different illumination \
-                     frames; {first}'s is used (give them separate materials)"
-                );
-            }
-            continue;
-        }
-        claimed.insert(id, (entity, frame));
-        if materials.get(id).is_some_and(|m| m.frame != frame)
-            && let Some(mut m) = materials.get_mut(id)
-        {
-            m.frame = frame;
         }
     }
 }

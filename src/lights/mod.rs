@@ -3,8 +3,8 @@
 //! ([`LightSource`](crate::model::LightSource)) reads the light itself — direction, colour,
 //! intensity, range, cone and shadows — from Bevy's own view bindings in the shader; this
 //! module only publishes, in one small table every BADF material binds, how to recognise the
-//! sun and each channel's light there. Moving lights write that table (160 bytes), never
-//! a material.
+//! sun and each channel's light there. Moving lights change that table's row (160 bytes,
+//! written by the render world: [`crate::scene_table`]), never an asset.
 //!
 //! ```no_run
 //! use bevy::prelude::*;
@@ -20,7 +20,7 @@
 
 mod scene;
 
-use bevy::asset::{AssetEventSystems, uuid_handle};
+use bevy::asset::AssetEventSystems;
 use bevy::prelude::*;
 use bevy::transform::TransformSystems;
 
@@ -28,9 +28,10 @@ pub use scene::{LightKindCode, SceneLightsPresent, SceneLightsUniform, update_sc
 
 use crate::model::DEFAULT_REFERENCE_ILLUMINANCE;
 
-/// The data texture every BADF material binds at `@binding(4)`: the sun's and the channels'
-/// keys ([`SceneLightsUniform::texels`]), rewritten in place when the lights change.
-pub const SCENE_LIGHTS: Handle<Image> = uuid_handle!("5d0a7c3e-2b8f-4d6a-9e41-7f3b2c1d0e59");
+/// The data texture every BADF material binds at `@binding(4)`, the scene table
+/// ([`crate::scene_table`]): its row 0 holds the sun's and the channels' keys
+/// ([`SceneLightsUniform::texels`]), written by the render world when the lights change.
+pub const SCENE_LIGHTS: Handle<Image> = crate::scene_table::SCENE_TABLE;
 
 /// Marks the directional light that layers bound to the sun follow. Without one, the
 /// brightest directional light (the lowest entity on a tie) is the sun.
@@ -80,7 +81,7 @@ impl BadfLightWarnings {
 /// The scene lights' main-world systems (in `PostUpdate`).
 #[derive(SystemSet, Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum BadfLightSystems {
-    /// Writes [`SCENE_LIGHTS`], after transform propagation.
+    /// Publishes the scene lights' row of [`SCENE_LIGHTS`], after transform propagation.
     Update,
 }
 
@@ -89,11 +90,9 @@ pub struct BadfLightsPlugin;
 
 impl Plugin for BadfLightsPlugin {
     fn build(&self, app: &mut App) {
-        let empty = SceneLightsUniform::default().image();
-        app.world_mut()
-            .resource_mut::<Assets<Image>>()
-            .insert(&SCENE_LIGHTS, empty)
-            .expect("a uuid handle can always be inserted");
+        if !app.is_plugin_added::<crate::scene_table::SceneTablePlugin>() {
+            app.add_plugins(crate::scene_table::SceneTablePlugin);
+        }
         app.register_type::<BadfSun>()
             .register_type::<BadfLightChannel>()
             .register_type::<BadfLighting>()

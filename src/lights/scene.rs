@@ -6,8 +6,9 @@ use bevy::math::Vec4;
 use bevy::platform::collections::HashSet;
 use bevy::prelude::*;
 
-use super::{BadfLightChannel, BadfLightWarnings, BadfLighting, BadfSun, SCENE_LIGHTS};
+use super::{BadfLightChannel, BadfLightWarnings, BadfLighting, BadfSun};
 use crate::model::MAX_CHANNELS;
+use crate::scene_table::SceneLightTexels;
 
 /// The kind of a light in [`SceneLightsUniform`] (`w` of its row).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -28,8 +29,8 @@ impl LightKindCode {
     pub const ALL: [LightKindCode; 4] = [Self::None, Self::Directional, Self::Point, Self::Spot];
 }
 
-/// The table at `@binding(4)` of every BADF material (read by `scene_lights.wgsl`), as the
-/// texels of a data texture ([`SceneLightsUniform::texels`]).
+/// Row 0 of the scene table at `@binding(4)` of every BADF material (read by
+/// `scene_lights.wgsl`), as texels ([`SceneLightsUniform::texels`]; [`crate::scene_table`]).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct SceneLightsUniform {
     /// xyz: the sun's unit direction towards it (world); w: [`LightKindCode`] (directional,
@@ -49,11 +50,6 @@ impl SceneLightsUniform {
         out.extend(self.channels);
         out.push(Vec4::new(self.reference_illuminance, 0.0, 0.0, 0.0));
         out
-    }
-
-    /// The table as a data texture kept in the main world (to be rewritten in place).
-    pub fn image(&self) -> Image {
-        crate::material::data_image(&crate::material::texel_values(&self.texels()), true)
     }
 }
 
@@ -83,8 +79,8 @@ fn row(v: Vec3, kind: LightKindCode) -> Vec4 {
     v.extend(kind as u32 as f32)
 }
 
-/// Finds the sun and the channels' lights and writes [`SCENE_LIGHTS`] when what it holds
-/// changes (in place: the materials' bind groups keep the same texture); warns once per cause
+/// Finds the sun and the channels' lights and publishes them ([`SceneLightTexels`], which the
+/// render world writes into the scene table) when what they are changes; warns once per cause
 /// (a light whose transform is not finite, a channel out of range or carried by two lights, an
 /// invalid reference illuminance). A [`BadfLightsPlugin`](super::BadfLightsPlugin) system in
 /// `PostUpdate`, public for custom schedules.
@@ -101,7 +97,7 @@ pub fn update_scene_lights(
     )>,
     lighting: Res<BadfLighting>,
     mut present: ResMut<SceneLightsPresent>,
-    mut images: ResMut<Assets<Image>>,
+    mut table: ResMut<SceneLightTexels>,
     mut warnings: ResMut<BadfLightWarnings>,
     mut warned: Local<Warned>,
     mut last_reference: Local<Option<f32>>,
@@ -196,15 +192,10 @@ pub fn update_scene_lights(
     if *present != now {
         *present = now;
     }
-    // The table's bytes are built only when what it holds changed since the last write.
+    // The texels are published only when what they hold changed since the last time.
     if *written == Some(uniform) {
         return;
     }
     *written = Some(uniform);
-    let bytes = uniform.image().data;
-    if images.get(&SCENE_LIGHTS).is_some_and(|i| i.data != bytes)
-        && let Some(mut i) = images.get_mut(&SCENE_LIGHTS)
-    {
-        i.data = bytes;
-    }
+    table.0 = uniform.texels();
 }

@@ -37,7 +37,7 @@ pub const BADF_VERTEX_SHADER: Handle<Shader> = uuid_handle!("c8e0a3f2-6d1b-4e8a-
 ///
 /// Its bindings (its `AsBindGroup`, in `material/bind_group.rs`): 0 the uniform
 /// ([`BadfUniform`](super::BadfUniform)), 1 the key table (a uniform buffer), 2 the key
-/// weights, 3 κ and 4 the scene lights (data textures), 5 the surface
+/// weights, 3 κ and 4 the scene table (data textures), 5 the surface
 /// ([`BadfSurfaceUniform`](super::BadfSurfaceUniform)), 6–7 the base colour texture and its
 /// sampler, 8–9 the emissive texture and its sampler, 10–11 the normal map and its sampler, 12
 /// the inverse-tonemapping table ([`INVERSE_TONEMAPPING`](crate::output::INVERSE_TONEMAPPING))
@@ -48,8 +48,9 @@ pub const BADF_VERTEX_SHADER: Handle<Shader> = uuid_handle!("c8e0a3f2-6d1b-4e8a-
 pub struct BadfMaterial {
     /// The BADF.
     pub badf: Badf,
-    /// The illumination frame. Written each frame by an entity's
-    /// `IlluminationFrameSource` (`crate::frame`) if it has one.
+    /// The illumination frame, for the entities drawing this material without an
+    /// `IlluminationFrameSource` (`crate::frame`); an entity with one is drawn with its own
+    /// frame, which never writes this field.
     pub frame: IlluminationFrame,
     /// The textured model's inputs: base colour (factor × texture × vertex colour), emissive,
     /// UV transform ([`BadfSurface`]; the default is a white surface, which changes nothing).
@@ -85,8 +86,9 @@ pub struct BadfMaterial {
     /// The κ texture of the curvature pass, managed by the plugin: bound
     /// ([`CURVATURE_TEXTURE`]) while the material reads κ, `None` (a 1×1 fallback) otherwise.
     pub curvature: Option<Handle<Image>>,
-    /// The scene-lights table (which of Bevy's lights are the sun and the channels' lights), a
-    /// data texture shared by every material: [`SCENE_LIGHTS`]. Not to be changed.
+    /// The scene table (which of Bevy's lights are the sun and the channels' lights, and the
+    /// per-entity frames), a data texture shared by every material: [`SCENE_LIGHTS`]
+    /// ([`crate::scene_table`]). Not to be changed.
     pub scene_lights: Handle<Image>,
     /// Draw a debug view instead of the BADF.
     pub debug_view: BadfDebugView,

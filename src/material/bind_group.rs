@@ -9,7 +9,7 @@
 //! | 1 | [`BadfKeyTable`](super::BadfKeyTable) (uniform; [`NO_KEY_TABLE`] without keys) | vertex, fragment |
 //! | 2 | the key weights (data texture; Bevy's 1×1 fallback without keys) | vertex, fragment |
 //! | 3 | κ from the curvature pass (`R32Float`; the fallback when not read) | fragment |
-//! | 4 | the scene-lights table (data texture, shared) | fragment |
+//! | 4 | the scene table: scene lights, per-entity frames (data texture, shared; [`SCENE_TABLE`](crate::scene_table::SCENE_TABLE)) | vertex, fragment |
 //! | 5 | [`BadfSurfaceUniform`]: base colour, emissive, UV transform, cut-off, fog | fragment |
 //! | 6, 7 | the base colour texture and its sampler (Bevy's white fallback without one) | fragment |
 //! | 8, 9 | the emissive texture and its sampler (the same fallback) | fragment |
@@ -214,7 +214,7 @@ impl AsBindGroup for BadfMaterial {
             uniform(1, BadfKeyTable::min_size()),
             texture(2, both, false),
             texture(3, fragment, false),
-            texture(4, fragment, false),
+            texture(4, both, false),
             surface,
             texture(6, fragment, true),
             sampler(7),

@@ -46,7 +46,7 @@ fn codes<T: Debug + Copy>(out: &mut String, prefix: &str, all: &[T], code: impl 
 
 /// The text of the `bevy_badf::codes` library: `SHADING_*`, `BLEND_*`, `KEY_SOURCE_*`,
 /// `SPACE_*`, `LIGHT_SOURCE_*`, `LIGHT_KIND_*` and `COLOR_SOURCE_*` codes, the `SURFACE_*` flags, the `SCENE_*` response flags, the
-/// `KEY_FIELD_*` flags,
+/// `KEY_FIELD_*` flags, the scene table's `ENTITY_FRAME_*` layout,
 /// `MAX_LAYERS`, `MAX_KEYS`, `MAX_KEY_ENTRIES` (`MAX_KEYS × MAX_LAYERS`), `MAX_CHANNELS`, `PI`, `STEP_WIDTH`, `MAX_EXPONENT` and
 /// `MAX_TRANSITION_ARGUMENT`.
 pub fn wgsl() -> String {
@@ -84,6 +84,23 @@ pub fn wgsl() -> String {
         s.push_str(&format!("const {name}: u32 = {bit}u;\n"));
     }
     s.push_str(&crate::output::codes_wgsl());
+    for (name, value) in [
+        ("ENTITY_FRAME_TAG", crate::scene_table::ENTITY_FRAME_TAG),
+        (
+            "ENTITY_FRAME_BASE",
+            crate::scene_table::ENTITY_FRAME_BASE as u32,
+        ),
+        (
+            "ENTITY_FRAME_TEXELS",
+            crate::scene_table::ENTITY_FRAME_TEXELS as u32,
+        ),
+        (
+            "ENTITY_FRAME_CAPACITY",
+            crate::scene_table::ENTITY_FRAME_CAPACITY as u32,
+        ),
+    ] {
+        s.push_str(&format!("const {name}: u32 = {value}u;\n"));
+    }
     s.push_str(&format!("const MAX_CHANNELS: u32 = {MAX_CHANNELS}u;\n"));
     s.push_str(&format!("const MAX_LAYERS: u32 = {MAX_LAYERS}u;\n"));
     s.push_str(&format!("const MAX_KEYS: u32 = {MAX_KEYS}u;\n"));

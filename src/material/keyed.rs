@@ -12,7 +12,7 @@ use bevy::prelude::*;
 use bevy::tasks::{AsyncComputeTaskPool, Task, block_on, futures_lite::future};
 
 use super::BadfMaterial;
-use super::data_texture::data_image;
+use crate::data_texture::data_image;
 use crate::keys::{KeyError, KeyWeights, pack_weights};
 use crate::model::Keys;
 

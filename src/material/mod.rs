@@ -14,7 +14,6 @@ mod asset;
 mod bind_group;
 pub mod codes;
 mod curvature;
-mod data_texture;
 mod fog;
 mod key_table;
 mod keyed;
@@ -30,10 +29,10 @@ use bevy::prelude::*;
 use bevy::render::storage::ShaderBuffer;
 use bevy::shader::load_shader_library;
 
+pub use crate::data_texture::{DATA_TEXTURE_WIDTH, data_image, texel_values};
 pub use absent_lights::{ABSENCE_GRACE_SECONDS, AbsentLights, warn_absent_lights};
 pub use asset::{BADF_VERTEX_SHADER, BadfDebugView, BadfMaterial};
 pub use curvature::{bind_curvature_texture, mark_curvature_readers};
-pub use data_texture::{DATA_TEXTURE_WIDTH, data_image, texel_values};
 pub use fog::fog_reference;
 pub use key_table::{
     BadfKeyTable, KEY_FIELD_COLOR, KEY_FIELD_CONCAVE, KEY_FIELD_LIGHT, KEY_FIELD_PROFILE,
@@ -78,6 +77,9 @@ impl Plugin for BadfMaterialPlugin {
         }
         if !app.is_plugin_added::<crate::output::BadfOutputPlugin>() {
             app.add_plugins(crate::output::BadfOutputPlugin);
+        }
+        if !app.is_plugin_added::<crate::frame::IlluminationFramePlugin>() {
+            app.add_plugins(crate::frame::IlluminationFramePlugin);
         }
         register_shaders(app);
         app.add_plugins(MaterialPlugin::<BadfMaterial>::default());

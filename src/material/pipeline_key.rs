@@ -132,6 +132,16 @@ impl BadfPipelineKey {
         self.with_if(Self::KEYS_PER_PIXEL, per_pixel && self.contains(Self::KEYS))
     }
 
+    /// Whether a draw's own illumination frame
+    /// ([`IlluminationFrameSource`](crate::frame::IlluminationFrameSource)) may change the
+    /// shading: a diffuse or specular layer (which may be lit by the frame), or keys (whose
+    /// `LightInView` source follows the frame). The shader then reads the draw's frame, if it
+    /// has one, from the scene table.
+    pub fn entity_frames(&self) -> bool {
+        self.contains(Self::HAS_LAYERS)
+            && self.intersects(Self::DIFFUSE | Self::SPECULAR | Self::KEYS)
+    }
+
     /// Whether the key weights are found once per draw, in the vertex stage.
     pub fn keys_per_draw(&self) -> bool {
         self.contains(Self::KEYS) && !self.contains(Self::KEYS_PER_PIXEL)
@@ -194,7 +204,8 @@ impl BadfPipelineKey {
     /// (channels, per-light layers) and `BADF_CLUSTERED_SHADOWS` where a point or spot light's
     /// shadow may be read (a channel layer with shadows, a per-light layer with shadows), and
     /// `BADF_ANY_SHADOWS` with either shadow flag, `BADF_KEYS_PER_DRAW` for keys without
-    /// `KEYS_PER_PIXEL`, and `BADF_SURFACE` where the surface is read (`BASE_COLOR`,
+    /// `KEYS_PER_PIXEL`, `BADF_ENTITY_FRAMES` where a draw's own illumination frame may
+    /// change the shading ([`BadfPipelineKey::entity_frames`]), and `BADF_SURFACE` where the surface is read (`BASE_COLOR`,
     /// `EMISSIVE` or `NORMAL_MAP`).
     pub fn shader_defs(&self) -> Vec<ShaderDefVal> {
         let mut defs: Vec<ShaderDefVal> = self
@@ -219,6 +230,9 @@ impl BadfPipelineKey {
         }
         if self.keys_per_draw() {
             defs.push("BADF_KEYS_PER_DRAW".into());
+        }
+        if self.entity_frames() {
+            defs.push("BADF_ENTITY_FRAMES".into());
         }
         if self.intersects(Self::BASE_COLOR | Self::EMISSIVE | Self::NORMAL_MAP) {
             defs.push("BADF_SURFACE".into());

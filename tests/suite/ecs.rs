@@ -1,5 +1,5 @@
 //! The fast tier: the plugin's main-world systems on a bare app (`MinimalPlugins`, assets and
-//! transforms, no renderer or GPU) — frame sources, key components and tables, last-good
+//! transforms, no renderer or GPU) — per-entity frame sources, key components and tables, last-good
 //! validation, which entities read κ and which cameras run the curvature pass.
 
 use crate::common;
@@ -8,15 +8,17 @@ use bevy::asset::AssetEventSystems;
 use bevy::camera::visibility::VisibleEntities;
 use bevy::core_pipeline::prepass::{DepthPrepass, NormalPrepass};
 use bevy::math::{DQuat, DVec3};
+use bevy::mesh::MeshTag;
 use bevy::prelude::*;
 use bevy::render::storage::ShaderBuffer;
 use bevy_badf::curvature::{CurvaturePass, CurvatureSettings, ReadsCurvature};
-use bevy_badf::frame::IlluminationFrameSource;
+use bevy_badf::frame::{FrameSlots, IlluminationFrameSource, entity_frame_row};
 use bevy_badf::material::{
     BadfKeys, BadfMaterial, BadfSurface, LastGoodBadfs, apply_key_components, keep_last_good_badf,
     mark_curvature_readers, update_key_tables,
 };
 use bevy_badf::model::*;
+use bevy_badf::scene_table::{ENTITY_FRAME_TEXELS, EntityFrameTexels};
 
 /// Minimal plugins, assets (materials, images, buffers) and transforms, and a count of the
 /// material `Modified` events of each update.
@@ -61,15 +63,41 @@ fn modified(app: &App, handle: &Handle<BadfMaterial>) -> usize {
     seen.iter().filter(|id| **id == handle.id()).count()
 }
 
-fn close(a: DQuat, b: Quat) -> bool {
-    a.dot(b.as_dquat()).abs() > 1.0 - 1e-9
+/// Whether the entity frames' texels changed in the last update.
+#[derive(Resource, Default)]
+struct FramesChanged(bool);
+
+fn record_frames_changed(texels: Res<EntityFrameTexels>, mut changed: ResMut<FramesChanged>) {
+    changed.0 = texels.is_changed();
+}
+
+/// The published texels of `slot`.
+fn frame_row(app: &App, slot: u32) -> [Vec4; 3] {
+    let texels = &app.world().resource::<EntityFrameTexels>().0;
+    let at = slot as usize * ENTITY_FRAME_TEXELS;
+    [texels[at], texels[at + 1], texels[at + 2]]
+}
+
+/// `got` is `want` to f32 rounding (a light's rotation comes back from its `GlobalTransform`).
+#[track_caller]
+fn assert_row(got: [Vec4; 3], want: [Vec4; 3]) {
+    let close = got.iter().zip(&want).all(|(a, b)| a.distance(*b) < 1e-5);
+    assert!(close, "{got:?} vs {want:?}");
 }
 
 #[test]
-fn a_light_source_writes_the_lights_rotation_into_the_material_and_follows_it() {
+fn frame_sources_give_each_entity_its_own_frame_and_write_no_material() {
     let mut app = bare_app();
-    app.add_plugins(bevy_badf::frame::IlluminationFramePlugin);
-    let handle = add(&mut app, BadfMaterial::new(common::base()).unwrap());
+    app.init_asset::<Shader>()
+        .add_plugins(bevy_badf::frame::IlluminationFramePlugin)
+        .init_resource::<FramesChanged>()
+        .add_systems(Last, record_frames_changed);
+    // The material's own frame is not the identity, so M = R_entity R_material⁻¹ is checked.
+    let own = IlluminationFrame::world(DQuat::from_rotation_z(0.4));
+    let handle = add(
+        &mut app,
+        BadfMaterial::new(common::base()).unwrap().with_frame(own),
+    );
     let q1 = Quat::from_euler(EulerRot::YXZ, -0.6, 0.5, 0.0);
     let sun = app.world_mut().spawn(Transform::from_rotation(q1)).id();
     let first = app
@@ -79,35 +107,108 @@ fn a_light_source_writes_the_lights_rotation_into_the_material_and_follows_it() 
             IlluminationFrameSource::light(sun),
         ))
         .id();
-    // A second entity on the same material names another frame: the first one's wins.
+    // A second entity on the same material with another frame: each keeps its own.
+    let q_second = Quat::from_rotation_x(1.0);
     let second = app
         .world_mut()
         .spawn((
             MeshMaterial3d(handle.clone()),
-            IlluminationFrameSource::World(Quat::from_rotation_x(1.0)),
+            IlluminationFrameSource::Camera(q_second),
+        ))
+        .id();
+    // An entity with a MeshTag of the app's own keeps it (and its material's frame).
+    let tagged = app
+        .world_mut()
+        .spawn((
+            MeshMaterial3d(handle.clone()),
+            IlluminationFrameSource::World(Quat::IDENTITY),
+            MeshTag(7),
         ))
         .id();
     app.update();
-    let m = material(&app, &handle);
-    assert_eq!(m.frame.space, FrameSpace::World);
-    assert!(close(m.frame.rotation, q1), "{:?}", m.frame);
-    // The sun turns: the material follows in the same update.
+    let slots = app.world().resource::<FrameSlots>();
+    let (s1, s2) = (slots.slot(first).unwrap(), slots.slot(second).unwrap());
+    assert_ne!(s1, s2);
+    assert_eq!(slots.slot(tagged), None);
+    assert_eq!(slots.len(), 2);
+    assert_eq!(
+        app.world().get::<MeshTag>(first),
+        Some(&FrameSlots::tag(s1))
+    );
+    assert_eq!(
+        app.world().get::<MeshTag>(second),
+        Some(&FrameSlots::tag(s2))
+    );
+    assert_eq!(app.world().get::<MeshTag>(tagged), Some(&MeshTag(7)));
+    let world = |q: Quat| IlluminationFrame::world(q.as_dquat());
+    assert_row(frame_row(&app, s1), entity_frame_row(&own, &world(q1)));
+    assert_row(
+        frame_row(&app, s2),
+        entity_frame_row(&own, &IlluminationFrame::view(q_second.as_dquat())),
+    );
+    assert_eq!(frame_row(&app, s2)[0].w, FrameSpace::View as u32 as f32);
+    assert_eq!(
+        material(&app, &handle).frame,
+        own,
+        "the material is not written"
+    );
+    assert_eq!(modified(&app, &handle), 0);
+    // The sun turns: the first entity's row follows in the same update, the second's stays,
+    // and still no material is written.
     let q2 = Quat::from_rotation_y(1.2);
     app.world_mut()
         .entity_mut(sun)
         .insert(Transform::from_rotation(q2));
     app.update();
-    assert!(close(material(&app, &handle).frame.rotation, q2));
-    // Nothing moves: the material is not written.
-    app.update();
+    assert_row(frame_row(&app, s1), entity_frame_row(&own, &world(q2)));
+    assert_row(
+        frame_row(&app, s2),
+        entity_frame_row(&own, &IlluminationFrame::view(q_second.as_dquat())),
+    );
+    assert!(app.world().resource::<FramesChanged>().0);
     assert_eq!(modified(&app, &handle), 0);
-    // The light goes away: no panic, the last frame stays (once the second entity, which
-    // would now win the material, is gone too).
-    app.world_mut().despawn(second);
+    // Nothing moves: nothing is published.
+    app.update();
+    assert!(!app.world().resource::<FramesChanged>().0);
+    // The light goes away: no panic, the last frame stays.
     app.world_mut().despawn(sun);
     app.update();
-    assert!(close(material(&app, &handle).frame.rotation, q2));
-    assert!(app.world().get_entity(first).is_ok());
+    assert_row(frame_row(&app, s1), entity_frame_row(&own, &world(q2)));
+    // The source goes away: the slot and the plugin's tag go with it; the slot is reused.
+    app.world_mut()
+        .entity_mut(first)
+        .remove::<IlluminationFrameSource>();
+    app.update();
+    assert_eq!(app.world().resource::<FrameSlots>().slot(first), None);
+    assert_eq!(app.world().get::<MeshTag>(first), None);
+    let third = app
+        .world_mut()
+        .spawn((
+            MeshMaterial3d(handle.clone()),
+            IlluminationFrameSource::World(Quat::from_rotation_y(0.3)),
+        ))
+        .id();
+    app.update();
+    assert_eq!(app.world().resource::<FrameSlots>().slot(third), Some(s1));
+    assert_row(
+        frame_row(&app, s1),
+        entity_frame_row(&own, &world(Quat::from_rotation_y(0.3))),
+    );
+    // A rotation that is not finite keeps the last frame.
+    app.world_mut()
+        .entity_mut(third)
+        .insert(IlluminationFrameSource::World(Quat::from_xyzw(
+            f32::NAN,
+            0.0,
+            0.0,
+            1.0,
+        )));
+    app.update();
+    assert_row(
+        frame_row(&app, s1),
+        entity_frame_row(&own, &world(Quat::from_rotation_y(0.3))),
+    );
+    assert_eq!(app.world().resource::<FrameSlots>().len(), 2);
 }
 
 #[test]

@@ -1,5 +1,5 @@
 //! The scene lights' main-world systems on a bare app (no renderer): which light is the sun,
-//! which lights carry channels, the table written in place and only on change, a moving sun
+//! which lights carry channels, the table published only on change, a moving sun
 //! that writes no material, and one warning per cause for bad input.
 
 use crate::common;
@@ -12,16 +12,18 @@ use bevy::prelude::*;
 use bevy::time::TimeUpdateStrategy;
 use bevy_badf::lights::{
     BadfLightChannel, BadfLightSystems, BadfLightWarnings, BadfLighting, BadfLightsPlugin, BadfSun,
-    LightKindCode, SCENE_LIGHTS, SceneLightsPresent, SceneLightsUniform,
+    LightKindCode, SceneLightsPresent, SceneLightsUniform,
 };
 use bevy_badf::material::{BadfMaterial, warn_absent_lights};
 use bevy_badf::model::*;
+use bevy_badf::scene_table::SceneLightTexels;
 
 /// Minimal plugins, assets and transforms, the lights plugin and the absent-light warnings;
 /// each update advances real time by 0.4 s.
 fn bare_app() -> App {
     let mut app = common::bare_app();
-    app.add_plugins(BadfLightsPlugin)
+    app.init_asset::<Shader>()
+        .add_plugins(BadfLightsPlugin)
         .insert_resource(TimeUpdateStrategy::ManualDuration(Duration::from_millis(
             400,
         )))
@@ -36,7 +38,8 @@ fn bare_app() -> App {
     app
 }
 
-/// `Modified` events of the scene-lights table, and of materials, over the app's life.
+/// Updates that published new scene-light texels, and material `Modified` events, over the
+/// app's life.
 #[derive(Resource, Default)]
 struct BufferWrites {
     buffer: usize,
@@ -44,26 +47,21 @@ struct BufferWrites {
 }
 
 fn count_buffer_writes(
-    mut buffers: MessageReader<AssetEvent<Image>>,
+    texels: Res<SceneLightTexels>,
     mut materials: MessageReader<AssetEvent<BadfMaterial>>,
     mut seen: ResMut<BufferWrites>,
 ) {
-    seen.buffer += buffers
-        .read()
-        .filter(|e| matches!(e, AssetEvent::Modified { id } if *id == SCENE_LIGHTS.id()))
-        .count();
+    seen.buffer += usize::from(texels.is_changed());
     seen.materials += materials
         .read()
         .filter(|e| matches!(e, AssetEvent::Modified { .. }))
         .count();
 }
 
-/// The scene-lights table, decoded from its texels (`SceneLightsUniform::texels`).
+/// The scene-lights table, decoded from its published texels (`SceneLightsUniform::texels`).
 fn uniform(app: &App) -> SceneLightsUniform {
-    let images = app.world().resource::<Assets<Image>>();
-    let data = &images.get(&SCENE_LIGHTS).expect("the table exists").data;
-    let values: &[f32] = bytemuck::cast_slice(data.as_ref().expect("the table has data"));
-    let texel = |i: usize| Vec4::from_slice(&values[4 * i..4 * i + 4]);
+    let texels = &app.world().resource::<SceneLightTexels>().0;
+    let texel = |i: usize| texels[i];
     SceneLightsUniform {
         sun: texel(0),
         channels: core::array::from_fn(|n| texel(1 + n)),
@@ -107,8 +105,8 @@ fn the_marked_sun_wins_else_the_brightest_and_the_buffer_follows_in_place() {
     app.world_mut().entity_mut(dim).insert(BadfSun);
     app.update();
     assert!(close(uniform(&app).sun.truncate(), q1 * Vec3::Z));
-    // The marked sun turns: the buffer follows in the same update, written in place (the
-    // same handle, a `Modified` event), and nothing else.
+    // The marked sun turns: the table follows in the same update, published once (the render
+    // world writes it into the same texture), and nothing else.
     let q3 = Quat::from_euler(EulerRot::YXZ, 0.4, -0.3, 0.0);
     let before = app.world().resource::<BufferWrites>().buffer;
     app.world_mut()
@@ -117,7 +115,7 @@ fn the_marked_sun_wins_else_the_brightest_and_the_buffer_follows_in_place() {
     app.update();
     assert!(close(uniform(&app).sun.truncate(), q3 * Vec3::Z));
     assert_eq!(app.world().resource::<BufferWrites>().buffer, before + 1);
-    // Nothing moves: no write.
+    // Nothing moves: nothing published.
     app.update();
     app.update();
     assert_eq!(app.world().resource::<BufferWrites>().buffer, before + 1);

@@ -27,6 +27,51 @@ fn check(image: &Image, sheet: &SwatchSheet, refs: &[(Badf, EvalContext)]) {
     cmp.assert_clean(refs.len() * sheet.interior_pixels(0.95));
 }
 
+/// Light keys follow each entity's own frame: one keyed material shared by four entities,
+/// each with an `IlluminationFrameSource` turned to the front key, the back key and in between
+/// (the draw's frame reaches the vertex stage's ω through the scene table).
+#[test]
+fn light_keys_follow_each_entitys_own_frame_on_a_shared_material() {
+    use bevy_badf::frame::IlluminationFrameSource;
+    let keys = front_back(KeySource::LightInView);
+    let keyed = KeyedBadf::new(base(), keys.clone()).unwrap();
+    let angles = [0.0, PI, PI / 2.0, 2.2];
+    let sheet = SwatchSheet::for_count(angles.len(), 64);
+    let mut app = Headless::quiet();
+    let shared = app
+        .world_mut()
+        .resource_mut::<Assets<BadfMaterial>>()
+        .add(BadfMaterial::new(base()).unwrap().with_keys(keys).unwrap());
+    let scene = sheet.spawn_handles(app.world_mut(), vec![shared; angles.len()]);
+    for (entity, a) in scene.swatches.iter().zip(angles) {
+        app.world_mut()
+            .entity_mut(*entity)
+            .insert(IlluminationFrameSource::World(Quat::from_rotation_y(
+                a as f32,
+            )));
+    }
+    let image = app.capture(&scene.target).unwrap();
+    let refs: Vec<(Badf, EvalContext)> = angles
+        .iter()
+        .map(|a| {
+            let q = Quat::from_rotation_y(*a as f32).as_dquat();
+            let ctx = EvalContext {
+                frame: IlluminationFrame::world(q),
+                ..Default::default()
+            };
+            let omega = bevy_badf::keys::key_direction(
+                KeySource::LightInView,
+                DVec3::Z,
+                &ctx,
+                DQuat::IDENTITY,
+            );
+            (keyed.at(omega), ctx)
+        })
+        .collect();
+    assert!((refs[1].0.layers[0].profile.fall_off - 1.2).abs() < 1e-4);
+    check(&image, &sheet, &refs);
+}
+
 /// Light keyed in view space: the frame turned so its main light is at the front key, the back
 /// key, and in between.
 #[test]

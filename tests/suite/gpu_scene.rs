@@ -85,6 +85,84 @@ fn a_directional_light_drives_the_illumination_frame() {
     assert_matches(&image, &sheet, |_| Some((toon(), ctx(q2))));
 }
 
+/// Entities that share one material each follow their own frame — a world frame, a light,
+/// the camera, none (the material's own frame, not the identity) — each against the reference
+/// under its frame; turning the light turns only its entity, and writes no material.
+#[test]
+fn entities_sharing_a_material_follow_their_own_frames() {
+    let sheet = SwatchSheet {
+        cols: 4,
+        rows: 1,
+        cell: 64,
+    };
+    let mut app = Headless::quiet();
+    let own = IlluminationFrame::world(DQuat::from_rotation_z(0.5) * DQuat::from_rotation_x(0.3));
+    let shared = app
+        .world_mut()
+        .resource_mut::<Assets<BadfMaterial>>()
+        .add(BadfMaterial::new(toon()).unwrap().with_frame(own));
+    let scene = sheet.spawn_handles(app.world_mut(), vec![shared.clone(); 4]);
+    let q_world = Quat::from_euler(EulerRot::YXZ, 0.8, -0.4, 0.0);
+    let q_sun = Quat::from_euler(EulerRot::YXZ, -0.6, 0.5, 0.0);
+    let q_camera = Quat::from_rotation_x(-0.7);
+    let sun = app
+        .world_mut()
+        .spawn((DirectionalLight::default(), Transform::from_rotation(q_sun)))
+        .id();
+    let sources = [
+        IlluminationFrameSource::World(q_world),
+        IlluminationFrameSource::light(sun),
+        IlluminationFrameSource::Camera(q_camera),
+    ];
+    for (entity, source) in scene.swatches.iter().zip(sources) {
+        app.world_mut().entity_mut(*entity).insert(source);
+    }
+    // The sheet's camera looks down −Z unrotated: view space is world space turned by nothing.
+    let frames = |sun: Quat| {
+        [
+            IlluminationFrame::world(q_world.as_dquat()),
+            IlluminationFrame::world(sun.as_dquat()),
+            IlluminationFrame::view(q_camera.as_dquat()),
+            own,
+        ]
+    };
+    let reference = |sun: Quat| {
+        move |i: u32| {
+            frames(sun).get(i as usize).map(|f| {
+                (
+                    toon(),
+                    EvalContext {
+                        frame: *f,
+                        ..Default::default()
+                    },
+                )
+            })
+        }
+    };
+    let image = app.capture(&scene.target).unwrap();
+    let first = assert_matches(&image, &sheet, reference(q_sun));
+    let q_turned = Quat::from_euler(EulerRot::YXZ, 0.9, -0.3, 0.0);
+    app.world_mut()
+        .entity_mut(sun)
+        .insert(Transform::from_rotation(q_turned));
+    let image = app.capture(&scene.target).unwrap();
+    let second = assert_matches(&image, &sheet, reference(q_turned));
+    println!(
+        "own frames: max error {:.3}/255, then {:.3}/255",
+        first * 255.0,
+        second * 255.0
+    );
+    let material = app
+        .world()
+        .resource::<Assets<BadfMaterial>>()
+        .get(&shared)
+        .unwrap();
+    assert_eq!(
+        material.frame, own,
+        "no entity's frame is written into the material"
+    );
+}
+
 /// A camera-attached frame follows each camera: two cameras on opposite sides see the same
 /// shading, while a world frame gives them different images.
 #[test]

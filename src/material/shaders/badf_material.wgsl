@@ -35,6 +35,9 @@
 #ifdef BADF_DEBUG_CURVATURE
 #import bevy_badf::curvature::colormap::debug_color
 #endif
+#ifdef BADF_ENTITY_FRAMES
+#import bevy_badf::entity_frame::entity_frame
+#endif
 #ifdef BADF_LIT
 #import bevy_pbr::clustered_forward::{unpack_clusterable_object_index_ranges, view_fragment_cluster_index}
 #import bevy_pbr::mesh_bindings::mesh
@@ -119,6 +122,28 @@ fn fragment(in: VertexOutput, @builtin(front_facing) is_front: bool) -> @locatio
     );
     g.view_from_world = view_from_world;
     g.n_view = view_from_world * n;
+#endif
+#ifdef BADF_ENTITY_FRAMES
+    // The draw's own frame, if its entity has one: n and v in that frame's space (world or
+    // view), carried by Mᵀ into the space the material's lights were prepared in.
+    let ef = entity_frame(in.instance_index);
+    g.framed = ef.found;
+    if ef.found {
+        var nf = n;
+        var vf = v;
+        if ef.view {
+            let vfw = mat3x3<f32>(
+                view.view_from_world[0].xyz,
+                view.view_from_world[1].xyz,
+                view.view_from_world[2].xyz,
+            );
+            nf = vfw * n;
+            vf = vfw * v;
+        }
+        let mt = transpose(ef.m);
+        g.frame_n = mt * nf;
+        g.frame_v = mt * vf;
+    }
 #endif
 #ifdef BADF_KEYS
 #ifdef BADF_KEYS_PER_DRAW

@@ -12,6 +12,9 @@
 #import bevy_pbr::mesh_view_bindings::view
 #import bevy_badf::layer::BadfLayer
 #import bevy_badf::profile::profile_constants
+#ifdef BADF_ENTITY_FRAMES
+#import bevy_badf::entity_frame::entity_frame
+#endif
 
 struct KeyLayer {
     light: vec4<f32>,
@@ -59,7 +62,14 @@ fn draw_key_direction(instance_index: u32) -> vec3<f32> {
     let back = camera_direction();
     switch key_source() {
         case KEY_SOURCE_LIGHT_IN_VIEW: {
-            let m = key_main_light();
+            var m = key_main_light();
+#ifdef BADF_ENTITY_FRAMES
+            // The draw's own frame's main light (M carries the material frame's to it).
+            let ef = entity_frame(instance_index);
+            if ef.found {
+                m = vec4<f32>(ef.m * m.xyz, select(0.0, 1.0, ef.view));
+            }
+#endif
             if m.w == 1.0 {
                 return m.xyz;
             }

@@ -59,6 +59,13 @@ struct Geometry {
     key_weights_a: vec4<f32>,
     key_weights_b: vec4<f32>,
 #endif
+#ifdef BADF_ENTITY_FRAMES
+    // This draw's own illumination frame (frame::IlluminationFrameSource), if `framed`: the
+    // normal and view vector carried into the space the material frame's lights are in.
+    framed: bool,
+    frame_n: vec3<f32>,
+    frame_v: vec3<f32>,
+#endif
     // The view-centred mean curvature κ from the curvature pass (only with BADF_SHAPE).
     kappa: f32,
 #ifdef BADF_BASE_COLOR
@@ -76,6 +83,17 @@ struct Geometry {
 
 // u ∈ [0, π]: the angle between the layer's d and its light, atan2(|d × l|, d · l).
 fn layer_angle(layer: BadfLayer, g: Geometry) -> f32 {
+#ifdef BADF_ENTITY_FRAMES
+    if g.framed && layer.mode.x != SHADING_SCREEN {
+        // The draw's frame: d in the material frame's space, against the prepared light.
+        var fd = g.frame_n;
+        if layer.mode.x == SHADING_SPECULAR {
+            fd = 2.0 * dot(g.frame_n, g.frame_v) * g.frame_n - g.frame_v;
+        }
+        let fl = layer.light.xyz;
+        return atan2(length(cross(fd, fl)), dot(fd, fl));
+    }
+#endif
     var d = g.n;
 #ifdef BADF_VIEW_SPACE
     if layer.mode.z == SPACE_VIEW {

@@ -6,6 +6,7 @@
 
 #ifdef BADF_LIT
 #import bevy_badf::color::linear_to_srgb
+#import bevy_badf::scene_table::badf_scene_table
 #import bevy_badf::codes::{LIGHT_KIND_DIRECTIONAL, LIGHT_KIND_POINT, LIGHT_KIND_SPOT, MAX_CHANNELS}
 #import bevy_pbr::clustered_forward::{ClusterableObjectIndexRanges, get_clusterable_object_id}
 #import bevy_pbr::lighting::getDistanceAttenuation
@@ -16,12 +17,10 @@
 #import bevy_pbr::shadows::{fetch_directional_shadow, fetch_point_shadow, fetch_spot_shadow}
 #endif
 
-// lights::SceneLightsUniform::texels: 0 the sun, 1 ..= MAX_CHANNELS the channels (xyz a
-// direction (directional) or a position, w the kind), then (E_ref, 0, 0, 0).
-@group(#{MATERIAL_BIND_GROUP}) @binding(4) var badf_scene_lights: texture_2d<f32>;
-
+// lights::SceneLightsUniform::texels, row 0 of the scene table: 0 the sun, 1 ..= MAX_CHANNELS
+// the channels (xyz a direction (directional) or a position, w the kind), then (E_ref, 0, 0, 0).
 fn scene_texel(i: u32) -> vec4<f32> {
-    return textureLoad(badf_scene_lights, vec2<i32>(i32(i), 0), 0);
+    return textureLoad(badf_scene_table, vec2<i32>(i32(i), 0), 0);
 }
 
 // E_ref, lux (lights::BadfLighting::reference_illuminance).

@@ -1,5 +1,5 @@
 //! Data textures: how the material's large or shared tables (the key weights, the scene
-//! lights) reach the shader. A texture binds on every platform Bevy ships on — storage buffers
+//! table) reach the shader. A texture binds on every platform Bevy ships on — storage buffers
 //! do not exist under WebGL2-class limits — and is read with `textureLoad`, no sampler, one
 //! `vec4<f32>` per texel. (The key table, read per fragment, is a uniform instead: on a
 //! software rasterizer a texel read costs much more than a uniform read.)
