@@ -9,6 +9,8 @@
 
 mod common;
 
+mod bevy_copies;
+
 mod ecs;
 mod ecs_lights;
 #[cfg(all(feature = "headless", feature = "editor"))]
