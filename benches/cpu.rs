@@ -182,7 +182,7 @@ fn key_systems_without_keys(c: &mut Criterion) {
 /// (run by either) are shown apart.
 fn moving_sun(c: &mut Criterion) {
     use bevy::prelude::*;
-    use bevy_badf::frame::IlluminationFrameSource;
+    use bevy_badf::frame::{IlluminationFramePlugin, IlluminationFrameSource};
     use bevy_badf::material::{BadfMaterial, BadfMaterialPlugin};
 
     #[derive(Clone, Copy)]
@@ -207,7 +207,7 @@ fn moving_sun(c: &mut Criterion) {
                 app.add_plugins(MaterialPlugin::<BadfMaterial>::default());
             }
             _ => {
-                app.add_plugins(BadfMaterialPlugin);
+                app.add_plugins((BadfMaterialPlugin, IlluminationFramePlugin));
             }
         }
         let sun = app

@@ -62,8 +62,8 @@ pub mod prelude {
 /// [`output::BadfOutputPlugin`] (the camera's display transform),
 /// [`frame::IlluminationFramePlugin`] (per-entity frames; these two add
 /// [`scene_table::SceneTablePlugin`]), [`material::BadfMaterialPlugin`] (the material, its
-/// validation, keys and κ binding; it needs the curvature, lights, output and frame plugins and
-/// adds them if absent), [`loader::BadfPresetPlugin`] (`*.badf.ron` assets) and
+/// validation, keys and κ binding; it needs the curvature, lights and output plugins and adds
+/// them if absent; without the frame plugin every entity draws with its material's frame), [`loader::BadfPresetPlugin`] (`*.badf.ron` assets) and
 /// [`scene::BadfScenePlugin`] (glTF scenes). An app may add the subsystem plugins
 /// it wants instead.
 pub struct BadfPlugin;

@@ -6,7 +6,6 @@ mod row;
 mod slots;
 
 use bevy::prelude::*;
-use bevy::shader::load_shader_library;
 use bevy::transform::TransformSystems;
 
 use crate::model::IlluminationFrame;
@@ -26,7 +25,6 @@ impl Plugin for IlluminationFramePlugin {
         if !app.is_plugin_added::<crate::scene_table::SceneTablePlugin>() {
             app.add_plugins(crate::scene_table::SceneTablePlugin);
         }
-        load_shader_library!(app, "shaders/entity_frame.wgsl");
         app.register_type::<IlluminationFrameSource>()
             .init_resource::<FrameSlots>()
             .configure_sets(

@@ -78,9 +78,6 @@ impl Plugin for BadfMaterialPlugin {
         if !app.is_plugin_added::<crate::output::BadfOutputPlugin>() {
             app.add_plugins(crate::output::BadfOutputPlugin);
         }
-        if !app.is_plugin_added::<crate::frame::IlluminationFramePlugin>() {
-            app.add_plugins(crate::frame::IlluminationFramePlugin);
-        }
         register_shaders(app);
         app.add_plugins(MaterialPlugin::<BadfMaterial>::default());
         if !app.world().contains_resource::<Assets<ShaderBuffer>>() {

@@ -5,7 +5,7 @@
 //!   sun and the channels' lights, and E_ref), written by [`crate::lights`];
 //! - from texel [`ENTITY_FRAME_BASE`] on (row 1 on): the per-entity illumination frames,
 //!   [`ENTITY_FRAME_TEXELS`] texels per entity, written by [`crate::frame`]; a draw finds its
-//!   entity's texels by its `MeshTag` ([`ENTITY_FRAME_TAG`]).
+//!   entity's texels by its `MeshTag` ([`ENTITY_FRAME_TAG`]; `shaders/entity_frame.wgsl`).
 //!
 //! The main world publishes the texels in two resources ([`SceneLightTexels`],
 //! [`EntityFrameTexels`]) when they change; the render world writes the part that changed into
@@ -73,6 +73,7 @@ impl Plugin for SceneTablePlugin {
             .insert(&SCENE_TABLE, data_image(&vec![0.0; texels * 4], false))
             .expect("a uuid handle can always be inserted");
         load_shader_library!(app, "shaders/scene_table.wgsl");
+        load_shader_library!(app, "shaders/entity_frame.wgsl");
         app.init_resource::<SceneLightTexels>()
             .init_resource::<EntityFrameTexels>()
             .add_plugins((

@@ -1,5 +1,5 @@
-// Mirrors src/frame (row.rs, slots.rs): a draw's own illumination frame, read from the scene
-// table by the draw's MeshTag (bit 31 set: the rest is the entity's slot).
+// Mirrors src/frame (row.rs, slots.rs) and src/scene_table: a draw's own illumination frame,
+// read from the scene table by the draw's MeshTag (bit 31 set: the rest is the entity's slot).
 #define_import_path bevy_badf::entity_frame
 
 #import bevy_badf::codes::{ENTITY_FRAME_BASE, ENTITY_FRAME_CAPACITY, ENTITY_FRAME_TAG, ENTITY_FRAME_TEXELS, SPACE_VIEW}
