@@ -27,6 +27,26 @@ fn check(image: &Image, sheet: &SwatchSheet, refs: &[(Badf, EvalContext)]) {
     cmp.assert_clean(refs.len() * sheet.interior_pixels(0.95));
 }
 
+/// The reference of each frame for `LightInView` keys: the keyed BADF at the frame's main light.
+fn light_key_refs(keyed: &KeyedBadf, frames: &[IlluminationFrame]) -> Vec<(Badf, EvalContext)> {
+    frames
+        .iter()
+        .map(|f| {
+            let ctx = EvalContext {
+                frame: *f,
+                ..Default::default()
+            };
+            let omega = bevy_badf::keys::key_direction(
+                KeySource::LightInView,
+                DVec3::Z,
+                &ctx,
+                DQuat::IDENTITY,
+            );
+            (keyed.at(omega), ctx)
+        })
+        .collect()
+}
+
 /// Light keys follow each entity's own frame: one keyed material shared by four entities,
 /// each with an `IlluminationFrameSource` turned to the front key, the back key and in between
 /// (the draw's frame reaches the vertex stage's ω through the scene table).
@@ -51,23 +71,11 @@ fn light_keys_follow_each_entitys_own_frame_on_a_shared_material() {
             )));
     }
     let image = app.capture(&scene.target).unwrap();
-    let refs: Vec<(Badf, EvalContext)> = angles
+    let frames: Vec<IlluminationFrame> = angles
         .iter()
-        .map(|a| {
-            let q = Quat::from_rotation_y(*a as f32).as_dquat();
-            let ctx = EvalContext {
-                frame: IlluminationFrame::world(q),
-                ..Default::default()
-            };
-            let omega = bevy_badf::keys::key_direction(
-                KeySource::LightInView,
-                DVec3::Z,
-                &ctx,
-                DQuat::IDENTITY,
-            );
-            (keyed.at(omega), ctx)
-        })
+        .map(|a| IlluminationFrame::world(Quat::from_rotation_y(*a as f32).as_dquat()))
         .collect();
+    let refs = light_key_refs(&keyed, &frames);
     assert!((refs[1].0.layers[0].profile.fall_off - 1.2).abs() < 1e-4);
     check(&image, &sheet, &refs);
 }
@@ -94,22 +102,7 @@ fn light_keys_show_each_key_and_blend_between() {
         .collect();
     let scene = sheet.spawn(app.world_mut(), materials);
     let image = app.capture(&scene.target).unwrap();
-    let refs: Vec<(Badf, EvalContext)> = frames
-        .iter()
-        .map(|f| {
-            let ctx = EvalContext {
-                frame: *f,
-                ..Default::default()
-            };
-            let omega = bevy_badf::keys::key_direction(
-                KeySource::LightInView,
-                DVec3::Z,
-                &ctx,
-                DQuat::IDENTITY,
-            );
-            (keyed.at(omega), ctx)
-        })
-        .collect();
+    let refs = light_key_refs(&keyed, &frames);
     // The front and back swatches are the keys' looks; the others blend.
     assert!((refs[0].0.layers[0].profile.fall_off - PI / 2.0).abs() < 1e-5);
     assert!((refs[1].0.layers[0].profile.fall_off - 1.2).abs() < 1e-5);
