@@ -86,14 +86,23 @@ impl IlluminationFrameSource {
 
     /// The frame this source gives now, or `None` when the light entity has no transform.
     pub fn resolve(&self, transforms: &Query<&GlobalTransform>) -> Option<IlluminationFrame> {
+        self.resolve_by(|light| Some(transforms.get(light).ok()?.rotation()))
+    }
+
+    /// The frame this source gives when `light_rotation` gives a light entity's global
+    /// rotation (`None`: the light has no transform), so a caller resolving many sources can
+    /// find each light's rotation once.
+    pub fn resolve_by(
+        &self,
+        mut light_rotation: impl FnMut(Entity) -> Option<Quat>,
+    ) -> Option<IlluminationFrame> {
         let to_d = |q: Quat| q.normalize().as_dquat();
         match *self {
             Self::World(q) => Some(IlluminationFrame::world(to_d(q))),
             Self::Camera(q) => Some(IlluminationFrame::view(to_d(q))),
-            Self::Light { light, offset } => {
-                let (_, rotation, _) = transforms.get(light).ok()?.to_scale_rotation_translation();
-                Some(IlluminationFrame::world(to_d(rotation * offset)))
-            }
+            Self::Light { light, offset } => Some(IlluminationFrame::world(to_d(
+                light_rotation(light)? * offset,
+            ))),
         }
     }
 }
