@@ -119,7 +119,21 @@ pub(super) fn pipeline_error(app: &App) -> Option<HeadlessError> {
         CachedPipelineState::Err(
             ShaderCacheError::ShaderNotLoaded(_) | ShaderCacheError::ShaderImportNotYetAvailable,
         ) => None,
-        CachedPipelineState::Err(err) => Some(HeadlessError::Pipeline(format!("{err}"))),
+        CachedPipelineState::Err(err) => {
+            let label = match &p.descriptor {
+                PipelineDescriptor::RenderPipelineDescriptor(d) => d.label.clone(),
+                PipelineDescriptor::ComputePipelineDescriptor(d) => d.label.clone(),
+            };
+            // A composer error names the module it failed in (the text shows no module).
+            let debug = format!("{err:?}");
+            let source = ["Module { name: \"", "Constructing { path: \""]
+                .iter()
+                .find_map(|key| debug.split_once(key))
+                .and_then(|(_, rest)| rest.split_once('"'))
+                .map_or(String::new(), |(name, _)| format!(" (in {name})"));
+            let label = label.as_deref().unwrap_or("unlabelled pipeline");
+            Some(HeadlessError::Pipeline(format!("{label}: {err}{source}")))
+        }
         _ => None,
     })
 }

@@ -15,8 +15,8 @@ use crate::curvature::CURVATURE_TEXTURE;
 use crate::lights::SCENE_LIGHTS;
 use crate::model::{Badf, BadfError, ColorSource, IlluminationFrame, Keys, Range, Unit, check};
 
-/// The vertex shader of keyed materials whose key direction is constant per draw
-/// (`shaders/badf_vertex.wgsl`: Bevy's mesh vertex stage plus the draw's key weights).
+/// The vertex shader of materials with per-draw values (`shaders/badf_vertex.wgsl`: Bevy's
+/// mesh vertex stage plus the draw's key weights and frame).
 pub const BADF_VERTEX_SHADER: Handle<Shader> = uuid_handle!("c8e0a3f2-6d1b-4e8a-b5c7-3f9d2a1e4b60");
 
 /// A mesh material that shades with a layered BADF.
@@ -264,9 +264,10 @@ impl Material for BadfMaterial {
             key.bind_group_data.contains(BadfPipelineKey::EMISSIVE),
             key.mesh_key,
         ));
-        // Keys constant per draw: the weights come from the crate's vertex stage, in the main
-        // pass only (the prepass and shadow passes keep their own vertex shaders).
-        if key.bind_group_data.keys_per_draw()
+        // Values constant per draw (key weights, the draw's frame) come from the crate's vertex
+        // stage, in the main pass only (the prepass and shadow passes keep their own vertex
+        // shaders).
+        if key.bind_group_data.custom_vertex()
             && descriptor.vertex.shader == pipeline.mesh_pipeline.shader
         {
             descriptor.vertex.shader = BADF_VERTEX_SHADER;

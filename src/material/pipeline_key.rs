@@ -135,11 +135,18 @@ impl BadfPipelineKey {
     /// Whether a draw's own illumination frame
     /// ([`IlluminationFrameSource`](crate::frame::IlluminationFrameSource)) may change the
     /// shading: a diffuse or specular layer (which may be lit by the frame), or keys (whose
-    /// `LightInView` source follows the frame). The shader then reads the draw's frame, if it
-    /// has one, from the scene table.
+    /// `LightInView` source follows the frame). The vertex stage then finds the draw's frame
+    /// (its own from the scene table, else its material's) once per draw.
     pub fn entity_frames(&self) -> bool {
         self.contains(Self::HAS_LAYERS)
             && self.intersects(Self::DIFFUSE | Self::SPECULAR | Self::KEYS)
+    }
+
+    /// Whether the crate's vertex stage runs (`BADF_VERTEX`): it finds what is constant per
+    /// draw — the key weights ([`BadfPipelineKey::keys_per_draw`]), the draw's frame
+    /// ([`BadfPipelineKey::entity_frames`]) — once per vertex instead of per fragment.
+    pub fn custom_vertex(&self) -> bool {
+        self.keys_per_draw() || self.entity_frames()
     }
 
     /// Whether the key weights are found once per draw, in the vertex stage.
@@ -205,7 +212,8 @@ impl BadfPipelineKey {
     /// shadow may be read (a channel layer with shadows, a per-light layer with shadows), and
     /// `BADF_ANY_SHADOWS` with either shadow flag, `BADF_KEYS_PER_DRAW` for keys without
     /// `KEYS_PER_PIXEL`, `BADF_ENTITY_FRAMES` where a draw's own illumination frame may
-    /// change the shading ([`BadfPipelineKey::entity_frames`]), and `BADF_SURFACE` where the surface is read (`BASE_COLOR`,
+    /// change the shading ([`BadfPipelineKey::entity_frames`]), `BADF_VERTEX` where the crate's
+    /// vertex stage runs ([`BadfPipelineKey::custom_vertex`]), and `BADF_SURFACE` where the surface is read (`BASE_COLOR`,
     /// `EMISSIVE` or `NORMAL_MAP`).
     pub fn shader_defs(&self) -> Vec<ShaderDefVal> {
         let mut defs: Vec<ShaderDefVal> = self
@@ -233,6 +241,9 @@ impl BadfPipelineKey {
         }
         if self.entity_frames() {
             defs.push("BADF_ENTITY_FRAMES".into());
+        }
+        if self.custom_vertex() {
+            defs.push("BADF_VERTEX".into());
         }
         if self.intersects(Self::BASE_COLOR | Self::EMISSIVE | Self::NORMAL_MAP) {
             defs.push("BADF_SURFACE".into());

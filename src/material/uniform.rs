@@ -62,6 +62,9 @@ pub struct BadfUniform {
     pub background: Vec4,
     /// Number of layers in use, `≤ MAX_LAYERS`.
     pub layer_count: u32,
+    /// The space the frame's layers are evaluated in (`FrameSpace` code): the space their
+    /// prepared lights are in.
+    pub frame_space: u32,
     /// Layers, bottom first; entries past `layer_count` are zero.
     pub layers: [BadfLayerUniform; MAX_LAYERS],
 }
@@ -84,6 +87,7 @@ pub fn prepare(badf: &Badf, frame: &IlluminationFrame) -> BadfUniform {
     BadfUniform {
         background: rgba(badf.background.to_array()),
         layer_count: badf.layers.len().min(MAX_LAYERS) as u32,
+        frame_space: frame.space as u32,
         layers,
     }
 }

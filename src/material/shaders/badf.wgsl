@@ -27,6 +27,8 @@
 struct BadfUniform {
     background: vec4<f32>,
     layer_count: u32,
+    // The space of the frame's prepared lights (SPACE_*).
+    frame_space: u32,
     layers: array<BadfLayer, MAX_LAYERS>,
 }
 

@@ -27,16 +27,16 @@
 #endif
 #import bevy_badf::frame::safe_normalize
 #import bevy_badf::layer::Geometry
-#ifdef BADF_KEYS_PER_DRAW
+#ifdef BADF_VERTEX
 #import bevy_badf::vertex_io::BadfVertexOutput
-#else ifdef BADF_KEYS
+#endif
+#ifdef BADF_KEYS
+#ifndef BADF_KEYS_PER_DRAW
 #import bevy_badf::keys::{key_weights_at, pixel_key_direction, weights_as_vec4s}
+#endif
 #endif
 #ifdef BADF_DEBUG_CURVATURE
 #import bevy_badf::curvature::colormap::debug_color
-#endif
-#ifdef BADF_ENTITY_FRAMES
-#import bevy_badf::entity_frame::entity_frame
 #endif
 #ifdef BADF_LIT
 #import bevy_pbr::clustered_forward::{unpack_clusterable_object_index_ranges, view_fragment_cluster_index}
@@ -51,7 +51,7 @@
 @group(#{MATERIAL_BIND_GROUP}) @binding(3) var curvature_texture: texture_2d<f32>;
 #endif
 
-#ifdef BADF_KEYS_PER_DRAW
+#ifdef BADF_VERTEX
 @fragment
 fn fragment(in: BadfVertexOutput, @builtin(front_facing) is_front: bool) -> @location(0) vec4<f32> {
 #else
@@ -124,26 +124,11 @@ fn fragment(in: VertexOutput, @builtin(front_facing) is_front: bool) -> @locatio
     g.n_view = view_from_world * n;
 #endif
 #ifdef BADF_ENTITY_FRAMES
-    // The draw's own frame, if its entity has one: n and v in that frame's space (world or
-    // view), carried by Mᵀ into the space the material's lights were prepared in.
-    let ef = entity_frame(in.instance_index);
-    g.framed = ef.found;
-    if ef.found {
-        var nf = n;
-        var vf = v;
-        if ef.view {
-            let vfw = mat3x3<f32>(
-                view.view_from_world[0].xyz,
-                view.view_from_world[1].xyz,
-                view.view_from_world[2].xyz,
-            );
-            nf = vfw * n;
-            vf = vfw * v;
-        }
-        let mt = transpose(ef.m);
-        g.frame_n = mt * nf;
-        g.frame_v = mt * vf;
-    }
+    // n and v in the space of the material's prepared lights, by the draw's frame (its own
+    // or its material's; found once per draw in the vertex stage).
+    let frame_from_world = mat3x3<f32>(in.frame_x, in.frame_y, in.frame_z);
+    g.frame_n = frame_from_world * n;
+    g.frame_v = frame_from_world * v;
 #endif
 #ifdef BADF_KEYS
 #ifdef BADF_KEYS_PER_DRAW

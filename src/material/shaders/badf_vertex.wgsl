@@ -1,8 +1,8 @@
-// The vertex shader of keyed BadfMaterials whose key direction ω is constant per draw
-// (BADF_KEYS_PER_DRAW): Bevy's mesh vertex stage (bevy_pbr's mesh.wgsl, through Bevy's own
-// mesh functions: skinning, morph targets, the same outputs), plus the draw's key weights —
-// ω and its weights found here, once per vertex, identical for every vertex of the draw,
-// instead of once per fragment.
+// The vertex shader of BadfMaterials with per-draw values (BADF_VERTEX: keys whose direction ω
+// is constant per draw, BADF_KEYS_PER_DRAW; frame-lit layers, BADF_ENTITY_FRAMES): Bevy's mesh
+// vertex stage (bevy_pbr's mesh.wgsl, through Bevy's own mesh functions: skinning, morph
+// targets, the same outputs), plus the draw's key weights and frame — found here, once per
+// vertex, identical for every vertex of the draw, instead of once per fragment.
 
 #import bevy_pbr::{
     mesh_bindings::mesh,
@@ -12,7 +12,13 @@
     forward_io::Vertex,
     view_transformations::position_world_to_clip,
 }
+#ifdef BADF_KEYS_PER_DRAW
 #import bevy_badf::keys::{draw_key_direction, key_weights_at, weights_as_vec4s}
+#endif
+#ifdef BADF_ENTITY_FRAMES
+#import bevy_badf::badf::badf
+#import bevy_badf::entity_frame::frame_from_world
+#endif
 #import bevy_badf::vertex_io::BadfVertexOutput
 
 #ifdef MORPH_TARGETS
@@ -90,8 +96,16 @@ fn vertex(vertex_no_morph: Vertex) -> BadfVertexOutput {
     out.visibility_range_dither = mesh_functions::get_visibility_range_dither_level(
         vertex_no_morph.instance_index, mesh_world_from_local[3]);
 #endif
+#ifdef BADF_KEYS_PER_DRAW
     let w = weights_as_vec4s(key_weights_at(draw_key_direction(vertex_no_morph.instance_index)));
     out.key_weights_a = w[0];
     out.key_weights_b = w[1];
+#endif
+#ifdef BADF_ENTITY_FRAMES
+    let frame = frame_from_world(vertex_no_morph.instance_index, badf.frame_space);
+    out.frame_x = frame[0];
+    out.frame_y = frame[1];
+    out.frame_z = frame[2];
+#endif
     return out;
 }

@@ -67,7 +67,7 @@ fn draw_key_direction(instance_index: u32) -> vec3<f32> {
             // The draw's own frame's main light (M carries the material frame's to it).
             let ef = entity_frame(instance_index);
             if ef.found {
-                m = vec4<f32>(ef.m * m.xyz, select(0.0, 1.0, ef.view));
+                m = vec4<f32>(ef.m * m.xyz, select(0.0, 1.0, ef.follows_view));
             }
 #endif
             if m.w == 1.0 {

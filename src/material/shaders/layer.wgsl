@@ -60,9 +60,8 @@ struct Geometry {
     key_weights_b: vec4<f32>,
 #endif
 #ifdef BADF_ENTITY_FRAMES
-    // This draw's own illumination frame (frame::IlluminationFrameSource), if `framed`: the
-    // normal and view vector carried into the space the material frame's lights are in.
-    framed: bool,
+    // The normal and view vector in the space the frame-lit layers' lights are in (by the
+    // draw's frame: its entity's IlluminationFrameSource, else its material's).
     frame_n: vec3<f32>,
     frame_v: vec3<f32>,
 #endif
@@ -84,8 +83,8 @@ struct Geometry {
 // u ∈ [0, π]: the angle between the layer's d and its light, atan2(|d × l|, d · l).
 fn layer_angle(layer: BadfLayer, g: Geometry) -> f32 {
 #ifdef BADF_ENTITY_FRAMES
-    if g.framed && layer.mode.x != SHADING_SCREEN {
-        // The draw's frame: d in the material frame's space, against the prepared light.
+    if layer.mode.x != SHADING_SCREEN {
+        // A frame-lit layer: d in the frame's space, against the prepared light.
         var fd = g.frame_n;
         if layer.mode.x == SHADING_SPECULAR {
             fd = 2.0 * dot(g.frame_n, g.frame_v) * g.frame_n - g.frame_v;

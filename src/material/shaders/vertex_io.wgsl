@@ -1,6 +1,6 @@
-// The crate's vertex output (mirrors material::keyed, the per-draw key weights): Bevy's
-// bevy_pbr::forward_io::VertexOutput, location for location, plus this draw's key weights,
-// which are constant over the draw (flat).
+// The crate's vertex output: Bevy's bevy_pbr::forward_io::VertexOutput, location for
+// location, plus what is constant over a draw (flat): its key weights (material::keyed) and
+// its frame (scene_table entity_frame.wgsl), found once per draw instead of per fragment.
 #define_import_path bevy_badf::vertex_io
 
 struct BadfVertexOutput {
@@ -25,7 +25,16 @@ struct BadfVertexOutput {
 #ifdef VISIBILITY_RANGE_DITHER
     @location(7) @interpolate(flat) visibility_range_dither: i32,
 #endif
+#ifdef BADF_KEYS_PER_DRAW
     // The key weights w_0 … w_3 and w_4 … w_7 (MAX_KEYS = 8) of this draw.
     @location(8) @interpolate(flat) key_weights_a: vec4<f32>,
     @location(9) @interpolate(flat) key_weights_b: vec4<f32>,
+#endif
+#ifdef BADF_ENTITY_FRAMES
+    // This draw's frame_from_world (entity_frame.wgsl), by columns. (No names ending in a
+    // digit: naga's namer appends `_` to them when naga_oil writes an imported module back.)
+    @location(10) @interpolate(flat) frame_x: vec3<f32>,
+    @location(11) @interpolate(flat) frame_y: vec3<f32>,
+    @location(12) @interpolate(flat) frame_z: vec3<f32>,
+#endif
 }
