@@ -62,6 +62,66 @@ fn a_bowl_is_concave() {
     assert_close("bowl r = 1/2, disc", &k, -2.0, 0.9, 0.05);
 }
 
+/// The far half (z < 0) of the unit sphere, outward normals: an open bowl, seen from +Z as
+/// its inside (back faces) and from −Z as its outside.
+fn open_bowl() -> Mesh {
+    use bevy::mesh::{Indices, VertexAttributeValues};
+    let mut mesh = sphere_mesh();
+    let Some(VertexAttributeValues::Float32x3(positions)) =
+        mesh.attribute(Mesh::ATTRIBUTE_POSITION).cloned()
+    else {
+        panic!("a sphere has positions");
+    };
+    let indices: Vec<u32> = mesh
+        .indices()
+        .expect("indexed")
+        .iter()
+        .map(|i| i as u32)
+        .collect();
+    let kept: Vec<u32> = indices
+        .chunks_exact(3)
+        .filter(|t| t.iter().map(|&i| positions[i as usize][2]).sum::<f32>() < 0.0)
+        .flatten()
+        .copied()
+        .collect();
+    assert!(!kept.is_empty() && kept.len() < indices.len());
+    mesh.insert_indices(Indices::U32(kept));
+    mesh
+}
+
+/// A double-sided open bowl: from outside κ is that of the sphere (+2), from inside (its back
+/// faces, whose normals the main pass flips towards the viewer) that of the bowl (−2). The
+/// prepass must flip them too, or κ reads the outside's curvature on the inside.
+#[test]
+fn a_double_sided_open_bowl_has_its_curvature_from_either_side() {
+    let double_sided = || {
+        let mut m = shaped_material();
+        m.double_sided = true;
+        m
+    };
+    // Inside: the camera at +Z looks into the bowl.
+    let mut s = scene(
+        vec![(open_bowl(), Transform::default())],
+        double_sided(),
+        ortho_camera,
+    );
+    let k = kappa(&mut s);
+    assert_close("open bowl, inside, centre", &k, -2.0, 0.05, 0.05);
+    assert_close("open bowl, inside, disc", &k, -2.0, 0.85, 0.05);
+    // Outside: the bowl turned to face the camera with its outer side.
+    let mut s = scene(
+        vec![(
+            open_bowl(),
+            Transform::from_rotation(Quat::from_rotation_y(core::f32::consts::PI)),
+        )],
+        double_sided(),
+        ortho_camera,
+    );
+    let k = kappa(&mut s);
+    assert_close("open bowl, outside, centre", &k, 2.0, 0.05, 0.05);
+    assert_close("open bowl, outside, disc", &k, 2.0, 0.85, 0.05);
+}
+
 #[test]
 fn a_cylinder_has_the_mean_of_its_principal_curvatures() {
     // Principal curvatures 1/r and 0, r = ½ viewport height: κ = ½ · 2 = 1.

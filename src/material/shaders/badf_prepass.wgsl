@@ -40,7 +40,7 @@ fn alpha_discard(in: VertexOutput) {
 
 #ifdef PREPASS_FRAGMENT
 @fragment
-fn fragment(in: VertexOutput) -> FragmentOutput {
+fn fragment(in: VertexOutput, @builtin(front_facing) is_front: bool) -> FragmentOutput {
 #ifdef NORMAL_PREPASS
     var normal = in.world_normal;
 #ifdef BADF_NORMAL_MAP
@@ -60,6 +60,12 @@ fn fragment(in: VertexOutput) -> FragmentOutput {
     var out: FragmentOutput;
 
 #ifdef NORMAL_PREPASS
+    // A back face (drawn only when double-sided) turned towards the viewer, as the main pass
+    // shades it (Bevy's prepass.wgsl does not flip; StandardMaterial's pbr_prepass.wgsl does,
+    // through prepare_world_normal), so κ is that of the surface seen.
+    if !is_front {
+        normal = -normal;
+    }
     out.normal = vec4(normal * 0.5 + vec3(0.5), 1.0);
 #endif
 
