@@ -36,9 +36,9 @@ pub const SCENE_TABLE: Handle<Image> = uuid_handle!("5d0a7c3e-2b8f-4d6a-9e41-7f3
 /// with its material's frame (one warning names it).
 pub const ENTITY_FRAME_CAPACITY: usize = 4096;
 
-/// Texels per entity frame: the three columns of the rotation M (xyz), with w = the entity
-/// frame's space code (`FrameSpace`), 1 (a written row), 0.
-pub const ENTITY_FRAME_TEXELS: usize = 3;
+/// Texels per entity frame: the unit quaternion of Mᵀ (xyzw, w ≥ 0), then (the entity frame's
+/// space code (`FrameSpace`), 1 (a written row), 0, 0); `frame::entity_frame_row`.
+pub const ENTITY_FRAME_TEXELS: usize = 2;
 
 /// The first texel of the entity frames: the start of row 1.
 pub const ENTITY_FRAME_BASE: usize = DATA_TEXTURE_WIDTH;

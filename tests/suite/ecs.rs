@@ -72,15 +72,15 @@ fn record_frames_changed(texels: Res<EntityFrameTexels>, mut changed: ResMut<Fra
 }
 
 /// The published texels of `slot`.
-fn frame_row(app: &App, slot: u32) -> [Vec4; 3] {
+fn frame_row(app: &App, slot: u32) -> [Vec4; ENTITY_FRAME_TEXELS] {
     let texels = &app.world().resource::<EntityFrameTexels>().0;
     let at = slot as usize * ENTITY_FRAME_TEXELS;
-    [texels[at], texels[at + 1], texels[at + 2]]
+    core::array::from_fn(|k| texels[at + k])
 }
 
 /// `got` is `want` to f32 rounding (a light's rotation comes back from its `GlobalTransform`).
 #[track_caller]
-fn assert_row(got: [Vec4; 3], want: [Vec4; 3]) {
+fn assert_row(got: [Vec4; ENTITY_FRAME_TEXELS], want: [Vec4; ENTITY_FRAME_TEXELS]) {
     let close = got.iter().zip(&want).all(|(a, b)| a.distance(*b) < 1e-5);
     assert!(close, "{got:?} vs {want:?}");
 }
@@ -146,7 +146,7 @@ fn frame_sources_give_each_entity_its_own_frame_and_write_no_material() {
         frame_row(&app, s2),
         entity_frame_row(&own, &IlluminationFrame::view(q_second.as_dquat())),
     );
-    assert_eq!(frame_row(&app, s2)[0].w, FrameSpace::View as u32 as f32);
+    assert_eq!(frame_row(&app, s2)[1].x, FrameSpace::View as u32 as f32);
     assert_eq!(
         material(&app, &handle).frame,
         own,

@@ -30,6 +30,9 @@
 #ifdef BADF_VERTEX
 #import bevy_badf::vertex_io::BadfVertexOutput
 #endif
+#ifdef BADF_ENTITY_FRAMES
+#import bevy_badf::entity_frame::in_draw_frame
+#endif
 #ifdef BADF_KEYS
 #ifndef BADF_KEYS_PER_DRAW
 #import bevy_badf::keys::{key_weights_at, pixel_key_direction, weights_as_vec4s}
@@ -126,9 +129,9 @@ fn fragment(in: VertexOutput, @builtin(front_facing) is_front: bool) -> @locatio
 #ifdef BADF_ENTITY_FRAMES
     // n and v in the space of the material's prepared lights, by the draw's frame (its own
     // or its material's; found once per draw in the vertex stage).
-    let frame_from_world = mat3x3<f32>(in.frame_x, in.frame_y, in.frame_z);
-    g.frame_n = frame_from_world * n;
-    g.frame_v = frame_from_world * v;
+    let framed = in_draw_frame(in.draw_frame, n, v);
+    g.frame_n = framed[0];
+    g.frame_v = framed[1];
 #endif
 #ifdef BADF_KEYS
 #ifdef BADF_KEYS_PER_DRAW

@@ -17,7 +17,7 @@
 #endif
 #ifdef BADF_ENTITY_FRAMES
 #import bevy_badf::badf::badf
-#import bevy_badf::entity_frame::frame_from_world
+#import bevy_badf::entity_frame::draw_frame
 #endif
 #import bevy_badf::vertex_io::BadfVertexOutput
 
@@ -102,10 +102,7 @@ fn vertex(vertex_no_morph: Vertex) -> BadfVertexOutput {
     out.key_weights_b = w[1];
 #endif
 #ifdef BADF_ENTITY_FRAMES
-    let frame = frame_from_world(vertex_no_morph.instance_index, badf.frame_space);
-    out.frame_x = frame[0];
-    out.frame_y = frame[1];
-    out.frame_z = frame[2];
+    out.draw_frame = draw_frame(vertex_no_morph.instance_index, badf.frame_space);
 #endif
     return out;
 }

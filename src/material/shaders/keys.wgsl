@@ -13,7 +13,7 @@
 #import bevy_badf::layer::BadfLayer
 #import bevy_badf::profile::profile_constants
 #ifdef BADF_ENTITY_FRAMES
-#import bevy_badf::entity_frame::entity_frame
+#import bevy_badf::entity_frame::{entity_frame, quat_rotate}
 #endif
 
 struct KeyLayer {
@@ -67,7 +67,7 @@ fn draw_key_direction(instance_index: u32) -> vec3<f32> {
             // The draw's own frame's main light (M carries the material frame's to it).
             let ef = entity_frame(instance_index);
             if ef.found {
-                m = vec4<f32>(ef.m * m.xyz, select(0.0, 1.0, ef.follows_view));
+                m = vec4<f32>(quat_rotate(vec4<f32>(-ef.q.xyz, ef.q.w), m.xyz), select(0.0, 1.0, ef.follows_view));
             }
 #endif
             if m.w == 1.0 {

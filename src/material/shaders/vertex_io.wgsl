@@ -31,10 +31,9 @@ struct BadfVertexOutput {
     @location(9) @interpolate(flat) key_weights_b: vec4<f32>,
 #endif
 #ifdef BADF_ENTITY_FRAMES
-    // This draw's frame_from_world (entity_frame.wgsl), by columns. (No names ending in a
-    // digit: naga's namer appends `_` to them when naga_oil writes an imported module back.)
-    @location(10) @interpolate(flat) frame_x: vec3<f32>,
-    @location(11) @interpolate(flat) frame_y: vec3<f32>,
-    @location(12) @interpolate(flat) frame_z: vec3<f32>,
+    // This draw's frame, packed (entity_frame.wgsl, draw_frame). (No field name here may end
+    // in a digit: naga's namer appends `_` to such names when naga_oil writes an imported
+    // module back, and the field is then not found.)
+    @location(10) @interpolate(flat) draw_frame: vec4<f32>,
 #endif
 }

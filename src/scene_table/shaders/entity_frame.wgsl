@@ -7,12 +7,13 @@
 #import bevy_pbr::mesh_functions::get_tag
 #import bevy_pbr::mesh_view_bindings::view
 
-// frame::entity_frame_row: M carries the material frame's space into the entity frame's
-// (a layer light l there is M l); `follows_view`: the entity frame is attached to the camera.
+// frame::entity_frame_row: q, the rotation Mᵀ that carries the entity frame's space into the
+// material frame's (a layer light l there is M l); `follows_view`: the entity frame is attached
+// to the camera.
 struct EntityFrame {
     found: bool,
     follows_view: bool,
-    m: mat3x3<f32>,
+    q: vec4<f32>,
 }
 
 // The frame of the draw `instance_index` belongs to; `found` is false for a draw without one
@@ -26,38 +27,50 @@ fn entity_frame(instance_index: u32) -> EntityFrame {
         return f;
     }
     let i = ENTITY_FRAME_BASE + slot * ENTITY_FRAME_TEXELS;
-    let a = table_texel(i);
     let b = table_texel(i + 1u);
-    let c = table_texel(i + 2u);
-    if b.w != 1.0 {
+    if b.y != 1.0 {
         return f;
     }
     f.found = true;
-    f.follows_view = u32(a.w) == SPACE_VIEW;
-    f.m = mat3x3<f32>(a.xyz, b.xyz, c.xyz);
+    f.follows_view = u32(b.x) == SPACE_VIEW;
+    f.q = table_texel(i);
     return f;
 }
 
-// The rotation F that carries a world-space vector into the space the material's prepared
-// lights are in, for the draw `instance_index` (once per draw, in the vertex stage): with a
-// frame of its own, Mᵀ (after view_from_world when that frame follows the camera); without,
-// the material frame's: view_from_world in view space, else the identity.
-fn frame_from_world(instance_index: u32, material_space: u32) -> mat3x3<f32> {
-    let view_from_world = mat3x3<f32>(
-        view.view_from_world[0].xyz,
-        view.view_from_world[1].xyz,
-        view.view_from_world[2].xyz,
-    );
+// v rotated by the unit quaternion q.
+fn quat_rotate(q: vec4<f32>, v: vec3<f32>) -> vec3<f32> {
+    let t = 2.0 * cross(q.xyz, v);
+    return v + q.w * t + cross(q.xyz, t);
+}
+
+// The draw's frame, once per draw (the vertex stage), packed in one vec4: the rotation (a unit
+// quaternion, w ≥ 0) that carries a vector into the space the material's prepared lights are
+// in, with 2 added to w when the vector is first taken from world to view space. With a frame
+// of its own: Mᵀ (after view space when that frame follows the camera); without, the
+// material frame's: view space in view space, else the identity.
+fn draw_frame(instance_index: u32, material_space: u32) -> vec4<f32> {
     let f = entity_frame(instance_index);
     if f.found {
-        let back = transpose(f.m);
-        if f.follows_view {
-            return back * view_from_world;
-        }
-        return back;
+        return vec4<f32>(f.q.xyz, f.q.w + select(0.0, 2.0, f.follows_view));
     }
-    if material_space == SPACE_VIEW {
-        return view_from_world;
+    return vec4<f32>(0.0, 0.0, 0.0, select(1.0, 3.0, material_space == SPACE_VIEW));
+}
+
+// `n` and `v` (world space) carried by the packed `frame` (draw_frame) into the space of the
+// material's prepared lights.
+fn in_draw_frame(frame: vec4<f32>, n: vec3<f32>, v: vec3<f32>) -> array<vec3<f32>, 2> {
+    let to_view = frame.w > 1.5;
+    let q = vec4<f32>(frame.xyz, frame.w - select(0.0, 2.0, to_view));
+    var nf = n;
+    var vf = v;
+    if to_view {
+        let view_from_world = mat3x3<f32>(
+            view.view_from_world[0].xyz,
+            view.view_from_world[1].xyz,
+            view.view_from_world[2].xyz,
+        );
+        nf = view_from_world * n;
+        vf = view_from_world * v;
     }
-    return mat3x3<f32>(vec3<f32>(1.0, 0.0, 0.0), vec3<f32>(0.0, 1.0, 0.0), vec3<f32>(0.0, 0.0, 1.0));
+    return array<vec3<f32>, 2>(quat_rotate(q, nf), quat_rotate(q, vf));
 }
