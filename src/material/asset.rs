@@ -27,8 +27,10 @@ pub const BADF_VERTEX_SHADER: Handle<Shader> = uuid_handle!("c8e0a3f2-6d1b-4e8a-
 /// transform, so that (without dithering) an sRGB target stores the composite's value to
 /// within the target's rounding, wherever the tonemapper can show it (`docs/output.md`).
 ///
-/// Works with any mesh Bevy's default mesh pipeline draws (skinned, morphed, instanced): only
-/// the fragment shader is replaced. The normal is read from the mesh, and, where the surface
+/// Works with any mesh Bevy's default mesh pipeline draws (skinned, morphed, instanced): the
+/// fragment shader is replaced, and, where the material has frame-lit layers or keys per draw,
+/// the main pass's vertex shader by the crate's mirror of Bevy's (`BADF_VERTEX_SHADER`, which
+/// adds the draw's frame and key weights). The normal is read from the mesh, and, where the surface
 /// uses them, the first UV set (textures) and the vertex colours (× the base colour).
 ///
 /// Every change is validated ([`BadfMaterial::validate`]) when the asset is added or modified:
