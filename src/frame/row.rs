@@ -48,6 +48,6 @@ mod tests {
         assert_eq!(row[1], Vec4::new(1.0, 1.0, 0.0, 0.0), "view space, written");
         let world = entity_frame_row(&material, &IlluminationFrame::world(DQuat::IDENTITY));
         assert_eq!(world[1].x, 0.0);
-        assert!(Vec4::from(world[0]).is_finite());
+        assert!(world[0].is_finite());
     }
 }

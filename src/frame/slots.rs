@@ -100,6 +100,7 @@ fn texel_range(slot: u32) -> core::ops::Range<usize> {
 /// be resolved (a light without a transform, a rotation that is not finite) keeps the entity's
 /// last frame, with one warning. Per entity and frame: a query item, two lookups and one
 /// rotation; no allocation once the slots exist.
+#[allow(clippy::too_many_arguments)]
 pub(super) fn publish_entity_frames(
     mut commands: Commands,
     sources: Query<(
