@@ -126,13 +126,16 @@ fn key_systems_without_keys(c: &mut Criterion) {
     use bevy::ecs::schedule::Schedule;
     use bevy::prelude::*;
     use bevy_badf::material::{
-        BadfMaterial, KeyWeightCache, apply_key_components, update_key_weights,
+        BadfMaterial, KeyWeightCache, KeyWeightImages, PrepareAgain, apply_key_components,
+        update_key_weights,
     };
 
     let mut world = World::new();
     world.init_resource::<Assets<BadfMaterial>>();
     world.init_resource::<Assets<Image>>();
     world.init_resource::<KeyWeightCache>();
+    world.init_resource::<KeyWeightImages>();
+    world.init_resource::<PrepareAgain>();
     world.init_resource::<Messages<AssetEvent<BadfMaterial>>>();
     for _ in 0..10_000 {
         let m = world

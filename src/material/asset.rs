@@ -1,18 +1,17 @@
-//! [`BadfMaterial`], the asset: a BADF, its frame and keys, and the GPU resources the plugin
-//! manages for it, as a Bevy [`Material`].
+//! [`BadfMaterial`], the asset: what the artist authored (a BADF, its frame and keys, the
+//! surface, the output), as a Bevy [`Material`]. What the plugin derives from it (the prepared
+//! uniforms, the key table, the bound key weights, κ and the scene table) is made in the render
+//! world when the material is prepared (`bind_group.rs`), never written back into the asset.
 
 use bevy::asset::{embedded_path, uuid_handle};
 use bevy::mesh::MeshVertexBufferLayoutRef;
 use bevy::pbr::{MaterialPipeline, MaterialPipelineKey};
 use bevy::prelude::*;
 use bevy::render::render_resource::{Face, RenderPipelineDescriptor, SpecializedMeshPipelineError};
-use bevy::render::storage::ShaderBuffer;
 use bevy::shader::ShaderRef;
 
 use super::pipeline_key::BadfPipelineKey;
 use super::surface::BadfSurface;
-use crate::curvature::CURVATURE_TEXTURE;
-use crate::lights::SCENE_LIGHTS;
 use crate::model::{Badf, BadfError, ColorSource, IlluminationFrame, Keys, Range, Unit, check};
 
 /// The vertex shader of materials with per-draw values (`shaders/badf_vertex.wgsl`: Bevy's
@@ -73,25 +72,10 @@ pub struct BadfMaterial {
     pub fog_enabled: bool,
     /// Key directions (Section 3.4): the layers' values at a few directions, interpolated in
     /// between by biharmonic weights. Empty: no directional control. Written by an entity's
-    /// [`BadfKeys`](super::BadfKeys) if it has one.
+    /// [`BadfKeys`](super::BadfKeys) if it has one. The weights are solved once per key set,
+    /// off the frame ([`KeyWeightCache`](super::KeyWeightCache)); until they are ready the
+    /// material draws its base values.
     pub keys: Keys,
-    /// The key table (each layer's values at each key), managed by the plugin: a uniform
-    /// buffer of this material's own while it has keys ([`BadfKeyTable`](super::BadfKeyTable)),
-    /// `None` otherwise (the slot binds the shared, zeroed
-    /// [`NO_KEY_TABLE`](super::NO_KEY_TABLE), never read).
-    pub key_table: Option<Handle<ShaderBuffer>>,
-    /// The solved weights of [`BadfMaterial::keys`] (a data texture,
-    /// [`pack_weights`](crate::keys::pack_weights)), managed by the plugin: the weights are
-    /// solved off the frame and cached per key set; until they are ready (and for materials
-    /// without keys) this is `None` and the base values are drawn.
-    pub key_weights: Option<Handle<Image>>,
-    /// The κ texture of the curvature pass, managed by the plugin: bound
-    /// ([`CURVATURE_TEXTURE`]) while the material reads κ, `None` (a 1×1 fallback) otherwise.
-    pub curvature: Option<Handle<Image>>,
-    /// The scene table (which of Bevy's lights are the sun and the channels' lights, and the
-    /// per-entity frames), a data texture shared by every material: [`SCENE_LIGHTS`]
-    /// ([`crate::scene_table`]). Not to be changed.
-    pub scene_lights: Handle<Image>,
     /// Draw a debug view instead of the BADF.
     pub debug_view: BadfDebugView,
 }
@@ -166,7 +150,6 @@ impl BadfMaterial {
     /// The same material drawing `view` instead of the BADF.
     pub fn with_debug_view(mut self, view: BadfDebugView) -> Self {
         self.debug_view = view;
-        self.curvature = self.reads_curvature().then_some(CURVATURE_TEXTURE);
         self
     }
 
@@ -175,13 +158,7 @@ impl BadfMaterial {
     pub fn with_keys(mut self, keys: Keys) -> Result<Self, BadfError> {
         crate::model::validate(&self.badf, &keys)?;
         self.keys = keys;
-        self.curvature = self.reads_curvature().then_some(CURVATURE_TEXTURE);
         Ok(self)
-    }
-
-    /// Whether the key weights are solved and bound (so the keyed shader runs).
-    pub fn keys_ready(&self) -> bool {
-        !self.keys.is_empty() && self.key_weights.is_some()
     }
 
     /// The same material with another illumination frame.
@@ -195,7 +172,6 @@ impl From<Badf> for BadfMaterial {
     /// Wraps a BADF without validating it here; the material is validated when added.
     fn from(badf: Badf) -> Self {
         Self {
-            curvature: badf.uses_shape().then_some(CURVATURE_TEXTURE),
             badf,
             frame: IlluminationFrame::WORLD,
             surface: BadfSurface::default(),
@@ -204,9 +180,6 @@ impl From<Badf> for BadfMaterial {
             fog_enabled: true,
             output: crate::output::BadfOutput::Authored,
             keys: Keys::default(),
-            key_table: None,
-            key_weights: None,
-            scene_lights: SCENE_LIGHTS,
             debug_view: BadfDebugView::Off,
         }
     }
@@ -216,7 +189,7 @@ impl From<&BadfMaterial> for BadfPipelineKey {
     fn from(material: &BadfMaterial) -> Self {
         BadfPipelineKey::new(&material.badf, &material.frame)
             .with_shape(material.uses_shape())
-            .with_keys(material.keys_ready() && material.key_table.is_some())
+            .with_keys(!material.keys.is_empty())
             .with_keys_per_pixel(material.keys.source.per_pixel())
             .with_debug_curvature(material.debug_view == BadfDebugView::Curvature)
             .with_double_sided(material.double_sided)

@@ -1,5 +1,8 @@
 //! How a [`BadfMaterial`] binds: its `AsBindGroup`, written out because the derive cannot bind
-//! a shared buffer asset (the key table) as a uniform. Uniforms and textures only — no storage
+//! a shared buffer asset (the empty key table) as a uniform, nor bind what the plugin derives
+//! from the asset rather than stores in it: the key table is made here from the BADF, keys and
+//! frame, the weights are the solved key set's ([`KeyWeightImages`]), κ and the scene table
+//! are the shared [`CURVATURE_TEXTURE`] and [`SCENE_TABLE`], bound by their constant handles. Uniforms and textures only — no storage
 //! buffer — so the layout is valid under WebGL2-class limits, where a material may bind no
 //! storage buffer at all.
 //!
@@ -33,12 +36,15 @@ use bevy::render::storage::GpuShaderBuffer;
 use bevy::render::texture::{FallbackImage, GpuImage};
 
 use super::BadfMaterial;
-use super::key_table::{BadfKeyTable, NO_KEY_TABLE};
+use super::key_table::{BadfKeyTable, NO_KEY_TABLE, prepare_keys};
+use super::keyed::KeyWeightImages;
 use super::pipeline_key::BadfPipelineKey;
 use super::surface::BadfSurfaceUniform;
 use super::textures::{FailedSurfaceTextures, is_surface_texture};
 use super::uniform::{BadfUniform, prepare};
+use crate::curvature::CURVATURE_TEXTURE;
 use crate::output::INVERSE_TONEMAPPING;
+use crate::scene_table::SCENE_TABLE;
 
 /// A uniform buffer holding `value`.
 fn uniform_buffer(
@@ -62,6 +68,7 @@ impl AsBindGroup for BadfMaterial {
         SRes<FallbackImage>,
         SRes<RenderAssets<GpuShaderBuffer>>,
         Option<SRes<FailedSurfaceTextures>>,
+        Option<SRes<KeyWeightImages>>,
     );
 
     fn label() -> &'static str {
@@ -76,7 +83,7 @@ impl AsBindGroup for BadfMaterial {
         &self,
         _layout: &BindGroupLayout,
         render_device: &RenderDevice,
-        (images, fallback, buffers, failed): &mut SystemParamItem<'_, '_, Self::Param>,
+        (images, fallback, buffers, failed, keyed): &mut SystemParamItem<'_, '_, Self::Param>,
         _force_no_bindless: bool,
     ) -> Result<UnpreparedBindGroup, AsBindGroupError> {
         // An image or buffer not on the GPU yet: try again next frame (as the derive does).
@@ -94,18 +101,37 @@ impl AsBindGroup for BadfMaterial {
                 view,
             ))
         };
-        let key_table = buffers
-            .get(self.key_table.as_ref().unwrap_or(&NO_KEY_TABLE))
-            .ok_or(AsBindGroupError::RetryNextUpdate)?
-            .buffer
-            .clone();
-        let weights = texture(self.key_weights.as_ref())?;
-        let curvature = texture(self.curvature.as_ref())?;
-        let scene_lights = texture(Some(&self.scene_lights))?;
+        let key = BadfPipelineKey::from(self);
+        // The key table and weights, while the weights of the material's key set are solved
+        // (`KeyWeightImages`); before that, and without keys, the zeroed table: the base values.
+        let solved = keyed
+            .as_ref()
+            .and_then(|k| k.get(&self.keys))
+            .filter(|_| key.contains(BadfPipelineKey::KEYS));
+        let (key_table, weights) = match solved {
+            Some(weights) => (
+                uniform_buffer(
+                    render_device,
+                    "badf_key_table",
+                    &prepare_keys(&self.badf, &self.keys, &self.frame),
+                ),
+                texture(Some(weights))?,
+            ),
+            None => (
+                buffers
+                    .get(&NO_KEY_TABLE)
+                    .ok_or(AsBindGroupError::RetryNextUpdate)?
+                    .buffer
+                    .clone(),
+                texture(None)?,
+            ),
+        };
+        // κ from the curvature pass (shared) where the shader reads it.
+        let curvature = texture(key.reads_curvature().then_some(&CURVATURE_TEXTURE))?;
+        let scene_table = texture(Some(&SCENE_TABLE))?;
         // A surface texture and its own sampler (as imported), where `flag` says the shader
         // reads it; Bevy's white fallback otherwise, and for one that failed to load or is not
         // a colour texture: the factor alone is drawn (`check_surface_textures` names it).
-        let key = BadfPipelineKey::from(self);
         let surface_texture = |handle: &Option<Handle<Image>>, flag| {
             let gpu = match handle.as_ref().filter(|_| key.contains(flag)) {
                 Some(h) if failed.as_ref().is_some_and(|f| f.0.contains(&h.id())) => &fallback.d2,
@@ -162,7 +188,7 @@ impl AsBindGroup for BadfMaterial {
                 (1, OwnedBindingResource::Buffer(key_table)),
                 (2, weights),
                 (3, curvature),
-                (4, scene_lights),
+                (4, scene_table),
                 (5, OwnedBindingResource::Buffer(surface)),
                 (6, base_texture),
                 (7, base_sampler),

@@ -1,50 +1,31 @@
 //! The material's side of the curvature pass: which mesh entities read κ (marked with
-//! [`ReadsCurvature`], so the cameras that see them run the pass), and binding the shared κ
-//! texture to the materials that read it. The pass itself knows nothing of materials.
+//! [`ReadsCurvature`], so the cameras that see them run the pass), and preparing those materials
+//! again when the shared κ texture is re-created. The pass itself knows nothing of materials.
 
-use bevy::platform::collections::{HashMap, HashSet};
+use bevy::platform::collections::HashMap;
 use bevy::prelude::*;
 
 use super::BadfMaterial;
-use crate::curvature::{CURVATURE_TEXTURE, CurvatureTexture, ReadsCurvature};
+use super::reprepare::PrepareAgain;
+use crate::curvature::{CurvatureTexture, ReadsCurvature};
 
-/// Binds the κ texture to the materials that read it (and unbinds it from the others) when
-/// they are added or change, and rebinds all of them the frame after the texture was
-/// recreated (so the new texture is on the GPU before the materials are prepared). A
-/// [`BadfMaterialPlugin`](super::BadfMaterialPlugin) system, public for custom schedules.
-pub fn bind_curvature_texture(
-    mut events: MessageReader<AssetEvent<BadfMaterial>>,
-    mut materials: ResMut<Assets<BadfMaterial>>,
+/// Asks for every material that reads κ to be prepared again the frame the κ texture was
+/// re-created ([`PrepareAgain`]), so its bind group holds the new texture. (Which materials
+/// bind [`CURVATURE_TEXTURE`](crate::curvature::CURVATURE_TEXTURE) is their pipeline key's: `material/bind_group.rs`.) A
+/// [`BadfMaterialPlugin`](super::BadfMaterialPlugin) system, public for custom schedules; a
+/// frame without a new texture costs no work. It writes no material.
+pub fn rebind_curvature_texture(
+    materials: Res<Assets<BadfMaterial>>,
     texture: Res<CurvatureTexture>,
+    mut again: ResMut<PrepareAgain>,
     mut seen_generation: Local<u64>,
 ) {
-    let mut ids: HashSet<AssetId<BadfMaterial>> = events
-        .read()
-        .filter_map(|e| match e {
-            AssetEvent::Added { id } | AssetEvent::Modified { id } => Some(*id),
-            _ => None,
-        })
-        .collect();
-    let rebind = texture.generation() != *seen_generation;
-    *seen_generation = texture.generation();
-    if rebind {
-        ids.extend(
-            materials
-                .iter()
-                .filter(|(_, m)| m.reads_curvature())
-                .map(|(id, _)| id),
-        );
+    if texture.generation() == *seen_generation {
+        return;
     }
-    for id in ids {
-        let Some(m) = materials.get(id) else {
-            continue;
-        };
-        let wanted = m.reads_curvature().then_some(CURVATURE_TEXTURE);
-        if (m.curvature != wanted || (rebind && wanted.is_some()))
-            && let Some(mut m) = materials.get_mut(id)
-        {
-            m.curvature = wanted;
-        }
+    *seen_generation = texture.generation();
+    for (id, _) in materials.iter().filter(|(_, m)| m.reads_curvature()) {
+        again.request(id);
     }
 }
 

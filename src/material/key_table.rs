@@ -1,6 +1,8 @@
 //! The key table of a keyed material: each layer's values at each key direction, ready for the
-//! GPU, in a uniform buffer made only for materials with keys (materials without keys all bind
-//! the same zeroed [`NO_KEY_TABLE`], which their shader never reads). A uniform buffer, not a
+//! GPU, in a uniform buffer the render world makes when it prepares a keyed material whose
+//! weights are solved (`material/bind_group.rs`; materials without keys, and keyed ones until
+//! their weights are ready, all bind the same zeroed [`NO_KEY_TABLE`], whose zero
+//! `keyed_layers` makes the shader draw the base values). A uniform buffer, not a
 //! storage buffer or a texture: it binds under WebGL2-class limits (10 KB, within their
 //! 16 KB), and a uniform read is the cheapest read a fragment has — the keyed layers are
 //! blended (Eq. 9) per fragment; on lavapipe the same table read from a texture made a
@@ -12,7 +14,6 @@ use bevy::prelude::*;
 use bevy::render::render_resource::{BufferUsages, ShaderType};
 use bevy::render::storage::ShaderBuffer;
 
-use super::BadfMaterial;
 use super::uniform::{eval_space_light, rgba, sanitize_profile, sanitize_shape};
 use crate::model::{Badf, FrameSpace, IlluminationFrame, Keys, Layer, MAX_KEYS, MAX_LAYERS};
 
@@ -89,16 +90,11 @@ impl Default for BadfKeyTable {
 }
 
 impl BadfKeyTable {
-    /// The table as a uniform buffer, kept in the main world too when `keep` (to compare the
-    /// next table with and rewrite it in place).
-    pub fn buffer(&self, keep: bool) -> ShaderBuffer {
+    /// The table as a uniform buffer asset (render world only; [`NO_KEY_TABLE`] is one).
+    pub fn buffer(&self) -> ShaderBuffer {
         let mut buffer = ShaderBuffer::from(self.clone());
         buffer.buffer_description.usage = BufferUsages::UNIFORM | BufferUsages::COPY_DST;
-        buffer.asset_usage = if keep {
-            RenderAssetUsages::RENDER_WORLD | RenderAssetUsages::MAIN_WORLD
-        } else {
-            RenderAssetUsages::RENDER_WORLD
-        };
+        buffer.asset_usage = RenderAssetUsages::RENDER_WORLD;
         buffer
     }
 }
@@ -152,49 +148,4 @@ pub fn prepare_keys(badf: &Badf, keys: &Keys, frame: &IlluminationFrame) -> Badf
         }
     }
     table
-}
-
-/// Gives every added or changed keyed material the key table of its BADF, keys and frame, and
-/// none to the others (they bind [`NO_KEY_TABLE`]). A material's table is rewritten in place
-/// (the GPU buffer, and so the material's bind group, stays; nothing is written when the bytes
-/// are the same). Reads only this frame's material asset events. A
-/// [`BadfMaterialPlugin`](super::BadfMaterialPlugin) system, public for custom schedules.
-pub fn update_key_tables(
-    mut events: MessageReader<AssetEvent<BadfMaterial>>,
-    mut materials: ResMut<Assets<BadfMaterial>>,
-    mut buffers: ResMut<Assets<ShaderBuffer>>,
-) {
-    for event in events.read() {
-        let (AssetEvent::Added { id } | AssetEvent::Modified { id }) = *event else {
-            continue;
-        };
-        let Some(m) = materials.get(id) else {
-            continue;
-        };
-        if m.keys.is_empty() {
-            if m.key_table.is_some()
-                && let Some(mut m) = materials.get_mut(id)
-            {
-                m.key_table = None;
-            }
-            continue;
-        }
-        let mut table = prepare_keys(&m.badf, &m.keys, &m.frame).buffer(true);
-        let current = m.key_table.as_ref().and_then(|h| buffers.get(h));
-        match current {
-            Some(b) if b.data == table.data => {}
-            Some(_) => {
-                let handle = m.key_table.clone().expect("a current table");
-                if let Some(mut b) = buffers.get_mut(&handle) {
-                    b.data = table.data.take();
-                }
-            }
-            None => {
-                let handle = buffers.add(table);
-                if let Some(mut m) = materials.get_mut(id) {
-                    m.key_table = Some(handle);
-                }
-            }
-        }
-    }
 }

@@ -1,17 +1,22 @@
 //! Directional control on the GPU side: the [`BadfKeys`] component, and the off-frame solve and
-//! cache of key weights, bound to each keyed material as a data texture.
+//! cache of key weights that keyed materials bind as a data texture.
 //!
 //! The weights depend only on the key directions and the sphere level, so they are solved once
 //! per key set (on the async compute pool, never in a frame) and shared by every material with
-//! that key set. The per-frame work is in the shader: ω from the view (per camera, per object),
-//! its triangle found in O(1), the weights blended there. Materials without keys run none of it
+//! that key set. The cache ([`KeyWeightCache`]) is the plugin's own state, never written into
+//! the asset: the render world binds a material's weights from [`KeyWeightImages`] (the solved
+//! sets, extracted when one is added) when it prepares the material, and a finished solve asks
+//! for its waiting materials to be prepared again ([`PrepareAgain`](super::PrepareAgain)).
+//! Until then a keyed material draws its base values. Materials without keys run none of this
 //! (no `BADF_KEYS` shader def) and cost nothing in these systems unless they change.
 
 use bevy::platform::collections::{HashMap, HashSet};
 use bevy::prelude::*;
+use bevy::render::extract_resource::ExtractResource;
 use bevy::tasks::{AsyncComputeTaskPool, Task, block_on, futures_lite::future};
 
 use super::BadfMaterial;
+use super::reprepare::PrepareAgain;
 use crate::data_texture::data_image;
 use crate::keys::{KeyError, KeyWeights, pack_weights};
 use crate::model::Keys;
@@ -23,21 +28,38 @@ use crate::model::Keys;
 pub struct BadfKeys(pub Keys);
 
 /// Identity of a key set: its level and unit directions (bit patterns).
-type KeySetId = (u32, Vec<[u64; 3]>);
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub struct KeySetId(u32, Vec<[u64; 3]>);
 
-fn key_set_id(keys: &Keys) -> KeySetId {
-    let dirs = keys
-        .keys
-        .iter()
-        .map(|k| k.direction.normalize_or_zero().to_array().map(f64::to_bits))
-        .collect();
-    (keys.level, dirs)
+impl KeySetId {
+    /// The identity of `keys`' set (`None` without keys).
+    pub fn of(keys: &Keys) -> Option<Self> {
+        (!keys.is_empty()).then(|| {
+            let dirs = keys
+                .keys
+                .iter()
+                .map(|k| k.direction.normalize_or_zero().to_array().map(f64::to_bits))
+                .collect();
+            Self(keys.level, dirs)
+        })
+    }
 }
 
-/// Solved and pending key sets.
+/// The solved key sets' weights (data textures, [`pack_weights`]), for the render world: a
+/// material binds the image of its key set when it is prepared. Extracted when a set is added.
+#[derive(Resource, ExtractResource, Clone, Debug, Default)]
+pub struct KeyWeightImages(pub HashMap<KeySetId, Handle<Image>>);
+
+impl KeyWeightImages {
+    /// The solved weights of `keys`' set, if they are ready.
+    pub fn get(&self, keys: &Keys) -> Option<&Handle<Image>> {
+        KeySetId::of(keys).and_then(|set| self.0.get(&set))
+    }
+}
+
+/// Solves still running, and the materials waiting for each.
 #[derive(Resource, Default)]
 pub struct KeyWeightCache {
-    ready: HashMap<KeySetId, Handle<Image>>,
     pending: HashMap<KeySetId, Task<Result<Vec<f32>, KeyError>>>,
     waiting: HashMap<KeySetId, HashSet<AssetId<BadfMaterial>>>,
 }
@@ -73,15 +95,18 @@ pub fn apply_key_components(
     }
 }
 
-/// Starts a solve for every changed material whose key set is new, binds solved weights, and
-/// binds none (`None`) while a material's key set is unsolved (a [`crate::BadfPlugin`]
-/// system, in `PostUpdate`). It reads only this frame's material asset events and polls running
-/// solves: a frame with neither costs no work.
+/// Starts a solve for every added or changed material whose key set is neither solved nor
+/// being solved, and, when a solve finishes, caches its weights and asks for the materials
+/// waiting for it to be prepared again (a [`crate::BadfPlugin`] system, in `PostUpdate`). It
+/// reads only this frame's material asset events and polls running solves: a frame with
+/// neither costs no work. It writes no material.
 pub fn update_key_weights(
     mut events: MessageReader<AssetEvent<BadfMaterial>>,
-    mut materials: ResMut<Assets<BadfMaterial>>,
+    materials: Res<Assets<BadfMaterial>>,
     mut images: ResMut<Assets<Image>>,
     mut cache: ResMut<KeyWeightCache>,
+    mut solved: ResMut<KeyWeightImages>,
+    mut again: ResMut<PrepareAgain>,
 ) {
     for event in events.read() {
         let (AssetEvent::Added { id } | AssetEvent::Modified { id }) = *event else {
@@ -90,41 +115,32 @@ pub fn update_key_weights(
         let Some(material) = materials.get(id) else {
             continue;
         };
-        let wanted = if material.keys.is_empty() {
-            None
-        } else {
-            let set = key_set_id(&material.keys);
-            match cache.ready.get(&set) {
-                Some(handle) => Some(handle.clone()),
-                None => {
-                    cache.waiting.entry(set.clone()).or_default().insert(id);
-                    if !cache.pending.contains_key(&set) {
-                        let dirs = material.keys.directions();
-                        let level = material.keys.level;
-                        let task = AsyncComputeTaskPool::get().spawn(async move {
-                            KeyWeights::new(&dirs, level).map(|w| pack_weights(&w))
-                        });
-                        cache.pending.insert(set, task);
-                    }
-                    None
-                }
-            }
+        let Some(set) = KeySetId::of(&material.keys) else {
+            continue;
         };
-        if material.key_weights != wanted
-            && let Some(mut m) = materials.get_mut(id)
-        {
-            m.key_weights = wanted;
+        if solved.0.contains_key(&set) {
+            continue;
+        }
+        cache.waiting.entry(set.clone()).or_default().insert(id);
+        if !cache.pending.contains_key(&set) {
+            let dirs = material.keys.directions();
+            let level = material.keys.level;
+            let task = AsyncComputeTaskPool::get()
+                .spawn(async move { KeyWeights::new(&dirs, level).map(|w| pack_weights(&w)) });
+            cache.pending.insert(set, task);
         }
     }
-    finish_solves(&mut cache, &mut materials, &mut images);
+    finish_solves(&mut cache, &materials, &mut images, &mut solved, &mut again);
 }
 
-/// Binds the weights of every finished solve to the materials still waiting for them, and
-/// caches them (dropping sets no material uses when the cache is full).
+/// Caches the weights of every finished solve (dropping sets no material uses when the cache
+/// is full) and asks for the materials still waiting for them to be prepared again.
 fn finish_solves(
     cache: &mut KeyWeightCache,
-    materials: &mut Assets<BadfMaterial>,
+    materials: &Assets<BadfMaterial>,
     images: &mut Assets<Image>,
+    solved: &mut ResMut<KeyWeightImages>,
+    again: &mut PrepareAgain,
 ) {
     if !cache.is_solving() {
         return;
@@ -141,23 +157,24 @@ fn finish_solves(
         let waiting = cache.waiting.remove(&set).unwrap_or_default();
         match block_on(future::poll_once(task)).expect("finished task") {
             Ok(data) => {
-                let handle = images.add(data_image(&data, false));
+                if solved.0.len() >= CACHE_SIZE {
+                    let used: HashSet<KeySetId> = materials
+                        .iter()
+                        .filter_map(|(_, m)| KeySetId::of(&m.keys))
+                        .collect();
+                    solved.0.retain(|s, _| used.contains(s));
+                }
+                solved
+                    .0
+                    .insert(set.clone(), images.add(data_image(&data, false)));
                 for id in waiting {
-                    let still = materials
+                    if materials
                         .get(id)
-                        .is_some_and(|m| !m.keys.is_empty() && key_set_id(&m.keys) == set);
-                    if still && let Some(mut m) = materials.get_mut(id) {
-                        m.key_weights = Some(handle.clone());
+                        .is_some_and(|m| KeySetId::of(&m.keys).as_ref() == Some(&set))
+                    {
+                        again.request(id);
                     }
                 }
-                if cache.ready.len() >= CACHE_SIZE {
-                    let used: HashSet<AssetId<Image>> = materials
-                        .iter()
-                        .filter_map(|(_, m)| m.key_weights.as_ref().map(Handle::id))
-                        .collect();
-                    cache.ready.retain(|_, h| used.contains(&h.id()));
-                }
-                cache.ready.insert(set, handle);
             }
             Err(err) => {
                 for id in waiting {

@@ -6,8 +6,10 @@
 //! ([`prepare`]) and its CPU mirror ([`eval_prepared`]).
 //!
 //! [`BadfMaterialPlugin`] adds the material, its validation (an invalid edit keeps the last
-//! good look), the key tables and weights of keyed materials, and the binding of the curvature
-//! pass's κ texture to the materials that read it.
+//! good look), the off-frame solve of keyed materials' weights, and the marking of the entities
+//! whose material reads the curvature pass's κ. What a material binds beyond its own fields
+//! (key table and weights, κ, the scene table) is found in the render world when it is
+//! prepared; none of these systems writes the asset ([`PrepareAgain`]).
 
 mod absent_lights;
 mod asset;
@@ -19,6 +21,7 @@ mod key_table;
 mod keyed;
 mod mirror;
 mod pipeline_key;
+mod reprepare;
 mod surface;
 mod textures;
 mod uniform;
@@ -32,15 +35,18 @@ use bevy::shader::load_shader_library;
 pub use crate::data_texture::{DATA_TEXTURE_WIDTH, data_image, texel_values};
 pub use absent_lights::{ABSENCE_GRACE_SECONDS, AbsentLights, warn_absent_lights};
 pub use asset::{BADF_VERTEX_SHADER, BadfDebugView, BadfMaterial};
-pub use curvature::{bind_curvature_texture, mark_curvature_readers};
+pub use curvature::{mark_curvature_readers, rebind_curvature_texture};
 pub use fog::fog_reference;
 pub use key_table::{
     BadfKeyTable, KEY_FIELD_COLOR, KEY_FIELD_CONCAVE, KEY_FIELD_LIGHT, KEY_FIELD_PROFILE,
-    KEY_FIELD_SHAPE, KeyLayerUniform, NO_KEY_TABLE, prepare_keys, update_key_tables,
+    KEY_FIELD_SHAPE, KeyLayerUniform, NO_KEY_TABLE, prepare_keys,
 };
-pub use keyed::{BadfKeys, KeyWeightCache, apply_key_components, update_key_weights};
+pub use keyed::{
+    BadfKeys, KeySetId, KeyWeightCache, KeyWeightImages, apply_key_components, update_key_weights,
+};
 pub use mirror::{eval_prepared, eval_prepared_with_curvature};
 pub use pipeline_key::BadfPipelineKey;
+pub use reprepare::{PrepareAgain, send_prepare_again};
 pub use surface::{
     BadfSurface, BadfSurfaceUniform, MAX_EMISSIVE, SURFACE_CURVATURE_FROM_NORMAL_MAP,
     SURFACE_FLIP_NORMAL_MAP_Y, SURFACE_FOG, SurfaceSample, mapped_normal,
@@ -60,7 +66,8 @@ pub enum BadfMaterialSystems {
     /// Entity components written into materials (keys), before this frame's asset events.
     ApplyComponents,
     /// After this frame's asset events: validation (an invalid edit is undone before the render
-    /// world extracts the material), key tables and weights, the κ binding.
+    /// world extracts the material), the key weights' solves, the κ readers, and last the
+    /// requests to prepare materials again ([`PrepareAgain`]).
     Maintain,
 }
 
@@ -86,14 +93,18 @@ impl Plugin for BadfMaterialPlugin {
         }
         app.world_mut()
             .resource_mut::<Assets<ShaderBuffer>>()
-            .insert(&NO_KEY_TABLE, BadfKeyTable::default().buffer(false))
+            .insert(&NO_KEY_TABLE, BadfKeyTable::default().buffer())
             .expect("a uuid handle can always be inserted");
-        app.add_plugins(bevy::render::extract_resource::ExtractResourcePlugin::<
-            FailedSurfaceTextures,
-        >::default());
+        app.add_plugins((
+            bevy::render::extract_resource::ExtractResourcePlugin::<FailedSurfaceTextures>::default(
+            ),
+            bevy::render::extract_resource::ExtractResourcePlugin::<KeyWeightImages>::default(),
+        ));
         app.init_resource::<LastGoodBadfs>()
             .init_resource::<FailedSurfaceTextures>()
             .init_resource::<KeyWeightCache>()
+            .init_resource::<KeyWeightImages>()
+            .init_resource::<PrepareAgain>()
             .register_asset_reflect::<BadfMaterial>()
             .register_type::<BadfKeys>()
             .configure_sets(
@@ -112,11 +123,11 @@ impl Plugin for BadfMaterialPlugin {
                     (
                         keep_last_good_badf,
                         update_key_weights,
-                        update_key_tables,
-                        bind_curvature_texture,
+                        rebind_curvature_texture,
                         mark_curvature_readers,
                         warn_absent_lights,
                         check_surface_textures,
+                        send_prepare_again,
                     )
                         .chain()
                         .in_set(BadfMaterialSystems::Maintain),

@@ -12,6 +12,7 @@ use bevy::render::render_resource::{
 };
 
 use super::BadfMaterial;
+use super::reprepare::PrepareAgain;
 
 /// The surface textures that failed to load: bound as the fallback (the factor alone). Kept in
 /// the main world by [`check_surface_textures`] and extracted to the render world.
@@ -76,7 +77,8 @@ pub struct TextureChecks {
 pub fn check_surface_textures(
     mut material_events: MessageReader<AssetEvent<BadfMaterial>>,
     mut image_events: MessageReader<AssetEvent<Image>>,
-    mut materials: ResMut<Assets<BadfMaterial>>,
+    materials: Res<Assets<BadfMaterial>>,
+    mut again: ResMut<PrepareAgain>,
     images: Res<Assets<Image>>,
     meshes: Res<Assets<Mesh>>,
     server: Res<AssetServer>,
@@ -111,10 +113,8 @@ pub fn check_surface_textures(
             .map(|(id, _)| id)
             .collect();
         for id in users {
-            if let Some(mut m) = materials.get_mut(id) {
-                // Touched (a `Modified` event): the render world prepares it again.
-                let _: &mut BadfMaterial = &mut m;
-            }
+            // The render world prepares it again, now with the texture.
+            again.request(id);
         }
         for id in recovered {
             checks.warned.remove(&id);

@@ -1,5 +1,5 @@
 //! The fast tier: the plugin's main-world systems on a bare app (`MinimalPlugins`, assets and
-//! transforms, no renderer or GPU) — per-entity frame sources, key components and tables, last-good
+//! transforms, no renderer or GPU) — per-entity frame sources, key components and weights, last-good
 //! validation, which entities read κ and which cameras run the curvature pass.
 
 use crate::common;
@@ -10,12 +10,12 @@ use bevy::core_pipeline::prepass::{DepthPrepass, NormalPrepass};
 use bevy::math::{DQuat, DVec3};
 use bevy::mesh::MeshTag;
 use bevy::prelude::*;
-use bevy::render::storage::ShaderBuffer;
 use bevy_badf::curvature::{CurvaturePass, CurvatureSettings, ReadsCurvature};
 use bevy_badf::frame::{FrameSlots, IlluminationFrameSource, entity_frame_row};
 use bevy_badf::material::{
-    BadfKeys, BadfMaterial, BadfSurface, LastGoodBadfs, apply_key_components, keep_last_good_badf,
-    mark_curvature_readers, update_key_tables,
+    BadfKeys, BadfMaterial, BadfSurface, KeyWeightCache, KeyWeightImages, LastGoodBadfs,
+    PrepareAgain, apply_key_components, keep_last_good_badf, mark_curvature_readers,
+    send_prepare_again, update_key_weights,
 };
 use bevy_badf::model::*;
 use bevy_badf::scene_table::{ENTITY_FRAME_TEXELS, EntityFrameTexels};
@@ -285,48 +285,115 @@ fn an_invalid_edit_is_undone_and_the_last_good_badf_kept() {
 }
 
 #[test]
-fn key_tables_only_for_keyed_materials_rewritten_in_place() {
+fn a_finished_solve_prepares_its_materials_again_and_writes_none() {
     let mut app = bare_app();
-    app.add_systems(PostUpdate, update_key_tables.after(AssetEventSystems));
+    app.init_resource::<KeyWeightCache>()
+        .init_resource::<KeyWeightImages>()
+        .init_resource::<PrepareAgain>()
+        .add_systems(
+            PostUpdate,
+            (update_key_weights, send_prepare_again)
+                .chain()
+                .after(AssetEventSystems),
+        );
     let plain = add(&mut app, BadfMaterial::new(common::base()).unwrap());
+    let mut keys = common::front_back(KeySource::LightInView);
+    keys.level = 2;
     let keyed = add(
         &mut app,
         BadfMaterial::new(common::base())
             .unwrap()
-            .with_keys(common::front_back(KeySource::LightInView))
+            .with_keys(keys.clone())
+            .unwrap(),
+    );
+    let authored = (material(&app, &plain), material(&app, &keyed));
+    // Wait for the solve (progress, not time): the frame it finishes asks for the keyed
+    // material to be prepared again, and only that one.
+    app.update();
+    let mut requests = app.world().resource::<Modified>().0.clone();
+    let mut frames = 0;
+    while app.world().resource::<KeyWeightCache>().is_solving() {
+        app.update();
+        requests.extend(app.world().resource::<Modified>().0.iter().copied());
+        frames += 1;
+        assert!(frames < 1_000_000, "the solve never finished");
+        std::thread::yield_now();
+    }
+    app.update();
+    requests.extend(app.world().resource::<Modified>().0.iter().copied());
+    assert_eq!(
+        requests,
+        vec![keyed.id()],
+        "one request, for the keyed material"
+    );
+    let solved = app.world().resource::<KeyWeightImages>();
+    assert!(solved.get(&keys).is_some(), "the solved set is published");
+    assert_eq!(solved.0.len(), 1);
+    // The assets are as authored: no system wrote them.
+    assert_eq!((material(&app, &plain), material(&app, &keyed)), authored);
+    // A steady frame asks for nothing.
+    app.update();
+    assert!(app.world().resource::<Modified>().0.is_empty());
+    // A second material with the same key set binds the solved weights at once: no new solve.
+    add(
+        &mut app,
+        BadfMaterial::new(common::base())
+            .unwrap()
+            .with_keys(keys)
             .unwrap(),
     );
     app.update();
-    app.update();
-    assert_eq!(material(&app, &plain).key_table, None);
-    let table = material(&app, &keyed)
-        .key_table
-        .expect("a keyed material has a table");
-    let bytes = |app: &App, h: &Handle<ShaderBuffer>| {
-        app.world()
-            .resource::<Assets<ShaderBuffer>>()
-            .get(h)
-            .and_then(|b| b.data.clone())
-            .expect("the table has data")
-    };
-    let before = bytes(&app, &table);
-    // The frame turns: the same buffer holds the new table.
-    app.world_mut()
-        .resource_mut::<Assets<BadfMaterial>>()
-        .get_mut(&keyed)
-        .unwrap()
-        .frame = IlluminationFrame::world(DQuat::from_rotation_y(0.7));
-    app.update();
-    assert_eq!(material(&app, &keyed).key_table, Some(table.clone()));
-    assert_ne!(bytes(&app, &table), before);
-    // Keys removed: no table.
-    app.world_mut()
-        .resource_mut::<Assets<BadfMaterial>>()
-        .get_mut(&keyed)
-        .unwrap()
-        .keys = Keys::default();
-    app.update();
-    assert_eq!(material(&app, &keyed).key_table, None);
+    assert!(!app.world().resource::<KeyWeightCache>().is_solving());
+}
+
+/// The files of `src/` that may write `Assets<BadfMaterial>`, and why: the loader's converter
+/// (scene import), the editor, the last-good validation (it puts back an invalid edit), the
+/// `BadfKeys` component (keys are still per material) and the headless swatches (tooling that
+/// adds materials). No other system may write the asset.
+const MATERIAL_WRITERS: [&str; 5] = [
+    "editor/mod.rs",
+    "headless/swatch.rs",
+    "material/keyed.rs",
+    "material/validate.rs",
+    "scene/mod.rs",
+];
+
+#[test]
+fn only_the_loader_editor_validation_and_keys_write_materials() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let mut files = vec![root.clone()];
+    let mut writers = Vec::new();
+    let mut read = 0;
+    while let Some(path) = files.pop() {
+        if path.is_dir() {
+            files.extend(std::fs::read_dir(&path).unwrap().map(|e| e.unwrap().path()));
+            continue;
+        }
+        if path.extension().is_none_or(|e| e != "rs") {
+            continue;
+        }
+        read += 1;
+        let text = std::fs::read_to_string(&path)
+            .unwrap()
+            .replace(char::is_whitespace, "");
+        if [
+            "ResMut<Assets<BadfMaterial>>",
+            "resource_mut::<Assets<BadfMaterial>>",
+        ]
+        .iter()
+        .any(|w| text.contains(w))
+        {
+            let name = path
+                .strip_prefix(&root)
+                .unwrap()
+                .to_string_lossy()
+                .replace('\\', "/");
+            writers.push(name);
+        }
+    }
+    assert!(read > 50, "read {read} files of src/");
+    writers.sort();
+    assert_eq!(writers, MATERIAL_WRITERS);
 }
 
 /// A BADF with shape features (it reads κ).
@@ -435,7 +502,13 @@ fn a_failed_surface_texture_recovers_when_its_image_arrives() {
     let mut app = bare_app();
     app.init_asset::<Mesh>()
         .init_resource::<FailedSurfaceTextures>()
-        .add_systems(PostUpdate, check_surface_textures.after(AssetEventSystems));
+        .init_resource::<PrepareAgain>()
+        .add_systems(
+            PostUpdate,
+            (check_surface_textures, send_prepare_again)
+                .chain()
+                .after(AssetEventSystems),
+        );
     let texture = app
         .world_mut()
         .resource_mut::<Assets<Image>>()
@@ -460,18 +533,22 @@ fn a_failed_surface_texture_recovers_when_its_image_arrives() {
         .resource_mut::<Assets<Image>>()
         .insert(&texture, Image::default())
         .unwrap();
-    // The update that sees the image touches the material; the next one delivers the event.
+    // The update that sees the image asks for the material to be prepared again (its
+    // `Modified` event), without writing it.
+    let before = material(&app, &handle);
     app.update();
     assert!(
         !failed(&app),
         "the failure is forgotten once the image is there"
     );
-    app.update();
     assert_eq!(
         modified(&app, &handle),
         1,
-        "the material is touched once, to be prepared again"
+        "the material is prepared again, once"
     );
+    assert_eq!(material(&app, &handle), before);
+    app.update();
+    assert_eq!(modified(&app, &handle), 0, "and only once");
 }
 
 /// The output's system on a bare app: the HDR cameras' tonemapper goes into the table (the

@@ -13,7 +13,7 @@ use bevy_badf::headless::{
     Headless, SheetLights, SwatchScene, SwatchSheet, Tolerance, compare_lit,
 };
 use bevy_badf::lights::BadfSun;
-use bevy_badf::material::BadfMaterial;
+use bevy_badf::material::{BadfMaterial, KeyWeightImages};
 use bevy_badf::model::*;
 use bevy_badf::preset::{PresetFile, parse_preset};
 use common::editor::{highlight, temp_dir};
@@ -329,10 +329,12 @@ fn a_key_is_added_at_the_current_direction_and_edited_there() {
     let text = doc.to_ron();
     assert!(text.contains("keys"), "{text}");
     app.run_until("the key weights solved", |w| {
-        w.resource::<Assets<BadfMaterial>>()
+        let keys = &w
+            .resource::<Assets<BadfMaterial>>()
             .get(&scene.materials[0])
             .unwrap()
-            .keys_ready()
+            .keys;
+        w.resource::<KeyWeightImages>().get(keys).is_some()
     })
     .unwrap();
     let image = app.capture(&scene.target).unwrap();

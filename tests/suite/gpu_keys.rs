@@ -9,7 +9,7 @@ use bevy::math::{DQuat, DVec3};
 use bevy::prelude::*;
 use bevy_badf::headless::{Headless, SwatchSheet};
 use bevy_badf::keys::KeyedBadf;
-use bevy_badf::material::{BadfKeys, BadfMaterial};
+use bevy_badf::material::{BadfKeys, BadfMaterial, KeyWeightImages};
 use bevy_badf::model::*;
 use common::{base, front_back};
 
@@ -160,13 +160,13 @@ fn invalid_keys_keep_the_last_good_state() {
     );
     app.capture(&scene.target).unwrap();
     let handle = scene.materials[0].clone();
-    assert!(
+    let solved = |app: &mut Headless, keys: &Keys| {
         app.world_mut()
-            .resource::<Assets<BadfMaterial>>()
-            .get(&handle)
-            .unwrap()
-            .keys_ready()
-    );
+            .resource::<KeyWeightImages>()
+            .get(keys)
+            .is_some()
+    };
+    assert!(solved(&mut app, &keys));
     let mut bad = keys.clone();
     bad.keys[1].direction = DVec3::new(0.0, 0.001, 1.0); // ~0.06° from key 0
     app.world_mut()
@@ -182,7 +182,7 @@ fn invalid_keys_keep_the_last_good_state() {
         .unwrap()
         .clone();
     assert_eq!(m.keys, keys);
-    assert!(m.keys_ready());
+    assert!(solved(&mut app, &m.keys));
 }
 
 /// Under a perspective camera, turned so that its direction lies between two keys: the per-draw

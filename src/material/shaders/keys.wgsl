@@ -136,6 +136,11 @@ fn grid_vertex(face: u32, i: u32, j: u32, n: u32, per_face: u32) -> u32 {
 
 // The key weights w_k(ω), k < count: located in O(1), smooth-stepped, renormalised.
 fn key_weights_at(omega_in: vec3<f32>) -> array<f32, MAX_KEYS> {
+    var w: array<f32, MAX_KEYS>;
+    if badf_keys.count == 0u {
+        // The weights are not solved yet (the empty table is bound): the base values are drawn.
+        return w;
+    }
     let omega = safe_normalize(omega_in, vec3<f32>(0.0, 0.0, 1.0));
     let header = textureLoad(badf_key_weights, vec2<i32>(0, 0), 0);
     let n = u32(header.x);
@@ -187,7 +192,6 @@ fn key_weights_at(omega_in: vec3<f32>) -> array<f32, MAX_KEYS> {
     bary = max(bary, vec3(0.0));
     bary = bary / (bary.x + bary.y + bary.z);
     let base = 4u + 20u * per_face;
-    var w: array<f32, MAX_KEYS>;
     var sum = 0.0;
     for (var k = 0u; k < k_count; k += 1u) {
         let raw = bary.x * weight_value(base + v.x * k_count + k)
