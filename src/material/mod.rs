@@ -20,6 +20,7 @@ mod fog;
 mod key_table;
 mod keyed;
 mod mirror;
+mod output_use;
 mod pipeline_key;
 mod reprepare;
 mod surface;
@@ -45,6 +46,7 @@ pub use keyed::{
     BadfKeys, KeySetId, KeyWeightCache, KeyWeightImages, apply_key_components, update_key_weights,
 };
 pub use mirror::{eval_prepared, eval_prepared_with_curvature};
+pub use output_use::track_authored_output;
 pub use pipeline_key::BadfPipelineKey;
 pub use reprepare::{PrepareAgain, send_prepare_again};
 pub use surface::{
@@ -120,6 +122,7 @@ impl Plugin for BadfMaterialPlugin {
                 PostUpdate,
                 (
                     apply_key_components.in_set(BadfMaterialSystems::ApplyComponents),
+                    track_authored_output.in_set(crate::output::BadfOutputSystems::Inputs),
                     (
                         keep_last_good_badf,
                         update_key_weights,

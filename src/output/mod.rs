@@ -81,9 +81,18 @@ impl BadfOutputWarnings {
 /// The output's main-world systems (in `PostUpdate`).
 #[derive(SystemSet, Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum BadfOutputSystems {
+    /// What the output reads from other subsystems: whether some material is authored
+    /// ([`AuthoredOutputInUse`], kept by the material plugin).
+    Inputs,
     /// Fills [`INVERSE_TONEMAPPING`] for the cameras' tonemappers.
     Update,
 }
+
+/// Whether some BADF material has the authored output ([`BadfOutput::Authored`]): while none
+/// has, the inverse tables are neither built nor updated. Kept by the material plugin (in
+/// [`BadfOutputSystems::Inputs`]) when its assets change.
+#[derive(Resource, Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct AuthoredOutputInUse(pub bool);
 
 /// Adds the inverse tables and their system; part of [`BadfPlugin`](crate::BadfPlugin).
 pub struct BadfOutputPlugin;
@@ -99,9 +108,12 @@ impl Plugin for BadfOutputPlugin {
         app.register_type::<BadfOutput>()
             .init_resource::<BadfOutputWarnings>()
             .init_resource::<BadfOutputState>()
+            .init_resource::<AuthoredOutputInUse>()
             .configure_sets(
                 PostUpdate,
-                BadfOutputSystems::Update.before(bevy::asset::AssetEventSystems),
+                (BadfOutputSystems::Inputs, BadfOutputSystems::Update)
+                    .chain()
+                    .before(bevy::asset::AssetEventSystems),
             )
             .add_systems(
                 PostUpdate,

@@ -10,11 +10,10 @@ use bevy::render::render_resource::{Extent3d, TextureDimension, TextureFormat};
 use bevy::render::view::ColorGrading;
 use bevy::tasks::{AsyncComputeTaskPool, Task, block_on, futures_lite::future};
 
+use super::BadfOutputWarnings;
 use super::inverse::{analytic_inside_error, analytic_inverse};
 use super::inverse_table::{InverseTable, TABLE_SIZE, TABLE_TONEMAPPERS, table_slab};
 use super::tonemap::{ToneLuts, encode_srgb, tonemap, tonemapper_code, uses_lut};
-use super::{BadfOutput, BadfOutputWarnings};
-use crate::material::BadfMaterial;
 use crate::model::srgb_to_linear;
 
 /// The 3D data texture every BADF material binds at `@binding(12)` (`Rgba32Float`, read with
@@ -205,16 +204,13 @@ fn note_shortfall(
 /// the authored output does not undo. Nothing happens while no material is authored.
 pub fn update_inverse_tonemapping(
     cameras: Query<OutputCamera>,
-    materials: Res<Assets<BadfMaterial>>,
+    in_use: Res<super::AuthoredOutputInUse>,
     luts: Option<Res<TonemappingLuts>>,
     mut images: ResMut<Assets<Image>>,
     mut state: ResMut<BadfOutputState>,
     mut warnings: ResMut<BadfOutputWarnings>,
 ) {
-    if !materials
-        .iter()
-        .any(|(_, m)| m.output == BadfOutput::Authored)
-    {
+    if !in_use.0 {
         return;
     }
     let mut active: Vec<_> = cameras.iter().filter(|c| c.1.is_active).collect();

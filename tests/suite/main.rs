@@ -64,3 +64,4 @@ mod preset_roundtrip;
 mod scene_gltf;
 #[cfg(feature = "headless")]
 mod soak;
+mod structure;

@@ -4,7 +4,7 @@
 
 #import bevy_badf::codes::{
     BLEND_ADD, BLEND_ALPHA, BLEND_MULTIPLY, BLEND_SUBTRACT, MAX_TRANSITION_ARGUMENT,
-    SHADING_SCREEN, SHADING_SPECULAR, SPACE_VIEW,
+    SHADING_SCREEN, SHADING_SPECULAR,
 }
 #ifdef BADF_LIT
 #import bevy_badf::scene_lights::{LightSample, Surface}
@@ -82,37 +82,16 @@ struct Geometry {
 
 // u ∈ [0, π]: the angle between the layer's d and its light, atan2(|d × l|, d · l).
 fn layer_angle(layer: BadfLayer, g: Geometry) -> f32 {
+    // A screen layer (the only kind without BADF_ENTITY_FRAMES, which any diffuse or
+    // specular layer turns on): d is the view-space normal, l in view space.
+    var d = g.n_view;
 #ifdef BADF_ENTITY_FRAMES
     if layer.mode.x != SHADING_SCREEN {
-        // A frame-lit layer: d in the frame's space, against the prepared light.
-        var fd = g.frame_n;
+        // A frame-lit layer: d in the space of the prepared light (the draw's frame).
+        d = g.frame_n;
         if layer.mode.x == SHADING_SPECULAR {
-            fd = 2.0 * dot(g.frame_n, g.frame_v) * g.frame_n - g.frame_v;
+            d = 2.0 * dot(g.frame_n, g.frame_v) * g.frame_n - g.frame_v;
         }
-        let fl = layer.light.xyz;
-        return atan2(length(cross(fd, fl)), dot(fd, fl));
-    }
-#endif
-    var d = g.n;
-#ifdef BADF_VIEW_SPACE
-    if layer.mode.z == SPACE_VIEW {
-        d = g.n_view;
-    }
-#endif
-#ifdef BADF_SPECULAR
-    if layer.mode.x == SHADING_SPECULAR {
-        let r = 2.0 * dot(g.n, g.v) * g.n - g.v;
-        d = r;
-#ifdef BADF_VIEW_SPACE
-        if layer.mode.z == SPACE_VIEW {
-            d = g.view_from_world * r;
-        }
-#endif
-    }
-#endif
-#ifdef BADF_SCREEN
-    if layer.mode.x == SHADING_SCREEN {
-        d = g.n_view;
     }
 #endif
     let l = layer.light.xyz;
