@@ -10,7 +10,7 @@ use bevy::transform::TransformSystems;
 
 use crate::model::IlluminationFrame;
 
-pub use row::entity_frame_row;
+pub use row::{compose_to_material, entity_frame_row};
 pub use slots::FrameSlots;
 
 /// Adds [`IlluminationFrameSource`]; part of [`BadfPlugin`](crate::BadfPlugin).
@@ -44,11 +44,14 @@ impl Plugin for IlluminationFramePlugin {
 /// Per entity: entities that share a material may each follow their own light or frame, and
 /// each is drawn with its own. Each frame (in `PostUpdate`, after transform propagation) the
 /// resolved frame is published to the render world (the scene table, [`crate::scene_table`]),
-/// so changes show on the next rendered frame; no asset is written. The entity's `MeshTag`
-/// carries its slot there: the plugin sets it (tags with bit 31 set,
+/// so changes show on the next rendered frame; no asset is written. Entities with the same
+/// source share one slot there (a light turning writes one slot, however many entities follow
+/// it; the vertex stage composes it with each draw's material frame). The entity's `MeshTag`
+/// carries its slot: the plugin sets it (tags with bit 31 set,
 /// [`ENTITY_FRAME_TAG`](crate::scene_table::ENTITY_FRAME_TAG)); an entity with a `MeshTag` of
 /// the app's own keeps its material's frame (one warning). At most
-/// [`ENTITY_FRAME_CAPACITY`](crate::scene_table::ENTITY_FRAME_CAPACITY) entities at once.
+/// [`ENTITY_FRAME_CAPACITY`](crate::scene_table::ENTITY_FRAME_CAPACITY) distinct sources at
+/// once, for any number of entities.
 #[derive(Component, Reflect, Clone, Copy, Debug, PartialEq)]
 #[reflect(Component, Debug, Clone)]
 pub enum IlluminationFrameSource {

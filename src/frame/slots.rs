@@ -1,5 +1,8 @@
-//! The entity frames' slots in the scene table, and the system that publishes each entity's
-//! frame there.
+//! The frame sources' slots in the scene table, and the system that publishes them.
+//!
+//! A slot holds one source's frame (`row.rs`), shared by every entity with that source: a
+//! thousand entities following one sun are one slot, written once a frame when the sun turns.
+//! Entities are visited only when their source, material or tag changed.
 
 use bevy::mesh::MeshTag;
 use bevy::platform::collections::{HashMap, HashSet};
@@ -7,25 +10,55 @@ use bevy::prelude::*;
 
 use super::{IlluminationFrameSource, entity_frame_row};
 use crate::material::BadfMaterial;
-use crate::model::IlluminationFrame;
 use crate::scene_table::{
     ENTITY_FRAME_CAPACITY, ENTITY_FRAME_TAG, ENTITY_FRAME_TEXELS, EntityFrameTexels,
 };
 
-/// Which entity holds which slot of the scene table's entity frames (a resource of
-/// [`IlluminationFramePlugin`](super::IlluminationFramePlugin)); the slots' texels are in
-/// [`EntityFrameTexels`].
+/// A source as a slot's key: its variant, light and rotation (bit patterns).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+enum SourceKey {
+    World([u32; 4]),
+    Camera([u32; 4]),
+    Light(Entity, [u32; 4]),
+}
+
+impl SourceKey {
+    fn of(source: &IlluminationFrameSource) -> Self {
+        let bits = |q: Quat| q.to_array().map(f32::to_bits);
+        match *source {
+            IlluminationFrameSource::World(q) => Self::World(bits(q)),
+            IlluminationFrameSource::Camera(q) => Self::Camera(bits(q)),
+            IlluminationFrameSource::Light { light, offset } => Self::Light(light, bits(offset)),
+        }
+    }
+}
+
+/// One slot in use: its source, and how many entities draw with it.
+#[derive(Debug)]
+struct Slot {
+    source: IlluminationFrameSource,
+    key: SourceKey,
+    users: u32,
+}
+
+/// Which source holds which slot of the scene table's entity frames, and which slot each
+/// entity draws with (a resource of [`IlluminationFramePlugin`](super::IlluminationFramePlugin));
+/// the slots' texels are in [`EntityFrameTexels`].
 #[derive(Resource, Default, Debug)]
 pub struct FrameSlots {
-    /// Entity → slot, to free the slot of an entity that is gone.
-    slots: HashMap<Entity, u32>,
-    /// Slot → entity (`Entity::PLACEHOLDER` when free), to check a tag in O(1).
-    owners: Vec<Entity>,
+    /// Entity → the slot it draws with.
+    entities: HashMap<Entity, u32>,
+    /// Source → its slot.
+    by_source: HashMap<SourceKey, u32>,
+    /// Slot → its source (`None` when free).
+    slots: Vec<Option<Slot>>,
+    /// The slots of light-following sources (written every frame the light turns).
+    lights: Vec<u32>,
     free: Vec<u32>,
     warned: HashSet<(Entity, Warning)>,
 }
 
-/// What an entity was warned about once.
+/// What an entity (or a light) was warned about once.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 enum Warning {
     OwnTag,
@@ -35,48 +68,93 @@ enum Warning {
 }
 
 impl FrameSlots {
-    /// The slot `entity` holds, if any (`0 ..` [`ENTITY_FRAME_CAPACITY`]).
+    /// The slot `entity` draws with, if any (`0 ..` [`ENTITY_FRAME_CAPACITY`]).
     pub fn slot(&self, entity: Entity) -> Option<u32> {
-        self.slots.get(&entity).copied()
+        self.entities.get(&entity).copied()
     }
 
-    /// How many entities hold a slot.
+    /// How many slots are in use (one per distinct source).
     pub fn len(&self) -> usize {
-        self.slots.len()
+        self.by_source.len()
     }
 
-    /// Whether no entity holds a slot.
+    /// Whether no slot is in use.
     pub fn is_empty(&self) -> bool {
-        self.slots.is_empty()
+        self.by_source.is_empty()
     }
 
-    /// The `MeshTag` the plugin gives the entity in `slot`.
+    /// How many entities draw with a slot.
+    pub fn entity_count(&self) -> usize {
+        self.entities.len()
+    }
+
+    /// The `MeshTag` the plugin gives an entity drawing with `slot`.
     pub fn tag(slot: u32) -> MeshTag {
         MeshTag(ENTITY_FRAME_TAG | slot)
     }
 
-    /// A slot for `entity`, its texels zeroed (grown by one slot when none is free).
-    fn take(&mut self, entity: Entity, texels: &mut Vec<Vec4>) -> Option<u32> {
+    /// The slot of `source` for one more entity: its own if it has one, else a new one (grown
+    /// by one when none is free), whose texels are written here when the source resolves.
+    /// `None` when every slot is taken.
+    fn acquire(
+        &mut self,
+        source: &IlluminationFrameSource,
+        texels: &mut Vec<Vec4>,
+        transforms: &Query<&GlobalTransform>,
+    ) -> Option<u32> {
+        let key = SourceKey::of(source);
+        if let Some(&slot) = self.by_source.get(&key) {
+            if let Some(s) = self.slots[slot as usize].as_mut() {
+                s.users += 1;
+            }
+            return Some(slot);
+        }
         let slot = match self.free.pop() {
             Some(slot) => slot,
-            None if self.owners.len() < ENTITY_FRAME_CAPACITY => {
-                self.owners.push(Entity::PLACEHOLDER);
-                texels.resize(self.owners.len() * ENTITY_FRAME_TEXELS, Vec4::ZERO);
-                self.owners.len() as u32 - 1
+            None if self.slots.len() < ENTITY_FRAME_CAPACITY => {
+                self.slots.push(None);
+                texels.resize(self.slots.len() * ENTITY_FRAME_TEXELS, Vec4::ZERO);
+                self.slots.len() as u32 - 1
             }
             None => return None,
         };
-        self.owners[slot as usize] = entity;
-        self.slots.insert(entity, slot);
+        self.slots[slot as usize] = Some(Slot {
+            source: *source,
+            key,
+            users: 1,
+        });
+        self.by_source.insert(key, slot);
+        if matches!(key, SourceKey::Light(..)) {
+            self.lights.push(slot);
+        }
+        if let Some(frame) = source.resolve_by(|l| transforms.get(l).ok().map(|t| t.rotation())) {
+            texels[texel_range(slot)].copy_from_slice(&entity_frame_row(&frame));
+        }
         Some(slot)
     }
 
-    /// Frees `entity`'s slot, its texels zeroed (so no draw reads them as a frame).
-    fn release(&mut self, entity: Entity, texels: &mut [Vec4]) -> Option<u32> {
-        let slot = self.slots.remove(&entity)?;
-        self.owners[slot as usize] = Entity::PLACEHOLDER;
+    /// One entity fewer on `slot`; the slot is freed (its texels zeroed, so no draw reads them
+    /// as a frame) when it was the last.
+    fn unuse(&mut self, slot: u32, texels: &mut [Vec4]) {
+        let Some(s) = self.slots[slot as usize].as_mut() else {
+            return;
+        };
+        s.users -= 1;
+        if s.users > 0 {
+            return;
+        }
+        let key = s.key;
+        self.slots[slot as usize] = None;
+        self.by_source.remove(&key);
+        self.lights.retain(|&l| l != slot);
         texels[texel_range(slot)].fill(Vec4::ZERO);
         self.free.push(slot);
+    }
+
+    /// `entity` no longer draws with a slot; returns the one it had.
+    fn release(&mut self, entity: Entity, texels: &mut [Vec4]) -> Option<u32> {
+        let slot = self.entities.remove(&entity)?;
+        self.unuse(slot, texels);
         Some(slot)
     }
 
@@ -93,41 +171,50 @@ fn texel_range(slot: u32) -> core::ops::Range<usize> {
     at..at + ENTITY_FRAME_TEXELS
 }
 
-/// Gives each entity with an [`IlluminationFrameSource`] and a [`BadfMaterial`] a slot (and
-/// its `MeshTag`), resolves its frame and writes the slot's texels
-/// ([`EntityFrameTexels`], marked changed only when some texel changed); frees the slot (and
-/// the tag) of an entity that lost its source, its material or its life. A source that cannot
-/// be resolved (a light without a transform, a rotation that is not finite) keeps the entity's
-/// last frame, with one warning. Per entity and frame: a query item, two lookups and one
-/// rotation; no allocation once the slots exist.
+/// Entities whose frame source, material or tag changed (or that are new).
+type SourceChanged = Or<(
+    Changed<IlluminationFrameSource>,
+    Changed<MeshMaterial3d<BadfMaterial>>,
+    Changed<MeshTag>,
+)>;
+
+/// Publishes the frame sources to the scene table ([`EntityFrameTexels`], marked changed only
+/// when some texel changed):
+///
+/// - each entity with an [`IlluminationFrameSource`] and a [`BadfMaterial`] draws with its
+///   source's slot (one per distinct source) and carries it in its `MeshTag`; it is visited
+///   only in a frame where its source, material or tag changed, or it lost one of them;
+/// - each light-following slot is resolved every frame (one light lookup and one rotation a
+///   slot); the others when they are made.
+///
+/// A source that cannot be resolved (a light without a transform, a rotation that is not
+/// finite) keeps the last frame, with one warning.
 #[allow(clippy::too_many_arguments)]
 pub(super) fn publish_entity_frames(
     mut commands: Commands,
-    sources: Query<(
-        Entity,
-        &IlluminationFrameSource,
-        &MeshMaterial3d<BadfMaterial>,
-        Option<&MeshTag>,
-    )>,
+    changed: Query<(Entity, &IlluminationFrameSource, Option<&MeshTag>), SourceChanged>,
+    framed: Query<
+        (),
+        (
+            With<IlluminationFrameSource>,
+            With<MeshMaterial3d<BadfMaterial>>,
+        ),
+    >,
     transforms: Query<&GlobalTransform>,
-    materials: Res<Assets<BadfMaterial>>,
     mut lost_source: RemovedComponents<IlluminationFrameSource>,
     mut lost_material: RemovedComponents<MeshMaterial3d<BadfMaterial>>,
+    mut lost_tag: RemovedComponents<MeshTag>,
     mut slots: ResMut<FrameSlots>,
     mut published: ResMut<EntityFrameTexels>,
 ) {
     let slots = &mut *slots;
     let texels = &mut published.bypass_change_detection().0;
-    let mut changed = false;
-    // Most sources follow one of a few lights, and most entities share a few materials: the
-    // last light's rotation and the last material's frame are kept for the next entity.
-    let mut last_light: Option<(Entity, Option<Quat>)> = None;
-    let mut last_material: Option<(AssetId<BadfMaterial>, Option<IlluminationFrame>)> = None;
+    let mut changed_texels = false;
     for entity in lost_source.read().chain(lost_material.read()) {
         let Some(slot) = slots.release(entity, texels) else {
             continue;
         };
-        changed = true;
+        changed_texels = true;
         let ours = FrameSlots::tag(slot);
         if let Ok(mut e) = commands.get_entity(entity) {
             e.queue_silenced(move |mut e: EntityWorldMut| {
@@ -137,91 +224,126 @@ pub(super) fn publish_entity_frames(
             });
         }
     }
-    for (entity, source, material, tag) in &sources {
-        let slot = match tag.map(|t| t.0) {
-            // The plugin's tag, on the entity that holds the slot.
-            Some(t)
-                if t & ENTITY_FRAME_TAG != 0
-                    && slots.owners.get((t & !ENTITY_FRAME_TAG) as usize) == Some(&entity) =>
-            {
-                t & !ENTITY_FRAME_TAG
-            }
-            // The app's own tag (set since, or from the start): it keeps it, the entity its
-            // material's frame.
-            Some(_) => {
-                changed |= slots.release(entity, texels).is_some();
+    // An entity whose tag the app removed is tagged again.
+    for entity in lost_tag.read() {
+        if let Some(slot) = slots.slot(entity)
+            && framed.contains(entity)
+            && let Ok(mut e) = commands.get_entity(entity)
+        {
+            e.insert(FrameSlots::tag(slot));
+        }
+    }
+    for (entity, source, tag) in &changed {
+        if !framed.contains(entity) {
+            continue;
+        }
+        let current = slots.slot(entity);
+        match tag.map(|t| t.0) {
+            // The plugin's tag for the slot it holds: nothing but (maybe) the source changed.
+            Some(t) if Some(t) == current.map(|s| FrameSlots::tag(s).0) => {}
+            // Another tag: the app's own (set since, or from the start); it keeps it, the
+            // entity its material's frame.
+            Some(t) if t & ENTITY_FRAME_TAG == 0 || current.is_none() => {
+                changed_texels |= slots.release(entity, texels).is_some();
                 slots.warn_once(entity, Warning::OwnTag, own_tag_message);
                 continue;
             }
-            None => {
-                let slot = match slots.slot(entity) {
-                    Some(slot) => slot,
-                    None => match slots.take(entity, texels) {
-                        Some(slot) => slot,
-                        None => {
-                            slots.warn_once(entity, Warning::Full, || {
-                                format!(
-                                    "more than {ENTITY_FRAME_CAPACITY} entities have an \
-                                     IlluminationFrameSource; this one draws with its \
-                                     material's frame"
-                                )
-                            });
-                            continue;
-                        }
-                    },
-                };
-                // A new slot, or the app removed the plugin's tag: (re)tag the entity.
-                commands.entity(entity).insert(FrameSlots::tag(slot));
-                slot
+            _ => {}
+        }
+        let key = SourceKey::of(source);
+        let same = current
+            .and_then(|s| slots.slots[s as usize].as_ref())
+            .is_some_and(|s| s.key == key);
+        if !same {
+            if let Some(rotation) = fixed_rotation(source)
+                && !rotation.is_finite()
+            {
+                slots.warn_once(entity, Warning::NotFinite, || {
+                    format!(
+                        "IlluminationFrameSource gives a rotation that is not finite \
+                         ({rotation:?}); keeping the last frame"
+                    )
+                });
+                continue;
             }
-        };
-        let light_rotation = |light: Entity| match last_light {
-            Some((e, rotation)) if e == light => rotation,
-            _ => {
-                let rotation = transforms.get(light).ok().map(GlobalTransform::rotation);
-                last_light = Some((light, rotation));
-                rotation
+            let Some(slot) = slots.acquire(source, texels, &transforms) else {
+                slots.warn_once(entity, Warning::Full, || {
+                    format!(
+                        "more than {ENTITY_FRAME_CAPACITY} distinct IlluminationFrameSources; \
+                         this entity draws with its material's frame"
+                    )
+                });
+                continue;
+            };
+            if let Some(old) = current {
+                slots.unuse(old, texels);
             }
+            slots.entities.insert(entity, slot);
+            changed_texels = true;
+        }
+        let slot = slots.slot(entity).expect("the entity has a slot");
+        if tag != Some(&FrameSlots::tag(slot)) {
+            commands.entity(entity).insert(FrameSlots::tag(slot));
+        }
+    }
+    changed_texels |= resolve_light_slots(slots, texels, &transforms);
+    if changed_texels {
+        published.set_changed();
+    }
+}
+
+/// The rotation of a source that follows no light.
+fn fixed_rotation(source: &IlluminationFrameSource) -> Option<Quat> {
+    match *source {
+        IlluminationFrameSource::World(q) | IlluminationFrameSource::Camera(q) => Some(q),
+        IlluminationFrameSource::Light { .. } => None,
+    }
+}
+
+/// Writes each light-following slot's frame from its light's rotation now; a light without a
+/// transform, or a rotation that is not finite, keeps the slot's last frame (one warning per
+/// light). Whether a texel changed.
+fn resolve_light_slots(
+    slots: &mut FrameSlots,
+    texels: &mut [Vec4],
+    transforms: &Query<&GlobalTransform>,
+) -> bool {
+    let mut changed = false;
+    for i in 0..slots.lights.len() {
+        let slot = slots.lights[i];
+        let Some(source) = slots.slots[slot as usize].as_ref().map(|s| s.source) else {
+            continue;
         };
-        let Some(frame) = source.resolve_by(light_rotation) else {
-            slots.warn_once(entity, Warning::NoTransform, || {
-                "IlluminationFrameSource names a light without a transform; keeping the last \
-                 frame"
+        let IlluminationFrameSource::Light { light, .. } = source else {
+            continue;
+        };
+        let Some(frame) = source.resolve_by(|l| transforms.get(l).ok().map(|t| t.rotation()))
+        else {
+            slots.warn_once(light, Warning::NoTransform, || {
+                "an IlluminationFrameSource follows this entity, which has no transform; the \
+                 entities following it keep their last frame"
                     .into()
             });
             continue;
         };
         if !frame.rotation.is_finite() {
-            slots.warn_once(entity, Warning::NotFinite, || {
+            slots.warn_once(light, Warning::NotFinite, || {
                 format!(
-                    "IlluminationFrameSource gives a rotation that is not finite ({:?}); keeping \
-                     the last frame",
+                    "an IlluminationFrameSource follows this entity, whose rotation is not \
+                     finite ({:?}); the entities following it keep their last frame",
                     frame.rotation
                 )
             });
             continue;
         }
-        let own = match last_material {
-            Some((id, own)) if id == material.id() => own,
-            _ => {
-                let own = materials.get(material.id()).map(|m| m.frame);
-                last_material = Some((material.id(), own));
-                own
-            }
-        };
-        let Some(own) = own else {
-            continue;
-        };
-        let row = entity_frame_row(&own, &frame);
+        let row = entity_frame_row(&frame);
         let at = &mut texels[texel_range(slot)];
         if at != row {
             at.copy_from_slice(&row);
             changed = true;
         }
     }
-    if changed {
-        published.set_changed();
-    }
+    changed
 }
 
 fn own_tag_message() -> String {

@@ -60,6 +60,10 @@ pub const SCENE_SHADOWS: u32 = 4;
 pub struct BadfUniform {
     /// Background colour C_0.
     pub background: Vec4,
+    /// The material frame's rotation (a unit quaternion, xyzw): frame coordinates into the
+    /// space of its prepared lights. The vertex stage composes it with a draw's own frame
+    /// (`scene_table` `entity_frame.wgsl`).
+    pub frame_rotation: Vec4,
     /// Number of layers in use, `≤ MAX_LAYERS`.
     pub layer_count: u32,
     /// The space the frame's layers are evaluated in (`FrameSpace` code): the space their
@@ -76,6 +80,16 @@ impl BadfUniform {
     }
 }
 
+/// `rotation` as a unit quaternion; the identity for one that is zero or not finite.
+fn sanitize_rotation(rotation: bevy::math::DQuat) -> bevy::math::DQuat {
+    let q = rotation.normalize();
+    if q.is_finite() {
+        q
+    } else {
+        bevy::math::DQuat::IDENTITY
+    }
+}
+
 /// Prepares `badf` under `frame` for the GPU. An invalid BADF (see [`Badf::validate`]) is
 /// sanitised rather than trusted: ranges are clamped, a zero light becomes +Z, and only the
 /// first [`MAX_LAYERS`] layers are kept, so no NaN ever reaches a shader.
@@ -86,6 +100,7 @@ pub fn prepare(badf: &Badf, frame: &IlluminationFrame) -> BadfUniform {
     }
     BadfUniform {
         background: rgba(badf.background.to_array()),
+        frame_rotation: Vec4::from(sanitize_rotation(frame.rotation).as_quat()),
         layer_count: badf.layers.len().min(MAX_LAYERS) as u32,
         frame_space: frame.space as u32,
         layers,

@@ -4,7 +4,7 @@
 //! - texels `0 ..= MAX_CHANNELS + 1` of row 0: the scene lights (which of Bevy's lights are the
 //!   sun and the channels' lights, and E_ref), written by [`crate::lights`];
 //! - from texel [`ENTITY_FRAME_BASE`] on (row 1 on): the per-entity illumination frames,
-//!   [`ENTITY_FRAME_TEXELS`] texels per entity, written by [`crate::frame`]; a draw finds its
+//!   [`ENTITY_FRAME_TEXELS`] texels per frame source, written by [`crate::frame`]; a draw finds its
 //!   entity's texels by its `MeshTag` ([`ENTITY_FRAME_TAG`]; `shaders/entity_frame.wgsl`).
 //!
 //! The main world publishes the texels in two resources ([`SceneLightTexels`],
@@ -32,12 +32,13 @@ use crate::data_texture::{DATA_TEXTURE_WIDTH, data_image};
 /// texels), bound by every BADF material.
 pub const SCENE_TABLE: Handle<Image> = uuid_handle!("5d0a7c3e-2b8f-4d6a-9e41-7f3b2c1d0e59");
 
-/// The most entities with a per-entity illumination frame at once; past it, an entity draws
-/// with its material's frame (one warning names it).
+/// The most distinct illumination frame sources at once (each a slot, shared by every entity
+/// with that source); past it, an entity with a new source draws with its material's frame
+/// (one warning names it).
 pub const ENTITY_FRAME_CAPACITY: usize = 4096;
 
-/// Texels per entity frame: the unit quaternion of Mᵀ (xyzw, w ≥ 0), then (the entity frame's
-/// space code (`FrameSpace`), 1 (a written row), 0, 0); `frame::entity_frame_row`.
+/// Texels per frame slot: the unit quaternion of the source's rotation R_entity (xyzw, w ≥ 0),
+/// then (its space code (`FrameSpace`), 1 (a written row), 0, 0); `frame::entity_frame_row`.
 pub const ENTITY_FRAME_TEXELS: usize = 2;
 
 /// The first texel of the entity frames: the start of row 1.

@@ -92,7 +92,8 @@ fn frame_sources_give_each_entity_its_own_frame_and_write_no_material() {
         .add_plugins(bevy_badf::frame::IlluminationFramePlugin)
         .init_resource::<FramesChanged>()
         .add_systems(Last, record_frames_changed);
-    // The material's own frame is not the identity, so M = R_entity R_material⁻¹ is checked.
+    // The material's own frame (not the identity) is not in the slot: the vertex stage composes
+    // it (frame::compose_to_material), so the material is not written.
     let own = IlluminationFrame::world(DQuat::from_rotation_z(0.4));
     let handle = add(
         &mut app,
@@ -125,12 +126,21 @@ fn frame_sources_give_each_entity_its_own_frame_and_write_no_material() {
             MeshTag(7),
         ))
         .id();
+    // A second material, and an entity on it following the same sun: it shares the first
+    // entity's slot (one source, one slot, whatever the material).
+    let other = add(&mut app, BadfMaterial::new(common::base()).unwrap());
+    let follower = app
+        .world_mut()
+        .spawn((MeshMaterial3d(other), IlluminationFrameSource::light(sun)))
+        .id();
     app.update();
     let slots = app.world().resource::<FrameSlots>();
     let (s1, s2) = (slots.slot(first).unwrap(), slots.slot(second).unwrap());
     assert_ne!(s1, s2);
+    assert_eq!(slots.slot(follower), Some(s1));
     assert_eq!(slots.slot(tagged), None);
     assert_eq!(slots.len(), 2);
+    assert_eq!(slots.entity_count(), 3);
     assert_eq!(
         app.world().get::<MeshTag>(first),
         Some(&FrameSlots::tag(s1))
@@ -141,10 +151,10 @@ fn frame_sources_give_each_entity_its_own_frame_and_write_no_material() {
     );
     assert_eq!(app.world().get::<MeshTag>(tagged), Some(&MeshTag(7)));
     let world = |q: Quat| IlluminationFrame::world(q.as_dquat());
-    assert_row(frame_row(&app, s1), entity_frame_row(&own, &world(q1)));
+    assert_row(frame_row(&app, s1), entity_frame_row(&world(q1)));
     assert_row(
         frame_row(&app, s2),
-        entity_frame_row(&own, &IlluminationFrame::view(q_second.as_dquat())),
+        entity_frame_row(&IlluminationFrame::view(q_second.as_dquat())),
     );
     assert_eq!(frame_row(&app, s2)[1].x, FrameSpace::View as u32 as f32);
     assert_eq!(
@@ -160,10 +170,10 @@ fn frame_sources_give_each_entity_its_own_frame_and_write_no_material() {
         .entity_mut(sun)
         .insert(Transform::from_rotation(q2));
     app.update();
-    assert_row(frame_row(&app, s1), entity_frame_row(&own, &world(q2)));
+    assert_row(frame_row(&app, s1), entity_frame_row(&world(q2)));
     assert_row(
         frame_row(&app, s2),
-        entity_frame_row(&own, &IlluminationFrame::view(q_second.as_dquat())),
+        entity_frame_row(&IlluminationFrame::view(q_second.as_dquat())),
     );
     assert!(app.world().resource::<FramesChanged>().0);
     assert_eq!(modified(&app, &handle), 0);
@@ -173,14 +183,22 @@ fn frame_sources_give_each_entity_its_own_frame_and_write_no_material() {
     // The light goes away: no panic, the last frame stays.
     app.world_mut().despawn(sun);
     app.update();
-    assert_row(frame_row(&app, s1), entity_frame_row(&own, &world(q2)));
-    // The source goes away: the slot and the plugin's tag go with it; the slot is reused.
+    assert_row(frame_row(&app, s1), entity_frame_row(&world(q2)));
+    // The source goes away: the entity's tag goes with it; the slot, when its last entity
+    // left, and is then reused.
     app.world_mut()
         .entity_mut(first)
         .remove::<IlluminationFrameSource>();
     app.update();
     assert_eq!(app.world().resource::<FrameSlots>().slot(first), None);
     assert_eq!(app.world().get::<MeshTag>(first), None);
+    assert_eq!(
+        app.world().resource::<FrameSlots>().slot(follower),
+        Some(s1)
+    );
+    app.world_mut().despawn(follower);
+    app.update();
+    assert_eq!(app.world().resource::<FrameSlots>().len(), 1);
     let third = app
         .world_mut()
         .spawn((
@@ -192,7 +210,7 @@ fn frame_sources_give_each_entity_its_own_frame_and_write_no_material() {
     assert_eq!(app.world().resource::<FrameSlots>().slot(third), Some(s1));
     assert_row(
         frame_row(&app, s1),
-        entity_frame_row(&own, &world(Quat::from_rotation_y(0.3))),
+        entity_frame_row(&world(Quat::from_rotation_y(0.3))),
     );
     // A rotation that is not finite keeps the last frame.
     app.world_mut()
@@ -206,7 +224,7 @@ fn frame_sources_give_each_entity_its_own_frame_and_write_no_material() {
     app.update();
     assert_row(
         frame_row(&app, s1),
-        entity_frame_row(&own, &world(Quat::from_rotation_y(0.3))),
+        entity_frame_row(&world(Quat::from_rotation_y(0.3))),
     );
     assert_eq!(app.world().resource::<FrameSlots>().len(), 2);
 }

@@ -26,6 +26,8 @@
 // The material's uniform; see material::BadfUniform.
 struct BadfUniform {
     background: vec4<f32>,
+    // The material frame's rotation, a unit quaternion (xyzw).
+    frame_rotation: vec4<f32>,
     layer_count: u32,
     // The space of the frame's prepared lights (SPACE_*).
     frame_space: u32,

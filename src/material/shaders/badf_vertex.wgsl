@@ -97,12 +97,12 @@ fn vertex(vertex_no_morph: Vertex) -> BadfVertexOutput {
         vertex_no_morph.instance_index, mesh_world_from_local[3]);
 #endif
 #ifdef BADF_KEYS_PER_DRAW
-    let w = weights_as_vec4s(key_weights_at(draw_key_direction(vertex_no_morph.instance_index)));
+    let w = weights_as_vec4s(key_weights_at(draw_key_direction(vertex_no_morph.instance_index, badf.frame_rotation)));
     out.key_weights_a = w[0];
     out.key_weights_b = w[1];
 #endif
 #ifdef BADF_ENTITY_FRAMES
-    out.draw_frame = draw_frame(vertex_no_morph.instance_index, badf.frame_space);
+    out.draw_frame = draw_frame(vertex_no_morph.instance_index, badf.frame_space, badf.frame_rotation);
 #endif
     return out;
 }

@@ -58,14 +58,15 @@ fn camera_direction() -> vec3<f32> {
 
 // ω of a source constant over a draw (keys::key_direction): LightInView, ViewInWorld (the
 // camera's direction), ViewInObject (the camera's direction in the object's space).
-fn draw_key_direction(instance_index: u32) -> vec3<f32> {
+// `material_q` is the material frame's rotation (BadfUniform::frame_rotation).
+fn draw_key_direction(instance_index: u32, material_q: vec4<f32>) -> vec3<f32> {
     let back = camera_direction();
     switch key_source() {
         case KEY_SOURCE_LIGHT_IN_VIEW: {
             var m = key_main_light();
 #ifdef BADF_ENTITY_FRAMES
             // The draw's own frame's main light (M carries the material frame's to it).
-            let ef = entity_frame(instance_index);
+            let ef = entity_frame(instance_index, material_q);
             if ef.found {
                 m = vec4<f32>(quat_rotate(vec4<f32>(-ef.q.xyz, ef.q.w), m.xyz), select(0.0, 1.0, ef.follows_view));
             }

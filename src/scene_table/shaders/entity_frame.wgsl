@@ -1,5 +1,6 @@
 // Mirrors src/frame (row.rs, slots.rs) and src/scene_table: a draw's own illumination frame,
-// read from the scene table by the draw's MeshTag (bit 31 set: the rest is the entity's slot).
+// read from the scene table by the draw's MeshTag (bit 31 set: the rest is the slot of the
+// entity's frame source, shared by every entity with that source).
 #define_import_path bevy_badf::entity_frame
 
 #import bevy_badf::codes::{ENTITY_FRAME_BASE, ENTITY_FRAME_CAPACITY, ENTITY_FRAME_TAG, ENTITY_FRAME_TEXELS, SPACE_VIEW}
@@ -7,18 +8,24 @@
 #import bevy_pbr::mesh_functions::get_tag
 #import bevy_pbr::mesh_view_bindings::view
 
-// frame::entity_frame_row: q, the rotation Mᵀ that carries the entity frame's space into the
-// material frame's (a layer light l there is M l); `follows_view`: the entity frame is attached
-// to the camera.
+// A draw's own frame (frame::entity_frame_row) composed with its material's: q, the rotation
+// Mᵀ = R_material · R_entity⁻¹ that carries the entity frame's space into the material frame's
+// (a layer light l there is M l); `follows_view`: the entity frame is attached to the camera.
 struct EntityFrame {
     found: bool,
     follows_view: bool,
     q: vec4<f32>,
 }
 
-// The frame of the draw `instance_index` belongs to; `found` is false for a draw without one
-// (it is drawn with its material's frame).
-fn entity_frame(instance_index: u32) -> EntityFrame {
+// a ⊗ b, quaternions (xyzw).
+fn quat_mul(a: vec4<f32>, b: vec4<f32>) -> vec4<f32> {
+    return vec4<f32>(a.w * b.xyz + b.w * a.xyz + cross(a.xyz, b.xyz), a.w * b.w - dot(a.xyz, b.xyz));
+}
+
+// The frame of the draw `instance_index` belongs to, on a material whose frame's rotation is
+// `material_q` (BadfUniform::frame_rotation); `found` is false for a draw without one (it is
+// drawn with its material's frame). Mirrors frame::compose_to_material.
+fn entity_frame(instance_index: u32, material_q: vec4<f32>) -> EntityFrame {
     var f: EntityFrame;
     f.found = false;
     let tag = get_tag(instance_index);
@@ -33,7 +40,9 @@ fn entity_frame(instance_index: u32) -> EntityFrame {
     }
     f.found = true;
     f.follows_view = u32(b.x) == SPACE_VIEW;
-    f.q = table_texel(i);
+    let e = table_texel(i);
+    let q = quat_mul(material_q, vec4<f32>(-e.xyz, e.w));
+    f.q = select(q, -q, q.w < 0.0);
     return f;
 }
 
@@ -48,8 +57,8 @@ fn quat_rotate(q: vec4<f32>, v: vec3<f32>) -> vec3<f32> {
 // in, with 2 added to w when the vector is first taken from world to view space. With a frame
 // of its own: Mᵀ (after view space when that frame follows the camera); without, the
 // material frame's: view space in view space, else the identity.
-fn draw_frame(instance_index: u32, material_space: u32) -> vec4<f32> {
-    let f = entity_frame(instance_index);
+fn draw_frame(instance_index: u32, material_space: u32, material_q: vec4<f32>) -> vec4<f32> {
+    let f = entity_frame(instance_index, material_q);
     if f.found {
         return vec4<f32>(f.q.xyz, f.q.w + select(0.0, 2.0, f.follows_view));
     }
