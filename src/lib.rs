@@ -43,7 +43,6 @@ mod doc_examples {
 
 /// Everything an app needs to use BADFs.
 pub mod prelude {
-    pub use crate::BadfPlugin;
     pub use crate::curvature::{CurvatureAov, CurvatureSettings};
     pub use crate::frame::IlluminationFrameSource;
     pub use crate::lights::{BadfLightChannel, BadfLighting, BadfSun};
@@ -55,29 +54,40 @@ pub mod prelude {
     };
     pub use crate::output::BadfOutput;
     pub use crate::scene::{BadfScene, BaseColorLayers};
+    pub use crate::{BadfPlugin, BadfPlugins};
     pub use bevy::math::{DQuat, DVec3};
 }
 
-/// Everything: [`curvature::CurvaturePlugin`], [`lights::BadfLightsPlugin`],
-/// [`output::BadfOutputPlugin`] (the camera's display transform),
-/// [`frame::IlluminationFramePlugin`] (per-entity frames; these two add
-/// [`scene_table::SceneTablePlugin`]), [`material::BadfMaterialPlugin`] (the material, its
-/// validation, keys and κ binding; it needs the curvature, lights and output plugins and adds
-/// them if absent; without the frame plugin every entity draws with its material's frame), [`loader::BadfPresetPlugin`] (`*.badf.ron` assets) and
-/// [`scene::BadfScenePlugin`] (glTF scenes). An app may add the subsystem plugins
+/// Every BADF subsystem's plugin, as a group (like Bevy's `DefaultPlugins`), in this order:
+/// [`curvature::CurvaturePlugin`], [`lights::BadfLightsPlugin`], [`output::BadfOutputPlugin`]
+/// (the camera's display transform), [`frame::IlluminationFramePlugin`] (per-entity frames;
+/// these two add [`scene_table::SceneTablePlugin`]), [`material::BadfMaterialPlugin`] (the
+/// material, its validation, keys and κ readers; it needs the curvature, lights and output
+/// plugins and adds them if absent; without the frame plugin every entity draws with its
+/// material's frame), [`loader::BadfPresetPlugin`] (`*.badf.ron` assets) and
+/// [`scene::BadfScenePlugin`] (glTF scenes). An app that wants fewer disables members
+/// (`BadfPlugins.build().disable::<scene::BadfScenePlugin>()`) or adds the subsystem plugins
 /// it wants instead.
+pub struct BadfPlugins;
+
+impl PluginGroup for BadfPlugins {
+    fn build(self) -> bevy::app::PluginGroupBuilder {
+        bevy::app::PluginGroupBuilder::start::<Self>()
+            .add(curvature::CurvaturePlugin)
+            .add(lights::BadfLightsPlugin)
+            .add(output::BadfOutputPlugin)
+            .add(frame::IlluminationFramePlugin)
+            .add(material::BadfMaterialPlugin)
+            .add(loader::BadfPresetPlugin)
+            .add(scene::BadfScenePlugin)
+    }
+}
+
+/// Everything, as one plugin: adds [`BadfPlugins`].
 pub struct BadfPlugin;
 
 impl Plugin for BadfPlugin {
     fn build(&self, app: &mut App) {
-        app.add_plugins((
-            curvature::CurvaturePlugin,
-            lights::BadfLightsPlugin,
-            output::BadfOutputPlugin,
-            frame::IlluminationFramePlugin,
-            material::BadfMaterialPlugin,
-            loader::BadfPresetPlugin,
-            scene::BadfScenePlugin,
-        ));
+        app.add_plugins(BadfPlugins);
     }
 }

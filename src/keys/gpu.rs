@@ -1,6 +1,14 @@
-//! The layout of a key set's weights for `keys.wgsl` (a data texture, four values a texel).
+//! The GPU side of directional control: the layout of a key set's weights for
+//! `shaders/keys.wgsl` (a data texture, four values a texel), and that library's registration.
 
 use super::KeyWeights;
+
+/// Registers `shaders/keys.wgsl` (`bevy_badf::keys`: ω, its O(1) location and the weights, as
+/// `sphere.rs` and `weights.rs`; Eq. 9 as `model/keys.rs`) as an embedded shader library; the
+/// material plugin calls it.
+pub(crate) fn register_shader(app: &mut bevy::app::App) {
+    bevy::shader::load_shader_library!(app, "shaders/keys.wgsl");
+}
 
 /// Packs `weights` as `f32`s: `[n, K, points per face, vertex count]`, then the grid table
 /// (20 × points per face vertex indices), then the V × K raw weights. The integers are below

@@ -93,6 +93,8 @@ impl Plugin for BadfLightsPlugin {
         if !app.is_plugin_added::<crate::scene_table::SceneTablePlugin>() {
             app.add_plugins(crate::scene_table::SceneTablePlugin);
         }
+        // The shader side: how a layer's scene light is found among Bevy's and sampled.
+        bevy::shader::load_shader_library!(app, "shaders/scene_lights.wgsl");
         app.register_type::<BadfSun>()
             .register_type::<BadfLightChannel>()
             .register_type::<BadfLighting>()

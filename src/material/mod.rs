@@ -1,7 +1,8 @@
 //! [`BadfMaterial`]: a BADF as a Bevy [`Material`], with WGSL libraries that mirror the model
 //! module for module (`frame.wgsl` ↔ `model/frame.rs`, `profile.wgsl` ↔ `model/profile.rs`,
 //! `layer.wgsl` ↔ `model/layer.rs`, `color.wgsl` ↔ `model/color.rs`, `badf.wgsl` ↔
-//! `model/badf.rs`, `surface.wgsl` ↔ `material/surface.rs`, `fog.wgsl` ↔ `material/fog.rs`, `keys.wgsl` ↔ `keys/sphere.rs`, `keys/weights.rs` and `model/keys.rs`), the
+//! `model/badf.rs`, `surface.wgsl` ↔ `material/surface.rs`, `fog.wgsl` ↔ `material/fog.rs`; the keys' and scene lights' libraries live with their
+//! modules, `keys/shaders/keys.wgsl` and `lights/shaders/scene_lights.wgsl`), the
 //! numbers they share generated from Rust ([`codes`]), and the f32 preparation
 //! ([`prepare`]) and its CPU mirror ([`eval_prepared`]).
 //!
@@ -143,12 +144,13 @@ impl Plugin for BadfMaterialPlugin {
 /// shader as embedded assets.
 fn register_shaders(app: &mut App) {
     codes::register(app);
+    load_shader_library!(app, "shaders/badf_types.wgsl");
+    load_shader_library!(app, "shaders/badf_bindings.wgsl");
     load_shader_library!(app, "shaders/frame.wgsl");
     load_shader_library!(app, "shaders/color.wgsl");
     load_shader_library!(app, "shaders/profile.wgsl");
     load_shader_library!(app, "shaders/layer.wgsl");
-    load_shader_library!(app, "shaders/keys.wgsl");
-    load_shader_library!(app, "shaders/scene_lights.wgsl");
+    crate::keys::register_shader(app);
     load_shader_library!(app, "shaders/badf.wgsl");
     load_shader_library!(app, "shaders/vertex_io.wgsl");
     load_shader_library!(app, "shaders/surface.wgsl");

@@ -61,14 +61,14 @@ const MIRRORED: &[Mirrored] = &[
         file: "src/render/light.rs",
         item: "let (light_custom_data, spot_light_tan_angle) = match light.spot_light_angles {",
         hash: 0xda0f6747aba4b64a,
-        ours: "src/material/shaders/scene_lights.wgsl (clustered_sample), src/model/light.rs",
+        ours: "src/lights/shaders/scene_lights.wgsl (clustered_sample), src/model/light.rs",
     },
     Mirrored {
         package: "bevy_pbr",
         file: "src/render/pbr_lighting.wgsl",
         item: "fn spot_light(",
         hash: 0xd506d10267c1352b,
-        ours: "src/material/shaders/scene_lights.wgsl (clustered_sample), src/model/light.rs",
+        ours: "src/lights/shaders/scene_lights.wgsl (clustered_sample), src/model/light.rs",
     },
     Mirrored {
         package: "bevy_core_pipeline",

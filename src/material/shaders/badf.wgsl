@@ -6,7 +6,9 @@
 #ifdef BADF_BASE_COLOR
 #import bevy_badf::codes::COLOR_SOURCE_TIMES_BASE
 #endif
-#import bevy_badf::layer::{BadfLayer, Geometry, layer_angle, blend, shape_at}
+#import bevy_badf::bindings::badf
+#import bevy_badf::types::BadfLayer
+#import bevy_badf::layer::{Geometry, layer_angle, blend, shape_at}
 #import bevy_badf::profile::profile
 #ifdef BADF_KEYS
 #import bevy_badf::keys::keyed_layer
@@ -22,19 +24,6 @@
 }
 #import bevy_pbr::clustered_forward::get_clusterable_object_id
 #endif
-
-// The material's uniform; see material::BadfUniform.
-struct BadfUniform {
-    background: vec4<f32>,
-    // The material frame's rotation, a unit quaternion (xyzw).
-    frame_rotation: vec4<f32>,
-    layer_count: u32,
-    // The space of the frame's prepared lights (SPACE_*).
-    frame_space: u32,
-    layers: array<BadfLayer, MAX_LAYERS>,
-}
-
-@group(#{MATERIAL_BIND_GROUP}) @binding(0) var<uniform> badf: BadfUniform;
 
 // A layer's colour c(κ) and the warp T(κ) (Eqs. 7–8; the plain colour and 0 without shape
 // features), × the base colour for a TimesBase layer.

@@ -16,7 +16,7 @@
 #ifdef DISTANCE_FOG
 #import bevy_badf::codes::SURFACE_FOG
 #import bevy_badf::fog::apply_fog
-#import bevy_badf::surface::surface
+#import bevy_badf::bindings::surface
 #endif
 #ifdef BADF_OUTPUT_INVERSE
 #import bevy_badf::output::authored_stimulus
@@ -48,10 +48,8 @@
 #import bevy_badf::scene_lights::{reference_illuminance, sun_sample}
 #endif
 
-// BADF_READS_CURVATURE: BADF_SHAPE or BADF_DEBUG_CURVATURE (material::BadfPipelineKey).
 #ifdef BADF_READS_CURVATURE
-// κ per pixel from this camera's curvature pass (crate::curvature).
-@group(#{MATERIAL_BIND_GROUP}) @binding(3) var curvature_texture: texture_2d<f32>;
+#import bevy_badf::bindings::curvature_texture
 #endif
 
 #ifdef BADF_VERTEX

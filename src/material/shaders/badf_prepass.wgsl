@@ -14,7 +14,8 @@
 #endif
 #ifdef BADF_NORMAL_MAP
 #import bevy_badf::codes::SURFACE_CURVATURE_FROM_NORMAL_MAP
-#import bevy_badf::surface::{mapped_normal, normal_map_texel, surface}
+#import bevy_badf::surface::{mapped_normal, normal_map_texel}
+#import bevy_badf::bindings::surface
 #endif
 
 // Discards a fragment the mask cuts out (base alpha below the cut-off).

@@ -16,7 +16,7 @@
 #import bevy_badf::keys::{draw_key_direction, key_weights_at, weights_as_vec4s}
 #endif
 #ifdef BADF_ENTITY_FRAMES
-#import bevy_badf::badf::badf
+#import bevy_badf::bindings::badf
 #import bevy_badf::entity_frame::draw_frame
 #endif
 #import bevy_badf::vertex_io::BadfVertexOutput

@@ -2,6 +2,7 @@
 // Eq. 4, the shape features of Eqs. 7–8 and the blends of Eq. 2.
 #define_import_path bevy_badf::layer
 
+#import bevy_badf::types::BadfLayer
 #import bevy_badf::codes::{
     BLEND_ADD, BLEND_ALPHA, BLEND_MULTIPLY, BLEND_SUBTRACT, MAX_TRANSITION_ARGUMENT,
     SHADING_SCREEN, SHADING_SPECULAR,
@@ -10,25 +11,6 @@
 #import bevy_badf::scene_lights::{LightSample, Surface}
 #import bevy_pbr::clustered_forward::ClusterableObjectIndexRanges
 #endif
-
-// One layer; see material::BadfLayerUniform.
-struct BadfLayer {
-    // xyz: unit direction towards the light, in the layer's evaluation space.
-    light: vec4<f32>,
-    // (offset τ, cut-off width C, 1/sin²(C/2), exponent γ).
-    profile: vec4<f32>,
-    // Convex colour (the colour without shape features), display-referred sRGB, straight alpha.
-    color: vec4<f32>,
-    // (shading code SHADING_*, blend code BLEND_*, space code SPACE_*, hard step flag).
-    mode: vec4<u32>,
-    // Concave colour (the colour without shape features).
-    concave: vec4<f32>,
-    // (shape slope s, shape offset t (rad), 0, 0).
-    shape: vec4<f32>,
-    // (light source code LIGHT_SOURCE_*, channel, SCENE_* response flags, colour source code
-    // COLOR_SOURCE_*).
-    scene: vec4<u32>,
-}
 
 // A layer's colour c(κ) and warp T(κ) at curvature κ (Eqs. 7–8).
 struct ShapeAt {

@@ -3,36 +3,16 @@
 // normal map, and whether fog applies.
 #define_import_path bevy_badf::surface
 
-#ifdef BADF_NORMAL_MAP
-#import bevy_badf::codes::SURFACE_FLIP_NORMAL_MAP_Y
-#endif
-
-// The surface inputs; see material::BadfSurfaceUniform.
-struct BadfSurface {
-    // Base colour factor, linear RGBA.
-    base_color: vec4<f32>,
-    // Emissive factor, linear RGB (w unused).
-    emissive: vec4<f32>,
-    // uv' = (uv_transform · (uv, 1)).xy for both textures.
-    uv_transform: mat3x3<f32>,
-    // AlphaMode::Mask's cut-off.
-    alpha_cutoff: f32,
-    // SURFACE_FOG: the camera's distance fog applies.
-    flags: u32,
-}
-
-@group(#{MATERIAL_BIND_GROUP}) @binding(5) var<uniform> surface: BadfSurface;
+#import bevy_badf::bindings::surface
 #ifdef BADF_BASE_COLOR_TEXTURE
-@group(#{MATERIAL_BIND_GROUP}) @binding(6) var base_color_texture: texture_2d<f32>;
-@group(#{MATERIAL_BIND_GROUP}) @binding(7) var base_color_sampler: sampler;
+#import bevy_badf::bindings::{base_color_sampler, base_color_texture}
 #endif
 #ifdef BADF_EMISSIVE_TEXTURE
-@group(#{MATERIAL_BIND_GROUP}) @binding(8) var emissive_texture: texture_2d<f32>;
-@group(#{MATERIAL_BIND_GROUP}) @binding(9) var emissive_sampler: sampler;
+#import bevy_badf::bindings::{emissive_sampler, emissive_texture}
 #endif
 #ifdef BADF_NORMAL_MAP
-@group(#{MATERIAL_BIND_GROUP}) @binding(10) var normal_map_texture: texture_2d<f32>;
-@group(#{MATERIAL_BIND_GROUP}) @binding(11) var normal_map_sampler: sampler;
+#import bevy_badf::codes::SURFACE_FLIP_NORMAL_MAP_Y
+#import bevy_badf::bindings::{normal_map_sampler, normal_map_texture}
 
 // The normal map's texel at `uv` (sampled in uniform control flow).
 fn normal_map_texel(uv: vec2<f32>) -> vec3<f32> {

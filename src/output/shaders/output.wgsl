@@ -5,6 +5,7 @@
 #define_import_path bevy_badf::output
 
 #import bevy_pbr::mesh_view_bindings::view
+#import bevy_badf::bindings::badf_inverse_tonemapping
 #import bevy_badf::color::linear_to_srgb
 #import bevy_badf::codes::{
     ACES_IN_INVERSE, ACES_OUT_INVERSE, CLIP_STEPS, CLIP_TOLERANCE, INVERSE_HDR_SLICE, INVERSE_MAX_DISPLAY,
@@ -15,8 +16,6 @@
     TONEMAPPER_SOMEWHAT_BORING, TONEMAPPER_TONY_MC_MAPFACE,
 }
 
-// output::INVERSE_TONEMAPPING: the inverse tables, then the HDR cameras' tonemapper.
-@group(#{MATERIAL_BIND_GROUP}) @binding(12) var badf_inverse_tonemapping: texture_3d<f32>;
 
 // The view's tonemapper code (tonemap::tonemapper_code): from Bevy's shader defs on LDR
 // views, from the table on the others (HDR ones: their tonemapping pass applies it).

@@ -3,7 +3,7 @@
 // textureDimensions().x texels.
 #define_import_path bevy_badf::scene_table
 
-@group(#{MATERIAL_BIND_GROUP}) @binding(4) var badf_scene_table: texture_2d<f32>;
+#import bevy_badf::bindings::badf_scene_table
 
 // Texel `i` of the table, counted row after row.
 fn table_texel(i: u32) -> vec4<f32> {

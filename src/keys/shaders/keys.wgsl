@@ -5,41 +5,17 @@
 #import bevy_badf::codes::{
     KEY_FIELD_COLOR, KEY_FIELD_CONCAVE, KEY_FIELD_LIGHT, KEY_FIELD_PROFILE, KEY_FIELD_SHAPE,
     KEY_SOURCE_LIGHT_IN_VIEW, KEY_SOURCE_VIEW_IN_OBJECT_PER_PIXEL,
-    KEY_SOURCE_VIEW_IN_WORLD, MAX_KEY_ENTRIES, MAX_KEYS, MAX_LAYERS, PI,
+    KEY_SOURCE_VIEW_IN_WORLD, MAX_KEYS, MAX_LAYERS, PI,
 }
 #import bevy_badf::frame::safe_normalize
 #import bevy_pbr::mesh_functions::get_local_from_world
 #import bevy_pbr::mesh_view_bindings::view
-#import bevy_badf::layer::BadfLayer
+#import bevy_badf::bindings::{badf_key_weights, badf_keys}
+#import bevy_badf::types::BadfLayer
 #import bevy_badf::profile::profile_constants
 #ifdef BADF_ENTITY_FRAMES
 #import bevy_badf::entity_frame::{entity_frame, quat_rotate}
 #endif
-
-struct KeyLayer {
-    light: vec4<f32>,
-    profile: vec4<f32>,
-    color: vec4<f32>,
-    concave: vec4<f32>,
-    shape: vec4<f32>,
-}
-
-// A keyed material's key table (a uniform); see material::BadfKeyTable. Layer i at key k is
-// layers[k * MAX_LAYERS + i].
-struct BadfKeyTable {
-    main_light: vec4<f32>,
-    count: u32,
-    source: u32,
-    keyed_layers: u32,
-    // Per layer, which values some key changes (KEY_FIELD_*): layer i at fields[i / 4][i % 4].
-    fields: array<vec4<u32>, 4>,
-    layers: array<KeyLayer, MAX_KEY_ENTRIES>,
-}
-
-@group(#{MATERIAL_BIND_GROUP}) @binding(1) var<uniform> badf_keys: BadfKeyTable;
-// keys::pack_weights, four values a texel, rows of textureDimensions().x texels:
-// [n, K, points per face, V], the grid table (20 × points per face), the V × K weights.
-@group(#{MATERIAL_BIND_GROUP}) @binding(2) var badf_key_weights: texture_2d<f32>;
 
 // The frame's main light (xyz) in its space; w: 1 if that is view space.
 fn key_main_light() -> vec4<f32> {

@@ -6,7 +6,7 @@
 
 #ifdef BADF_LIT
 #import bevy_badf::color::linear_to_srgb
-#import bevy_badf::scene_table::badf_scene_table
+#import bevy_badf::bindings::badf_scene_table
 #import bevy_badf::codes::{LIGHT_KIND_DIRECTIONAL, LIGHT_KIND_POINT, LIGHT_KIND_SPOT, MAX_CHANNELS}
 #import bevy_pbr::clustered_forward::{ClusterableObjectIndexRanges, get_clusterable_object_id}
 #import bevy_pbr::lighting::getDistanceAttenuation

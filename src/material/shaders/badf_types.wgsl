@@ -1,0 +1,71 @@
+// The types of a BadfMaterial's bindings (badf_bindings.wgsl), each mirroring its Rust
+// uniform: BadfLayer ↔ material::BadfLayerUniform, BadfUniform ↔ material::BadfUniform,
+// KeyLayer and BadfKeyTable ↔ material::KeyLayerUniform and material::BadfKeyTable,
+// BadfSurface ↔ material::BadfSurfaceUniform. (As bevy_pbr's pbr_types.wgsl.)
+#define_import_path bevy_badf::types
+
+#import bevy_badf::codes::{MAX_KEY_ENTRIES, MAX_LAYERS}
+
+// One layer; see material::BadfLayerUniform.
+struct BadfLayer {
+    // xyz: unit direction towards the light, in the layer's evaluation space.
+    light: vec4<f32>,
+    // (offset τ, cut-off width C, 1/sin²(C/2), exponent γ).
+    profile: vec4<f32>,
+    // Convex colour (the colour without shape features), display-referred sRGB, straight alpha.
+    color: vec4<f32>,
+    // (shading code SHADING_*, blend code BLEND_*, space code SPACE_*, hard step flag).
+    mode: vec4<u32>,
+    // Concave colour (the colour without shape features).
+    concave: vec4<f32>,
+    // (shape slope s, shape offset t (rad), 0, 0).
+    shape: vec4<f32>,
+    // (light source code LIGHT_SOURCE_*, channel, SCENE_* response flags, colour source code
+    // COLOR_SOURCE_*).
+    scene: vec4<u32>,
+}
+
+// The material's uniform; see material::BadfUniform.
+struct BadfUniform {
+    background: vec4<f32>,
+    // The material frame's rotation, a unit quaternion (xyzw).
+    frame_rotation: vec4<f32>,
+    layer_count: u32,
+    // The space of the frame's prepared lights (SPACE_*).
+    frame_space: u32,
+    layers: array<BadfLayer, MAX_LAYERS>,
+}
+
+struct KeyLayer {
+    light: vec4<f32>,
+    profile: vec4<f32>,
+    color: vec4<f32>,
+    concave: vec4<f32>,
+    shape: vec4<f32>,
+}
+
+// A keyed material's key table (a uniform); see material::BadfKeyTable. Layer i at key k is
+// layers[k * MAX_LAYERS + i].
+struct BadfKeyTable {
+    main_light: vec4<f32>,
+    count: u32,
+    source: u32,
+    keyed_layers: u32,
+    // Per layer, which values some key changes (KEY_FIELD_*): layer i at fields[i / 4][i % 4].
+    fields: array<vec4<u32>, 4>,
+    layers: array<KeyLayer, MAX_KEY_ENTRIES>,
+}
+
+// The surface inputs; see material::BadfSurfaceUniform.
+struct BadfSurface {
+    // Base colour factor, linear RGBA.
+    base_color: vec4<f32>,
+    // Emissive factor, linear RGB (w unused).
+    emissive: vec4<f32>,
+    // uv' = (uv_transform · (uv, 1)).xy for both textures.
+    uv_transform: mat3x3<f32>,
+    // AlphaMode::Mask's cut-off.
+    alpha_cutoff: f32,
+    // SURFACE_FOG: the camera's distance fog applies.
+    flags: u32,
+}
