@@ -52,8 +52,9 @@ impl Default for SheetLights {
 }
 
 impl SheetLights {
-    /// What the lights give the world point `at`. Point and spot lights out of range are left
-    /// out (they are not in the point's cluster); their samples keep `in_range` otherwise.
+    /// What the lights give the world point `at`. Point and spot lights that do not hold it
+    /// (out of range; a spot light also outside its outer cone) are left out (they may not
+    /// be in the point's cluster); their samples keep `in_range` otherwise.
     pub fn at(&self, at: DVec3) -> LitPoint {
         let v = |r: LightRef| self.visibility.as_ref().map_or(1.0, |f| f(r, at));
         let sample = |l: &ModelLight, r: LightRef| l.sample(at, v(r));

@@ -18,13 +18,17 @@
 //! }
 //! ```
 
+mod indices;
 mod scene;
 
 use bevy::asset::AssetEventSystems;
 use bevy::prelude::*;
 use bevy::transform::TransformSystems;
 
-pub use scene::{LightKindCode, SceneLightsPresent, SceneLightsUniform, update_scene_lights};
+pub use scene::{
+    CHANNEL_INDEX_TEXEL, CHANNEL_INDEX_TEXELS, ChannelLights, LightKindCode, SceneLightsPresent,
+    SceneLightsUniform, update_scene_lights,
+};
 
 use crate::model::DEFAULT_REFERENCE_ILLUMINANCE;
 
@@ -111,5 +115,16 @@ impl Plugin for BadfLightsPlugin {
                 PostUpdate,
                 update_scene_lights.in_set(BadfLightSystems::Update),
             );
+        app.init_resource::<ChannelLights>().add_plugins(
+            bevy::render::extract_resource::ExtractResourcePlugin::<ChannelLights>::default(),
+        );
+        if let Some(render_app) = app.get_sub_app_mut(bevy::render::RenderApp) {
+            render_app.add_systems(
+                bevy::render::Render,
+                indices::resolve_channel_indices
+                    .in_set(bevy::render::RenderSystems::PrepareResources)
+                    .before(crate::scene_table::SceneTableSystems),
+            );
+        }
     }
 }

@@ -1,10 +1,12 @@
-//! The scene-lights table: which of Bevy's lights are the sun and the channels' lights, in a
-//! form the shader matches against Bevy's own light arrays (a directional light by its
-//! direction, a point or spot light by its position), and the reference illuminance.
+//! The scene-lights table: which of Bevy's lights are the sun and the channels' lights — a
+//! directional light by its direction (matched against Bevy's array for the view), a point or
+//! spot light by its index among Bevy's clustered lights (found by the render world once a
+//! frame, `indices.rs`) — and the reference illuminance.
 
 use bevy::math::Vec4;
 use bevy::platform::collections::HashSet;
 use bevy::prelude::*;
+use bevy::render::extract_resource::ExtractResource;
 
 use super::{BadfLightChannel, BadfLightWarnings, BadfLighting, BadfSun};
 use crate::model::MAX_CHANNELS;
@@ -45,13 +47,31 @@ pub struct SceneLightsUniform {
 
 impl SceneLightsUniform {
     /// The table's texels: 0 the sun, 1 ..= 8 the channels, 9 (E_ref, 0, 0, 0).
+    /// The row's texels: the sun, the channels, E_ref, then [`CHANNEL_INDEX_TEXELS`] texels of
+    /// the point and spot channel lights' indices among Bevy's clustered lights (−1 here: the
+    /// render world fills them each frame, [`super::indices`]).
     pub fn texels(&self) -> Vec<Vec4> {
         let mut out = vec![self.sun];
         out.extend(self.channels);
         out.push(Vec4::new(self.reference_illuminance, 0.0, 0.0, 0.0));
+        out.extend([Vec4::splat(-1.0); CHANNEL_INDEX_TEXELS]);
         out
     }
 }
+
+/// The texel of row 0 where the channel lights' indices start (after the sun, the channels
+/// and E_ref): channel k's index among Bevy's clustered lights is component k % 4 of texel
+/// `CHANNEL_INDEX_TEXEL + k / 4` (−1: none, or not a point or spot light).
+pub const CHANNEL_INDEX_TEXEL: usize = MAX_CHANNELS + 2;
+
+/// Texels holding the channel lights' indices (four a texel).
+pub const CHANNEL_INDEX_TEXELS: usize = MAX_CHANNELS.div_ceil(4);
+
+/// The point and spot lights carrying each channel (main-world entities), for the render world
+/// to find their indices among Bevy's clustered lights once a frame ([`super::indices`]).
+/// Published by [`update_scene_lights`] when it changes.
+#[derive(Resource, ExtractResource, Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct ChannelLights(pub [Option<Entity>; MAX_CHANNELS]);
 
 /// Which scene lights exist this frame (for the warnings about layers bound to absent ones).
 #[derive(Resource, Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -98,6 +118,7 @@ pub fn update_scene_lights(
     lighting: Res<BadfLighting>,
     mut present: ResMut<SceneLightsPresent>,
     mut table: ResMut<SceneLightTexels>,
+    mut channel_lights: ResMut<ChannelLights>,
     mut warnings: ResMut<BadfLightWarnings>,
     mut warned: Local<Warned>,
     mut last_reference: Local<Option<f32>>,
@@ -110,6 +131,7 @@ pub fn update_scene_lights(
     };
     let mut uniform = SceneLightsUniform::default();
     let mut now = SceneLightsPresent::default();
+    let mut carriers = ChannelLights::default();
     // The sun: the marked light, else the brightest; the lowest entity on a tie.
     let mut best: Option<(bool, f32, Entity, Vec3)> = None;
     for (entity, light, transform, marked) in &suns {
@@ -175,7 +197,11 @@ pub fn update_scene_lights(
         }
         uniform.channels[n] = row(v, kind);
         now.channels[n] = true;
+        if kind != LightKindCode::Directional {
+            carriers.0[n] = Some(entity);
+        }
     }
+    channel_lights.set_if_neq(carriers);
     let e_ref = lighting.reference_illuminance;
     uniform.reference_illuminance = if e_ref.is_finite() && e_ref > 0.0 {
         *last_reference = Some(e_ref);

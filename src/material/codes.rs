@@ -46,7 +46,7 @@ fn codes<T: Debug + Copy>(out: &mut String, prefix: &str, all: &[T], code: impl 
 
 /// The text of the `bevy_badf::codes` library: `SHADING_*`, `BLEND_*`, `KEY_SOURCE_*`,
 /// `SPACE_*`, `LIGHT_SOURCE_*`, `LIGHT_KIND_*` and `COLOR_SOURCE_*` codes, the `SURFACE_*` flags, the `SCENE_*` response flags, the
-/// `KEY_FIELD_*` flags, the scene table's `ENTITY_FRAME_*` layout,
+/// `KEY_FIELD_*` flags, the scene table's `ENTITY_FRAME_*` layout and `CHANNEL_INDEX_TEXEL`,
 /// `MAX_LAYERS`, `MAX_KEYS`, `MAX_KEY_ENTRIES` (`MAX_KEYS × MAX_LAYERS`), `MAX_CHANNELS`, `PI`, `STEP_WIDTH`, `MAX_EXPONENT` and
 /// `MAX_TRANSITION_ARGUMENT`.
 pub fn wgsl() -> String {
@@ -97,6 +97,10 @@ pub fn wgsl() -> String {
         (
             "ENTITY_FRAME_CAPACITY",
             crate::scene_table::ENTITY_FRAME_CAPACITY as u32,
+        ),
+        (
+            "CHANNEL_INDEX_TEXEL",
+            crate::lights::CHANNEL_INDEX_TEXEL as u32,
         ),
     ] {
         s.push_str(&format!("const {name}: u32 = {value}u;\n"));

@@ -147,7 +147,8 @@ pub struct LightSample {
     pub color: [f64; 3],
     /// The illuminance the light gives the point, lux (0 outside its range or cone).
     pub illuminance: f64,
-    /// Whether the point is inside the light's range (always, for a directional light).
+    /// Whether the light holds the point: inside its range, and for a spot light inside its
+    /// outer cone too (always, for a directional light).
     pub in_range: bool,
     /// Shadow visibility V ∈ [0, 1] (1: lit).
     pub visibility: f64,
@@ -277,7 +278,8 @@ impl ModelLight {
                 let cone =
                     spot_attenuation(-direction.try_normalize()?.dot(l), inner_angle, outer_angle);
                 let e = power / (4.0 * PI) * distance_attenuation(d2, range) * cone;
-                (l, e, d2 < range * range)
+                // A spot light holds the points inside its range and its outer cone.
+                (l, e, d2 < range * range && cone > 0.0)
             }
         };
         Some(LightSample {

@@ -1,8 +1,9 @@
 //! The scene table: one data texture, [`SCENE_TABLE`], that every BADF material binds at
 //! `@binding(4)`, holding what the scene gives every draw that is not in the material:
 //!
-//! - texels `0 ..= MAX_CHANNELS + 1` of row 0: the scene lights (which of Bevy's lights are the
-//!   sun and the channels' lights, and E_ref), written by [`crate::lights`];
+//! - row 0: the scene lights (which of Bevy's lights are the sun and the channels' lights,
+//!   E_ref, and the point and spot channel lights' indices among Bevy's clustered lights, which
+//!   the render world fills), written by [`crate::lights`];
 //! - from texel [`ENTITY_FRAME_BASE`] on (row 1 on): the per-entity illumination frames,
 //!   [`ENTITY_FRAME_TEXELS`] texels per frame source, written by [`crate::frame`]; a draw finds its
 //!   entity's texels by its `MeshTag` ([`ENTITY_FRAME_TAG`]; `shaders/entity_frame.wgsl`).
@@ -84,11 +85,19 @@ impl Plugin for SceneTablePlugin {
         if let Some(render_app) = app.get_sub_app_mut(RenderApp) {
             render_app.add_systems(
                 Render,
-                write_scene_table.in_set(RenderSystems::PrepareResources),
+                write_scene_table
+                    .in_set(RenderSystems::PrepareResources)
+                    .in_set(SceneTableSystems),
             );
         }
     }
 }
+
+/// The render-world system that writes the scene table's texture (in
+/// `RenderSystems::PrepareResources`): what changes the render world's [`SceneLightTexels`] or
+/// [`EntityFrameTexels`] runs before it.
+#[derive(SystemSet, Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct SceneTableSystems;
 
 /// What the render world last wrote: the texture it wrote into.
 #[derive(Default)]

@@ -371,3 +371,154 @@ fn zero_intensity_zero_range_and_nan_lights_are_unlit() {
     );
     println!("bad lights: max error {max:.3}/255");
 }
+
+/// A spot light holds a point inside its range and its outer cone, whatever Bevy's clusters
+/// (which hold a spot light only where its cone reaches): narrow cones and a wide one, with
+/// per-light `Alpha` and `Multiply` layers and a channel-bound layer, all without intensity
+/// (k = 1 wherever the light holds the point), seen through three cluster layouts of the same
+/// orthographic picture — each pixel equal to the reference.
+#[test]
+fn spot_lights_hold_their_range_and_cone_whatever_the_clusters() {
+    // ρ = 1 for every normal facing the light: the layer shows exactly where k = 1.
+    let wide = Profile::new(0.0, 2.9, 3.1).unwrap();
+    let flat = |source, blend| {
+        let mut layer = lit_layer(source, wide, false, false);
+        layer.blend = blend;
+        layer.color = Rgba::rgb(0.1, 0.3, 0.9);
+        layer
+    };
+    let badfs = vec![
+        one_layer(flat(LightSource::SpotLights, Blend::Alpha)),
+        Badf::new(
+            Rgba::rgb(0.8, 0.75, 0.7),
+            vec![flat(LightSource::SpotLights, Blend::Multiply)],
+        )
+        .unwrap(),
+        one_layer(flat(LightSource::Channel(0), Blend::Alpha)),
+        one_layer(flat(LightSource::SpotLights, Blend::Alpha)),
+    ];
+    let sheet = SwatchSheet::for_count(badfs.len(), 48);
+    let mut app = app();
+    let scene = sheet.spawn_badfs(app.world_mut(), &badfs).unwrap();
+    // Swatches 0–2: a narrow spot each, straight down onto a point off the sphere's centre
+    // (the cone's edge crosses the sphere); swatch 3: a wide one, whose cone also reaches its
+    // neighbours. Swatch 2's spot is channel 0's light.
+    let mut spots = Vec::new();
+    let mut channels = [None; MAX_CHANNELS];
+    for i in 0..badfs.len() as u32 {
+        let c = sheet.center(i);
+        let (outer, inner) = if i == 3 { (0.5, 0.3) } else { (0.1, 0.05) };
+        let at = Vec3::new(c.x + 0.35, c.y + 0.2, 4.0);
+        let down = Vec3::NEG_Z;
+        let mut e = app.world_mut().spawn((
+            SpotLight {
+                color: Color::srgb(1.0, 0.9, 0.8),
+                intensity: 1_000_000.0,
+                range: 12.0,
+                inner_angle: inner,
+                outer_angle: outer,
+                ..default()
+            },
+            Transform::from_translation(at).looking_to(down, Vec3::Y),
+        ));
+        let light = ModelLight {
+            kind: LightKind::Spot {
+                position: at.as_dvec3(),
+                direction: down.as_dvec3(),
+                range: 12.0,
+                inner_angle: f64::from(inner),
+                outer_angle: f64::from(outer),
+            },
+            color: linear(Color::srgb(1.0, 0.9, 0.8)),
+            intensity: 1_000_000.0,
+        };
+        if i == 2 {
+            e.insert(BadfLightChannel(0));
+            channels[0] = Some(light.clone());
+        }
+        spots.push(light);
+    }
+    let lights = SheetLights {
+        channels,
+        spots,
+        ..default()
+    };
+    let per = sheet.interior_pixels(0.95);
+    // The sheet's camera (5 in front, depth −10 … 10), then 8 in front, then depth −30 … 30:
+    // the same orthographic picture, three cluster layouts (Bevy slices depth between the
+    // projection's near and far).
+    for (z, near, far) in [(5.0, -10.0, 10.0), (8.0, -10.0, 10.0), (5.0, -30.0, 30.0)] {
+        let Projection::Orthographic(mut ortho) =
+            app.world().get::<Projection>(scene.camera).unwrap().clone()
+        else {
+            panic!("the sheet's camera is orthographic");
+        };
+        ortho.near = near;
+        ortho.far = far;
+        app.world_mut().entity_mut(scene.camera).insert((
+            Transform::from_xyz(0.0, 0.0, z),
+            Projection::Orthographic(ortho),
+        ));
+        let max = check(
+            &mut app,
+            &scene,
+            &sheet,
+            &badfs,
+            &lights,
+            |_, _| true,
+            badfs.len() * per,
+        );
+        println!("spot lights, camera at z = {z}: max error {max:.3}/255");
+    }
+}
+
+/// Two point lights at the same place, each carrying a channel, each colouring the layer bound
+/// to it: the render world hands the shader each channel light's index among Bevy's clustered
+/// lights, so the two are told apart (a match by position found the same light for both).
+#[test]
+fn channel_lights_at_the_same_place_are_told_apart() {
+    let tinted = |k| lit_layer(LightSource::Channel(k), Profile::HALF_LAMBERT, true, true);
+    let badfs = vec![one_layer(tinted(0)), one_layer(tinted(1))];
+    let sheet = SwatchSheet::for_count(badfs.len(), 48);
+    let mut app = app();
+    let scene = sheet.spawn_badfs(app.world_mut(), &badfs).unwrap();
+    let at = Vec3::new(0.2, 0.6, 3.0);
+    let colours = [Color::srgb(1.0, 0.35, 0.1), Color::srgb(0.1, 0.5, 1.0)];
+    let intensities = [800_000.0, 500_000.0];
+    let mut channels = [None; MAX_CHANNELS];
+    for k in 0..2 {
+        app.world_mut().spawn((
+            PointLight {
+                color: colours[k],
+                intensity: intensities[k],
+                range: 20.0,
+                ..default()
+            },
+            Transform::from_translation(at),
+            BadfLightChannel(k as u8),
+        ));
+        channels[k] = Some(ModelLight {
+            kind: LightKind::Point {
+                position: at.as_dvec3(),
+                range: 20.0,
+            },
+            color: linear(colours[k]),
+            intensity: f64::from(intensities[k]),
+        });
+    }
+    let lights = SheetLights {
+        channels,
+        ..default()
+    };
+    let per = sheet.interior_pixels(0.95);
+    let max = check(
+        &mut app,
+        &scene,
+        &sheet,
+        &badfs,
+        &lights,
+        |_, _| true,
+        badfs.len() * per,
+    );
+    println!("two channel lights at one place: max error {max:.3}/255");
+}

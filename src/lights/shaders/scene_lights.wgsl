@@ -7,8 +7,7 @@
 #ifdef BADF_LIT
 #import bevy_badf::color::linear_to_srgb
 #import bevy_badf::bindings::badf_scene_table
-#import bevy_badf::codes::{LIGHT_KIND_DIRECTIONAL, LIGHT_KIND_POINT, LIGHT_KIND_SPOT, MAX_CHANNELS}
-#import bevy_pbr::clustered_forward::{ClusterableObjectIndexRanges, get_clusterable_object_id}
+#import bevy_badf::codes::{CHANNEL_INDEX_TEXEL, LIGHT_KIND_DIRECTIONAL, LIGHT_KIND_POINT, LIGHT_KIND_SPOT, MAX_CHANNELS}
 #import bevy_pbr::lighting::getDistanceAttenuation
 #import bevy_pbr::mesh_view_bindings::{clustered_lights, lights}
 #import bevy_pbr::mesh_view_types::POINT_LIGHT_FLAGS_SPOT_LIGHT_Y_NEGATIVE
@@ -18,7 +17,9 @@
 #endif
 
 // lights::SceneLightsUniform::texels, row 0 of the scene table: 0 the sun, 1 ..= MAX_CHANNELS
-// the channels (xyz a direction (directional) or a position, w the kind), then (E_ref, 0, 0, 0).
+// the channels (xyz a direction (directional) or a position, w the kind), then (E_ref, 0, 0, 0),
+// then from CHANNEL_INDEX_TEXEL the point and spot channel lights' indices among Bevy's
+// clustered lights, four a texel (−1: none).
 fn scene_texel(i: u32) -> vec4<f32> {
     return textureLoad(badf_scene_table, vec2<i32>(i32(i), 0), 0);
 }
@@ -120,6 +121,7 @@ fn clustered_sample(id: u32, spot: bool, p: Surface, shadows: bool) -> LightSamp
     s.tint = tint_of((*light).color_inverse_square_range.rgb / m);
     let inv_range2 = (*light).color_inverse_square_range.w;
     var e = m * getDistanceAttenuation(d2, inv_range2);
+    var in_cone = true;
     if spot {
         var axis = vec3<f32>((*light).light_custom_data.x, 0.0, (*light).light_custom_data.y);
         axis.y = sqrt(max(0.0, 1.0 - axis.x * axis.x - axis.z * axis.z));
@@ -128,9 +130,13 @@ fn clustered_sample(id: u32, spot: bool, p: Surface, shadows: bool) -> LightSamp
         }
         let cone = saturate(dot(-axis, s.direction) * (*light).light_custom_data.z + (*light).light_custom_data.w);
         e = e * cone * cone;
+        // A spot light holds the points inside its range and its outer cone (model::light):
+        // Bevy's clusters hold it only where the cone reaches, so outside the cone the
+        // result no longer depends on the clusters.
+        in_cone = cone > 0.0;
     }
     s.illuminance = e;
-    s.in_range = d2 * inv_range2 < 1.0;
+    s.in_range = d2 * inv_range2 < 1.0 && in_cone;
     s.visibility = 1.0;
     s.found = true;
 #ifdef BADF_CLUSTERED_SHADOWS
@@ -170,9 +176,9 @@ fn sun_sample(p: Surface, shadows: bool) -> LightSample {
 }
 
 // Channel `k`'s light: a directional light by its direction; a point or spot light by its
-// position among the lights of this fragment's cluster (outside its range it is not there:
-// unlit).
-fn channel_sample(k: u32, p: Surface, ranges: ClusterableObjectIndexRanges, shadows: bool) -> LightSample {
+// index among Bevy's clustered lights (lights::indices, found once a frame), evaluated here
+// whatever this fragment's cluster holds (range and cone decide: clustered_sample).
+fn channel_sample(k: u32, p: Surface, shadows: bool) -> LightSample {
     let key = scene_texel(1u + min(k, MAX_CHANNELS - 1u));
     let kind = u32(key.w);
     if kind == LIGHT_KIND_DIRECTIONAL {
@@ -185,15 +191,11 @@ fn channel_sample(k: u32, p: Surface, ranges: ClusterableObjectIndexRanges, shad
     if kind != LIGHT_KIND_POINT && kind != LIGHT_KIND_SPOT {
         return unlit();
     }
-    let start = select(ranges.first_point_light_index_offset, ranges.first_spot_light_index_offset, kind == LIGHT_KIND_SPOT);
-    let end = select(ranges.first_spot_light_index_offset, ranges.first_reflection_probe_index_offset, kind == LIGHT_KIND_SPOT);
-    let tolerance = 1e-4 * max(1.0, length(key.xyz));
-    for (var i = start; i < end; i += 1u) {
-        let id = get_clusterable_object_id(i);
-        if distance(clustered_lights.data[id].position_radius.xyz, key.xyz) <= tolerance {
-            return clustered_sample(id, kind == LIGHT_KIND_SPOT, p, shadows);
-        }
+    let c = min(k, MAX_CHANNELS - 1u);
+    let index = scene_texel(CHANNEL_INDEX_TEXEL + c / 4u)[c % 4u];
+    if !(index >= 0.0) {
+        return unlit();
     }
-    return unlit();
+    return clustered_sample(u32(index), kind == LIGHT_KIND_SPOT, p, shadows);
 }
 #endif

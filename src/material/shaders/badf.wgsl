@@ -89,7 +89,7 @@ fn apply_lit(c: vec4<f32>, layer: BadfLayer, g: Geometry) -> vec4<f32> {
 #endif
 #ifdef BADF_CHANNELS
     if source == LIGHT_SOURCE_CHANNEL {
-        return apply_sample(c, layer, g, lk, channel_sample(layer.scene.y, g.surface, g.ranges, shadows));
+        return apply_sample(c, layer, g, lk, channel_sample(layer.scene.y, g.surface, shadows));
     }
 #endif
 #ifdef BADF_PER_LIGHT
