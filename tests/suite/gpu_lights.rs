@@ -434,7 +434,7 @@ fn spot_lights_hold_their_range_and_cone_whatever_the_clusters() {
         };
         if i == 2 {
             e.insert(BadfLightChannel(0));
-            channels[0] = Some(light.clone());
+            channels[0] = Some(light);
         }
         spots.push(light);
     }
