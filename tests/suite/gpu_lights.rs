@@ -444,10 +444,17 @@ fn spot_lights_hold_their_range_and_cone_whatever_the_clusters() {
         ..default()
     };
     let per = sheet.interior_pixels(0.95);
-    // The sheet's camera (5 in front, depth −10 … 10), then 8 in front, then depth −30 … 30:
-    // the same orthographic picture, three cluster layouts (Bevy slices depth between the
-    // projection's near and far).
-    for (z, near, far) in [(5.0, -10.0, 10.0), (8.0, -10.0, 10.0), (5.0, -30.0, 30.0)] {
+    // The sheet's camera (5 in front, depth −10 … 10), then 8 in front, then depth −30 … 30,
+    // then 60 in front (depth 0 … 100): the same orthographic picture, four cluster layouts.
+    for (i, (z, near, far)) in [
+        (5.0, -10.0, 10.0),
+        (8.0, -10.0, 10.0),
+        (5.0, -30.0, 30.0),
+        (60.0, 0.0, 100.0),
+    ]
+    .into_iter()
+    .enumerate()
+    {
         let Projection::Orthographic(mut ortho) =
             app.world().get::<Projection>(scene.camera).unwrap().clone()
         else {
@@ -459,6 +466,12 @@ fn spot_lights_hold_their_range_and_cone_whatever_the_clusters() {
             Transform::from_xyz(0.0, 0.0, z),
             Projection::Orthographic(ortho),
         ));
+        // Bevy's clusters reach as deep as the last frame's farthest light
+        // (`ClusterFarZMode::MaxClusterableObjectRange`): a camera that jumped back sees its
+        // lights in the clusters one frame later. That frame is not compared.
+        if i > 0 {
+            app.capture_next(&scene.target).unwrap();
+        }
         let max = check(
             &mut app,
             &scene,
