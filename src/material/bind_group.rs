@@ -2,9 +2,9 @@
 //! a shared buffer asset (the empty key table) as a uniform, nor bind what the plugin derives
 //! from the asset rather than stores in it: the key table is made here from the BADF, keys and
 //! frame, the weights are the solved key set's ([`KeyWeightImages`]), κ and the scene table
-//! are the shared [`CURVATURE_TEXTURE`] and [`SCENE_TABLE`], bound by their constant handles. Uniforms and textures only — no storage
-//! buffer — so the layout is valid under WebGL2-class limits, where a material may bind no
-//! storage buffer at all.
+//! are the shared [`CURVATURE_TEXTURE`] and [`SCENE_TABLE`], bound by their constant handles.
+//! Uniforms and textures only — no storage buffer — so the layout is valid under WebGL2-class
+//! limits, where a material may bind no storage buffer at all.
 //!
 //! | binding | what | stages |
 //! | --- | --- | --- |

@@ -1,8 +1,9 @@
 //! [`BadfMaterial`]: a BADF as a Bevy [`Material`], with WGSL libraries that mirror the model
 //! module for module (`frame.wgsl` ↔ `model/frame.rs`, `profile.wgsl` ↔ `model/profile.rs`,
 //! `layer.wgsl` ↔ `model/layer.rs`, `color.wgsl` ↔ `model/color.rs`, `badf.wgsl` ↔
-//! `model/badf.rs`, `surface.wgsl` ↔ `material/surface.rs`, `fog.wgsl` ↔ `material/fog.rs`; the keys' and scene lights' libraries live with their
-//! modules, `keys/shaders/keys.wgsl` and `lights/shaders/scene_lights.wgsl`), the
+//! `model/badf.rs`, `surface.wgsl` ↔ `material/surface.rs`, `fog.wgsl` ↔ `material/fog.rs`;
+//! the keys' and scene lights' libraries live with their modules, `keys/shaders/keys.wgsl`
+//! and `lights/shaders/scene_lights.wgsl`), the
 //! numbers they share generated from Rust ([`codes`]), and the f32 preparation
 //! ([`prepare`]) and its CPU mirror ([`eval_prepared`]).
 //!
