@@ -125,38 +125,20 @@ const MATERIAL_WRITERS: [&str; 5] = [
 
 #[test]
 fn only_the_loader_editor_validation_and_keys_write_materials() {
-    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
-    let mut files = vec![root.clone()];
-    let mut writers = Vec::new();
-    let mut read = 0;
-    while let Some(path) = files.pop() {
-        if path.is_dir() {
-            files.extend(std::fs::read_dir(&path).unwrap().map(|e| e.unwrap().path()));
-            continue;
-        }
-        if path.extension().is_none_or(|e| e != "rs") {
-            continue;
-        }
-        read += 1;
-        let text = std::fs::read_to_string(&path)
-            .unwrap()
-            .replace(char::is_whitespace, "");
-        if [
-            "ResMut<Assets<BadfMaterial>>",
-            "resource_mut::<Assets<BadfMaterial>>",
-        ]
+    let files = sources();
+    let mut writers: Vec<&str> = files
         .iter()
-        .any(|w| text.contains(w))
-        {
-            let name = path
-                .strip_prefix(&root)
-                .unwrap()
-                .to_string_lossy()
-                .replace('\\', "/");
-            writers.push(name);
-        }
-    }
-    assert!(read > 50, "read {read} files of src/");
+        .filter(|(_, text)| {
+            let text = text.replace(char::is_whitespace, "");
+            [
+                "ResMut<Assets<BadfMaterial>>",
+                "resource_mut::<Assets<BadfMaterial>>",
+            ]
+            .iter()
+            .any(|w| text.contains(w))
+        })
+        .map(|(name, _)| name.as_str())
+        .collect();
     writers.sort();
     assert_eq!(writers, MATERIAL_WRITERS);
 }
