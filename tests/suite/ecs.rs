@@ -462,8 +462,8 @@ fn cameras_that_see_a_kappa_reader_run_the_pass_with_valid_settings() {
 }
 
 /// A surface texture that is not there is known as failed (the factor alone is drawn); when
-/// the image arrives the failure is forgotten and the material is touched, so it is prepared
-/// again with the texture.
+/// the image arrives the failure is forgotten and the material is asked to be prepared again
+/// (one `Modified` event, no write), so it binds the texture.
 #[test]
 fn a_failed_surface_texture_recovers_when_its_image_arrives() {
     use bevy_badf::material::{FailedSurfaceTextures, check_surface_textures};

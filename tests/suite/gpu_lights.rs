@@ -11,7 +11,7 @@ use bevy_badf::headless::{SheetLights, SwatchSheet};
 use bevy_badf::lights::{BadfLightChannel, BadfSun};
 use bevy_badf::material::BadfMaterial;
 use bevy_badf::model::*;
-use common::lights::{app, check, linear, lit_layer, one_layer, sun_light};
+use common::lights::{app, check_all, linear, lit_layer, one_layer, sun_light};
 
 /// The sun drives the bound layers: its direction, colour (tint) and illuminance (intensity),
 /// each on and off; a day-to-dusk change shows on the next frame without touching a material.
@@ -52,7 +52,6 @@ fn the_sun_lights_bound_layers_with_its_colour_and_illuminance() {
             Transform::from_rotation(noon.0),
         ))
         .id();
-    let per = sheet.interior_pixels(0.95);
     let handles = scene.materials.clone();
     for (i, (rotation, color, lux)) in [noon, dusk].into_iter().enumerate() {
         if i == 1 {
@@ -66,15 +65,7 @@ fn the_sun_lights_bound_layers_with_its_colour_and_illuminance() {
             sun: Some(sun_light(rotation, color, lux)),
             ..default()
         };
-        let max = check(
-            &mut app,
-            &scene,
-            &sheet,
-            &badfs,
-            &lights,
-            |_, _| true,
-            4 * per,
-        );
+        let max = check_all(&mut app, &scene, &sheet, &badfs, &lights);
         println!(
             "sun {i}: max error {max:.3}/255 over {} swatches",
             badfs.len()
@@ -130,30 +121,25 @@ fn the_marked_sun_wins_and_no_sun_is_unlit() {
             BadfSun,
         ))
         .id();
-    let per = sheet.interior_pixels(0.95);
     let lights = SheetLights {
         sun: Some(sun_light(marked.0, marked.1, marked.2)),
         ..default()
     };
-    check(
+    check_all(
         &mut app,
         &scene,
         &sheet,
         std::slice::from_ref(&badf),
         &lights,
-        |_, _| true,
-        per,
     );
     app.world_mut().despawn(chosen);
     app.world_mut().despawn(bright);
-    check(
+    check_all(
         &mut app,
         &scene,
         &sheet,
-        &[badf],
+        std::slice::from_ref(&badf),
         &SheetLights::default(),
-        |_, _| true,
-        per,
     );
 }
 
@@ -251,16 +237,7 @@ fn point_and_spot_lights_with_falloff_cone_and_channels() {
         }],
         ..default()
     };
-    let per = sheet.interior_pixels(0.95);
-    let max = check(
-        &mut app,
-        &scene,
-        &sheet,
-        &badfs,
-        &lights,
-        |_, _| true,
-        badfs.len() * per,
-    );
+    let max = check_all(&mut app, &scene, &sheet, &badfs, &lights);
     println!("point and spot lights: max error {max:.3}/255");
 }
 
@@ -360,15 +337,7 @@ fn zero_intensity_zero_range_and_nan_lights_are_unlit() {
         points: vec![zero],
         ..default()
     };
-    let max = check(
-        &mut app,
-        &scene,
-        &sheet,
-        &badfs,
-        &lights,
-        |_, _| true,
-        badfs.len() * sheet.interior_pixels(0.95),
-    );
+    let max = check_all(&mut app, &scene, &sheet, &badfs, &lights);
     println!("bad lights: max error {max:.3}/255");
 }
 
@@ -443,7 +412,6 @@ fn spot_lights_hold_their_range_and_cone_whatever_the_clusters() {
         spots,
         ..default()
     };
-    let per = sheet.interior_pixels(0.95);
     // The sheet's camera (5 in front, depth −10 … 10), then 8 in front, then depth −30 … 30,
     // then 60 in front (depth 0 … 100): the same orthographic picture, four cluster layouts.
     for (i, (z, near, far)) in [
@@ -472,15 +440,7 @@ fn spot_lights_hold_their_range_and_cone_whatever_the_clusters() {
         if i > 0 {
             app.capture_next(&scene.target).unwrap();
         }
-        let max = check(
-            &mut app,
-            &scene,
-            &sheet,
-            &badfs,
-            &lights,
-            |_, _| true,
-            badfs.len() * per,
-        );
+        let max = check_all(&mut app, &scene, &sheet, &badfs, &lights);
         println!("spot lights, camera at z = {z}: max error {max:.3}/255");
     }
 }
@@ -523,15 +483,6 @@ fn channel_lights_at_the_same_place_are_told_apart() {
         channels,
         ..default()
     };
-    let per = sheet.interior_pixels(0.95);
-    let max = check(
-        &mut app,
-        &scene,
-        &sheet,
-        &badfs,
-        &lights,
-        |_, _| true,
-        badfs.len() * per,
-    );
+    let max = check_all(&mut app, &scene, &sheet, &badfs, &lights);
     println!("two channel lights at one place: max error {max:.3}/255");
 }

@@ -107,6 +107,19 @@ pub fn check(
     cmp.max_err
 }
 
+/// [`check`] over every interior pixel (r ≤ 0.95) of every swatch of `badfs`, and at least
+/// that many compared.
+pub fn check_all(
+    app: &mut Headless,
+    scene: &SwatchScene,
+    sheet: &SwatchSheet,
+    badfs: &[Badf],
+    lights: &SheetLights,
+) -> f64 {
+    let min_pixels = badfs.len() * sheet.interior_pixels(0.95);
+    check(app, scene, sheet, badfs, lights, |_, _| true, min_pixels)
+}
+
 /// The reference's directional light for a Bevy sun of `rotation`, `color`, `illuminance`.
 pub fn sun_light(rotation: Quat, color: Color, illuminance: f32) -> ModelLight {
     ModelLight {
