@@ -37,7 +37,6 @@ impl SourceKey {
 #[derive(Debug)]
 struct Slot {
     source: IlluminationFrameSource,
-    key: SourceKey,
     users: u32,
 }
 
@@ -120,7 +119,6 @@ impl FrameSlots {
         };
         self.slots[slot as usize] = Some(Slot {
             source: *source,
-            key,
             users: 1,
         });
         self.by_source.insert(key, slot);
@@ -143,7 +141,7 @@ impl FrameSlots {
         if s.users > 0 {
             return;
         }
-        let key = s.key;
+        let key = SourceKey::of(&s.source);
         self.slots[slot as usize] = None;
         self.by_source.remove(&key);
         self.lights.retain(|&l| l != slot);
@@ -253,7 +251,7 @@ pub(super) fn publish_entity_frames(
         let key = SourceKey::of(source);
         let same = current
             .and_then(|s| slots.slots[s as usize].as_ref())
-            .is_some_and(|s| s.key == key);
+            .is_some_and(|s| SourceKey::of(&s.source) == key);
         if !same {
             if let Some(rotation) = fixed_rotation(source)
                 && !rotation.is_finite()
