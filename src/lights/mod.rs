@@ -26,8 +26,9 @@ use bevy::prelude::*;
 use bevy::transform::TransformSystems;
 
 pub use scene::{
-    CHANNEL_INDEX_TEXEL, CHANNEL_INDEX_TEXELS, ChannelLights, LightKindCode, SceneLightsPresent,
-    SceneLightsUniform, update_scene_lights,
+    BY_DIRECTION, CHANNEL_INDEX_TEXEL, CHANNEL_INDEX_TEXELS, LIGHT_INDEX_TEXELS, LightKindCode,
+    NO_LIGHT_INDEX, SUN_INDEX_TEXEL, SceneLightEntities, SceneLightsPresent, SceneLightsUniform,
+    update_scene_lights,
 };
 
 use crate::model::DEFAULT_REFERENCE_ILLUMINANCE;
@@ -115,13 +116,13 @@ impl Plugin for BadfLightsPlugin {
                 PostUpdate,
                 update_scene_lights.in_set(BadfLightSystems::Update),
             );
-        app.init_resource::<ChannelLights>().add_plugins(
-            bevy::render::extract_resource::ExtractResourcePlugin::<ChannelLights>::default(),
+        app.init_resource::<SceneLightEntities>().add_plugins(
+            bevy::render::extract_resource::ExtractResourcePlugin::<SceneLightEntities>::default(),
         );
         if let Some(render_app) = app.get_sub_app_mut(bevy::render::RenderApp) {
             render_app.add_systems(
                 bevy::render::Render,
-                indices::resolve_channel_indices
+                indices::resolve_light_indices
                     .in_set(bevy::render::RenderSystems::PrepareResources)
                     .before(crate::scene_table::SceneTableSystems),
             );

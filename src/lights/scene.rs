@@ -1,7 +1,7 @@
-//! The scene-lights table: which of Bevy's lights are the sun and the channels' lights — a
-//! directional light by its direction (matched against Bevy's array for the view), a point or
-//! spot light by its index among Bevy's clustered lights (found by the render world once a
-//! frame, `indices.rs`) — and the reference illuminance.
+//! The scene-lights table: which of Bevy's lights are the sun and the channels' lights — each
+//! by its index in the view's light arrays (Bevy's directional lights, or its clustered point
+//! and spot lights), found by the render world once a frame (`indices.rs`) — and the reference
+//! illuminance.
 
 use bevy::math::Vec4;
 use bevy::platform::collections::HashSet;
@@ -46,32 +46,52 @@ pub struct SceneLightsUniform {
 }
 
 impl SceneLightsUniform {
-    /// The table's texels: 0 the sun, 1 ..= 8 the channels, 9 (E_ref, 0, 0, 0).
-    /// The row's texels: the sun, the channels, E_ref, then [`CHANNEL_INDEX_TEXELS`] texels of
-    /// the point and spot channel lights' indices among Bevy's clustered lights (−1 here: the
+    /// The row's texels: 0 the sun, 1 ..= 8 the channels, 9 (E_ref, 0, 0, 0), then
+    /// [`LIGHT_INDEX_TEXELS`] texels of the lights' indices in the view's arrays (−1 here: the
     /// render world fills them each frame, [`super::indices`]).
     pub fn texels(&self) -> Vec<Vec4> {
         let mut out = vec![self.sun];
         out.extend(self.channels);
         out.push(Vec4::new(self.reference_illuminance, 0.0, 0.0, 0.0));
-        out.extend([Vec4::splat(-1.0); CHANNEL_INDEX_TEXELS]);
+        out.extend([Vec4::splat(NO_LIGHT_INDEX); LIGHT_INDEX_TEXELS]);
         out
     }
 }
 
 /// The texel of row 0 where the channel lights' indices start (after the sun, the channels
-/// and E_ref): channel k's index among Bevy's clustered lights is component k % 4 of texel
-/// `CHANNEL_INDEX_TEXEL + k / 4` (−1: none, or not a point or spot light).
+/// and E_ref): channel k's light's index is component k % 4 of texel
+/// `CHANNEL_INDEX_TEXEL + k / 4` — in Bevy's directional lights for a directional light, in its
+/// clustered lights for a point or spot light ([`NO_LIGHT_INDEX`], [`BY_DIRECTION`]).
 pub const CHANNEL_INDEX_TEXEL: usize = MAX_CHANNELS + 2;
 
 /// Texels holding the channel lights' indices (four a texel).
 pub const CHANNEL_INDEX_TEXELS: usize = MAX_CHANNELS.div_ceil(4);
 
-/// The point and spot lights carrying each channel (main-world entities), for the render world
-/// to find their indices among Bevy's clustered lights once a frame ([`super::indices`]).
-/// Published by [`update_scene_lights`] when it changes.
+/// The texel whose x is the sun's index in Bevy's directional lights ([`NO_LIGHT_INDEX`],
+/// [`BY_DIRECTION`]); after the channels' indices.
+pub const SUN_INDEX_TEXEL: usize = CHANNEL_INDEX_TEXEL + CHANNEL_INDEX_TEXELS;
+
+/// Texels of row 0 holding light indices: the channels', then the sun's.
+pub const LIGHT_INDEX_TEXELS: usize = CHANNEL_INDEX_TEXELS + 1;
+
+/// A light index meaning: none (no such light, or Bevy has not prepared it this frame).
+pub const NO_LIGHT_INDEX: f32 = -1.0;
+
+/// A directional light's index meaning: the views order Bevy's directional lights differently
+/// (their `RenderLayers` differ), so the shader finds the light by its direction in the view's
+/// array, as the fallback for that rare case.
+pub const BY_DIRECTION: f32 = -2.0;
+
+/// The lights that are the sun and that carry each channel (main-world entities), for the
+/// render world to find their indices in the view's light arrays once a frame
+/// ([`super::indices`]). Published by [`update_scene_lights`] when it changes.
 #[derive(Resource, ExtractResource, Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub struct ChannelLights(pub [Option<Entity>; MAX_CHANNELS]);
+pub struct SceneLightEntities {
+    /// The sun's directional light.
+    pub sun: Option<Entity>,
+    /// Channel k's light (directional, point or spot).
+    pub channels: [Option<Entity>; MAX_CHANNELS],
+}
 
 /// Which scene lights exist this frame (for the warnings about layers bound to absent ones).
 #[derive(Resource, Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -118,7 +138,7 @@ pub fn update_scene_lights(
     lighting: Res<BadfLighting>,
     mut present: ResMut<SceneLightsPresent>,
     mut table: ResMut<SceneLightTexels>,
-    mut channel_lights: ResMut<ChannelLights>,
+    mut light_entities: ResMut<SceneLightEntities>,
     mut warnings: ResMut<BadfLightWarnings>,
     mut warned: Local<Warned>,
     mut last_reference: Local<Option<f32>>,
@@ -131,7 +151,7 @@ pub fn update_scene_lights(
     };
     let mut uniform = SceneLightsUniform::default();
     let mut now = SceneLightsPresent::default();
-    let mut carriers = ChannelLights::default();
+    let mut carriers = SceneLightEntities::default();
     // The sun: the marked light, else the brightest; the lowest entity on a tie.
     let mut best: Option<(bool, f32, Entity, Vec3)> = None;
     for (entity, light, transform, marked) in &suns {
@@ -153,9 +173,10 @@ pub fn update_scene_lights(
             best = Some((marked, light.illuminance, entity, *back));
         }
     }
-    if let Some((.., dir)) = best {
+    if let Some((_, _, entity, dir)) = best {
         uniform.sun = row(dir, LightKindCode::Directional);
         now.sun = true;
+        carriers.sun = Some(entity);
     }
     let mut lights: Vec<_> = tagged.iter().collect();
     lights.sort_by_key(|(e, ..)| *e);
@@ -197,11 +218,9 @@ pub fn update_scene_lights(
         }
         uniform.channels[n] = row(v, kind);
         now.channels[n] = true;
-        if kind != LightKindCode::Directional {
-            carriers.0[n] = Some(entity);
-        }
+        carriers.channels[n] = Some(entity);
     }
-    channel_lights.set_if_neq(carriers);
+    light_entities.set_if_neq(carriers);
     let e_ref = lighting.reference_illuminance;
     uniform.reference_illuminance = if e_ref.is_finite() && e_ref > 0.0 {
         *last_reference = Some(e_ref);

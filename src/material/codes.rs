@@ -46,7 +46,8 @@ fn codes<T: Debug + Copy>(out: &mut String, prefix: &str, all: &[T], code: impl 
 
 /// The text of the `bevy_badf::codes` library: `SHADING_*`, `BLEND_*`, `KEY_SOURCE_*`,
 /// `SPACE_*`, `LIGHT_SOURCE_*`, `LIGHT_KIND_*` and `COLOR_SOURCE_*` codes, the `SURFACE_*` flags, the `SCENE_*` response flags, the
-/// `KEY_FIELD_*` flags, the scene table's `ENTITY_FRAME_*` layout and `CHANNEL_INDEX_TEXEL`,
+/// `KEY_FIELD_*` flags, the scene table's `ENTITY_FRAME_*` layout, `CHANNEL_INDEX_TEXEL` and
+/// `SUN_INDEX_TEXEL`, the light-index codes `NO_LIGHT_INDEX` and `BY_DIRECTION`,
 /// `MAX_LAYERS`, `MAX_KEYS`, `MAX_KEY_ENTRIES` (`MAX_KEYS × MAX_LAYERS`), `MAX_CHANNELS`, `PI`, `STEP_WIDTH`, `MAX_EXPONENT` and
 /// `MAX_TRANSITION_ARGUMENT`.
 pub fn wgsl() -> String {
@@ -102,8 +103,15 @@ pub fn wgsl() -> String {
             "CHANNEL_INDEX_TEXEL",
             crate::lights::CHANNEL_INDEX_TEXEL as u32,
         ),
+        ("SUN_INDEX_TEXEL", crate::lights::SUN_INDEX_TEXEL as u32),
     ] {
         s.push_str(&format!("const {name}: u32 = {value}u;\n"));
+    }
+    for (name, value) in [
+        ("NO_LIGHT_INDEX", crate::lights::NO_LIGHT_INDEX),
+        ("BY_DIRECTION", crate::lights::BY_DIRECTION),
+    ] {
+        s.push_str(&format!("const {name}: f32 = {value:.1};\n"));
     }
     s.push_str(&format!("const MAX_CHANNELS: u32 = {MAX_CHANNELS}u;\n"));
     s.push_str(&format!("const MAX_LAYERS: u32 = {MAX_LAYERS}u;\n"));

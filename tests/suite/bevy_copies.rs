@@ -1,6 +1,6 @@
 //! Copies of Bevy that fail loudly. Where the crate mirrors a piece of Bevy 0.19.1 — the mesh
 //! vertex stage and its `VertexOutput`, the prepass fragment, `apply_fog`, the spot-light
-//! packing its shader decodes, the tonemapping curves its f64 reference and inverse follow —
+//! packing its shader decodes, the order of a view's directional lights, the tonemapping curves its f64 reference and inverse follow —
 //! the piece's text in Bevy's sources (found through `cargo metadata`) is hashed and held
 //! against the hash it had when the copy was made. A Bevy release that changes one fails here,
 //! naming Bevy's file and item and the crate's file to re-diff; after re-diffing, record the new
@@ -69,6 +69,20 @@ const MIRRORED: &[Mirrored] = &[
         item: "fn spot_light(",
         hash: 0xd506d10267c1352b,
         ours: "src/lights/shaders/scene_lights.wgsl (clustered_sample), src/model/light.rs",
+    },
+    Mirrored {
+        package: "bevy_pbr",
+        file: "src/render/light.rs",
+        item: "directional_light_entities.sort_by_cached_key(|entity| {",
+        hash: 0x7e772a6968137a57,
+        ours: "src/lights/indices.rs (resolve_light_indices: the sort key)",
+    },
+    Mirrored {
+        package: "bevy_pbr",
+        file: "src/render/light.rs",
+        item: "for (index, light_entity) in directional_light_entities",
+        hash: 0xe231ae44dc7f1cdf,
+        ours: "src/lights/indices.rs (directional_index: a view's lights, by render layers)",
     },
     Mirrored {
         package: "bevy_core_pipeline",

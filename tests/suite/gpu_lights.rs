@@ -486,3 +486,57 @@ fn channel_lights_at_the_same_place_are_told_apart() {
     let max = check_all(&mut app, &scene, &sheet, &badfs, &lights);
     println!("two channel lights at one place: max error {max:.3}/255");
 }
+
+/// Three directional lights pointing the same way — the sun and two channel lights, each with
+/// its own colour and illuminance, each colouring the layer bound to it: the render world hands
+/// the shader each one's index in Bevy's directional lights, so the three are told apart (a
+/// match by direction found the first of them for all three).
+#[test]
+fn directional_lights_pointing_the_same_way_are_told_apart() {
+    let tinted = |source| lit_layer(source, Profile::HALF_LAMBERT, true, true);
+    let badfs = vec![
+        one_layer(tinted(LightSource::Sun)),
+        one_layer(tinted(LightSource::Channel(0))),
+        one_layer(tinted(LightSource::Channel(1))),
+    ];
+    let sheet = SwatchSheet::for_count(badfs.len(), 48);
+    let mut app = app();
+    let scene = sheet.spawn_badfs(app.world_mut(), &badfs).unwrap();
+    let rotation = Quat::from_rotation_y(0.5) * Quat::from_rotation_x(-0.4);
+    let colours = [
+        Color::srgb(1.0, 0.35, 0.1),
+        Color::srgb(0.1, 0.5, 1.0),
+        Color::srgb(0.3, 1.0, 0.2),
+    ];
+    let lux = [9_000.0, 6_000.0, 4_000.0];
+    // The channel lights first, so Bevy's array does not start with the sun.
+    let mut channels = [None; MAX_CHANNELS];
+    for k in [1usize, 2] {
+        app.world_mut().spawn((
+            DirectionalLight {
+                color: colours[k],
+                illuminance: lux[k],
+                ..default()
+            },
+            Transform::from_rotation(rotation),
+            BadfLightChannel(k as u8 - 1),
+        ));
+        channels[k - 1] = Some(sun_light(rotation, colours[k], lux[k]));
+    }
+    app.world_mut().spawn((
+        DirectionalLight {
+            color: colours[0],
+            illuminance: lux[0],
+            ..default()
+        },
+        Transform::from_rotation(rotation),
+        BadfSun,
+    ));
+    let lights = SheetLights {
+        sun: Some(sun_light(rotation, colours[0], lux[0])),
+        channels,
+        ..default()
+    };
+    let max = check_all(&mut app, &scene, &sheet, &badfs, &lights);
+    println!("three directional lights pointing one way: max error {max:.3}/255");
+}

@@ -1,13 +1,16 @@
 // Mirrors src/model/light.rs (what a scene light gives a shading point) and src/lights (how
-// the sun and the channels' lights are recognised among Bevy's lights): the light's direction,
-// colour, illuminance with Bevy's own falloff, range and shadow visibility, read from Bevy's
-// view bindings.
+// the sun and the channels' lights are found among Bevy's lights: by index): the light's
+// direction, colour, illuminance with Bevy's own falloff, range and shadow visibility, read from
+// Bevy's view bindings.
 #define_import_path bevy_badf::scene_lights
 
 #ifdef BADF_LIT
 #import bevy_badf::color::linear_to_srgb
 #import bevy_badf::bindings::badf_scene_table
-#import bevy_badf::codes::{CHANNEL_INDEX_TEXEL, LIGHT_KIND_DIRECTIONAL, LIGHT_KIND_POINT, LIGHT_KIND_SPOT, MAX_CHANNELS}
+#import bevy_badf::codes::{
+    BY_DIRECTION, CHANNEL_INDEX_TEXEL, LIGHT_KIND_DIRECTIONAL, LIGHT_KIND_POINT, LIGHT_KIND_SPOT,
+    MAX_CHANNELS, SUN_INDEX_TEXEL,
+}
 #import bevy_pbr::lighting::getDistanceAttenuation
 #import bevy_pbr::mesh_view_bindings::{clustered_lights, lights}
 #import bevy_pbr::mesh_view_types::POINT_LIGHT_FLAGS_SPOT_LIGHT_Y_NEGATIVE
@@ -18,8 +21,8 @@
 
 // lights::SceneLightsUniform::texels, row 0 of the scene table: 0 the sun, 1 ..= MAX_CHANNELS
 // the channels (xyz a direction (directional) or a position, w the kind), then (E_ref, 0, 0, 0),
-// then from CHANNEL_INDEX_TEXEL the point and spot channel lights' indices among Bevy's
-// clustered lights, four a texel (−1: none).
+// then from CHANNEL_INDEX_TEXEL the channel lights' indices in the view's light arrays, four a
+// texel, and at SUN_INDEX_TEXEL (x) the sun's (−1: none; lights::indices).
 fn scene_texel(i: u32) -> vec4<f32> {
     return textureLoad(badf_scene_table, vec2<i32>(i32(i), 0), 0);
 }
@@ -152,7 +155,8 @@ fn clustered_sample(id: u32, spot: bool, p: Surface, shadows: bool) -> LightSamp
 }
 
 // The directional light pointing along `direction` (the sun's or a channel's key), if Bevy's
-// array has it for this view.
+// array has it for this view: the fallback of `directional_at` when the views order Bevy's
+// directional lights differently (lights::indices::directional_index, BY_DIRECTION).
 fn find_directional(direction: vec3<f32>) -> i32 {
     for (var i = 0u; i < lights.n_directional_lights; i += 1u) {
         if dot(lights.directional_lights[i].direction_to_light, direction) > 0.99999 {
@@ -162,38 +166,49 @@ fn find_directional(direction: vec3<f32>) -> i32 {
     return -1;
 }
 
-// The sun (lights::SceneLightsUniform::sun), unlit without one.
+// The directional light whose index code (lights::indices) is `code`: that index in this
+// view's array, or (BY_DIRECTION) the one pointing along `direction`; −1: none.
+fn directional_at(code: f32, direction: vec3<f32>) -> i32 {
+    if code == BY_DIRECTION {
+        return find_directional(direction);
+    }
+    if !(code >= 0.0) || u32(code) >= lights.n_directional_lights {
+        return -1;
+    }
+    return i32(code);
+}
+
+// The sun (lights::SceneLightsUniform::sun), unlit without one: Bevy's directional light at
+// the sun's index (lights::indices, found once a frame).
 fn sun_sample(p: Surface, shadows: bool) -> LightSample {
     let sun = scene_texel(0u);
     if u32(sun.w) != LIGHT_KIND_DIRECTIONAL {
         return unlit();
     }
-    let i = find_directional(sun.xyz);
+    let i = directional_at(scene_texel(SUN_INDEX_TEXEL).x, sun.xyz);
     if i < 0 {
         return unlit();
     }
     return directional_sample(u32(i), p, shadows);
 }
 
-// Channel `k`'s light: a directional light by its direction; a point or spot light by its
-// index among Bevy's clustered lights (lights::indices, found once a frame), evaluated here
-// whatever this fragment's cluster holds (range and cone decide: clustered_sample).
+// Channel `k`'s light, by its index (lights::indices, found once a frame): among Bevy's
+// directional lights for a directional light, among its clustered lights for a point or spot
+// light — evaluated here whatever this fragment's cluster holds (range and cone decide:
+// clustered_sample).
 fn channel_sample(k: u32, p: Surface, shadows: bool) -> LightSample {
-    let key = scene_texel(1u + min(k, MAX_CHANNELS - 1u));
+    let c = min(k, MAX_CHANNELS - 1u);
+    let key = scene_texel(1u + c);
     let kind = u32(key.w);
+    let index = scene_texel(CHANNEL_INDEX_TEXEL + c / 4u)[c % 4u];
     if kind == LIGHT_KIND_DIRECTIONAL {
-        let i = find_directional(key.xyz);
+        let i = directional_at(index, key.xyz);
         if i < 0 {
             return unlit();
         }
         return directional_sample(u32(i), p, shadows);
     }
-    if kind != LIGHT_KIND_POINT && kind != LIGHT_KIND_SPOT {
-        return unlit();
-    }
-    let c = min(k, MAX_CHANNELS - 1u);
-    let index = scene_texel(CHANNEL_INDEX_TEXEL + c / 4u)[c % 4u];
-    if !(index >= 0.0) {
+    if (kind != LIGHT_KIND_POINT && kind != LIGHT_KIND_SPOT) || !(index >= 0.0) {
         return unlit();
     }
     return clustered_sample(u32(index), kind == LIGHT_KIND_SPOT, p, shadows);
