@@ -61,6 +61,67 @@ fn uniform_buffer(
     })
 }
 
+/// Bevy's prepared images, its fallback and the surface textures that failed: what the
+/// material's texture bindings are made of.
+struct Textures<'a> {
+    images: &'a RenderAssets<GpuImage>,
+    fallback: &'a FallbackImage,
+    failed: Option<&'a FailedSurfaceTextures>,
+}
+
+impl Textures<'_> {
+    /// The image on the GPU; not there yet: try again next frame (as the derive does).
+    fn gpu(&self, handle: &Handle<Image>) -> Result<&GpuImage, AsBindGroupError> {
+        self.images
+            .get(handle)
+            .ok_or(AsBindGroupError::RetryNextUpdate)
+    }
+
+    /// A 2D texture binding: the image, or Bevy's 2D fallback for none.
+    fn view(
+        &self,
+        handle: Option<&Handle<Image>>,
+    ) -> Result<OwnedBindingResource, AsBindGroupError> {
+        let view = match handle {
+            Some(h) => self.gpu(h)?.texture_view.clone(),
+            None => self.fallback.d2.texture_view.clone(),
+        };
+        Ok(OwnedBindingResource::TextureView(
+            TextureViewDimension::D2,
+            view,
+        ))
+    }
+
+    /// A surface texture and its own sampler (as imported), where the shader reads it; Bevy's
+    /// white fallback for none, and for one that failed to load or is not a colour texture:
+    /// the factor alone is drawn (`check_surface_textures` names it).
+    fn surface(
+        &self,
+        handle: Option<&Handle<Image>>,
+    ) -> Result<(OwnedBindingResource, OwnedBindingResource), AsBindGroupError> {
+        let gpu = match handle {
+            Some(h) if self.failed.is_some_and(|f| f.0.contains(&h.id())) => &self.fallback.d2,
+            Some(h) => {
+                let gpu = self.gpu(h)?;
+                let view = gpu
+                    .texture_view_descriptor
+                    .as_ref()
+                    .and_then(|v| v.dimension);
+                if is_surface_texture(&gpu.texture_descriptor, view) {
+                    gpu
+                } else {
+                    &self.fallback.d2
+                }
+            }
+            None => &self.fallback.d2,
+        };
+        Ok((
+            OwnedBindingResource::TextureView(TextureViewDimension::D2, gpu.texture_view.clone()),
+            OwnedBindingResource::Sampler(SamplerBindingType::Filtering, gpu.sampler.clone()),
+        ))
+    }
+}
+
 impl AsBindGroup for BadfMaterial {
     type Data = BadfPipelineKey;
     type Param = (
@@ -86,20 +147,10 @@ impl AsBindGroup for BadfMaterial {
         (images, fallback, buffers, failed, keyed): &mut SystemParamItem<'_, '_, Self::Param>,
         _force_no_bindless: bool,
     ) -> Result<UnpreparedBindGroup, AsBindGroupError> {
-        // An image or buffer not on the GPU yet: try again next frame (as the derive does).
-        let texture = |handle: Option<&Handle<Image>>| {
-            let view = match handle {
-                Some(h) => images
-                    .get(h)
-                    .ok_or(AsBindGroupError::RetryNextUpdate)?
-                    .texture_view
-                    .clone(),
-                None => fallback.d2.texture_view.clone(),
-            };
-            Ok::<_, AsBindGroupError>(OwnedBindingResource::TextureView(
-                TextureViewDimension::D2,
-                view,
-            ))
+        let textures = Textures {
+            images,
+            fallback,
+            failed: failed.as_deref(),
         };
         let key = BadfPipelineKey::from(self);
         // The key table and weights, while the weights of the material's key set are solved
@@ -115,7 +166,7 @@ impl AsBindGroup for BadfMaterial {
                     "badf_key_table",
                     &prepare_keys(&self.badf, &self.keys, &self.frame),
                 ),
-                texture(Some(weights))?,
+                textures.view(Some(weights))?,
             ),
             None => (
                 buffers
@@ -123,54 +174,38 @@ impl AsBindGroup for BadfMaterial {
                     .ok_or(AsBindGroupError::RetryNextUpdate)?
                     .buffer
                     .clone(),
-                texture(None)?,
+                textures.view(None)?,
             ),
         };
         // κ from the curvature pass (shared) where the shader reads it.
-        let curvature = texture(key.reads_curvature().then_some(&CURVATURE_TEXTURE))?;
-        let scene_table = texture(Some(&SCENE_TABLE))?;
-        // A surface texture and its own sampler (as imported), where `flag` says the shader
-        // reads it; Bevy's white fallback otherwise, and for one that failed to load or is not
-        // a colour texture: the factor alone is drawn (`check_surface_textures` names it).
-        let surface_texture = |handle: &Option<Handle<Image>>, flag| {
-            let gpu = match handle.as_ref().filter(|_| key.contains(flag)) {
-                Some(h) if failed.as_ref().is_some_and(|f| f.0.contains(&h.id())) => &fallback.d2,
-                Some(h) => {
-                    let gpu = images.get(h).ok_or(AsBindGroupError::RetryNextUpdate)?;
-                    let view = gpu
-                        .texture_view_descriptor
-                        .as_ref()
-                        .and_then(|v| v.dimension);
-                    if is_surface_texture(&gpu.texture_descriptor, view) {
-                        gpu
-                    } else {
-                        &fallback.d2
-                    }
-                }
-                None => &fallback.d2,
-            };
-            Ok::<_, AsBindGroupError>((
-                OwnedBindingResource::TextureView(
-                    TextureViewDimension::D2,
-                    gpu.texture_view.clone(),
-                ),
-                OwnedBindingResource::Sampler(SamplerBindingType::Filtering, gpu.sampler.clone()),
-            ))
-        };
+        let curvature = textures.view(key.reads_curvature().then_some(&CURVATURE_TEXTURE))?;
+        let scene_table = textures.view(Some(&SCENE_TABLE))?;
         let s = &self.surface;
-        let (base_texture, base_sampler) =
-            surface_texture(&s.base_color_texture, BadfPipelineKey::BASE_COLOR_TEXTURE)?;
-        let (emissive_texture, emissive_sampler) =
-            surface_texture(&s.emissive_texture, BadfPipelineKey::EMISSIVE_TEXTURE)?;
-        let (normal_map, normal_map_sampler) =
-            surface_texture(&s.normal_map_texture, BadfPipelineKey::NORMAL_MAP)?;
+        fn read(
+            h: &Option<Handle<Image>>,
+            key: BadfPipelineKey,
+            flag: BadfPipelineKey,
+        ) -> Option<&Handle<Image>> {
+            h.as_ref().filter(|_| key.contains(flag))
+        }
+        let (base_texture, base_sampler) = textures.surface(read(
+            &s.base_color_texture,
+            key,
+            BadfPipelineKey::BASE_COLOR_TEXTURE,
+        ))?;
+        let (emissive_texture, emissive_sampler) = textures.surface(read(
+            &s.emissive_texture,
+            key,
+            BadfPipelineKey::EMISSIVE_TEXTURE,
+        ))?;
+        let (normal_map, normal_map_sampler) = textures.surface(read(
+            &s.normal_map_texture,
+            key,
+            BadfPipelineKey::NORMAL_MAP,
+        ))?;
         let inverse_tonemapping = OwnedBindingResource::TextureView(
             TextureViewDimension::D3,
-            images
-                .get(&INVERSE_TONEMAPPING)
-                .ok_or(AsBindGroupError::RetryNextUpdate)?
-                .texture_view
-                .clone(),
+            textures.gpu(&INVERSE_TONEMAPPING)?.texture_view.clone(),
         );
         let uniform = uniform_buffer(
             render_device,

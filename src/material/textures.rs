@@ -97,111 +97,132 @@ pub fn check_surface_textures(
     }
     // A texture that failed and has now loaded (a fixed file): the materials using it are
     // prepared again, with it.
-    let mut recovered = HashSet::new();
-    for event in image_events.read() {
-        if let AssetEvent::Added { id } | AssetEvent::Modified { id } = *event
-            && failed.0.contains(&id)
-        {
-            recovered.insert(id);
-        }
-    }
-    if !recovered.is_empty() {
-        failed.0.retain(|id| !recovered.contains(id));
-        let users: Vec<_> = materials
-            .iter()
-            .filter(|(_, m)| textures(m).any(|(_, t)| recovered.contains(&t)))
-            .map(|(id, _)| id)
-            .collect();
-        for id in users {
-            // The render world prepares it again, now with the texture.
-            again.request(id);
-        }
-        for id in recovered {
-            checks.warned.remove(&id);
-            checks.pending.insert(id, "surface texture");
-        }
-    }
-    let pending: Vec<_> = checks
-        .pending
-        .iter()
-        .map(|(id, what)| (*id, *what))
+    let recovered: HashSet<_> = image_events
+        .read()
+        .filter_map(|event| match *event {
+            AssetEvent::Added { id } | AssetEvent::Modified { id } if failed.0.contains(&id) => {
+                Some(id)
+            }
+            _ => None,
+        })
         .collect();
-    for (id, what) in pending {
-        if let Some(image) = images.get(id) {
-            checks.pending.remove(&id);
-            let usable = is_surface_texture(
-                &image.texture_descriptor,
-                image
-                    .texture_view_descriptor
-                    .as_ref()
-                    .and_then(|v| v.dimension),
-            );
-            if !usable && checks.warned.insert(id) {
-                let d = &image.texture_descriptor;
-                warn!(
-                    "BadfMaterial: {what} {} is a {:?} {:?} texture with {} layers, not a 2D \
-                     colour texture of a filterable float format; drawing the factor alone",
-                    name(&server, id),
-                    d.dimension,
-                    d.format,
-                    d.size.depth_or_array_layers,
-                );
-            }
-        } else if let Some(bevy::asset::LoadState::Failed(err)) = server.get_load_state(id) {
-            checks.pending.remove(&id);
-            failed.0.insert(id);
-            if checks.warned.insert(id) {
-                warn!(
-                    "BadfMaterial: {what} {} failed to load ({err}); drawing the factor alone",
-                    name(&server, id)
-                );
-            }
-        } else if server.get_load_state(id).is_none() {
-            // Neither loading nor loaded: a handle to an image that was never added.
-            checks.pending.remove(&id);
-            failed.0.insert(id);
-            if checks.warned.insert(id) {
-                warn!(
-                    "BadfMaterial: {what} {} is not an image asset; drawing the factor alone",
-                    name(&server, id)
-                );
-            }
-        }
+    if !recovered.is_empty() {
+        checks.recover(&recovered, &materials, &mut failed, &mut again);
     }
+    checks.check_pending(&images, &server, &mut failed);
     for (mesh, material) in &drawn {
         let pair = (mesh.0.id(), material.0.id());
         if checks.meshes_checked.insert(pair) {
             checks.meshes_pending.push(pair);
         }
     }
-    let waiting = core::mem::take(&mut checks.meshes_pending);
-    for (mesh_id, material_id) in waiting {
-        let (Some(mesh), Some(m)) = (meshes.get(mesh_id), materials.get(material_id)) else {
-            checks.meshes_pending.push((mesh_id, material_id));
-            continue;
-        };
-        let mesh_name = || {
-            server
-                .get_path(mesh_id)
-                .map_or_else(|| format!("{mesh_id:?}"), |p| p.to_string())
-        };
-        if !mesh.contains_attribute(Mesh::ATTRIBUTE_UV_0)
-            && let Some((what, _)) = textures(m).next()
-        {
-            warn!(
-                "BadfMaterial: mesh {} has no UVs (ATTRIBUTE_UV_0) for its material's {what}; \
-                 drawing the factor alone (the geometric normal for a normal map)",
-                mesh_name()
-            );
-        } else if m.surface.normal_map_texture.is_some()
-            && !mesh.contains_attribute(Mesh::ATTRIBUTE_TANGENT)
-        {
-            warn!(
-                "BadfMaterial: mesh {} has no tangents for its material's normal map (Bevy's \
-                 glTF loader generates them; for other meshes call Mesh::generate_tangents); \
-                 drawing the geometric normal",
-                mesh_name()
-            );
+    checks.check_meshes(&meshes, &materials, &server);
+}
+
+impl TextureChecks {
+    /// Textures that failed and have now loaded: no longer failed, checked again, and the
+    /// materials using them prepared again (the render world binds them now).
+    fn recover(
+        &mut self,
+        recovered: &HashSet<AssetId<Image>>,
+        materials: &Assets<BadfMaterial>,
+        failed: &mut FailedSurfaceTextures,
+        again: &mut PrepareAgain,
+    ) {
+        failed.0.retain(|id| !recovered.contains(id));
+        for (id, m) in materials.iter() {
+            if textures(m).any(|(_, t)| recovered.contains(&t)) {
+                again.request(id);
+            }
+        }
+        for id in recovered {
+            self.warned.remove(id);
+            self.pending.insert(*id, "surface texture");
+        }
+    }
+
+    /// The pending textures that have loaded (checked for a usable format and shape) or failed
+    /// (or were never added): no longer pending; one warning each that is not usable.
+    fn check_pending(
+        &mut self,
+        images: &Assets<Image>,
+        server: &AssetServer,
+        failed: &mut FailedSurfaceTextures,
+    ) {
+        let pending: Vec<_> = self.pending.iter().map(|(id, what)| (*id, *what)).collect();
+        for (id, what) in pending {
+            let state = server.get_load_state(id);
+            let problem = if let Some(image) = images.get(id) {
+                let view = image.texture_view_descriptor.as_ref();
+                let d = &image.texture_descriptor;
+                (!is_surface_texture(d, view.and_then(|v| v.dimension))).then(|| {
+                    format!(
+                        "is a {:?} {:?} texture with {} layers, not a 2D colour texture of a \
+                         filterable float format",
+                        d.dimension, d.format, d.size.depth_or_array_layers,
+                    )
+                })
+            } else if let Some(bevy::asset::LoadState::Failed(err)) = &state {
+                failed.0.insert(id);
+                Some(format!("failed to load ({err})"))
+            } else if state.is_none() {
+                // Neither loading nor loaded: a handle to an image that was never added.
+                failed.0.insert(id);
+                Some("is not an image asset".to_string())
+            } else {
+                // Still loading.
+                continue;
+            };
+            self.pending.remove(&id);
+            if let Some(problem) = problem
+                && self.warned.insert(id)
+            {
+                warn!(
+                    "BadfMaterial: {what} {} {problem}; drawing the factor alone",
+                    name(server, id)
+                );
+            }
+        }
+    }
+
+    /// The drawn mesh–material pairs waiting for their assets: once both are there, one
+    /// warning for a textured material on a mesh without UVs, or a normal map on a mesh
+    /// without tangents.
+    fn check_meshes(
+        &mut self,
+        meshes: &Assets<Mesh>,
+        materials: &Assets<BadfMaterial>,
+        server: &AssetServer,
+    ) {
+        let waiting = core::mem::take(&mut self.meshes_pending);
+        for (mesh_id, material_id) in waiting {
+            let (Some(mesh), Some(m)) = (meshes.get(mesh_id), materials.get(material_id)) else {
+                self.meshes_pending.push((mesh_id, material_id));
+                continue;
+            };
+            let mesh_name = || {
+                server
+                    .get_path(mesh_id)
+                    .map_or_else(|| format!("{mesh_id:?}"), |p| p.to_string())
+            };
+            if !mesh.contains_attribute(Mesh::ATTRIBUTE_UV_0)
+                && let Some((what, _)) = textures(m).next()
+            {
+                warn!(
+                    "BadfMaterial: mesh {} has no UVs (ATTRIBUTE_UV_0) for its material's {what}; \
+                     drawing the factor alone (the geometric normal for a normal map)",
+                    mesh_name()
+                );
+            } else if m.surface.normal_map_texture.is_some()
+                && !mesh.contains_attribute(Mesh::ATTRIBUTE_TANGENT)
+            {
+                warn!(
+                    "BadfMaterial: mesh {} has no tangents for its material's normal map (Bevy's \
+                     glTF loader generates them; for other meshes call Mesh::generate_tangents); \
+                     drawing the geometric normal",
+                    mesh_name()
+                );
+            }
         }
     }
 }

@@ -1,7 +1,8 @@
-// The fragment shader of BadfMaterial: reads the textured surface (material::BadfSurface),
-// builds the shading geometry (mirrors material::eval_prepared) and writes the BADF composite in
-// linear light (for the authored output, as the stimulus the camera shows as it: crate::output),
-// plus the surface's emission; on LDR views, through the camera's display transform.
+// The fragment shader of BadfMaterial, in three stages as pbr.wgsl's: inputs (the textured
+// surface, material::BadfSurface, and the shading geometry, mirroring material::eval_prepared),
+// the composite (bevy_badf::badf), and the output (the BADF composite in linear light — for the
+// authored output, as the stimulus the camera shows as it: crate::output — plus the surface's
+// emission and the camera's fog; on LDR views, through the camera's display transform).
 
 #import bevy_pbr::forward_io::VertexOutput
 #import bevy_pbr::mesh_view_bindings::view
@@ -53,14 +54,27 @@
 #endif
 
 #ifdef BADF_VERTEX
-@fragment
-fn fragment(in: BadfVertexOutput, @builtin(front_facing) is_front: bool) -> @location(0) vec4<f32> {
+alias FragmentIn = BadfVertexOutput;
 #else
-@fragment
-fn fragment(in: VertexOutput, @builtin(front_facing) is_front: bool) -> @location(0) vec4<f32> {
+alias FragmentIn = VertexOutput;
 #endif
+
+// What the textured surface gives the fragment, sampled before anything else (textureSample
+// needs uniform control flow).
+struct SurfaceSamples {
+    // Linear base colour and alpha (material::BadfSurface::base_color × texture × vertex colour).
+    base: vec4<f32>,
+    // Linear emission.
+    emitted: vec3<f32>,
+    // The normal map's texel, tangent space.
+    normal_texel: vec3<f32>,
+}
+
+// Stage 1a: the surface's textures at this fragment (base colour, emission, normal map).
+fn sample_surface(in: FragmentIn) -> SurfaceSamples {
+    var s: SurfaceSamples;
+    s.base = vec4<f32>(1.0);
 #ifdef BADF_SURFACE
-    // The textured surface, sampled first (textureSample needs uniform control flow).
 #ifdef VERTEX_UVS_A
     let uv = in.uv;
     let has_uv = true;
@@ -74,20 +88,22 @@ fn fragment(in: VertexOutput, @builtin(front_facing) is_front: bool) -> @locatio
     let vertex_color = vec4<f32>(1.0);
 #endif
 #ifdef BADF_BASE_COLOR
-    let base = base_color(uv, has_uv, vertex_color);
+    s.base = base_color(uv, has_uv, vertex_color);
 #endif
 #ifdef BADF_EMISSIVE
-    let emitted = emissive(uv, has_uv);
+    s.emitted = emissive(uv, has_uv);
 #endif
 #ifdef BADF_NORMAL_MAP
-    let normal_texel = normal_map_texel(uv);
-#endif
-#ifdef BADF_ALPHA_MASK
-    if masked(base.a) {
-        discard;
-    }
+    s.normal_texel = normal_map_texel(uv);
 #endif
 #endif
+    return s;
+}
+
+// Stage 1b: the shading geometry — n (mapped, facing the viewer), v, the base colour as the
+// layers take it, the view-space normal, the draw's frame, the key weights, κ and the scene
+// lights' shading point.
+fn shading_geometry(in: FragmentIn, is_front: bool, s: SurfaceSamples) -> Geometry {
     // The camera's backward axis (+Z of view space) in world space.
     let back = safe_normalize(view.world_from_view[2].xyz, vec3<f32>(0.0, 0.0, 1.0));
     var to_eye = back;
@@ -101,7 +117,7 @@ fn fragment(in: VertexOutput, @builtin(front_facing) is_front: bool) -> @locatio
 #ifdef VERTEX_TANGENTS
 #ifdef VERTEX_UVS_A
     // The mapped normal (without UVs or tangents: the geometric one).
-    n = safe_normalize(mapped_normal(in.world_normal, in.world_tangent, normal_texel), n);
+    n = safe_normalize(mapped_normal(in.world_normal, in.world_tangent, s.normal_texel), n);
 #endif
 #endif
 #endif
@@ -113,7 +129,7 @@ fn fragment(in: VertexOutput, @builtin(front_facing) is_front: bool) -> @locatio
     g.v = v;
 #ifdef BADF_BASE_COLOR
     // The base colour as the layers take it: display-referred sRGB.
-    g.base = vec4<f32>(linear_to_srgb(saturate(base.rgb)), saturate(base.a));
+    g.base = vec4<f32>(linear_to_srgb(saturate(s.base.rgb)), saturate(s.base.a));
 #endif
 #ifdef BADF_VIEW_SPACE
     let view_from_world = mat3x3<f32>(
@@ -147,27 +163,37 @@ fn fragment(in: VertexOutput, @builtin(front_facing) is_front: bool) -> @locatio
     g.kappa = textureLoad(curvature_texture, vec2<i32>(floor(in.position.xy)), 0).r;
 #endif
 #ifdef BADF_LIT
-    // Where the scene lights are evaluated: the fragment, its view depth and its cluster.
-    g.surface.position = in.world_position;
-    g.surface.normal = n;
-    g.surface.view_z = dot(vec4<f32>(view.view_from_world[0].z, view.view_from_world[1].z,
+    set_scene_point(&g, in);
+#endif
+    return g;
+}
+
+#ifdef BADF_LIT
+// Stage 1c: where the scene lights are evaluated — the fragment, its view depth and its
+// cluster — and the sun there (looked up once per fragment, with its shadow).
+fn set_scene_point(g: ptr<function, Geometry>, in: FragmentIn) {
+    (*g).surface.position = in.world_position;
+    (*g).surface.normal = (*g).n;
+    (*g).surface.view_z = dot(vec4<f32>(view.view_from_world[0].z, view.view_from_world[1].z,
         view.view_from_world[2].z, view.view_from_world[3].z), in.world_position);
-    g.surface.frag = in.position.xy;
-    g.surface.receives = (mesh[in.instance_index].flags & MESH_FLAGS_SHADOW_RECEIVER_BIT) != 0u;
-    g.surface.reference_illuminance = reference_illuminance();
+    (*g).surface.frag = in.position.xy;
+    (*g).surface.receives = (mesh[in.instance_index].flags & MESH_FLAGS_SHADOW_RECEIVER_BIT) != 0u;
+    (*g).surface.reference_illuminance = reference_illuminance();
 #ifdef BADF_CLUSTERED
     let is_orthographic = view.clip_from_view[3].w == 1.0;
-    g.ranges = unpack_clusterable_object_index_ranges(
-        view_fragment_cluster_index(in.position.xy, g.surface.view_z, is_orthographic));
+    (*g).ranges = unpack_clusterable_object_index_ranges(
+        view_fragment_cluster_index(in.position.xy, (*g).surface.view_z, is_orthographic));
 #endif
 #ifdef BADF_SUN
-    g.sun = sun_sample(g.surface, true);
+    (*g).sun = sun_sample((*g).surface, true);
 #endif
+}
 #endif
-#ifdef BADF_DEBUG_CURVATURE
-    return vec4<f32>(srgb_to_linear(debug_color(g.kappa)), 1.0);
-#else
-    let c = composite(g);
+
+// Stage 3: the composite `c` (display-referred sRGB, straight alpha) as the view's colour —
+// linear light, the authored output's inverse, emission, fog, and on LDR views the camera's
+// display transform and dither.
+fn main_pass_output(in: FragmentIn, c: vec4<f32>, s: SurfaceSamples) -> vec4<f32> {
     var out = vec4<f32>(srgb_to_linear(c.rgb), c.a);
 #ifdef BADF_OUTPUT_INVERSE
     // The authored colour, as the stimulus the camera's display transform shows as it.
@@ -175,7 +201,7 @@ fn fragment(in: VertexOutput, @builtin(front_facing) is_front: bool) -> @locatio
 #endif
 #ifdef BADF_EMISSIVE
     // Emission in linear light, after the composite and unclamped (HDR: bloom sees it).
-    out = vec4<f32>(out.rgb + emitted, out.a);
+    out = vec4<f32>(out.rgb + s.emitted, out.a);
 #endif
 #ifdef DISTANCE_FOG
     // The camera's distance fog, as on a StandardMaterial.
@@ -196,5 +222,24 @@ fn fragment(in: VertexOutput, @builtin(front_facing) is_front: bool) -> @locatio
 #endif
 #endif
     return out;
+}
+
+@fragment
+fn fragment(in: FragmentIn, @builtin(front_facing) is_front: bool) -> @location(0) vec4<f32> {
+    // Stage 1: inputs.
+    let s = sample_surface(in);
+#ifdef BADF_SURFACE
+#ifdef BADF_ALPHA_MASK
+    if masked(s.base.a) {
+        discard;
+    }
+#endif
+#endif
+    let g = shading_geometry(in, is_front, s);
+#ifdef BADF_DEBUG_CURVATURE
+    return vec4<f32>(srgb_to_linear(debug_color(g.kappa)), 1.0);
+#else
+    // Stage 2: the composite of the layers (Eq. 2–4), then stage 3: the output.
+    return main_pass_output(in, composite(g), s);
 #endif
 }
