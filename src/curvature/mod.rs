@@ -47,6 +47,7 @@
 //! viewport just before that camera's main pass. With MSAA the prepass is multisampled and the
 //! pass reads sample 0 of each pixel (the material reads κ per pixel, not per sample).
 
+mod bind_group;
 mod colormap;
 mod fragment;
 mod need;
@@ -65,12 +66,13 @@ use bevy::render::renderer::{RenderAdapter, RenderDevice};
 use bevy::render::{GpuResourceAppExt, Render, RenderApp, RenderSystems};
 use bevy::shader::load_shader_library;
 
+pub use bind_group::CurvatureBindGroup;
 pub use colormap::{CONCAVE, CONVEX, debug_color};
 pub use need::{
     CURVATURE_TEXTURE, CurvaturePass, CurvatureSupport, CurvatureTexture, ExtractedCurvature,
     ManagedPrepass, ReadsCurvature, update_curvature_passes,
 };
-pub use pass::{CurvatureBindGroup, CurvatureParams, CurvaturePipelineId};
+pub use pass::{CurvatureParams, CurvaturePipelineId};
 pub use settings::{CurvatureAov, CurvatureSettings, MAX_CURVATURE, MAX_RADIUS, aov_image};
 
 /// The curvature plugin's main-world systems (in `PostUpdate`).
@@ -153,7 +155,8 @@ impl Plugin for CurvaturePlugin {
                     pass::prepare_curvature_params
                         .in_set(RenderSystems::Prepare)
                         .before(RenderSystems::PrepareResources),
-                    pass::prepare_curvature_bind_groups.in_set(RenderSystems::PrepareBindGroups),
+                    bind_group::prepare_curvature_bind_groups
+                        .in_set(RenderSystems::PrepareBindGroups),
                 ),
             )
             .add_systems(

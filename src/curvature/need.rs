@@ -182,16 +182,7 @@ pub fn update_curvature_passes(
         let needed = cam.is_active && (sees_shape || aov);
         if !needed {
             if pass.is_some() {
-                commands.entity(camera).remove::<CurvaturePass>();
-                if let Some(m) = managed {
-                    if m.normal {
-                        commands.entity(camera).remove::<NormalPrepass>();
-                    }
-                    if m.depth {
-                        commands.entity(camera).remove::<DepthPrepass>();
-                    }
-                    commands.entity(camera).remove::<ManagedPrepass>();
-                }
+                stop_pass(&mut commands.entity(camera), managed);
             }
             continue;
         }
@@ -204,38 +195,67 @@ pub fn update_curvature_passes(
                 "camera {camera}: CurvatureAov is not written on this device (no storage textures: the curvature pass runs as a fragment shader and writes κ only)"
             );
         }
-        let wanted = settings.as_deref().copied().unwrap_or_default();
-        let effective = match wanted.validate() {
-            Ok(()) => wanted,
-            Err(err) => {
-                if settings.as_ref().is_some_and(|s| s.is_changed()) {
-                    error!(
-                        "CurvatureSettings of camera {camera}: {err}; keeping the last valid settings"
-                    );
-                }
-                pass.map_or_else(CurvatureSettings::default, |p| p.settings)
-            }
-        };
+        let effective = effective_settings(camera, settings, pass);
         if pass.is_none_or(|p| p.settings != effective) {
             commands.entity(camera).insert(CurvaturePass {
                 settings: effective,
             });
         }
         if managed.is_none() && (!has_normal || !has_depth) {
-            let mut e = commands.entity(camera);
-            e.insert(ManagedPrepass {
-                normal: !has_normal,
-                depth: !has_depth,
-            });
-            if !has_normal {
-                e.insert(NormalPrepass);
-            }
-            if !has_depth {
-                e.insert(DepthPrepass);
-            }
+            add_prepasses(&mut commands.entity(camera), has_normal, has_depth);
         }
     }
     resize_texture(needed_size, &mut images, &mut texture, support);
+}
+
+/// The settings a camera's pass runs with: its `CurvatureSettings` (or the default) when
+/// valid; else the pass's last valid ones, with an error when they were just changed.
+fn effective_settings(
+    camera: Entity,
+    settings: Option<Ref<CurvatureSettings>>,
+    pass: Option<&CurvaturePass>,
+) -> CurvatureSettings {
+    let wanted = settings.as_deref().copied().unwrap_or_default();
+    match wanted.validate() {
+        Ok(()) => wanted,
+        Err(err) => {
+            if settings.as_ref().is_some_and(|s| s.is_changed()) {
+                error!(
+                    "CurvatureSettings of camera {camera}: {err}; keeping the last valid settings"
+                );
+            }
+            pass.map_or_else(CurvatureSettings::default, |p| p.settings)
+        }
+    }
+}
+
+/// Adds the prepasses the curvature pass reads that the camera lacks, remembering which
+/// (`ManagedPrepass`) so that they are removed with the pass.
+fn add_prepasses(e: &mut EntityCommands, has_normal: bool, has_depth: bool) {
+    e.insert(ManagedPrepass {
+        normal: !has_normal,
+        depth: !has_depth,
+    });
+    if !has_normal {
+        e.insert(NormalPrepass);
+    }
+    if !has_depth {
+        e.insert(DepthPrepass);
+    }
+}
+
+/// Removes a camera's curvature pass and the prepasses it added.
+fn stop_pass(e: &mut EntityCommands, managed: Option<&ManagedPrepass>) {
+    e.remove::<CurvaturePass>();
+    if let Some(m) = managed {
+        if m.normal {
+            e.remove::<NormalPrepass>();
+        }
+        if m.depth {
+            e.remove::<DepthPrepass>();
+        }
+        e.remove::<ManagedPrepass>();
+    }
 }
 
 /// Creates, grows or removes the shared κ texture for the largest target that needs it.

@@ -24,15 +24,15 @@ mod file;
 mod isocurve;
 mod light;
 mod param;
+mod state;
 
-pub use action::{
-    BadfEditor, EditorAction, EditorCamera, EditorStatus, EditorTarget, current_key_direction,
-};
+pub use action::{EditorAction, current_key_direction};
 pub use document::EditorDocument;
 pub use error::EditError;
 pub use isocurve::{SurfaceMesh, SurfaceMeshError, nearest_isocurve, parameter_at};
 pub use light::{binding_name, fixed_light_equivalent, light_sources, source_name};
 pub use param::ProfileParam;
+pub use state::{BadfEditor, EditorCamera, EditorStatus, EditorTarget};
 
 use bevy::prelude::*;
 use bevy::window::WindowCloseRequested;

@@ -232,61 +232,79 @@ pub(super) fn publish_entity_frames(
         }
     }
     for (entity, source, tag) in &changed {
-        if !framed.contains(entity) {
-            continue;
+        if framed.contains(entity) {
+            changed_texels |= slots.follow(entity, source, tag, texels, &transforms, &mut commands);
         }
-        let current = slots.slot(entity);
+    }
+    changed_texels |= resolve_light_slots(slots, texels, &transforms);
+    if changed_texels {
+        published.set_changed();
+    }
+}
+
+impl FrameSlots {
+    /// Gives `entity` the slot of its `source` (acquiring one for a new source, releasing the
+    /// one it had) and its tag, unless the app tags it itself or the source cannot be
+    /// resolved (one warning each); whether the published texels changed.
+    fn follow(
+        &mut self,
+        entity: Entity,
+        source: &IlluminationFrameSource,
+        tag: Option<&MeshTag>,
+        texels: &mut Vec<Vec4>,
+        transforms: &Query<&GlobalTransform>,
+        commands: &mut Commands,
+    ) -> bool {
+        let mut changed = false;
+        let current = self.slot(entity);
         match tag.map(|t| t.0) {
             // The plugin's tag for the slot it holds: nothing but (maybe) the source changed.
             Some(t) if Some(t) == current.map(|s| FrameSlots::tag(s).0) => {}
             // Another tag: the app's own (set since, or from the start); it keeps it, the
             // entity its material's frame.
             Some(t) if t & ENTITY_FRAME_TAG == 0 || current.is_none() => {
-                changed_texels |= slots.release(entity, texels).is_some();
-                slots.warn_once(entity, Warning::OwnTag, own_tag_message);
-                continue;
+                changed |= self.release(entity, texels).is_some();
+                self.warn_once(entity, Warning::OwnTag, own_tag_message);
+                return changed;
             }
             _ => {}
         }
         let key = SourceKey::of(source);
         let same = current
-            .and_then(|s| slots.slots[s as usize].as_ref())
+            .and_then(|s| self.slots[s as usize].as_ref())
             .is_some_and(|s| SourceKey::of(&s.source) == key);
         if !same {
             if let Some(rotation) = fixed_rotation(source)
                 && !rotation.is_finite()
             {
-                slots.warn_once(entity, Warning::NotFinite, || {
+                self.warn_once(entity, Warning::NotFinite, || {
                     format!(
                         "IlluminationFrameSource gives a rotation that is not finite \
-                         ({rotation:?}); keeping the last frame"
+                     ({rotation:?}); keeping the last frame"
                     )
                 });
-                continue;
+                return changed;
             }
-            let Some(slot) = slots.acquire(source, texels, &transforms) else {
-                slots.warn_once(entity, Warning::Full, || {
+            let Some(slot) = self.acquire(source, texels, transforms) else {
+                self.warn_once(entity, Warning::Full, || {
                     format!(
                         "more than {ENTITY_FRAME_CAPACITY} distinct IlluminationFrameSources; \
-                         this entity draws with its material's frame"
+                     this entity draws with its material's frame"
                     )
                 });
-                continue;
+                return changed;
             };
             if let Some(old) = current {
-                slots.unuse(old, texels);
+                self.unuse(old, texels);
             }
-            slots.entities.insert(entity, slot);
-            changed_texels = true;
+            self.entities.insert(entity, slot);
+            changed = true;
         }
-        let slot = slots.slot(entity).expect("the entity has a slot");
+        let slot = self.slot(entity).expect("the entity has a slot");
         if tag != Some(&FrameSlots::tag(slot)) {
             commands.entity(entity).insert(FrameSlots::tag(slot));
         }
-    }
-    changed_texels |= resolve_light_slots(slots, texels, &transforms);
-    if changed_texels {
-        published.set_changed();
+        changed
     }
 }
 

@@ -153,66 +153,104 @@ pub struct Fragment {
     pub edge_distance: f64,
 }
 
+/// A mesh's attributes in world space, as Bevy's vertex stage gives them.
+struct WorldMesh {
+    positions: Vec<DVec3>,
+    normals: Vec<DVec3>,
+    /// xyz in world space, w the handedness (`mesh_tangent_local_to_world`).
+    tangents: Option<Vec<[f64; 4]>>,
+}
+
+impl WorldMesh {
+    fn new(m: &RasterMesh) -> Self {
+        let normal_matrix = m.transform.matrix3.inverse().transpose();
+        // As Bevy's `mesh_tangent_local_to_world`.
+        let handedness = m.transform.matrix3.determinant().signum();
+        let tangent = |t: &[f64; 4]| {
+            let x = (m.transform.matrix3 * DVec3::new(t[0], t[1], t[2])).normalize_or_zero();
+            [x.x, x.y, x.z, t[3] * handedness]
+        };
+        Self {
+            positions: m
+                .positions
+                .iter()
+                .map(|&p| m.transform.transform_point3(p))
+                .collect(),
+            normals: m
+                .normals
+                .iter()
+                .map(|&n| (normal_matrix * n).normalize_or_zero())
+                .collect(),
+            tangents: m.tangents.as_ref().map(|t| t.iter().map(tangent).collect()),
+        }
+    }
+
+    /// An edge by its end points' positions (a seam's split vertices are one edge).
+    fn edge(&self, i: u32, j: u32) -> EdgeKey {
+        let q = |p: DVec3| (p * 1e6).round().as_i64vec3().to_array();
+        let (x, y) = (q(self.positions[i as usize]), q(self.positions[j as usize]));
+        if x < y { (x, y) } else { (y, x) }
+    }
+
+    /// The fragment of triangle (a, b, c) at barycentric `l`.
+    fn fragment(&self, m: &RasterMesh, [a, b, c]: [usize; 3], l: [f64; 3]) -> Fragment {
+        let lerp3 = |x: DVec3, y: DVec3, z: DVec3| x * l[0] + y * l[1] + z * l[2];
+        let lerp4 = |v: &[[f64; 4]]| {
+            core::array::from_fn(|k| v[a][k] * l[0] + v[b][k] * l[1] + v[c][k] * l[2])
+        };
+        let p = &self.positions;
+        let n = &self.normals;
+        Fragment {
+            mesh: m.id,
+            position: lerp3(p[a], p[b], p[c]),
+            normal: lerp3(n[a], n[b], n[c]),
+            uv: m
+                .uvs
+                .as_ref()
+                .map(|uv| uv[a] * l[0] + uv[b] * l[1] + uv[c] * l[2]),
+            color: m.colors.as_ref().map(|col| lerp4(col)),
+            tangent: self.tangents.as_ref().map(|t| lerp4(t)),
+            front: true,
+            edge_distance: f64::INFINITY,
+        }
+    }
+}
+
+/// An edge's key: its end points' positions, quantised, in order.
+type EdgeKey = ([i64; 3], [i64; 3]);
+
 /// Every fragment of every mesh at every pixel centre of `view`, nearest (largest z) first:
 /// `width × height` lists, row-major from the top left.
 pub fn rasterize(meshes: &[RasterMesh], view: &OrthoView) -> Vec<Vec<Fragment>> {
     let (w, h) = (view.width as usize, view.height as usize);
     let mut out: Vec<Vec<Fragment>> = vec![Vec::new(); w * h];
     for m in meshes {
-        let normal_matrix = m.transform.matrix3.inverse().transpose();
-        let world: Vec<DVec3> = m
-            .positions
-            .iter()
-            .map(|&p| m.transform.transform_point3(p))
-            .collect();
-        let normals: Vec<DVec3> = m
-            .normals
-            .iter()
-            .map(|&n| (normal_matrix * n).normalize_or_zero())
-            .collect();
-        // As Bevy's `mesh_tangent_local_to_world`.
-        let handedness = m.transform.matrix3.determinant().signum();
-        let tangents: Option<Vec<[f64; 4]>> = m.tangents.as_ref().map(|t| {
-            t.iter()
-                .map(|t| {
-                    let x =
-                        (m.transform.matrix3 * DVec3::new(t[0], t[1], t[2])).normalize_or_zero();
-                    [x.x, x.y, x.z, t[3] * handedness]
-                })
-                .collect()
-        });
+        let world = WorldMesh::new(m);
+        let screen = |i: u32| view.screen(world.positions[i as usize]);
         let facing: Vec<Option<bool>> = m
             .indices
             .chunks_exact(3)
             .map(|tri| {
-                let [sa, sb, sc] = [tri[0], tri[1], tri[2]].map(|i| view.screen(world[i as usize]));
+                let [sa, sb, sc] = [tri[0], tri[1], tri[2]].map(screen);
                 // Signed area on screen (y down): negative for counter-clockwise in world xy.
                 let area = (sb - sa).perp_dot(sc - sa);
                 (area.abs() >= 1e-12).then_some(area < 0.0)
             })
             .collect();
-        // Edges by their end points' positions (a seam's split vertices are one edge), with
-        // how many triangles of each facing share them.
-        let key = |i: u32, j: u32| {
-            let q = |p: DVec3| (p * 1e6).round().as_i64vec3().to_array();
-            let (x, y) = (q(world[i as usize]), q(world[j as usize]));
-            if x < y { (x, y) } else { (y, x) }
-        };
-        let mut shared = bevy::platform::collections::HashMap::<_, [u32; 2]>::default();
+        // How many triangles of each facing share each edge.
+        let mut shared = bevy::platform::collections::HashMap::<EdgeKey, [u32; 2]>::default();
         for (tri, f) in m.indices.chunks_exact(3).zip(&facing) {
             let Some(front) = *f else { continue };
             for (i, j) in [(tri[1], tri[2]), (tri[2], tri[0]), (tri[0], tri[1])] {
-                shared.entry(key(i, j)).or_default()[usize::from(front)] += 1;
+                shared.entry(world.edge(i, j)).or_default()[usize::from(front)] += 1;
             }
         }
         for (tri, f) in m.indices.chunks_exact(3).zip(&facing) {
             let Some(front) = *f else { continue };
-            let [a, b, c] = [tri[0], tri[1], tri[2]].map(|i| i as usize);
-            let (pa, pb, pc) = (world[a], world[b], world[c]);
-            let (sa, sb, sc) = (view.screen(pa), view.screen(pb), view.screen(pc));
+            let [sa, sb, sc] = [tri[0], tri[1], tri[2]].map(screen);
             let area = (sb - sa).perp_dot(sc - sa);
             let outline = [(tri[1], tri[2]), (tri[2], tri[0]), (tri[0], tri[1])]
-                .map(|(i, j)| shared[&key(i, j)][usize::from(front)] < 2);
+                .map(|(i, j)| shared[&world.edge(i, j)][usize::from(front)] < 2);
             let min = sa.min(sb).min(sc).floor().max(DVec2::ZERO);
             let max = sa
                 .max(sb)
@@ -220,6 +258,7 @@ pub fn rasterize(meshes: &[RasterMesh], view: &OrthoView) -> Vec<Vec<Fragment>> 
                 .ceil()
                 .min(DVec2::new(w as f64, h as f64));
             let edges = [(sb, sc), (sc, sa), (sa, sb)];
+            let corners = [tri[0], tri[1], tri[2]].map(|i| i as usize);
             for py in min.y as usize..max.y as usize {
                 for px in min.x as usize..max.x as usize {
                     let p = DVec2::new(px as f64 + 0.5, py as f64 + 0.5);
@@ -234,28 +273,10 @@ pub fn rasterize(meshes: &[RasterMesh], view: &OrthoView) -> Vec<Vec<Fragment>> 
                         .filter(|(_, on_outline)| *on_outline)
                         .map(|((&(e0, e1), li), _)| li * area.abs() / (e1 - e0).length())
                         .fold(f64::INFINITY, f64::min);
-                    let lerp3 = |x: DVec3, y: DVec3, z: DVec3| x * l[0] + y * l[1] + z * l[2];
-                    let uv = m
-                        .uvs
-                        .as_ref()
-                        .map(|uv| uv[a] * l[0] + uv[b] * l[1] + uv[c] * l[2]);
-                    let color = m.colors.as_ref().map(|col| {
-                        core::array::from_fn(|k| {
-                            col[a][k] * l[0] + col[b][k] * l[1] + col[c][k] * l[2]
-                        })
-                    });
-                    let tangent = tangents.as_ref().map(|t| {
-                        core::array::from_fn(|k| t[a][k] * l[0] + t[b][k] * l[1] + t[c][k] * l[2])
-                    });
                     out[py * w + px].push(Fragment {
-                        mesh: m.id,
-                        position: lerp3(pa, pb, pc),
-                        normal: lerp3(normals[a], normals[b], normals[c]),
-                        uv,
-                        color,
-                        tangent,
                         front,
                         edge_distance,
+                        ..world.fragment(m, corners, l)
                     });
                 }
             }

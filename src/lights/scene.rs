@@ -119,6 +119,102 @@ fn row(v: Vec3, kind: LightKindCode) -> Vec4 {
     v.extend(kind as u32 as f32)
 }
 
+/// A light of `update_scene_lights`'s query for directional lights.
+type SunItem<'a> = (Entity, &'a DirectionalLight, &'a GlobalTransform, bool);
+/// A light of `update_scene_lights`'s query for tagged lights.
+type TaggedItem<'a> = (
+    Entity,
+    &'a BadfLightChannel,
+    &'a GlobalTransform,
+    bool,
+    bool,
+    bool,
+);
+
+/// The sun among `suns`: the marked light, else the brightest; the lowest entity on a tie;
+/// its entity and direction towards it. A light whose transform is not finite is skipped
+/// (`warn`).
+fn find_sun<'a>(
+    suns: impl Iterator<Item = SunItem<'a>>,
+    warn: &mut impl FnMut(Warning, String),
+) -> Option<(Entity, Vec3)> {
+    let mut best: Option<(bool, f32, Entity, Vec3)> = None;
+    for (entity, light, transform, marked) in suns {
+        let back = transform.back();
+        if !back.is_finite() {
+            warn(
+                Warning::NotFinite(entity),
+                format!(
+                    "{entity}: this directional light's transform is not finite; BADF layers bound to it are unlit"
+                ),
+            );
+            continue;
+        }
+        let better = best.is_none_or(|(m, lux, e, _)| {
+            (marked, light.illuminance, std::cmp::Reverse(entity.index()))
+                > (m, lux, std::cmp::Reverse(e.index()))
+        });
+        if better {
+            best = Some((marked, light.illuminance, entity, *back));
+        }
+    }
+    best.map(|(_, _, entity, dir)| (entity, dir))
+}
+
+/// Each channel's light among `tagged` (the lowest entity where two carry one), into
+/// `uniform`, `now` and `carriers`; a channel out of range, a light whose transform is not
+/// finite and a second carrier are skipped (`warn`).
+fn find_channels<'a>(
+    tagged: impl Iterator<Item = TaggedItem<'a>>,
+    uniform: &mut SceneLightsUniform,
+    now: &mut SceneLightsPresent,
+    carriers: &mut SceneLightEntities,
+    warn: &mut impl FnMut(Warning, String),
+) {
+    let mut lights: Vec<_> = tagged.collect();
+    lights.sort_by_key(|(e, ..)| *e);
+    for (entity, channel, transform, directional, point, spot) in lights {
+        let n = channel.0 as usize;
+        if n >= MAX_CHANNELS {
+            warn(
+                Warning::BadChannel(entity),
+                format!(
+                    "{entity}: BadfLightChannel({n}) is out of range (allowed: 0 ..= {})",
+                    MAX_CHANNELS - 1
+                ),
+            );
+            continue;
+        }
+        let (v, kind) = match (directional, point, spot) {
+            (true, ..) => (*transform.back(), LightKindCode::Directional),
+            (_, true, _) => (transform.translation(), LightKindCode::Point),
+            (.., true) => (transform.translation(), LightKindCode::Spot),
+            _ => continue,
+        };
+        if !v.is_finite() {
+            warn(
+                Warning::NotFinite(entity),
+                format!(
+                    "{entity}: this light's transform is not finite; BADF layers bound to it are unlit"
+                ),
+            );
+            continue;
+        }
+        if now.channels[n] {
+            warn(
+                Warning::SharedChannel(entity),
+                format!(
+                    "{entity}: BadfLightChannel({n}) is already carried by another light; the lower entity is used"
+                ),
+            );
+            continue;
+        }
+        uniform.channels[n] = row(v, kind);
+        now.channels[n] = true;
+        carriers.channels[n] = Some(entity);
+    }
+}
+
 /// Finds the sun and the channels' lights and publishes them ([`SceneLightTexels`], which the
 /// render world writes into the scene table) when what they are changes; warns once per cause
 /// (a light whose transform is not finite, a channel out of range or carried by two lights, an
@@ -152,74 +248,18 @@ pub fn update_scene_lights(
     let mut uniform = SceneLightsUniform::default();
     let mut now = SceneLightsPresent::default();
     let mut carriers = SceneLightEntities::default();
-    // The sun: the marked light, else the brightest; the lowest entity on a tie.
-    let mut best: Option<(bool, f32, Entity, Vec3)> = None;
-    for (entity, light, transform, marked) in &suns {
-        let back = transform.back();
-        if !back.is_finite() {
-            warn_once(
-                Warning::NotFinite(entity),
-                format!(
-                    "{entity}: this directional light's transform is not finite; BADF layers bound to it are unlit"
-                ),
-            );
-            continue;
-        }
-        let better = best.is_none_or(|(m, lux, e, _)| {
-            (marked, light.illuminance, std::cmp::Reverse(entity.index()))
-                > (m, lux, std::cmp::Reverse(e.index()))
-        });
-        if better {
-            best = Some((marked, light.illuminance, entity, *back));
-        }
-    }
-    if let Some((_, _, entity, dir)) = best {
+    if let Some((entity, dir)) = find_sun(suns.iter(), &mut warn_once) {
         uniform.sun = row(dir, LightKindCode::Directional);
         now.sun = true;
         carriers.sun = Some(entity);
     }
-    let mut lights: Vec<_> = tagged.iter().collect();
-    lights.sort_by_key(|(e, ..)| *e);
-    for (entity, channel, transform, directional, point, spot) in lights {
-        let n = channel.0 as usize;
-        if n >= MAX_CHANNELS {
-            warn_once(
-                Warning::BadChannel(entity),
-                format!(
-                    "{entity}: BadfLightChannel({n}) is out of range (allowed: 0 ..= {})",
-                    MAX_CHANNELS - 1
-                ),
-            );
-            continue;
-        }
-        let (v, kind) = match (directional, point, spot) {
-            (true, ..) => (*transform.back(), LightKindCode::Directional),
-            (_, true, _) => (transform.translation(), LightKindCode::Point),
-            (.., true) => (transform.translation(), LightKindCode::Spot),
-            _ => continue,
-        };
-        if !v.is_finite() {
-            warn_once(
-                Warning::NotFinite(entity),
-                format!(
-                    "{entity}: this light's transform is not finite; BADF layers bound to it are unlit"
-                ),
-            );
-            continue;
-        }
-        if now.channels[n] {
-            warn_once(
-                Warning::SharedChannel(entity),
-                format!(
-                    "{entity}: BadfLightChannel({n}) is already carried by another light; the lower entity is used"
-                ),
-            );
-            continue;
-        }
-        uniform.channels[n] = row(v, kind);
-        now.channels[n] = true;
-        carriers.channels[n] = Some(entity);
-    }
+    find_channels(
+        tagged.iter(),
+        &mut uniform,
+        &mut now,
+        &mut carriers,
+        &mut warn_once,
+    );
     light_entities.set_if_neq(carriers);
     let e_ref = lighting.reference_illuminance;
     uniform.reference_illuminance = if e_ref.is_finite() && e_ref > 0.0 {

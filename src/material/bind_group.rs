@@ -122,6 +122,51 @@ impl Textures<'_> {
     }
 }
 
+/// `h` where the pipeline `key` has `flag` (the shader reads that texture).
+fn read(
+    h: &Option<Handle<Image>>,
+    key: BadfPipelineKey,
+    flag: BadfPipelineKey,
+) -> Option<&Handle<Image>> {
+    h.as_ref().filter(|_| key.contains(flag))
+}
+
+impl BadfMaterial {
+    /// The key table and weights, once the weights of the material's key set are solved
+    /// (`KeyWeightImages`); before that, and without keys, the zeroed table: the base values.
+    fn key_bindings(
+        &self,
+        key: BadfPipelineKey,
+        keyed: Option<&KeyWeightImages>,
+        buffers: &RenderAssets<GpuShaderBuffer>,
+        render_device: &RenderDevice,
+        textures: &Textures,
+    ) -> Result<(bevy::render::render_resource::Buffer, OwnedBindingResource), AsBindGroupError>
+    {
+        let solved = keyed
+            .and_then(|k| k.get(&self.keys))
+            .filter(|_| key.contains(BadfPipelineKey::KEYS));
+        Ok(match solved {
+            Some(weights) => (
+                uniform_buffer(
+                    render_device,
+                    "badf_key_table",
+                    &prepare_keys(&self.badf, &self.keys, &self.frame),
+                ),
+                textures.view(Some(weights))?,
+            ),
+            None => (
+                buffers
+                    .get(&NO_KEY_TABLE)
+                    .ok_or(AsBindGroupError::RetryNextUpdate)?
+                    .buffer
+                    .clone(),
+                textures.view(None)?,
+            ),
+        })
+    }
+}
+
 impl AsBindGroup for BadfMaterial {
     type Data = BadfPipelineKey;
     type Param = (
@@ -153,41 +198,12 @@ impl AsBindGroup for BadfMaterial {
             failed: failed.as_deref(),
         };
         let key = BadfPipelineKey::from(self);
-        // The key table and weights, while the weights of the material's key set are solved
-        // (`KeyWeightImages`); before that, and without keys, the zeroed table: the base values.
-        let solved = keyed
-            .as_ref()
-            .and_then(|k| k.get(&self.keys))
-            .filter(|_| key.contains(BadfPipelineKey::KEYS));
-        let (key_table, weights) = match solved {
-            Some(weights) => (
-                uniform_buffer(
-                    render_device,
-                    "badf_key_table",
-                    &prepare_keys(&self.badf, &self.keys, &self.frame),
-                ),
-                textures.view(Some(weights))?,
-            ),
-            None => (
-                buffers
-                    .get(&NO_KEY_TABLE)
-                    .ok_or(AsBindGroupError::RetryNextUpdate)?
-                    .buffer
-                    .clone(),
-                textures.view(None)?,
-            ),
-        };
+        let (key_table, weights) =
+            self.key_bindings(key, keyed.as_deref(), buffers, render_device, &textures)?;
         // κ from the curvature pass (shared) where the shader reads it.
         let curvature = textures.view(key.reads_curvature().then_some(&CURVATURE_TEXTURE))?;
         let scene_table = textures.view(Some(&SCENE_TABLE))?;
         let s = &self.surface;
-        fn read(
-            h: &Option<Handle<Image>>,
-            key: BadfPipelineKey,
-            flag: BadfPipelineKey,
-        ) -> Option<&Handle<Image>> {
-            h.as_ref().filter(|_| key.contains(flag))
-        }
         let (base_texture, base_sampler) = textures.surface(read(
             &s.base_color_texture,
             key,

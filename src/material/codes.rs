@@ -85,42 +85,12 @@ pub fn wgsl() -> String {
         s.push_str(&format!("const {name}: u32 = {bit}u;\n"));
     }
     s.push_str(&crate::output::codes_wgsl());
-    for (name, value) in [
-        ("ENTITY_FRAME_TAG", crate::scene_table::ENTITY_FRAME_TAG),
-        (
-            "ENTITY_FRAME_BASE",
-            crate::scene_table::ENTITY_FRAME_BASE as u32,
-        ),
-        (
-            "ENTITY_FRAME_TEXELS",
-            crate::scene_table::ENTITY_FRAME_TEXELS as u32,
-        ),
-        (
-            "ENTITY_FRAME_CAPACITY",
-            crate::scene_table::ENTITY_FRAME_CAPACITY as u32,
-        ),
-        (
-            "CHANNEL_INDEX_TEXEL",
-            crate::lights::CHANNEL_INDEX_TEXEL as u32,
-        ),
-        ("SUN_INDEX_TEXEL", crate::lights::SUN_INDEX_TEXEL as u32),
-    ] {
+    for (name, value) in layout_codes() {
         s.push_str(&format!("const {name}: u32 = {value}u;\n"));
     }
-    for (name, value) in [
-        ("NO_LIGHT_INDEX", crate::lights::NO_LIGHT_INDEX),
-        ("BY_DIRECTION", crate::lights::BY_DIRECTION),
-    ] {
-        s.push_str(&format!("const {name}: f32 = {value:.1};\n"));
-    }
-    s.push_str(&format!("const MAX_CHANNELS: u32 = {MAX_CHANNELS}u;\n"));
-    s.push_str(&format!("const MAX_LAYERS: u32 = {MAX_LAYERS}u;\n"));
-    s.push_str(&format!("const MAX_KEYS: u32 = {MAX_KEYS}u;\n"));
-    s.push_str(&format!(
-        "const MAX_KEY_ENTRIES: u32 = {}u;\n",
-        MAX_KEYS * MAX_LAYERS
-    ));
     let floats = [
+        ("NO_LIGHT_INDEX", f64::from(crate::lights::NO_LIGHT_INDEX)),
+        ("BY_DIRECTION", f64::from(crate::lights::BY_DIRECTION)),
         ("PI", core::f64::consts::PI),
         ("STEP_WIDTH", STEP_WIDTH),
         ("MAX_EXPONENT", MAX_EXPONENT),
@@ -133,6 +103,27 @@ pub fn wgsl() -> String {
         s.push_str(&format!("const {name}: f32 = {value:?};\n"));
     }
     s
+}
+
+/// The data layouts the shaders index by: the scene table's entity frames and light indices,
+/// and the size limits.
+fn layout_codes() -> [(&'static str, u32); 10] {
+    use crate::scene_table as t;
+    [
+        ("ENTITY_FRAME_TAG", t::ENTITY_FRAME_TAG),
+        ("ENTITY_FRAME_BASE", t::ENTITY_FRAME_BASE as u32),
+        ("ENTITY_FRAME_TEXELS", t::ENTITY_FRAME_TEXELS as u32),
+        ("ENTITY_FRAME_CAPACITY", t::ENTITY_FRAME_CAPACITY as u32),
+        (
+            "CHANNEL_INDEX_TEXEL",
+            crate::lights::CHANNEL_INDEX_TEXEL as u32,
+        ),
+        ("SUN_INDEX_TEXEL", crate::lights::SUN_INDEX_TEXEL as u32),
+        ("MAX_CHANNELS", MAX_CHANNELS as u32),
+        ("MAX_LAYERS", MAX_LAYERS as u32),
+        ("MAX_KEYS", MAX_KEYS as u32),
+        ("MAX_KEY_ENTRIES", (MAX_KEYS * MAX_LAYERS) as u32),
+    ]
 }
 
 /// Adds the generated library to the app's shaders.

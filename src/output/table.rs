@@ -122,6 +122,9 @@ pub fn shortfall(
 /// A table built off the frame, with its shortfall.
 type BuiltTable = (InverseTable, Option<Shortfall>);
 
+/// A table being built off the frame (`None` when it cannot be built).
+type PendingTable = Task<Option<BuiltTable>>;
+
 /// What the output knows (a resource): the tables built, the tonemappers looked at and their
 /// shortfalls, the HDR cameras' tonemapper.
 #[derive(Resource, Debug)]
@@ -136,7 +139,7 @@ pub struct BadfOutputState {
     pub hdr: Tonemapping,
     /// Tables being built off the frame (on the async compute pool), with the camera that
     /// asked first.
-    pending: Vec<(Tonemapping, Entity, Task<Option<BuiltTable>>)>,
+    pending: Vec<(Tonemapping, Entity, PendingTable)>,
     /// What was last written to the texture: the HDR code and the number of tables.
     written: Option<(u32, usize)>,
 }
@@ -176,6 +179,15 @@ pub type OutputCamera = (
     Option<&'static ColorGrading>,
 );
 
+/// One camera as [`update_inverse_tonemapping`] reads it ([`OutputCamera`]).
+type OutputCameraItem<'a> = (
+    Entity,
+    &'a Camera,
+    Option<&'a Tonemapping>,
+    bool,
+    Option<&'a ColorGrading>,
+);
+
 /// Warns once when `t`'s shortfall is over [`SHORTFALL_BUDGET`] (over the cube or inside its
 /// range).
 fn note_shortfall(
@@ -195,6 +207,76 @@ fn note_shortfall(
             s.max, w.x, w.y, w.z, s.inside
         ));
     }
+}
+
+/// One warning for a camera's colour grading that the authored output does not undo (sections,
+/// or on an HDR camera hue, temperature or tint).
+fn warn_of_grading(warnings: &mut BadfOutputWarnings, entity: Entity, g: &ColorGrading, hdr: bool) {
+    let sections = g.all_sections().any(|s| *s != default());
+    let global = g.global.hue != 0.0 || g.global.temperature != 0.0 || g.global.tint != 0.0;
+    if sections || (global && hdr) {
+        warnings.warn_once(format!(
+            "camera {entity}: its ColorGrading has {} — the BADF authored output undoes \
+             only the exposure and the post saturation, so authored colours shift there",
+            if sections {
+                "sectional grading (shadows, midtones, highlights)"
+            } else {
+                "hue, temperature or tint"
+            }
+        ));
+    }
+}
+
+/// Builds tonemapper `t`'s inverse table and its shortfall on the async compute pool (~0.3–4 s
+/// of CPU, release: off the frame); `None` if it cannot be built.
+fn spawn_table(t: Tonemapping, luts: ToneLuts) -> PendingTable {
+    AsyncComputeTaskPool::get().spawn(async move {
+        let start = std::time::Instant::now();
+        let table = InverseTable::build(t, &luts)?;
+        let s = shortfall(t, &luts, Some(&table));
+        debug!(
+            "bevy_badf: inverse table for Tonemapping::{t:?} built in {:.0} ms",
+            start.elapsed().as_secs_f64() * 1e3
+        );
+        Some((table, s))
+    })
+}
+
+/// Moves the tables finished since the last frame from `state.pending` to `state.tables`,
+/// noting their shortfall.
+fn collect_finished_tables(state: &mut BadfOutputState, warnings: &mut BadfOutputWarnings) {
+    let mut i = 0;
+    while i < state.pending.len() {
+        if !state.pending[i].2.is_finished() {
+            i += 1;
+            continue;
+        }
+        let (t, entity, mut task) = state.pending.swap_remove(i);
+        let done = block_on(future::poll_once(&mut task)).expect("a finished task");
+        let s = done.as_ref().and_then(|d| d.1);
+        note_shortfall(warnings, entity, t, s);
+        state.seen.push((t, s));
+        if let Some((table, _)) = done {
+            state.tables.push(table);
+        }
+    }
+}
+
+/// The tonemapper of the views that do not tonemap in the fragment — HDR ones, and LDR ones
+/// without a tonemapper (which tonemap nothing) — the first camera's; one warning where two
+/// of them differ.
+fn hdr_tonemapper(active: &[OutputCameraItem], warnings: &mut BadfOutputWarnings) -> Tonemapping {
+    let hdr: Vec<_> = active.iter().filter(|c| c.3 || c.2.is_none()).collect();
+    let of = |c: &OutputCameraItem| c.2.copied().unwrap_or(Tonemapping::None);
+    let hdr_tonemapping = hdr.first().map_or(Tonemapping::None, |c| of(c));
+    if let Some(other) = hdr.iter().find(|c| of(c) != hdr_tonemapping) {
+        warnings.warn_once(format!(
+            "HDR cameras {} and {} use different tonemappers; BADF materials in the authored \
+             output undo {}'s (Tonemapping::{hdr_tonemapping:?}) on every HDR camera",
+            hdr[0].0, other.0, hdr[0].0
+        ));
+    }
+    hdr_tonemapping
 }
 
 /// Fills [`INVERSE_TONEMAPPING`] for every tonemapper an active camera uses (building a
@@ -219,19 +301,7 @@ pub fn update_inverse_tonemapping(
     for &(entity, _, tonemapping, hdr, grading) in &active {
         let t = tonemapping.copied().unwrap_or(Tonemapping::None);
         if let Some(g) = grading {
-            let sections = g.all_sections().any(|s| *s != default());
-            let global = g.global.hue != 0.0 || g.global.temperature != 0.0 || g.global.tint != 0.0;
-            if sections || (global && hdr) {
-                warnings.warn_once(format!(
-                    "camera {entity}: its ColorGrading has {} — the BADF authored output undoes \
-                     only the exposure and the post saturation, so authored colours shift there",
-                    if sections {
-                        "sectional grading (shadows, midtones, highlights)"
-                    } else {
-                        "hue, temperature or tint"
-                    }
-                ));
-            }
+            warn_of_grading(&mut warnings, entity, g, hdr);
         }
         if state.seen.iter().any(|s| s.0 == t) || state.pending.iter().any(|p| p.0 == t) {
             continue;
@@ -249,59 +319,18 @@ pub fn update_inverse_tonemapping(
             continue;
         }
         if table_slab(t).is_some() {
-            // ~0.3–4 s of CPU (release): off the frame.
-            let luts = luts.clone();
-            let task = AsyncComputeTaskPool::get().spawn(async move {
-                let start = std::time::Instant::now();
-                let table = InverseTable::build(t, &luts)?;
-                let s = shortfall(t, &luts, Some(&table));
-                debug!(
-                    "bevy_badf: inverse table for Tonemapping::{t:?} built in {:.0} ms",
-                    start.elapsed().as_secs_f64() * 1e3
-                );
-                Some((table, s))
-            });
-            state.pending.push((t, entity, task));
+            state
+                .pending
+                .push((t, entity, spawn_table(t, luts.clone())));
             continue;
         }
         let s = shortfall(t, luts, None);
         note_shortfall(&mut warnings, entity, t, s);
         state.seen.push((t, s));
     }
-    // Tables finished since the last frame.
-    let mut i = 0;
-    while i < state.pending.len() {
-        if !state.pending[i].2.is_finished() {
-            i += 1;
-            continue;
-        }
-        let (t, entity, mut task) = state.pending.swap_remove(i);
-        let done = block_on(future::poll_once(&mut task)).expect("a finished task");
-        let s = done.as_ref().and_then(|d| d.1);
-        note_shortfall(&mut warnings, entity, t, s);
-        state.seen.push((t, s));
-        if let Some((table, _)) = done {
-            state.tables.push(table);
-        }
-    }
-    // The views that do not tonemap in the fragment: HDR ones, and LDR ones without a
-    // tonemapper (which tonemap nothing).
-    let hdr: Vec<_> = active.iter().filter(|c| c.3 || c.2.is_none()).collect();
-    let hdr_tonemapping = hdr.first().map_or(Tonemapping::None, |c| {
-        c.2.copied().unwrap_or(Tonemapping::None)
-    });
-    if let Some(other) = hdr
-        .iter()
-        .find(|c| c.2.copied().unwrap_or(Tonemapping::None) != hdr_tonemapping)
-    {
-        warnings.warn_once(format!(
-            "HDR cameras {} and {} use different tonemappers; BADF materials in the authored \
-             output undo {}'s (Tonemapping::{hdr_tonemapping:?}) on every HDR camera",
-            hdr[0].0, other.0, hdr[0].0
-        ));
-    }
-    state.hdr = hdr_tonemapping;
-    let now = (tonemapper_code(hdr_tonemapping), state.tables.len());
+    collect_finished_tables(&mut state, &mut warnings);
+    state.hdr = hdr_tonemapper(&active, &mut warnings);
+    let now = (tonemapper_code(state.hdr), state.tables.len());
     // A new table or HDR tonemapper changes `now`: the texture is rewritten only then.
     if state.written != Some(now) {
         state.written = Some(now);
