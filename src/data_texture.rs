@@ -6,18 +6,17 @@
 
 use bevy::asset::RenderAssetUsages;
 use bevy::image::Image;
-use bevy::math::Vec4;
 use bevy::render::render_resource::{Extent3d, TextureDimension, TextureFormat};
 
 /// The widest data texture, texels: WebGL2's guaranteed 2D size (`max_texture_dimension_2d`
 /// of `wgpu::Limits::downlevel_webgl2_defaults`). A longer table wraps onto more rows; the
 /// shaders read the width from the texture.
-pub const DATA_TEXTURE_WIDTH: usize = 2048;
+pub(crate) const DATA_TEXTURE_WIDTH: usize = 2048;
 
 /// An `Rgba32Float` texture holding `values` four to a texel, row after row
 /// ([`DATA_TEXTURE_WIDTH`] texels wide at most, the last texel padded with zeros); kept in the
 /// main world too when `keep` (to compare the next version with, and rewrite in place).
-pub fn data_image(values: &[f32], keep: bool) -> Image {
+pub(crate) fn data_image(values: &[f32], keep: bool) -> Image {
     let texels = values.len().div_ceil(4).max(1);
     let width = texels.min(DATA_TEXTURE_WIDTH);
     let height = texels.div_ceil(width);
@@ -39,11 +38,6 @@ pub fn data_image(values: &[f32], keep: bool) -> Image {
         TextureFormat::Rgba32Float,
         usage,
     )
-}
-
-/// `rows` flattened, for [`data_image`].
-pub fn texel_values(rows: &[Vec4]) -> Vec<f32> {
-    rows.iter().flat_map(|r| r.to_array()).collect()
 }
 
 #[cfg(test)]

@@ -66,13 +66,12 @@ use bevy::render::renderer::{RenderAdapter, RenderDevice};
 use bevy::render::{GpuResourceAppExt, Render, RenderApp, RenderSystems};
 use bevy::shader::load_shader_library;
 
-pub use bind_group::CurvatureBindGroup;
 pub use colormap::{CONCAVE, CONVEX, debug_color};
 pub use need::{
-    CURVATURE_TEXTURE, CurvaturePass, CurvatureSupport, CurvatureTexture, ExtractedCurvature,
-    ManagedPrepass, ReadsCurvature, update_curvature_passes,
+    CURVATURE_TEXTURE, CurvaturePass, CurvatureSupport, CurvatureTexture, ReadsCurvature,
+    update_curvature_passes,
 };
-pub use pass::{CurvatureParams, CurvaturePipelineId};
+pub(crate) use pass::CurvatureParams;
 pub use settings::{CurvatureAov, CurvatureSettings, MAX_CURVATURE, MAX_RADIUS, aov_image};
 
 /// The curvature plugin's main-world systems (in `PostUpdate`).

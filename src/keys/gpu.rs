@@ -13,7 +13,7 @@ pub(crate) fn register_shader(app: &mut bevy::app::App) {
 /// Packs `weights` as `f32`s: `[n, K, points per face, vertex count]`, then the grid table
 /// (20 × points per face vertex indices), then the V × K raw weights. The integers are below
 /// 2²⁴ (655 362 vertices at the finest level), so each is exact as an `f32`.
-pub fn pack_weights(weights: &KeyWeights) -> Vec<f32> {
+pub(crate) fn pack_weights(weights: &KeyWeights) -> Vec<f32> {
     let sphere = weights.sphere();
     let n = sphere.subdivisions();
     let per_face = (n + 1) * (n + 2) / 2;

@@ -13,7 +13,7 @@ mod weights;
 
 pub use biharmonic::{BiharmonicWeights, solve};
 pub use error::KeyError;
-pub use gpu::pack_weights;
+pub(crate) use gpu::pack_weights;
 pub(crate) use gpu::register_shader;
 pub use keyed::{KeyedBadf, key_direction};
 pub use sphere::{KeySphere, Location};

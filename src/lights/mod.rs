@@ -25,18 +25,13 @@ use bevy::asset::AssetEventSystems;
 use bevy::prelude::*;
 use bevy::transform::TransformSystems;
 
-pub use scene::{
-    BY_DIRECTION, CHANNEL_INDEX_TEXEL, CHANNEL_INDEX_TEXELS, LIGHT_INDEX_TEXELS, LightKindCode,
-    NO_LIGHT_INDEX, SUN_INDEX_TEXEL, SceneLightEntities, SceneLightsPresent, SceneLightsUniform,
+pub(crate) use scene::{
+    BY_DIRECTION, CHANNEL_INDEX_TEXEL, NO_LIGHT_INDEX, SUN_INDEX_TEXEL, SceneLightEntities,
     update_scene_lights,
 };
+pub use scene::{LightKindCode, SceneLightsPresent, SceneLightsUniform};
 
 use crate::model::DEFAULT_REFERENCE_ILLUMINANCE;
-
-/// The data texture every BADF material binds at `@binding(4)`, the scene table
-/// ([`crate::scene_table`]): its row 0 holds the sun's and the channels' keys
-/// ([`SceneLightsUniform::texels`]), written by the render world when the lights change.
-pub const SCENE_LIGHTS: Handle<Image> = crate::scene_table::SCENE_TABLE;
 
 /// Marks the directional light that layers bound to the sun follow. Without one, the
 /// brightest directional light (the lowest entity on a tie) is the sun.
@@ -86,7 +81,7 @@ impl BadfLightWarnings {
 /// The scene lights' main-world systems (in `PostUpdate`).
 #[derive(SystemSet, Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum BadfLightSystems {
-    /// Publishes the scene lights' row of [`SCENE_LIGHTS`], after transform propagation.
+    /// Publishes the scene lights' row of the scene table, after transform propagation.
     Update,
 }
 

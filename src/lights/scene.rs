@@ -62,31 +62,31 @@ impl SceneLightsUniform {
 /// and E_ref): channel k's light's index is component k % 4 of texel
 /// `CHANNEL_INDEX_TEXEL + k / 4` — in Bevy's directional lights for a directional light, in its
 /// clustered lights for a point or spot light ([`NO_LIGHT_INDEX`], [`BY_DIRECTION`]).
-pub const CHANNEL_INDEX_TEXEL: usize = MAX_CHANNELS + 2;
+pub(crate) const CHANNEL_INDEX_TEXEL: usize = MAX_CHANNELS + 2;
 
 /// Texels holding the channel lights' indices (four a texel).
-pub const CHANNEL_INDEX_TEXELS: usize = MAX_CHANNELS.div_ceil(4);
+pub(crate) const CHANNEL_INDEX_TEXELS: usize = MAX_CHANNELS.div_ceil(4);
 
 /// The texel whose x is the sun's index in Bevy's directional lights ([`NO_LIGHT_INDEX`],
 /// [`BY_DIRECTION`]); after the channels' indices.
-pub const SUN_INDEX_TEXEL: usize = CHANNEL_INDEX_TEXEL + CHANNEL_INDEX_TEXELS;
+pub(crate) const SUN_INDEX_TEXEL: usize = CHANNEL_INDEX_TEXEL + CHANNEL_INDEX_TEXELS;
 
 /// Texels of row 0 holding light indices: the channels', then the sun's.
-pub const LIGHT_INDEX_TEXELS: usize = CHANNEL_INDEX_TEXELS + 1;
+pub(crate) const LIGHT_INDEX_TEXELS: usize = CHANNEL_INDEX_TEXELS + 1;
 
 /// A light index meaning: none (no such light, or Bevy has not prepared it this frame).
-pub const NO_LIGHT_INDEX: f32 = -1.0;
+pub(crate) const NO_LIGHT_INDEX: f32 = -1.0;
 
 /// A directional light's index meaning: the views order Bevy's directional lights differently
 /// (their `RenderLayers` differ), so the shader finds the light by its direction in the view's
 /// array, as the fallback for that rare case.
-pub const BY_DIRECTION: f32 = -2.0;
+pub(crate) const BY_DIRECTION: f32 = -2.0;
 
 /// The lights that are the sun and that carry each channel (main-world entities), for the
 /// render world to find their indices in the view's light arrays once a frame
 /// ([`super::indices`]). Published by [`update_scene_lights`] when it changes.
 #[derive(Resource, ExtractResource, Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub struct SceneLightEntities {
+pub(crate) struct SceneLightEntities {
     /// The sun's directional light.
     pub sun: Option<Entity>,
     /// Channel k's light (directional, point or spot).
@@ -113,7 +113,7 @@ enum Warning {
 
 /// The causes [`update_scene_lights`] has warned about (each once).
 #[derive(Default)]
-pub struct Warned(HashSet<Warning>);
+pub(crate) struct Warned(HashSet<Warning>);
 
 fn row(v: Vec3, kind: LightKindCode) -> Vec4 {
     v.extend(kind as u32 as f32)
@@ -218,10 +218,10 @@ fn find_channels<'a>(
 /// Finds the sun and the channels' lights and publishes them ([`SceneLightTexels`], which the
 /// render world writes into the scene table) when what they are changes; warns once per cause
 /// (a light whose transform is not finite, a channel out of range or carried by two lights, an
-/// invalid reference illuminance). A [`BadfLightsPlugin`](super::BadfLightsPlugin) system in
-/// `PostUpdate`, public for custom schedules.
+/// invalid reference illuminance). The [`BadfLightsPlugin`](super::BadfLightsPlugin) system in
+/// [`BadfLightSystems::Update`](super::BadfLightSystems) (`PostUpdate`).
 #[allow(clippy::type_complexity, clippy::too_many_arguments)]
-pub fn update_scene_lights(
+pub(crate) fn update_scene_lights(
     suns: Query<(Entity, &DirectionalLight, &GlobalTransform, Has<BadfSun>)>,
     tagged: Query<(
         Entity,

@@ -16,7 +16,8 @@ use crate::model::{Badf, BadfError, ColorSource, IlluminationFrame, Keys, Range,
 
 /// The vertex shader of materials with per-draw values (`shaders/badf_vertex.wgsl`: Bevy's
 /// mesh vertex stage plus the draw's key weights and frame).
-pub const BADF_VERTEX_SHADER: Handle<Shader> = uuid_handle!("c8e0a3f2-6d1b-4e8a-b5c7-3f9d2a1e4b60");
+pub(crate) const BADF_VERTEX_SHADER: Handle<Shader> =
+    uuid_handle!("c8e0a3f2-6d1b-4e8a-b5c7-3f9d2a1e4b60");
 
 /// A mesh material that shades with a layered BADF.
 ///

@@ -22,7 +22,8 @@ use crate::model::{
 };
 
 /// The generated `bevy_badf::codes` WGSL library ([`wgsl`]).
-pub const CODES_SHADER: Handle<Shader> = uuid_handle!("3d1f0c1a-7b9e-4f43-8a57-2c6e5f4b9d10");
+pub(crate) const CODES_SHADER: Handle<Shader> =
+    uuid_handle!("3d1f0c1a-7b9e-4f43-8a57-2c6e5f4b9d10");
 
 /// `LightInView` → `LIGHT_IN_VIEW` (a variant's fields, `Channel(0)`, are dropped).
 fn screaming_snake(name: &str) -> String {

@@ -12,10 +12,9 @@ use crate::curvature::{CurvatureTexture, ReadsCurvature};
 /// Asks for every material that reads κ to be prepared again the frame the κ texture was
 /// re-created ([`PrepareAgain`]), so its bind group holds the new texture. (Which materials
 /// bind [`CURVATURE_TEXTURE`](crate::curvature::CURVATURE_TEXTURE) is their pipeline key's:
-/// `material/bind_group.rs`.) A [`BadfMaterialPlugin`](super::BadfMaterialPlugin) system,
-/// public for custom schedules; a frame without a new texture costs no work. It writes no
-/// material.
-pub fn rebind_curvature_texture(
+/// `material/bind_group.rs`.) A [`BadfMaterialPlugin`](super::BadfMaterialPlugin) system; a
+/// frame without a new texture costs no work. It writes no material.
+pub(crate) fn rebind_curvature_texture(
     materials: Res<Assets<BadfMaterial>>,
     texture: Res<CurvatureTexture>,
     mut again: ResMut<PrepareAgain>,

@@ -21,7 +21,7 @@ use crate::model::{Badf, FrameSpace, IlluminationFrame, Keys, Layer, MAX_KEYS, M
 /// space (the frame applied, as for the base layer) and the raw (τ, f, c), from which the
 /// shader derives the profile constants after blending (Eq. 9 blends τ, f, c, not β, γ).
 #[derive(Clone, Copy, Debug, Default, PartialEq, ShaderType)]
-pub struct KeyLayerUniform {
+pub(crate) struct KeyLayerUniform {
     /// xyz: unit light direction in the layer's evaluation space.
     pub light: Vec4,
     /// (offset τ, fall-off f, cut-off c, 0), rad.
@@ -35,15 +35,15 @@ pub struct KeyLayerUniform {
 }
 
 /// [`BadfKeyTable::fields`]: a key changes the layer's light.
-pub const KEY_FIELD_LIGHT: u32 = 1;
+pub(crate) const KEY_FIELD_LIGHT: u32 = 1;
 /// [`BadfKeyTable::fields`]: a key changes the layer's offset, fall-off or cut-off.
-pub const KEY_FIELD_PROFILE: u32 = 2;
+pub(crate) const KEY_FIELD_PROFILE: u32 = 2;
 /// [`BadfKeyTable::fields`]: a key changes the layer's (convex) colour.
-pub const KEY_FIELD_COLOR: u32 = 4;
+pub(crate) const KEY_FIELD_COLOR: u32 = 4;
 /// [`BadfKeyTable::fields`]: a key changes the layer's concave colour.
-pub const KEY_FIELD_CONCAVE: u32 = 8;
+pub(crate) const KEY_FIELD_CONCAVE: u32 = 8;
 /// [`BadfKeyTable::fields`]: a key changes the layer's shape slope or offset.
-pub const KEY_FIELD_SHAPE: u32 = 16;
+pub(crate) const KEY_FIELD_SHAPE: u32 = 16;
 
 const _: () = assert!(
     MAX_LAYERS.is_multiple_of(4),
@@ -52,12 +52,13 @@ const _: () = assert!(
 
 /// The uniform buffer bound at `@binding(1)` by materials without keys: a zeroed
 /// [`BadfKeyTable`], never read.
-pub const NO_KEY_TABLE: Handle<ShaderBuffer> = uuid_handle!("9a3c52d0-1f1e-4c55-8d0e-5b8f2a7c6e31");
+pub(crate) const NO_KEY_TABLE: Handle<ShaderBuffer> =
+    uuid_handle!("9a3c52d0-1f1e-4c55-8d0e-5b8f2a7c6e31");
 
 /// A keyed material's key table at `@binding(1)` (`BadfKeyTable` in `keys.wgsl`): a uniform
 /// of fixed size, 10 272 bytes.
 #[derive(Clone, Debug, PartialEq, ShaderType)]
-pub struct BadfKeyTable {
+pub(crate) struct BadfKeyTable {
     /// xyz: the frame's main light (+Z of the frame) in its space; w: 1 if that is view space.
     pub main_light: Vec4,
     /// Number of keys, `≤ MAX_KEYS`.
@@ -115,7 +116,7 @@ fn entry(at: &Layer, frame: &IlluminationFrame) -> KeyLayerUniform {
 
 /// Prepares `keys` of `badf` under `frame` for the GPU; like [`super::prepare`], sanitises
 /// instead of trusting (at most `MAX_KEYS` keys and `MAX_LAYERS` layers).
-pub fn prepare_keys(badf: &Badf, keys: &Keys, frame: &IlluminationFrame) -> BadfKeyTable {
+pub(crate) fn prepare_keys(badf: &Badf, keys: &Keys, frame: &IlluminationFrame) -> BadfKeyTable {
     let count = keys.keys.len().min(MAX_KEYS);
     let main = frame.to_space(bevy::math::DVec3::Z).as_vec3();
     let mut table = BadfKeyTable {

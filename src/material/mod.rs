@@ -35,15 +35,13 @@ use bevy::prelude::*;
 use bevy::render::storage::ShaderBuffer;
 use bevy::shader::load_shader_library;
 
-pub use crate::data_texture::{DATA_TEXTURE_WIDTH, data_image, texel_values};
 pub use absent_lights::{ABSENCE_GRACE_SECONDS, AbsentLights, warn_absent_lights};
-pub use asset::{BADF_VERTEX_SHADER, BadfDebugView, BadfMaterial};
-pub use curvature::{mark_curvature_readers, rebind_curvature_texture};
+pub(crate) use asset::BADF_VERTEX_SHADER;
+pub use asset::{BadfDebugView, BadfMaterial};
+pub use curvature::mark_curvature_readers;
+pub(crate) use curvature::rebind_curvature_texture;
 pub use fog::fog_reference;
-pub use key_table::{
-    BadfKeyTable, KEY_FIELD_COLOR, KEY_FIELD_CONCAVE, KEY_FIELD_LIGHT, KEY_FIELD_PROFILE,
-    KEY_FIELD_SHAPE, KeyLayerUniform, NO_KEY_TABLE, prepare_keys,
-};
+pub(crate) use key_table::{BadfKeyTable, NO_KEY_TABLE};
 pub use keyed::{
     BadfKeys, KeySetId, KeyWeightCache, KeyWeightImages, apply_key_components, update_key_weights,
 };
@@ -51,16 +49,10 @@ pub use mirror::{eval_prepared, eval_prepared_with_curvature};
 pub use output_use::track_authored_output;
 pub use pipeline_key::BadfPipelineKey;
 pub use reprepare::{PrepareAgain, send_prepare_again};
-pub use surface::{
-    BadfSurface, BadfSurfaceUniform, MAX_EMISSIVE, SURFACE_CURVATURE_FROM_NORMAL_MAP,
-    SURFACE_FLIP_NORMAL_MAP_Y, SURFACE_FOG, SurfaceSample, mapped_normal,
-};
-pub use textures::{
-    FailedSurfaceTextures, TextureChecks, check_surface_textures, is_surface_texture,
-};
+pub use surface::{BadfSurface, MAX_EMISSIVE, SurfaceSample, mapped_normal};
+pub use textures::{FailedSurfaceTextures, check_surface_textures};
 pub use uniform::{
-    BadfLayerUniform, BadfUniform, MAX_EXPONENT, MAX_TRANSITION_ARGUMENT, SCENE_INTENSITY,
-    SCENE_SHADOWS, SCENE_TINT, STEP_WIDTH, prepare,
+    BadfLayerUniform, BadfUniform, MAX_EXPONENT, MAX_TRANSITION_ARGUMENT, STEP_WIDTH, prepare,
 };
 pub use validate::{LastGoodBadfs, ValidatedState, keep_last_good_badf};
 

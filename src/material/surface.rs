@@ -191,7 +191,7 @@ impl SurfaceSample {
 /// The surface inputs on the GPU (`@binding(5)` of the material bind group; `BadfSurface` in
 /// `shaders/surface.wgsl`).
 #[derive(Clone, Copy, Debug, PartialEq, ShaderType)]
-pub struct BadfSurfaceUniform {
+pub(crate) struct BadfSurfaceUniform {
     /// Base colour factor, linear RGBA, each channel in `[0, 1]`.
     pub base_color: Vec4,
     /// Emissive factor, linear RGB in `[0, MAX_EMISSIVE]`; w unused.
@@ -207,11 +207,11 @@ pub struct BadfSurfaceUniform {
 }
 
 /// `BadfSurfaceUniform::flags`: the camera's distance fog applies to the material.
-pub const SURFACE_FOG: u32 = 1;
+pub(crate) const SURFACE_FOG: u32 = 1;
 /// `BadfSurfaceUniform::flags`: the normal map's green channel is flipped.
-pub const SURFACE_FLIP_NORMAL_MAP_Y: u32 = 2;
+pub(crate) const SURFACE_FLIP_NORMAL_MAP_Y: u32 = 2;
 /// `BadfSurfaceUniform::flags`: the prepass writes the mapped normal (κ sees the normal map).
-pub const SURFACE_CURVATURE_FROM_NORMAL_MAP: u32 = 4;
+pub(crate) const SURFACE_CURVATURE_FROM_NORMAL_MAP: u32 = 4;
 
 /// The mapped normal of a tangent-space normal map, in f64, as the shader (and Bevy's
 /// `apply_normal_mapping`) computes it: the texel `texel` (`[0, 1]` per channel) to `Nt = 2 ·

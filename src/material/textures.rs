@@ -22,7 +22,7 @@ pub struct FailedSurfaceTextures(pub HashSet<AssetId<Image>>);
 /// Whether a texture of this description (and view dimension, if it has its own view) can be
 /// a surface (colour) texture: 2D, one layer, a filterable float format, viewed as 2D. The main
 /// world asks it of an `Image`, the bind group of a `GpuImage`: the same descriptors.
-pub fn is_surface_texture(
+pub(crate) fn is_surface_texture(
     d: &TextureDescriptor<'static>,
     view: Option<TextureViewDimension>,
 ) -> bool {

@@ -48,11 +48,11 @@ pub struct BadfLayerUniform {
 }
 
 /// `BadfLayerUniform::scene.z`: multiply the colour by the light's.
-pub const SCENE_TINT: u32 = 1;
+pub(crate) const SCENE_TINT: u32 = 1;
 /// `BadfLayerUniform::scene.z`: scale α by the light's illuminance over the reference.
-pub const SCENE_INTENSITY: u32 = 2;
+pub(crate) const SCENE_INTENSITY: u32 = 2;
 /// `BadfLayerUniform::scene.z`: receive the light's shadows.
-pub const SCENE_SHADOWS: u32 = 4;
+pub(crate) const SCENE_SHADOWS: u32 = 4;
 
 /// The material's uniform at `@binding(0)` of the material bind group: a whole BADF, ready
 /// for the GPU.

@@ -21,7 +21,7 @@ pub const TABLE_TONEMAPPERS: [Tonemapping; 4] = [
 ];
 
 /// `t`'s slab in the inverse table texture, if `t` is inverted by table.
-pub fn table_slab(t: Tonemapping) -> Option<usize> {
+pub(crate) fn table_slab(t: Tonemapping) -> Option<usize> {
     TABLE_TONEMAPPERS.iter().position(|x| *x == t)
 }
 
@@ -41,7 +41,7 @@ pub enum Encoding {
 }
 
 /// The largest e a [`Encoding::Rational`] table stores (x ≤ 999).
-pub const MAX_RATIONAL: f64 = 0.999;
+pub(crate) const MAX_RATIONAL: f64 = 0.999;
 
 impl Encoding {
     /// The encoding `t`'s table uses.
@@ -275,7 +275,7 @@ impl InverseTable {
     /// sRGB cube (a fixed pseudo-random sequence) that the tonemapper can show — an exact
     /// solve reaches them within 0.05/255 — the largest error (1/255, sRGB-encoded, largest
     /// channel) of what the table's stimulus shows, and how many such colours there were.
-    pub fn interpolation_error(&self, luts: &ToneLuts, samples: usize) -> (f64, usize) {
+    pub(crate) fn interpolation_error(&self, luts: &ToneLuts, samples: usize) -> (f64, usize) {
         let t = self.tonemapping;
         let enc = Encoding::of(t);
         let (mut worst, mut inside) = (0.0f64, 0usize);
@@ -291,7 +291,7 @@ impl InverseTable {
     }
 
     /// The stimulus for display value `y` (linear): the table's e at sRGB(y), decoded.
-    pub fn invert(&self, y: DVec3) -> DVec3 {
+    pub(crate) fn invert(&self, y: DVec3) -> DVec3 {
         let g = DVec3::from(
             y.clamp(DVec3::ZERO, DVec3::ONE)
                 .to_array()

@@ -39,13 +39,10 @@ pub use inverse::{
     CLIP_STEPS, CLIP_TOLERANCE, MAX_DISPLAY, analytic_inside_error, analytic_inverse,
     authored_stimulus,
 };
-pub use inverse_table::{
-    Encoding, InverseTable, MAX_RATIONAL, TABLE_SIZE, TABLE_TONEMAPPERS, table_slab,
-};
-pub use table::{
-    BadfOutputState, INSIDE_SAMPLES, INVERSE_TONEMAPPING, OutputCamera, SHORTFALL_BUDGET,
-    Shortfall, inverse_tonemapping_image, shortfall, update_inverse_tonemapping,
-};
+pub(crate) use inverse_table::MAX_RATIONAL;
+pub use inverse_table::{Encoding, InverseTable, TABLE_SIZE, TABLE_TONEMAPPERS};
+pub use table::{BadfOutputState, INVERSE_TONEMAPPING, SHORTFALL_BUDGET, Shortfall, shortfall};
+pub(crate) use table::{inverse_tonemapping_image, update_inverse_tonemapping};
 pub use tonemap::{
     ALL_TONEMAPPERS, DisplayTransform, Lut3d, LutError, ToneLuts, luminance, tonemap,
     tonemapper_code, uses_lut,
@@ -146,7 +143,7 @@ pub fn shader_defs(
 
 /// The output's numbers for the generated `bevy_badf::codes` WGSL library: the tonemapper
 /// codes (`TONEMAPPER_*`), the table's size and slabs, and the inverses' limits.
-pub fn codes_wgsl() -> String {
+pub(crate) fn codes_wgsl() -> String {
     let names = [
         "NONE",
         "REINHARD",

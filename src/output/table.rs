@@ -25,7 +25,7 @@ use crate::model::srgb_to_linear;
 pub const INVERSE_TONEMAPPING: Handle<Image> = uuid_handle!("8f4c2b1e-3a7d-4e59-b6c0-9d2e1f7a5c38");
 
 /// The texture's bytes for `tables` (each in its slab) and the HDR cameras' tonemapper code.
-pub fn inverse_tonemapping_image(tables: &[InverseTable], hdr_code: u32) -> Image {
+pub(crate) fn inverse_tonemapping_image(tables: &[InverseTable], hdr_code: u32) -> Image {
     let n = TABLE_SIZE;
     let depth = TABLE_TONEMAPPERS.len() * n + 1;
     let mut data = vec![0.0f32; n * n * depth * 4];
@@ -78,7 +78,7 @@ impl Shortfall {
 }
 
 /// Colours [`shortfall`] samples inside a table tonemapper's range.
-pub const INSIDE_SAMPLES: usize = 4000;
+pub(crate) const INSIDE_SAMPLES: usize = 4000;
 
 /// The shortfall of `t`: over the [`TABLE_SIZE`]³ grid of the sRGB cube, the colour shown for
 /// each grid colour through [`analytic_inverse`] (for a table tonemapper: its grid residual,
@@ -171,7 +171,7 @@ pub const SHORTFALL_BUDGET: f64 = 2.0;
 
 /// What [`update_inverse_tonemapping`] reads of a camera: its entity, whether it is active,
 /// its tonemapper, whether it is HDR, and its grading.
-pub type OutputCamera = (
+pub(crate) type OutputCamera = (
     Entity,
     &'static Camera,
     Option<&'static Tonemapping>,
@@ -284,7 +284,7 @@ fn hdr_tonemapper(active: &[OutputCameraItem], warnings: &mut BadfOutputWarnings
 /// ([`BadfOutputWarnings`]) for each tonemapper that cannot show every authored colour within
 /// [`SHORTFALL_BUDGET`], for HDR cameras with different tonemappers, and for colour grading
 /// the authored output does not undo. Nothing happens while no material is authored.
-pub fn update_inverse_tonemapping(
+pub(crate) fn update_inverse_tonemapping(
     cameras: Query<OutputCamera>,
     in_use: Res<super::AuthoredOutputInUse>,
     luts: Option<Res<TonemappingLuts>>,

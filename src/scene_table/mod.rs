@@ -31,7 +31,7 @@ use crate::data_texture::{DATA_TEXTURE_WIDTH, data_image};
 
 /// The scene table's texture (`Rgba32Float`, [`DATA_TEXTURE_WIDTH`] × [`SCENE_TABLE_ROWS`]
 /// texels), bound by every BADF material.
-pub const SCENE_TABLE: Handle<Image> = uuid_handle!("5d0a7c3e-2b8f-4d6a-9e41-7f3b2c1d0e59");
+pub(crate) const SCENE_TABLE: Handle<Image> = uuid_handle!("5d0a7c3e-2b8f-4d6a-9e41-7f3b2c1d0e59");
 
 /// The most distinct illumination frame sources at once (each a slot, shared by every entity
 /// with that source); past it, an entity with a new source draws with its material's frame
@@ -43,14 +43,14 @@ pub const ENTITY_FRAME_CAPACITY: usize = 4096;
 pub const ENTITY_FRAME_TEXELS: usize = 2;
 
 /// The first texel of the entity frames: the start of row 1.
-pub const ENTITY_FRAME_BASE: usize = DATA_TEXTURE_WIDTH;
+pub(crate) const ENTITY_FRAME_BASE: usize = DATA_TEXTURE_WIDTH;
 
 /// The bit of a `MeshTag` that says the rest is the entity's frame slot. Tags the plugin does
 /// not set (this bit clear) are left to the app and mean "no entity frame".
 pub const ENTITY_FRAME_TAG: u32 = 1 << 31;
 
 /// Rows of the scene table: row 0 the scene lights, then the entity frames.
-pub const SCENE_TABLE_ROWS: usize =
+pub(crate) const SCENE_TABLE_ROWS: usize =
     1 + (ENTITY_FRAME_CAPACITY * ENTITY_FRAME_TEXELS).div_ceil(DATA_TEXTURE_WIDTH);
 
 /// The scene lights' texels (row 0; `lights::SceneLightsUniform::texels`), published by
