@@ -306,9 +306,14 @@ impl EditorDocument {
     }
 
     /// Turns the illumination frame by `rotation` (applied after the current rotation, in the
-    /// frame's space): what dragging on the viewport does.
+    /// frame's space): what dragging on the viewport does. The frame's Euler angles are kept
+    /// to multiples of [`FRAME_ANGLE_STEP_DEGREES`](crate::preset::FRAME_ANGLE_STEP_DEGREES)
+    /// (0.01°, [`round_frame_rotation`](crate::preset::round_frame_rotation)), so a save writes
+    /// them as the editor shows them.
     pub fn rotate_frame(&mut self, rotation: DQuat) -> Result<(), EditError> {
-        self.edit(|p| p.frame.rotation = (rotation * p.frame.rotation).normalize())
+        self.edit(|p| {
+            p.frame.rotation = crate::preset::round_frame_rotation(rotation * p.frame.rotation)
+        })
     }
 
     /// Renames the preset.

@@ -37,6 +37,35 @@ fn deg(rad: f64) -> f64 {
     rad.to_degrees()
 }
 
+/// The step, degrees, to which the editor turns the illumination frame
+/// ([`round_frame_rotation`]): its Euler angles are multiples of it, and a file stores them
+/// as such (`110.99`, not `110.98622192035255`).
+pub const FRAME_ANGLE_STEP_DEGREES: f64 = 0.01;
+
+/// A frame angle as the file writes it, degrees: rounded to 1e-9° (far below what a rotation
+/// can tell apart: 1.7e-11 rad), so an angle that is a multiple of
+/// [`FRAME_ANGLE_STEP_DEGREES`] is written as that multiple, not with the last bits of the
+/// degree ↔ radian conversion; −0 as 0.
+fn frame_angle(rad: f64) -> f64 {
+    let d = rad.to_degrees();
+    // `+ 0.0`: −0.0 (a rounded-away tiny angle) is written as 0.0.
+    let rounded = (d * 1e9).round() / 1e9 + 0.0;
+    if rounded.is_finite() { rounded } else { d }
+}
+
+/// `rotation` with its Euler angles (yaw, pitch, roll: YXZ, as a file holds them) rounded to
+/// multiples of [`FRAME_ANGLE_STEP_DEGREES`]: what the editor keeps when it turns the frame,
+/// so the saved file holds the angles as the editor shows them and loads back as the same
+/// rotation (to 1e-9°). At most 0.005° per angle from `rotation`; unit length.
+pub fn round_frame_rotation(rotation: DQuat) -> DQuat {
+    let (yaw, pitch, roll) = rotation.normalize().to_euler(EulerRot::YXZ);
+    let step = |a: f64| {
+        ((a.to_degrees() / FRAME_ANGLE_STEP_DEGREES).round() * FRAME_ANGLE_STEP_DEGREES)
+            .to_radians()
+    };
+    DQuat::from_euler(EulerRot::YXZ, step(yaw), step(pitch), step(roll)).normalize()
+}
+
 fn vec3((x, y, z): (f64, f64, f64)) -> DVec3 {
     DVec3::new(x, y, z)
 }
@@ -174,8 +203,8 @@ impl PresetFile {
         })
     }
 
-    /// The file for a preset (radians → degrees, rotation → Euler angles). Loading it back
-    /// gives the same preset up to the last bit of the degree ↔ radian conversion.
+    /// The file for a preset (radians → degrees, rotation → Euler angles, to 1e-9°). Loading
+    /// it back gives the same preset up to the last bits of the degree ↔ radian conversion.
     pub fn from_preset(p: &Preset) -> PresetFile {
         let (yaw, pitch, roll) = p.frame.rotation.to_euler(EulerRot::YXZ);
         let layers: Vec<LayerDef> = p
@@ -236,7 +265,7 @@ impl PresetFile {
             background: color(p.badf.background),
             frame: FrameDef {
                 space: p.frame.space,
-                rotation: (yaw.to_degrees(), pitch.to_degrees(), roll.to_degrees()),
+                rotation: (frame_angle(yaw), frame_angle(pitch), frame_angle(roll)),
             },
             layers,
             keys,

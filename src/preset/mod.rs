@@ -10,7 +10,7 @@ mod locate;
 mod ron_tree;
 mod schema;
 
-pub use convert::{Preset, parse_preset};
+pub use convert::{FRAME_ANGLE_STEP_DEGREES, Preset, parse_preset, round_frame_rotation};
 pub use edit::rewrite;
 pub use error::{FieldError, PresetError, PresetProblem};
 pub use locate::{Position, locate, offset_of, path_at, position};

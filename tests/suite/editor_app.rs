@@ -169,10 +169,13 @@ fn the_editor_drags_an_isocurve_saves_and_reloads() {
     let reloaded = parse_preset(&text, "dragged.badf.ron").unwrap();
     assert!((reloaded.badf.layers[0].profile.offset - tau).abs() < 1e-12);
     // (Compared by the dot product: `angle_between` is an acos, good to only ~1e-8 near 0.)
+    // The editor keeps the turned frame's angles to 0.01° (round_frame_rotation).
     let dot = reloaded
         .frame
         .rotation
-        .dot(DQuat::from_rotation_y(0.3))
+        .dot(bevy_badf::preset::round_frame_rotation(
+            DQuat::from_rotation_y(0.3),
+        ))
         .abs();
     assert!(1.0 - dot < 1e-12, "{:?}", reloaded.frame.rotation);
 

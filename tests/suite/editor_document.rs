@@ -269,7 +269,8 @@ fn cartoon_and_backlit_keys_keep_their_comment_blocks_and_untouched_lines() {
     let lines: Vec<&str> = text.lines().collect();
     assert!(original.lines().all(|l| lines.contains(&l)), "{text}");
     assert_eq!(lines.len(), original.lines().count() + 1, "{text}");
-    check(lines[5], &["    frame: (rotation: (17.18873385"], &[]);
+    // 0.3 rad = 17.1887…°, kept by the editor as 17.19° (FRAME_ANGLE_STEP_DEGREES).
+    check(lines[5], &["    frame: (rotation: (17.19, 0.0, 0.0)"], &[]);
 
     // backlit_keys: a three-line leading block, a comment above the frame; only the lines of
     // the frame and of the edited layer change.
@@ -286,7 +287,10 @@ fn cartoon_and_backlit_keys_keep_their_comment_blocks_and_untouched_lines() {
     let changed: Vec<usize> = (0..o.len()).filter(|&i| o[i] != t[i]).collect();
     assert_eq!(changed, [8, 11], "{text}");
     assert!(t[7].starts_with("    // The light seen from behind and above"));
-    assert!(t[8].starts_with("    frame: (rotation: (167.18"), "{text}");
+    assert!(
+        t[8].starts_with("    frame: (rotation: (167.19, "),
+        "{text}"
+    );
     check(t[11], &[" cut_off: 70.0", ", blend: Add),"], &[]);
 }
 
@@ -564,4 +568,63 @@ fn a_sun_bound_layer_has_the_u_of_its_fixed_light_equivalent() {
             assert!(varied > 0.5, "{shading:?}: the layer shows");
         }
     }
+}
+
+/// A frame turned in the editor is saved with its angles as the editor keeps them, multiples
+/// of 0.01° (`110.99`, not `110.98622192035255`), and loads back as the same rotation: the
+/// round trip is exact to that precision, and a second save writes the same text.
+#[test]
+fn a_turned_frame_is_saved_to_a_hundredth_of_a_degree_and_loads_back_the_same() {
+    let dir = temp_dir("frame_angles");
+    let (mut doc, _) = open("cartoon");
+    for turn in [
+        DQuat::from_euler(bevy::math::EulerRot::YXZ, 1.937, -0.4123, 0.0807),
+        DQuat::from_rotation_x(0.123_456_789),
+        DQuat::from_rotation_z(-2.5),
+    ] {
+        doc.rotate_frame(turn).unwrap();
+    }
+    let turned = doc.preset().frame.rotation;
+    let text = save(&mut doc, &dir, "turned.badf.ron");
+    let line = text
+        .lines()
+        .find(|l| l.trim_start().starts_with("frame:"))
+        .expect("the frame is written");
+    let inside = line
+        .split("rotation: (")
+        .nth(1)
+        .expect("a rotation")
+        .split(')')
+        .next();
+    let angles: Vec<f64> = inside
+        .unwrap()
+        .split(',')
+        .map(|a| a.trim().parse().expect("a number"))
+        .collect();
+    assert_eq!(angles.len(), 3, "{line}");
+    let mut nonzero = 0;
+    for a in &angles {
+        let hundredths = a * 100.0;
+        assert!(
+            (hundredths - hundredths.round()).abs() < 1e-6,
+            "{a} in {line}"
+        );
+        let decimals = a.to_string().split('.').nth(1).map_or(0, str::len);
+        assert!(
+            decimals <= 2,
+            "{a} written with {decimals} decimals: {line}"
+        );
+        nonzero += usize::from(*a != 0.0);
+    }
+    assert!(nonzero >= 2, "{line}");
+    let back = parse_preset(&text, "turned.badf.ron").unwrap();
+    let dot = back.frame.rotation.dot(turned).abs();
+    assert!(
+        1.0 - dot < 1e-13,
+        "{:?} against {turned:?}",
+        back.frame.rotation
+    );
+    assert_eq!(save(&mut doc, &dir, "turned.badf.ron"), text);
+    let reopened = EditorDocument::open(dir.join("turned.badf.ron")).unwrap();
+    assert_eq!(reopened.to_ron(), text);
 }
