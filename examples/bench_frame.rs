@@ -125,7 +125,10 @@ fn main() -> Result<(), String> {
     } = Args::parse();
     let wanted = |v: &Variant| {
         only.is_empty()
-            || matches!(v, Variant::Standard(_) | Variant::StandardTextured(_))
+            || matches!(
+                v,
+                Variant::Standard(_) | Variant::StandardTextured(_) | Variant::StandardUnlit
+            )
             || only.iter().any(|o| v.name() == *o)
     };
     let mut csv = String::from(

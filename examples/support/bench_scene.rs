@@ -71,12 +71,15 @@ impl Textures {
 }
 
 /// What the spheres are drawn with.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Variant {
     /// Bevy's `StandardMaterial`: the baseline, under `lights`.
     Standard(Lights),
     /// The same with textures ([`Textures`], not `Off`), the baseline of the textured BADF.
     StandardTextured(Textures),
+    /// `StandardMaterial { unlit: true }` on the same meshes under the sun: the floor of what
+    /// a material's main pass can cost (its colour alone).
+    StandardUnlit,
     /// A BADF of `layers` layers (a mix of shading types and blends).
     Badf {
         /// Number of layers, 1..=16.
@@ -101,6 +104,7 @@ impl Variant {
             Variant::Standard(Lights::Sun) => "StandardMaterial + 1 directional light".into(),
             Variant::Standard(lights) => format!("StandardMaterial{}", lights.label()),
             Variant::StandardTextured(t) => format!("StandardMaterial{}", t.label()),
+            Variant::StandardUnlit => "StandardMaterial unlit (floor)".into(),
             Variant::Badf {
                 layers,
                 shape,
@@ -135,7 +139,7 @@ pub fn variants() -> Vec<Variant> {
         lights,
         textured: Textures::Off,
     };
-    let mut v = vec![Variant::Standard(Lights::Sun)];
+    let mut v = vec![Variant::Standard(Lights::Sun), Variant::StandardUnlit];
     for layers in [1, 2, 4, 8, 16] {
         v.push(badf(layers, false, KeyMode::Off, Lights::Sun));
     }
@@ -366,7 +370,7 @@ fn spawn(
         .add(target_image(w, h));
     let textures = match variant {
         Variant::StandardTextured(t) | Variant::Badf { textured: t, .. } => t,
-        Variant::Standard(_) => Textures::Off,
+        Variant::Standard(_) | Variant::StandardUnlit => Textures::Off,
     };
     let mut sphere = Sphere::new(0.45).mesh().uv(64, 32);
     if textures == Textures::BaseColorNormalMap {
@@ -385,14 +389,14 @@ fn spawn(
     };
     let lights = match variant {
         Variant::Standard(lights) | Variant::Badf { lights, .. } => lights,
-        Variant::StandardTextured(_) => Lights::Sun,
+        Variant::StandardTextured(_) | Variant::StandardUnlit => Lights::Sun,
     };
     let texture = (textures != Textures::Off)
         .then(|| world.resource_mut::<Assets<Image>>().add(checker_texture()));
     let normal_map = (textures == Textures::BaseColorNormalMap)
         .then(|| world.resource_mut::<Assets<Image>>().add(bump_normal_map()));
     match variant {
-        Variant::Standard(_) | Variant::StandardTextured(_) => {
+        Variant::Standard(_) | Variant::StandardTextured(_) | Variant::StandardUnlit => {
             let material = world
                 .resource_mut::<Assets<StandardMaterial>>()
                 .add(StandardMaterial {
@@ -400,6 +404,7 @@ fn spawn(
                     base_color_texture: texture,
                     normal_map_texture: normal_map.clone(),
                     perceptual_roughness: 0.5,
+                    unlit: variant == Variant::StandardUnlit,
                     ..default()
                 });
             for i in 0..meshes {
