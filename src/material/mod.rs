@@ -116,15 +116,18 @@ impl Plugin for BadfMaterialPlugin {
                 PostUpdate,
                 (
                     apply_key_components.in_set(BadfMaterialSystems::ApplyComponents),
-                    track_authored_output.in_set(crate::output::BadfOutputSystems::Inputs),
+                    track_authored_output
+                        .run_if(resource_changed::<Assets<BadfMaterial>>)
+                        .in_set(crate::output::BadfOutputSystems::Inputs),
                     (
-                        keep_last_good_badf,
+                        // Change-driven: they run only in frames with something to do.
+                        keep_last_good_badf.run_if(on_message::<AssetEvent<BadfMaterial>>),
                         update_key_weights,
                         rebind_curvature_texture,
                         mark_curvature_readers,
                         warn_absent_lights,
                         check_surface_textures,
-                        send_prepare_again,
+                        send_prepare_again.run_if(|again: Res<PrepareAgain>| !again.is_empty()),
                     )
                         .chain()
                         .in_set(BadfMaterialSystems::Maintain),

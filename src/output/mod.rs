@@ -114,7 +114,9 @@ impl Plugin for BadfOutputPlugin {
             )
             .add_systems(
                 PostUpdate,
-                update_inverse_tonemapping.in_set(BadfOutputSystems::Update),
+                update_inverse_tonemapping
+                    .run_if(|in_use: Res<AuthoredOutputInUse>| in_use.0)
+                    .in_set(BadfOutputSystems::Update),
             );
     }
 }

@@ -189,7 +189,10 @@ impl Plugin for BadfScenePlugin {
     fn build(&self, app: &mut App) {
         app.register_type::<BadfScene>()
             .add_observer(on_added)
-            .add_systems(PostUpdate, convert_new_meshes);
+            .add_systems(
+                PostUpdate,
+                convert_new_meshes.run_if(any_with_component::<Unconverted>),
+            );
         #[cfg(feature = "gltf")]
         app.add_observer(on_instance_ready);
     }
