@@ -70,8 +70,9 @@ fn bench_frame_smoke() {
     assert!(out.contains("prepass → curvature → main"), "{out}");
     assert_eq!(out.matches("\n| BADF ").count(), 17, "{out}");
     // The lit and textured rows: a baseline with the same lights (or texture), and the
-    // scene-light (or texture) defs.
-    assert_eq!(out.matches("\n| StandardMaterial ").count(), 5, "{out}");
+    // scene-light (or texture) defs; and the unlit floor.
+    assert_eq!(out.matches("\n| StandardMaterial ").count(), 6, "{out}");
+    assert!(out.contains("\n| StandardMaterial unlit (floor) |"), "{out}");
     let lit = |row: &str| {
         out.lines()
             .find(|l| l.starts_with(row))
