@@ -72,7 +72,10 @@ fn bench_frame_smoke() {
     // The lit and textured rows: a baseline with the same lights (or texture), and the
     // scene-light (or texture) defs; and the unlit floor.
     assert_eq!(out.matches("\n| StandardMaterial ").count(), 6, "{out}");
-    assert!(out.contains("\n| StandardMaterial unlit (floor) |"), "{out}");
+    assert!(
+        out.contains("\n| StandardMaterial unlit (floor) |"),
+        "{out}"
+    );
     let lit = |row: &str| {
         out.lines()
             .find(|l| l.starts_with(row))
