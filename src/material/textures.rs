@@ -46,8 +46,8 @@ fn textures(m: &BadfMaterial) -> impl Iterator<Item = (&'static str, AssetId<Ima
     .filter_map(|(what, h)| h.as_ref().map(|h| (what, h.id())))
 }
 
-/// A texture's name for a warning: its path, or its id for one made in code.
-fn name(server: &AssetServer, id: AssetId<Image>) -> String {
+/// An asset's name for a warning: its path, or its id for one made in code.
+fn name<A: Asset>(server: &AssetServer, id: AssetId<A>) -> String {
     server
         .get_path(id)
         .map_or_else(|| format!("{id:?}"), |p| p.to_string())
@@ -200,18 +200,13 @@ impl TextureChecks {
                 self.meshes_pending.push((mesh_id, material_id));
                 continue;
             };
-            let mesh_name = || {
-                server
-                    .get_path(mesh_id)
-                    .map_or_else(|| format!("{mesh_id:?}"), |p| p.to_string())
-            };
             if !mesh.contains_attribute(Mesh::ATTRIBUTE_UV_0)
                 && let Some((what, _)) = textures(m).next()
             {
                 warn!(
                     "BadfMaterial: mesh {} has no UVs (ATTRIBUTE_UV_0) for its material's {what}; \
                      drawing the factor alone (the geometric normal for a normal map)",
-                    mesh_name()
+                    name(server, mesh_id)
                 );
             } else if m.surface.normal_map_texture.is_some()
                 && !mesh.contains_attribute(Mesh::ATTRIBUTE_TANGENT)
@@ -220,7 +215,7 @@ impl TextureChecks {
                     "BadfMaterial: mesh {} has no tangents for its material's normal map (Bevy's \
                      glTF loader generates them; for other meshes call Mesh::generate_tangents); \
                      drawing the geometric normal",
-                    mesh_name()
+                    name(server, mesh_id)
                 );
             }
         }
