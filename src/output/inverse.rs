@@ -2,8 +2,8 @@
 //! of `shaders/output.wgsl`): for a colour C the artist picked (display-referred, linear), the
 //! stimulus x a material must write so that the camera shows C. In closed form where the
 //! tonemapper has one (None, Reinhard, ReinhardLuminance, AcesFitted, KhronosPbrNeutral); by a
-//! precomputed table ([`InverseTable`]) for the LUT-based ones and
-//! SomewhatBoringDisplayTransform. Colours a tonemapper cannot show (brighter or more
+//! precomputed table ([`InverseTable`]), refined against the forward tonemapper
+//! ([`super::refine`]), for the LUT-based ones and SomewhatBoringDisplayTransform. Colours a tonemapper cannot show (brighter or more
 //! saturated than its output range) are clipped towards the grey of their luminance first.
 
 use std::sync::LazyLock;

@@ -6,7 +6,8 @@ use bevy::core_pipeline::tonemapping::Tonemapping;
 use bevy::math::DVec3;
 
 use super::inverse::{CLIP_STEPS, cube_samples};
-use super::tonemap::{ToneLuts, encode_srgb, luminance, tonemap, trilinear};
+use super::refine::refine;
+use super::tonemap::{Lut3d, ToneLuts, encode_srgb, luminance, tonemap, trilinear};
 use crate::model::{linear_to_srgb, srgb_to_linear};
 
 /// Grid points per axis of an [`InverseTable`] (over the sRGB-encoded display cube).
@@ -19,6 +20,11 @@ pub const TABLE_TONEMAPPERS: [Tonemapping; 4] = [
     Tonemapping::BlenderFilmic,
     Tonemapping::SomewhatBoringDisplayTransform,
 ];
+
+/// The edge of the forward LUT reserved for each LUT tonemapper's slab in the inverse
+/// texture, in [`TABLE_TONEMAPPERS`] order: Bevy 0.19's own LUTs (TonyMcMapface 48³, AgX 32³,
+/// BlenderFilmic 64³). A larger LUT is not stored, and its table is not refined.
+pub const FORWARD_LUT_SIZES: [usize; 3] = [48, 32, 64];
 
 /// `t`'s slab in the inverse table texture, if `t` is inverted by table.
 pub(crate) fn table_slab(t: Tonemapping) -> Option<usize> {
@@ -93,6 +99,10 @@ pub struct InverseTable {
     pub max_residual: f64,
     /// The grid point (sRGB-encoded) where that is.
     pub worst: DVec3,
+    /// The forward tonemapper's LUT the table was solved against (`None` for
+    /// SomewhatBoringDisplayTransform, which has none), which [`InverseTable::invert`] refines
+    /// against ([`refine`]).
+    pub forward: Option<Lut3d>,
 }
 
 fn displayed_srgb(t: Tonemapping, x: DVec3, luts: &ToneLuts) -> Option<DVec3> {
@@ -262,6 +272,10 @@ impl InverseTable {
             e: e.iter().map(|v| v.as_vec3().to_array()).collect(),
             max_residual,
             worst,
+            forward: luts.for_tonemapper(t).cloned().filter(|lut| {
+                let slab = table_slab(t).expect("a table tonemapper");
+                FORWARD_LUT_SIZES.get(slab).is_some_and(|&n| lut.size <= n)
+            }),
         })
     }
 
@@ -271,34 +285,68 @@ impl InverseTable {
         trilinear(TABLE_SIZE, &self.e, g)
     }
 
+    /// The encoded stimulus that shows g (sRGB-encoded, clamped to `[0, 1]³`): the table's
+    /// value, refined against the forward tonemapper ([`refine`]).
+    pub fn encoded_inverse(&self, g: DVec3) -> DVec3 {
+        let g = g.clamp(DVec3::ZERO, DVec3::ONE);
+        let e = self.sample(g);
+        if !self.refines() {
+            return e;
+        }
+        refine(self.tonemapping, g, e, self.forward.as_ref())
+    }
+
+    /// Whether the table is refined: SomewhatBoringDisplayTransform always (its forward is in
+    /// closed form), a LUT tonemapper when its LUT is stored ([`FORWARD_LUT_SIZES`]).
+    pub fn refines(&self) -> bool {
+        self.forward.is_some() || self.tonemapping == Tonemapping::SomewhatBoringDisplayTransform
+    }
+
     /// How well the table inverts inside the tonemapper's range: over `samples` colours of the
     /// sRGB cube (a fixed pseudo-random sequence) that the tonemapper can show — an exact
     /// solve reaches them within 0.05/255 — the largest error (1/255, sRGB-encoded, largest
-    /// channel) of what the table's stimulus shows, and how many such colours there were.
-    pub(crate) fn interpolation_error(&self, luts: &ToneLuts, samples: usize) -> (f64, usize) {
+    /// channel) of what the refined stimulus ([`InverseTable::encoded_inverse`]) shows, of
+    /// what the table's value alone shows, and how many such colours there were.
+    pub(crate) fn interpolation_error(&self, luts: &ToneLuts, samples: usize) -> InsideError {
         let t = self.tonemapping;
         let enc = Encoding::of(t);
-        let (mut worst, mut inside) = (0.0f64, 0usize);
+        let mut out = InsideError::default();
         for g in cube_samples(samples) {
             let e = self.sample(g);
             if residual(t, enc, g, solve(t, enc, g, e, luts), luts) > REACHED {
                 continue;
             }
-            inside += 1;
-            worst = worst.max(residual(t, enc, g, e, luts));
+            out.colours += 1;
+            out.table = out.table.max(residual(t, enc, g, e, luts));
+            out.refined = out
+                .refined
+                .max(residual(t, enc, g, self.encoded_inverse(g), luts));
         }
-        (worst, inside)
+        out
     }
 
-    /// The stimulus for display value `y` (linear): the table's e at sRGB(y), decoded.
+    /// The stimulus for display value `y` (linear): [`InverseTable::encoded_inverse`] at
+    /// sRGB(y), decoded.
     pub(crate) fn invert(&self, y: DVec3) -> DVec3 {
         let g = DVec3::from(
             y.clamp(DVec3::ZERO, DVec3::ONE)
                 .to_array()
                 .map(linear_to_srgb),
         );
-        Encoding::of(self.tonemapping).decode(self.sample(g))
+        Encoding::of(self.tonemapping).decode(self.encoded_inverse(g))
     }
+}
+
+/// [`InverseTable::interpolation_error`]: the largest errors inside the tonemapper's range
+/// (1/255, sRGB-encoded, largest channel).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(crate) struct InsideError {
+    /// What the authored output shows: the table's value refined.
+    pub refined: f64,
+    /// The table's value alone (trilinear between its grid points).
+    pub table: f64,
+    /// How many of the samples the tonemapper can show.
+    pub colours: usize,
 }
 
 fn residual(t: Tonemapping, enc: Encoding, g: DVec3, e: DVec3, luts: &ToneLuts) -> f64 {

@@ -10,25 +10,44 @@ use bevy::render::render_resource::{Extent3d, TextureDimension, TextureFormat};
 use bevy::render::view::ColorGrading;
 use bevy::tasks::{AsyncComputeTaskPool, Task, block_on, futures_lite::future};
 
-use super::BadfOutputWarnings;
 use super::inverse::{analytic_inside_error, analytic_inverse};
 use super::inverse_table::{InverseTable, TABLE_SIZE, TABLE_TONEMAPPERS, table_slab};
-use super::tonemap::{ToneLuts, encode_srgb, tonemap, tonemapper_code, uses_lut};
+use super::refine::{FORWARD_HEADER, FORWARD_TEXELS, forward_offset};
+use super::tonemap::{ALL_TONEMAPPERS, ToneLuts, encode_srgb, tonemap, tonemapper_code, uses_lut};
+use super::{BadfOutputWarnings, HDR_REFINES_SHADER, hdr_refines_shader};
 use crate::model::srgb_to_linear;
 
 /// The 3D data texture every BADF material binds at `@binding(12)` (`Rgba32Float`, read with
-/// `textureLoad`): [`TABLE_SIZE`]² × (4 · [`TABLE_SIZE`] + 1) texels — one slab of
-/// [`TABLE_SIZE`] slices per table tonemapper ([`TABLE_TONEMAPPERS`] order; zeros until a
-/// camera uses it), then one slice whose first texel's x is the HDR cameras' tonemapper code
-/// and whose texel `1 + slab` has x = 1 once that slab is filled (until then the shader writes
-/// the composite unchanged).
+/// `textureLoad`), as one run of texels ([`INVERSE_SLICE_WIDTH`]² a slice, red fastest: texel
+/// i is at (i mod w, ⌊i / w⌋ mod w, ⌊i / w²⌋)), so that its depth stays within WebGL2's 256 —
+///
+/// - one slab of [`TABLE_SIZE`]³ texels per table tonemapper ([`TABLE_TONEMAPPERS`] order;
+///   zeros until a camera uses it);
+/// - then the header ([`HEADER_TEXEL`], [`TABLE_SIZE`]² texels): texel 0's x is the HDR
+///   cameras' tonemapper code, texel `1 + slab` has x = 1 once that slab is filled (until then
+///   the shader writes the composite unchanged), and texel `FORWARD_HEADER + slab` holds (the
+///   edge of the slab's forward LUT, its first texel) once that LUT is stored (x = 0: none);
+/// - then the forward LUTs the tables were solved against (`InverseTable::forward`), texel
+///   after texel, at the reserved offsets of `FORWARD_LUT_SIZES`, which the refinement of
+///   the inverse evaluates (`shaders/refine.wgsl`).
 pub const INVERSE_TONEMAPPING: Handle<Image> = uuid_handle!("8f4c2b1e-3a7d-4e59-b6c0-9d2e1f7a5c38");
 
-/// The texture's bytes for `tables` (each in its slab) and the HDR cameras' tonemapper code.
+/// The first texel of [`INVERSE_TONEMAPPING`]'s header: after the table slabs.
+pub(crate) const HEADER_TEXEL: usize =
+    TABLE_TONEMAPPERS.len() * TABLE_SIZE * TABLE_SIZE * TABLE_SIZE;
+
+/// The width and height of [`INVERSE_TONEMAPPING`]'s slices.
+pub(crate) const INVERSE_SLICE_WIDTH: usize = 64;
+
+/// The texture's bytes for `tables` (each in its slab, its forward LUT after the header) and
+/// the HDR cameras' tonemapper code.
 pub(crate) fn inverse_tonemapping_image(tables: &[InverseTable], hdr_code: u32) -> Image {
     let n = TABLE_SIZE;
-    let depth = TABLE_TONEMAPPERS.len() * n + 1;
-    let mut data = vec![0.0f32; n * n * depth * 4];
+    let header = HEADER_TEXEL;
+    let forward = header + n * n;
+    let slice = INVERSE_SLICE_WIDTH * INVERSE_SLICE_WIDTH;
+    let depth = (forward + FORWARD_TEXELS).div_ceil(slice);
+    let mut data = vec![0.0f32; slice * depth * 4];
     for t in tables {
         let Some(slab) = table_slab(t.tonemapping) else {
             continue;
@@ -37,13 +56,23 @@ pub(crate) fn inverse_tonemapping_image(tables: &[InverseTable], hdr_code: u32) 
             let o = (slab * n * n * n + i) * 4;
             data[o..o + 3].copy_from_slice(e);
         }
-        data[(TABLE_TONEMAPPERS.len() * n * n * n + 1 + slab) * 4] = 1.0;
+        data[(header + 1 + slab) * 4] = 1.0;
+        if let Some(lut) = &t.forward {
+            let first = forward_offset(slab);
+            for (i, texel) in lut.texels.iter().enumerate() {
+                let o = (forward + first + i) * 4;
+                data[o..o + 3].copy_from_slice(texel);
+            }
+            let o = (header + FORWARD_HEADER + slab) * 4;
+            data[o] = lut.size as f32;
+            data[o + 1] = first as f32;
+        }
     }
-    data[(TABLE_TONEMAPPERS.len() * n * n * n) * 4] = hdr_code as f32;
+    data[header * 4] = hdr_code as f32;
     Image::new(
         Extent3d {
-            width: n as u32,
-            height: n as u32,
+            width: INVERSE_SLICE_WIDTH as u32,
+            height: INVERSE_SLICE_WIDTH as u32,
             depth_or_array_layers: depth as u32,
         },
         TextureDimension::D3,
@@ -63,10 +92,13 @@ pub struct Shortfall {
     pub max: f64,
     /// The colour (sRGB-encoded) where it is.
     pub worst: DVec3,
-    /// Largest error, 1/255, over [`INSIDE_SAMPLES`] colours the tonemapper can show: the
-    /// table's interpolation error ([`InverseTable::interpolation_error`]), or the closed
+    /// Largest error, 1/255, over [`INSIDE_SAMPLES`] colours the tonemapper can show: what
+    /// the table's refined inverse shows ([`InverseTable::encoded_inverse`]), or the closed
     /// form's round trip ([`analytic_inside_error`]).
     pub inside: f64,
+    /// For a table tonemapper, the same over the same colours for the table's trilinear
+    /// value alone, before it is refined (`None` for a closed form).
+    pub inside_unrefined: Option<f64>,
 }
 
 impl Shortfall {
@@ -90,10 +122,12 @@ pub fn shortfall(
     table: Option<&InverseTable>,
 ) -> Option<Shortfall> {
     if let Some(table) = table.filter(|x| x.tonemapping == t) {
+        let inside = table.interpolation_error(luts, INSIDE_SAMPLES);
         return Some(Shortfall {
             max: table.max_residual,
             worst: table.worst,
-            inside: table.interpolation_error(luts, INSIDE_SAMPLES).0,
+            inside: inside.refined,
+            inside_unrefined: Some(inside.table),
         });
     }
     let n = TABLE_SIZE;
@@ -101,6 +135,7 @@ pub fn shortfall(
         max: 0.0,
         worst: DVec3::ZERO,
         inside: analytic_inside_error(t, INSIDE_SAMPLES)?.0,
+        inside_unrefined: None,
     };
     for z in 0..n {
         for y in 0..n {
@@ -289,6 +324,7 @@ pub(crate) fn update_inverse_tonemapping(
     in_use: Res<super::AuthoredOutputInUse>,
     luts: Option<Res<TonemappingLuts>>,
     mut images: ResMut<Assets<Image>>,
+    mut shaders: ResMut<Assets<Shader>>,
     mut state: ResMut<BadfOutputState>,
     mut warnings: ResMut<BadfOutputWarnings>,
 ) {
@@ -333,6 +369,16 @@ pub(crate) fn update_inverse_tonemapping(
     let now = (tonemapper_code(state.hdr), state.tables.len());
     // A new table or HDR tonemapper changes `now`: the texture is rewritten only then.
     if state.written != Some(now) {
+        // The library starts without the refinement (BadfOutputPlugin).
+        let refined = |t: Tonemapping| table_slab(t).is_some();
+        let before = state
+            .written
+            .is_some_and(|(code, _)| refined(ALL_TONEMAPPERS[code as usize]));
+        if refined(state.hdr) != before {
+            shaders
+                .insert(&HDR_REFINES_SHADER, hdr_refines_shader(refined(state.hdr)))
+                .expect("a uuid handle can always be inserted");
+        }
         state.written = Some(now);
         let image = inverse_tonemapping_image(&state.tables, now.0);
         if let Some(mut i) = images.get_mut(&INVERSE_TONEMAPPING) {

@@ -304,6 +304,12 @@ fn pbr_neutral(c: DVec3) -> DVec3 {
 /// on a stimulus `c` ≥ 0; `None` when `t` needs a LUT that `luts` lacks. The output is what
 /// the target stores before clamping (ACES clamps itself).
 pub fn tonemap(t: Tonemapping, c: DVec3, luts: &ToneLuts) -> Option<DVec3> {
+    tonemap_with(t, c, luts.for_tonemapper(t))
+}
+
+/// [`tonemap`] with `t`'s own LUT given (`None` for the tonemappers without one; `None` for
+/// one with a LUT gives `None`).
+pub fn tonemap_with(t: Tonemapping, c: DVec3, lut: Option<&Lut3d>) -> Option<DVec3> {
     let c = c.max(DVec3::ZERO);
     Some(match t {
         Tonemapping::None => c,
@@ -321,13 +327,13 @@ pub fn tonemap(t: Tonemapping, c: DVec3, luts: &ToneLuts) -> Option<DVec3> {
         Tonemapping::AgX => {
             let inset = rows(AGX_INSET, c);
             let e = log2_encode(inset, -10.0, 6.5).clamp(DVec3::ZERO, DVec3::ONE);
-            luts.agx.as_ref()?.sample(e)
+            lut?.sample(e)
         }
         Tonemapping::SomewhatBoringDisplayTransform => somewhat_boring(c),
-        Tonemapping::TonyMcMapface => luts.tony_mc_mapface.as_ref()?.sample(c / (c + 1.0)),
+        Tonemapping::TonyMcMapface => lut?.sample(c / (c + 1.0)),
         Tonemapping::BlenderFilmic => {
             let e = log2_encode(c, -11.0, 12.0).clamp(DVec3::ZERO, DVec3::ONE);
-            luts.blender_filmic.as_ref()?.sample(e)
+            lut?.sample(e)
         }
         Tonemapping::KhronosPbrNeutral => pbr_neutral(c),
     })

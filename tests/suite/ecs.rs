@@ -522,6 +522,74 @@ fn a_failed_surface_texture_recovers_when_its_image_arrives() {
 /// The output's system on a bare app: the HDR cameras' tonemapper goes into the table (the
 /// first HDR camera's, by entity order), and each cause is warned about once however many frames
 /// run — HDR cameras that disagree, a LUT tonemapper without its LUT, sectional grading, a
+/// The generated `bevy_badf::hdr_refines` library follows the HDR cameras' tonemapper: the
+/// refinement is compiled in for a table tonemapper's (SomewhatBoringDisplayTransform, which
+/// needs no LUT) and out again for a closed form's (Reinhard), and the library is not
+/// rewritten while that does not change.
+#[test]
+fn the_hdr_refinement_is_compiled_in_only_for_a_table_tonemapper() {
+    use bevy::camera::Hdr;
+    use bevy::core_pipeline::tonemapping::Tonemapping;
+    use bevy::shader::{Shader, Source};
+    use bevy_badf::output::BadfOutputPlugin;
+    let mut app = common::bare_app();
+    app.init_asset::<Shader>()
+        .add_plugins(BadfOutputPlugin)
+        .add_systems(
+            PostUpdate,
+            bevy_badf::material::track_authored_output
+                .in_set(bevy_badf::output::BadfOutputSystems::Inputs),
+        );
+    let _material = app
+        .world_mut()
+        .resource_mut::<Assets<BadfMaterial>>()
+        .add(BadfMaterial::new(common::base()).unwrap());
+    // The library's constant, and how often it was written since the last look.
+    let refines = |app: &mut App| {
+        let shaders = app.world().resource::<Assets<Shader>>();
+        let (_, shader) = shaders
+            .iter()
+            .find(|(_, s)| s.path == "bevy_badf/hdr_refines.wgsl")
+            .expect("the library is added with the plugin");
+        let Source::Wgsl(text) = &shader.source else {
+            panic!("a WGSL library");
+        };
+        let value = if text.contains("const HDR_REFINES: bool = true;") {
+            true
+        } else {
+            assert!(text.contains("const HDR_REFINES: bool = false;"), "{text}");
+            false
+        };
+        let modified = app
+            .world_mut()
+            .resource_mut::<Messages<AssetEvent<Shader>>>()
+            .drain()
+            .filter(|e| matches!(e, AssetEvent::Modified { .. }))
+            .count();
+        (value, modified)
+    };
+    app.update();
+    assert_eq!(refines(&mut app), (false, 0), "no camera: nothing refined");
+    let camera = app
+        .world_mut()
+        .spawn((
+            Camera::default(),
+            Tonemapping::SomewhatBoringDisplayTransform,
+            Hdr,
+        ))
+        .id();
+    app.update();
+    assert_eq!(refines(&mut app), (true, 1));
+    app.update();
+    app.update();
+    assert_eq!(refines(&mut app).1, 0, "rewritten only on a change");
+    app.world_mut()
+        .entity_mut(camera)
+        .insert(Tonemapping::Reinhard);
+    app.update();
+    assert_eq!(refines(&mut app), (false, 1));
+}
+
 /// tonemapper that cannot show every colour (AcesFitted) — and nothing for one that can
 /// (Reinhard).
 #[test]

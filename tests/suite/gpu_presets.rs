@@ -12,8 +12,8 @@ use bevy_badf::curvature::CurvatureSettings;
 use bevy_badf::headless::{Headless, SwatchSheet, Tolerance, compare_displayed};
 use bevy_badf::material::BadfMaterial;
 use bevy_badf::output::{
-    ALL_TONEMAPPERS, BadfOutput, BadfOutputState, BadfOutputWarnings, DisplayTransform, ToneLuts,
-    authored_stimulus, uses_lut,
+    ALL_TONEMAPPERS, BadfOutput, BadfOutputState, BadfOutputWarnings, DisplayTransform,
+    SHORTFALL_BUDGET, ToneLuts, authored_stimulus, uses_lut,
 };
 use bevy_badf::preset::parse_preset;
 
@@ -281,8 +281,11 @@ fn every_tonemapper_shows_the_authored_presets() {
                 .map_or(f64::NAN, |s| s.authored)
         };
         let s = shortfall_of(t);
+        let unrefined = s
+            .inside_unrefined
+            .map_or(String::new(), |u| format!(" (table alone {u:.2})"));
         println!(
-            "| {t:?} | {:.2}/255 | {:.2}/255 | {:.2}/255 | {:.2}/255 |",
+            "| {t:?} | {:.2}/255 | {:.2}/255{unrefined} | {:.2}/255 | {:.2}/255 |",
             s.max,
             s.inside,
             row(false),
@@ -299,6 +302,18 @@ fn every_tonemapper_shows_the_authored_presets() {
             (BadfOutput::Authored, true) => presets.len(),
         };
         assert_eq!(s.model.0, interior * swatches);
+    }
+    // Inside its range every tonemapper shows the authored colours within the budget: the
+    // closed forms by their round trip, the tables once refined (over the same colours the
+    // table alone misses by up to 133/255).
+    for &t in &tonemappers {
+        let s = shortfall_of(t);
+        assert!(
+            s.inside <= SHORTFALL_BUDGET,
+            "{t:?}: {:.2}/255 inside its range (the table alone {:?})",
+            s.inside,
+            s.inside_unrefined
+        );
     }
     // One warning for each tonemapper that falls short of the budget, and none for the others.
     let warnings = &app.world().resource::<BadfOutputWarnings>().0;

@@ -1,15 +1,16 @@
-// Mirrors src/output (inverse.rs, table.rs): the authored output's inverse of the camera's
+// Mirrors src/output (inverse.rs, inverse_table.rs, table.rs): the authored output's inverse of the camera's
 // display transform — the stimulus a BADF writes so that the camera's exposure, tonemapper and
 // post saturation show the artist's colour — and the view's tonemapper, where the material
 // pipeline does not know it (HDR views).
 #define_import_path bevy_badf::output
 
 #import bevy_pbr::mesh_view_bindings::view
-#import bevy_badf::bindings::badf_inverse_tonemapping
 #import bevy_badf::color::linear_to_srgb
+#import bevy_badf::refine::{decode, inverse_texel, refine}
+#import bevy_badf::hdr_refines::HDR_REFINES
 #import bevy_badf::codes::{
-    ACES_IN_INVERSE, ACES_OUT_INVERSE, CLIP_STEPS, CLIP_TOLERANCE, INVERSE_HDR_SLICE, INVERSE_MAX_DISPLAY,
-    INVERSE_MAX_RATIONAL, INVERSE_SLAB_AGX, INVERSE_SLAB_BLENDER_FILMIC,
+    ACES_IN_INVERSE, ACES_OUT_INVERSE, CLIP_STEPS, CLIP_TOLERANCE, INVERSE_HEADER, INVERSE_MAX_DISPLAY,
+    INVERSE_SLAB_AGX, INVERSE_SLAB_BLENDER_FILMIC,
     INVERSE_SLAB_SOMEWHAT_BORING, INVERSE_SLAB_TONY_MC_MAPFACE, INVERSE_TABLE_SIZE,
     TONEMAPPER_ACES_FITTED, TONEMAPPER_AGX, TONEMAPPER_BLENDER_FILMIC, TONEMAPPER_NONE,
     TONEMAPPER_PBR_NEUTRAL, TONEMAPPER_REINHARD, TONEMAPPER_REINHARD_LUMINANCE,
@@ -41,7 +42,7 @@ fn view_tonemapper() -> u32 {
     return TONEMAPPER_NONE;
 #endif
 #else
-    return u32(textureLoad(badf_inverse_tonemapping, vec3<i32>(0, 0, i32(INVERSE_HDR_SLICE)), 0).x);
+    return u32(inverse_texel(INVERSE_HEADER).x);
 #endif
 }
 
@@ -91,8 +92,10 @@ fn pbr_neutral_inverse(y_in: vec3<f32>) -> vec3<f32> {
     return max(p + offset, vec3<f32>(0.0));
 }
 
-fn table_texel(p: vec3<i32>) -> vec3<f32> {
-    return textureLoad(badf_inverse_tonemapping, p, 0).rgb;
+// Texel p of the 33³ grid of slab `slab`'s table.
+fn table_texel(slab: u32, p: vec3<u32>) -> vec3<f32> {
+    let n = INVERSE_TABLE_SIZE;
+    return inverse_texel(((slab * n + p.z) * n + p.y) * n + p.x).rgb;
 }
 
 // InverseTable::sample: the encoded stimulus at display g (sRGB-encoded), trilinear.
@@ -101,29 +104,17 @@ fn table_at(slab: u32, g: vec3<f32>) -> vec3<f32> {
     let p = clamp(g, vec3<f32>(0.0), vec3<f32>(1.0)) * last;
     let i = min(floor(p), vec3<f32>(last - 1.0));
     let f = p - i;
-    let b = vec3<i32>(i) + vec3<i32>(0, 0, i32(slab * INVERSE_TABLE_SIZE));
-    let c00 = mix(table_texel(b), table_texel(b + vec3<i32>(1, 0, 0)), f.x);
-    let c10 = mix(table_texel(b + vec3<i32>(0, 1, 0)), table_texel(b + vec3<i32>(1, 1, 0)), f.x);
-    let c01 = mix(table_texel(b + vec3<i32>(0, 0, 1)), table_texel(b + vec3<i32>(1, 0, 1)), f.x);
-    let c11 = mix(table_texel(b + vec3<i32>(0, 1, 1)), table_texel(b + vec3<i32>(1, 1, 1)), f.x);
+    let b = vec3<u32>(i);
+    let c00 = mix(table_texel(slab, b), table_texel(slab, b + vec3<u32>(1u, 0u, 0u)), f.x);
+    let c10 = mix(table_texel(slab, b + vec3<u32>(0u, 1u, 0u)), table_texel(slab, b + vec3<u32>(1u, 1u, 0u)), f.x);
+    let c01 = mix(table_texel(slab, b + vec3<u32>(0u, 0u, 1u)), table_texel(slab, b + vec3<u32>(1u, 0u, 1u)), f.x);
+    let c11 = mix(table_texel(slab, b + vec3<u32>(0u, 1u, 1u)), table_texel(slab, b + vec3<u32>(1u, 1u, 1u)), f.x);
     return mix(mix(c00, c10, f.y), mix(c01, c11, f.y), f.z);
 }
 
 // Whether the table's slab is filled (table::inverse_tonemapping_image's ready flags).
 fn table_ready(slab: u32) -> bool {
-    let flag = vec3<i32>(1 + i32(slab), 0, i32(INVERSE_HDR_SLICE));
-    return textureLoad(badf_inverse_tonemapping, flag, 0).x > 0.5;
-}
-
-// Encoding::Rational::decode.
-fn decode_rational(e: vec3<f32>) -> vec3<f32> {
-    let c = clamp(e, vec3<f32>(0.0), vec3<f32>(INVERSE_MAX_RATIONAL));
-    return c / (1.0 - c);
-}
-
-// Encoding::Log2::decode.
-fn decode_log2(e: vec3<f32>, min_ev: f32, max_ev: f32) -> vec3<f32> {
-    return 0.18 * exp2(clamp(e, vec3<f32>(0.0), vec3<f32>(1.0)) * (max_ev - min_ev) + min_ev);
+    return inverse_texel(INVERSE_HEADER + 1u + slab).x > 0.5;
 }
 
 // Bevy's ACESFitted and tonemapping_pbr_neutral (tonemapping_shared.wgsl, which binds the
@@ -228,14 +219,20 @@ fn inverse_tonemap(t: u32, y_in: vec3<f32>) -> vec3<f32> {
         // Still being built (or its LUT is missing): the tonemapper is not undone.
         return y;
     }
-    // Encoding::of: the log2 ranges of AgX and Filmic, x / (1 + x) for the others.
-    let e = table_at(slab, linear_to_srgb(min(y, vec3<f32>(1.0))));
-    if t == TONEMAPPER_AGX {
-        return decode_log2(e, -10.0, 6.5);
-    } else if t == TONEMAPPER_BLENDER_FILMIC {
-        return decode_log2(e, -11.0, 12.0);
+    // InverseTable::invert: the table's value at sRGB(y), refined, decoded. On views that
+    // tonemap in the fragment t is a constant, and only its own path is compiled; on the
+    // others, the refinement only where the HDR cameras' tonemapper is refined.
+    let g = linear_to_srgb(min(y, vec3<f32>(1.0)));
+    var e = table_at(slab, g);
+#ifdef TONEMAP_IN_SHADER
+    let refines = true;
+#else
+    let refines = HDR_REFINES;
+#endif
+    if refines {
+        e = refine(t, slab, g, e);
     }
-    return decode_rational(e);
+    return decode(t, e);
 }
 
 // inverse::authored_stimulus: what to write for the artist's colour c (linear, display
