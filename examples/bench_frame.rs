@@ -127,7 +127,10 @@ fn main() -> Result<(), String> {
         only.is_empty()
             || matches!(
                 v,
-                Variant::Standard(_) | Variant::StandardTextured(_) | Variant::StandardUnlit
+                Variant::Standard(_)
+                    | Variant::StandardTextured(_)
+                    | Variant::StandardUnlit
+                    | Variant::Hdr { badf: false, .. }
             )
             || only.iter().any(|o| v.name() == *o)
     };
@@ -144,7 +147,10 @@ fn main() -> Result<(), String> {
         let mut base = f64::NAN;
         for v in variants().into_iter().filter(wanted) {
             let m = run(v, (w, h), meshes, warmup, frames)?;
-            if let Variant::Standard(_) | Variant::StandardTextured(_) = v {
+            if let Variant::Standard(_)
+            | Variant::StandardTextured(_)
+            | Variant::Hdr { badf: false, .. } = v
+            {
                 base = m.median;
             }
             let ratio = m.median / base;

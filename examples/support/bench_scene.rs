@@ -5,7 +5,7 @@
 //! the BADF's layers are bound to the scene's lights; and both with the same base colour
 //! texture, and with it and the same normal map.
 
-use bevy::camera::RenderTarget;
+use bevy::camera::{Hdr, RenderTarget};
 use bevy::core_pipeline::prepass::NormalPrepass;
 use bevy::core_pipeline::tonemapping::{DebandDither, Tonemapping};
 use bevy::prelude::*;
@@ -13,6 +13,7 @@ use bevy_badf::curvature::{CurvaturePass, CurvatureSettings};
 use bevy_badf::headless::{Headless, target_image};
 use bevy_badf::material::{BadfMaterial, BadfPipelineKey, BadfSurface};
 use bevy_badf::model::*;
+use bevy_badf::output::BadfOutputState;
 
 /// The scene's lights.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -95,6 +96,26 @@ pub enum Variant {
         /// With the textures of `StandardTextured` (its diffuse layers × the base colour).
         textured: Textures,
     },
+    /// On an HDR camera with this tonemapper (applied in Bevy's tonemapping pass): the
+    /// 4-layer BADF under the sun in the authored output, whose fragment inverts the
+    /// tonemapper (`badf: true`), or `StandardMaterial` (`false`), the baseline.
+    Hdr {
+        /// The BADF, or `StandardMaterial`.
+        badf: bool,
+        /// The camera's tonemapper.
+        tonemapping: Tonemapping,
+    },
+}
+
+/// How the authored output inverts `t` on an HDR camera, for a row's label.
+fn inverse_family(t: Tonemapping) -> &'static str {
+    match t {
+        Tonemapping::None => "nothing to invert",
+        Tonemapping::Reinhard | Tonemapping::ReinhardLuminance => "closed form",
+        Tonemapping::AcesFitted | Tonemapping::KhronosPbrNeutral => "closed form + clip",
+        Tonemapping::SomewhatBoringDisplayTransform => "table + refinement against the closed form",
+        _ => "table + refinement against the LUT",
+    }
 }
 
 impl Variant {
@@ -105,6 +126,17 @@ impl Variant {
             Variant::Standard(lights) => format!("StandardMaterial{}", lights.label()),
             Variant::StandardTextured(t) => format!("StandardMaterial{}", t.label()),
             Variant::StandardUnlit => "StandardMaterial unlit (floor)".into(),
+            Variant::Hdr {
+                badf: false,
+                tonemapping,
+            } => format!("StandardMaterial on an HDR camera: {tonemapping:?}"),
+            Variant::Hdr {
+                badf: true,
+                tonemapping,
+            } => format!(
+                "BADF 4 layers on an HDR camera: {tonemapping:?} ({})",
+                inverse_family(*tonemapping)
+            ),
             Variant::Badf {
                 layers,
                 shape,
@@ -175,7 +207,33 @@ pub fn variants() -> Vec<Variant> {
         v.push(Variant::Standard(lights));
         v.push(badf(4, false, KeyMode::Off, lights));
     }
+    // HDR cameras: the authored output's inverse per tonemapper family, against
+    // StandardMaterial on the same camera (the tonemapping pass is the same for both).
+    v.push(Variant::Hdr {
+        badf: false,
+        tonemapping: Tonemapping::TonyMcMapface,
+    });
+    for tonemapping in [
+        Tonemapping::None,
+        Tonemapping::Reinhard,
+        Tonemapping::AcesFitted,
+        Tonemapping::TonyMcMapface,
+        Tonemapping::SomewhatBoringDisplayTransform,
+    ] {
+        v.push(Variant::Hdr {
+            badf: true,
+            tonemapping,
+        });
+    }
     v
+}
+
+/// The camera's tonemapper and whether it is HDR.
+fn camera_of(variant: Variant) -> (Tonemapping, bool) {
+    match variant {
+        Variant::Hdr { tonemapping, .. } => (tonemapping, true),
+        _ => (Tonemapping::None, false),
+    }
 }
 
 /// A 256×256 sRGB checker of two colours in 8×8-texel squares, sampled with Bevy's default
@@ -331,6 +389,17 @@ pub fn run(
     });
     let (camera, defs) = spawn(&mut app, variant, (w, h), meshes)?;
     app.settle(4).map_err(|e| e.to_string())?;
+    if let Variant::Hdr {
+        badf: true,
+        tonemapping,
+    } = variant
+    {
+        // A table tonemapper's inverse is built off the frame: time it once it is in place.
+        app.run_until(&format!("{tonemapping:?}'s inverse table"), |w| {
+            w.resource::<BadfOutputState>().ready(tonemapping)
+        })
+        .map_err(|e| e.to_string())?;
+    }
     for _ in 0..warmup {
         app.update();
         app.finish_gpu();
@@ -364,13 +433,14 @@ fn spawn(
     (w, h): (u32, u32),
     meshes: u32,
 ) -> Result<(Entity, Option<String>), String> {
+    let (tonemapping, hdr) = camera_of(variant);
     let world = app.world_mut();
     let target = world
         .resource_mut::<Assets<Image>>()
         .add(target_image(w, h));
     let textures = match variant {
         Variant::StandardTextured(t) | Variant::Badf { textured: t, .. } => t,
-        Variant::Standard(_) | Variant::StandardUnlit => Textures::Off,
+        Variant::Standard(_) | Variant::StandardUnlit | Variant::Hdr { .. } => Textures::Off,
     };
     let mut sphere = Sphere::new(0.45).mesh().uv(64, 32);
     if textures == Textures::BaseColorNormalMap {
@@ -389,13 +459,27 @@ fn spawn(
     };
     let lights = match variant {
         Variant::Standard(lights) | Variant::Badf { lights, .. } => lights,
-        Variant::StandardTextured(_) | Variant::StandardUnlit => Lights::Sun,
+        Variant::StandardTextured(_) | Variant::StandardUnlit | Variant::Hdr { .. } => Lights::Sun,
     };
     let texture = (textures != Textures::Off)
         .then(|| world.resource_mut::<Assets<Image>>().add(checker_texture()));
     let normal_map = (textures == Textures::BaseColorNormalMap)
         .then(|| world.resource_mut::<Assets<Image>>().add(bump_normal_map()));
+    let variant = match variant {
+        // The BADF of the 4-layer row, on its HDR camera.
+        Variant::Hdr { badf: true, .. } => Variant::Badf {
+            layers: 4,
+            shape: false,
+            radius: None,
+            keys: KeyMode::Off,
+            lights: Lights::Sun,
+            textured: Textures::Off,
+        },
+        Variant::Hdr { badf: false, .. } => Variant::Standard(Lights::Sun),
+        other => other,
+    };
     match variant {
+        Variant::Hdr { .. } => unreachable!("replaced by its material's variant"),
         Variant::Standard(_) | Variant::StandardTextured(_) | Variant::StandardUnlit => {
             let material = world
                 .resource_mut::<Assets<StandardMaterial>>()
@@ -486,10 +570,13 @@ fn spawn(
             Camera3d::default(),
             RenderTarget::Image(target.into()),
             Transform::from_xyz(0.0, 0.0, cols as f32 * 1.4 + 1.0).looking_at(Vec3::ZERO, Vec3::Y),
-            Tonemapping::None,
+            tonemapping,
             DebandDither::Disabled,
         ))
         .id();
+    if hdr {
+        world.entity_mut(camera).insert(Hdr);
+    }
     if let Variant::Badf {
         radius: Some(radius),
         ..

@@ -68,12 +68,23 @@ fn bench_frame_smoke() {
         "{out}"
     );
     assert!(out.contains("prepass → curvature → main"), "{out}");
-    assert_eq!(out.matches("\n| BADF ").count(), 17, "{out}");
+    assert_eq!(out.matches("\n| BADF ").count(), 22, "{out}");
     // The lit and textured rows: a baseline with the same lights (or texture), and the
     // scene-light (or texture) defs; and the unlit floor.
-    assert_eq!(out.matches("\n| StandardMaterial ").count(), 6, "{out}");
+    assert_eq!(out.matches("\n| StandardMaterial").count(), 7, "{out}");
     assert!(
         out.contains("\n| StandardMaterial unlit (floor) |"),
+        "{out}"
+    );
+    // The HDR rows: the baseline on its HDR camera, and the inverse of each family.
+    assert!(
+        out.contains("\n| StandardMaterial on an HDR camera: TonyMcMapface |"),
+        "{out}"
+    );
+    assert!(
+        out.contains(
+            "\n| BADF 4 layers on an HDR camera: TonyMcMapface (table + refinement against the LUT) |"
+        ),
         "{out}"
     );
     let lit = |row: &str| {
