@@ -305,8 +305,8 @@ impl InverseTable {
     /// How well the table inverts inside the tonemapper's range: over `samples` colours of the
     /// sRGB cube (a fixed pseudo-random sequence) that the tonemapper can show — an exact
     /// solve reaches them within 0.05/255 — the largest error (1/255, sRGB-encoded, largest
-    /// channel) of what the refined stimulus ([`InverseTable::encoded_inverse`]) shows, of
-    /// what the table's value alone shows, and how many such colours there were.
+    /// channel) of what the refined stimulus ([`InverseTable::encoded_inverse`]) shows, and of
+    /// what the table's value alone shows.
     pub(crate) fn interpolation_error(&self, luts: &ToneLuts, samples: usize) -> InsideError {
         let t = self.tonemapping;
         let enc = Encoding::of(t);
@@ -316,7 +316,6 @@ impl InverseTable {
             if residual(t, enc, g, solve(t, enc, g, e, luts), luts) > REACHED {
                 continue;
             }
-            out.colours += 1;
             out.table = out.table.max(residual(t, enc, g, e, luts));
             out.refined = out
                 .refined
@@ -345,8 +344,6 @@ pub(crate) struct InsideError {
     pub refined: f64,
     /// The table's value alone (trilinear between its grid points).
     pub table: f64,
-    /// How many of the samples the tonemapper can show.
-    pub colours: usize,
 }
 
 fn residual(t: Tonemapping, enc: Encoding, g: DVec3, e: DVec3, luts: &ToneLuts) -> f64 {

@@ -62,9 +62,9 @@ pub const REFINED: f64 = 0.1;
 /// singular where the tonemapper is flat.
 pub const STEP_DAMPING: f64 = 1e-4;
 
-/// What encoded stimulus `e` shows under `t`, whose LUT (if it has one) is `lut`
-/// (sRGB-encoded; above 1 on the sRGB curve's own
-/// continuation, so that a channel past white still has a slope).
+/// What encoded stimulus `e` shows under `t`, whose LUT (if it has one) is `lut`: sRGB-encoded,
+/// above 1 on the sRGB curve's own continuation, so that a channel past white still has a
+/// slope.
 pub fn shown(t: Tonemapping, e: DVec3, lut: Option<&Lut3d>) -> DVec3 {
     let y = tonemap_with(t, Encoding::of(t).decode(e), lut).unwrap_or(DVec3::ZERO);
     DVec3::from(y.max(DVec3::ZERO).to_array().map(linear_to_srgb))
@@ -93,10 +93,10 @@ fn step(j: DMat3, r: DVec3) -> DVec3 {
 }
 
 /// The encoded stimulus, from the table's `e0`, that shows `g` (sRGB-encoded) under `t` (whose
-/// LUT, if it has one, is `lut`): at
-/// most [`REFINE_STEPS`] damped Gauss–Newton steps, each halved (at most [`STEP_HALVINGS`]
-/// times) until it brings the shown colour nearer `g`; it stops once within [`REFINED`], or when
-/// no step helps (a colour `t` cannot show).
+/// LUT, if it has one, is `lut`): at most [`REFINE_STEPS`] damped Gauss–Newton steps, each
+/// halved (at most [`STEP_HALVINGS`] times) until it brings the shown colour nearer `g`; it
+/// stops once within [`REFINED`], or when no step helps. Where it ends more than
+/// [`UNCONVERGED`] from `g` (a colour `t` cannot show), `e0` is blended back in.
 pub fn refine(t: Tonemapping, g: DVec3, e0: DVec3, lut: Option<&Lut3d>) -> DVec3 {
     let mut e = e0;
     let mut f = shown(t, e, lut);

@@ -1,7 +1,7 @@
-// Mirrors src/output (inverse.rs, inverse_table.rs, table.rs): the authored output's inverse of the camera's
-// display transform — the stimulus a BADF writes so that the camera's exposure, tonemapper and
-// post saturation show the artist's colour — and the view's tonemapper, where the material
-// pipeline does not know it (HDR views).
+// Mirrors src/output (inverse.rs, inverse_table.rs, table.rs): the authored output's inverse
+// of the camera's display transform — the stimulus a BADF writes so that the camera's
+// exposure, tonemapper and post saturation show the artist's colour — and the view's
+// tonemapper, where the material pipeline does not know it (HDR views).
 #define_import_path bevy_badf::output
 
 #import bevy_pbr::mesh_view_bindings::view
