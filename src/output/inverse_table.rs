@@ -7,7 +7,9 @@ use bevy::math::DVec3;
 
 use super::inverse::{CLIP_STEPS, cube_samples};
 use super::refine::refine;
-use super::tonemap::{Lut3d, ToneLuts, encode_srgb, luminance, tonemap, trilinear};
+use super::tonemap::{
+    AGX_EV_RANGE, FILMIC_EV_RANGE, Lut3d, ToneLuts, encode_srgb, luminance, tonemap, trilinear,
+};
 use crate::model::{linear_to_srgb, srgb_to_linear};
 
 /// Grid points per axis of an [`InverseTable`] (over the sRGB-encoded display cube).
@@ -54,12 +56,12 @@ impl Encoding {
     pub fn of(t: Tonemapping) -> Self {
         match t {
             Tonemapping::AgX => Self::Log2 {
-                min_ev: -10.0,
-                max_ev: 6.5,
+                min_ev: AGX_EV_RANGE.0,
+                max_ev: AGX_EV_RANGE.1,
             },
             Tonemapping::BlenderFilmic => Self::Log2 {
-                min_ev: -11.0,
-                max_ev: 12.0,
+                min_ev: FILMIC_EV_RANGE.0,
+                max_ev: FILMIC_EV_RANGE.1,
             },
             _ => Self::Rational,
         }

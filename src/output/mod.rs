@@ -175,8 +175,41 @@ pub fn shader_defs(
     vec![def.into()]
 }
 
+/// The refinement's numbers for `bevy_badf::codes` (part of [`codes_wgsl`]): the forward LUTs'
+/// header, the log2 ranges of the LUTs' encodings, and the Gauss–Newton constants.
+fn refine_codes() -> String {
+    let mut s = String::new();
+    s.push_str(&format!(
+        "const INVERSE_FORWARD_HEADER: u32 = {}u;\n",
+        refine::FORWARD_HEADER
+    ));
+    for (name, (lo, hi)) in [
+        ("AGX_EV", tonemap::AGX_EV_RANGE),
+        ("FILMIC_EV", tonemap::FILMIC_EV_RANGE),
+    ] {
+        s.push_str(&format!(
+            "const {name}: vec2<f32> = vec2<f32>({:?}, {:?});\n",
+            lo as f32, hi as f32
+        ));
+    }
+    s.push_str(&format!(
+        "const REFINE_STEPS: u32 = {}u;\nconst REFINE_STEP_HALVINGS: u32 = {}u;\n\
+         const REFINE_JACOBIAN_STEP: f32 = {:?};\nconst REFINE_DAMPING: f32 = {:?};\n\
+         const REFINED: f32 = {:?};\nconst REFINE_UNCONVERGED: vec2<f32> = vec2<f32>({:?}, {:?});\n",
+        refine::REFINE_STEPS,
+        refine::STEP_HALVINGS,
+        refine::JACOBIAN_STEP as f32,
+        refine::STEP_DAMPING as f32,
+        refine::REFINED as f32,
+        refine::UNCONVERGED.0 as f32,
+        refine::UNCONVERGED.1 as f32,
+    ));
+    s
+}
+
 /// The output's numbers for the generated `bevy_badf::codes` WGSL library: the tonemapper
-/// codes (`TONEMAPPER_*`), the table's size and slabs, and the inverses' limits.
+/// codes (`TONEMAPPER_*`), the table's size and slabs, the inverses' limits, and the
+/// refinement's numbers ([`refine_codes`]).
 pub(crate) fn codes_wgsl() -> String {
     let names = [
         "NONE",
@@ -206,22 +239,7 @@ pub(crate) fn codes_wgsl() -> String {
         table::HEADER_TEXEL,
         table::INVERSE_SLICE_WIDTH
     ));
-    s.push_str(&format!(
-        "const INVERSE_FORWARD_HEADER: u32 = {}u;\n",
-        refine::FORWARD_HEADER
-    ));
-    s.push_str(&format!(
-        "const REFINE_STEPS: u32 = {}u;\nconst REFINE_STEP_HALVINGS: u32 = {}u;\n\
-         const REFINE_JACOBIAN_STEP: f32 = {:?};\nconst REFINE_DAMPING: f32 = {:?};\n\
-         const REFINED: f32 = {:?};\nconst REFINE_UNCONVERGED: vec2<f32> = vec2<f32>({:?}, {:?});\n",
-        refine::REFINE_STEPS,
-        refine::STEP_HALVINGS,
-        refine::JACOBIAN_STEP as f32,
-        refine::STEP_DAMPING as f32,
-        refine::REFINED as f32,
-        refine::UNCONVERGED.0 as f32,
-        refine::UNCONVERGED.1 as f32,
-    ));
+    s.push_str(&refine_codes());
     for (name, m) in [
         ("ACES_IN_INVERSE", inverse::inverse_rows(tonemap::ACES_IN)),
         ("ACES_OUT_INVERSE", inverse::inverse_rows(tonemap::ACES_OUT)),

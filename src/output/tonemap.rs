@@ -214,8 +214,8 @@ pub fn uses_lut(t: Tonemapping) -> bool {
 }
 
 /// The `convertOpenDomainToNormalizedLog2_` of Bevy's AgX and Filmic: log2 of the stimulus
-/// over mid grey (0.18), from `min_ev` to `max_ev`, normalised to `[0, 1]`.
-pub fn log2_encode(c: DVec3, min_ev: f64, max_ev: f64) -> DVec3 {
+/// over mid grey (0.18), over `(min_ev, max_ev)` (e.g. [`AGX_EV_RANGE`]), normalised to `[0, 1]`.
+pub fn log2_encode(c: DVec3, (min_ev, max_ev): (f64, f64)) -> DVec3 {
     let c = c.max(DVec3::ZERO);
     let c = DVec3::select(
         c.cmplt(DVec3::splat(0.000_030_517_57)),
@@ -280,6 +280,11 @@ pub const AGX_INSET: [[f64; 3]; 3] = [
     [0.042_375_65, 0.078_433_6, 0.879_142_97],
 ];
 
+/// The log2 range (EV from mid grey 0.18: darkest, brightest) AgX's LUT is indexed over.
+pub const AGX_EV_RANGE: (f64, f64) = (-10.0, 6.5);
+/// The log2 range BlenderFilmic's LUT is indexed over (Bevy's `Blender_-11_12` LUT).
+pub const FILMIC_EV_RANGE: (f64, f64) = (-11.0, 12.0);
+
 /// PBR Neutral's start of compression (K_s) and desaturation speed (K_d).
 pub const PBR_NEUTRAL_START: f64 = 0.8 - 0.04;
 /// See [`PBR_NEUTRAL_START`].
@@ -324,17 +329,10 @@ pub fn tonemap_with(t: Tonemapping, c: DVec3, lut: Option<&Lut3d>) -> Option<DVe
             }
         }
         Tonemapping::AcesFitted => aces_fitted(c),
-        Tonemapping::AgX => {
-            let inset = rows(AGX_INSET, c);
-            let e = log2_encode(inset, -10.0, 6.5).clamp(DVec3::ZERO, DVec3::ONE);
-            lut?.sample(e)
-        }
+        Tonemapping::AgX => lut?.sample(log2_encode(rows(AGX_INSET, c), AGX_EV_RANGE)),
         Tonemapping::SomewhatBoringDisplayTransform => somewhat_boring(c),
         Tonemapping::TonyMcMapface => lut?.sample(c / (c + 1.0)),
-        Tonemapping::BlenderFilmic => {
-            let e = log2_encode(c, -11.0, 12.0).clamp(DVec3::ZERO, DVec3::ONE);
-            lut?.sample(e)
-        }
+        Tonemapping::BlenderFilmic => lut?.sample(log2_encode(c, FILMIC_EV_RANGE)),
         Tonemapping::KhronosPbrNeutral => pbr_neutral(c),
     })
 }

@@ -6,7 +6,7 @@
 #import bevy_badf::bindings::badf_inverse_tonemapping
 #import bevy_badf::color::linear_to_srgb
 #import bevy_badf::codes::{
-    AGX_INSET, INVERSE_FORWARD_HEADER, INVERSE_HEADER, INVERSE_MAX_RATIONAL, INVERSE_SLICE_WIDTH,
+    AGX_EV, AGX_INSET, FILMIC_EV, INVERSE_FORWARD_HEADER, INVERSE_HEADER, INVERSE_MAX_RATIONAL, INVERSE_SLICE_WIDTH,
     INVERSE_TABLE_SIZE, REFINE_DAMPING, REFINE_JACOBIAN_STEP, REFINE_STEP_HALVINGS,
     REFINE_STEPS, REFINE_UNCONVERGED, REFINED, TONEMAPPER_AGX, TONEMAPPER_BLENDER_FILMIC, TONEMAPPER_SOMEWHAT_BORING,
 }
@@ -50,23 +50,28 @@ fn forward_sample(lut: ForwardLut, e: vec3<f32>) -> vec3<f32> {
     return mix(mix(c00, c10, f.y), mix(c01, c11, f.y), f.z);
 }
 
+// Encoding::Log2::decode over the log2 range ev (darkest, brightest EV from mid grey).
+fn decode_log2(e: vec3<f32>, ev: vec2<f32>) -> vec3<f32> {
+    return 0.18 * exp2(clamp(e, vec3<f32>(0.0), vec3<f32>(1.0)) * (ev.y - ev.x) + ev.x);
+}
+
 // Encoding::of(t).decode: the stimulus of encoded e.
 fn decode(t: u32, e: vec3<f32>) -> vec3<f32> {
     if t == TONEMAPPER_AGX {
-        return 0.18 * exp2(clamp(e, vec3<f32>(0.0), vec3<f32>(1.0)) * 16.5 - 10.0);
+        return decode_log2(e, AGX_EV);
     } else if t == TONEMAPPER_BLENDER_FILMIC {
-        return 0.18 * exp2(clamp(e, vec3<f32>(0.0), vec3<f32>(1.0)) * 23.0 - 11.0);
+        return decode_log2(e, FILMIC_EV);
     }
     let c = clamp(e, vec3<f32>(0.0), vec3<f32>(INVERSE_MAX_RATIONAL));
     return c / (1.0 - c);
 }
 
 // tonemap::log2_encode, clamped to [0, 1].
-fn log2_encode(c_in: vec3<f32>, min_ev: f32, max_ev: f32) -> vec3<f32> {
+fn log2_encode(c_in: vec3<f32>, ev: vec2<f32>) -> vec3<f32> {
     var c = max(c_in, vec3<f32>(0.0));
     c = select(c, c + 0.00001525878, c < vec3<f32>(0.00003051757));
-    let l = clamp(log2(c / 0.18), vec3<f32>(min_ev), vec3<f32>(max_ev));
-    return clamp((l - min_ev) / (max_ev - min_ev), vec3<f32>(0.0), vec3<f32>(1.0));
+    let l = clamp(log2(c / 0.18), vec3<f32>(ev.x), vec3<f32>(ev.y));
+    return clamp((l - ev.x) / (ev.y - ev.x), vec3<f32>(0.0), vec3<f32>(1.0));
 }
 
 fn tonemap_curve(v: vec3<f32>) -> vec3<f32> {
@@ -95,9 +100,9 @@ fn shown(t: u32, lut: ForwardLut, e: vec3<f32>) -> vec3<f32> {
     if t == TONEMAPPER_SOMEWHAT_BORING {
         y = somewhat_boring(c);
     } else if t == TONEMAPPER_AGX {
-        y = forward_sample(lut, log2_encode(c * AGX_INSET, -10.0, 6.5));
+        y = forward_sample(lut, log2_encode(c * AGX_INSET, AGX_EV));
     } else if t == TONEMAPPER_BLENDER_FILMIC {
-        y = forward_sample(lut, log2_encode(c, -11.0, 12.0));
+        y = forward_sample(lut, log2_encode(c, FILMIC_EV));
     } else {
         y = forward_sample(lut, c / (c + 1.0));
     }
