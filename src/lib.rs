@@ -24,6 +24,7 @@ pub mod material;
 pub mod meshes;
 pub mod model;
 pub mod output;
+pub mod overrides;
 pub mod preset;
 pub mod scene;
 pub mod scene_table;
@@ -50,9 +51,10 @@ pub mod prelude {
     pub use crate::material::{BadfDebugView, BadfKeys, BadfMaterial};
     pub use crate::model::{
         Badf, BadfError, Blend, FrameSpace, IlluminationFrame, Key, KeySource, Keys, Layer,
-        LayerKey, LightSource, Profile, Rgba, SceneLight, ShadingType, Shape,
+        LayerKey, LayerOverride, LightSource, Profile, Rgba, SceneLight, ShadingType, Shape,
     };
     pub use crate::output::BadfOutput;
+    pub use crate::overrides::BadfLayerOverrides;
     pub use crate::scene::{BadfScene, BaseColorLayers};
     pub use crate::{BadfPlugin, BadfPlugins};
     pub use bevy::math::{DQuat, DVec3};
@@ -60,9 +62,10 @@ pub mod prelude {
 
 /// Every BADF subsystem's plugin, as a group (like Bevy's `DefaultPlugins`), in this order:
 /// [`curvature::CurvaturePlugin`], [`lights::BadfLightsPlugin`], [`output::BadfOutputPlugin`]
-/// (the camera's display transform), [`frame::IlluminationFramePlugin`] (per-entity frames;
-/// these two add [`scene_table::SceneTablePlugin`]), [`material::BadfMaterialPlugin`] (the
-/// material, its validation, keys and κ readers; it needs the curvature, lights and output
+/// (the camera's display transform), [`frame::IlluminationFramePlugin`] (per-entity frames),
+/// [`overrides::LayerOverridesPlugin`] (per-entity layer overrides; these three add
+/// [`scene_table::SceneTablePlugin`]), [`material::BadfMaterialPlugin`] (the material, its
+/// validation, keys and κ readers; it needs the curvature, lights, output and overrides
 /// plugins and adds them if absent; without the frame plugin every entity draws with its
 /// material's frame), [`loader::BadfPresetPlugin`] (`*.badf.ron` assets) and
 /// [`scene::BadfScenePlugin`] (glTF scenes). An app that wants fewer disables members
@@ -77,6 +80,7 @@ impl PluginGroup for BadfPlugins {
             .add(lights::BadfLightsPlugin)
             .add(output::BadfOutputPlugin)
             .add(frame::IlluminationFramePlugin)
+            .add(overrides::LayerOverridesPlugin)
             .add(material::BadfMaterialPlugin)
             .add(loader::BadfPresetPlugin)
             .add(scene::BadfScenePlugin)

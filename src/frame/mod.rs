@@ -29,7 +29,9 @@ impl Plugin for IlluminationFramePlugin {
             .init_resource::<FrameSlots>()
             .configure_sets(
                 PostUpdate,
-                IlluminationFrameSystems.after(TransformSystems::Propagate),
+                IlluminationFrameSystems
+                    .after(TransformSystems::Propagate)
+                    .before(crate::scene_table::DrawTagSystems),
             )
             .add_systems(
                 PostUpdate,
@@ -48,8 +50,8 @@ impl Plugin for IlluminationFramePlugin {
 /// source share one slot there (a light turning writes one slot, however many entities follow
 /// it; the vertex stage composes it with each draw's material frame). The entity's `MeshTag`
 /// carries its slot: the plugin sets it (tags with bit 31 set,
-/// [`ENTITY_FRAME_TAG`](crate::scene_table::ENTITY_FRAME_TAG)); an entity with a `MeshTag` of
-/// the app's own keeps its material's frame (one warning). At most
+/// [`DRAW_TAG`](crate::scene_table::DRAW_TAG)); an entity with a `MeshTag` of the app's own
+/// keeps its material's frame (one warning). At most
 /// [`ENTITY_FRAME_CAPACITY`](crate::scene_table::ENTITY_FRAME_CAPACITY) distinct sources at
 /// once, for any number of entities.
 #[derive(Component, Reflect, Clone, Copy, Debug, PartialEq)]

@@ -11,7 +11,7 @@ use bevy::prelude::*;
 use super::{IlluminationFrameSource, entity_frame_row};
 use crate::material::BadfMaterial;
 use crate::scene_table::{
-    ENTITY_FRAME_CAPACITY, ENTITY_FRAME_TAG, ENTITY_FRAME_TEXELS, EntityFrameTexels,
+    DRAW_TAG, DrawSlots, ENTITY_FRAME_CAPACITY, ENTITY_FRAME_TEXELS, EntityFrameTexels,
 };
 
 /// A source as a slot's key: its variant, light and rotation (bit patterns).
@@ -85,11 +85,6 @@ impl FrameSlots {
     /// How many entities draw with a slot.
     pub fn entity_count(&self) -> usize {
         self.entities.len()
-    }
-
-    /// The `MeshTag` the plugin gives an entity drawing with `slot`.
-    pub fn tag(slot: u32) -> MeshTag {
-        MeshTag(ENTITY_FRAME_TAG | slot)
     }
 
     /// The slot of `source` for one more entity: its own if it has one, else a new one (grown
@@ -180,7 +175,8 @@ type SourceChanged = Or<(
 /// when some texel changed):
 ///
 /// - each entity with an [`IlluminationFrameSource`] and a [`BadfMaterial`] draws with its
-///   source's slot (one per distinct source) and carries it in its `MeshTag`; it is visited
+///   source's slot (one per distinct source), which its `MeshTag` carries ([`DrawSlots`]
+///   composes the tag); it is visited
 ///   only in a frame where its source, material or tag changed, or it lost one of them;
 /// - each light-following slot is resolved every frame (one light lookup and one rotation a
 ///   slot); the others when they are made.
@@ -189,7 +185,6 @@ type SourceChanged = Or<(
 /// finite) keeps the last frame, with one warning.
 #[allow(clippy::too_many_arguments)]
 pub(super) fn publish_entity_frames(
-    mut commands: Commands,
     changed: Query<(Entity, &IlluminationFrameSource, Option<&MeshTag>), SourceChanged>,
     framed: Query<
         (),
@@ -201,39 +196,23 @@ pub(super) fn publish_entity_frames(
     transforms: Query<&GlobalTransform>,
     mut lost_source: RemovedComponents<IlluminationFrameSource>,
     mut lost_material: RemovedComponents<MeshMaterial3d<BadfMaterial>>,
-    mut lost_tag: RemovedComponents<MeshTag>,
     mut slots: ResMut<FrameSlots>,
+    mut draws: ResMut<DrawSlots>,
     mut published: ResMut<EntityFrameTexels>,
 ) {
     let slots = &mut *slots;
     let texels = &mut published.bypass_change_detection().0;
     let mut changed_texels = false;
     for entity in lost_source.read().chain(lost_material.read()) {
-        let Some(slot) = slots.release(entity, texels) else {
-            continue;
-        };
-        changed_texels = true;
-        let ours = FrameSlots::tag(slot);
-        if let Ok(mut e) = commands.get_entity(entity) {
-            e.queue_silenced(move |mut e: EntityWorldMut| {
-                if e.get::<MeshTag>() == Some(&ours) {
-                    e.remove::<MeshTag>();
-                }
-            });
-        }
-    }
-    // An entity whose tag the app removed is tagged again.
-    for entity in lost_tag.read() {
-        if let Some(slot) = slots.slot(entity)
-            && framed.contains(entity)
-            && let Ok(mut e) = commands.get_entity(entity)
-        {
-            e.insert(FrameSlots::tag(slot));
+        if slots.release(entity, texels).is_some() {
+            changed_texels = true;
+            draws.set_frame(entity, None);
         }
     }
     for (entity, source, tag) in &changed {
         if framed.contains(entity) {
-            changed_texels |= slots.follow(entity, source, tag, texels, &transforms, &mut commands);
+            changed_texels |= slots.follow(entity, source, tag, texels, &transforms);
+            draws.set_frame(entity, slots.slot(entity));
         }
     }
     changed_texels |= resolve_light_slots(slots, texels, &transforms);
@@ -244,8 +223,8 @@ pub(super) fn publish_entity_frames(
 
 impl FrameSlots {
     /// Gives `entity` the slot of its `source` (acquiring one for a new source, releasing the
-    /// one it had) and its tag, unless the app tags it itself or the source cannot be
-    /// resolved (one warning each); whether the published texels changed.
+    /// one it had), unless the app tags it itself or the source cannot be resolved (one
+    /// warning each); whether the published texels changed.
     fn follow(
         &mut self,
         entity: Entity,
@@ -253,21 +232,15 @@ impl FrameSlots {
         tag: Option<&MeshTag>,
         texels: &mut Vec<Vec4>,
         transforms: &Query<&GlobalTransform>,
-        commands: &mut Commands,
     ) -> bool {
         let mut changed = false;
         let current = self.slot(entity);
-        match tag.map(|t| t.0) {
-            // The plugin's tag for the slot it holds: nothing but (maybe) the source changed.
-            Some(t) if Some(t) == current.map(|s| FrameSlots::tag(s).0) => {}
-            // Another tag: the app's own (set since, or from the start); it keeps it, the
-            // entity its material's frame.
-            Some(t) if t & ENTITY_FRAME_TAG == 0 || current.is_none() => {
-                changed |= self.release(entity, texels).is_some();
-                self.warn_once(entity, Warning::OwnTag, own_tag_message);
-                return changed;
-            }
-            _ => {}
+        // A tag of the app's own (set since, or from the start): it keeps it, the entity its
+        // material's frame.
+        if tag.is_some_and(|t| t.0 & DRAW_TAG == 0) {
+            changed |= self.release(entity, texels).is_some();
+            self.warn_once(entity, Warning::OwnTag, own_tag_message);
+            return changed;
         }
         let key = SourceKey::of(source);
         let same = current
@@ -299,10 +272,6 @@ impl FrameSlots {
             }
             self.entities.insert(entity, slot);
             changed = true;
-        }
-        let slot = self.slot(entity).expect("the entity has a slot");
-        if tag != Some(&FrameSlots::tag(slot)) {
-            commands.entity(entity).insert(FrameSlots::tag(slot));
         }
         changed
     }

@@ -108,10 +108,15 @@ pub fn wgsl() -> String {
 
 /// The data layouts the shaders index by: the scene table's entity frames and light indices,
 /// and the size limits.
-fn layout_codes() -> [(&'static str, u32); 10] {
+fn layout_codes() -> [(&'static str, u32); 15] {
     use crate::scene_table as t;
     [
-        ("ENTITY_FRAME_TAG", t::ENTITY_FRAME_TAG),
+        ("DRAW_TAG", t::DRAW_TAG),
+        ("FRAME_SLOT_BITS", t::FRAME_SLOT_BITS),
+        ("FRAME_SLOT_MASK", t::FRAME_SLOT_MASK),
+        ("OVERRIDE_SLOT_MASK", t::OVERRIDE_SLOT_MASK),
+        ("OVERRIDE_BASE", t::OVERRIDE_BASE as u32),
+        ("OVERRIDE_TEXELS", t::OVERRIDE_TEXELS as u32),
         ("ENTITY_FRAME_BASE", t::ENTITY_FRAME_BASE as u32),
         ("ENTITY_FRAME_TEXELS", t::ENTITY_FRAME_TEXELS as u32),
         ("ENTITY_FRAME_CAPACITY", t::ENTITY_FRAME_CAPACITY as u32),

@@ -81,6 +81,9 @@ impl Plugin for BadfMaterialPlugin {
         if !app.is_plugin_added::<crate::output::BadfOutputPlugin>() {
             app.add_plugins(crate::output::BadfOutputPlugin);
         }
+        if !app.is_plugin_added::<crate::overrides::LayerOverridesPlugin>() {
+            app.add_plugins(crate::overrides::LayerOverridesPlugin);
+        }
         register_shaders(app);
         app.add_plugins(MaterialPlugin::<BadfMaterial>::default());
         if !app.world().contains_resource::<Assets<ShaderBuffer>>() {

@@ -11,6 +11,7 @@ mod frame;
 mod keys;
 mod layer;
 mod light;
+mod overrides;
 mod profile;
 mod shape;
 
@@ -27,6 +28,7 @@ pub use light::{
     DEFAULT_REFERENCE_ILLUMINANCE, LightKind, LightSample, LightSource, LitPoint, MAX_CHANNELS,
     ModelLight, SceneLight, distance_attenuation, spot_attenuation,
 };
+pub use overrides::{LayerOverride, MAX_COLOR_SCALE, validate_overrides};
 pub use profile::{Profile, ProfileConstants, bias, exponent};
 pub use shape::{MAX_SLOPE, Shape};
 

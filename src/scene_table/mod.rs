@@ -5,11 +5,16 @@
 //!   E_ref, and the point and spot channel lights' indices among Bevy's clustered lights, which
 //!   the render world fills), written by [`crate::lights`];
 //! - from texel [`ENTITY_FRAME_BASE`] on (row 1 on): the per-entity illumination frames,
-//!   [`ENTITY_FRAME_TEXELS`] texels per frame source, written by [`crate::frame`]; a draw finds its
-//!   entity's texels by its `MeshTag` ([`ENTITY_FRAME_TAG`]; `shaders/entity_frame.wgsl`).
+//!   [`ENTITY_FRAME_TEXELS`] texels per frame source, written by [`crate::frame`];
+//! - from texel [`OVERRIDE_BASE`] on: the per-entity layer overrides, [`OVERRIDE_TEXELS`]
+//!   texels per distinct set, written by [`crate::overrides`].
 //!
-//! The main world publishes the texels in two resources ([`SceneLightTexels`],
-//! [`EntityFrameTexels`]) when they change; the render world writes the part that changed into
+//! A draw finds its entity's slots by its `MeshTag`, which one system composes from both
+//! ([`DrawSlots`], `tags.rs`; the layout at [`DRAW_TAG`]).
+//!
+//! The main world publishes the texels in three resources ([`SceneLightTexels`],
+//! [`EntityFrameTexels`], [`LayerOverrideTexels`]) when they change; the render world writes
+//! the part that changed into
 //! the texture (`RenderQueue::write_texture`). A moving light or frame source so writes no asset
 //! and rebuilds no bind group: the texture is created once, at its full size, and never
 //! re-created.
@@ -26,8 +31,17 @@ use bevy::render::renderer::RenderQueue;
 use bevy::render::texture::GpuImage;
 use bevy::render::{Render, RenderApp, RenderSystems};
 use bevy::shader::load_shader_library;
+use bevy::transform::TransformSystems;
 
 use crate::data_texture::{DATA_TEXTURE_WIDTH, data_image};
+use crate::model::MAX_LAYERS;
+
+mod tags;
+
+pub use tags::{
+    DRAW_TAG, DrawSlots, DrawTagSystems, FRAME_SLOT_BITS, FRAME_SLOT_MASK, OVERRIDE_SLOT_MASK,
+    draw_tag,
+};
 
 /// The scene table's texture (`Rgba32Float`, [`DATA_TEXTURE_WIDTH`] × [`SCENE_TABLE_ROWS`]
 /// texels), bound by every BADF material.
@@ -45,13 +59,23 @@ pub const ENTITY_FRAME_TEXELS: usize = 2;
 /// The first texel of the entity frames: the start of row 1.
 pub(crate) const ENTITY_FRAME_BASE: usize = DATA_TEXTURE_WIDTH;
 
-/// The bit of a `MeshTag` that says the rest is the entity's frame slot. Tags the plugin does
-/// not set (this bit clear) are left to the app and mean "no entity frame".
-pub const ENTITY_FRAME_TAG: u32 = 1 << 31;
+/// The most distinct sets of layer overrides at once (each a slot, shared by every entity
+/// with the same overrides); past it, an entity with a new set draws its material's layers
+/// (one warning names it).
+pub const OVERRIDE_CAPACITY: usize = 4096;
 
-/// Rows of the scene table: row 0 the scene lights, then the entity frames.
+/// Texels per override slot: per layer i, texel i is (colour multiplier rgb, alpha scale),
+/// then texel `MAX_LAYERS + i / 4`, component `i % 4`, is its offset shift (rad).
+pub const OVERRIDE_TEXELS: usize = MAX_LAYERS + MAX_LAYERS / 4;
+
+/// The first texel of the layer overrides, after the entity frames.
+pub(crate) const OVERRIDE_BASE: usize =
+    ENTITY_FRAME_BASE + ENTITY_FRAME_CAPACITY * ENTITY_FRAME_TEXELS;
+
+/// Rows of the scene table: row 0 the scene lights, then the entity frames, then the layer
+/// overrides.
 pub(crate) const SCENE_TABLE_ROWS: usize =
-    1 + (ENTITY_FRAME_CAPACITY * ENTITY_FRAME_TEXELS).div_ceil(DATA_TEXTURE_WIDTH);
+    (OVERRIDE_BASE + OVERRIDE_CAPACITY * OVERRIDE_TEXELS).div_ceil(DATA_TEXTURE_WIDTH);
 
 /// The scene lights' texels (row 0; `lights::SceneLightsUniform::texels`), published by
 /// [`crate::lights`] when they change.
@@ -62,6 +86,11 @@ pub struct SceneLightTexels(pub Vec<Vec4>);
 /// [`ENTITY_FRAME_CAPACITY`] slots), published by [`crate::frame`] when they change.
 #[derive(Resource, ExtractResource, Clone, Debug, Default, PartialEq)]
 pub struct EntityFrameTexels(pub Vec<Vec4>);
+
+/// The layer overrides' texels, slot after slot ([`OVERRIDE_TEXELS`] each, at most
+/// [`OVERRIDE_CAPACITY`] slots), published by [`crate::overrides`] when they change.
+#[derive(Resource, ExtractResource, Clone, Debug, Default, PartialEq)]
+pub struct LayerOverrideTexels(pub Vec<Vec4>);
 
 /// Adds the scene table, its resources and its render-world writer; added by the lights and
 /// frame plugins (and so by [`BadfPlugin`](crate::BadfPlugin)).
@@ -78,9 +107,17 @@ impl Plugin for SceneTablePlugin {
         load_shader_library!(app, "shaders/entity_frame.wgsl");
         app.init_resource::<SceneLightTexels>()
             .init_resource::<EntityFrameTexels>()
+            .init_resource::<LayerOverrideTexels>()
+            .init_resource::<DrawSlots>()
+            .configure_sets(
+                PostUpdate,
+                DrawTagSystems.after(TransformSystems::Propagate),
+            )
+            .add_systems(PostUpdate, tags::write_draw_tags.in_set(DrawTagSystems))
             .add_plugins((
                 ExtractResourcePlugin::<SceneLightTexels>::default(),
                 ExtractResourcePlugin::<EntityFrameTexels>::default(),
+                ExtractResourcePlugin::<LayerOverrideTexels>::default(),
             ));
         if let Some(render_app) = app.get_sub_app_mut(RenderApp) {
             render_app.add_systems(
@@ -95,7 +132,7 @@ impl Plugin for SceneTablePlugin {
 
 /// The render-world system that writes the scene table's texture (in
 /// `RenderSystems::PrepareResources`): what changes the render world's [`SceneLightTexels`] or
-/// [`EntityFrameTexels`] runs before it.
+/// [`EntityFrameTexels`] or [`LayerOverrideTexels`] runs before it.
 #[derive(SystemSet, Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct SceneTableSystems;
 
@@ -108,6 +145,7 @@ struct Written(Option<bevy::render::render_resource::TextureId>);
 fn write_scene_table(
     lights: Option<Res<SceneLightTexels>>,
     frames: Option<Res<EntityFrameTexels>>,
+    overrides: Option<Res<LayerOverrideTexels>>,
     images: Res<RenderAssets<GpuImage>>,
     queue: Res<RenderQueue>,
     mut written: Local<Written>,
@@ -162,5 +200,10 @@ fn write_scene_table(
         && (fresh || frames.is_changed())
     {
         write(ENTITY_FRAME_BASE, &frames.0);
+    }
+    if let Some(overrides) = overrides
+        && (fresh || overrides.is_changed())
+    {
+        write(OVERRIDE_BASE, &overrides.0);
     }
 }

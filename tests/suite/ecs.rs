@@ -18,7 +18,7 @@ use bevy_badf::material::{
     send_prepare_again, update_key_weights,
 };
 use bevy_badf::model::*;
-use bevy_badf::scene_table::{ENTITY_FRAME_TEXELS, EntityFrameTexels};
+use bevy_badf::scene_table::{ENTITY_FRAME_TEXELS, EntityFrameTexels, draw_tag};
 
 /// Minimal plugins, assets (materials, images, buffers) and transforms, and a count of the
 /// material `Modified` events of each update.
@@ -143,11 +143,11 @@ fn frame_sources_give_each_entity_its_own_frame_and_write_no_material() {
     assert_eq!(slots.entity_count(), 3);
     assert_eq!(
         app.world().get::<MeshTag>(first),
-        Some(&FrameSlots::tag(s1))
+        draw_tag(Some(s1), None).as_ref()
     );
     assert_eq!(
         app.world().get::<MeshTag>(second),
-        Some(&FrameSlots::tag(s2))
+        draw_tag(Some(s2), None).as_ref()
     );
     assert_eq!(app.world().get::<MeshTag>(tagged), Some(&MeshTag(7)));
     let world = |q: Quat| IlluminationFrame::world(q.as_dquat());

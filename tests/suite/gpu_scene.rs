@@ -149,8 +149,7 @@ fn entities_sharing_a_material_follow_their_own_frames() {
     let second = assert_matches(&image, &sheet, reference(q_turned));
     println!(
         "own frames: max error {:.3}/255, then {:.3}/255",
-        first * 255.0,
-        second * 255.0
+        first, second
     );
     let material = app
         .world()

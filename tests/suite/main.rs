@@ -55,6 +55,7 @@ mod model_badf;
 mod model_profile;
 mod model_shape;
 mod model_validation;
+mod overrides;
 mod preset_format;
 mod preset_fuzz;
 #[cfg(feature = "headless")]

@@ -10,6 +10,7 @@
 #import bevy_badf::types::BadfLayer
 #import bevy_badf::layer::{Geometry, layer_angle, blend, shape_at}
 #import bevy_badf::profile::profile
+#import bevy_badf::overrides::overridden
 #ifdef BADF_KEYS
 #import bevy_badf::keys::keyed_layer
 #endif
@@ -119,10 +120,12 @@ fn composite(g: Geometry) -> vec4<f32> {
     let count = min(badf.layer_count, MAX_LAYERS);
     for (var i = 0u; i < count; i += 1u) {
 #ifdef BADF_KEYS
-        let layer = keyed_layer(badf.layers[i], i, g.key_weights_a, g.key_weights_b);
+        let keyed = keyed_layer(badf.layers[i], i, g.key_weights_a, g.key_weights_b);
 #else
-        let layer = badf.layers[i];
+        let keyed = badf.layers[i];
 #endif
+        // The entity's overrides of the layer (after keys, before shape and scene lights).
+        let layer = overridden(keyed, i, g.overrides);
 #ifdef BADF_LIT
         if layer.scene.x != LIGHT_SOURCE_FRAME {
             c = apply_lit(c, layer, g);

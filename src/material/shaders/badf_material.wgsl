@@ -28,6 +28,7 @@
 #endif
 #import bevy_badf::frame::safe_normalize
 #import bevy_badf::layer::Geometry
+#import bevy_badf::overrides::draw_overrides
 #ifdef BADF_VERTEX
 #import bevy_badf::vertex_io::BadfVertexOutput
 #endif
@@ -127,6 +128,7 @@ fn shading_geometry(in: FragmentIn, is_front: bool, s: SurfaceSamples) -> Geomet
     var g: Geometry;
     g.n = n;
     g.v = v;
+    g.overrides = draw_overrides(in.instance_index);
 #ifdef BADF_BASE_COLOR
     // The base colour as the layers take it: display-referred sRGB.
     g.base = vec4<f32>(linear_to_srgb(saturate(s.base.rgb)), saturate(s.base.a));

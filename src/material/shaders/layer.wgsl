@@ -49,6 +49,8 @@ struct Geometry {
 #endif
     // The view-centred mean curvature κ from the curvature pass (only with BADF_SHAPE).
     kappa: f32,
+    // The draw's layer overrides (overrides::draw_overrides; 0: none).
+    overrides: u32,
 #ifdef BADF_BASE_COLOR
     // The surface's base colour, display-referred sRGB, straight alpha (material::BadfSurface).
     base: vec4<f32>,

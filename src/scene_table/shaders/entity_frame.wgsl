@@ -1,9 +1,9 @@
 // Mirrors src/frame (row.rs, slots.rs) and src/scene_table: a draw's own illumination frame,
-// read from the scene table by the draw's MeshTag (bit 31 set: the rest is the slot of the
-// entity's frame source, shared by every entity with that source).
+// read from the scene table by the draw's MeshTag (DRAW_TAG set: its low FRAME_SLOT_BITS are
+// the slot + 1 of the entity's frame source, shared by every entity with that source).
 #define_import_path bevy_badf::entity_frame
 
-#import bevy_badf::codes::{ENTITY_FRAME_BASE, ENTITY_FRAME_CAPACITY, ENTITY_FRAME_TAG, ENTITY_FRAME_TEXELS, SPACE_VIEW}
+#import bevy_badf::codes::{DRAW_TAG, ENTITY_FRAME_BASE, ENTITY_FRAME_CAPACITY, ENTITY_FRAME_TEXELS, FRAME_SLOT_MASK, SPACE_VIEW}
 #import bevy_badf::scene_table::table_texel
 #import bevy_pbr::mesh_functions::get_tag
 #import bevy_pbr::mesh_view_bindings::view
@@ -29,10 +29,11 @@ fn entity_frame(instance_index: u32, material_q: vec4<f32>) -> EntityFrame {
     var f: EntityFrame;
     f.found = false;
     let tag = get_tag(instance_index);
-    let slot = tag & ~ENTITY_FRAME_TAG;
-    if (tag & ENTITY_FRAME_TAG) == 0u || slot >= ENTITY_FRAME_CAPACITY {
+    let field = tag & FRAME_SLOT_MASK;
+    if (tag & DRAW_TAG) == 0u || field == 0u || field > ENTITY_FRAME_CAPACITY {
         return f;
     }
+    let slot = field - 1u;
     let i = ENTITY_FRAME_BASE + slot * ENTITY_FRAME_TEXELS;
     let b = table_texel(i + 1u);
     if b.y != 1.0 {

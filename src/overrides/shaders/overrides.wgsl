@@ -1,0 +1,45 @@
+// Mirrors src/overrides and src/model/overrides.rs: a draw's layer overrides, read from the
+// scene table by the draw's MeshTag (DRAW_TAG set: the bits above FRAME_SLOT_BITS are the
+// slot + 1 of the entity's override set), applied to a layer after its keys.
+#define_import_path bevy_badf::overrides
+
+#import bevy_badf::codes::{DRAW_TAG, FRAME_SLOT_BITS, MAX_LAYERS, OVERRIDE_BASE, OVERRIDE_SLOT_MASK, OVERRIDE_TEXELS}
+#import bevy_badf::scene_table::table_texel
+#import bevy_badf::types::BadfLayer
+#import bevy_pbr::mesh_functions::get_tag
+
+// The first texel of the override set the draw `instance_index` draws with, + 1; 0 without
+// one (the same for every fragment of a draw).
+fn draw_overrides(instance_index: u32) -> u32 {
+    let tag = get_tag(instance_index);
+    if (tag & DRAW_TAG) == 0u {
+        return 0u;
+    }
+    let field = (tag >> FRAME_SLOT_BITS) & OVERRIDE_SLOT_MASK;
+    if field == 0u {
+        return 0u;
+    }
+    return OVERRIDE_BASE + (field - 1u) * OVERRIDE_TEXELS + 1u;
+}
+
+// c as a LayerOverride's (colour multiplier, alpha scale) `m` makes it: rgb × m clamped to 1.
+fn overridden_color(c: vec4<f32>, m: vec4<f32>) -> vec4<f32> {
+    return vec4<f32>(min(c.rgb * m.rgb, vec3<f32>(1.0)), c.a * m.a);
+}
+
+// Layer `i` with the overrides that start at texel `at` − 1 (draw_overrides; 0: unchanged):
+// its convex and concave colours multiplied, its profile moved along u by the offset shift
+// (model::LayerOverride::apply).
+fn overridden(layer: BadfLayer, i: u32, at: u32) -> BadfLayer {
+    if at == 0u {
+        return layer;
+    }
+    let first = at - 1u;
+    let m = table_texel(first + i);
+    let shift = table_texel(first + MAX_LAYERS + i / 4u)[i % 4u];
+    var out = layer;
+    out.color = overridden_color(layer.color, m);
+    out.concave = overridden_color(layer.concave, m);
+    out.profile.x = layer.profile.x + shift;
+    return out;
+}

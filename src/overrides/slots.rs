@@ -1,0 +1,211 @@
+//! The override sets' slots in the scene table, and the system that publishes them. A slot
+//! holds one distinct set of overrides, shared by every entity with that set; entities are
+//! visited only when their overrides or tag changed.
+
+use bevy::mesh::MeshTag;
+use bevy::platform::collections::{HashMap, HashSet};
+use bevy::prelude::*;
+
+use super::BadfLayerOverrides;
+use crate::model::{LayerOverride, MAX_LAYERS};
+use crate::scene_table::{
+    DRAW_TAG, DrawSlots, LayerOverrideTexels, OVERRIDE_CAPACITY, OVERRIDE_TEXELS,
+};
+
+/// A set of overrides as a slot's key: each entry's bit patterns, trailing identities dropped.
+type SetKey = Vec<[u64; 5]>;
+
+fn key_of(overrides: &[LayerOverride]) -> SetKey {
+    let mut key: SetKey = overrides.iter().map(key_of_one).collect();
+    let identity = key_of_one(&LayerOverride::IDENTITY);
+    while key.last() == Some(&identity) {
+        key.pop();
+    }
+    key
+}
+
+/// One entry's bit patterns (−0 as 0).
+fn key_of_one(o: &LayerOverride) -> [u64; 5] {
+    [o.color.x, o.color.y, o.color.z, o.alpha, o.offset].map(|v| (v + 0.0).to_bits())
+}
+
+/// The texels of one set: per layer (colour multiplier, alpha scale), then the offset shifts
+/// four to a texel; layers without an entry are the identity.
+pub(crate) fn override_texels(overrides: &[LayerOverride]) -> [Vec4; OVERRIDE_TEXELS] {
+    let mut texels = [Vec4::ZERO; OVERRIDE_TEXELS];
+    for i in 0..MAX_LAYERS {
+        let o = overrides.get(i).copied().unwrap_or(LayerOverride::IDENTITY);
+        texels[i] = o.color.as_vec3().extend(o.alpha as f32);
+        texels[MAX_LAYERS + i / 4][i % 4] = o.offset as f32;
+    }
+    texels
+}
+
+/// Which set holds which slot of the scene table's overrides, and which slot each entity draws
+/// with (a resource of [`LayerOverridesPlugin`](super::LayerOverridesPlugin)); the texels are
+/// in [`LayerOverrideTexels`].
+#[derive(Resource, Default, Debug)]
+pub struct OverrideSlots {
+    entities: HashMap<Entity, u32>,
+    by_set: HashMap<SetKey, u32>,
+    /// Slot → its set and how many entities draw with it (`None` when free).
+    slots: Vec<Option<(SetKey, u32)>>,
+    free: Vec<u32>,
+    warned: HashSet<(Entity, String)>,
+}
+
+impl OverrideSlots {
+    /// The slot `entity` draws with, if any (`0 ..` [`OVERRIDE_CAPACITY`]).
+    pub fn slot(&self, entity: Entity) -> Option<u32> {
+        self.entities.get(&entity).copied()
+    }
+
+    /// How many slots are in use (one per distinct set).
+    pub fn len(&self) -> usize {
+        self.by_set.len()
+    }
+
+    /// Whether no slot is in use.
+    pub fn is_empty(&self) -> bool {
+        self.by_set.is_empty()
+    }
+
+    /// The slot of `overrides` for one more entity (a new one, its texels written, for a new
+    /// set); `None` when every slot is taken.
+    fn acquire(&mut self, overrides: &[LayerOverride], texels: &mut Vec<Vec4>) -> Option<u32> {
+        let key = key_of(overrides);
+        if let Some(&slot) = self.by_set.get(&key) {
+            if let Some((_, users)) = self.slots[slot as usize].as_mut() {
+                *users += 1;
+            }
+            return Some(slot);
+        }
+        let slot = match self.free.pop() {
+            Some(slot) => slot,
+            None if self.slots.len() < OVERRIDE_CAPACITY => {
+                self.slots.push(None);
+                texels.resize(self.slots.len() * OVERRIDE_TEXELS, Vec4::ZERO);
+                self.slots.len() as u32 - 1
+            }
+            None => return None,
+        };
+        let at = slot as usize * OVERRIDE_TEXELS;
+        texels[at..at + OVERRIDE_TEXELS].copy_from_slice(&override_texels(overrides));
+        self.slots[slot as usize] = Some((key.clone(), 1));
+        self.by_set.insert(key, slot);
+        Some(slot)
+    }
+
+    /// `entity` no longer draws with a slot; the slot is freed when it was the last user.
+    /// Whether it had one.
+    fn release(&mut self, entity: Entity) -> bool {
+        let Some(slot) = self.entities.remove(&entity) else {
+            return false;
+        };
+        if let Some((key, users)) = self.slots[slot as usize].as_mut() {
+            *users -= 1;
+            if *users == 0 {
+                self.by_set.remove(key);
+                self.slots[slot as usize] = None;
+                self.free.push(slot);
+            }
+        }
+        true
+    }
+
+    fn warn_once(&mut self, entity: Entity, message: String) {
+        if self.warned.insert((entity, message.clone())) {
+            warn!("{entity}: {message}");
+        }
+    }
+
+    /// Gives `entity` the slot of `overrides` (none for the identity), keeping its last good
+    /// slot when they are invalid or no slot is left, and none when the app tags it itself
+    /// (one warning each); whether a slot changed.
+    fn follow(
+        &mut self,
+        entity: Entity,
+        overrides: &BadfLayerOverrides,
+        tag: Option<&MeshTag>,
+        texels: &mut Vec<Vec4>,
+    ) -> bool {
+        if tag.is_some_and(|t| t.0 & DRAW_TAG == 0) {
+            self.warn_once(entity, own_tag_message());
+            return self.release(entity);
+        }
+        if let Err(err) = overrides.validate() {
+            self.warn_once(
+                entity,
+                format!("BadfLayerOverrides.{err}; keeping its last good overrides"),
+            );
+            return false;
+        }
+        let key = key_of(&overrides.layers);
+        let current = self.slot(entity);
+        let same = current
+            .and_then(|s| self.slots[s as usize].as_ref())
+            .is_some_and(|(k, _)| *k == key);
+        if same || (key.is_empty() && current.is_none()) {
+            return false;
+        }
+        if key.is_empty() {
+            return self.release(entity);
+        }
+        let Some(slot) = self.acquire(&overrides.layers, texels) else {
+            self.warn_once(
+                entity,
+                format!(
+                    "more than {OVERRIDE_CAPACITY} distinct BadfLayerOverrides; keeping its \
+                     last overrides"
+                ),
+            );
+            return false;
+        };
+        self.release(entity);
+        self.entities.insert(entity, slot);
+        true
+    }
+}
+
+/// Entities whose overrides or tag changed (or that are new).
+type OverridesChanged = Or<(Changed<BadfLayerOverrides>, Changed<MeshTag>)>;
+
+/// Publishes the layer overrides to the scene table ([`LayerOverrideTexels`], marked changed
+/// only when a new set was written): each entity with [`BadfLayerOverrides`] that change
+/// something draws with its set's slot (one per distinct set), which its `MeshTag` carries
+/// ([`DrawSlots`] composes the tag). An entity is visited only in a frame where its overrides
+/// or tag changed, or it lost its overrides.
+pub(super) fn publish_layer_overrides(
+    changed: Query<(Entity, &BadfLayerOverrides, Option<&MeshTag>), OverridesChanged>,
+    mut lost: RemovedComponents<BadfLayerOverrides>,
+    mut slots: ResMut<OverrideSlots>,
+    mut draws: ResMut<DrawSlots>,
+    mut published: ResMut<LayerOverrideTexels>,
+) {
+    let texels = &mut published.bypass_change_detection().0;
+    let before = texels.len();
+    let mut written = false;
+    for entity in lost.read() {
+        if slots.release(entity) {
+            draws.set_overrides(entity, None);
+        }
+    }
+    for (entity, overrides, tag) in &changed {
+        let had = slots.slot(entity);
+        if slots.follow(entity, overrides, tag, texels) {
+            let now = slots.slot(entity);
+            // A new set's texels were written when it took a slot no one else had.
+            written |= now.is_some_and(|s| Some(s) != had);
+            draws.set_overrides(entity, now);
+        }
+    }
+    if written || texels.len() != before {
+        published.set_changed();
+    }
+}
+
+fn own_tag_message() -> String {
+    "has a MeshTag of the app's own, and BadfLayerOverrides need the entity's tag to carry \
+     them; it draws with its material's layers"
+        .into()
+}
