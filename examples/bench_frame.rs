@@ -123,17 +123,8 @@ fn main() -> Result<(), String> {
         only,
         ..
     } = Args::parse();
-    let wanted = |v: &Variant| {
-        only.is_empty()
-            || matches!(
-                v,
-                Variant::Standard(_)
-                    | Variant::StandardTextured(_)
-                    | Variant::StandardUnlit
-                    | Variant::Hdr { badf: false, .. }
-            )
-            || only.iter().any(|o| v.name() == *o)
-    };
+    let wanted =
+        |v: &Variant| only.is_empty() || v.is_baseline() || only.iter().any(|o| v.name() == *o);
     let mut csv = String::from(
         "width,height,variant,median_ms,p10_ms,p90_ms,ratio_to_standard,gpu_ms_per_pass,shader_defs,passes\n",
     );
@@ -147,10 +138,7 @@ fn main() -> Result<(), String> {
         let mut base = f64::NAN;
         for v in variants().into_iter().filter(wanted) {
             let m = run(v, (w, h), meshes, warmup, frames)?;
-            if let Variant::Standard(_)
-            | Variant::StandardTextured(_)
-            | Variant::Hdr { badf: false, .. } = v
-            {
+            if v.is_baseline() && v != Variant::StandardUnlit {
                 base = m.median;
             }
             let ratio = m.median / base;

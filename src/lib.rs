@@ -40,6 +40,8 @@ mod doc_examples {
     struct Presets;
     #[doc = include_str!("../docs/output.md")]
     struct Output;
+    #[doc = include_str!("../docs/overrides.md")]
+    struct Overrides;
 }
 
 /// Everything an app needs to use BADFs.

@@ -235,3 +235,71 @@ fn fragment_pass_measures_the_compute_pass_kappa() {
         assert!(max_diff <= 1e-4, "radius {radius}: κ differs by {max_diff}");
     }
 }
+
+/// Layer overrides and an own frame under WebGL2 limits (the mesh uniforms, and so each
+/// draw's `MeshTag`, are a uniform buffer there): one material, three entities, each against
+/// the reference with its overrides.
+#[test]
+fn layer_overrides_render_like_the_reference_under_webgl2_limits() {
+    use bevy_badf::frame::IlluminationFrameSource;
+    use bevy_badf::overrides::BadfLayerOverrides;
+    let look = common::base();
+    let sets = [
+        BadfLayerOverrides::default(),
+        BadfLayerOverrides::layer(
+            0,
+            LayerOverride {
+                color: DVec3::new(0.4, 1.0, 2.0),
+                alpha: 0.6,
+                offset: 0.5,
+            },
+        ),
+        BadfLayerOverrides::layer(
+            0,
+            LayerOverride {
+                offset: -0.4,
+                ..LayerOverride::IDENTITY
+            },
+        ),
+    ];
+    let sheet = SwatchSheet::for_count(sets.len(), 64);
+    let mut app = webgl2_app();
+    let shared = app
+        .world_mut()
+        .resource_mut::<Assets<BadfMaterial>>()
+        .add(BadfMaterial::new(look.clone()).unwrap());
+    let scene = sheet.spawn_handles(app.world_mut(), vec![shared; sets.len()]);
+    for (e, o) in scene.swatches.iter().zip(&sets) {
+        app.world_mut().entity_mut(*e).insert(o.clone());
+    }
+    let q = Quat::from_rotation_y(0.8);
+    app.world_mut()
+        .entity_mut(scene.swatches[2])
+        .insert(IlluminationFrameSource::World(q));
+    let image = app.capture(&scene.target).unwrap();
+    let refs: Vec<(Badf, EvalContext)> = sets
+        .iter()
+        .enumerate()
+        .map(|(i, o)| {
+            let frame = if i == 2 {
+                IlluminationFrame::world(q.as_dquat())
+            } else {
+                IlluminationFrame::default()
+            };
+            let ctx = EvalContext {
+                frame,
+                ..Default::default()
+            };
+            (look.with_overrides(&o.layers), ctx)
+        })
+        .collect();
+    let cmp = common::compare_sheet(&image, &sheet, 0.95, 3e-3, TOL, |i| {
+        refs.get(i as usize).cloned()
+    })
+    .unwrap();
+    println!(
+        "webgl2 overrides: {} pixels, max error {:.3}/255",
+        cmp.pixels, cmp.max_err
+    );
+    cmp.assert_clean(sets.len() * sheet.interior_pixels(0.95));
+}

@@ -7,234 +7,19 @@
 
 use bevy::camera::{Hdr, RenderTarget};
 use bevy::core_pipeline::prepass::NormalPrepass;
-use bevy::core_pipeline::tonemapping::{DebandDither, Tonemapping};
+use bevy::core_pipeline::tonemapping::DebandDither;
 use bevy::prelude::*;
 use bevy_badf::curvature::{CurvaturePass, CurvatureSettings};
 use bevy_badf::headless::{Headless, target_image};
 use bevy_badf::material::{BadfMaterial, BadfPipelineKey, BadfSurface};
 use bevy_badf::model::*;
 use bevy_badf::output::BadfOutputState;
+use bevy_badf::overrides::BadfLayerOverrides;
 
-/// The scene's lights.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Lights {
-    /// One directional light without shadows; BADF layers keep their fixed directions.
-    Sun,
-    /// One directional light casting shadows; two BADF layers are bound to it (`source: Sun`,
-    /// receiving shadows).
-    SunShadows,
-    /// That sun and 8 point lights (no shadows) over the grid; the BADF's last layer is
-    /// applied per light (`source: AllLights`).
-    SunShadowsPoints,
-}
+#[path = "bench_variant.rs"]
+mod variant;
 
-impl Lights {
-    fn label(self) -> &'static str {
-        match self {
-            Lights::Sun => "",
-            Lights::SunShadows => " + sun with shadows",
-            Lights::SunShadowsPoints => " + sun with shadows + 8 point lights",
-        }
-    }
-}
-
-/// Whether and how a BADF variant is keyed.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum KeyMode {
-    /// No keys.
-    Off,
-    /// Keys on the light in view (`LightInView`): weights once per draw, in the vertex stage.
-    PerDraw,
-    /// The same keys on the per-pixel view vector (`ViewInWorldPerPixel`): weights looked up
-    /// in every fragment.
-    PerPixel,
-}
-
-/// The textures both materials of a textured comparison get.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Textures {
-    /// None.
-    Off,
-    /// A base colour texture (256×256 sRGB checker, linear filtering).
-    BaseColor,
-    /// That and a tangent-space normal map (256×256, bumps; the spheres get tangents).
-    BaseColorNormalMap,
-}
-
-impl Textures {
-    fn label(self) -> &'static str {
-        match self {
-            Textures::Off => "",
-            Textures::BaseColor => " + base colour texture",
-            Textures::BaseColorNormalMap => " + base colour texture + normal map",
-        }
-    }
-}
-
-/// What the spheres are drawn with.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Variant {
-    /// Bevy's `StandardMaterial`: the baseline, under `lights`.
-    Standard(Lights),
-    /// The same with textures ([`Textures`], not `Off`), the baseline of the textured BADF.
-    StandardTextured(Textures),
-    /// `StandardMaterial { unlit: true }` on the same meshes under the sun: the floor of what
-    /// a material's main pass can cost (its colour alone).
-    StandardUnlit,
-    /// A BADF of `layers` layers (a mix of shading types and blends).
-    Badf {
-        /// Number of layers, 1..=16.
-        layers: usize,
-        /// With shape features (runs the curvature pass).
-        shape: bool,
-        /// The curvature pass's kernel radius, pixels (`None`: the default, 3).
-        radius: Option<u32>,
-        /// With key directions, per draw or per pixel.
-        keys: KeyMode,
-        /// The lights, and the layers bound to them.
-        lights: Lights,
-        /// With the textures of `StandardTextured` (its diffuse layers × the base colour).
-        textured: Textures,
-    },
-    /// On an HDR camera with this tonemapper (applied in Bevy's tonemapping pass): the
-    /// 4-layer BADF under the sun in the authored output, whose fragment inverts the
-    /// tonemapper (`badf: true`), or `StandardMaterial` (`false`), the baseline.
-    Hdr {
-        /// The BADF, or `StandardMaterial`.
-        badf: bool,
-        /// The camera's tonemapper.
-        tonemapping: Tonemapping,
-    },
-}
-
-/// How the authored output inverts `t` on an HDR camera, for a row's label.
-fn inverse_family(t: Tonemapping) -> &'static str {
-    match t {
-        Tonemapping::None => "nothing to invert",
-        Tonemapping::Reinhard | Tonemapping::ReinhardLuminance => "closed form",
-        Tonemapping::AcesFitted | Tonemapping::KhronosPbrNeutral => "closed form + clip",
-        Tonemapping::SomewhatBoringDisplayTransform => "table + refinement against the closed form",
-        _ => "table + refinement against the LUT",
-    }
-}
-
-impl Variant {
-    /// The variant's row label.
-    pub fn name(&self) -> String {
-        match self {
-            Variant::Standard(Lights::Sun) => "StandardMaterial + 1 directional light".into(),
-            Variant::Standard(lights) => format!("StandardMaterial{}", lights.label()),
-            Variant::StandardTextured(t) => format!("StandardMaterial{}", t.label()),
-            Variant::StandardUnlit => "StandardMaterial unlit (floor)".into(),
-            Variant::Hdr {
-                badf: false,
-                tonemapping,
-            } => format!("StandardMaterial on an HDR camera: {tonemapping:?}"),
-            Variant::Hdr {
-                badf: true,
-                tonemapping,
-            } => format!(
-                "BADF 4 layers on an HDR camera: {tonemapping:?} ({})",
-                inverse_family(*tonemapping)
-            ),
-            Variant::Badf {
-                layers,
-                shape,
-                radius,
-                keys,
-                lights,
-                textured,
-            } => format!(
-                "BADF {layers} layer{}{}{}{}{}{}",
-                if *layers == 1 { "" } else { "s" },
-                if *shape { " + shape" } else { "" },
-                radius.map_or(String::new(), |r| format!(" (radius {r})")),
-                match keys {
-                    KeyMode::Off => "",
-                    KeyMode::PerDraw => " + keys",
-                    KeyMode::PerPixel => " + keys per pixel",
-                },
-                lights.label(),
-                textured.label()
-            ),
-        }
-    }
-}
-
-/// Every variant, in table order.
-pub fn variants() -> Vec<Variant> {
-    let badf = |layers, shape, keys, lights| Variant::Badf {
-        layers,
-        shape,
-        radius: None,
-        keys,
-        lights,
-        textured: Textures::Off,
-    };
-    let mut v = vec![Variant::Standard(Lights::Sun), Variant::StandardUnlit];
-    for layers in [1, 2, 4, 8, 16] {
-        v.push(badf(layers, false, KeyMode::Off, Lights::Sun));
-    }
-    v.push(badf(4, true, KeyMode::Off, Lights::Sun));
-    v.push(badf(4, false, KeyMode::PerDraw, Lights::Sun));
-    v.push(badf(4, false, KeyMode::PerPixel, Lights::Sun));
-    v.push(badf(4, true, KeyMode::PerDraw, Lights::Sun));
-    // The curvature pass's cost against its kernel: radii 1–4 (the GPU ms column has the pass
-    // alone where the adapter has timestamps).
-    for radius in 1..=4 {
-        v.push(Variant::Badf {
-            layers: 4,
-            shape: true,
-            radius: Some(radius),
-            keys: KeyMode::Off,
-            lights: Lights::Sun,
-            textured: Textures::Off,
-        });
-    }
-    // Textures: the same textures for both.
-    for textured in [Textures::BaseColor, Textures::BaseColorNormalMap] {
-        v.push(Variant::StandardTextured(textured));
-        v.push(Variant::Badf {
-            layers: 4,
-            shape: false,
-            radius: None,
-            keys: KeyMode::Off,
-            lights: Lights::Sun,
-            textured,
-        });
-    }
-    for lights in [Lights::SunShadows, Lights::SunShadowsPoints] {
-        v.push(Variant::Standard(lights));
-        v.push(badf(4, false, KeyMode::Off, lights));
-    }
-    // HDR cameras: the authored output's inverse per tonemapper family, against
-    // StandardMaterial on the same camera (the tonemapping pass is the same for both).
-    v.push(Variant::Hdr {
-        badf: false,
-        tonemapping: Tonemapping::TonyMcMapface,
-    });
-    for tonemapping in [
-        Tonemapping::None,
-        Tonemapping::Reinhard,
-        Tonemapping::AcesFitted,
-        Tonemapping::TonyMcMapface,
-        Tonemapping::SomewhatBoringDisplayTransform,
-    ] {
-        v.push(Variant::Hdr {
-            badf: true,
-            tonemapping,
-        });
-    }
-    v
-}
-
-/// The camera's tonemapper and whether it is HDR.
-fn camera_of(variant: Variant) -> (Tonemapping, bool) {
-    match variant {
-        Variant::Hdr { tonemapping, .. } => (tonemapping, true),
-        _ => (Tonemapping::None, false),
-    }
-}
+pub use variant::*;
 
 /// A 256×256 sRGB checker of two colours in 8×8-texel squares, sampled with Bevy's default
 /// (linear) sampler.
@@ -295,69 +80,6 @@ fn square_image(
         format,
         bevy::asset::RenderAssetUsages::default(),
     )
-}
-
-/// `n` layers cycling through the shading types and blends (a realistic mix); with scene
-/// lights the first two are bound to the sun and, with point lights, the last is applied per
-/// light.
-fn badf(n: usize, shape: bool, lights: Lights) -> Badf {
-    let layers = (0..n)
-        .map(|i| {
-            let k = i as f64;
-            let layer = Layer::new(
-                bevy::math::DVec3::new(k.sin(), 0.6, k.cos()),
-                ShadingType::ALL[i % 3],
-                Profile::new(0.05 * (i % 4) as f64, 0.6, 1.2 + 0.1 * (i % 5) as f64)
-                    .expect("valid profile"),
-                Rgba::new(0.2 + 0.05 * (i % 10) as f64, 0.5, 0.8, 0.6),
-                Blend::ALL[i % 4],
-            )
-            .expect("valid layer");
-            let layer = match lights {
-                Lights::Sun => layer,
-                _ if i < 2 => layer.lit_by(LightSource::Sun),
-                // The point lights cast no shadows: the layer does not ask for them
-                // (`LIGHT_SHADOWS` would compile Bevy's point and spot lookups into the loop).
-                Lights::SunShadowsPoints if i + 1 == n => {
-                    let mut layer = layer.lit_by(LightSource::AllLights);
-                    layer.scene.shadows = false;
-                    layer
-                }
-                _ => layer,
-            };
-            if shape {
-                layer.with_shape(Shape {
-                    slope: 1.0,
-                    offset: 0.3,
-                    convex: Rgba::rgb(1.0, 0.9, 0.7),
-                    concave: Rgba::rgb(0.2, 0.2, 0.5),
-                })
-            } else {
-                layer
-            }
-        })
-        .collect();
-    Badf::new(Rgba::rgb(0.1, 0.1, 0.12), layers).expect("valid BADF")
-}
-
-fn keys() -> Keys {
-    Keys {
-        keys: vec![
-            Key {
-                direction: bevy::math::DVec3::Z,
-                layers: vec![],
-            },
-            Key {
-                direction: -bevy::math::DVec3::Z,
-                layers: vec![LayerKey {
-                    cut_off: Some(2.0),
-                    color: Some(Rgba::rgb(0.3, 0.3, 0.3)),
-                    ..default()
-                }],
-            },
-        ],
-        ..default()
-    }
 }
 
 /// One variant's timings and what ran.
@@ -434,15 +156,24 @@ fn spawn(
     meshes: u32,
 ) -> Result<(Entity, Option<String>), String> {
     let (tonemapping, hdr) = camera_of(variant);
+    let crowd = matches!(variant, Variant::Crowd(_));
+    let meshes = if crowd { CROWD } else { meshes };
     let world = app.world_mut();
     let target = world
         .resource_mut::<Assets<Image>>()
         .add(target_image(w, h));
     let textures = match variant {
         Variant::StandardTextured(t) | Variant::Badf { textured: t, .. } => t,
-        Variant::Standard(_) | Variant::StandardUnlit | Variant::Hdr { .. } => Textures::Off,
+        Variant::Standard(_) | Variant::StandardUnlit | Variant::Hdr { .. } | Variant::Crowd(_) => {
+            Textures::Off
+        }
     };
-    let mut sphere = Sphere::new(0.45).mesh().uv(64, 32);
+    // A crowd's spheres are low-poly (a thousand of them).
+    let mut sphere = if crowd {
+        Sphere::new(0.45).mesh().uv(12, 6)
+    } else {
+        Sphere::new(0.45).mesh().uv(64, 32)
+    };
     if textures == Textures::BaseColorNormalMap {
         sphere.generate_tangents().map_err(|e| e.to_string())?;
     }
@@ -459,7 +190,10 @@ fn spawn(
     };
     let lights = match variant {
         Variant::Standard(lights) | Variant::Badf { lights, .. } => lights,
-        Variant::StandardTextured(_) | Variant::StandardUnlit | Variant::Hdr { .. } => Lights::Sun,
+        Variant::StandardTextured(_)
+        | Variant::StandardUnlit
+        | Variant::Hdr { .. }
+        | Variant::Crowd(_) => Lights::Sun,
     };
     let texture = (textures != Textures::Off)
         .then(|| world.resource_mut::<Assets<Image>>().add(checker_texture()));
@@ -475,11 +209,19 @@ fn spawn(
             lights: Lights::Sun,
             textured: Textures::Off,
         },
-        Variant::Hdr { badf: false, .. } => Variant::Standard(Lights::Sun),
+        Variant::Hdr { badf: false, .. } | Variant::Crowd(Crowd::Standard) => {
+            Variant::Standard(Lights::Sun)
+        }
         other => other,
     };
     match variant {
-        Variant::Hdr { .. } => unreachable!("replaced by its material's variant"),
+        Variant::Hdr { .. } | Variant::Crowd(Crowd::Standard) => {
+            unreachable!("replaced by its material's variant")
+        }
+        Variant::Crowd(crowd) => {
+            spawn_crowd(world, crowd, &mesh, meshes, spawn_at)?;
+            defs = None;
+        }
         Variant::Standard(_) | Variant::StandardTextured(_) | Variant::StandardUnlit => {
             let material = world
                 .resource_mut::<Assets<StandardMaterial>>()
@@ -588,6 +330,36 @@ fn spawn(
         });
     }
     Ok((camera, defs))
+}
+
+/// A crowd of `count` entities on `mesh`, each with its own look ([`crowd_override`]): the
+/// overrides of one material, or baked into a material each.
+fn spawn_crowd(
+    world: &mut World,
+    crowd: Crowd,
+    mesh: &Handle<Mesh>,
+    count: u32,
+    at: impl Fn(u32) -> Transform,
+) -> Result<(), String> {
+    let look = badf(4, false, Lights::Sun);
+    let shared = world
+        .resource_mut::<Assets<BadfMaterial>>()
+        .add(BadfMaterial::new(look.clone()).map_err(|e| e.to_string())?);
+    for i in 0..count {
+        let layers = vec![crowd_override(i); look.layers.len()];
+        let entity = world.spawn((Mesh3d(mesh.clone()), at(i))).id();
+        if crowd == Crowd::Overrides {
+            world.entity_mut(entity).insert((
+                MeshMaterial3d(shared.clone()),
+                BadfLayerOverrides::new(layers),
+            ));
+        } else {
+            let own = BadfMaterial::new(look.with_overrides(&layers)).map_err(|e| e.to_string())?;
+            let own = world.resource_mut::<Assets<BadfMaterial>>().add(own);
+            world.entity_mut(entity).insert(MeshMaterial3d(own));
+        }
+    }
+    Ok(())
 }
 
 /// Times `frames` frames: wall milliseconds each, and the median GPU milliseconds per pass

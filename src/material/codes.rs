@@ -108,9 +108,13 @@ pub fn wgsl() -> String {
 
 /// The data layouts the shaders index by: the scene table's entity frames and light indices,
 /// and the size limits.
-fn layout_codes() -> [(&'static str, u32); 15] {
+fn layout_codes() -> [(&'static str, u32); 16] {
     use crate::scene_table as t;
     [
+        (
+            "SCENE_TABLE_WIDTH",
+            crate::data_texture::DATA_TEXTURE_WIDTH as u32,
+        ),
         ("DRAW_TAG", t::DRAW_TAG),
         ("FRAME_SLOT_BITS", t::FRAME_SLOT_BITS),
         ("FRAME_SLOT_MASK", t::FRAME_SLOT_MASK),

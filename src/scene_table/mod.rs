@@ -72,6 +72,10 @@ pub const OVERRIDE_TEXELS: usize = MAX_LAYERS + MAX_LAYERS / 4;
 pub(crate) const OVERRIDE_BASE: usize =
     ENTITY_FRAME_BASE + ENTITY_FRAME_CAPACITY * ENTITY_FRAME_TEXELS;
 
+// The shaders index the table with the width as a constant (`SCENE_TABLE_WIDTH`): it must be
+// the texture's width, and a power of two for the index to be a shift and a mask.
+const _: () = assert!(DATA_TEXTURE_WIDTH.is_power_of_two());
+
 /// Rows of the scene table: row 0 the scene lights, then the entity frames, then the layer
 /// overrides.
 pub(crate) const SCENE_TABLE_ROWS: usize =

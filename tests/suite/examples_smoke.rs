@@ -68,14 +68,22 @@ fn bench_frame_smoke() {
         "{out}"
     );
     assert!(out.contains("prepass → curvature → main"), "{out}");
-    assert_eq!(out.matches("\n| BADF ").count(), 22, "{out}");
+    assert_eq!(out.matches("\n| BADF ").count(), 24, "{out}");
     // The lit and textured rows: a baseline with the same lights (or texture), and the
     // scene-light (or texture) defs; and the unlit floor.
-    assert_eq!(out.matches("\n| StandardMaterial").count(), 7, "{out}");
+    assert_eq!(out.matches("\n| StandardMaterial").count(), 8, "{out}");
     assert!(
         out.contains("\n| StandardMaterial unlit (floor) |"),
         "{out}"
     );
+    // The crowd rows: 1 000 entities, a material each against one material's overrides.
+    for row in [
+        "\n| StandardMaterial x1000 entities |",
+        "\n| BADF 4 layers x1000 entities: 1000 materials |",
+        "\n| BADF 4 layers x1000 entities: one material + 1000 overrides |",
+    ] {
+        assert!(out.contains(row), "no `{row}` row:\n{out}");
+    }
     // The HDR rows: the baseline on its HDR camera, and the inverse of each family.
     assert!(
         out.contains("\n| StandardMaterial on an HDR camera: TonyMcMapface |"),

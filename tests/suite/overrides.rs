@@ -247,6 +247,43 @@ fn overrides_take_shared_slots_and_compose_with_frames_in_one_tag() {
     assert!(app.world().resource::<OverrideSlots>().is_empty());
 }
 
+/// The override reads are compiled in only once some entity has overrides, and then stay in
+/// (the generated library says so).
+#[test]
+fn the_override_reads_are_compiled_in_once_overrides_are_used() {
+    use bevy_badf::overrides::BadfOverridesCompiled;
+    let mut app = bare_app();
+    let library = |app: &App| {
+        let shaders = app.world().resource::<Assets<Shader>>();
+        let (_, shader) = shaders
+            .iter()
+            .find(|(_, s)| s.path == "bevy_badf/overrides_compiled.wgsl")
+            .expect("the generated library");
+        let text = shader.source.as_str();
+        let on = text.contains("const OVERRIDES_COMPILED: bool = true;");
+        assert!(
+            on || text.contains("const OVERRIDES_COMPILED: bool = false;"),
+            "{text}"
+        );
+        on
+    };
+    let e = app.world_mut().spawn(BadfLayerOverrides::default()).id();
+    app.update();
+    assert!(!app.world().resource::<BadfOverridesCompiled>().0);
+    assert!(!library(&app), "identity overrides compile nothing in");
+    app.world_mut()
+        .entity_mut(e)
+        .insert(BadfLayerOverrides::layer(0, over([0.5; 3], 1.0, 0.0)));
+    app.update();
+    assert!(app.world().resource::<BadfOverridesCompiled>().0);
+    assert!(library(&app));
+    // The last override goes: the reads stay compiled in (no second recompile).
+    app.world_mut().despawn(e);
+    app.update();
+    assert!(app.world().resource::<OverrideSlots>().is_empty());
+    assert!(library(&app));
+}
+
 #[cfg(feature = "headless")]
 mod gpu {
     use super::*;
@@ -341,6 +378,69 @@ mod gpu {
             .insert(swapped[1].clone());
         let image = app.capture(&scene.target).unwrap();
         check(&image, &sheet, &refs(&swapped));
+    }
+
+    /// Draw batches in the render world's opaque phases (batch sets, bins and unbatchable
+    /// entities, over every view) after the last frame.
+    fn batches(app: &mut Headless) -> usize {
+        use bevy::core_pipeline::core_3d::Opaque3d;
+        use bevy::render::render_phase::ViewBinnedRenderPhases;
+        let world = app.app_mut().sub_app(bevy::render::RenderApp).world();
+        world
+            .resource::<ViewBinnedRenderPhases<Opaque3d>>()
+            .values()
+            .map(|p| {
+                p.multidrawable_meshes.len()
+                    + p.batchable_meshes.len()
+                    + p.unbatchable_meshes
+                        .values()
+                        .map(|u| u.entities.len())
+                        .sum::<usize>()
+            })
+            .sum()
+    }
+
+    /// Entities sharing one material with different overrides draw in the batches of the same
+    /// entities without overrides; a material each takes a batch each.
+    #[test]
+    fn different_overrides_on_one_material_stay_one_batch() {
+        const N: usize = 12;
+        let sheet = SwatchSheet::for_count(N, 32);
+        let count = |overrides: bool, own_materials: bool| {
+            let mut app = Headless::quiet();
+            let materials: Vec<Handle<BadfMaterial>> = {
+                let mut assets = app.world_mut().resource_mut::<Assets<BadfMaterial>>();
+                if own_materials {
+                    (0..N)
+                        .map(|_| assets.add(BadfMaterial::new(toon()).unwrap()))
+                        .collect()
+                } else {
+                    vec![assets.add(BadfMaterial::new(toon()).unwrap()); N]
+                }
+            };
+            let scene = sheet.spawn_handles(app.world_mut(), materials);
+            if overrides {
+                for (i, e) in scene.swatches.iter().enumerate() {
+                    let o = over([1.0, 0.05 * i as f64, 1.0], 1.0, 0.02 * i as f64);
+                    app.world_mut()
+                        .entity_mut(*e)
+                        .insert(BadfLayerOverrides::layer(0, o));
+                }
+            }
+            app.capture(&scene.target).unwrap();
+            let slots = app.world().resource::<OverrideSlots>().len();
+            (batches(&mut app), slots)
+        };
+        let (plain, no_slots) = count(false, false);
+        let (overridden, slots) = count(true, false);
+        let (separate, _) = count(false, true);
+        println!(
+            "batches: {plain} plain, {overridden} with {slots} override sets, {separate} with {N} materials"
+        );
+        assert_eq!((no_slots, slots), (0, N));
+        assert!(plain >= 1);
+        assert_eq!(overridden, plain, "overrides add no batch");
+        assert!(separate >= N, "a material each: {separate} batches");
     }
 
     /// A keyed material shared by entities with their own frames and overrides: the overrides

@@ -10,7 +10,8 @@
 #import bevy_badf::types::BadfLayer
 #import bevy_badf::layer::{Geometry, layer_angle, blend, shape_at}
 #import bevy_badf::profile::profile
-#import bevy_badf::overrides::overridden
+#import bevy_badf::overrides::{override_multiplier, override_shifts, overridden}
+#import bevy_badf::overrides_compiled::OVERRIDES_COMPILED
 #ifdef BADF_KEYS
 #import bevy_badf::keys::keyed_layer
 #endif
@@ -118,14 +119,21 @@ fn composite(g: Geometry) -> vec4<f32> {
     var c = badf.background;
 #ifdef BADF_HAS_LAYERS
     let count = min(badf.layer_count, MAX_LAYERS);
+    var shifts = vec4<f32>(0.0);
     for (var i = 0u; i < count; i += 1u) {
 #ifdef BADF_KEYS
-        let keyed = keyed_layer(badf.layers[i], i, g.key_weights_a, g.key_weights_b);
+        var layer = keyed_layer(badf.layers[i], i, g.key_weights_a, g.key_weights_b);
 #else
-        let keyed = badf.layers[i];
+        var layer = badf.layers[i];
 #endif
-        // The entity's overrides of the layer (after keys, before shape and scene lights).
-        let layer = overridden(keyed, i, g.overrides);
+        // The entity's overrides of the layer (after keys, before shape and scene lights);
+        // compiled out until some entity has overrides.
+        if OVERRIDES_COMPILED && g.overrides != 0u {
+            if (i & 3u) == 0u {
+                shifts = override_shifts(g.overrides, i);
+            }
+            layer = overridden(layer, override_multiplier(g.overrides, i), shifts[i & 3u]);
+        }
 #ifdef BADF_LIT
         if layer.scene.x != LIGHT_SOURCE_FRAME {
             c = apply_lit(c, layer, g);

@@ -128,7 +128,12 @@ fn shading_geometry(in: FragmentIn, is_front: bool, s: SurfaceSamples) -> Geomet
     var g: Geometry;
     g.n = n;
     g.v = v;
+#ifdef BADF_VERTEX
+    // The draw's overrides, found once per draw in the vertex stage.
+    g.overrides = in.draw_overrides;
+#else
     g.overrides = draw_overrides(in.instance_index);
+#endif
 #ifdef BADF_BASE_COLOR
     // The base colour as the layers take it: display-referred sRGB.
     g.base = vec4<f32>(linear_to_srgb(saturate(s.base.rgb)), saturate(s.base.a));

@@ -1,8 +1,8 @@
 // The vertex shader of BadfMaterials with per-draw values (BADF_VERTEX: keys whose direction ω
 // is constant per draw, BADF_KEYS_PER_DRAW; frame-lit layers, BADF_ENTITY_FRAMES): Bevy's mesh
 // vertex stage (bevy_pbr's mesh.wgsl, through Bevy's own mesh functions: skinning, morph
-// targets, the same outputs), plus the draw's key weights and frame — found here, once per
-// vertex, identical for every vertex of the draw, instead of once per fragment.
+// targets, the same outputs), plus the draw's key weights, frame and overrides — found here,
+// once per vertex, identical for every vertex of the draw, instead of once per fragment.
 
 #import bevy_pbr::{
     mesh_bindings::mesh,
@@ -20,6 +20,7 @@
 #import bevy_badf::entity_frame::draw_frame
 #endif
 #import bevy_badf::vertex_io::BadfVertexOutput
+#import bevy_badf::overrides::draw_overrides
 
 #ifdef MORPH_TARGETS
 fn morph_vertex(vertex_in: Vertex, instance_index: u32) -> Vertex {
@@ -104,5 +105,6 @@ fn vertex(vertex_no_morph: Vertex) -> BadfVertexOutput {
 #ifdef BADF_ENTITY_FRAMES
     out.draw_frame = draw_frame(vertex_no_morph.instance_index, badf.frame_space, badf.frame_rotation);
 #endif
+    out.draw_overrides = draw_overrides(vertex_no_morph.instance_index);
     return out;
 }

@@ -1,6 +1,7 @@
 // The crate's vertex output: Bevy's bevy_pbr::forward_io::VertexOutput, location for
 // location, plus what is constant over a draw (flat): its key weights (material::keyed) and
-// its frame (scene_table entity_frame.wgsl), found once per draw instead of per fragment.
+// its frame (scene_table entity_frame.wgsl) and its layer overrides (overrides.wgsl), found
+// once per draw instead of per fragment.
 #define_import_path bevy_badf::vertex_io
 
 struct BadfVertexOutput {
@@ -36,4 +37,6 @@ struct BadfVertexOutput {
     // module back, and the field is then not found.)
     @location(10) @interpolate(flat) draw_frame: vec4<f32>,
 #endif
+    // This draw's layer overrides (overrides.wgsl, draw_overrides; 0: none).
+    @location(11) @interpolate(flat) draw_overrides: u32,
 }

@@ -4,6 +4,7 @@
 #define_import_path bevy_badf::overrides
 
 #import bevy_badf::codes::{DRAW_TAG, FRAME_SLOT_BITS, MAX_LAYERS, OVERRIDE_BASE, OVERRIDE_SLOT_MASK, OVERRIDE_TEXELS}
+#import bevy_badf::overrides_compiled::OVERRIDES_COMPILED
 #import bevy_badf::scene_table::table_texel
 #import bevy_badf::types::BadfLayer
 #import bevy_pbr::mesh_functions::get_tag
@@ -11,6 +12,11 @@
 // The first texel of the override set the draw `instance_index` draws with, + 1; 0 without
 // one (the same for every fragment of a draw).
 fn draw_overrides(instance_index: u32) -> u32 {
+    // Until some entity has overrides, none of this is compiled in (overrides::
+    // BadfOverridesCompiled).
+    if !OVERRIDES_COMPILED {
+        return 0u;
+    }
     let tag = get_tag(instance_index);
     if (tag & DRAW_TAG) == 0u {
         return 0u;
@@ -27,16 +33,20 @@ fn overridden_color(c: vec4<f32>, m: vec4<f32>) -> vec4<f32> {
     return vec4<f32>(min(c.rgb * m.rgb, vec3<f32>(1.0)), c.a * m.a);
 }
 
-// Layer `i` with the overrides that start at texel `at` − 1 (draw_overrides; 0: unchanged):
-// its convex and concave colours multiplied, its profile moved along u by the offset shift
-// (model::LayerOverride::apply).
-fn overridden(layer: BadfLayer, i: u32, at: u32) -> BadfLayer {
-    if at == 0u {
-        return layer;
-    }
-    let first = at - 1u;
-    let m = table_texel(first + i);
-    let shift = table_texel(first + MAX_LAYERS + i / 4u)[i % 4u];
+// Layer i's (colour multiplier, alpha scale) in the set at texel `at` − 1 (draw_overrides).
+fn override_multiplier(at: u32, i: u32) -> vec4<f32> {
+    return table_texel(at - 1u + i);
+}
+
+// The offset shifts of layers 4⌊i/4⌋ … 4⌊i/4⌋ + 3 in the set at texel `at` − 1 (one texel for
+// four layers: read it when i % 4 = 0).
+fn override_shifts(at: u32, i: u32) -> vec4<f32> {
+    return table_texel(at - 1u + MAX_LAYERS + i / 4u);
+}
+
+// `layer` with its override (model::LayerOverride::apply): its convex and concave colours by
+// the multiplier `m`, its profile moved along u by `shift`.
+fn overridden(layer: BadfLayer, m: vec4<f32>, shift: f32) -> BadfLayer {
     var out = layer;
     out.color = overridden_color(layer.color, m);
     out.concave = overridden_color(layer.concave, m);
