@@ -24,7 +24,8 @@ pub use slots::OverrideSlots;
 /// entity's `MeshTag` carries it, so an entity with a `MeshTag` of the app's own draws its
 /// material's layers (one warning). An invalid value (NaN, out of range, more than
 /// [`MAX_LAYERS`](crate::model::MAX_LAYERS) entries) is reported once with its field and
-/// range, and the entity keeps its last good overrides.
+/// range, and the entity keeps its last good overrides. On an entity without a `BadfMaterial`
+/// it does nothing (the entity gets the tag, which its material does not read).
 #[derive(Component, Reflect, Clone, Debug, Default, PartialEq)]
 #[reflect(Component, Debug, Clone, Default)]
 pub struct BadfLayerOverrides {

@@ -443,6 +443,60 @@ mod gpu {
         assert!(separate >= N, "a material each: {separate} batches");
     }
 
+    /// A look of screen layers only keeps Bevy's vertex stage: the fragment reads the draw's
+    /// tag itself.
+    #[test]
+    fn a_screen_only_look_reads_its_overrides_in_the_fragment() {
+        let rim = Badf::new(
+            Rgba::rgb(0.2, 0.1, 0.1),
+            vec![
+                Layer::new(
+                    DVec3::new(0.0, 0.0, 1.0),
+                    ShadingType::Screen,
+                    Profile::new(0.3, 0.9, 1.6).unwrap(),
+                    Rgba::rgb(0.8, 0.7, 0.4),
+                    Blend::Add,
+                )
+                .unwrap(),
+                Layer::new(
+                    DVec3::new(0.5, 0.6, 0.4),
+                    ShadingType::Screen,
+                    Profile::new(0.0, 0.3, 0.5).unwrap(),
+                    Rgba::new(0.3, 0.6, 1.0, 0.9),
+                    Blend::Alpha,
+                )
+                .unwrap(),
+            ],
+        )
+        .unwrap();
+        let key =
+            bevy_badf::material::BadfPipelineKey::from(&BadfMaterial::new(rim.clone()).unwrap());
+        assert!(!key.custom_vertex(), "the test needs Bevy's vertex stage");
+        let sets = [
+            BadfLayerOverrides::default(),
+            BadfLayerOverrides::new(vec![
+                over([0.5, 1.0, 1.5], 0.7, -0.4),
+                over([1.0; 3], 0.5, 0.6),
+            ]),
+        ];
+        let sheet = SwatchSheet::for_count(sets.len(), 64);
+        let mut app = Headless::quiet();
+        let shared = app
+            .world_mut()
+            .resource_mut::<Assets<BadfMaterial>>()
+            .add(BadfMaterial::new(rim.clone()).unwrap());
+        let scene = sheet.spawn_handles(app.world_mut(), vec![shared; sets.len()]);
+        for (e, o) in scene.swatches.iter().zip(&sets) {
+            app.world_mut().entity_mut(*e).insert(o.clone());
+        }
+        let image = app.capture(&scene.target).unwrap();
+        let refs: Vec<(Badf, EvalContext)> = sets
+            .iter()
+            .map(|o| (rim.with_overrides(&o.layers), EvalContext::default()))
+            .collect();
+        check(&image, &sheet, &refs);
+    }
+
     /// A keyed material shared by entities with their own frames and overrides: the overrides
     /// apply to the layer the keys give.
     #[test]
