@@ -32,6 +32,8 @@ mod gpu_keys;
 #[cfg(feature = "headless")]
 mod gpu_lights;
 #[cfg(feature = "headless")]
+mod gpu_overrides;
+#[cfg(feature = "headless")]
 mod gpu_presets;
 #[cfg(feature = "headless")]
 mod gpu_scene;
