@@ -11,7 +11,7 @@ use bevy::prelude::*;
 use super::{IlluminationFrameSource, entity_frame_row};
 use crate::material::BadfMaterial;
 use crate::scene_table::{
-    DRAW_TAG, DrawSlots, ENTITY_FRAME_CAPACITY, ENTITY_FRAME_TEXELS, EntityFrameTexels,
+    DRAW_TAG, DrawSlots, ENTITY_FRAME_CAPACITY, ENTITY_FRAME_TEXELS, EntityFrameTexels, SharedSlots,
 };
 
 /// A source as a slot's key: its variant, light and rotation (bit patterns).
@@ -33,28 +33,29 @@ impl SourceKey {
     }
 }
 
-/// One slot in use: its source, and how many entities draw with it.
-#[derive(Debug)]
-struct Slot {
-    source: IlluminationFrameSource,
-    users: u32,
-}
-
 /// Which source holds which slot of the scene table's entity frames, and which slot each
 /// entity draws with (a resource of [`IlluminationFramePlugin`](super::IlluminationFramePlugin));
 /// the slots' texels are in [`EntityFrameTexels`].
-#[derive(Resource, Default, Debug)]
+#[derive(Resource, Debug)]
 pub struct FrameSlots {
     /// Entity → the slot it draws with.
     entities: HashMap<Entity, u32>,
-    /// Source → its slot.
-    by_source: HashMap<SourceKey, u32>,
-    /// Slot → its source (`None` when free).
-    slots: Vec<Option<Slot>>,
+    /// Source → its slot, each with its source.
+    slots: SharedSlots<SourceKey, IlluminationFrameSource>,
     /// The slots of light-following sources (written every frame the light turns).
     lights: Vec<u32>,
-    free: Vec<u32>,
     warned: HashSet<(Entity, Warning)>,
+}
+
+impl Default for FrameSlots {
+    fn default() -> Self {
+        Self {
+            entities: HashMap::default(),
+            slots: SharedSlots::new(ENTITY_FRAME_CAPACITY, ENTITY_FRAME_TEXELS),
+            lights: Vec::new(),
+            warned: HashSet::default(),
+        }
+    }
 }
 
 /// What an entity (or a light) was warned about once.
@@ -74,12 +75,12 @@ impl FrameSlots {
 
     /// How many slots are in use (one per distinct source).
     pub fn len(&self) -> usize {
-        self.by_source.len()
+        self.slots.len()
     }
 
     /// Whether no slot is in use.
     pub fn is_empty(&self) -> bool {
-        self.by_source.is_empty()
+        self.slots.len() == 0
     }
 
     /// How many entities draw with a slot.
@@ -97,31 +98,15 @@ impl FrameSlots {
         transforms: &Query<&GlobalTransform>,
     ) -> Option<u32> {
         let key = SourceKey::of(source);
-        if let Some(&slot) = self.by_source.get(&key) {
-            if let Some(s) = self.slots[slot as usize].as_mut() {
-                s.users += 1;
-            }
+        let (slot, new) = self.slots.acquire(key, || *source, texels)?;
+        if !new {
             return Some(slot);
         }
-        let slot = match self.free.pop() {
-            Some(slot) => slot,
-            None if self.slots.len() < ENTITY_FRAME_CAPACITY => {
-                self.slots.push(None);
-                texels.resize(self.slots.len() * ENTITY_FRAME_TEXELS, Vec4::ZERO);
-                self.slots.len() as u32 - 1
-            }
-            None => return None,
-        };
-        self.slots[slot as usize] = Some(Slot {
-            source: *source,
-            users: 1,
-        });
-        self.by_source.insert(key, slot);
         if matches!(key, SourceKey::Light(..)) {
             self.lights.push(slot);
         }
         if let Some(frame) = source.resolve_by(|l| transforms.get(l).ok().map(|t| t.rotation())) {
-            texels[texel_range(slot)].copy_from_slice(&entity_frame_row(&frame));
+            texels[self.slots.texel_range(slot)].copy_from_slice(&entity_frame_row(&frame));
         }
         Some(slot)
     }
@@ -129,19 +114,10 @@ impl FrameSlots {
     /// One entity fewer on `slot`; the slot is freed (its texels zeroed, so no draw reads them
     /// as a frame) when it was the last.
     fn unuse(&mut self, slot: u32, texels: &mut [Vec4]) {
-        let Some(s) = self.slots[slot as usize].as_mut() else {
-            return;
-        };
-        s.users -= 1;
-        if s.users > 0 {
-            return;
+        if self.slots.unuse(slot) {
+            self.lights.retain(|&l| l != slot);
+            texels[self.slots.texel_range(slot)].fill(Vec4::ZERO);
         }
-        let key = SourceKey::of(&s.source);
-        self.slots[slot as usize] = None;
-        self.by_source.remove(&key);
-        self.lights.retain(|&l| l != slot);
-        texels[texel_range(slot)].fill(Vec4::ZERO);
-        self.free.push(slot);
     }
 
     /// `entity` no longer draws with a slot; returns the one it had.
@@ -156,12 +132,6 @@ impl FrameSlots {
             warn!("{entity}: {}", message());
         }
     }
-}
-
-/// The texels of `slot` in [`EntityFrameTexels`].
-fn texel_range(slot: u32) -> core::ops::Range<usize> {
-    let at = slot as usize * ENTITY_FRAME_TEXELS;
-    at..at + ENTITY_FRAME_TEXELS
 }
 
 /// Entities whose frame source, material or tag changed (or that are new).
@@ -244,8 +214,8 @@ impl FrameSlots {
         }
         let key = SourceKey::of(source);
         let same = current
-            .and_then(|s| self.slots[s as usize].as_ref())
-            .is_some_and(|s| SourceKey::of(&s.source) == key);
+            .and_then(|s| self.slots.get(s))
+            .is_some_and(|(k, _)| *k == key);
         if !same {
             if let Some(rotation) = fixed_rotation(source)
                 && !rotation.is_finite()
@@ -296,7 +266,7 @@ fn resolve_light_slots(
     let mut changed = false;
     for i in 0..slots.lights.len() {
         let slot = slots.lights[i];
-        let Some(source) = slots.slots[slot as usize].as_ref().map(|s| s.source) else {
+        let Some(source) = slots.slots.get(slot).map(|(_, s)| *s) else {
             continue;
         };
         let IlluminationFrameSource::Light { light, .. } = source else {
@@ -322,7 +292,7 @@ fn resolve_light_slots(
             continue;
         }
         let row = entity_frame_row(&frame);
-        let at = &mut texels[texel_range(slot)];
+        let at = &mut texels[slots.slots.texel_range(slot)];
         if at != row {
             at.copy_from_slice(&row);
             changed = true;

@@ -9,7 +9,7 @@ use bevy::prelude::*;
 use super::BadfLayerOverrides;
 use crate::model::{LayerOverride, MAX_LAYERS};
 use crate::scene_table::{
-    DRAW_TAG, DrawSlots, LayerOverrideTexels, OVERRIDE_CAPACITY, OVERRIDE_TEXELS,
+    DRAW_TAG, DrawSlots, LayerOverrideTexels, OVERRIDE_CAPACITY, OVERRIDE_TEXELS, SharedSlots,
 };
 
 /// A set of overrides as a slot's key: each entry's bit patterns, trailing identities dropped.
@@ -44,14 +44,22 @@ pub(crate) fn override_texels(overrides: &[LayerOverride]) -> [Vec4; OVERRIDE_TE
 /// Which set holds which slot of the scene table's overrides, and which slot each entity draws
 /// with (a resource of [`LayerOverridesPlugin`](super::LayerOverridesPlugin)); the texels are
 /// in [`LayerOverrideTexels`].
-#[derive(Resource, Default, Debug)]
+#[derive(Resource, Debug)]
 pub struct OverrideSlots {
     entities: HashMap<Entity, u32>,
-    by_set: HashMap<SetKey, u32>,
-    /// Slot → its set and how many entities draw with it (`None` when free).
-    slots: Vec<Option<(SetKey, u32)>>,
-    free: Vec<u32>,
+    /// Set → its slot.
+    slots: SharedSlots<SetKey, ()>,
     warned: HashSet<(Entity, String)>,
+}
+
+impl Default for OverrideSlots {
+    fn default() -> Self {
+        Self {
+            entities: HashMap::default(),
+            slots: SharedSlots::new(OVERRIDE_CAPACITY, OVERRIDE_TEXELS),
+            warned: HashSet::default(),
+        }
+    }
 }
 
 impl OverrideSlots {
@@ -62,37 +70,21 @@ impl OverrideSlots {
 
     /// How many slots are in use (one per distinct set).
     pub fn len(&self) -> usize {
-        self.by_set.len()
+        self.slots.len()
     }
 
     /// Whether no slot is in use.
     pub fn is_empty(&self) -> bool {
-        self.by_set.is_empty()
+        self.slots.len() == 0
     }
 
     /// The slot of `overrides` for one more entity (a new one, its texels written, for a new
     /// set); `None` when every slot is taken.
     fn acquire(&mut self, overrides: &[LayerOverride], texels: &mut Vec<Vec4>) -> Option<u32> {
-        let key = key_of(overrides);
-        if let Some(&slot) = self.by_set.get(&key) {
-            if let Some((_, users)) = self.slots[slot as usize].as_mut() {
-                *users += 1;
-            }
-            return Some(slot);
+        let (slot, new) = self.slots.acquire(key_of(overrides), || (), texels)?;
+        if new {
+            texels[self.slots.texel_range(slot)].copy_from_slice(&override_texels(overrides));
         }
-        let slot = match self.free.pop() {
-            Some(slot) => slot,
-            None if self.slots.len() < OVERRIDE_CAPACITY => {
-                self.slots.push(None);
-                texels.resize(self.slots.len() * OVERRIDE_TEXELS, Vec4::ZERO);
-                self.slots.len() as u32 - 1
-            }
-            None => return None,
-        };
-        let at = slot as usize * OVERRIDE_TEXELS;
-        texels[at..at + OVERRIDE_TEXELS].copy_from_slice(&override_texels(overrides));
-        self.slots[slot as usize] = Some((key.clone(), 1));
-        self.by_set.insert(key, slot);
         Some(slot)
     }
 
@@ -102,14 +94,7 @@ impl OverrideSlots {
         let Some(slot) = self.entities.remove(&entity) else {
             return false;
         };
-        if let Some((key, users)) = self.slots[slot as usize].as_mut() {
-            *users -= 1;
-            if *users == 0 {
-                self.by_set.remove(key);
-                self.slots[slot as usize] = None;
-                self.free.push(slot);
-            }
-        }
+        self.slots.unuse(slot);
         true
     }
 
@@ -143,7 +128,7 @@ impl OverrideSlots {
         let key = key_of(&overrides.layers);
         let current = self.slot(entity);
         let same = current
-            .and_then(|s| self.slots[s as usize].as_ref())
+            .and_then(|s| self.slots.get(s))
             .is_some_and(|(k, _)| *k == key);
         if same || (key.is_empty() && current.is_none()) {
             return false;

@@ -36,7 +36,10 @@ use bevy::transform::TransformSystems;
 use crate::data_texture::{DATA_TEXTURE_WIDTH, data_image};
 use crate::model::MAX_LAYERS;
 
+mod shared_slots;
 mod tags;
+
+pub(crate) use shared_slots::SharedSlots;
 
 pub use tags::{
     DRAW_TAG, DrawSlots, DrawTagSystems, FRAME_SLOT_BITS, FRAME_SLOT_MASK, OVERRIDE_SLOT_MASK,
