@@ -31,6 +31,7 @@ impl Plugin for IlluminationFramePlugin {
                 PostUpdate,
                 IlluminationFrameSystems
                     .after(TransformSystems::Propagate)
+                    .before(crate::scene_table::KeyedDrawSystems)
                     .before(crate::scene_table::DrawTagSystems),
             )
             .add_systems(

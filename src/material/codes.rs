@@ -108,7 +108,7 @@ pub fn wgsl() -> String {
 
 /// The data layouts the shaders index by: the scene table's entity frames and light indices,
 /// and the size limits.
-fn layout_codes() -> [(&'static str, u32); 16] {
+fn layout_codes() -> [(&'static str, u32); 20] {
     use crate::scene_table as t;
     [
         (
@@ -116,9 +116,13 @@ fn layout_codes() -> [(&'static str, u32); 16] {
             crate::data_texture::DATA_TEXTURE_WIDTH as u32,
         ),
         ("DRAW_TAG", t::DRAW_TAG),
-        ("FRAME_SLOT_BITS", t::FRAME_SLOT_BITS),
-        ("FRAME_SLOT_MASK", t::FRAME_SLOT_MASK),
-        ("OVERRIDE_SLOT_MASK", t::OVERRIDE_SLOT_MASK),
+        ("DRAW_ROW_MASK", t::DRAW_ROW_MASK),
+        ("DRAW_ROW_BASE", t::DRAW_ROW_BASE as u32),
+        ("KEYED_BASE", t::KEYED_BASE as u32),
+        ("KEYED_TEXELS", t::KEYED_TEXELS as u32),
+        ("KEYED_ENTRY_TEXELS", t::KEYED_ENTRY_TEXELS as u32),
+        ("KEYED_LAYER_TEXELS", t::KEYED_LAYER_TEXELS as u32),
+        ("KEYED_VIEWS", t::KEYED_VIEWS as u32),
         ("OVERRIDE_BASE", t::OVERRIDE_BASE as u32),
         ("OVERRIDE_TEXELS", t::OVERRIDE_TEXELS as u32),
         ("ENTITY_FRAME_BASE", t::ENTITY_FRAME_BASE as u32),

@@ -16,6 +16,7 @@ use bevy::render::extract_resource::ExtractResource;
 use bevy::tasks::{AsyncComputeTaskPool, Task, block_on, futures_lite::future};
 
 use super::BadfMaterial;
+use super::keyed_draws::{PerDrawKeyedMaterials, SolvedKeyWeights};
 use super::reprepare::PrepareAgain;
 use crate::data_texture::data_image;
 use crate::keys::{KeyError, KeyWeights, pack_weights};
@@ -57,10 +58,14 @@ impl KeyWeightImages {
     }
 }
 
+/// A finished solve: the weights (f64, for the CPU blend of per-draw keys) and their packed
+/// data texture's values.
+type Solved = (KeyWeights, Vec<f32>);
+
 /// Solves still running, and the materials waiting for each.
 #[derive(Resource, Default)]
 pub struct KeyWeightCache {
-    pending: HashMap<KeySetId, Task<Result<Vec<f32>, KeyError>>>,
+    pending: HashMap<KeySetId, Task<Result<Solved, KeyError>>>,
     waiting: HashMap<KeySetId, HashSet<AssetId<BadfMaterial>>>,
 }
 
@@ -100,21 +105,31 @@ pub fn apply_key_components(
 /// waiting for it to be prepared again (a [`crate::BadfPlugin`] system, in `PostUpdate`). It
 /// reads only this frame's material asset events and polls running solves: a frame with
 /// neither costs no work. It writes no material.
+#[allow(clippy::too_many_arguments)]
 pub fn update_key_weights(
     mut events: MessageReader<AssetEvent<BadfMaterial>>,
     materials: Res<Assets<BadfMaterial>>,
     mut images: ResMut<Assets<Image>>,
     mut cache: ResMut<KeyWeightCache>,
     mut solved: ResMut<KeyWeightImages>,
+    mut solved_f64: ResMut<SolvedKeyWeights>,
+    mut per_draw: ResMut<PerDrawKeyedMaterials>,
     mut again: ResMut<PrepareAgain>,
 ) {
     for event in events.read() {
+        if let AssetEvent::Removed { id } = *event {
+            per_draw.0.remove(&id);
+        }
         let (AssetEvent::Added { id } | AssetEvent::Modified { id }) = *event else {
             continue;
         };
         let Some(material) = materials.get(id) else {
             continue;
         };
+        per_draw.update(
+            id,
+            !material.keys.is_empty() && !material.keys.source.per_pixel(),
+        );
         let Some(set) = KeySetId::of(&material.keys) else {
             continue;
         };
@@ -125,12 +140,22 @@ pub fn update_key_weights(
         if !cache.pending.contains_key(&set) {
             let dirs = material.keys.directions();
             let level = material.keys.level;
-            let task = AsyncComputeTaskPool::get()
-                .spawn(async move { KeyWeights::new(&dirs, level).map(|w| pack_weights(&w)) });
+            let task = AsyncComputeTaskPool::get().spawn(async move {
+                KeyWeights::new(&dirs, level).map(|w| {
+                    let packed = pack_weights(&w);
+                    (w, packed)
+                })
+            });
             cache.pending.insert(set, task);
         }
     }
-    finish_solves(&mut cache, &materials, &mut images, &mut solved, &mut again);
+    finish_solves(
+        &mut cache,
+        &materials,
+        &mut images,
+        (&mut solved, &mut solved_f64),
+        &mut again,
+    );
 }
 
 /// Caches the weights of every finished solve (dropping sets no material uses when the cache
@@ -139,7 +164,7 @@ fn finish_solves(
     cache: &mut KeyWeightCache,
     materials: &Assets<BadfMaterial>,
     images: &mut Assets<Image>,
-    solved: &mut ResMut<KeyWeightImages>,
+    (solved, solved_f64): (&mut ResMut<KeyWeightImages>, &mut ResMut<SolvedKeyWeights>),
     again: &mut PrepareAgain,
 ) {
     if !cache.is_solving() {
@@ -156,14 +181,18 @@ fn finish_solves(
         };
         let waiting = cache.waiting.remove(&set).unwrap_or_default();
         match block_on(future::poll_once(task)).expect("finished task") {
-            Ok(data) => {
+            Ok((weights, data)) => {
                 if solved.0.len() >= CACHE_SIZE {
                     let used: HashSet<KeySetId> = materials
                         .iter()
                         .filter_map(|(_, m)| KeySetId::of(&m.keys))
                         .collect();
                     solved.0.retain(|s, _| used.contains(s));
+                    solved_f64.0.retain(|s, _| used.contains(s));
                 }
+                solved_f64
+                    .0
+                    .insert(set.clone(), std::sync::Arc::new(weights));
                 solved
                     .0
                     .insert(set.clone(), images.add(data_image(&data, false)));

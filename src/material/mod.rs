@@ -21,6 +21,7 @@ mod curvature;
 mod fog;
 mod key_table;
 mod keyed;
+mod keyed_draws;
 mod mirror;
 mod output_use;
 mod pipeline_key;
@@ -45,6 +46,7 @@ pub(crate) use key_table::{BadfKeyTable, NO_KEY_TABLE};
 pub use keyed::{
     BadfKeys, KeySetId, KeyWeightCache, KeyWeightImages, apply_key_components, update_key_weights,
 };
+pub use keyed_draws::{KeyedSlots, PerDrawKeyedMaterials, SolvedKeyWeights, publish_keyed_draws};
 pub use mirror::{eval_prepared, eval_prepared_with_curvature};
 pub use output_use::track_authored_output;
 pub use pipeline_key::BadfPipelineKey;
@@ -103,6 +105,9 @@ impl Plugin for BadfMaterialPlugin {
             .init_resource::<FailedSurfaceTextures>()
             .init_resource::<KeyWeightCache>()
             .init_resource::<KeyWeightImages>()
+            .init_resource::<SolvedKeyWeights>()
+            .init_resource::<PerDrawKeyedMaterials>()
+            .init_resource::<KeyedSlots>()
             .init_resource::<PrepareAgain>()
             .register_asset_reflect::<BadfMaterial>()
             .register_type::<BadfKeys>()
@@ -119,6 +124,9 @@ impl Plugin for BadfMaterialPlugin {
                 PostUpdate,
                 (
                     apply_key_components.in_set(BadfMaterialSystems::ApplyComponents),
+                    publish_keyed_draws
+                        .after(BadfMaterialSystems::Maintain)
+                        .in_set(crate::scene_table::KeyedDrawSystems),
                     track_authored_output
                         .run_if(resource_changed::<Assets<BadfMaterial>>)
                         .in_set(crate::output::BadfOutputSystems::Inputs),

@@ -107,7 +107,7 @@ pub fn prepare(badf: &Badf, frame: &IlluminationFrame) -> BadfUniform {
     }
 }
 
-fn prepare_layer(layer: &Layer, frame: &IlluminationFrame) -> BadfLayerUniform {
+pub(crate) fn prepare_layer(layer: &Layer, frame: &IlluminationFrame) -> BadfLayerUniform {
     let (light, space) = eval_space_light(layer, frame);
     let shape = sanitize_shape(layer.effective_shape());
     let p = sanitize_profile(layer.profile).constants();

@@ -7,14 +7,18 @@
 //! - from texel [`ENTITY_FRAME_BASE`] on (row 1 on): the per-entity illumination frames,
 //!   [`ENTITY_FRAME_TEXELS`] texels per frame source, written by [`crate::frame`];
 //! - from texel [`OVERRIDE_BASE`] on: the per-entity layer overrides, [`OVERRIDE_TEXELS`]
-//!   texels per distinct set, written by [`crate::overrides`].
+//!   texels per distinct set, written by [`crate::overrides`];
+//! - from texel [`DRAW_ROW_BASE`] on: the draw rows, one texel per distinct set of an
+//!   entity's slots (frame, overrides, keyed layers), written by `tags.rs`;
+//! - from texel [`KEYED_BASE`] on: the keyed layers of each entity with per-draw keys, once
+//!   per view ([`KEYED_TEXELS`] texels per entity), written by [`crate::keys`].
 //!
-//! A draw finds its entity's slots by its `MeshTag`, which one system composes from both
+//! A draw finds its entity's slots by its `MeshTag`, which points at its draw row
 //! ([`DrawSlots`], `tags.rs`; the layout at [`DRAW_TAG`]).
 //!
-//! The main world publishes the texels in three resources ([`SceneLightTexels`],
-//! [`EntityFrameTexels`], [`LayerOverrideTexels`]) when they change; the render world writes
-//! the part that changed into
+//! The main world publishes the texels in resources ([`SceneLightTexels`],
+//! [`EntityFrameTexels`], [`LayerOverrideTexels`], [`DrawRowTexels`], [`KeyedDrawTexels`])
+//! when they change; the render world writes the part that changed into
 //! the texture (`RenderQueue::write_texture`). A moving light or frame source so writes no asset
 //! and rebuilds no bind group: the texture is created once, at its full size, and never
 //! re-created.
@@ -41,10 +45,7 @@ mod tags;
 
 pub(crate) use shared_slots::SharedSlots;
 
-pub use tags::{
-    DRAW_TAG, DrawSlots, DrawTagSystems, FRAME_SLOT_BITS, FRAME_SLOT_MASK, OVERRIDE_SLOT_MASK,
-    draw_tag,
-};
+pub use tags::{DRAW_ROW_MASK, DRAW_TAG, DrawSlots, DrawTagSystems, EntitySlots, draw_tag};
 
 /// The scene table's texture (`Rgba32Float`, [`DATA_TEXTURE_WIDTH`] × [`SCENE_TABLE_ROWS`]
 /// texels), bound by every BADF material.
@@ -75,14 +76,53 @@ pub const OVERRIDE_TEXELS: usize = MAX_LAYERS + MAX_LAYERS / 4;
 pub(crate) const OVERRIDE_BASE: usize =
     ENTITY_FRAME_BASE + ENTITY_FRAME_CAPACITY * ENTITY_FRAME_TEXELS;
 
+/// The most distinct sets of an entity's slots (its draw rows) at once; past it, an entity
+/// whose slots change keeps its last row (one warning).
+pub const DRAW_ROW_CAPACITY: usize = 8192;
+
+/// The first texel of the draw rows, after the layer overrides.
+pub(crate) const DRAW_ROW_BASE: usize = OVERRIDE_BASE + OVERRIDE_CAPACITY * OVERRIDE_TEXELS;
+
+/// The most entities with per-draw keys at once (each a slot of its own); past it, an entity
+/// draws its material's base layers (one warning names it).
+pub const KEYED_CAPACITY: usize = 1024;
+
+/// The most views (cameras) an entity's keyed layers are found for each frame; a further view
+/// draws its base layers (one warning).
+pub const KEYED_VIEWS: usize = 4;
+
+/// Texels of one view's entry in a keyed slot: the view's rotation (its up and back axes,
+/// `world_from_view` columns 1 and 2, bit for bit as the view uniform holds them; w = 1 in a
+/// written entry), then per layer [`KEYED_LAYER_TEXELS`] texels.
+pub const KEYED_ENTRY_TEXELS: usize = 2 + KEYED_LAYER_TEXELS * MAX_LAYERS;
+
+/// Texels of one layer in a keyed entry: its light, profile constants (γ < 0 for the hard
+/// step), convex colour, concave colour and shape, as the material's uniform holds them.
+pub const KEYED_LAYER_TEXELS: usize = 5;
+
+/// Texels per keyed slot: a header (the number of entries written, 0, 0, 0), then
+/// [`KEYED_VIEWS`] entries.
+pub const KEYED_TEXELS: usize = 1 + KEYED_VIEWS * KEYED_ENTRY_TEXELS;
+
+/// The first texel of the keyed slots, after the draw rows.
+pub(crate) const KEYED_BASE: usize = DRAW_ROW_BASE + DRAW_ROW_CAPACITY;
+
 // The shaders index the table with the width as a constant (`SCENE_TABLE_WIDTH`): it must be
 // the texture's width, and a power of two for the index to be a shift and a mask.
 const _: () = assert!(DATA_TEXTURE_WIDTH.is_power_of_two());
 
-/// Rows of the scene table: row 0 the scene lights, then the entity frames, then the layer
-/// overrides.
+// Each part starts a row: a part is written in whole rows (the last one padded with zeros).
+const _: () = assert!(
+    ENTITY_FRAME_BASE.is_multiple_of(DATA_TEXTURE_WIDTH)
+        && OVERRIDE_BASE.is_multiple_of(DATA_TEXTURE_WIDTH)
+        && DRAW_ROW_BASE.is_multiple_of(DATA_TEXTURE_WIDTH)
+        && KEYED_BASE.is_multiple_of(DATA_TEXTURE_WIDTH)
+);
+
+/// Rows of the scene table: row 0 the scene lights, then the entity frames, the layer
+/// overrides, the draw rows and the keyed slots.
 pub(crate) const SCENE_TABLE_ROWS: usize =
-    (OVERRIDE_BASE + OVERRIDE_CAPACITY * OVERRIDE_TEXELS).div_ceil(DATA_TEXTURE_WIDTH);
+    (KEYED_BASE + KEYED_CAPACITY * KEYED_TEXELS).div_ceil(DATA_TEXTURE_WIDTH);
 
 /// The scene lights' texels (row 0; `lights::SceneLightsUniform::texels`), published by
 /// [`crate::lights`] when they change.
@@ -98,6 +138,17 @@ pub struct EntityFrameTexels(pub Vec<Vec4>);
 /// [`OVERRIDE_CAPACITY`] slots), published by [`crate::overrides`] when they change.
 #[derive(Resource, ExtractResource, Clone, Debug, Default, PartialEq)]
 pub struct LayerOverrideTexels(pub Vec<Vec4>);
+
+/// The draw rows' texels ([`EntitySlots::texel`], one per row, at most
+/// [`DRAW_ROW_CAPACITY`]), published by [`write_draw_tags`](tags::write_draw_tags) when a row
+/// is written.
+#[derive(Resource, ExtractResource, Clone, Debug, Default, PartialEq)]
+pub struct DrawRowTexels(pub Vec<Vec4>);
+
+/// The keyed slots' texels, slot after slot ([`KEYED_TEXELS`] each, at most
+/// [`KEYED_CAPACITY`] slots), published by [`crate::keys`] when they change.
+#[derive(Resource, ExtractResource, Clone, Debug, Default, PartialEq)]
+pub struct KeyedDrawTexels(pub Vec<Vec4>);
 
 /// Adds the scene table, its resources and its render-world writer; added by the lights and
 /// frame plugins (and so by [`BadfPlugin`](crate::BadfPlugin)).
@@ -115,16 +166,25 @@ impl Plugin for SceneTablePlugin {
         app.init_resource::<SceneLightTexels>()
             .init_resource::<EntityFrameTexels>()
             .init_resource::<LayerOverrideTexels>()
+            .init_resource::<DrawRowTexels>()
+            .init_resource::<KeyedDrawTexels>()
             .init_resource::<DrawSlots>()
             .configure_sets(
                 PostUpdate,
-                DrawTagSystems.after(TransformSystems::Propagate),
+                (
+                    KeyedDrawSystems
+                        .after(TransformSystems::Propagate)
+                        .before(DrawTagSystems),
+                    DrawTagSystems.after(TransformSystems::Propagate),
+                ),
             )
             .add_systems(PostUpdate, tags::write_draw_tags.in_set(DrawTagSystems))
             .add_plugins((
                 ExtractResourcePlugin::<SceneLightTexels>::default(),
                 ExtractResourcePlugin::<EntityFrameTexels>::default(),
                 ExtractResourcePlugin::<LayerOverrideTexels>::default(),
+                ExtractResourcePlugin::<DrawRowTexels>::default(),
+                ExtractResourcePlugin::<KeyedDrawTexels>::default(),
             ));
         if let Some(render_app) = app.get_sub_app_mut(RenderApp) {
             render_app.add_systems(
@@ -137,9 +197,13 @@ impl Plugin for SceneTablePlugin {
     }
 }
 
+/// The system set of the keyed draws' system (`PostUpdate`, after transform propagation and
+/// the entity frames, before the draw tags): it reads the entity frames' slots.
+#[derive(SystemSet, Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct KeyedDrawSystems;
+
 /// The render-world system that writes the scene table's texture (in
-/// `RenderSystems::PrepareResources`): what changes the render world's [`SceneLightTexels`] or
-/// [`EntityFrameTexels`] or [`LayerOverrideTexels`] runs before it.
+/// `RenderSystems::PrepareResources`): what changes the render world's texel resources runs before it.
 #[derive(SystemSet, Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct SceneTableSystems;
 
@@ -149,10 +213,13 @@ struct Written(Option<bevy::render::render_resource::TextureId>);
 
 /// Writes the scene table's changed parts into its texture; everything again when the texture
 /// is new (its first frame on the GPU).
+#[allow(clippy::too_many_arguments)]
 fn write_scene_table(
     lights: Option<Res<SceneLightTexels>>,
     frames: Option<Res<EntityFrameTexels>>,
     overrides: Option<Res<LayerOverrideTexels>>,
+    rows: Option<Res<DrawRowTexels>>,
+    keyed: Option<Res<KeyedDrawTexels>>,
     images: Res<RenderAssets<GpuImage>>,
     queue: Res<RenderQueue>,
     mut written: Local<Written>,
@@ -212,5 +279,15 @@ fn write_scene_table(
         && (fresh || overrides.is_changed())
     {
         write(OVERRIDE_BASE, &overrides.0);
+    }
+    if let Some(rows) = rows
+        && (fresh || rows.is_changed())
+    {
+        write(DRAW_ROW_BASE, &rows.0);
+    }
+    if let Some(keyed) = keyed
+        && (fresh || keyed.is_changed())
+    {
+        write(KEYED_BASE, &keyed.0);
     }
 }

@@ -1,89 +1,185 @@
-//! The one owner of the `MeshTag`s the plugin sets: a draw's tag carries the slot of its
-//! entity's illumination frame ([`crate::frame`]) and of its layer overrides
-//! ([`crate::overrides`]); each subsystem says which slot an entity has ([`DrawSlots`]), and
-//! [`write_draw_tags`] composes the tag once both have run.
+//! The one owner of the `MeshTag`s the plugin sets. Each subsystem says which slot of the
+//! scene table an entity has ([`DrawSlots`]: its illumination frame ([`crate::frame`]), its
+//! layer overrides ([`crate::overrides`]), its keyed layers ([`crate::keys`])), and
+//! [`write_draw_tags`] gives the entity a *draw row* holding the three and a tag pointing at
+//! it, once all have run. Entities with the same three slots share a row.
 
 use bevy::mesh::MeshTag;
 use bevy::platform::collections::{HashMap, HashSet};
 use bevy::prelude::*;
 
-/// The bit of a `MeshTag` that says the tag is the plugin's: bits `0 .. FRAME_SLOT_BITS` hold
-/// the entity's frame slot + 1, the bits above (up to bit 30) its override slot + 1; 0 in
-/// either field means none. Tags with this bit clear are the app's own: the plugin leaves
-/// them alone, and such a draw uses neither slot.
+use super::{DRAW_ROW_CAPACITY, DrawRowTexels, SharedSlots};
+
+/// The bit of a `MeshTag` that says the tag is the plugin's: the bits below it hold the
+/// entity's draw row + 1 ([`DRAW_ROW_MASK`]). Tags with this bit clear are the app's own: the
+/// plugin leaves them alone, and such a draw uses no slot.
 pub const DRAW_TAG: u32 = 1 << 31;
 
-/// Bits of a tag's frame field (slot + 1: enough for
-/// [`ENTITY_FRAME_CAPACITY`](super::ENTITY_FRAME_CAPACITY) slots).
-pub const FRAME_SLOT_BITS: u32 = 13;
+/// The draw-row field of a tag (row + 1; 0: none).
+pub const DRAW_ROW_MASK: u32 = DRAW_TAG - 1;
 
-/// The frame field of a tag.
-pub const FRAME_SLOT_MASK: u32 = (1 << FRAME_SLOT_BITS) - 1;
+const _: () = assert!(DRAW_ROW_CAPACITY as u32 <= DRAW_ROW_MASK);
 
-/// The override field of a tag, once shifted down by [`FRAME_SLOT_BITS`].
-pub const OVERRIDE_SLOT_MASK: u32 = (DRAW_TAG - 1) >> FRAME_SLOT_BITS;
-
-const _: () = assert!(super::ENTITY_FRAME_CAPACITY as u32 <= FRAME_SLOT_MASK);
-const _: () = assert!(super::OVERRIDE_CAPACITY as u32 <= OVERRIDE_SLOT_MASK);
-
-/// The plugin's tag for a draw with frame slot `frame` and override slot `overrides`; `None`
-/// when it has neither.
-pub fn draw_tag(frame: Option<u32>, overrides: Option<u32>) -> Option<MeshTag> {
-    if frame.is_none() && overrides.is_none() {
-        return None;
-    }
-    let field = |slot: Option<u32>| slot.map_or(0, |s| s + 1);
-    Some(MeshTag(
-        DRAW_TAG | field(frame) | field(overrides) << FRAME_SLOT_BITS,
-    ))
+/// The slots one entity draws with: each `None` or a slot of its table.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub struct EntitySlots {
+    /// Its illumination frame's slot ([`crate::frame`]).
+    pub frame: Option<u32>,
+    /// Its layer overrides' slot ([`crate::overrides`]).
+    pub overrides: Option<u32>,
+    /// Its keyed layers' slot ([`crate::keys`]).
+    pub keyed: Option<u32>,
 }
 
-/// The slots each entity draws with, as the frame and override systems set them; the tags are
-/// written from it by [`write_draw_tags`] (a resource of
-/// [`SceneTablePlugin`](super::SceneTablePlugin)).
-#[derive(Resource, Default, Debug)]
+impl EntitySlots {
+    const NONE: Self = Self {
+        frame: None,
+        overrides: None,
+        keyed: None,
+    };
+
+    /// The draw row's texel: (frame slot + 1, override slot + 1, keyed slot + 1, 1), exact
+    /// integers in f32 (`draw_row` in `scene_table.wgsl`).
+    pub fn texel(&self) -> Vec4 {
+        let field = |slot: Option<u32>| slot.map_or(0.0, |s| (s + 1) as f32);
+        Vec4::new(
+            field(self.frame),
+            field(self.overrides),
+            field(self.keyed),
+            1.0,
+        )
+    }
+}
+
+/// The plugin's tag for a draw with draw row `row`.
+pub fn draw_tag(row: u32) -> MeshTag {
+    MeshTag(DRAW_TAG | (row + 1))
+}
+
+/// The slots each entity draws with, as the frame, override and key systems set them, and the
+/// draw rows given to each distinct set of them (a resource of
+/// [`SceneTablePlugin`](super::SceneTablePlugin)); [`write_draw_tags`] writes the rows and
+/// tags.
+#[derive(Resource, Debug)]
 pub struct DrawSlots {
-    entities: HashMap<Entity, (Option<u32>, Option<u32>)>,
+    entities: HashMap<Entity, EntitySlots>,
+    /// Entity → its draw row.
+    rows_of: HashMap<Entity, u32>,
+    rows: SharedSlots<EntitySlots, ()>,
     dirty: HashSet<Entity>,
+    warned_full: bool,
+}
+
+impl Default for DrawSlots {
+    fn default() -> Self {
+        Self {
+            entities: HashMap::default(),
+            rows_of: HashMap::default(),
+            rows: SharedSlots::new(DRAW_ROW_CAPACITY, 1),
+            dirty: HashSet::default(),
+            warned_full: false,
+        }
+    }
 }
 
 impl DrawSlots {
+    /// The slots `entity` draws with.
+    pub fn slots(&self, entity: Entity) -> EntitySlots {
+        self.entities.get(&entity).copied().unwrap_or_default()
+    }
+
     /// The frame slot `entity` draws with, if any.
     pub fn frame(&self, entity: Entity) -> Option<u32> {
-        self.entities.get(&entity).and_then(|s| s.0)
+        self.slots(entity).frame
     }
 
     /// The override slot `entity` draws with, if any.
     pub fn overrides(&self, entity: Entity) -> Option<u32> {
-        self.entities.get(&entity).and_then(|s| s.1)
+        self.slots(entity).overrides
     }
 
-    /// The tag `entity` is given (`None` without slots).
-    pub fn tag(&self, entity: Entity) -> Option<MeshTag> {
-        let (f, o) = self.entities.get(&entity).copied().unwrap_or_default();
-        draw_tag(f, o)
+    /// The keyed slot `entity` draws with, if any.
+    pub fn keyed(&self, entity: Entity) -> Option<u32> {
+        self.slots(entity).keyed
     }
 
-    /// Sets `entity`'s frame slot (from [`crate::frame`]).
-    pub fn set_frame(&mut self, entity: Entity, slot: Option<u32>) {
-        self.set(entity, |s| s.0 = slot);
+    /// The slots a draw with tag `tag` reads, as the shader finds them (through its draw
+    /// row); `None` for a tag that is not the plugin's or names no row in use.
+    pub fn slots_of_tag(&self, tag: MeshTag) -> Option<EntitySlots> {
+        if tag.0 & DRAW_TAG == 0 {
+            return None;
+        }
+        let row = (tag.0 & DRAW_ROW_MASK).checked_sub(1)?;
+        self.rows.get(row).map(|(k, _)| *k)
     }
 
-    /// Sets `entity`'s override slot (from [`crate::overrides`]).
-    pub fn set_overrides(&mut self, entity: Entity, slot: Option<u32>) {
-        self.set(entity, |s| s.1 = slot);
+    /// How many draw rows are in use (one per distinct set of slots).
+    pub fn row_count(&self) -> usize {
+        self.rows.len()
     }
 
-    fn set(&mut self, entity: Entity, f: impl FnOnce(&mut (Option<u32>, Option<u32>))) {
+    pub(crate) fn set_frame(&mut self, entity: Entity, slot: Option<u32>) {
+        self.set(entity, |s| s.frame = slot);
+    }
+
+    pub(crate) fn set_overrides(&mut self, entity: Entity, slot: Option<u32>) {
+        self.set(entity, |s| s.overrides = slot);
+    }
+
+    pub(crate) fn set_keyed(&mut self, entity: Entity, slot: Option<u32>) {
+        self.set(entity, |s| s.keyed = slot);
+    }
+
+    fn set(&mut self, entity: Entity, f: impl FnOnce(&mut EntitySlots)) {
         let entry = self.entities.entry(entity).or_default();
         let before = *entry;
         f(entry);
         if *entry != before {
             self.dirty.insert(entity);
         }
-        if *entry == (None, None) {
+        if *entry == EntitySlots::NONE {
             self.entities.remove(&entity);
         }
+    }
+
+    /// The tag `entity` should have: its row's, given one for its slots now (its old row
+    /// released); `None` without slots, or when every row is taken (it keeps its old row
+    /// then, one warning).
+    fn row_tag(
+        &mut self,
+        entity: Entity,
+        texels: &mut Vec<Vec4>,
+        written: &mut bool,
+    ) -> Option<MeshTag> {
+        let wanted = self.slots(entity);
+        let old = self.rows_of.get(&entity).copied();
+        if old.and_then(|r| self.rows.get(r)).map(|(k, _)| *k) == Some(wanted) {
+            return old.map(draw_tag);
+        }
+        if wanted == EntitySlots::NONE {
+            if let Some(old) = self.rows_of.remove(&entity) {
+                self.rows.unuse(old);
+            }
+            return None;
+        }
+        let Some((row, new)) = self.rows.acquire(wanted, || (), texels) else {
+            if !self.warned_full {
+                self.warned_full = true;
+                warn!(
+                    "{entity}: more than {DRAW_ROW_CAPACITY} distinct sets of per-entity BADF \
+                     inputs; it keeps its last ones"
+                );
+            }
+            return old.map(draw_tag);
+        };
+        if new {
+            texels[row as usize] = wanted.texel();
+            *written = true;
+        }
+        if let Some(old) = self.rows_of.insert(entity, row) {
+            self.rows.unuse(old);
+        }
+        Some(draw_tag(row))
     }
 }
 
@@ -99,6 +195,7 @@ pub struct DrawTagSystems;
 pub(super) fn write_draw_tags(
     mut commands: Commands,
     mut slots: ResMut<DrawSlots>,
+    mut published: ResMut<DrawRowTexels>,
     tags: Query<&MeshTag>,
     mut lost_tag: RemovedComponents<MeshTag>,
 ) {
@@ -110,13 +207,15 @@ pub(super) fn write_draw_tags(
     if slots.dirty.is_empty() {
         return;
     }
+    let texels = &mut published.bypass_change_detection().0;
+    let mut written = false;
     let dirty: Vec<Entity> = slots.dirty.drain().collect();
     for entity in dirty {
         let current = tags.get(entity).ok().map(|t| t.0);
         if current.is_some_and(|t| t & DRAW_TAG == 0) {
             continue;
         }
-        let wanted = slots.tag(entity);
+        let wanted = slots.row_tag(entity, texels, &mut written);
         if current == wanted.as_ref().map(|t| t.0) {
             continue;
         }
@@ -138,5 +237,8 @@ pub(super) fn write_draw_tags(
                 }
             }
         });
+    }
+    if written {
+        published.set_changed();
     }
 }

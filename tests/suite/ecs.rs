@@ -18,7 +18,7 @@ use bevy_badf::material::{
     send_prepare_again, update_key_weights,
 };
 use bevy_badf::model::*;
-use bevy_badf::scene_table::{ENTITY_FRAME_TEXELS, EntityFrameTexels, draw_tag};
+use bevy_badf::scene_table::{ENTITY_FRAME_TEXELS, EntityFrameTexels};
 
 /// Minimal plugins, assets (materials, images, buffers) and transforms, and a count of the
 /// material `Modified` events of each update.
@@ -141,13 +141,13 @@ fn frame_sources_give_each_entity_its_own_frame_and_write_no_material() {
     assert_eq!(slots.slot(tagged), None);
     assert_eq!(slots.len(), 2);
     assert_eq!(slots.entity_count(), 3);
+    assert_eq!(common::drawn(&app, first), Some((Some(s1), None)));
+    assert_eq!(common::drawn(&app, second), Some((Some(s2), None)));
+    assert_eq!(common::drawn(&app, follower), Some((Some(s1), None)));
     assert_eq!(
         app.world().get::<MeshTag>(first),
-        draw_tag(Some(s1), None).as_ref()
-    );
-    assert_eq!(
-        app.world().get::<MeshTag>(second),
-        draw_tag(Some(s2), None).as_ref()
+        app.world().get::<MeshTag>(follower),
+        "entities with the same slots share a draw row"
     );
     assert_eq!(app.world().get::<MeshTag>(tagged), Some(&MeshTag(7)));
     let world = |q: Quat| IlluminationFrame::world(q.as_dquat());
@@ -307,6 +307,8 @@ fn a_finished_solve_prepares_its_materials_again_and_writes_none() {
     let mut app = bare_app();
     app.init_resource::<KeyWeightCache>()
         .init_resource::<KeyWeightImages>()
+        .init_resource::<bevy_badf::material::SolvedKeyWeights>()
+        .init_resource::<bevy_badf::material::PerDrawKeyedMaterials>()
         .init_resource::<PrepareAgain>()
         .add_systems(
             PostUpdate,

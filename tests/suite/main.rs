@@ -49,6 +49,7 @@ mod gpu_sweep;
 mod gpu_textured;
 #[cfg(feature = "headless")]
 mod headless_wait;
+mod keyed_draws;
 mod keys_model;
 mod keys_weights;
 mod meshes;

@@ -11,7 +11,7 @@ use bevy_badf::frame::{FrameSlots, IlluminationFrameSource};
 use bevy_badf::material::BadfMaterial;
 use bevy_badf::model::*;
 use bevy_badf::overrides::{BadfLayerOverrides, OverrideSlots};
-use bevy_badf::scene_table::{LayerOverrideTexels, OVERRIDE_TEXELS, draw_tag};
+use bevy_badf::scene_table::{LayerOverrideTexels, OVERRIDE_TEXELS};
 
 pub(crate) fn toon() -> Badf {
     Badf::new(
@@ -153,6 +153,8 @@ fn tag(app: &App, e: Entity) -> Option<u32> {
     app.world().get::<MeshTag>(e).map(|t| t.0)
 }
 
+use crate::common::drawn;
+
 /// The texels of override slot `slot`.
 fn slot_texels(app: &App, slot: u32) -> Vec<Vec4> {
     let texels = &app.world().resource::<LayerOverrideTexels>().0;
@@ -203,9 +205,9 @@ fn overrides_take_shared_slots_and_compose_with_frames_in_one_tag() {
     assert_eq!(slots.slot(bad), None);
     assert_eq!(slots.len(), 2);
     let frame = app.world().resource::<FrameSlots>().slot(c).unwrap();
-    assert_eq!(tag(&app, a), draw_tag(None, Some(sa)).map(|t| t.0));
+    assert_eq!(drawn(&app, a), Some((None, Some(sa))));
     assert_eq!(tag(&app, b), tag(&app, a));
-    assert_eq!(tag(&app, c), draw_tag(Some(frame), Some(sc)).map(|t| t.0));
+    assert_eq!(drawn(&app, c), Some((Some(frame), Some(sc))));
     assert_eq!(tag(&app, identity), None);
     assert_eq!(tag(&app, own), Some(7));
     assert_eq!(tag(&app, bad), None);
@@ -233,13 +235,13 @@ fn overrides_take_shared_slots_and_compose_with_frames_in_one_tag() {
         .entity_mut(b)
         .insert(BadfLayerOverrides::default());
     app.update();
-    assert_eq!(tag(&app, c), draw_tag(Some(frame), None).map(|t| t.0));
+    assert_eq!(drawn(&app, c), Some((Some(frame), None)));
     assert_eq!(tag(&app, b), None);
     assert_eq!(app.world().resource::<OverrideSlots>().len(), 1);
     // The app removes the plugin's tag: it comes back.
     app.world_mut().entity_mut(a).remove::<MeshTag>();
     app.update();
-    assert_eq!(tag(&app, a), draw_tag(None, Some(sc)).map(|t| t.0));
+    assert_eq!(drawn(&app, a), Some((None, Some(sc))));
     // A despawned entity frees its slot.
     app.world_mut().despawn(a);
     app.world_mut().despawn(c);

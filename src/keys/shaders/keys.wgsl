@@ -1,11 +1,12 @@
-// Mirrors src/keys (sphere.rs: O(1) location; weights.rs: smooth step and renormalisation) and
-// src/model/keys.rs (Eq. 9: keyed parameters blended by the weights).
+// Mirrors src/keys (sphere.rs: O(1) location; weights.rs: smooth step and renormalisation;
+// draws.rs: the keyed entries of per-draw sources) and src/model/keys.rs (Eq. 9: keyed
+// parameters blended by the weights, per pixel for the per-pixel sources).
 #define_import_path bevy_badf::keys
 
 #import bevy_badf::codes::{
     KEY_FIELD_COLOR, KEY_FIELD_CONCAVE, KEY_FIELD_LIGHT, KEY_FIELD_PROFILE, KEY_FIELD_SHAPE,
-    KEY_SOURCE_LIGHT_IN_VIEW, KEY_SOURCE_VIEW_IN_OBJECT_PER_PIXEL,
-    KEY_SOURCE_VIEW_IN_WORLD, MAX_KEYS, MAX_LAYERS, PI,
+    KEY_SOURCE_VIEW_IN_OBJECT_PER_PIXEL, KEYED_BASE, KEYED_ENTRY_TEXELS, KEYED_LAYER_TEXELS,
+    KEYED_TEXELS, KEYED_VIEWS, MAX_KEYS, MAX_LAYERS, PI,
 }
 #import bevy_badf::frame::safe_normalize
 #import bevy_pbr::mesh_functions::get_local_from_world
@@ -13,53 +14,69 @@
 #import bevy_badf::bindings::{badf_key_weights, badf_keys}
 #import bevy_badf::types::BadfLayer
 #import bevy_badf::profile::profile_constants
-#ifdef BADF_ENTITY_FRAMES
-#import bevy_badf::entity_frame::{entity_frame, quat_rotate}
-#endif
-
-// The frame's main light (xyz) in its space; w: 1 if that is view space.
-fn key_main_light() -> vec4<f32> {
-    return badf_keys.main_light;
-}
+#import bevy_badf::scene_table::table_texel
 
 // The key source's code (KEY_SOURCE_*).
 fn key_source() -> u32 {
     return badf_keys.source;
 }
 
-// The camera's direction in world space: its backward axis (+Z of view space).
-fn camera_direction() -> vec3<f32> {
-    return safe_normalize(view.world_from_view[2].xyz, vec3<f32>(0.0, 0.0, 1.0));
-}
-
-// ω of a source constant over a draw (keys::key_direction): LightInView, ViewInWorld (the
-// camera's direction), ViewInObject (the camera's direction in the object's space).
-// `material_q` is the material frame's rotation (BadfUniform::frame_rotation).
-fn draw_key_direction(instance_index: u32, material_q: vec4<f32>) -> vec3<f32> {
-    let back = camera_direction();
-    switch key_source() {
-        case KEY_SOURCE_LIGHT_IN_VIEW: {
-            var m = key_main_light();
-#ifdef BADF_ENTITY_FRAMES
-            // The draw's own frame's main light (M carries the material frame's to it).
-            let ef = entity_frame(instance_index, material_q);
-            if ef.found {
-                m = vec4<f32>(quat_rotate(vec4<f32>(-ef.q.xyz, ef.q.w), m.xyz), select(0.0, 1.0, ef.follows_view));
-            }
-#endif
-            if m.w == 1.0 {
-                return m.xyz;
-            }
-            return (view.view_from_world * vec4<f32>(m.xyz, 0.0)).xyz;
-        }
-        case KEY_SOURCE_VIEW_IN_WORLD: {
-            return back;
-        }
-        default: {
-            // KEY_SOURCE_VIEW_IN_OBJECT.
-            return object_direction(back, instance_index);
+// The first texel + 1 of the layers of this draw's keyed entry for this view (keys::draws: for
+// a source constant over a draw, the keyed layers are blended (Eq. 9) once per view × draw on
+// the CPU); 0 when there is none (the base values are drawn). The entry is the one whose view
+// rotation is this view's, bit for bit: Bevy's view uniform carries no view index, and every
+// such source depends on the view only through its rotation. With one view (one active 3D
+// camera, the slot's header says), its entry is the only one and is taken without comparing.
+// The same for every vertex of a draw (the vertex stage finds it from the draw's row,
+// scene_table::draw_row).
+fn keyed_entry(row: vec3<u32>) -> u32 {
+    if row.z == 0u {
+        return 0u;
+    }
+    let slot = KEYED_BASE + (row.z - 1u) * KEYED_TEXELS;
+    let views = u32(table_texel(slot).x);
+    if views == 1u {
+        return slot + 4u;
+    }
+    let up = view.world_from_view[1].xyz;
+    let back = view.world_from_view[2].xyz;
+    for (var e = 0u; e < min(views, KEYED_VIEWS); e += 1u) {
+        let at = slot + 1u + e * KEYED_ENTRY_TEXELS;
+        let b = table_texel(at);
+        if b.w == 1.0 && all(b.xyz == back) && all(table_texel(at + 1u).xyz == up) {
+            return at + 3u;
         }
     }
+    return 0u;
+}
+
+// Layer `i` of the keyed entry at texel `at` − 1 (keyed_entry), the base layer's values where
+// no key changes them (BadfKeyTable::fields) or without an entry.
+fn entry_layer(base: BadfLayer, i: u32, at: u32) -> BadfLayer {
+    if at == 0u || (badf_keys.keyed_layers & (1u << i)) == 0u {
+        return base;
+    }
+    let fields = badf_keys.fields[i / 4u][i % 4u];
+    let t = at - 1u + i * KEYED_LAYER_TEXELS;
+    var out = base;
+    if (fields & KEY_FIELD_LIGHT) != 0u {
+        out.light = table_texel(t);
+    }
+    if (fields & KEY_FIELD_PROFILE) != 0u {
+        let p = table_texel(t + 1u);
+        out.profile = vec4<f32>(p.xyz, max(p.w, 0.0));
+        out.mode.w = select(0u, 1u, p.w < 0.0);
+    }
+    if (fields & KEY_FIELD_COLOR) != 0u {
+        out.color = table_texel(t + 2u);
+    }
+    if (fields & KEY_FIELD_CONCAVE) != 0u {
+        out.concave = table_texel(t + 3u);
+    }
+    if (fields & KEY_FIELD_SHAPE) != 0u {
+        out.shape = table_texel(t + 4u);
+    }
+    return out;
 }
 
 // ω of a per-pixel source (ViewInWorldPerPixel, ViewInObjectPerPixel) at the view vector v.

@@ -13,7 +13,7 @@
 #import bevy_badf::overrides::{override_multiplier, override_shifts, overridden}
 #import bevy_badf::overrides_compiled::OVERRIDES_COMPILED
 #ifdef BADF_KEYS
-#import bevy_badf::keys::keyed_layer
+#import bevy_badf::keys::{entry_layer, keyed_layer}
 #endif
 #ifdef BADF_LIT
 #import bevy_badf::codes::{
@@ -121,7 +121,9 @@ fn composite(g: Geometry) -> vec4<f32> {
     let count = min(badf.layer_count, MAX_LAYERS);
     var shifts = vec4<f32>(0.0);
     for (var i = 0u; i < count; i += 1u) {
-#ifdef BADF_KEYS
+#ifdef BADF_KEYS_PER_DRAW
+        var layer = entry_layer(badf.layers[i], i, g.keyed_entry);
+#else ifdef BADF_KEYS
         var layer = keyed_layer(badf.layers[i], i, g.key_weights_a, g.key_weights_b);
 #else
         var layer = badf.layers[i];

@@ -156,9 +156,8 @@ fn shading_geometry(in: FragmentIn, is_front: bool, s: SurfaceSamples) -> Geomet
 #endif
 #ifdef BADF_KEYS
 #ifdef BADF_KEYS_PER_DRAW
-    // The weights at this draw's ω, found in the vertex stage.
-    g.key_weights_a = in.key_weights_a;
-    g.key_weights_b = in.key_weights_b;
+    // The draw's keyed layers at this view, found in the vertex stage.
+    g.keyed_entry = in.keyed_entry;
 #else
     // ω from this pixel's view vector.
     let w = weights_as_vec4s(key_weights_at(pixel_key_direction(v, in.instance_index)));

@@ -1,7 +1,7 @@
 // The vertex shader of BadfMaterials with per-draw values (BADF_VERTEX: keys whose direction ω
 // is constant per draw, BADF_KEYS_PER_DRAW; frame-lit layers, BADF_ENTITY_FRAMES): Bevy's mesh
 // vertex stage (bevy_pbr's mesh.wgsl, through Bevy's own mesh functions: skinning, morph
-// targets, the same outputs), plus the draw's key weights, frame and overrides — found here,
+// targets, the same outputs), plus the draw's keyed layers, frame and overrides — found here,
 // once per vertex, identical for every vertex of the draw, instead of once per fragment.
 
 #import bevy_pbr::{
@@ -13,14 +13,15 @@
     view_transformations::position_world_to_clip,
 }
 #ifdef BADF_KEYS_PER_DRAW
-#import bevy_badf::keys::{draw_key_direction, key_weights_at, weights_as_vec4s}
+#import bevy_badf::keys::keyed_entry
 #endif
 #ifdef BADF_ENTITY_FRAMES
 #import bevy_badf::bindings::badf
 #import bevy_badf::entity_frame::draw_frame
 #endif
 #import bevy_badf::vertex_io::BadfVertexOutput
-#import bevy_badf::overrides::draw_overrides
+#import bevy_badf::overrides::row_overrides
+#import bevy_badf::scene_table::draw_row
 
 #ifdef MORPH_TARGETS
 fn morph_vertex(vertex_in: Vertex, instance_index: u32) -> Vertex {
@@ -97,14 +98,14 @@ fn vertex(vertex_no_morph: Vertex) -> BadfVertexOutput {
     out.visibility_range_dither = mesh_functions::get_visibility_range_dither_level(
         vertex_no_morph.instance_index, mesh_world_from_local[3]);
 #endif
+    // The draw's row of per-entity slots, read once for all of them.
+    let row = draw_row(vertex_no_morph.instance_index);
 #ifdef BADF_KEYS_PER_DRAW
-    let w = weights_as_vec4s(key_weights_at(draw_key_direction(vertex_no_morph.instance_index, badf.frame_rotation)));
-    out.key_weights_a = w[0];
-    out.key_weights_b = w[1];
+    out.keyed_entry = keyed_entry(row);
 #endif
 #ifdef BADF_ENTITY_FRAMES
-    out.draw_frame = draw_frame(vertex_no_morph.instance_index, badf.frame_space, badf.frame_rotation);
+    out.draw_frame = draw_frame(row, badf.frame_space, badf.frame_rotation);
 #endif
-    out.draw_overrides = draw_overrides(vertex_no_morph.instance_index);
+    out.draw_overrides = row_overrides(row);
     return out;
 }

@@ -36,10 +36,15 @@ struct Geometry {
     n_view: vec3<f32>,
     view_from_world: mat3x3<f32>,
 #ifdef BADF_KEYS
-    // The key weights w_k(ω), w_0 … w_3 and w_4 … w_7: from the vertex stage (once per draw)
-    // or looked up per pixel.
+#ifdef BADF_KEYS_PER_DRAW
+    // The draw's keyed layers for this view, blended on the CPU (keys.wgsl, keyed_entry;
+    // found in the vertex stage; 0: none, the base values are drawn).
+    keyed_entry: u32,
+#else
+    // The key weights w_k(ω), w_0 … w_3 and w_4 … w_7, looked up per pixel.
     key_weights_a: vec4<f32>,
     key_weights_b: vec4<f32>,
+#endif
 #endif
 #ifdef BADF_ENTITY_FRAMES
     // The normal and view vector in the space the frame-lit layers' lights are in (by the

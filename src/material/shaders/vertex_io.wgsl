@@ -27,9 +27,8 @@ struct BadfVertexOutput {
     @location(7) @interpolate(flat) visibility_range_dither: i32,
 #endif
 #ifdef BADF_KEYS_PER_DRAW
-    // The key weights w_0 … w_3 and w_4 … w_7 (MAX_KEYS = 8) of this draw.
-    @location(8) @interpolate(flat) key_weights_a: vec4<f32>,
-    @location(9) @interpolate(flat) key_weights_b: vec4<f32>,
+    // This draw's keyed layers for this view (keys.wgsl, keyed_entry; 0: none).
+    @location(8) @interpolate(flat) keyed_entry: u32,
 #endif
 #ifdef BADF_ENTITY_FRAMES
     // This draw's frame, packed (entity_frame.wgsl, draw_frame). (No field name here may end

@@ -1,13 +1,12 @@
 // Mirrors src/overrides and src/model/overrides.rs: a draw's layer overrides, read from the
-// scene table by the draw's MeshTag (DRAW_TAG set: the bits above FRAME_SLOT_BITS are the
-// slot + 1 of the entity's override set), applied to a layer after its keys.
+// scene table at the override slot of the draw's row (scene_table::draw_row: the slot of the
+// entity's override set), applied to a layer after its keys.
 #define_import_path bevy_badf::overrides
 
-#import bevy_badf::codes::{DRAW_TAG, FRAME_SLOT_BITS, MAX_LAYERS, OVERRIDE_BASE, OVERRIDE_SLOT_MASK, OVERRIDE_TEXELS}
+#import bevy_badf::codes::{MAX_LAYERS, OVERRIDE_BASE, OVERRIDE_TEXELS}
 #import bevy_badf::overrides_compiled::OVERRIDES_COMPILED
-#import bevy_badf::scene_table::table_texel
+#import bevy_badf::scene_table::{draw_row, table_texel}
 #import bevy_badf::types::BadfLayer
-#import bevy_pbr::mesh_functions::get_tag
 
 // The first texel of the override set the draw `instance_index` draws with, + 1; 0 without
 // one (the same for every fragment of a draw).
@@ -17,15 +16,15 @@ fn draw_overrides(instance_index: u32) -> u32 {
     if !OVERRIDES_COMPILED {
         return 0u;
     }
-    let tag = get_tag(instance_index);
-    if (tag & DRAW_TAG) == 0u {
+    return row_overrides(draw_row(instance_index));
+}
+
+// draw_overrides from the draw's row (scene_table::draw_row), for a stage that has read it.
+fn row_overrides(row: vec3<u32>) -> u32 {
+    if !OVERRIDES_COMPILED || row.y == 0u {
         return 0u;
     }
-    let field = (tag >> FRAME_SLOT_BITS) & OVERRIDE_SLOT_MASK;
-    if field == 0u {
-        return 0u;
-    }
-    return OVERRIDE_BASE + (field - 1u) * OVERRIDE_TEXELS + 1u;
+    return OVERRIDE_BASE + (row.y - 1u) * OVERRIDE_TEXELS + 1u;
 }
 
 // c as a LayerOverride's (colour multiplier, alpha scale) `m` makes it: rgb × m clamped to 1.

@@ -1,11 +1,10 @@
 // Mirrors src/frame (row.rs, slots.rs) and src/scene_table: a draw's own illumination frame,
-// read from the scene table by the draw's MeshTag (DRAW_TAG set: its low FRAME_SLOT_BITS are
-// the slot + 1 of the entity's frame source, shared by every entity with that source).
+// read from the scene table at the frame slot of the draw's row (scene_table::draw_row: the
+// slot of the entity's frame source, shared by every entity with that source).
 #define_import_path bevy_badf::entity_frame
 
-#import bevy_badf::codes::{DRAW_TAG, ENTITY_FRAME_BASE, ENTITY_FRAME_CAPACITY, ENTITY_FRAME_TEXELS, FRAME_SLOT_MASK, SPACE_VIEW}
+#import bevy_badf::codes::{ENTITY_FRAME_BASE, ENTITY_FRAME_CAPACITY, ENTITY_FRAME_TEXELS, SPACE_VIEW}
 #import bevy_badf::scene_table::table_texel
-#import bevy_pbr::mesh_functions::get_tag
 #import bevy_pbr::mesh_view_bindings::view
 
 // A draw's own frame (frame::entity_frame_row) composed with its material's: q, the rotation
@@ -22,15 +21,14 @@ fn quat_mul(a: vec4<f32>, b: vec4<f32>) -> vec4<f32> {
     return vec4<f32>(a.w * b.xyz + b.w * a.xyz + cross(a.xyz, b.xyz), a.w * b.w - dot(a.xyz, b.xyz));
 }
 
-// The frame of the draw `instance_index` belongs to, on a material whose frame's rotation is
-// `material_q` (BadfUniform::frame_rotation); `found` is false for a draw without one (it is
-// drawn with its material's frame). Mirrors frame::compose_to_material.
-fn entity_frame(instance_index: u32, material_q: vec4<f32>) -> EntityFrame {
+// The frame of the draw whose row (scene_table::draw_row) is `row`, on a material whose
+// frame's rotation is `material_q` (BadfUniform::frame_rotation); `found` is false for a draw
+// without one (it is drawn with its material's frame). Mirrors frame::compose_to_material.
+fn entity_frame(row: vec3<u32>, material_q: vec4<f32>) -> EntityFrame {
     var f: EntityFrame;
     f.found = false;
-    let tag = get_tag(instance_index);
-    let field = tag & FRAME_SLOT_MASK;
-    if (tag & DRAW_TAG) == 0u || field == 0u || field > ENTITY_FRAME_CAPACITY {
+    let field = row.x;
+    if field == 0u || field > ENTITY_FRAME_CAPACITY {
         return f;
     }
     let slot = field - 1u;
@@ -58,8 +56,8 @@ fn quat_rotate(q: vec4<f32>, v: vec3<f32>) -> vec3<f32> {
 // in, with 2 added to w when the vector is first taken from world to view space. With a frame
 // of its own: Mᵀ (after view space when that frame follows the camera); without, the
 // material frame's: view space in view space, else the identity.
-fn draw_frame(instance_index: u32, material_space: u32, material_q: vec4<f32>) -> vec4<f32> {
-    let f = entity_frame(instance_index, material_q);
+fn draw_frame(row: vec3<u32>, material_space: u32, material_q: vec4<f32>) -> vec4<f32> {
+    let f = entity_frame(row, material_q);
     if f.found {
         return vec4<f32>(f.q.xyz, f.q.w + select(0.0, 2.0, f.follows_view));
     }

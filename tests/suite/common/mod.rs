@@ -23,6 +23,25 @@ pub fn bare_app() -> bevy::prelude::App {
         .init_asset::<bevy::render::storage::ShaderBuffer>();
     app
 }
+/// The (frame, override) slots entity `e`'s `MeshTag` gives its draws, as the shader finds
+/// them: through its draw row, whose published texel must say the same; `None` without the
+/// plugin's tag.
+pub fn drawn(
+    app: &bevy::prelude::App,
+    e: bevy::prelude::Entity,
+) -> Option<(Option<u32>, Option<u32>)> {
+    use bevy_badf::scene_table::{DRAW_ROW_MASK, DrawRowTexels, DrawSlots};
+    let tag = app.world().get::<bevy::mesh::MeshTag>(e)?.clone();
+    let slots = app
+        .world()
+        .resource::<DrawSlots>()
+        .slots_of_tag(tag.clone())?;
+    let row = (tag.0 & DRAW_ROW_MASK) as usize - 1;
+    let texel = app.world().resource::<DrawRowTexels>().0[row];
+    assert_eq!(texel, slots.texel(), "the draw row's texel holds its slots");
+    Some((slots.frame, slots.overrides))
+}
+
 pub mod permutations;
 #[cfg(feature = "headless")]
 pub mod presets;
