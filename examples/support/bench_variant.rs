@@ -37,7 +37,7 @@ impl Lights {
 pub enum KeyMode {
     /// No keys.
     Off,
-    /// Keys on the light in view (`LightInView`): weights once per draw, in the vertex stage.
+    /// Keys on the light in view (`LightInView`): blended once per view × draw, on the CPU.
     PerDraw,
     /// The same keys on the per-pixel view vector (`ViewInWorldPerPixel`): weights looked up
     /// in every fragment.

@@ -334,3 +334,63 @@ fn perspective_keys_per_draw_and_per_pixel_match_the_reference() {
     assert!(range[0].1 - range[0].0 <= 1.0 / 255.0, "{:?}", range[0]);
     assert!(range[1].1 - range[1].0 >= 0.1, "{:?}", range[1]);
 }
+
+/// Two cameras see one keyed entity: each view draws the keyed layers blended for its own
+/// rotation (the vertex stage picks the view's entry of the entity's keyed slot by the view's
+/// rotation). The second camera is the first rolled by π about its axis (the sheet's
+/// comparison takes each pixel's normal in view space, so both pictures compare as they are);
+/// keys on ±X of view space make the two views see different keys (the main light is at +X in
+/// one view and at −X in the other).
+#[test]
+fn each_camera_draws_the_keys_of_its_own_view() {
+    use bevy::camera::RenderTarget;
+    let mut keys = front_back(KeySource::LightInView);
+    keys.keys[0].direction = DVec3::X;
+    keys.keys[1].direction = -DVec3::X;
+    let keyed = KeyedBadf::new(base(), keys.clone()).unwrap();
+    let frame = IlluminationFrame::world(DQuat::from_rotation_y(1.1));
+    let sheet = SwatchSheet::for_count(2, 64);
+    let mut app = Headless::quiet();
+    let material = BadfMaterial::new(base())
+        .unwrap()
+        .with_frame(frame)
+        .with_keys(keys)
+        .unwrap();
+    let scene = sheet.spawn(app.world_mut(), vec![material.clone(), material]);
+    let (w, h) = sheet.size();
+    let rolled_target = app
+        .world_mut()
+        .resource_mut::<Assets<Image>>()
+        .add(bevy_badf::headless::target_image(w, h));
+    let roll = Quat::from_rotation_z(core::f32::consts::PI);
+    let rolled = app
+        .world_mut()
+        .spawn(sheet.camera(rolled_target.clone()))
+        .id();
+    let mut e = app.world_mut().entity_mut(rolled);
+    e.get_mut::<Transform>().unwrap().rotation = roll;
+    e.get_mut::<Camera>().unwrap().order = 1;
+    let image = app.capture(&scene.target).unwrap();
+    let rolled_image = app.capture(&rolled_target).unwrap();
+    assert!(matches!(
+        app.world().get::<RenderTarget>(rolled),
+        Some(RenderTarget::Image(t)) if t.handle == rolled_target
+    ));
+    let refs_for = |world_from_view: DQuat| -> Vec<(Badf, EvalContext)> {
+        let ctx = EvalContext {
+            frame,
+            world_from_view,
+        };
+        let omega =
+            bevy_badf::keys::key_direction(KeySource::LightInView, DVec3::Z, &ctx, DQuat::IDENTITY);
+        vec![(keyed.at(omega), ctx); 2]
+    };
+    let front = refs_for(DQuat::IDENTITY);
+    let back = refs_for(roll.as_dquat());
+    assert!(
+        (front[0].0.layers[0].profile.fall_off - back[0].0.layers[0].profile.fall_off).abs() > 0.2,
+        "the two views see different keys"
+    );
+    check(&image, &sheet, &front);
+    check(&rolled_image, &sheet, &back);
+}
