@@ -126,15 +126,23 @@ fn key_systems_without_keys(c: &mut Criterion) {
     use bevy::ecs::schedule::Schedule;
     use bevy::prelude::*;
     use bevy_badf::material::{
-        BadfMaterial, KeyWeightCache, KeyWeightImages, PrepareAgain, apply_key_components,
+        BadfMaterial, KeyWeightCache, KeyWeightImages, KeyedSlots, PerDrawKeyedMaterials,
+        PrepareAgain, SolvedKeyWeights, apply_key_components, publish_keyed_draws,
         update_key_weights,
     };
+    use bevy_badf::scene_table::{DrawSlots, EntityFrameTexels, KeyedDrawTexels};
 
     let mut world = World::new();
     world.init_resource::<Assets<BadfMaterial>>();
     world.init_resource::<Assets<Image>>();
     world.init_resource::<KeyWeightCache>();
     world.init_resource::<KeyWeightImages>();
+    world.init_resource::<SolvedKeyWeights>();
+    world.init_resource::<PerDrawKeyedMaterials>();
+    world.init_resource::<KeyedSlots>();
+    world.init_resource::<DrawSlots>();
+    world.init_resource::<EntityFrameTexels>();
+    world.init_resource::<KeyedDrawTexels>();
     world.init_resource::<PrepareAgain>();
     world.init_resource::<Messages<AssetEvent<BadfMaterial>>>();
     for _ in 0..10_000 {
@@ -144,7 +152,14 @@ fn key_systems_without_keys(c: &mut Criterion) {
         world.spawn(MeshMaterial3d(m));
     }
     let mut keys = Schedule::default();
-    keys.add_systems((apply_key_components, update_key_weights).chain());
+    keys.add_systems(
+        (
+            apply_key_components,
+            update_key_weights,
+            publish_keyed_draws,
+        )
+            .chain(),
+    );
     // The first frame sees every entity and material as new; later frames see nothing.
     keys.run(&mut world);
     world
@@ -165,12 +180,15 @@ fn key_systems_without_keys(c: &mut Criterion) {
             world.clear_trackers();
         })
     });
-    group.bench_function("apply_key_components + update_key_weights", |b| {
-        b.iter(|| {
-            keys.run(&mut world);
-            world.clear_trackers();
-        })
-    });
+    group.bench_function(
+        "apply_key_components + update_key_weights + publish_keyed_draws",
+        |b| {
+            b.iter(|| {
+                keys.run(&mut world);
+                world.clear_trackers();
+            })
+        },
+    );
     group.finish();
 }
 
