@@ -293,13 +293,6 @@ fn layer_overrides_render_like_the_reference_under_webgl2_limits() {
             (look.with_overrides(&o.layers), ctx)
         })
         .collect();
-    let cmp = common::compare_sheet(&image, &sheet, 0.95, 3e-3, TOL, |i| {
-        refs.get(i as usize).cloned()
-    })
-    .unwrap();
-    println!(
-        "webgl2 overrides: {} pixels, max error {:.3}/255",
-        cmp.pixels, cmp.max_err
-    );
-    cmp.assert_clean(sets.len() * sheet.interior_pixels(0.95));
+    assert_eq!(refs.len(), sets.len());
+    common::check_sheet("webgl2 overrides", &image, &sheet, &refs);
 }

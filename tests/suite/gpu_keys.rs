@@ -16,15 +16,7 @@ use common::{base, front_back};
 const TOL: f64 = 2.0 / 255.0;
 
 fn check(image: &Image, sheet: &SwatchSheet, refs: &[(Badf, EvalContext)]) {
-    let cmp = common::compare_sheet(image, sheet, 0.95, 3e-3, TOL, |i| {
-        refs.get(i as usize).cloned()
-    })
-    .unwrap();
-    println!(
-        "keyed: {} pixels, max error {:.3}/255",
-        cmp.pixels, cmp.max_err
-    );
-    cmp.assert_clean(refs.len() * sheet.interior_pixels(0.95));
+    common::check_sheet("keyed", image, sheet, refs);
 }
 
 /// The reference of each frame for `LightInView` keys: the keyed BADF at the frame's main light.

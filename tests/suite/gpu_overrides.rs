@@ -16,19 +16,8 @@ use bevy_badf::material::BadfMaterial;
 use bevy_badf::model::*;
 use bevy_badf::overrides::{BadfLayerOverrides, OverrideSlots};
 
-const TOL: f64 = 2.0 / 255.0;
-
 fn check(image: &Image, sheet: &SwatchSheet, refs: &[(Badf, EvalContext)]) -> f64 {
-    let cmp = common::compare_sheet(image, sheet, 0.95, 3e-3, TOL, |i| {
-        refs.get(i as usize).cloned()
-    })
-    .unwrap();
-    println!(
-        "overrides: {} pixels, max error {:.3}/255",
-        cmp.pixels, cmp.max_err
-    );
-    cmp.assert_clean(refs.len() * sheet.interior_pixels(0.95));
-    cmp.max_err
+    common::check_sheet("overrides", image, sheet, refs)
 }
 
 /// The overrides of each swatch in the GPU tests: none, a tint with alpha, shifts both

@@ -42,6 +42,28 @@ pub fn drawn(
     Some((slots.frame, slots.overrides))
 }
 
+/// Compares `image` of `sheet` with the f64 reference of each swatch (`refs[i]`, at most
+/// 2/255 per channel over the interior at radius 0.95), prints the pixel count and maximum
+/// error under `label`, asserts that every swatch's interior was compared; the maximum error.
+#[cfg(feature = "headless")]
+pub fn check_sheet(
+    label: &str,
+    image: &bevy::prelude::Image,
+    sheet: &bevy_badf::headless::SwatchSheet,
+    refs: &[(bevy_badf::model::Badf, bevy_badf::model::EvalContext)],
+) -> f64 {
+    let cmp = bevy_badf::headless::compare_sheet(image, sheet, 0.95, 3e-3, 2.0 / 255.0, |i| {
+        refs.get(i as usize).cloned()
+    })
+    .unwrap();
+    println!(
+        "{label}: {} pixels, max error {:.3}/255",
+        cmp.pixels, cmp.max_err
+    );
+    cmp.assert_clean(refs.len() * sheet.interior_pixels(0.95));
+    cmp.max_err
+}
+
 pub mod permutations;
 #[cfg(feature = "headless")]
 pub mod presets;
