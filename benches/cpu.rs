@@ -126,9 +126,9 @@ fn key_systems_without_keys(c: &mut Criterion) {
     use bevy::ecs::schedule::Schedule;
     use bevy::prelude::*;
     use bevy_badf::material::{
-        BadfMaterial, KeyWeightCache, KeyWeightImages, KeyedSlots, PerDrawKeyedMaterials,
-        PrepareAgain, SolvedKeyWeights, apply_key_components, publish_keyed_draws,
-        update_key_weights,
+        BadfEntityKeysCompiled, BadfMaterial, EntityKeySets, KeyWeightCache, KeyWeightImages,
+        KeyedSlots, PerDrawKeyedMaterials, PrepareAgain, SolvedKeyWeights, check_entity_keys,
+        publish_keyed_draws, update_key_weights,
     };
     use bevy_badf::scene_table::{DrawSlots, EntityFrameTexels, KeyedDrawTexels};
 
@@ -140,6 +140,8 @@ fn key_systems_without_keys(c: &mut Criterion) {
     world.init_resource::<SolvedKeyWeights>();
     world.init_resource::<PerDrawKeyedMaterials>();
     world.init_resource::<KeyedSlots>();
+    world.init_resource::<EntityKeySets>();
+    world.init_resource::<BadfEntityKeysCompiled>();
     world.init_resource::<DrawSlots>();
     world.init_resource::<EntityFrameTexels>();
     world.init_resource::<KeyedDrawTexels>();
@@ -152,14 +154,7 @@ fn key_systems_without_keys(c: &mut Criterion) {
         world.spawn(MeshMaterial3d(m));
     }
     let mut keys = Schedule::default();
-    keys.add_systems(
-        (
-            apply_key_components,
-            update_key_weights,
-            publish_keyed_draws,
-        )
-            .chain(),
-    );
+    keys.add_systems((check_entity_keys, update_key_weights, publish_keyed_draws).chain());
     // The first frame sees every entity and material as new; later frames see nothing.
     keys.run(&mut world);
     world
@@ -181,7 +176,7 @@ fn key_systems_without_keys(c: &mut Criterion) {
         })
     });
     group.bench_function(
-        "apply_key_components + update_key_weights + publish_keyed_draws",
+        "check_entity_keys + update_key_weights + publish_keyed_draws",
         |b| {
             b.iter(|| {
                 keys.run(&mut world);

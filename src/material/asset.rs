@@ -72,8 +72,9 @@ pub struct BadfMaterial {
     /// default true).
     pub fog_enabled: bool,
     /// Key directions (Section 3.4): the layers' values at a few directions, interpolated in
-    /// between by biharmonic weights. Empty: no directional control. Written by an entity's
-    /// [`BadfKeys`](super::BadfKeys) if it has one. The weights are solved once per key set,
+    /// between by biharmonic weights. Empty: no directional control. An entity with its own
+    /// [`BadfKeys`](super::BadfKeys) draws those instead (this field is never written by the
+    /// plugin). The weights are solved once per key set,
     /// off the frame ([`KeyWeightCache`](super::KeyWeightCache)); until they are ready the
     /// material draws its base values.
     pub keys: Keys,

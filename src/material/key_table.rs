@@ -125,10 +125,27 @@ pub(crate) fn prepare_keys(badf: &Badf, keys: &Keys, frame: &IlluminationFrame) 
         source: keys.source as u32,
         ..Default::default()
     };
+    let fields = key_fields(badf, keys, frame);
+    for (i, base) in badf.layers.iter().take(MAX_LAYERS).enumerate() {
+        for (k, key) in keys.keys.iter().take(count).enumerate() {
+            table.layers[k * MAX_LAYERS + i] = entry(&key.layer(i, base), frame);
+        }
+        table.fields[i / 4][i % 4] = fields[i];
+        if fields[i] != 0 {
+            table.keyed_layers |= 1 << i;
+        }
+    }
+    table
+}
+
+/// Per layer of `badf` (at most `MAX_LAYERS`), which of its values some key of `keys` changes
+/// under `frame` ([`KEY_FIELD_LIGHT`] …, as [`BadfKeyTable::fields`] holds them): the values
+/// a blend of the keys can move. The others are the base layer's at every ω.
+pub(crate) fn key_fields(badf: &Badf, keys: &Keys, frame: &IlluminationFrame) -> [u32; MAX_LAYERS] {
+    let mut out = [0; MAX_LAYERS];
     for (i, base) in badf.layers.iter().take(MAX_LAYERS).enumerate() {
         let unkeyed = entry(base, frame);
-        let mut fields = 0;
-        for (k, key) in keys.keys.iter().take(count).enumerate() {
+        for key in keys.keys.iter().take(MAX_KEYS) {
             let e = entry(&key.layer(i, base), frame);
             for (bit, changed) in [
                 (KEY_FIELD_LIGHT, e.light != unkeyed.light),
@@ -138,15 +155,10 @@ pub(crate) fn prepare_keys(badf: &Badf, keys: &Keys, frame: &IlluminationFrame) 
                 (KEY_FIELD_SHAPE, e.shape != unkeyed.shape),
             ] {
                 if changed {
-                    fields |= bit;
+                    out[i] |= bit;
                 }
             }
-            table.layers[k * MAX_LAYERS + i] = e;
-        }
-        table.fields[i / 4][i % 4] = fields;
-        if fields != 0 {
-            table.keyed_layers |= 1 << i;
         }
     }
-    table
+    out
 }

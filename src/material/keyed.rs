@@ -1,9 +1,9 @@
-//! Directional control on the GPU side: the [`BadfKeys`] component, and the off-frame solve and
-//! cache of key weights that keyed materials bind as a data texture.
+//! Directional control on the GPU side: the off-frame solve and cache of key weights, which
+//! keyed materials bind as a data texture and the per-draw blend reads in f64.
 //!
 //! The weights depend only on the key directions and the sphere level, so they are solved once
-//! per key set (on the async compute pool, never in a frame) and shared by every material with
-//! that key set. The cache ([`KeyWeightCache`]) is the plugin's own state, never written into
+//! per key set (on the async compute pool, never in a frame) and shared by every material and
+//! entity ([`BadfKeys`](super::BadfKeys)) with that key set. The cache ([`KeyWeightCache`]) is the plugin's own state, never written into
 //! the asset: the render world binds a material's weights from [`KeyWeightImages`] (the solved
 //! sets, extracted when one is added) when it prepares the material, and a finished solve asks
 //! for its waiting materials to be prepared again ([`PrepareAgain`](super::PrepareAgain)).
@@ -16,17 +16,12 @@ use bevy::render::extract_resource::ExtractResource;
 use bevy::tasks::{AsyncComputeTaskPool, Task, block_on, futures_lite::future};
 
 use super::BadfMaterial;
+use super::entity_keys::EntityKeySets;
 use super::keyed_draws::{PerDrawKeyedMaterials, SolvedKeyWeights};
 use super::reprepare::PrepareAgain;
 use crate::data_texture::data_image;
 use crate::keys::{KeyError, KeyWeights, pack_weights};
 use crate::model::Keys;
-
-/// Key directions of this entity's [`BadfMaterial`]: written into the material when they
-/// differ (entities sharing a material share its keys; the first one's win).
-#[derive(Component, Reflect, Clone, Debug, Default, PartialEq)]
-#[reflect(Component, Debug, Clone, Default)]
-pub struct BadfKeys(pub Keys);
 
 /// Identity of a key set: its level and unit directions (bit patterns).
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
@@ -74,34 +69,30 @@ impl KeyWeightCache {
     pub fn is_solving(&self) -> bool {
         !self.pending.is_empty()
     }
+
+    /// Starts solving `keys`' set `set` (on the async compute pool) unless it is being solved.
+    pub(crate) fn start(&mut self, set: KeySetId, keys: &Keys) {
+        if self.pending.contains_key(&set) {
+            return;
+        }
+        let dirs = keys.directions();
+        let level = keys.level;
+        let task = AsyncComputeTaskPool::get().spawn(async move {
+            KeyWeights::new(&dirs, level).map(|w| {
+                let packed = pack_weights(&w);
+                (w, packed)
+            })
+        });
+        self.pending.insert(set, task);
+    }
 }
 
 /// The most solved key sets kept; past it, sets no material uses are dropped.
 const CACHE_SIZE: usize = 64;
 
-/// Entities whose keys or material changed.
-type KeysOrMaterialChanged = Or<(Changed<BadfKeys>, Changed<MeshMaterial3d<BadfMaterial>>)>;
-
-/// Writes each entity's [`BadfKeys`] into its material (a [`crate::BadfPlugin`] system, in
-/// `PostUpdate`; public for custom schedules and the benchmarks). It visits only entities whose
-/// keys or material changed: a frame with no such entity costs no work.
-pub fn apply_key_components(
-    sources: Query<(&BadfKeys, &MeshMaterial3d<BadfMaterial>), KeysOrMaterialChanged>,
-    mut materials: ResMut<Assets<BadfMaterial>>,
-) {
-    for (keys, material) in &sources {
-        if materials
-            .get(material.id())
-            .is_some_and(|m| m.keys != keys.0)
-            && let Some(mut m) = materials.get_mut(material.id())
-        {
-            m.keys = keys.0.clone();
-        }
-    }
-}
-
 /// Starts a solve for every added or changed material whose key set is neither solved nor
-/// being solved, and, when a solve finishes, caches its weights and asks for the materials
+/// being solved (an entity's own keys start theirs when they are checked,
+/// [`check_entity_keys`](super::check_entity_keys)), and, when a solve finishes, caches its weights and asks for the materials
 /// waiting for it to be prepared again (a [`crate::BadfPlugin`] system, in `PostUpdate`). It
 /// reads only this frame's material asset events and polls running solves: a frame with
 /// neither costs no work. It writes no material.
@@ -114,6 +105,7 @@ pub fn update_key_weights(
     mut solved: ResMut<KeyWeightImages>,
     mut solved_f64: ResMut<SolvedKeyWeights>,
     mut per_draw: ResMut<PerDrawKeyedMaterials>,
+    entity_keys: Res<EntityKeySets>,
     mut again: ResMut<PrepareAgain>,
 ) {
     for event in events.read() {
@@ -137,32 +129,22 @@ pub fn update_key_weights(
             continue;
         }
         cache.waiting.entry(set.clone()).or_default().insert(id);
-        if !cache.pending.contains_key(&set) {
-            let dirs = material.keys.directions();
-            let level = material.keys.level;
-            let task = AsyncComputeTaskPool::get().spawn(async move {
-                KeyWeights::new(&dirs, level).map(|w| {
-                    let packed = pack_weights(&w);
-                    (w, packed)
-                })
-            });
-            cache.pending.insert(set, task);
-        }
+        cache.start(set, &material.keys);
     }
     finish_solves(
         &mut cache,
-        &materials,
+        (&materials, &entity_keys),
         &mut images,
         (&mut solved, &mut solved_f64),
         &mut again,
     );
 }
 
-/// Caches the weights of every finished solve (dropping sets no material uses when the cache
-/// is full) and asks for the materials still waiting for them to be prepared again.
+/// Caches the weights of every finished solve (dropping sets no material or entity uses when
+/// the cache is full) and asks for the materials still waiting for them to be prepared again.
 fn finish_solves(
     cache: &mut KeyWeightCache,
-    materials: &Assets<BadfMaterial>,
+    (materials, entity_keys): (&Assets<BadfMaterial>, &EntityKeySets),
     images: &mut Assets<Image>,
     (solved, solved_f64): (&mut ResMut<KeyWeightImages>, &mut ResMut<SolvedKeyWeights>),
     again: &mut PrepareAgain,
@@ -186,6 +168,7 @@ fn finish_solves(
                     let used: HashSet<KeySetId> = materials
                         .iter()
                         .filter_map(|(_, m)| KeySetId::of(&m.keys))
+                        .chain(entity_keys.sets().cloned())
                         .collect();
                     solved.0.retain(|s, _| used.contains(s));
                     solved_f64.0.retain(|s, _| used.contains(s));

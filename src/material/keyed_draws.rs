@@ -1,14 +1,16 @@
 //! Keyed layers once per view × draw. For a key source constant over a draw (`LightInView`,
 //! `ViewInWorld`, `ViewInObject`), ω is the same for every pixel of a draw in one view, so the
 //! keyed layers (Eq. 9) are blended here, on the CPU, once per frame for each view and each
-//! entity with such a material — the f64 reference's own blend ([`Keys::interpolate`]) at the
-//! weights of ω ([`KeyWeights::eval`]) — and the fragment reads the blended values from the
-//! entity's keyed slot in the scene table instead of blending per pixel.
+//! entity with such keys — its own ([`BadfKeys`](super::BadfKeys)) or its material's — by the
+//! f64 reference's own blend ([`Keys::interpolate`]) at the weights of ω ([`KeyWeights::eval`]),
+//! and the fragment reads the blended values from the entity's keyed slot in the scene table
+//! instead of blending per pixel.
 //!
-//! An entity's slot holds one entry per view ([`KEYED_VIEWS`]): the view's rotation (as the
-//! view uniform holds it, bit for bit, which is how the vertex stage finds its entry) and the
-//! prepared values of each layer. An entry is written only when its ω changed. Per-pixel sources
-//! keep the per-fragment blend.
+//! An entity's slot holds a header (how many views, and which values of each layer its keys
+//! change) and one entry per view ([`KEYED_VIEWS`]): the view's rotation (as the view uniform
+//! holds it, bit for bit, which is how the vertex stage finds its entry) and the prepared
+//! values of each layer. An entry is written only when its ω or look changed. A material's
+//! per-pixel keys keep the per-fragment blend.
 
 use std::sync::Arc;
 
@@ -18,14 +20,16 @@ use bevy::platform::collections::{HashMap, HashSet};
 use bevy::prelude::*;
 
 use super::BadfMaterial;
+use super::entity_keys::{BadfEntityKeysCompiled, EntityKeySets};
+use super::key_table::key_fields;
 use super::keyed::KeySetId;
+use super::keyed_slots::{KeyedEntity, KeyedSlots, LookKey};
 use super::uniform::prepare_layer;
 use crate::keys::{KeyWeights, key_direction};
-use crate::model::{EvalContext, FrameSpace, IlluminationFrame, MAX_LAYERS};
+use crate::model::{Badf, EvalContext, FrameSpace, IlluminationFrame, Keys, MAX_LAYERS};
 use crate::scene_table::{
-    DRAW_TAG, DrawSlots, ENTITY_FRAME_TEXELS, EntityFrameTexels, KEYED_CAPACITY,
-    KEYED_ENTRY_TEXELS, KEYED_LAYER_TEXELS, KEYED_TEXELS, KEYED_VIEWS, KeyedDrawTexels,
-    SharedSlots,
+    DRAW_TAG, DrawSlots, ENTITY_FRAME_TEXELS, EntityFrameTexels, KEYED_ENTRY_TEXELS,
+    KEYED_LAYER_TEXELS, KEYED_VIEWS, KeyedDrawTexels,
 };
 
 /// The solved key sets' weights in f64, for the CPU blend of per-draw keys (the same solves
@@ -59,98 +63,6 @@ struct KeyView {
     back: Vec3,
 }
 
-/// Which entity holds which keyed slot, and what each entry was last written for (a resource
-/// of [`BadfMaterialPlugin`](super::BadfMaterialPlugin)).
-#[derive(Resource, Debug)]
-pub struct KeyedSlots {
-    slots: SharedSlots<Entity, ()>,
-    /// Entity → its slot and, per entry, the (view axes, ω, material) bit patterns it holds.
-    entities: HashMap<Entity, (u32, [Option<EntryKey>; KEYED_VIEWS])>,
-    warned: HashSet<Entity>,
-    warned_views: bool,
-}
-
-/// What an entry was written for: the view's axes, ω (bit patterns), and the material with its
-/// change count.
-type EntryKey = ([u32; 6], [u64; 3], (AssetId<BadfMaterial>, u64));
-
-impl Default for KeyedSlots {
-    fn default() -> Self {
-        Self {
-            slots: SharedSlots::new(KEYED_CAPACITY, KEYED_TEXELS),
-            entities: HashMap::default(),
-            warned: HashSet::default(),
-            warned_views: false,
-        }
-    }
-}
-
-impl KeyedSlots {
-    /// The keyed slot `entity` draws with, if any (`0 ..` [`KEYED_CAPACITY`]).
-    pub fn slot(&self, entity: Entity) -> Option<u32> {
-        self.entities.get(&entity).map(|e| e.0)
-    }
-
-    /// How many entities have a keyed slot.
-    pub fn len(&self) -> usize {
-        self.entities.len()
-    }
-
-    /// Whether no entity has a keyed slot.
-    pub fn is_empty(&self) -> bool {
-        self.entities.is_empty()
-    }
-
-    /// `entity`'s slot, a new one if it has none (its draw row then carries it); `None` when
-    /// every slot is taken (one warning).
-    fn take(
-        &mut self,
-        entity: Entity,
-        texels: &mut Vec<Vec4>,
-        draw_slots: &mut DrawSlots,
-    ) -> Option<u32> {
-        if let Some(slot) = self.slot(entity) {
-            return Some(slot);
-        }
-        let Some((slot, _)) = self.slots.acquire(entity, || (), texels) else {
-            if self.warned.insert(entity) {
-                warn!(
-                    "{entity}: more than {KEYED_CAPACITY} entities with per-draw keys; it draws \
-                     its material's base layers"
-                );
-            }
-            return None;
-        };
-        self.entities.insert(entity, (slot, [None; KEYED_VIEWS]));
-        draw_slots.set_keyed(entity, Some(slot));
-        Some(slot)
-    }
-
-    /// Frees the slots of the entities not in `seen` (despawned, or no longer on a per-draw
-    /// keyed material), zeroing their texels; whether one was freed.
-    fn release_unseen(
-        &mut self,
-        seen: &HashSet<Entity>,
-        texels: &mut [Vec4],
-        draw_slots: &mut DrawSlots,
-    ) -> bool {
-        let gone: Vec<Entity> = self
-            .entities
-            .keys()
-            .filter(|e| !seen.contains(*e))
-            .copied()
-            .collect();
-        for entity in &gone {
-            if let Some((slot, _)) = self.entities.remove(entity) {
-                texels[self.slots.texel_range(slot)].fill(Vec4::ZERO);
-                self.slots.unuse(slot);
-                draw_slots.set_keyed(*entity, None);
-            }
-        }
-        !gone.is_empty()
-    }
-}
-
 /// The texels of one entry: the view's axes (w = 1: written), then per layer its light,
 /// profile constants (γ = −1 for the hard step), colours and shape.
 fn entry_texels(
@@ -174,6 +86,17 @@ fn entry_texels(
     texels
 }
 
+/// A slot header's fields: which values of each layer `keys` change ([`key_fields`]), 5 bits a
+/// layer, four layers a component — (views + 8 × layers 0–3, layers 4–7, 8–11, 12–15), views
+/// added by the caller. Each component is below 2²³, so exact as an `f32`.
+fn header_fields(badf: &Badf, keys: &Keys, frame: &IlluminationFrame) -> [f32; 4] {
+    let fields = key_fields(badf, keys, frame);
+    std::array::from_fn(|c| {
+        let packed = (0..4).fold(0u32, |acc, j| acc | fields[c * 4 + j] << (5 * j));
+        (if c == 0 { packed << 3 } else { packed }) as f32
+    })
+}
+
 /// The frame in entity frame slot `slot` of the published texels (`frame::entity_frame_row`,
 /// as the GPU reads it), if it is written.
 fn entity_frame(texels: &[Vec4], slot: u32) -> Option<IlluminationFrame> {
@@ -190,15 +113,28 @@ fn entity_frame(texels: &[Vec4], slot: u32) -> Option<IlluminationFrame> {
     })
 }
 
-/// The views keyed layers are blended for: the active 3D cameras, by their order.
-fn key_views(cameras: &Query<(Entity, &Camera, &GlobalTransform), With<Camera3d>>) -> Vec<KeyView> {
+/// The views keyed layers are blended for: the active 3D cameras, by their order, at most
+/// [`KEYED_VIEWS`] (one warning when there are more).
+fn key_views(
+    cameras: &Query<(Entity, &Camera, &GlobalTransform), With<Camera3d>>,
+    slots: &mut KeyedSlots,
+) -> Vec<KeyView> {
     let mut list: Vec<_> = cameras
         .iter()
         .filter(|(_, c, _)| c.is_active)
         .map(|(e, c, t)| (c.order, e, t))
         .collect();
+    if list.len() > KEYED_VIEWS && !slots.warned_views {
+        slots.warned_views = true;
+        warn!(
+            "{} active 3D cameras: keyed layers are blended for the first {KEYED_VIEWS} (by \
+             order); the others draw keyed looks with their base layers",
+            list.len()
+        );
+    }
     list.sort_by_key(|(order, e, _)| (*order, *e));
     list.into_iter()
+        .take(KEYED_VIEWS)
         .map(|(_, _, t)| {
             let m = t.to_matrix();
             KeyView {
@@ -210,31 +146,42 @@ fn key_views(cameras: &Query<(Entity, &Camera, &GlobalTransform), With<Camera3d>
         .collect()
 }
 
-/// One entity's keyed draw: its material, its key weights, the frame its keys read and its
-/// rotation.
+/// One entity's keyed draw: its material, its keys (its own or the material's) and their
+/// weights, the frame its keys read and its rotation.
 struct KeyedDraw<'a> {
-    /// The material, its change count, and it.
-    material: (AssetId<BadfMaterial>, u64, &'a BadfMaterial),
+    material: &'a BadfMaterial,
+    keys: &'a Keys,
+    look: LookKey,
     weights: &'a KeyWeights,
     frame: IlluminationFrame,
     object: DQuat,
 }
 
 impl KeyedDraw<'_> {
-    /// Writes the slot's header (how many views) and the entries of `views` into the slot's
-    /// `texels` where their ω (or view, or material) changed since `held` says they were
-    /// written, and zeroes the entries past the views; whether a texel was written.
+    /// Writes the slot's header (how many views, which values the keys change) and the
+    /// entries of `views` into the slot's `texels` where their ω (or view, or look) changed
+    /// since `slot` says they were written, and zeroes the entries past the views; whether a
+    /// texel was written.
     fn write_entries(
         &self,
         views: &[KeyView],
-        held: &mut [Option<EntryKey>; KEYED_VIEWS],
+        slot: &mut KeyedEntity,
         texels: &mut [Vec4],
     ) -> bool {
-        let (id, generation, m) = self.material;
-        let header = Vec4::new(views.len().min(KEYED_VIEWS) as f32, 0.0, 0.0, 0.0);
+        let m = self.material;
+        let fields = match slot.fields {
+            Some((look, fields)) if look == self.look => fields,
+            _ => {
+                let fields = header_fields(&m.badf, self.keys, &m.frame);
+                slot.fields = Some((self.look, fields));
+                fields
+            }
+        };
+        let mut header = Vec4::from_array(fields);
+        header.x += views.len().min(KEYED_VIEWS) as f32;
         let mut written = texels[0] != header;
         texels[0] = header;
-        for (e, held) in held.iter_mut().enumerate() {
+        for (e, held) in slot.held.iter_mut().enumerate() {
             let at = 1 + e * KEYED_ENTRY_TEXELS;
             let entry = &mut texels[at..at + KEYED_ENTRY_TEXELS];
             let Some(view) = views.get(e) else {
@@ -248,17 +195,17 @@ impl KeyedDraw<'_> {
                 frame: self.frame,
                 world_from_view: view.rotation,
             };
-            let omega = key_direction(m.keys.source, DVec3::Z, &ctx, self.object);
+            let omega = key_direction(self.keys.source, DVec3::Z, &ctx, self.object);
             let [up, back] = [view.up, view.back].map(|a| a.to_array().map(f32::to_bits));
             let key = (
                 [up[0], up[1], up[2], back[0], back[1], back[2]],
                 omega.to_array().map(f64::to_bits),
-                (id, generation),
+                self.look,
             );
             if *held == Some(key) {
                 continue;
             }
-            let blended = m.keys.interpolate(&m.badf, &self.weights.eval(omega));
+            let blended = self.keys.interpolate(&m.badf, &self.weights.eval(omega));
             entry.copy_from_slice(&entry_texels(view, &blended.layers, m));
             *held = Some(key);
             written = true;
@@ -267,12 +214,15 @@ impl KeyedDraw<'_> {
     }
 }
 
-/// Blends the keyed layers of every entity drawn with a per-draw keyed material, once per
-/// view ([`KeyedDrawTexels`], marked changed when an entry was written), and gives each such
-/// entity its keyed slot (which its draw row carries, [`DrawSlots`]). Runs only while such
-/// materials or slots exist. An entity whose material's weights are not solved yet draws its
-/// base values, as before; past [`KEYED_CAPACITY`] entities, or [`KEYED_VIEWS`] views, the
-/// others draw their base values (one warning).
+/// Blends the keyed layers of every entity with per-draw keys — its own valid
+/// [`BadfKeys`](super::BadfKeys) ([`EntityKeySets`]), else its material's where they have a
+/// per-draw source — once per view ([`KeyedDrawTexels`], marked changed when an entry was
+/// written), and gives each such entity its keyed slot (which its draw row carries,
+/// [`DrawSlots`]). Runs only while such keys or slots exist. An entity whose keys' weights are
+/// not solved yet draws its material's base values; past [`KEYED_CAPACITY`] entities, or
+/// [`KEYED_VIEWS`] views, the others draw their base values (one warning). The first entity
+/// with keys of its own on a material without per-draw keys turns
+/// [`BadfEntityKeysCompiled`] on.
 #[allow(clippy::too_many_arguments)]
 pub fn publish_keyed_draws(
     cameras: Query<(Entity, &Camera, &GlobalTransform), With<Camera3d>>,
@@ -282,63 +232,64 @@ pub fn publish_keyed_draws(
         &GlobalTransform,
         Option<&MeshTag>,
     )>,
-    keyed: Res<PerDrawKeyedMaterials>,
+    (keyed, own): (Res<PerDrawKeyedMaterials>, Res<EntityKeySets>),
     materials: Res<Assets<BadfMaterial>>,
     weights: Res<SolvedKeyWeights>,
     frames: Res<EntityFrameTexels>,
     mut slots: ResMut<KeyedSlots>,
-    mut draw_slots: ResMut<DrawSlots>,
+    (mut draw_slots, mut compiled): (ResMut<DrawSlots>, ResMut<BadfEntityKeysCompiled>),
     mut published: ResMut<KeyedDrawTexels>,
 ) {
-    if keyed.0.is_empty() && slots.is_empty() {
+    if keyed.0.is_empty() && own.is_empty() && slots.is_empty() {
         return;
     }
     let texels = &mut published.bypass_change_detection().0;
     let mut written = false;
-    let mut views = key_views(&cameras);
-    if views.len() > KEYED_VIEWS {
-        if !slots.warned_views {
-            slots.warned_views = true;
-            warn!(
-                "{} active 3D cameras: keyed layers are blended for the first {KEYED_VIEWS} (by \
-                 order); the others draw keyed materials with their base layers",
-                views.len()
-            );
-        }
-        views.truncate(KEYED_VIEWS);
-    }
+    let views = key_views(&cameras, &mut slots);
     let mut seen = HashSet::new();
     for (entity, material, transform, tag) in &draws {
         let id = material.id();
-        let Some(&generation) = keyed.0.get(&id) else {
-            continue;
-        };
-        if tag.is_some_and(|t| t.0 & DRAW_TAG == 0) {
+        let checked = own.checked(entity);
+        let generation = keyed.0.get(&id).copied();
+        if (checked.is_none() && generation.is_none()) || tag.is_some_and(|t| t.0 & DRAW_TAG == 0) {
             continue;
         }
         let Some(m) = materials.get(id) else {
             continue;
         };
-        let Some(w) = KeySetId::of(&m.keys).and_then(|set| weights.0.get(&set)) else {
+        let (keys, set, look) = match checked {
+            Some(c) => (&c.keys, Some(c.set.clone()), (id, 0, c.generation)),
+            None => (
+                &m.keys,
+                KeySetId::of(&m.keys),
+                (id, generation.unwrap_or(0), 0),
+            ),
+        };
+        let Some(w) = set.and_then(|set| weights.0.get(&set)) else {
             continue;
         };
         let Some(slot) = slots.take(entity, texels, &mut draw_slots) else {
             continue;
         };
         seen.insert(entity);
+        if generation.is_none() && !compiled.0 {
+            compiled.0 = true;
+        }
         let frame = draw_slots
             .frame(entity)
             .and_then(|slot| entity_frame(&frames.0, slot))
             .unwrap_or(m.frame);
         let draw = KeyedDraw {
-            material: (id, generation, m),
+            material: m,
+            keys,
+            look,
             weights: w,
             frame,
             object: transform.rotation().as_dquat(),
         };
         let range = slots.slots.texel_range(slot);
-        let held = &mut slots.entities.get_mut(&entity).expect("slot taken above").1;
-        written |= draw.write_entries(&views, held, &mut texels[range]);
+        let entry = slots.entities.get_mut(&entity).expect("slot taken above");
+        written |= draw.write_entries(&views, entry, &mut texels[range]);
     }
     written |= slots.release_unseen(&seen, texels, &mut draw_slots);
     if written {

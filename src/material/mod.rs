@@ -18,10 +18,12 @@ mod asset;
 mod bind_group;
 pub mod codes;
 mod curvature;
+mod entity_keys;
 mod fog;
 mod key_table;
 mod keyed;
 mod keyed_draws;
+mod keyed_slots;
 mod mirror;
 mod output_use;
 mod pipeline_key;
@@ -41,12 +43,12 @@ pub(crate) use asset::BADF_VERTEX_SHADER;
 pub use asset::{BadfDebugView, BadfMaterial};
 pub use curvature::mark_curvature_readers;
 pub(crate) use curvature::rebind_curvature_texture;
+pub use entity_keys::{BadfEntityKeysCompiled, BadfKeys, EntityKeySets, check_entity_keys};
 pub use fog::fog_reference;
 pub(crate) use key_table::{BadfKeyTable, NO_KEY_TABLE};
-pub use keyed::{
-    BadfKeys, KeySetId, KeyWeightCache, KeyWeightImages, apply_key_components, update_key_weights,
-};
-pub use keyed_draws::{KeyedSlots, PerDrawKeyedMaterials, SolvedKeyWeights, publish_keyed_draws};
+pub use keyed::{KeySetId, KeyWeightCache, KeyWeightImages, update_key_weights};
+pub use keyed_draws::{PerDrawKeyedMaterials, SolvedKeyWeights, publish_keyed_draws};
+pub use keyed_slots::KeyedSlots;
 pub use mirror::{eval_prepared, eval_prepared_with_curvature};
 pub use output_use::track_authored_output;
 pub use pipeline_key::BadfPipelineKey;
@@ -61,11 +63,10 @@ pub use validate::{LastGoodBadfs, ValidatedState, keep_last_good_badf};
 /// Ordering of the material's main-world systems (all in `PostUpdate`).
 #[derive(SystemSet, Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum BadfMaterialSystems {
-    /// Entity components written into materials (keys), before this frame's asset events.
-    ApplyComponents,
     /// After this frame's asset events: validation (an invalid edit is undone before the render
-    /// world extracts the material), the key weights' solves, the κ readers, and last the
-    /// requests to prepare materials again ([`PrepareAgain`]).
+    /// world extracts the material), the entities' own keys ([`check_entity_keys`]), the key
+    /// weights' solves, the κ readers, and last the requests to prepare materials again
+    /// ([`PrepareAgain`]).
     Maintain,
 }
 
@@ -108,23 +109,26 @@ impl Plugin for BadfMaterialPlugin {
             .init_resource::<SolvedKeyWeights>()
             .init_resource::<PerDrawKeyedMaterials>()
             .init_resource::<KeyedSlots>()
+            .init_resource::<EntityKeySets>()
+            .init_resource::<BadfEntityKeysCompiled>()
             .init_resource::<PrepareAgain>()
             .register_asset_reflect::<BadfMaterial>()
             .register_type::<BadfKeys>()
             .configure_sets(
                 PostUpdate,
-                (
-                    BadfMaterialSystems::ApplyComponents.before(AssetEventSystems),
-                    BadfMaterialSystems::Maintain
-                        .after(AssetEventSystems)
-                        .before(crate::curvature::CurvatureSystems::UpdatePasses),
-                ),
+                BadfMaterialSystems::Maintain
+                    .after(AssetEventSystems)
+                    .before(crate::curvature::CurvatureSystems::UpdatePasses),
             )
             .add_systems(
                 PostUpdate,
                 (
-                    apply_key_components.in_set(BadfMaterialSystems::ApplyComponents),
-                    publish_keyed_draws
+                    (
+                        publish_keyed_draws,
+                        entity_keys::write_entity_keys_library
+                            .run_if(resource_changed::<BadfEntityKeysCompiled>),
+                    )
+                        .chain()
                         .after(BadfMaterialSystems::Maintain)
                         .in_set(crate::scene_table::KeyedDrawSystems),
                     track_authored_output
@@ -133,6 +137,11 @@ impl Plugin for BadfMaterialPlugin {
                     (
                         // Change-driven: they run only in frames with something to do.
                         keep_last_good_badf.run_if(on_message::<AssetEvent<BadfMaterial>>),
+                        check_entity_keys.run_if(
+                            |keyed: Query<(), With<BadfKeys>>, sets: Res<EntityKeySets>| {
+                                !keyed.is_empty() || !sets.is_empty()
+                            },
+                        ),
                         update_key_weights,
                         rebind_curvature_texture,
                         mark_curvature_readers,
@@ -158,6 +167,11 @@ fn register_shaders(app: &mut App) {
     load_shader_library!(app, "shaders/profile.wgsl");
     load_shader_library!(app, "shaders/layer.wgsl");
     crate::keys::register_shader(app);
+    crate::scene_table::insert_library(
+        &mut app.world_mut().resource_mut::<Assets<Shader>>(),
+        &entity_keys::ENTITY_KEYS_COMPILED_SHADER,
+        entity_keys::entity_keys_compiled_shader(false),
+    );
     load_shader_library!(app, "shaders/badf.wgsl");
     load_shader_library!(app, "shaders/vertex_io.wgsl");
     load_shader_library!(app, "shaders/surface.wgsl");

@@ -40,9 +40,11 @@ use bevy::transform::TransformSystems;
 use crate::data_texture::{DATA_TEXTURE_WIDTH, data_image};
 use crate::model::MAX_LAYERS;
 
+mod gate;
 mod shared_slots;
 mod tags;
 
+pub(crate) use gate::{gate_library, insert_library};
 pub(crate) use shared_slots::SharedSlots;
 
 pub use tags::{DRAW_ROW_MASK, DRAW_TAG, DrawSlots, DrawTagSystems, EntitySlots, draw_tag};

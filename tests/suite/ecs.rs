@@ -13,9 +13,8 @@ use bevy::prelude::*;
 use bevy_badf::curvature::{CurvaturePass, CurvatureSettings, ReadsCurvature};
 use bevy_badf::frame::{FrameSlots, IlluminationFrameSource, entity_frame_row};
 use bevy_badf::material::{
-    BadfKeys, BadfMaterial, BadfSurface, KeyWeightCache, KeyWeightImages, LastGoodBadfs,
-    PrepareAgain, apply_key_components, keep_last_good_badf, mark_curvature_readers,
-    send_prepare_again, update_key_weights,
+    BadfMaterial, BadfSurface, KeyWeightCache, KeyWeightImages, LastGoodBadfs, PrepareAgain,
+    keep_last_good_badf, mark_curvature_readers, send_prepare_again, update_key_weights,
 };
 use bevy_badf::model::*;
 use bevy_badf::scene_table::{ENTITY_FRAME_TEXELS, EntityFrameTexels};
@@ -230,25 +229,6 @@ fn frame_sources_give_each_entity_its_own_frame_and_write_no_material() {
 }
 
 #[test]
-fn key_components_are_written_into_the_material_once() {
-    let mut app = bare_app();
-    app.add_systems(PostUpdate, apply_key_components.before(AssetEventSystems));
-    let handle = add(&mut app, BadfMaterial::new(common::base()).unwrap());
-    let keys = common::front_back(KeySource::ViewInObject);
-    app.world_mut()
-        .spawn((MeshMaterial3d(handle.clone()), BadfKeys(keys.clone())));
-    app.update();
-    assert_eq!(material(&app, &handle).keys, keys);
-    assert_eq!(modified(&app, &handle), 1);
-    app.update();
-    assert_eq!(
-        modified(&app, &handle),
-        0,
-        "unchanged keys wrote the material"
-    );
-}
-
-#[test]
 fn an_invalid_edit_is_undone_and_the_last_good_badf_kept() {
     let mut app = bare_app();
     app.init_resource::<LastGoodBadfs>()
@@ -309,6 +289,7 @@ fn a_finished_solve_prepares_its_materials_again_and_writes_none() {
         .init_resource::<KeyWeightImages>()
         .init_resource::<bevy_badf::material::SolvedKeyWeights>()
         .init_resource::<bevy_badf::material::PerDrawKeyedMaterials>()
+        .init_resource::<bevy_badf::material::EntityKeySets>()
         .init_resource::<PrepareAgain>()
         .add_systems(
             PostUpdate,

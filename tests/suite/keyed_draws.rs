@@ -1,6 +1,7 @@
 //! Keyed layers blended once per view × draw (`material::keyed_draws`), on a bare app: each
-//! entity on a per-draw keyed material gets a keyed slot with one entry per active camera, each
-//! holding the camera's axes bit for bit and the reference's blend at that view's ω.
+//! entity on a per-draw keyed material, or with keys of its own (`BadfKeys`), gets a keyed slot
+//! with one entry per active camera, each holding the camera's axes bit for bit and the
+//! reference's blend at that view's ω.
 
 use crate::common;
 
@@ -9,8 +10,9 @@ use bevy::math::DVec3;
 use bevy::prelude::*;
 use bevy_badf::keys::{KeyedBadf, key_direction};
 use bevy_badf::material::{
-    BadfMaterial, KeyWeightCache, KeyWeightImages, KeyedSlots, PerDrawKeyedMaterials, PrepareAgain,
-    SolvedKeyWeights, prepare, publish_keyed_draws, update_key_weights,
+    BadfEntityKeysCompiled, BadfKeys, BadfMaterial, EntityKeySets, KeyWeightCache, KeyWeightImages,
+    KeyedSlots, PerDrawKeyedMaterials, PrepareAgain, SolvedKeyWeights, check_entity_keys, prepare,
+    publish_keyed_draws, update_key_weights,
 };
 use bevy_badf::model::*;
 use bevy_badf::scene_table::{
@@ -28,16 +30,37 @@ fn keyed_app() -> App {
         .init_resource::<PerDrawKeyedMaterials>()
         .init_resource::<PrepareAgain>()
         .init_resource::<KeyedSlots>()
+        .init_resource::<EntityKeySets>()
+        .init_resource::<BadfEntityKeysCompiled>()
         .add_systems(
             PostUpdate,
             (
-                update_key_weights.after(AssetEventSystems),
+                check_entity_keys.after(AssetEventSystems),
+                update_key_weights.after(check_entity_keys),
                 publish_keyed_draws
                     .after(update_key_weights)
                     .in_set(KeyedDrawSystems),
             ),
         );
     app
+}
+
+/// Runs updates until no key set is being solved (progress, not time).
+fn solve(app: &mut App) {
+    app.update();
+    let mut frames = 0;
+    while app.world().resource::<KeyWeightCache>().is_solving() {
+        app.update();
+        frames += 1;
+        assert!(frames < 1_000_000, "the solve never finished");
+        std::thread::yield_now();
+    }
+    app.update();
+}
+
+/// The number of views a slot's header says (its x is views + 8 × the fields of layers 0–3).
+fn views(texels: &[Vec4]) -> u32 {
+    texels[0].x as u32 & 7
 }
 
 /// The texels of `entity`'s keyed slot.
@@ -183,7 +206,14 @@ fn keyed_layers_are_blended_once_per_view_and_draw_as_the_reference_says() {
         let texels = slot_texels(&app, e);
         compared += check_entry(&texels, 0, &tf, &keyed, q);
         compared += check_entry(&texels, 1, &ts, &keyed, q);
-        assert_eq!(texels[0].x, 2.0, "the header counts the two active cameras");
+        // The header: two views; `front_back` changes layer 0's profile (KEY_FIELD_PROFILE,
+        // 2) and layer 1's light, profile and colour, concave colour included (1 | 2 | 4 | 8;
+        // without shape features the concave colour is the colour), 5 bits a layer.
+        assert_eq!(
+            texels[0],
+            Vec4::new((2 + 8 * (2 | 15 << 5)) as f32, 0.0, 0.0, 0.0),
+            "the header: two active cameras, the keyed fields"
+        );
         assert!(
             texels[1 + 2 * KEYED_ENTRY_TEXELS..]
                 .iter()
@@ -224,7 +254,7 @@ fn keyed_layers_are_blended_once_per_view_and_draw_as_the_reference_says() {
         .collect();
     app.update();
     let texels = slot_texels(&app, a);
-    assert_eq!(texels[0].x, KEYED_VIEWS as f32);
+    assert_eq!(views(&texels), KEYED_VIEWS as u32);
     check_entry(&texels, 0, &tf, &keyed, Quat::IDENTITY);
     check_entry(&texels, 1, &ts, &keyed, Quat::IDENTITY);
     for (e, cam) in extra.iter().take(KEYED_VIEWS - 2).enumerate() {
@@ -241,7 +271,7 @@ fn keyed_layers_are_blended_once_per_view_and_draw_as_the_reference_says() {
     }
     app.update();
     let texels = slot_texels(&app, a);
-    assert_eq!(texels[0].x, 2.0);
+    assert_eq!(views(&texels), 2);
     assert!(
         texels[1 + 2 * KEYED_ENTRY_TEXELS..]
             .iter()
@@ -255,4 +285,121 @@ fn keyed_layers_are_blended_once_per_view_and_draw_as_the_reference_says() {
     app.update();
     assert!(app.world().resource::<KeyedSlots>().is_empty());
     assert_eq!(app.world().resource::<DrawSlots>().keyed(a), None);
+}
+
+#[test]
+fn an_entitys_own_keys_replace_its_materials_for_it_alone() {
+    let mut app = keyed_app();
+    let shared_keys = common::front_back(KeySource::ViewInObject);
+    let own_keys = common::side_keys(KeySource::ViewInWorld);
+    let shared = KeyedBadf::new(common::base(), shared_keys.clone()).unwrap();
+    let own = KeyedBadf::new(common::base(), own_keys.clone()).unwrap();
+    let keyed_material = BadfMaterial::new(common::base())
+        .unwrap()
+        .with_keys(shared_keys.clone())
+        .unwrap();
+    let [material, plain] = [
+        keyed_material.clone(),
+        BadfMaterial::new(common::base()).unwrap(),
+    ]
+    .map(|m| {
+        app.world_mut()
+            .resource_mut::<Assets<BadfMaterial>>()
+            .add(m)
+    });
+    let camera = app
+        .world_mut()
+        .spawn((
+            Camera3d::default(),
+            Transform::from_xyz(1.0, 2.0, 5.0).looking_at(Vec3::ZERO, Vec3::Y),
+        ))
+        .id();
+    let spin = Quat::from_rotation_y(0.8);
+    let a = app
+        .world_mut()
+        .spawn((
+            MeshMaterial3d(material.clone()),
+            Transform::from_rotation(spin),
+        ))
+        .id();
+    let b = app
+        .world_mut()
+        .spawn((
+            MeshMaterial3d(material.clone()),
+            Transform::from_rotation(spin),
+            BadfKeys(own_keys.clone()),
+        ))
+        .id();
+    solve(&mut app);
+    let view = *app.world().get::<GlobalTransform>(camera).unwrap();
+    // The material is untouched; b alone has keys of its own.
+    let m = app.world().resource::<Assets<BadfMaterial>>();
+    assert_eq!(m.get(&material), Some(&keyed_material));
+    let sets = app.world().resource::<EntityKeySets>();
+    assert_eq!((sets.get(a), sets.get(b)), (None, Some(&own_keys)));
+    let mut compared = check_entry(&slot_texels(&app, a), 0, &view, &shared, spin);
+    compared += check_entry(&slot_texels(&app, b), 0, &view, &own, spin);
+    assert_eq!(
+        compared,
+        2 * common::base().layers.len() * KEYED_LAYER_TEXELS
+    );
+    // b's header says what its own keys change: layer 0's profile and colours (2 | 4 | 8).
+    assert_eq!(
+        slot_texels(&app, b)[0],
+        Vec4::new((1 + 8 * 14) as f32, 0.0, 0.0, 0.0)
+    );
+    assert!(
+        !app.world().resource::<BadfEntityKeysCompiled>().0,
+        "keys on a material with per-draw keys need no other pipeline"
+    );
+    // Own keys on a material without keys: a slot, and every pipeline compiles the read.
+    let c = app
+        .world_mut()
+        .spawn((
+            MeshMaterial3d(plain.clone()),
+            Transform::default(),
+            BadfKeys(shared_keys.clone()),
+        ))
+        .id();
+    solve(&mut app);
+    check_entry(&slot_texels(&app, c), 0, &view, &shared, Quat::IDENTITY);
+    assert!(app.world().resource::<BadfEntityKeysCompiled>().0);
+    // Invalid keys are refused, each with its field, and the last good ones kept: a per-pixel
+    // source, keys closer than the sphere resolves, shape features the material has none of.
+    let mut too_close = own_keys.clone();
+    too_close.keys[1].direction = DVec3::new(1.0, 0.001, 0.0);
+    let mut shaped = own_keys.clone();
+    shaped.keys[0].layers[0].slope = Some(2.0);
+    for bad in [
+        common::side_keys(KeySource::ViewInWorldPerPixel),
+        too_close,
+        shaped,
+    ] {
+        app.world_mut().entity_mut(b).insert(BadfKeys(bad));
+        app.update();
+        assert_eq!(
+            app.world().resource::<EntityKeySets>().get(b),
+            Some(&own_keys)
+        );
+        check_entry(&slot_texels(&app, b), 0, &view, &own, spin);
+    }
+    // Without its own keys (removed, or empty) an entity draws its material's again.
+    app.world_mut().entity_mut(b).insert(BadfKeys::default());
+    app.update();
+    check_entry(&slot_texels(&app, b), 0, &view, &shared, spin);
+    app.world_mut()
+        .entity_mut(b)
+        .insert(BadfKeys(own_keys.clone()));
+    app.update();
+    check_entry(&slot_texels(&app, b), 0, &view, &own, spin);
+    app.world_mut().entity_mut(b).remove::<BadfKeys>();
+    app.world_mut().entity_mut(c).remove::<BadfKeys>();
+    app.update();
+    check_entry(&slot_texels(&app, b), 0, &view, &shared, spin);
+    assert!(app.world().resource::<EntityKeySets>().is_empty());
+    assert_eq!(
+        app.world().resource::<KeyedSlots>().slot(c),
+        None,
+        "an unkeyed material without own keys takes no slot"
+    );
 }

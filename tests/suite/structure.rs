@@ -127,19 +127,17 @@ fn the_cycle_finder_sees_a_cycle() {
 }
 
 /// The files of `src/` that may write `Assets<BadfMaterial>`, and why: the loader's converter
-/// (scene import), the editor, the last-good validation (it puts back an invalid edit), the
-/// `BadfKeys` component (keys are still per material) and the headless swatches (tooling that
-/// adds materials). No other system may write the asset.
-const MATERIAL_WRITERS: [&str; 5] = [
+/// (scene import), the editor, the last-good validation (it puts back an invalid edit) and the
+/// headless swatches (tooling that adds materials). No other system may write the asset.
+const MATERIAL_WRITERS: [&str; 4] = [
     "editor/mod.rs",
     "headless/swatch.rs",
-    "material/keyed.rs",
     "material/validate.rs",
     "scene/mod.rs",
 ];
 
 #[test]
-fn only_the_loader_editor_validation_and_keys_write_materials() {
+fn only_the_loader_editor_validation_and_tooling_write_materials() {
     let files = sources();
     let mut writers: Vec<&str> = files
         .iter()

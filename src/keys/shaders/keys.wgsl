@@ -1,5 +1,6 @@
 // Mirrors src/keys (sphere.rs: O(1) location; weights.rs: smooth step and renormalisation;
-// draws.rs: the keyed entries of per-draw sources) and src/model/keys.rs (Eq. 9: keyed
+// material/keyed_draws.rs: the keyed entries of per-draw sources, a material's or an entity's
+// own keys) and src/model/keys.rs (Eq. 9: keyed
 // parameters blended by the weights, per pixel for the per-pixel sources).
 #define_import_path bevy_badf::keys
 
@@ -12,31 +13,44 @@
 #import bevy_pbr::mesh_functions::get_local_from_world
 #import bevy_pbr::mesh_view_bindings::view
 #import bevy_badf::bindings::{badf_key_weights, badf_keys}
-#import bevy_badf::types::BadfLayer
+#import bevy_badf::types::{BadfLayer, KeyedEntry}
 #import bevy_badf::profile::profile_constants
-#import bevy_badf::scene_table::table_texel
+#import bevy_badf::scene_table::{draw_row, table_texel}
+#import bevy_badf::entity_keys_compiled::ENTITY_KEYS_COMPILED
 
 // The key source's code (KEY_SOURCE_*).
 fn key_source() -> u32 {
     return badf_keys.source;
 }
 
-// The first texel + 1 of the layers of this draw's keyed entry for this view (keys::draws: for
-// a source constant over a draw, the keyed layers are blended (Eq. 9) once per view × draw on
-// the CPU); 0 when there is none (the base values are drawn). The entry is the one whose view
-// rotation is this view's, bit for bit: Bevy's view uniform carries no view index, and every
-// such source depends on the view only through its rotation. With one view (one active 3D
-// camera, the slot's header says), its entry is the only one and is taken without comparing.
-// The same for every vertex of a draw (the vertex stage finds it from the draw's row,
-// scene_table::draw_row).
-fn keyed_entry(row: vec3<u32>) -> u32 {
+// This draw's keyed entry for this view (material::keyed_draws: for a source constant over a draw, the
+// keyed layers are blended (Eq. 9) once per view × draw on the CPU, from the entity's own
+// BadfKeys or its material's keys): the first texel + 1 of its layers (0 when there is none:
+// the base values are drawn) and which values of each layer its keys change (the slot's
+// header). The entry is the one whose view rotation is this view's, bit for bit: Bevy's view
+// uniform carries no view index, and every such source depends on the view only through its
+// rotation. With one view (one active 3D camera, the header says), its entry is the only one
+// and is taken without comparing. The same for every vertex of a draw (the vertex stage finds
+// it from the draw's row, scene_table::draw_row). A pipeline without per-draw keys of its own
+// reads entries only once some entity has keys (material::BadfEntityKeysCompiled).
+fn keyed_entry(row: vec3<u32>) -> KeyedEntry {
+    var none: KeyedEntry;
+#ifndef BADF_KEYS_PER_DRAW
+    if !ENTITY_KEYS_COMPILED {
+        return none;
+    }
+#endif
     if row.z == 0u {
-        return 0u;
+        return none;
     }
     let slot = KEYED_BASE + (row.z - 1u) * KEYED_TEXELS;
-    let views = u32(table_texel(slot).x);
+    // (views + 8 × the fields of layers 0–3, of layers 4–7, 8–11, 12–15): 5 bits a layer.
+    let header = vec4<u32>(table_texel(slot));
+    let views = header.x & 7u;
+    var out = KeyedEntry(0u, vec4<u32>(header.x >> 3u, header.yzw));
     if views == 1u {
-        return slot + 4u;
+        out.at = slot + 4u;
+        return out;
     }
     let up = view.world_from_view[1].xyz;
     let back = view.world_from_view[2].xyz;
@@ -44,20 +58,34 @@ fn keyed_entry(row: vec3<u32>) -> u32 {
         let at = slot + 1u + e * KEYED_ENTRY_TEXELS;
         let b = table_texel(at);
         if b.w == 1.0 && all(b.xyz == back) && all(table_texel(at + 1u).xyz == up) {
-            return at + 3u;
+            out.at = at + 3u;
+            return out;
         }
     }
-    return 0u;
+    return none;
 }
 
-// Layer `i` of the keyed entry at texel `at` − 1 (keyed_entry), the base layer's values where
-// no key changes them (BadfKeyTable::fields) or without an entry.
-fn entry_layer(base: BadfLayer, i: u32, at: u32) -> BadfLayer {
-    if at == 0u || (badf_keys.keyed_layers & (1u << i)) == 0u {
+// keyed_entry for the draw `instance_index`, in a stage that has not read the draw's row
+// (the fragment of a pipeline on Bevy's vertex stage); reads nothing until some entity has
+// keys.
+fn draw_keyed_entry(instance_index: u32) -> KeyedEntry {
+#ifndef BADF_KEYS_PER_DRAW
+    if !ENTITY_KEYS_COMPILED {
+        var none: KeyedEntry;
+        return none;
+    }
+#endif
+    return keyed_entry(draw_row(instance_index));
+}
+
+// Layer `i` of the keyed entry `keyed` (keyed_entry), the base layer's values where its keys
+// change none (the header's fields) or without an entry.
+fn entry_layer(base: BadfLayer, i: u32, keyed: KeyedEntry) -> BadfLayer {
+    let fields = (keyed.fields[i / 4u] >> (5u * (i % 4u))) & 31u;
+    if keyed.at == 0u || fields == 0u {
         return base;
     }
-    let fields = badf_keys.fields[i / 4u][i % 4u];
-    let t = at - 1u + i * KEYED_LAYER_TEXELS;
+    let t = keyed.at - 1u + i * KEYED_LAYER_TEXELS;
     var out = base;
     if (fields & KEY_FIELD_LIGHT) != 0u {
         out.light = table_texel(t);

@@ -12,8 +12,10 @@
 #import bevy_badf::profile::profile
 #import bevy_badf::overrides::{override_multiplier, override_shifts, overridden}
 #import bevy_badf::overrides_compiled::OVERRIDES_COMPILED
+#import bevy_badf::keys::entry_layer
+#import bevy_badf::entity_keys_compiled::ENTITY_KEYS_COMPILED
 #ifdef BADF_KEYS
-#import bevy_badf::keys::{entry_layer, keyed_layer}
+#import bevy_badf::keys::keyed_layer
 #endif
 #ifdef BADF_LIT
 #import bevy_badf::codes::{
@@ -122,11 +124,18 @@ fn composite(g: Geometry) -> vec4<f32> {
     var shifts = vec4<f32>(0.0);
     for (var i = 0u; i < count; i += 1u) {
 #ifdef BADF_KEYS_PER_DRAW
-        var layer = entry_layer(badf.layers[i], i, g.keyed_entry);
-#else ifdef BADF_KEYS
+        var layer = entry_layer(badf.layers[i], i, g.keyed);
+#else
+#ifdef BADF_KEYS
         var layer = keyed_layer(badf.layers[i], i, g.key_weights_a, g.key_weights_b);
 #else
         var layer = badf.layers[i];
+#endif
+        // An entity's own keys (BadfKeys) replace its material's; compiled out until some
+        // entity has them (material::BadfEntityKeysCompiled).
+        if ENTITY_KEYS_COMPILED && g.keyed.at != 0u {
+            layer = entry_layer(badf.layers[i], i, g.keyed);
+        }
 #endif
         // The entity's overrides of the layer (after keys, before shape and scene lights);
         // compiled out until some entity has overrides.

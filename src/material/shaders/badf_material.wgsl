@@ -29,6 +29,10 @@
 #import bevy_badf::frame::safe_normalize
 #import bevy_badf::layer::Geometry
 #import bevy_badf::overrides::draw_overrides
+#import bevy_badf::types::KeyedEntry
+#ifndef BADF_VERTEX
+#import bevy_badf::keys::draw_keyed_entry
+#endif
 #ifdef BADF_VERTEX
 #import bevy_badf::vertex_io::BadfVertexOutput
 #endif
@@ -154,11 +158,14 @@ fn shading_geometry(in: FragmentIn, is_front: bool, s: SurfaceSamples) -> Geomet
     g.frame_n = framed[0];
     g.frame_v = framed[1];
 #endif
-#ifdef BADF_KEYS
-#ifdef BADF_KEYS_PER_DRAW
+#ifdef BADF_VERTEX
     // The draw's keyed layers at this view, found in the vertex stage.
-    g.keyed_entry = in.keyed_entry;
+    g.keyed = KeyedEntry(in.keyed_at, in.keyed_fields);
 #else
+    g.keyed = draw_keyed_entry(in.instance_index);
+#endif
+#ifdef BADF_KEYS
+#ifndef BADF_KEYS_PER_DRAW
     // ω from this pixel's view vector.
     let w = weights_as_vec4s(key_weights_at(pixel_key_direction(v, in.instance_index)));
     g.key_weights_a = w[0];

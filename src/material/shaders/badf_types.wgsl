@@ -6,6 +6,17 @@
 
 #import bevy_badf::codes::{MAX_KEY_ENTRIES, MAX_LAYERS}
 
+// A draw's keyed layers at one view (keys.wgsl, keyed_entry): where they are and what they
+// change.
+struct KeyedEntry {
+    // The first texel + 1 of the entry's layers in the scene table; 0: none (the base values
+    // are drawn).
+    at: u32,
+    // Per layer i, 5 bits at bit 5·(i % 4) of fields[i / 4]: which of its values the keys
+    // change (KEY_FIELD_*).
+    fields: vec4<u32>,
+}
+
 // One layer; see material::BadfLayerUniform.
 struct BadfLayer {
     // xyz: unit direction towards the light, in the layer's evaluation space.

@@ -12,9 +12,7 @@
     forward_io::Vertex,
     view_transformations::position_world_to_clip,
 }
-#ifdef BADF_KEYS_PER_DRAW
 #import bevy_badf::keys::keyed_entry
-#endif
 #ifdef BADF_ENTITY_FRAMES
 #import bevy_badf::bindings::badf
 #import bevy_badf::entity_frame::draw_frame
@@ -100,9 +98,9 @@ fn vertex(vertex_no_morph: Vertex) -> BadfVertexOutput {
 #endif
     // The draw's row of per-entity slots, read once for all of them.
     let row = draw_row(vertex_no_morph.instance_index);
-#ifdef BADF_KEYS_PER_DRAW
-    out.keyed_entry = keyed_entry(row);
-#endif
+    let keyed = keyed_entry(row);
+    out.keyed_at = keyed.at;
+    out.keyed_fields = keyed.fields;
 #ifdef BADF_ENTITY_FRAMES
     out.draw_frame = draw_frame(row, badf.frame_space, badf.frame_rotation);
 #endif

@@ -2,7 +2,7 @@
 // Eq. 4, the shape features of Eqs. 7–8 and the blends of Eq. 2.
 #define_import_path bevy_badf::layer
 
-#import bevy_badf::types::BadfLayer
+#import bevy_badf::types::{BadfLayer, KeyedEntry}
 #import bevy_badf::codes::{
     BLEND_ADD, BLEND_ALPHA, BLEND_MULTIPLY, BLEND_SUBTRACT, MAX_TRANSITION_ARGUMENT,
     SHADING_SCREEN, SHADING_SPECULAR,
@@ -35,12 +35,11 @@ struct Geometry {
     v: vec3<f32>,
     n_view: vec3<f32>,
     view_from_world: mat3x3<f32>,
-#ifdef BADF_KEYS
-#ifdef BADF_KEYS_PER_DRAW
     // The draw's keyed layers for this view, blended on the CPU (keys.wgsl, keyed_entry;
-    // found in the vertex stage; 0: none, the base values are drawn).
-    keyed_entry: u32,
-#else
+    // at 0: none, the base values are drawn).
+    keyed: KeyedEntry,
+#ifdef BADF_KEYS
+#ifndef BADF_KEYS_PER_DRAW
     // The key weights w_k(ω), w_0 … w_3 and w_4 … w_7, looked up per pixel.
     key_weights_a: vec4<f32>,
     key_weights_b: vec4<f32>,

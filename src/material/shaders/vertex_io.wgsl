@@ -1,5 +1,5 @@
 // The crate's vertex output: Bevy's bevy_pbr::forward_io::VertexOutput, location for
-// location, plus what is constant over a draw (flat): its key weights (material::keyed) and
+// location, plus what is constant over a draw (flat): its keyed entry (keys.wgsl) and
 // its frame (scene_table entity_frame.wgsl) and its layer overrides (overrides.wgsl), found
 // once per draw instead of per fragment.
 #define_import_path bevy_badf::vertex_io
@@ -26,10 +26,10 @@ struct BadfVertexOutput {
 #ifdef VISIBILITY_RANGE_DITHER
     @location(7) @interpolate(flat) visibility_range_dither: i32,
 #endif
-#ifdef BADF_KEYS_PER_DRAW
-    // This draw's keyed layers for this view (keys.wgsl, keyed_entry; 0: none).
-    @location(8) @interpolate(flat) keyed_entry: u32,
-#endif
+    // This draw's keyed layers for this view (keys.wgsl, keyed_entry: where, and what they
+    // change; 0: none).
+    @location(8) @interpolate(flat) keyed_at: u32,
+    @location(9) @interpolate(flat) keyed_fields: vec4<u32>,
 #ifdef BADF_ENTITY_FRAMES
     // This draw's frame, packed (entity_frame.wgsl, draw_frame). (No field name here may end
     // in a digit: naga's namer appends `_` to such names when naga_oil writes an imported

@@ -174,6 +174,29 @@ pub fn base() -> Badf {
     .unwrap()
 }
 
+/// Keys of another look than `front_back`'s: keyed at ±X, the first layer's colour and
+/// offset changed.
+pub fn side_keys(source: KeySource) -> Keys {
+    Keys {
+        source,
+        level: 4,
+        keys: vec![
+            Key {
+                direction: DVec3::X,
+                layers: vec![LayerKey {
+                    color: Some(Rgba::rgb(0.9, 0.1, 0.1)),
+                    offset: Some(0.6),
+                    ..Default::default()
+                }],
+            },
+            Key {
+                direction: -DVec3::X,
+                layers: vec![],
+            },
+        ],
+    }
+}
+
 /// Keyed at the front and back: from behind, the diffuse is wider and the back-light darker.
 pub fn front_back(source: KeySource) -> Keys {
     Keys {
