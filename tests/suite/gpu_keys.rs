@@ -136,33 +136,31 @@ fn object_space_view_keys_follow_the_object() {
 
 /// Entities sharing one keyed material each draw their own keys where they have them
 /// (`BadfKeys`, per entity, never written into the material), and an entity with keys on a
-/// material without any draws them too (its pipeline runs Bevy's vertex stage; the entry is
-/// found in the fragment once `BadfEntityKeysCompiled` is on): each swatch against the
-/// reference of its own keys.
+/// material without any, or with per-pixel keys, draws them too (the first pipeline runs
+/// Bevy's vertex stage, and both find the entry in the fragment once `BadfEntityKeysCompiled`
+/// is on): each swatch against the reference of its own keys.
 #[test]
 fn entities_sharing_a_material_draw_their_own_keys() {
     let shared_keys = front_back(KeySource::ViewInObject);
     let own_keys = common::side_keys(KeySource::ViewInObject);
     let shared = KeyedBadf::new(base(), shared_keys.clone()).unwrap();
     let own = KeyedBadf::new(base(), own_keys.clone()).unwrap();
-    let sheet = SwatchSheet::for_count(4, 64);
+    let sheet = SwatchSheet::for_count(5, 64);
     let mut app = Headless::quiet();
-    let (keyed, plain) = {
+    let per_pixel = front_back(KeySource::ViewInWorldPerPixel);
+    let (keyed, plain, pixel) = {
         let mut materials = app.world_mut().resource_mut::<Assets<BadfMaterial>>();
+        let with = |keys: Keys| BadfMaterial::new(base()).unwrap().with_keys(keys).unwrap();
         (
-            materials.add(
-                BadfMaterial::new(base())
-                    .unwrap()
-                    .with_keys(shared_keys)
-                    .unwrap(),
-            ),
+            materials.add(with(shared_keys)),
             materials.add(BadfMaterial::new(base()).unwrap()),
+            materials.add(with(per_pixel)),
         )
     };
-    let handles = vec![keyed.clone(), keyed.clone(), keyed, plain];
+    let handles = vec![keyed.clone(), keyed.clone(), keyed, plain, pixel];
     let scene = sheet.spawn_handles(app.world_mut(), handles);
-    let turns = [0.9, 0.9, -1.1, 0.4].map(DQuat::from_rotation_y);
-    let looks = [&shared, &own, &own, &own];
+    let turns = [0.9, 0.9, -1.1, 0.4, 2.0].map(DQuat::from_rotation_y);
+    let looks = [&shared, &own, &own, &own, &own];
     for (i, (e, q)) in scene.swatches.iter().zip(turns).enumerate() {
         let mut entity = app.world_mut().entity_mut(*e);
         entity.get_mut::<Transform>().unwrap().rotation = q.as_quat();
