@@ -1,14 +1,15 @@
 //! Directional control on the GPU side: the off-frame solve and cache of key weights, which
 //! keyed materials bind as a data texture and the per-draw blend reads in f64.
 //!
-//! The weights depend only on the key directions and the sphere level, so they are solved once
-//! per key set (on the async compute pool, never in a frame) and shared by every material and
-//! entity ([`BadfKeys`](super::BadfKeys)) with that key set. The cache ([`KeyWeightCache`]) is the plugin's own state, never written into
-//! the asset: the render world binds a material's weights from [`KeyWeightImages`] (the solved
-//! sets, extracted when one is added) when it prepares the material, and a finished solve asks
-//! for its waiting materials to be prepared again ([`PrepareAgain`](super::PrepareAgain)).
-//! Until then a keyed material draws its base values. Materials without keys run none of this
-//! (no `BADF_KEYS` shader def) and cost nothing in these systems unless they change.
+//! The weights depend only on the key directions and the sphere level, so they are solved once per
+//! key set (on the async compute pool, never in a frame) and shared by every material and entity
+//! ([`BadfKeys`](super::BadfKeys)) with that key set. The cache ([`KeyWeightCache`]) is the
+//! plugin's own state, never written into the asset: the render world binds a material's weights
+//! from [`KeyWeightImages`] (the solved sets, extracted when one is added) when it prepares the
+//! material, and a finished solve asks for its waiting materials to be prepared again
+//! ([`PrepareAgain`](super::PrepareAgain)). Until then a keyed material draws its base values.
+//! Materials without keys run none of this (no `BADF_KEYS` shader def) and cost nothing in these
+//! systems unless they change.
 
 use bevy::platform::collections::{HashMap, HashSet};
 use bevy::prelude::*;
@@ -87,15 +88,15 @@ impl KeyWeightCache {
     }
 }
 
-/// The most solved key sets kept; past it, sets no material uses are dropped.
+/// The most solved key sets kept; past it, sets no material or entity uses are dropped.
 const CACHE_SIZE: usize = 64;
 
-/// Starts a solve for every added or changed material whose key set is neither solved nor
-/// being solved (an entity's own keys start theirs when they are checked,
-/// [`check_entity_keys`](super::check_entity_keys)), and, when a solve finishes, caches its weights and asks for the materials
-/// waiting for it to be prepared again (a [`crate::BadfPlugin`] system, in `PostUpdate`). It
-/// reads only this frame's material asset events and polls running solves: a frame with
-/// neither costs no work. It writes no material.
+/// Starts a solve for every added or changed material whose key set is neither solved nor being
+/// solved (an entity's own keys start theirs when they are checked,
+/// [`check_entity_keys`](super::check_entity_keys)), and, when a solve finishes, caches its weights
+/// and asks for the materials waiting for it to be prepared again (a [`crate::BadfPlugin`] system,
+/// in `PostUpdate`). It reads only this frame's material asset events and polls running solves: a
+/// frame with neither costs no work. It writes no material.
 #[allow(clippy::too_many_arguments)]
 pub fn update_key_weights(
     mut events: MessageReader<AssetEvent<BadfMaterial>>,

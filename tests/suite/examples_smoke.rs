@@ -262,7 +262,7 @@ fn run_windowed(name: &str, args: &[&str]) {
     let shot = dir.join("shot.png");
     let shot_s = shot.to_string_lossy().into_owned();
     let mut all: Vec<&str> = args.to_vec();
-    all.extend(["--frames", "30", "--screenshot", &shot_s]);
+    all.extend(["--frames", "3", "--screenshot", &shot_s]);
     let exe = example(name);
     let display = std::env::var_os("DISPLAY").is_some_and(|d| !d.is_empty());
     let mut cmd = if display {

@@ -1,7 +1,7 @@
 // Mirrors src/keys (sphere.rs: O(1) location; weights.rs: smooth step and renormalisation;
-// material/keyed_draws.rs: the keyed entries of per-draw sources, a material's or an entity's
-// own keys) and src/model/keys.rs (Eq. 9: keyed
-// parameters blended by the weights, per pixel for the per-pixel sources).
+// material/keyed_draws.rs: the keyed entries of per-draw sources, a material's or an entity's own
+// keys) and src/model/keys.rs (Eq. 9: keyed parameters blended by the weights, per pixel for the
+// per-pixel sources).
 #define_import_path bevy_badf::keys
 
 #import bevy_badf::codes::{
@@ -23,16 +23,16 @@ fn key_source() -> u32 {
     return badf_keys.source;
 }
 
-// This draw's keyed entry for this view (material::keyed_draws: for a source constant over a draw, the
-// keyed layers are blended (Eq. 9) once per view × draw on the CPU, from the entity's own
-// BadfKeys or its material's keys): the first texel + 1 of its layers (0 when there is none:
-// the base values are drawn) and which values of each layer its keys change (the slot's
-// header). The entry is the one whose view rotation is this view's, bit for bit: Bevy's view
-// uniform carries no view index, and every such source depends on the view only through its
-// rotation. With one view (one active 3D camera, the header says), its entry is the only one
-// and is taken without comparing. The same for every vertex of a draw (the vertex stage finds
-// it from the draw's row, scene_table::draw_row). A pipeline without per-draw keys of its own
-// reads entries only once some entity has keys (material::BadfEntityKeysCompiled).
+// This draw's keyed entry for this view (material::keyed_draws: for a source constant over a draw,
+// the keyed layers are blended (Eq. 9) once per view × draw on the CPU, from the entity's own
+// BadfKeys or its material's keys): the first texel + 1 of its layers (0 when there is none: the
+// base values are drawn) and which values of each layer its keys change (the slot's header). The
+// entry is the one whose view rotation is this view's, bit for bit: Bevy's view uniform carries no
+// view index, and every such source depends on the view only through its rotation. With one view
+// (one active 3D camera, the header says), its entry is the only one and is taken without
+// comparing. The same for every vertex of a draw (the vertex stage finds it from the draw's row,
+// scene_table::draw_row). A pipeline without per-draw keys of its own reads entries only once some
+// entity has keys (material::BadfEntityKeysCompiled).
 fn keyed_entry(row: vec3<u32>) -> KeyedEntry {
     var none: KeyedEntry;
 #ifndef BADF_KEYS_PER_DRAW
