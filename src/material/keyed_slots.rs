@@ -26,12 +26,15 @@ pub(super) type LookKey = (AssetId<BadfMaterial>, u64, u64);
 /// What an entry was written for: the view's axes, ω (bit patterns), and the look.
 pub(super) type EntryKey = ([u32; 6], [u64; 3], LookKey);
 
-/// One entity's keyed slot: its index, the look its header's fields and the fields (packed as
-/// the header holds them, `keyed_draws::header_fields`), and what each entry was written for.
+/// One entity's keyed slot.
 #[derive(Debug)]
 pub(super) struct KeyedEntity {
+    /// The slot's index.
     pub slot: u32,
+    /// The header's fields (packed as the header holds them, `keyed_draws::header_fields`)
+    /// and the look they were found for.
     pub fields: Option<(LookKey, [f32; 4])>,
+    /// What each entry was last written for.
     pub held: [Option<EntryKey>; KEYED_VIEWS],
 }
 

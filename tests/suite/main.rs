@@ -17,6 +17,7 @@ mod ecs_lights;
 mod editor_app;
 #[cfg(all(feature = "headless", feature = "editor"))]
 mod editor_document;
+mod entity_keys;
 #[cfg(feature = "headless")]
 mod examples_smoke;
 #[cfg(feature = "headless")]
