@@ -267,29 +267,25 @@ fn write_scene_table(
             },
         );
     };
-    if let Some(lights) = lights
-        && (fresh || lights.is_changed())
-    {
-        write(0, &lights.0);
-    }
-    if let Some(frames) = frames
-        && (fresh || frames.is_changed())
-    {
-        write(ENTITY_FRAME_BASE, &frames.0);
-    }
-    if let Some(overrides) = overrides
-        && (fresh || overrides.is_changed())
-    {
-        write(OVERRIDE_BASE, &overrides.0);
-    }
-    if let Some(rows) = rows
-        && (fresh || rows.is_changed())
-    {
-        write(DRAW_ROW_BASE, &rows.0);
-    }
-    if let Some(keyed) = keyed
-        && (fresh || keyed.is_changed())
-    {
-        write(KEYED_BASE, &keyed.0);
+    // Each region where it starts, when it changed (all of them into a new texture).
+    let regions = [
+        (0, lights.as_ref().map(|r| (r.is_changed(), &r.0))),
+        (
+            ENTITY_FRAME_BASE,
+            frames.as_ref().map(|r| (r.is_changed(), &r.0)),
+        ),
+        (
+            OVERRIDE_BASE,
+            overrides.as_ref().map(|r| (r.is_changed(), &r.0)),
+        ),
+        (DRAW_ROW_BASE, rows.as_ref().map(|r| (r.is_changed(), &r.0))),
+        (KEYED_BASE, keyed.as_ref().map(|r| (r.is_changed(), &r.0))),
+    ];
+    for (first, region) in regions {
+        if let Some((changed, texels)) = region
+            && (fresh || changed)
+        {
+            write(first, texels);
+        }
     }
 }

@@ -29,6 +29,8 @@ mod gpu_curvature_scenes;
 #[cfg(feature = "headless")]
 mod gpu_degenerate;
 #[cfg(feature = "headless")]
+mod gpu_entity_keys;
+#[cfg(feature = "headless")]
 mod gpu_keys;
 #[cfg(feature = "headless")]
 mod gpu_lights;
