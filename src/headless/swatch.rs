@@ -60,10 +60,13 @@ impl SwatchSheet {
         (self.cols * self.cell, self.rows * self.cell)
     }
 
-    /// Sphere tessellation fine enough for this cell size (normals within a fraction of a
-    /// pixel's normal step).
+    /// Sphere tessellation (sectors, stacks) fine enough for this cell size: 8 sectors per
+    /// pixel of the cell's side, from 128 to 256. At 256 (cells of 32 pixels and more) the
+    /// interpolated normal is within 6 × 10⁻⁴ rad of the analytic one inside 0.97 of the
+    /// radius, below every GPU test's normal tolerance; finer only costs vertices, which the
+    /// software rasterizer's single-threaded vertex stage pays for.
     pub fn tessellation(&self) -> (u32, u32) {
-        let sectors = (self.cell * 8).clamp(128, 512);
+        let sectors = (self.cell * 8).clamp(128, 256);
         (sectors, sectors / 2)
     }
 

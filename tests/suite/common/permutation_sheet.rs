@@ -14,6 +14,13 @@ use super::lights::TOL;
 /// The side of a permutation swatch, pixels.
 pub const PERMUTATION_CELL: u32 = 32;
 
+/// Sectors of the permutation swatches' sphere (half as many stacks). The sheet's default for
+/// a 32-pixel cell is 256: 33 000 vertices a swatch, 2.1 million a sheet, which lavapipe's
+/// single-threaded vertex stage spends most of this test's time on. At 128 the interpolated
+/// normal is within 1.2 × 10⁻³ rad of the analytic one inside the compared radius (0.9), a
+/// fifth of the comparison's normal tolerance (`delta`, 6 × 10⁻³), for a quarter of the vertices.
+pub const PERMUTATION_SECTORS: u32 = 128;
+
 /// Lights for the permutations with scene lights (the sheet's last swatches): a sun, a point
 /// light on channel 0 and a second point light and a spot light over their block (no shadow
 /// maps: visibility 1); the same lights for the reference, and the light entities. `None`
@@ -217,6 +224,12 @@ impl PermutationSheet {
             })
             .unzip();
         let scene = sheet.spawn(app.world_mut(), materials);
+        // A sphere of PERMUTATION_SECTORS, not the sheet's finer default.
+        *app.world_mut()
+            .resource_mut::<Assets<Mesh>>()
+            .get_mut(&scene.mesh)
+            .expect("the sheet's sphere") =
+            bevy_badf::meshes::sphere(PERMUTATION_SECTORS, PERMUTATION_SECTORS / 2);
         if keys
             .iter()
             .any(|k| k.contains(bevy_badf::material::BadfPipelineKey::NORMAL_MAP))
