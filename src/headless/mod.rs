@@ -36,6 +36,10 @@ pub enum HeadlessError {
     /// A pipeline failed to compile or validate.
     #[error("pipeline error: {0}")]
     Pipeline(String),
+    /// wgpu reported an error (a pipeline that failed validation, out of memory) and the
+    /// renderer stopped: the message says what was waited for and wgpu's error.
+    #[error("render error: {0}")]
+    Render(String),
     /// Nothing advanced for the [`stall_limit`]: the message says what was pending.
     #[error("{0}")]
     Timeout(String),
@@ -157,6 +161,9 @@ impl Headless {
             plugins = plugins.disable::<bevy::log::LogPlugin>();
         }
         app.add_plugins(plugins).add_plugins(BadfPlugin);
+        app.insert_resource(bevy::render::error_handler::RenderErrorHandler(
+            wait::stop_on_render_error,
+        ));
         setup(&mut app);
         app.finish();
         app.cleanup();

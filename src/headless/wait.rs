@@ -76,6 +76,9 @@ impl Watch {
 
     /// `Err` once nothing advanced for the stall limit: `what` was being waited for.
     pub(super) fn check(&self, app: &App, what: &str) -> Result<(), HeadlessError> {
+        if let Some(RenderFailure(error)) = app.world().get_resource::<RenderFailure>() {
+            return Err(HeadlessError::Render(format!("{what}: {error}")));
+        }
         if self.since.elapsed() < self.limit {
             return Ok(());
         }
@@ -92,6 +95,28 @@ impl Watch {
     pub(super) fn limit(&self) -> Duration {
         self.limit
     }
+}
+
+/// The first wgpu error (validation, out of memory) that stopped the renderer, recorded by
+/// [`stop_on_render_error`]: a wait fails on it at once instead of stalling.
+#[derive(Resource)]
+pub(super) struct RenderFailure(String);
+
+/// A headless app's [`RenderErrorHandler`](bevy::render::error_handler::RenderErrorHandler):
+/// keeps the first error for the waits and stops rendering (Bevy's default handler exits the
+/// app, which a stepped app never sees).
+pub(super) fn stop_on_render_error(
+    error: &bevy::render::error_handler::RenderError,
+    main_world: &mut World,
+    _render_world: &mut World,
+) -> bevy::render::error_handler::RenderErrorPolicy {
+    if !main_world.contains_resource::<RenderFailure>() {
+        main_world.insert_resource(RenderFailure(format!(
+            "{:?} error: {}",
+            error.ty, error.description
+        )));
+    }
+    bevy::render::error_handler::RenderErrorPolicy::StopRendering
 }
 
 /// Blocks until the GPU has finished every submitted frame, or `limit` passes (then `Err`).

@@ -1,6 +1,7 @@
 //! The headless waits wait for progress, not for a fixed time: a wait that sees nothing
 //! advance fails after the stall limit with what it waited for, a wait that keeps advancing
-//! outlives it, and a screenshot that never comes fails instead of hanging.
+//! outlives it, a screenshot that never comes fails instead of hanging, and a wgpu error that
+//! stops the renderer fails the next wait at once, with wgpu's message.
 
 use std::time::{Duration, Instant};
 
@@ -65,6 +66,53 @@ fn a_screenshot_of_an_image_that_never_exists_fails_instead_of_hanging() {
     let message = err.to_string();
     assert!(
         message.starts_with("the screenshot was not read back after "),
+        "{message}"
+    );
+}
+
+#[test]
+fn a_wgpu_error_fails_the_next_wait_at_once_naming_it() {
+    use bevy::render::render_resource::{
+        Extent3d, TextureDescriptor, TextureDimension, TextureFormat, TextureUsages,
+    };
+    let mut app = Headless::quiet();
+    app.settle(1).unwrap();
+    // Longer than any run of this test: failing by a stall would show as a timeout, not as
+    // the render error.
+    app.set_stall_limit(Duration::from_secs(600));
+    let device = app
+        .app_mut()
+        .sub_app(bevy::render::RenderApp)
+        .world()
+        .resource::<bevy::render::renderer::RenderDevice>()
+        .clone();
+    // A texture of zero width: a validation error, reported to the device's error handler.
+    let _ = device.create_texture(&TextureDescriptor {
+        label: Some("zero_width_for_the_wait_test"),
+        size: Extent3d {
+            width: 0,
+            height: 4,
+            depth_or_array_layers: 1,
+        },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: TextureDimension::D2,
+        format: TextureFormat::Rgba8Unorm,
+        usage: TextureUsages::TEXTURE_BINDING,
+        view_formats: &[],
+    });
+    let err = app
+        .run_until("a condition that never holds", |_| false)
+        .expect_err("a stopped renderer fails the wait");
+    let HeadlessError::Render(message) = err else {
+        panic!("not a render error: {err}");
+    };
+    assert!(
+        message.starts_with("a condition that never holds: Validation error: "),
+        "{message}"
+    );
+    assert!(
+        message.contains("zero_width_for_the_wait_test"),
         "{message}"
     );
 }
