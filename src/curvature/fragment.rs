@@ -3,7 +3,7 @@
 //! with `FRAGMENT`) over a fullscreen triangle drawn into the κ texture, one camera viewport at
 //! a time. Its bind groups and per-camera constants are the compute pass's (`pass.rs`).
 
-use bevy::render::render_resource::binding_types::uniform_buffer;
+use bevy::render::render_resource::binding_types::{self, uniform_buffer};
 use bevy::render::render_resource::*;
 use bevy::render::view::ViewUniform;
 
@@ -12,9 +12,17 @@ use super::pass::{
 };
 
 /// The fragment pass's layout: the prepass textures and the two uniforms at the compute
-/// layout's binding numbers (no κ storage texture: κ is the colour target).
+/// layout's binding numbers (no κ storage texture: κ is the colour target). The depth prepass
+/// is bound as an unfilterable float texture (which WebGPU allows for depth formats): naga's
+/// GLSL back end cannot `textureLoad` a depth texture.
 pub(super) fn layout(msaa: bool) -> BindGroupLayoutDescriptor {
-    let (normal, depth) = prepass_bindings(msaa);
+    let (normal, _) = prepass_bindings(msaa);
+    let float = TextureSampleType::Float { filterable: false };
+    let depth = if msaa {
+        binding_types::texture_2d_multisampled(float)
+    } else {
+        binding_types::texture_2d(float)
+    };
     let entries = BindGroupLayoutEntries::with_indices(
         ShaderStages::FRAGMENT,
         (

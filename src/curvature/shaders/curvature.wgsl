@@ -6,7 +6,9 @@
 // pixels and their apron once into workgroup memory, and every window is read from there.
 // With FRAGMENT (devices without compute shaders, crate::curvature::CurvatureSupport) the same
 // fit runs in a fragment shader over the camera's viewport, reading each window from the
-// prepass directly, and writes κ as the pass's colour target.
+// prepass directly, and writes κ as the pass's colour target. It binds the depth prepass as an
+// unfilterable float texture, not a depth texture: naga's GLSL back end (wgpu's GL) has no
+// textureLoad of a depth texture.
 
 #import bevy_render::view::View
 
@@ -24,10 +26,18 @@ const RADIUS: i32 = #{RADIUS};
 
 #ifdef MULTISAMPLED
 @group(0) @binding(0) var normal_texture: texture_multisampled_2d<f32>;
+#ifdef FRAGMENT
+@group(0) @binding(1) var depth_texture: texture_multisampled_2d<f32>;
+#else
 @group(0) @binding(1) var depth_texture: texture_depth_multisampled_2d;
+#endif
 #else
 @group(0) @binding(0) var normal_texture: texture_2d<f32>;
+#ifdef FRAGMENT
+@group(0) @binding(1) var depth_texture: texture_2d<f32>;
+#else
 @group(0) @binding(1) var depth_texture: texture_depth_2d;
+#endif
 #endif
 #ifndef FRAGMENT
 @group(0) @binding(2) var curvature_out: texture_storage_2d<r32float, write>;
@@ -41,7 +51,11 @@ const RADIUS: i32 = #{RADIUS};
 
 // Reverse-Z depth of pixel p (sample 0 with MSAA); 0 on the background.
 fn load_depth(p: vec2<i32>) -> f32 {
+#ifdef FRAGMENT
+    return textureLoad(depth_texture, p, 0).r;
+#else
     return textureLoad(depth_texture, p, 0);
+#endif
 }
 
 // The view-space unit normal at p (the prepass stores the world normal as n/2 + 1/2).
