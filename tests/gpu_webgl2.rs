@@ -7,6 +7,12 @@
 //! compute pass's, pixel for pixel. Every app in this binary runs under WebGL2 limits: Bevy
 //! decides once per process whether storage buffers exist, so the compute side of the κ
 //! comparison runs in a child process.
+//!
+//! With the `gl` feature the image tests also run on wgpu's GL back end
+//! (`the_webgl2_tests_pass_on_the_gl_back_end`: a child process each, `WGPU_BACKEND=gl`), where
+//! naga's GLSL output and the GL driver compile every shader. `R32Float` is not renderable
+//! there, so no curvature pass runs (`CurvatureSupport::Flat`): shape features are compared at
+//! κ = 0, the flat look every such device shows.
 
 #[path = "suite/common/mod.rs"]
 mod common;
@@ -20,27 +26,45 @@ use bevy_badf::model::*;
 
 const TOL: f64 = 2.0 / 255.0;
 
-/// The app runs under the limits it claims, with the fragment-shader curvature pass.
+/// Whether this process was started on wgpu's GL back end by
+/// `the_webgl2_tests_pass_on_the_gl_back_end`.
+fn on_gl() -> bool {
+    std::env::var("BADF_EXPECT_BACKEND").as_deref() == Ok("gl")
+}
+
+/// The app runs under the limits it claims, with the fragment-shader curvature pass (none on
+/// GL, where `R32Float` is not renderable), on the back end it was asked for: GL in a child of `the_webgl2_tests_pass_on_the_gl_back_end`
+/// (not a fallback), else the platform's own back end — with GL compiled in, Bevy still picks
+/// the Vulkan (Metal, DX12) device.
 fn webgl2_app() -> Headless {
     let mut app = Headless::quiet_webgl2();
     app.settle(1).unwrap();
-    let limits = app
-        .app_mut()
-        .sub_app(bevy::render::RenderApp)
-        .world()
+    let render = app.app_mut().sub_app(bevy::render::RenderApp).world();
+    let limits = render
         .resource::<bevy::render::renderer::RenderDevice>()
         .limits();
+    let info: wgpu_types::AdapterInfo =
+        (***render.resource::<bevy::render::renderer::RenderAdapterInfo>()).clone();
     assert_eq!(limits.max_storage_buffers_per_shader_stage, 0);
     assert_eq!(limits.max_compute_workgroups_per_dimension, 0);
-    assert_eq!(
-        *app.world().resource::<CurvatureSupport>(),
+    let support = if on_gl() {
+        assert_eq!(info.backend, wgpu_types::Backend::Gl, "{info:?}");
+        CurvatureSupport::Flat
+    } else {
+        assert_ne!(info.backend, wgpu_types::Backend::Gl, "{info:?}");
         CurvatureSupport::Fragment
+    };
+    println!(
+        "on {:?}: {} ({:?}), {} {}",
+        info.backend, info.name, info.device_type, info.driver, info.driver_info
     );
+    assert_eq!(*app.world().resource::<CurvatureSupport>(), support);
     app
 }
 
 /// Renders `scene` with the curvature pass at `settings` and returns the image and κ (the
-/// fragment pass's κ texture, read back and cut to the sheet: it is rounded up in size).
+/// fragment pass's κ texture, read back and cut to the sheet: it is rounded up in size; zero
+/// under `CurvatureSupport::Flat`, what every material reads there).
 fn capture_with_kappa(
     app: &mut Headless,
     sheet: &SwatchSheet,
@@ -49,6 +73,10 @@ fn capture_with_kappa(
 ) -> (Image, Vec<f32>) {
     app.world_mut().entity_mut(scene.camera).insert(settings);
     let image = app.capture(&scene.target).unwrap();
+    let (w, h) = sheet.size();
+    if *app.world().resource::<CurvatureSupport>() == CurvatureSupport::Flat {
+        return (image, vec![0.0; (w * h) as usize]);
+    }
     let full = app.read_f32(&CURVATURE_TEXTURE).unwrap();
     let width = app
         .world()
@@ -56,7 +84,6 @@ fn capture_with_kappa(
         .get(&CURVATURE_TEXTURE)
         .unwrap()
         .width() as usize;
-    let (w, h) = sheet.size();
     let kappa: Vec<f32> = (0..h as usize)
         .flat_map(|y| full[y * width..y * width + w as usize].to_vec())
         .collect();
@@ -89,10 +116,15 @@ fn permutations_render_like_the_reference_under_webgl2_limits() {
         |app, p| capture_with_kappa(app, &p.sheet, &p.scene, p.curvature()),
         |kappa| shaped_pixels += kappa.iter().filter(|k| k.abs() > 0.5).count(),
     );
-    assert!(
-        shaped_pixels > 10_000,
-        "κ barely written: {shaped_pixels} pixels"
-    );
+    if on_gl() {
+        // No pass (Flat): the shaped permutations were compared at κ = 0.
+        assert_eq!(shaped_pixels, 0);
+    } else {
+        assert!(
+            shaped_pixels > 10_000,
+            "κ barely written: {shaped_pixels} pixels"
+        );
+    }
     println!(
         "webgl2 permutations: {} rendered in {} sheets ({keyed} keyed, {per_pixel} per pixel), {} pixels compared, max error {:.3}/255",
         done.permutations, done.batches, done.pixels, done.max_err
@@ -295,4 +327,39 @@ fn layer_overrides_render_like_the_reference_under_webgl2_limits() {
         .collect();
     assert_eq!(refs.len(), sets.len());
     common::check_sheet("webgl2 overrides", &image, &sheet, &refs);
+}
+
+/// The image tests above on wgpu's GL back end (`WGPU_BACKEND=gl`: Mesa's GL driver through
+/// EGL's surfaceless platform on a headless machine), each in a process of its own. Every app
+/// checks that it runs on GL (`webgl2_app`), not on a fallback, and each child's output — every
+/// comparison's pixel count and largest error — is printed. Not the κ test: no curvature pass
+/// runs on GL (`R32Float` is not renderable there).
+#[cfg(feature = "gl")]
+#[test]
+fn the_webgl2_tests_pass_on_the_gl_back_end() {
+    let tests = [
+        "permutations_render_like_the_reference_under_webgl2_limits",
+        "presets_render_like_the_reference_under_webgl2_limits",
+        "layer_overrides_render_like_the_reference_under_webgl2_limits",
+    ];
+    for test in tests {
+        let out = std::process::Command::new(std::env::current_exe().unwrap())
+            .args(["--exact", test, "--test-threads=1", "--nocapture"])
+            .env("WGPU_BACKEND", "gl")
+            .env("BADF_EXPECT_BACKEND", "gl")
+            .output()
+            .unwrap();
+        let stdout = String::from_utf8_lossy(&out.stdout);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        println!("--- {test} on GL ---\n{stdout}");
+        assert!(
+            out.status.success(),
+            "{test} on GL failed:\n{stdout}\n{stderr}"
+        );
+        assert!(
+            stdout.contains("on Gl: "),
+            "{test} did not run on GL:\n{stdout}"
+        );
+        assert!(stdout.contains("1 passed"), "{test} was not run:\n{stdout}");
+    }
 }
