@@ -8,11 +8,10 @@
 //! decides once per process whether storage buffers exist, so the compute side of the κ
 //! comparison runs in a child process.
 //!
-//! With the `gl` feature the image tests also run on wgpu's GL back end
+//! With the `gl` feature the same tests also run on wgpu's GL back end
 //! (`the_webgl2_tests_pass_on_the_gl_back_end`: a child process each, `WGPU_BACKEND=gl`), where
-//! naga's GLSL output and the GL driver compile every shader. `R32Float` is not renderable
-//! there, so no curvature pass runs (`CurvatureSupport::Flat`): shape features are compared at
-//! κ = 0, the flat look every such device shows.
+//! naga's GLSL output and the GL driver compile every shader, and κ is a half float
+//! (`CurvatureSupport::FragmentHalf`: `R32Float` is not renderable there).
 
 #[path = "suite/common/mod.rs"]
 mod common;
@@ -32,8 +31,8 @@ fn on_gl() -> bool {
     std::env::var("BADF_EXPECT_BACKEND").as_deref() == Ok("gl")
 }
 
-/// The app runs under the limits it claims, with the fragment-shader curvature pass (none on
-/// GL, where `R32Float` is not renderable), on the back end it was asked for: GL in a child of `the_webgl2_tests_pass_on_the_gl_back_end`
+/// The app runs under the limits it claims, with the fragment-shader curvature pass (into a
+/// half-float κ on GL, where `R32Float` is not renderable), on the back end it was asked for: GL in a child of `the_webgl2_tests_pass_on_the_gl_back_end`
 /// (not a fallback), else the platform's own back end — with GL compiled in, Bevy still picks
 /// the Vulkan (Metal, DX12) device.
 fn webgl2_app() -> Headless {
@@ -49,7 +48,7 @@ fn webgl2_app() -> Headless {
     assert_eq!(limits.max_compute_workgroups_per_dimension, 0);
     let support = if on_gl() {
         assert_eq!(info.backend, wgpu_types::Backend::Gl, "{info:?}");
-        CurvatureSupport::Flat
+        CurvatureSupport::FragmentHalf
     } else {
         assert_ne!(info.backend, wgpu_types::Backend::Gl, "{info:?}");
         CurvatureSupport::Fragment
@@ -63,8 +62,7 @@ fn webgl2_app() -> Headless {
 }
 
 /// Renders `scene` with the curvature pass at `settings` and returns the image and κ (the
-/// fragment pass's κ texture, read back and cut to the sheet: it is rounded up in size; zero
-/// under `CurvatureSupport::Flat`, what every material reads there).
+/// fragment pass's κ texture, read back and cut to the sheet: it is rounded up in size).
 fn capture_with_kappa(
     app: &mut Headless,
     sheet: &SwatchSheet,
@@ -74,9 +72,6 @@ fn capture_with_kappa(
     app.world_mut().entity_mut(scene.camera).insert(settings);
     let image = app.capture(&scene.target).unwrap();
     let (w, h) = sheet.size();
-    if *app.world().resource::<CurvatureSupport>() == CurvatureSupport::Flat {
-        return (image, vec![0.0; (w * h) as usize]);
-    }
     let full = app.read_f32(&CURVATURE_TEXTURE).unwrap();
     let width = app
         .world()
@@ -116,15 +111,10 @@ fn permutations_render_like_the_reference_under_webgl2_limits() {
         |app, p| capture_with_kappa(app, &p.sheet, &p.scene, p.curvature()),
         |kappa| shaped_pixels += kappa.iter().filter(|k| k.abs() > 0.5).count(),
     );
-    if on_gl() {
-        // No pass (Flat): the shaped permutations were compared at κ = 0.
-        assert_eq!(shaped_pixels, 0);
-    } else {
-        assert!(
-            shaped_pixels > 10_000,
-            "κ barely written: {shaped_pixels} pixels"
-        );
-    }
+    assert!(
+        shaped_pixels > 10_000,
+        "κ barely written: {shaped_pixels} pixels"
+    );
     println!(
         "webgl2 permutations: {} rendered in {} sheets ({keyed} keyed, {per_pixel} per pixel), {} pixels compared, max error {:.3}/255",
         done.permutations, done.batches, done.pixels, done.max_err
@@ -232,6 +222,8 @@ fn fragment_pass_measures_the_compute_pass_kappa() {
                 "--ignored",
                 "--test-threads=1",
             ])
+            .env_remove("WGPU_BACKEND")
+            .env_remove("BADF_EXPECT_BACKEND")
             .env("BADF_KAPPA_OUT", &out)
             .env("BADF_KAPPA_RADIUS", radius.to_string())
             .status()
@@ -251,20 +243,32 @@ fn fragment_pass_measures_the_compute_pass_kappa() {
         );
         let (_, kappa) = capture_with_kappa(&mut app, &sheet, &scene, settings);
         assert_eq!(kappa.len(), reference.len());
+        // A half-float κ (GL) is the f32 one to 11 significant bits: within one step of a
+        // half, 2⁻¹⁰ |κ| (llvmpipe truncates towards zero, so not half a step).
+        let rounding = if on_gl() { 2f32.powi(-10) } else { 0.0 };
         let mut compared = 0;
         let mut max_diff = 0f32;
+        let mut worst = 0f32;
         for (a, b) in kappa.iter().zip(&reference) {
             if *a != 0.0 || *b != 0.0 {
                 compared += 1;
-                max_diff = max_diff.max((a - b).abs());
+                let diff = (a - b).abs();
+                max_diff = max_diff.max(diff);
+                worst = worst.max(diff / (1e-4 + rounding * b.abs()));
             }
         }
-        println!("radius {radius}: {compared} pixels, max |κ_fragment − κ_compute| {max_diff:.2e}");
+        println!(
+            "radius {radius}: {compared} pixels, max |κ_fragment − κ_compute| {max_diff:.2e} \
+             ({worst:.2} of the bound 1e-4 + {rounding:.2e} |κ|)"
+        );
         assert!(
             compared >= 4 * sheet.interior_pixels(0.9),
             "{compared} pixels"
         );
-        assert!(max_diff <= 1e-4, "radius {radius}: κ differs by {max_diff}");
+        assert!(
+            worst <= 1.0,
+            "radius {radius}: κ differs by {max_diff} ({worst} of the bound)"
+        );
     }
 }
 
@@ -329,17 +333,19 @@ fn layer_overrides_render_like_the_reference_under_webgl2_limits() {
     common::check_sheet("webgl2 overrides", &image, &sheet, &refs);
 }
 
-/// The image tests above on wgpu's GL back end (`WGPU_BACKEND=gl`: Mesa's GL driver through
-/// EGL's surfaceless platform on a headless machine), each in a process of its own. Every app
-/// checks that it runs on GL (`webgl2_app`), not on a fallback, and each child's output — every
-/// comparison's pixel count and largest error — is printed. Not the κ test: no curvature pass
-/// runs on GL (`R32Float` is not renderable there).
+/// The tests above on wgpu's GL back end (`WGPU_BACKEND=gl`: Mesa's GL driver through EGL's
+/// surfaceless platform on a headless machine), each in a process of its own. Every app checks
+/// that it runs on GL (`webgl2_app`), not on a fallback, and each child's output — every
+/// comparison's pixel count and largest error — is printed. The κ test compares GL's
+/// half-float fragment pass with the compute pass on the default back end (its child does not
+/// inherit `WGPU_BACKEND`).
 #[cfg(feature = "gl")]
 #[test]
 fn the_webgl2_tests_pass_on_the_gl_back_end() {
     let tests = [
         "permutations_render_like_the_reference_under_webgl2_limits",
         "presets_render_like_the_reference_under_webgl2_limits",
+        "fragment_pass_measures_the_compute_pass_kappa",
         "layer_overrides_render_like_the_reference_under_webgl2_limits",
     ];
     for test in tests {

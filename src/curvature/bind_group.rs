@@ -10,6 +10,7 @@ use bevy::render::render_asset::RenderAssets;
 use bevy::render::render_resource::*;
 use bevy::render::renderer::RenderDevice;
 use bevy::render::texture::GpuImage;
+use bevy::render::view::ViewDepthTexture;
 use bevy::render::view::ViewUniforms;
 
 use super::need::{CURVATURE_TEXTURE, ExtractedCurvature};
@@ -70,6 +71,7 @@ pub(crate) fn prepare_curvature_bind_groups(
         &ExtractedCurvature,
         &CurvaturePipelineId,
         &ViewPrepassTextures,
+        Option<&ViewDepthTexture>,
         &CurvatureParams,
         Option<&CurvatureBindGroup>,
     )>,
@@ -89,13 +91,19 @@ pub(crate) fn prepare_curvature_bind_groups(
         params,
         kappa,
     };
-    for (entity, curvature, id, prepass, camera_params, existing) in &views {
+    for (entity, curvature, id, prepass, view_depth, camera_params, existing) in &views {
         let aov = curvature
             .aov
             .filter(|_| id.1.aov)
             .map(|(k, n)| images.get(k).zip(images.get(n)));
-        let (Some(normal), Some(depth), None | Some(Some(_))) =
-            (prepass.normal_view(), prepass.depth_view(), aov)
+        // The fragment pass (no MSAA) reads the camera's depth texture, which holds the depth
+        // prepass until the main pass: Bevy's copy of it into the prepass texture
+        // (`copy_texture_to_texture`) leaves zeros on wgpu's GL back end (bevy#9710).
+        let depth = match view_depth {
+            Some(d) if pipeline.fragment.is_some() && !id.1.msaa => Some(d.view()),
+            _ => prepass.depth_view(),
+        };
+        let (Some(normal), Some(depth), None | Some(Some(_))) = (prepass.normal_view(), depth, aov)
         else {
             commands.entity(entity).remove::<CurvatureBindGroup>();
             continue;

@@ -41,10 +41,10 @@ impl SpecializedRenderPipeline for CurvaturePipeline {
     fn specialize(&self, key: Self::Key) -> RenderPipelineDescriptor {
         let mut shader_defs = key.shader_defs();
         shader_defs.push("FRAGMENT".into());
-        let vertex = self
+        let (vertex, format) = self
             .fragment
             .as_ref()
-            .map(|(_, fullscreen)| fullscreen.to_vertex_state())
+            .map(|(_, fullscreen, format)| (fullscreen.to_vertex_state(), *format))
             .expect("a fragment pipeline only where the pass is a fragment pass");
         RenderPipelineDescriptor {
             label: Some("badf_curvature_fragment_pipeline".into()),
@@ -55,7 +55,7 @@ impl SpecializedRenderPipeline for CurvaturePipeline {
                 shader_defs,
                 entry_point: Some("curvature_fragment".into()),
                 targets: vec![Some(ColorTargetState {
-                    format: TextureFormat::R32Float,
+                    format,
                     blend: None,
                     write_mask: ColorWrites::ALL,
                 })],

@@ -40,8 +40,9 @@
 //! neither prepass nor pass, and materials without shape features compile no curvature code.
 //!
 //! On a device without compute shaders (WebGL2-class limits) the same fit runs as a fragment
-//! shader ([`CurvatureSupport::Fragment`]); where `R32Float` cannot be rendered to either, no
-//! pass runs and κ = 0 everywhere ([`CurvatureSupport::Flat`]).
+//! shader ([`CurvatureSupport::Fragment`]), into an `R16Float` κ texture where `R32Float`
+//! cannot be rendered to ([`CurvatureSupport::FragmentHalf`], wgpu's GL back end); where
+//! neither can, no pass runs and κ = 0 everywhere ([`CurvatureSupport::Flat`]).
 //!
 //! All cameras share one κ texture ([`CURVATURE_TEXTURE`]): each camera's pass rewrites its
 //! viewport just before that camera's main pass. With MSAA the prepass is multisampled and the
@@ -114,20 +115,22 @@ impl Plugin for CurvaturePlugin {
             None => CurvatureSupport::Pass,
             Some(device) => {
                 let limits = device.limits();
-                let renderable = render_app
-                    .world()
-                    .get_resource::<RenderAdapter>()
-                    .is_some_and(|a| {
-                        a.get_texture_format_features(TextureFormat::R32Float)
+                let adapter = render_app.world().get_resource::<RenderAdapter>();
+                let renderable = |format| {
+                    adapter.is_some_and(|a| {
+                        a.get_texture_format_features(format)
                             .allowed_usages
                             .contains(TextureUsages::RENDER_ATTACHMENT)
-                    });
+                    })
+                };
                 if limits.max_compute_workgroups_per_dimension > 0
                     && limits.max_storage_textures_per_shader_stage >= 3
                 {
                     CurvatureSupport::Pass
-                } else if renderable {
+                } else if renderable(TextureFormat::R32Float) {
                     CurvatureSupport::Fragment
+                } else if renderable(TextureFormat::R16Float) {
+                    CurvatureSupport::FragmentHalf
                 } else {
                     CurvatureSupport::Flat
                 }

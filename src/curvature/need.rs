@@ -112,10 +112,32 @@ pub enum CurvatureSupport {
     /// into the κ texture. The same κ (`tests/gpu_webgl2.rs`); no [`CurvatureAov`] output
     /// (it needs storage textures; warned once).
     Fragment,
+    /// As [`Fragment`](Self::Fragment), where `R32Float` is not renderable but `R16Float` is
+    /// (wgpu's GL back end on Mesa): κ is drawn as a half float, whose 11-bit significand
+    /// keeps it within one step of a half, 2⁻¹⁰ |κ| (9.8 × 10⁻⁴ relative), of the `f32` pass
+    /// (a driver may truncate rather than round).
+    FragmentHalf,
     /// Neither: no pass runs, and every material reads κ = 0 (flat) from a 1×1 zero texture —
     /// shape features show their flat look (λ = ½: colours halfway between concave and
     /// convex, no warp). Warned once, when the first mesh that reads κ appears.
     Flat,
+}
+
+impl CurvatureSupport {
+    /// Whether the pass runs as a fragment shader ([`Fragment`](Self::Fragment) or
+    /// [`FragmentHalf`](Self::FragmentHalf)).
+    pub fn is_fragment(self) -> bool {
+        matches!(self, Self::Fragment | Self::FragmentHalf)
+    }
+
+    /// The κ texture's format: `R16Float` for [`FragmentHalf`](Self::FragmentHalf), else
+    /// `R32Float`.
+    pub fn kappa_format(self) -> TextureFormat {
+        match self {
+            Self::FragmentHalf => TextureFormat::R16Float,
+            _ => TextureFormat::R32Float,
+        }
+    }
 }
 
 /// The κ texture of [`CurvatureSupport::Flat`]: 1×1, zero.
@@ -142,20 +164,18 @@ pub(crate) fn flat_texture() -> Image {
 #[allow(clippy::type_complexity)]
 pub fn update_curvature_passes(
     mut commands: Commands,
-    cameras: Query<
-        (
-            Entity,
-            &Camera,
-            &VisibleEntities,
-            Option<Ref<CurvatureSettings>>,
-            Option<&CurvaturePass>,
-            Option<&ManagedPrepass>,
-            Has<NormalPrepass>,
-            Has<DepthPrepass>,
-            Has<CurvatureAov>,
-        ),
-        With<Camera3d>,
-    >,
+    cameras: Query<(
+        Entity,
+        &Camera,
+        &VisibleEntities,
+        Option<Ref<CurvatureSettings>>,
+        Option<&CurvaturePass>,
+        Option<&ManagedPrepass>,
+        Has<NormalPrepass>,
+        Has<DepthPrepass>,
+        Has<CurvatureAov>,
+        &Camera3d,
+    )>,
     readers: Query<(), With<ReadsCurvature>>,
     mut images: ResMut<Assets<Image>>,
     mut texture: ResMut<CurvatureTexture>,
@@ -167,13 +187,15 @@ pub fn update_curvature_passes(
         if !*warned && !readers.is_empty() {
             *warned = true;
             warn!(
-                "this device has no compute shaders or storage textures and cannot render to R32Float, so the curvature pass cannot run: shape features see a flat surface (κ = 0)"
+                "this device has no compute shaders or storage textures and cannot render to R32Float or R16Float, so the curvature pass cannot run: shape features see a flat surface (κ = 0)"
             );
         }
         return;
     }
     let mut needed_size = UVec2::ZERO;
-    for (camera, cam, visible, settings, pass, managed, has_normal, has_depth, aov) in &cameras {
+    for (camera, cam, visible, settings, pass, managed, has_normal, has_depth, aov, camera_3d) in
+        &cameras
+    {
         let sees_shape = !readers.is_empty()
             && visible
                 .get(TypeId::of::<Mesh3d>())
@@ -189,7 +211,7 @@ pub fn update_curvature_passes(
         if let Some(size) = cam.physical_target_size() {
             needed_size = needed_size.max(size);
         }
-        if aov && support == CurvatureSupport::Fragment && !*warned {
+        if aov && support.is_fragment() && !*warned {
             *warned = true;
             warn!(
                 "camera {camera}: CurvatureAov is not written on this device (no storage textures: the curvature pass runs as a fragment shader and writes κ only)"
@@ -203,6 +225,15 @@ pub fn update_curvature_passes(
         }
         if managed.is_none() && (!has_normal || !has_depth) {
             add_prepasses(&mut commands.entity(camera), has_normal, has_depth);
+        }
+        // The fragment pass reads the camera's own depth texture (see `bind_group.rs`), as
+        // Bevy's occlusion culling does: it must be bindable.
+        let usages = TextureUsages::from(camera_3d.depth_texture_usages);
+        if support.is_fragment() && !usages.contains(TextureUsages::TEXTURE_BINDING) {
+            commands.entity(camera).insert(Camera3d {
+                depth_texture_usages: (usages | TextureUsages::TEXTURE_BINDING).into(),
+                ..camera_3d.clone()
+            });
         }
     }
     resize_texture(needed_size, &mut images, &mut texture, support);
@@ -285,14 +316,14 @@ fn resize_texture(
             depth_or_array_layers: 1,
         },
         TextureDimension::D2,
-        TextureFormat::R32Float,
+        support.kappa_format(),
         RenderAssetUsages::RENDER_WORLD,
     );
     // Written by the compute pass (storage) or drawn into by the fragment pass; copied out by
     // tests and tools (`Headless::read_f32`).
     image.texture_descriptor.usage = TextureUsages::TEXTURE_BINDING
         | TextureUsages::COPY_SRC
-        | if support == CurvatureSupport::Fragment {
+        | if support.is_fragment() {
             TextureUsages::RENDER_ATTACHMENT
         } else {
             TextureUsages::STORAGE_BINDING

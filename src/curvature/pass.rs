@@ -51,19 +51,23 @@ pub(crate) struct CurvaturePipeline {
     layouts: [BindGroupLayoutDescriptor; 4],
     pub(super) shader: Handle<Shader>,
     /// The fragment-shader pass (no compute): its layouts without the storage textures,
-    /// indexed by `msaa as usize`, and Bevy's fullscreen vertex shader.
-    pub(super) fragment: Option<([BindGroupLayoutDescriptor; 2], FullscreenShader)>,
+    /// indexed by `msaa as usize`, Bevy's fullscreen vertex shader and the κ target's format.
+    pub(super) fragment: Option<(
+        [BindGroupLayoutDescriptor; 2],
+        FullscreenShader,
+        TextureFormat,
+    )>,
 }
 
 impl FromWorld for CurvaturePipeline {
     fn from_world(world: &mut World) -> Self {
         let layouts = core::array::from_fn(|i| layout(i >= 2, i % 2 == 1));
-        let fragment = (world.get_resource::<CurvatureSupport>()
-            == Some(&CurvatureSupport::Fragment))
-        .then(|| {
+        let support = world.get_resource::<CurvatureSupport>().copied();
+        let fragment = support.filter(|s| s.is_fragment()).map(|s| {
             (
                 [fragment::layout(false), fragment::layout(true)],
                 world.resource::<FullscreenShader>().clone(),
+                s.kappa_format(),
             )
         });
         Self {
@@ -78,7 +82,7 @@ impl CurvaturePipeline {
     /// The bind group layout of a pipeline of `key`.
     pub(super) fn layout_of(&self, key: CurvaturePipelineKey) -> &BindGroupLayoutDescriptor {
         match &self.fragment {
-            Some((layouts, _)) => &layouts[key.msaa as usize],
+            Some((layouts, ..)) => &layouts[key.msaa as usize],
             None => &self.layouts[key.msaa as usize * 2 + key.aov as usize],
         }
     }
@@ -140,7 +144,7 @@ fn layout(msaa: bool, aov: bool) -> BindGroupLayoutDescriptor {
 /// What a curvature pipeline is specialized on.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub(crate) struct CurvaturePipelineKey {
-    msaa: bool,
+    pub(super) msaa: bool,
     pub(super) aov: bool,
     radius: u32,
 }

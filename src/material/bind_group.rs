@@ -11,7 +11,7 @@
 //! | 0 | [`BadfUniform`]: the prepared BADF | vertex, fragment |
 //! | 1 | [`BadfKeyTable`](super::BadfKeyTable) (uniform; [`NO_KEY_TABLE`] without keys) | vertex, fragment |
 //! | 2 | the key weights (data texture; Bevy's 1×1 fallback without keys) | vertex, fragment |
-//! | 3 | κ from the curvature pass (`R32Float`; the fallback when not read) | fragment |
+//! | 3 | κ from the curvature pass (`R32Float`, `R16Float` under [`CurvatureSupport::FragmentHalf`](crate::curvature::CurvatureSupport); the fallback when not read) | fragment |
 //! | 4 | the scene table: scene lights, per-entity frames (data texture, shared; [`SCENE_TABLE`](crate::scene_table::SCENE_TABLE)) | vertex, fragment |
 //! | 5 | [`BadfSurfaceUniform`]: base colour, emissive, UV transform, cut-off, fog | fragment |
 //! | 6, 7 | the base colour texture and its sampler (Bevy's white fallback without one) | fragment |
