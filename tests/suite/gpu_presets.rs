@@ -150,6 +150,17 @@ fn every_tonemapper_shows_the_authored_presets() {
         scale: 1.0 / sheet.rows as f32,
         ..Default::default()
     };
+    // Shows the first `count` swatches and hides the others.
+    let show = |app: &mut Headless, count: usize| {
+        for (i, e) in scene.swatches.iter().enumerate() {
+            let visibility = if i < count {
+                Visibility::Inherited
+            } else {
+                Visibility::Hidden
+            };
+            app.world_mut().entity_mut(*e).insert(visibility);
+        }
+    };
     let tonemappers: Vec<Tonemapping> = ALL_TONEMAPPERS
         .into_iter()
         .filter(|t| cfg!(feature = "tonemapping_luts") || !uses_lut(*t))
@@ -173,18 +184,11 @@ fn every_tonemapper_shows_the_authored_presets() {
         (BadfOutput::Scene, false, SCENE_SWATCHES),
     ];
     for (output, hdr, compared) in phases {
-        for (i, handle) in scene.materials.iter().enumerate() {
+        for handle in &scene.materials {
             let mut materials = app.world_mut().resource_mut::<Assets<BadfMaterial>>();
             materials.get_mut(handle).unwrap().output = output;
-            let visibility = if i < compared {
-                Visibility::Inherited
-            } else {
-                Visibility::Hidden
-            };
-            app.world_mut()
-                .entity_mut(scene.swatches[i])
-                .insert(visibility);
         }
+        show(&mut app, compared);
         let refs = &refs[..compared];
         let all_pixels = compared * sheet.interior_pixels(0.95);
         {
@@ -196,11 +200,17 @@ fn every_tonemapper_shows_the_authored_presets() {
                 } else {
                     camera.remove::<Hdr>();
                 }
-                // The inverse table is built off the frame: wait for it.
-                app.run_until(&format!("{t:?}'s inverse table"), |w| {
-                    w.resource::<BadfOutputState>().ready(t)
-                })
-                .unwrap();
+                // The inverse table is built off the frame: wait for it with every swatch
+                // hidden (the table does not depend on what is drawn), so that the frames it
+                // takes draw nothing and leave the cores to the build.
+                if !app.world().resource::<BadfOutputState>().ready(t) {
+                    show(&mut app, 0);
+                    app.run_until(&format!("{t:?}'s inverse table"), |w| {
+                        w.resource::<BadfOutputState>().ready(t)
+                    })
+                    .unwrap();
+                    show(&mut app, compared);
+                }
                 let (image, kappa) =
                     common::capture_with_curvature(&mut app, &sheet, &scene, settings);
                 let world = app.world();
