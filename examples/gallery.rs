@@ -15,8 +15,9 @@
 //! `--help` lists the options with their ranges and defaults.
 //!
 //! Each preset is drawn with its own illumination frame and keys, seen by an orthographic
-//! camera from +Z, with a sun (Bevy's default, from the upper left) and a sky light on channel 0
-//! for the layers bound to scene lights; a line is printed per preset as it renders.
+//! camera from +Z, with a sun (Bevy's default, from the upper left), a sky light on channel 0
+//! and two point lights for the layers bound to scene lights; a line is printed per preset as
+//! it renders.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -107,8 +108,8 @@ fn run() -> Result<(), String> {
         ]
     };
     // Scene lights for the presets bound to them (fixed-direction layers ignore them): Bevy's
-    // default sun from the upper left (E = E_ref, the authored look) and a dimmer sky light
-    // from above on channel 0.
+    // default sun from the upper left (E = E_ref, the authored look), a dimmer sky light
+    // from above on channel 0, and two point lights.
     app.world_mut().spawn((
         DirectionalLight::default(),
         BadfSun,
@@ -123,6 +124,23 @@ fn run() -> Result<(), String> {
         BadfLightChannel(0),
         Transform::default().looking_to(Vec3::NEG_Y, Vec3::Z),
     ));
+    // Two torches below the row, in front, a warm one left and a cool one right, lighting the
+    // shadow sides; their pools overlap on the middle mesh (the presets bound to point lights
+    // combine them, e.g. `game_scene`'s `combine: Max`).
+    for (x, color) in [
+        (-1.2, Color::srgb(1.0, 0.55, 0.25)),
+        (1.2, Color::srgb(0.35, 0.6, 1.0)),
+    ] {
+        app.world_mut().spawn((
+            PointLight {
+                color,
+                intensity: 250_000.0,
+                range: 12.0,
+                ..default()
+            },
+            Transform::from_xyz(x, -1.6, 1.5),
+        ));
+    }
     let mut rows = Vec::new();
     for (i, (file, preset)) in presets.iter().enumerate() {
         let start = Instant::now();

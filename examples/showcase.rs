@@ -9,8 +9,9 @@
 //! Every object but the statues uses `assets/presets/game_scene.badf.ron`, whose layers are
 //! bound to the scene lights: a sky layer (the light tagged `BadfLightChannel(0)`), a toon band
 //! and highlight from the sun (tinted by its colour, faded by its illuminance, cut by its
-//! shadows) and a band added per point and spot light, so the torches light the square at
-//! night. Five statues on plinths keep the paper's looks (Figure 1, cartoon, beetle sheen,
+//! shadows) and a band from the point and spot lights, so the torches light the square at
+//! night (`combine: Max`: where the two torches' pools overlap, the brighter one's band, not
+//! two stacked). Five statues on plinths keep the paper's looks (Figure 1, cartoon, beetle sheen,
 //! Gooch, rim light) in an illumination frame that follows the sun, each with the per-light
 //! layer added on top. The statues and the toy have ink outlines (`bevy_mod_outline`). An orbit
 //! camera, the time of day and the frame time are on screen.

@@ -4,7 +4,10 @@
 use core::f64::consts::PI;
 
 use bevy_badf::editor::{BadfEditor, EditorAction, ProfileParam, light_sources, source_name};
-use bevy_badf::model::{Blend, ColorSource, Layer, LightSource, SceneLight, ShadingType, Shape};
+use bevy_badf::model::{
+    Blend, ColorSource, DEFAULT_REFERENCE_ILLUMINANCE, Layer, LightCombine, LightSource,
+    MAX_ILLUMINANCE, SceneLight, ShadingType, Shape,
+};
 use bevy_egui::egui;
 
 use super::lights::{POINT_CHANNEL, SUN_CHANNEL};
@@ -184,6 +187,39 @@ fn binding(ui: &mut egui::Ui, scene: &mut SceneLight) {
         ui.checkbox(&mut scene.shadows, "shadows")
             .on_hover_text("the light's shadows move u to the dark side");
     });
+    if scene.source.per_light() {
+        egui::ComboBox::from_label("lights combine")
+            .selected_text(scene.combine.name())
+            .show_ui(ui, |ui| {
+                for (mode, hint) in [
+                    (LightCombine::Sum, "each light adds its band"),
+                    (LightCombine::Max, "overlapping lights give one band"),
+                    (
+                        LightCombine::Dominant,
+                        "only the light giving the most illuminance",
+                    ),
+                ] {
+                    ui.selectable_value(&mut scene.combine, mode, mode.name())
+                        .on_hover_text(hint);
+                }
+            });
+    }
+    if scene.intensity {
+        ui.horizontal(|ui| {
+            let mut limited = scene.max_intensity.is_some();
+            ui.checkbox(&mut limited, "at most")
+                .on_hover_text("the most illuminance the layer takes from one light");
+            let mut lux = scene.max_intensity.unwrap_or(DEFAULT_REFERENCE_ILLUMINANCE);
+            ui.add_enabled(
+                limited,
+                egui::DragValue::new(&mut lux)
+                    .range(1.0..=MAX_ILLUMINANCE)
+                    .speed(50.0)
+                    .suffix(" lux"),
+            );
+            scene.max_intensity = limited.then_some(lux);
+        });
+    }
     let curves = match scene.source {
         LightSource::Sun => "isocurves: of the preview's sun",
         LightSource::Channel(n) if n == SUN_CHANNEL => "isocurves: of the preview's sun",

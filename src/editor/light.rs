@@ -5,7 +5,8 @@
 use bevy::math::DVec3;
 
 use crate::model::{
-    EvalContext, FrameSpace, Layer, LightSource, MAX_CHANNELS, SceneLight, ShadingType,
+    EvalContext, FrameSpace, Layer, LightCombine, LightSource, MAX_CHANNELS, SceneLight,
+    ShadingType,
 };
 
 /// Every source a layer can be bound to, in the order an editor lists them: the frame, the
@@ -37,25 +38,33 @@ pub fn source_name(source: LightSource) -> String {
 }
 
 /// A binding in words: its source and, for a scene light, which of tint, intensity and
-/// shadows it leaves off (`Sun`, `Channel 2 (no tint, no shadows)`).
+/// shadows it leaves off, a per-light layer's combination other than `Sum` and the
+/// illuminance limit (`Sun`, `Channel 2 (no tint, no shadows)`,
+/// `Point lights (Max, ≤ 5000 lux)`).
 pub fn binding_name(binding: &SceneLight) -> String {
     let name = source_name(binding.source);
     if !binding.source.is_scene() {
         return name;
     }
-    let off: Vec<&str> = [
+    let mut notes: Vec<String> = [
         (binding.tint, "no tint"),
         (binding.intensity, "no intensity"),
         (binding.shadows, "no shadows"),
     ]
     .into_iter()
     .filter(|(on, _)| !on)
-    .map(|(_, what)| what)
+    .map(|(_, what)| what.to_string())
     .collect();
-    if off.is_empty() {
+    if binding.source.per_light() && binding.combine != LightCombine::Sum {
+        notes.push(binding.combine.name().to_string());
+    }
+    if let (true, Some(e)) = (binding.intensity, binding.max_intensity) {
+        notes.push(format!("≤ {e} lux"));
+    }
+    if notes.is_empty() {
         name
     } else {
-        format!("{name} ({})", off.join(", "))
+        format!("{name} ({})", notes.join(", "))
     }
 }
 

@@ -13,12 +13,13 @@ use super::key_table::{
 };
 use super::surface::{SURFACE_CURVATURE_FROM_NORMAL_MAP, SURFACE_FLIP_NORMAL_MAP_Y, SURFACE_FOG};
 use super::uniform::{
-    MAX_EXPONENT, MAX_TRANSITION_ARGUMENT, SCENE_INTENSITY, SCENE_SHADOWS, SCENE_TINT, STEP_WIDTH,
+    MAX_EXPONENT, MAX_TRANSITION_ARGUMENT, SCENE_COMBINE_SHIFT, SCENE_INTENSITY, SCENE_SHADOWS,
+    SCENE_TINT, STEP_WIDTH,
 };
 use crate::lights::LightKindCode;
 use crate::model::{
-    Blend, ColorSource, FrameSpace, KeySource, LightSource, MAX_CHANNELS, MAX_KEYS, MAX_LAYERS,
-    ShadingType,
+    Blend, ColorSource, FrameSpace, KeySource, LightCombine, LightSource, MAX_CHANNELS, MAX_KEYS,
+    MAX_LAYERS, ShadingType,
 };
 
 /// The generated `bevy_badf::codes` WGSL library ([`wgsl`]).
@@ -46,7 +47,7 @@ fn codes<T: Debug + Copy>(out: &mut String, prefix: &str, all: &[T], code: impl 
 }
 
 /// The text of the `bevy_badf::codes` library: `SHADING_*`, `BLEND_*`, `KEY_SOURCE_*`,
-/// `SPACE_*`, `LIGHT_SOURCE_*`, `LIGHT_KIND_*` and `COLOR_SOURCE_*` codes, the `SURFACE_*` flags, the `SCENE_*` response flags, the
+/// `SPACE_*`, `LIGHT_SOURCE_*`, `LIGHT_KIND_*`, `COLOR_SOURCE_*` and `COMBINE_*` codes, the `SURFACE_*` flags, the `SCENE_*` response flags (and `SCENE_COMBINE_SHIFT`), the
 /// `KEY_FIELD_*` flags, the scene table's `ENTITY_FRAME_*` layout, `CHANNEL_INDEX_TEXEL` and
 /// `SUN_INDEX_TEXEL`, the light-index codes `NO_LIGHT_INDEX` and `BY_DIRECTION`,
 /// `MAX_LAYERS`, `MAX_KEYS`, `MAX_KEY_ENTRIES` (`MAX_KEYS × MAX_LAYERS`), `MAX_CHANNELS`, `PI`, `STEP_WIDTH`, `MAX_EXPONENT` and
@@ -63,6 +64,7 @@ pub fn wgsl() -> String {
     codes(&mut s, "LIGHT_SOURCE", &LightSource::ALL, LightSource::code);
     codes(&mut s, "LIGHT_KIND", &LightKindCode::ALL, |x| x as u32);
     codes(&mut s, "COLOR_SOURCE", &ColorSource::ALL, |x| x as u32);
+    codes(&mut s, "COMBINE", &LightCombine::ALL, LightCombine::code);
     for (name, bit) in [
         ("SURFACE_FOG", SURFACE_FOG),
         ("SURFACE_FLIP_NORMAL_MAP_Y", SURFACE_FLIP_NORMAL_MAP_Y),
@@ -73,6 +75,7 @@ pub fn wgsl() -> String {
         ("SCENE_TINT", SCENE_TINT),
         ("SCENE_INTENSITY", SCENE_INTENSITY),
         ("SCENE_SHADOWS", SCENE_SHADOWS),
+        ("SCENE_COMBINE_SHIFT", SCENE_COMBINE_SHIFT),
     ] {
         s.push_str(&format!("const {name}: u32 = {bit}u;\n"));
     }

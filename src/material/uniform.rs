@@ -40,10 +40,13 @@ pub struct BadfLayerUniform {
     pub mode: UVec4,
     /// Concave colour č (the layer colour when it has no shape features).
     pub concave: Vec4,
-    /// (shape slope s, shape offset t (rad), 0, 0); zero without shape features.
+    /// (shape slope s, shape offset t (rad), largest illuminance a scene light gives the layer
+    /// (lux, `SceneLight::max_intensity`; `f32::MAX` without a limit), 0); s and t zero
+    /// without shape features.
     pub shape: Vec4,
     /// Where the light and colour come from: (light source code, channel, response flags
-    /// `SCENE_TINT | SCENE_INTENSITY | SCENE_SHADOWS`, colour source code).
+    /// `SCENE_TINT | SCENE_INTENSITY | SCENE_SHADOWS` with the `LightCombine` code at
+    /// `SCENE_COMBINE_SHIFT`, colour source code).
     pub scene: UVec4,
 }
 
@@ -53,6 +56,8 @@ pub(crate) const SCENE_TINT: u32 = 1;
 pub(crate) const SCENE_INTENSITY: u32 = 2;
 /// `BadfLayerUniform::scene.z`: receive the light's shadows.
 pub(crate) const SCENE_SHADOWS: u32 = 4;
+/// `BadfLayerUniform::scene.z`: the first of the two bits that hold the `LightCombine` code.
+pub(crate) const SCENE_COMBINE_SHIFT: u32 = 8;
 
 /// The material's uniform at `@binding(0)` of the material bind group: a whole BADF, ready
 /// for the GPU.
@@ -129,7 +134,12 @@ pub(crate) fn prepare_layer(layer: &Layer, frame: &IlluminationFrame) -> BadfLay
         ),
         color: rgba(shape.convex.to_array()),
         concave: rgba(shape.concave.to_array()),
-        shape: Vec4::new(shape.slope as f32, shape.offset as f32, 0.0, 0.0),
+        shape: Vec4::new(
+            shape.slope as f32,
+            shape.offset as f32,
+            max_illuminance(&layer.scene),
+            0.0,
+        ),
         mode: UVec4::new(
             layer.shading as u32,
             layer.blend as u32,
@@ -153,8 +163,20 @@ fn scene_row(s: &SceneLight) -> UVec4 {
     ]
     .into_iter()
     .filter_map(|(on, bit)| on.then_some(bit))
-    .sum();
+    .sum::<u32>()
+        | s.combine.code() << SCENE_COMBINE_SHIFT;
     UVec4::new(s.source.code(), channel, flags, 0)
+}
+
+/// The largest illuminance (lux) the layer takes from a light, for `shape.z`: the layer's
+/// [`SceneLight::max_intensity`] clamped to `[0, f32::MAX]`; `f32::MAX` without one, or for
+/// NaN, as [`SceneLight::limited`] (`min`) ignores a NaN limit. Validation keeps it in
+/// `(0, MAX_ILLUMINANCE]`; this only keeps an unvalidated one defined.
+fn max_illuminance(s: &SceneLight) -> f32 {
+    match s.max_intensity {
+        Some(e) if !e.is_nan() => e.clamp(0.0, f64::from(f32::MAX)) as f32,
+        _ => f32::MAX,
+    }
 }
 
 /// A layer's unit light direction in the space it is evaluated in: view space for screen

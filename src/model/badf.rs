@@ -139,9 +139,9 @@ impl Badf {
                 LightSource::Channel(k) => {
                     one(c, lit.channels.get(k as usize).and_then(Option::as_ref))
                 }
-                LightSource::PointLights => per_light(c, &lit.points, &[], one),
-                LightSource::SpotLights => per_light(c, &[], &lit.spots, one),
-                LightSource::AllLights => per_light(c, &lit.points, &lit.spots, one),
+                LightSource::PointLights => per_light(c, layer, &lit.points, &[], one),
+                LightSource::SpotLights => per_light(c, layer, &[], &lit.spots, one),
+                LightSource::AllLights => per_light(c, layer, &lit.points, &lit.spots, one),
             };
         }
         c[3] = (c[3] * base.a).clamp(0.0, 1.0);
@@ -248,7 +248,7 @@ impl Geometry {
             return layer.blend.apply(c, color, 0.0);
         };
         let u = s.shadowed(self.angle_to(layer, s.direction), layer.scene.shadows);
-        let rho = layer.rho(u, kappa) * s.factor(layer.scene.intensity, lit.reference_illuminance);
+        let rho = layer.rho(u, kappa) * s.factor(&layer.scene, lit.reference_illuminance);
         let color = if layer.scene.tint {
             let t = s.tint();
             Rgba::new(color.r * t[0], color.g * t[1], color.b * t[2], color.a)
@@ -259,20 +259,22 @@ impl Geometry {
     }
 }
 
-/// A per-light layer over `c`: `clamp(c + Σ_j (one(c, light j) − c), 0, 1)` over the lights
-/// in range, so their order does not matter (see [`SceneLight`](super::SceneLight)).
+/// A per-light layer over `c`: the lights that hold the point, each applied alone over `c`,
+/// combined by the layer's [`LightCombine`](super::LightCombine) (Sum:
+/// `clamp(c + Σ_j (one(c, light j) − c), 0, 1)`), so their order does not matter (see
+/// [`SceneLight`](super::SceneLight)).
 fn per_light(
     c: [f64; 4],
+    layer: &Layer,
     points: &[LightSample],
     spots: &[LightSample],
     one: impl Fn([f64; 4], Option<&LightSample>) -> [f64; 4],
 ) -> [f64; 4] {
-    let mut out = c;
-    for s in points.iter().chain(spots).filter(|s| s.in_range) {
-        let lit = one(c, Some(s));
-        (0..4).for_each(|k| out[k] += lit[k] - c[k]);
-    }
-    out.map(|x| x.clamp(0.0, 1.0))
+    let held = points.iter().chain(spots).filter(|s| s.in_range);
+    layer
+        .scene
+        .combine
+        .combine(c, held.map(|s| (one(c, Some(s)), s.illuminance)))
 }
 
 /// The angle between two directions, `atan2(|a × b|, a · b)` ∈ [0, π]: accurate everywhere,

@@ -20,6 +20,8 @@ pub enum Unit {
     Pixel,
     /// Units of 1/κ (the shape slope).
     InverseCurvature,
+    /// Lux (an illuminance).
+    Lux,
 }
 
 impl Unit {
@@ -141,10 +143,10 @@ impl fmt::Display for Range {
             }
             (unit, None) => {
                 let open = if self.min_open { "(" } else { "[" };
-                let suffix = if unit == Unit::InverseCurvature {
-                    " (units of 1/κ)"
-                } else {
-                    ""
+                let suffix = match unit {
+                    Unit::InverseCurvature => " (units of 1/κ)",
+                    Unit::Lux => " lux",
+                    _ => "",
                 };
                 write!(f, "{open}{lo}, {hi}]{suffix}")
             }

@@ -12,6 +12,7 @@ use bevy::reflect::Reflect;
 use serde::{Deserialize, Serialize};
 
 use super::color::linear_to_srgb;
+use super::combine::LightCombine;
 use super::error::{BadfError, Range, Unit, check};
 
 /// How many light channels an app can tag lights with (`BadfLightChannel(0 ..= 7)`).
@@ -91,11 +92,12 @@ impl LightSource {
 ///   (linear, its brightest channel 1) encoded as sRGB.
 ///
 /// Per-light layers ([`LightSource::PointLights`], …) are repeated for every light of their
-/// kind whose range holds the point and the results added: with C the colour below the layer
-/// and C_j what the layer gives over C lit by light j alone,
-/// `C' = clamp(C + Σ_j (C_j − C), 0, 1)` — one light gives the layer as usual, no light leaves
-/// C as it is, and the order of the lights (Bevy's clusters do not fix one) does not matter.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Reflect, Serialize, Deserialize)]
+/// kind that holds the point, and the results combined as [`SceneLight::combine`] says; with
+/// C the colour below the layer and C_j what the layer gives over C lit by light j alone, the
+/// default [`LightCombine::Sum`] gives `C' = clamp(C + Σ_j (C_j − C), 0, 1)` — one light gives
+/// the layer as usual, no light leaves C as it is, and the order of the lights (Bevy's
+/// clusters do not fix one) does not matter.
+#[derive(Clone, Copy, Debug, PartialEq, Reflect, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct SceneLight {
     /// Where l comes from.
@@ -106,7 +108,19 @@ pub struct SceneLight {
     pub intensity: bool,
     /// Receive the light's shadows (if it casts them).
     pub shadows: bool,
+    /// How the lights of a per-light layer combine (ignored for the frame, the sun and a
+    /// channel, which are one light).
+    pub combine: LightCombine,
+    /// With `intensity`: the largest illuminance E the layer takes from one light (lux,
+    /// `(0, 1e12]`), so `k = clamp(min(E, max) / E_ref, 0, 1)`: a light close to the surface
+    /// gives at most `max / E_ref` of the band. `None` (the default): no limit, k reaches 1 at
+    /// E_ref.
+    pub max_intensity: Option<f64>,
 }
+
+/// The largest [`SceneLight::max_intensity`] (lux): far above any light Bevy's examples use
+/// (direct sunlight is about 1e5 lux), and finite in f32.
+pub const MAX_ILLUMINANCE: f64 = 1e12;
 
 impl Default for SceneLight {
     fn default() -> Self {
@@ -122,18 +136,31 @@ impl From<LightSource> for SceneLight {
             tint: true,
             intensity: true,
             shadows: true,
+            combine: LightCombine::Sum,
+            max_intensity: None,
         }
     }
 }
 
 impl SceneLight {
-    /// Checks the channel (`0 ..= MAX_CHANNELS − 1`); path `source`.
+    /// Checks the channel (`0 ..= MAX_CHANNELS − 1`; path `source`) and the largest
+    /// illuminance (`(0, MAX_ILLUMINANCE]` lux; path `max_intensity`).
     pub fn validate(&self) -> Result<(), BadfError> {
         if let LightSource::Channel(n) = self.source {
             let max = (MAX_CHANNELS - 1) as f64;
             check("source", f64::from(n), Range::new(0.0, max, Unit::Count))?;
         }
+        if let Some(e) = self.max_intensity {
+            let range = Range::open_min(0.0, MAX_ILLUMINANCE, Unit::Lux);
+            check("max_intensity", e, range)?;
+        }
         Ok(())
+    }
+
+    /// The illuminance the layer takes from a light giving `e` lux: `e`, at most
+    /// [`SceneLight::max_intensity`].
+    pub fn limited(&self, e: f64) -> f64 {
+        self.max_intensity.map_or(e, |m| e.min(m))
     }
 }
 
@@ -303,11 +330,14 @@ impl LightSample {
         }
     }
 
-    /// The factor k on α: `clamp(E / E_ref, 0, 1)` with intensity, else 1 inside the range.
-    pub fn factor(&self, intensity: bool, reference_illuminance: f64) -> f64 {
-        match (intensity, self.in_range) {
+    /// The factor k on α for a layer bound as `scene`: `clamp(min(E, max) / E_ref, 0, 1)`
+    /// with intensity ([`SceneLight::limited`]), else 1 inside the range; 0 outside it.
+    pub fn factor(&self, scene: &SceneLight, reference_illuminance: f64) -> f64 {
+        match (scene.intensity, self.in_range) {
             (_, false) => 0.0,
-            (true, true) => (self.illuminance / reference_illuminance.max(1e-30)).clamp(0.0, 1.0),
+            (true, true) => {
+                (scene.limited(self.illuminance) / reference_illuminance.max(1e-30)).clamp(0.0, 1.0)
+            }
             (false, true) => 1.0,
         }
     }

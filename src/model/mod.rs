@@ -6,6 +6,7 @@
 
 mod badf;
 mod color;
+mod combine;
 mod error;
 mod frame;
 mod keys;
@@ -17,6 +18,7 @@ mod shape;
 
 pub use badf::{Badf, angle_between, validate};
 pub use color::{Rgba, linear_to_srgb, srgb_to_linear};
+pub use combine::LightCombine;
 pub use error::{BadfError, ErrorKind, Range, Unit, check};
 pub use frame::{EvalContext, FrameSpace, IlluminationFrame};
 pub use keys::{
@@ -26,7 +28,7 @@ pub use keys::{
 pub use layer::{Blend, Channel, ColorSource, Layer, ShadingType};
 pub use light::{
     DEFAULT_REFERENCE_ILLUMINANCE, LightKind, LightSample, LightSource, LitPoint, MAX_CHANNELS,
-    ModelLight, SceneLight, distance_attenuation, spot_attenuation,
+    MAX_ILLUMINANCE, ModelLight, SceneLight, distance_attenuation, spot_attenuation,
 };
 pub use overrides::{LayerOverride, MAX_COLOR_SCALE, validate_overrides};
 pub use profile::{Profile, ProfileConstants, bias, exponent};

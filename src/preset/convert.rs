@@ -120,6 +120,8 @@ impl LayerDef {
                 tint: self.tint,
                 intensity: self.intensity,
                 shadows: self.shadows,
+                combine: self.combine,
+                max_intensity: self.max_intensity,
             },
             color_source: self.color_source,
         }
@@ -229,6 +231,8 @@ impl PresetFile {
                 tint: l.scene.tint,
                 intensity: l.scene.intensity,
                 shadows: l.scene.shadows,
+                combine: l.scene.combine,
+                max_intensity: l.scene.max_intensity,
                 color_source: l.color_source,
             })
             .collect();

@@ -8,7 +8,9 @@ use bevy::color::{ColorToPacked, Srgba};
 use serde::de::{self, SeqAccess, Visitor};
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
-use crate::model::{Blend, ColorSource, FrameSpace, KeySource, LightSource, ShadingType};
+use crate::model::{
+    Blend, ColorSource, FrameSpace, KeySource, LightCombine, LightSource, ShadingType,
+};
 
 /// The format version this build reads and writes.
 pub const FORMAT_VERSION: u32 = 1;
@@ -92,6 +94,17 @@ pub struct LayerDef {
     /// With a scene light: receive its shadows (default true).
     #[serde(default = "yes", skip_serializing_if = "is_true")]
     pub shadows: bool,
+    /// With `PointLights`, `SpotLights` or `AllLights`: how the lights combine — `Sum`
+    /// (default: each light adds its band), `Max` (per channel the largest change one light
+    /// makes: overlapping lights give one band) or `Dominant` (the layer once, for the light
+    /// giving the most illuminance).
+    #[serde(default, skip_serializing_if = "is_default")]
+    pub combine: LightCombine,
+    /// With a scene light and `intensity`: the most illuminance the layer takes from one light,
+    /// lux (`(0, 1e12]`; default: no limit), so a light close to the surface gives at most
+    /// this over the reference illuminance of the band.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_intensity: Option<f64>,
     /// Where the colour comes from: `Own` (default: `color`) or `TimesBase` (`color` × the
     /// surface's base colour: a textured model's factor × texture × vertex colour).
     #[serde(default, skip_serializing_if = "is_default")]

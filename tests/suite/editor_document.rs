@@ -418,6 +418,7 @@ fn a_light_binding_is_set_refused_out_of_range_and_saved_with_the_file() {
         tint: false,
         intensity: true,
         shadows: false,
+        ..SceneLight::default()
     };
     doc.set_light_binding(1, channel).unwrap();
     doc.set_light_binding(2, LightSource::Sun.into()).unwrap();
@@ -475,20 +476,53 @@ fn a_bound_presets_binding_is_changed_in_place_and_removed_with_its_flags() {
     assert_eq!(comments(&text), comments(&original), "{text}");
     let (o, t): (Vec<&str>, Vec<&str>) = (original.lines().collect(), text.lines().collect());
     let changed: Vec<usize> = (0..o.len()).filter(|&i| o[i] != t[i]).collect();
-    assert_eq!(changed, [18, 21], "{text}");
+    assert_eq!(changed, [20, 23], "{text}");
     check(
-        t[18],
+        t[20],
         &["(offset: 0.0, fall_off: 90.0"],
         &["source", "shadows"],
     );
     check(
-        t[21],
+        t[23],
         &["(source: PointLights, intensity: false, offset: 78.0"],
         &[],
     );
     let back = EditorDocument::open(dir.join("game.badf.ron")).unwrap();
     assert_eq!(back.preset().badf.layers, doc.preset().badf.layers);
     assert_eq!(back.light_binding(1), Some(SceneLight::default()));
+}
+
+/// The torches' layer of `game_scene` (`combine: Max, max_intensity: 6000.0`) set to
+/// `Dominant` without a limit: only its first line changes (the two fields gone, the
+/// comments kept), the status names the binding, and the file loads back as the document.
+#[test]
+fn a_per_light_layers_combination_and_limit_are_edited_in_place() {
+    let dir = temp_dir("combine");
+    let (mut doc, original) = open("game_scene");
+    let torches = doc.light_binding(4).unwrap();
+    assert_eq!(torches.combine, LightCombine::Max);
+    assert_eq!(torches.max_intensity, Some(6000.0));
+    assert_eq!(binding_name(&torches), "All lights (Max, ≤ 6000 lux)");
+    let dominant = SceneLight {
+        combine: LightCombine::Dominant,
+        max_intensity: None,
+        ..torches
+    };
+    assert_eq!(binding_name(&dominant), "All lights (Dominant)");
+    doc.set_light_binding(4, dominant).unwrap();
+    let text = save(&mut doc, &dir, "game.badf.ron");
+    assert_eq!(comments(&text), comments(&original), "{text}");
+    let (o, t): (Vec<&str>, Vec<&str>) = (original.lines().collect(), text.lines().collect());
+    let changed: Vec<usize> = (0..o.len()).filter(|&i| o[i] != t[i]).collect();
+    assert_eq!(changed.len(), 1, "{text}");
+    check(
+        t[changed[0]],
+        &["(source: AllLights, combine: Dominant, offset: 20.0"],
+        &["max_intensity", "Max"],
+    );
+    let back = EditorDocument::open(dir.join("game.badf.ron")).unwrap();
+    assert_eq!(back.preset().badf.layers, doc.preset().badf.layers);
+    assert_eq!(back.light_binding(4), Some(dominant));
 }
 
 #[test]

@@ -23,6 +23,8 @@ mod examples_smoke;
 #[cfg(feature = "headless")]
 mod gpu_camera;
 #[cfg(feature = "headless")]
+mod gpu_combine;
+#[cfg(feature = "headless")]
 mod gpu_curvature;
 #[cfg(feature = "headless")]
 mod gpu_curvature_scenes;

@@ -1,7 +1,9 @@
 //! Property test: random valid preset files serialise to RON and load back equal, bit for bit,
 //! and load into the model.
 
-use bevy_badf::model::{Blend, ColorSource, FrameSpace, KeySource, LightSource, ShadingType};
+use bevy_badf::model::{
+    Blend, ColorSource, FrameSpace, KeySource, LightCombine, LightSource, ShadingType,
+};
 use bevy_badf::preset::*;
 use bevy_badf::preset::{PresetFile, parse_preset};
 use proptest::prelude::*;
@@ -70,12 +72,18 @@ fn layer() -> impl Strategy<Value = LayerDef> {
             0..4usize,
             shape(),
         ),
-        (source(), any::<[bool; 3]>(), 0..2usize),
+        (
+            source(),
+            any::<[bool; 3]>(),
+            0..2usize,
+            0..3usize,
+            prop::option::of(1e-3..1e12f64),
+        ),
     )
         .prop_map(
             |(
                 (s, light, (offset, fall_off, cut_off), color, b, shape),
-                (source, [tint, intensity, shadows], color_source),
+                (source, [tint, intensity, shadows], color_source, combine, max_intensity),
             )| {
                 LayerDef {
                     shading: ShadingType::ALL[s],
@@ -90,6 +98,8 @@ fn layer() -> impl Strategy<Value = LayerDef> {
                     tint,
                     intensity,
                     shadows,
+                    combine: LightCombine::ALL[combine],
+                    max_intensity,
                     color_source: ColorSource::ALL[color_source],
                 }
             },

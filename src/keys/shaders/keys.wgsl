@@ -102,7 +102,8 @@ fn entry_layer(base: BadfLayer, i: u32, keyed: KeyedEntry) -> BadfLayer {
         out.concave = table_texel(t + 3u);
     }
     if (fields & KEY_FIELD_SHAPE) != 0u {
-        out.shape = table_texel(t + 4u);
+        // Keys move the slope and offset; the light limit (z) is the layer's.
+        out.shape = vec4<f32>(table_texel(t + 4u).xy, base.shape.zw);
     }
     return out;
 }
@@ -284,7 +285,7 @@ fn keyed_layer(base: BadfLayer, i: u32, wa: vec4<f32>, wb: vec4<f32>) -> BadfLay
         out.concave = clamp(concave, vec4<f32>(0.0), vec4<f32>(1.0));
     }
     if (fields & KEY_FIELD_SHAPE) != 0u {
-        out.shape = vec4<f32>(max(shape.x, 0.0), clamp(shape.y, -PI, PI), 0.0, 0.0);
+        out.shape = vec4<f32>(max(shape.x, 0.0), clamp(shape.y, -PI, PI), base.shape.zw);
     }
     if (fields & KEY_FIELD_PROFILE) != 0u {
         let t = clamp(p.x, 0.0, PI);

@@ -19,8 +19,9 @@
 #endif
 #ifdef BADF_LIT
 #import bevy_badf::codes::{
-    LIGHT_SOURCE_CHANNEL, LIGHT_SOURCE_FRAME, LIGHT_SOURCE_POINT_LIGHTS, LIGHT_SOURCE_SPOT_LIGHTS,
-    LIGHT_SOURCE_SUN, PI, SCENE_INTENSITY, SCENE_SHADOWS, SCENE_TINT,
+    COMBINE_DOMINANT, COMBINE_MAX, LIGHT_SOURCE_CHANNEL, LIGHT_SOURCE_FRAME,
+    LIGHT_SOURCE_POINT_LIGHTS, LIGHT_SOURCE_SPOT_LIGHTS, LIGHT_SOURCE_SUN, PI,
+    SCENE_COMBINE_SHIFT, SCENE_INTENSITY, SCENE_SHADOWS, SCENE_TINT,
 }
 #import bevy_badf::layer::layer_angle_to
 #import bevy_badf::scene_lights::{
@@ -56,7 +57,8 @@ fn look(layer: BadfLayer, g: Geometry) -> Look {
 
 #ifdef BADF_LIT
 // C with `layer` applied under the scene light `s` (ρ = 0 when the light is absent):
-// u moved towards π by 1 − V, α scaled by clamp(E / E_ref, 0, 1), the colour tinted.
+// u moved towards π by 1 − V, α scaled by clamp(min(E, E_max) / E_ref, 0, 1) (E_max the
+// layer's max_intensity, shape.z), the colour tinted.
 // `lk` is the layer's look at this fragment (light-independent, so a per-light layer finds it
 // once).
 fn apply_sample(c: vec4<f32>, layer: BadfLayer, g: Geometry, lk: Look, s: LightSample) -> vec4<f32> {
@@ -69,7 +71,8 @@ fn apply_sample(c: vec4<f32>, layer: BadfLayer, g: Geometry, lk: Look, s: LightS
     }
     var k = select(0.0, 1.0, s.in_range);
     if (layer.scene.z & SCENE_INTENSITY) != 0u && s.in_range {
-        k = clamp(s.illuminance / max(g.surface.reference_illuminance, 1e-30), 0.0, 1.0);
+        let e = min(s.illuminance, layer.shape.z);
+        k = clamp(e / max(g.surface.reference_illuminance, 1e-30), 0.0, 1.0);
     }
     let rho = profile(u - lk.warp, layer.profile, layer.mode.w) * k;
     var color = lk.color;
@@ -79,9 +82,9 @@ fn apply_sample(c: vec4<f32>, layer: BadfLayer, g: Geometry, lk: Look, s: LightS
     return blend(c, color, layer.mode.y, rho);
 }
 
-// C with a layer bound to a scene light applied: once for the sun or a channel, once per
-// point or spot light of the fragment's cluster inside the light's range for a per-light
-// layer, the changes added.
+// C with a layer bound to a scene light applied: once for the sun or a channel; for a
+// per-light layer, once per point or spot light of the fragment's cluster that holds the
+// fragment, combined as the layer's LightCombine says (model::LightCombine).
 fn apply_lit(c: vec4<f32>, layer: BadfLayer, g: Geometry) -> vec4<f32> {
     let source = layer.scene.x;
     let shadows = (layer.scene.z & SCENE_SHADOWS) != 0u;
@@ -100,16 +103,42 @@ fn apply_lit(c: vec4<f32>, layer: BadfLayer, g: Geometry) -> vec4<f32> {
     let first_spot = g.ranges.first_spot_light_index_offset;
     let start = select(g.ranges.first_point_light_index_offset, first_spot, source == LIGHT_SOURCE_SPOT_LIGHTS);
     let end = select(g.ranges.first_reflection_probe_index_offset, first_spot, source == LIGHT_SOURCE_POINT_LIGHTS);
-    // Per-light: the changes each light in range makes over c, added (model::light), so
-    // the clusters' order of the lights does not matter.
-    var sum = vec4<f32>(0.0);
+    let combine = (layer.scene.z >> SCENE_COMBINE_SHIFT) & 3u;
+    if combine == COMBINE_DOMINANT {
+        // The light of largest E (before shadows; the first of equals), then the layer
+        // applied once, for it alone.
+        var best = end;
+        var best_e = 0.0;
+        for (var i = start; i < end; i += 1u) {
+            let s = clustered_sample(get_clusterable_object_id(i), i >= first_spot, g.surface, false);
+            if s.found && s.in_range && (best == end || s.illuminance > best_e) {
+                best = i;
+                best_e = s.illuminance;
+            }
+        }
+        if best == end {
+            return c;
+        }
+        let s = clustered_sample(get_clusterable_object_id(best), best >= first_spot, g.surface, shadows);
+        return apply_sample(c, layer, g, lk, s);
+    }
+    // Sum: the changes each light makes over c, added; Max: per channel the change of
+    // largest magnitude (the larger of two equal ones). Neither depends on the clusters'
+    // order of the lights.
+    var change = vec4<f32>(0.0);
     for (var i = start; i < end; i += 1u) {
         let s = clustered_sample(get_clusterable_object_id(i), i >= first_spot, g.surface, shadows);
         if s.found && s.in_range {
-            sum += apply_sample(c, layer, g, lk, s) - c;
+            let d = apply_sample(c, layer, g, lk, s) - c;
+            if combine == COMBINE_MAX {
+                let larger = abs(d) > abs(change) | (abs(d) == abs(change) & d > change);
+                change = select(change, d, larger);
+            } else {
+                change += d;
+            }
         }
     }
-    return saturate(c + sum);
+    return saturate(c + change);
 #else
     return c;
 #endif

@@ -42,6 +42,7 @@ pub fn lit_layer(source: LightSource, profile: Profile, tint: bool, intensity: b
         tint,
         intensity,
         shadows: true,
+        ..SceneLight::default()
     };
     layer
 }
