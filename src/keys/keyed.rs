@@ -5,17 +5,56 @@ use bevy::math::{DQuat, DVec3};
 use super::{KeyError, KeyWeights};
 use crate::model::{Badf, EvalContext, FrameSpace, KeySource, Keys};
 
+/// Where a drawn object is, for the key sources that read it: its rotation (the `…InObject`
+/// sources) and the direction to its proximity target ([`KeySource::Proximity`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct KeyObject {
+    /// The object's world rotation (local → world).
+    pub rotation: DQuat,
+    /// World-space vector (any length) from the object's origin to its proximity target, if
+    /// it has one.
+    pub to_target: Option<DVec3>,
+}
+
+impl Default for KeyObject {
+    fn default() -> Self {
+        DQuat::IDENTITY.into()
+    }
+}
+
+impl From<DQuat> for KeyObject {
+    /// An object of `rotation` without a proximity target.
+    fn from(rotation: DQuat) -> Self {
+        Self {
+            rotation,
+            to_target: None,
+        }
+    }
+}
+
+impl KeyObject {
+    /// The direction to the target in the object's own space; `None` without a target, or
+    /// for one at the object's origin (or not finite).
+    pub fn target_in_object(&self) -> Option<DVec3> {
+        let d = self.to_target?.try_normalize()?;
+        Some(self.rotation.normalize().inverse() * d)
+    }
+}
+
 /// The direction ω that selects the key weights at one shading point.
 ///
 /// `v` is the world-space view direction (surface → eye; read only by the per-pixel sources),
-/// `object_rotation` the object's world rotation (local → world). The camera's direction is
-/// its backward axis, `ctx.world_from_view · +Z`.
+/// `object` the object's world rotation (local → world; a [`DQuat`] converts) and, for
+/// [`KeySource::Proximity`], the vector to its target — without one, ω is +Z (the object's
+/// front). The camera's direction is its backward axis, `ctx.world_from_view · +Z`.
 pub fn key_direction(
     source: KeySource,
     v: DVec3,
     ctx: &EvalContext,
-    object_rotation: DQuat,
+    object: impl Into<KeyObject>,
 ) -> DVec3 {
+    let object = object.into();
+    let object_rotation = object.rotation;
     let view = ctx.world_from_view.normalize();
     let v = v.normalize_or(view * DVec3::Z);
     match source {
@@ -30,6 +69,7 @@ pub fn key_direction(
         KeySource::ViewInObject => object_rotation.normalize().inverse() * (view * DVec3::Z),
         KeySource::ViewInWorldPerPixel => v,
         KeySource::ViewInObjectPerPixel => object_rotation.normalize().inverse() * v,
+        KeySource::Proximity => object.target_in_object().unwrap_or(DVec3::Z),
     }
 }
 
@@ -62,10 +102,16 @@ impl KeyedBadf {
         self.keys.interpolate(&self.badf, &self.weights.eval(omega))
     }
 
-    /// The reference value at normal `n`, view `v` (world space), for an object of rotation
-    /// `object_rotation`.
-    pub fn eval(&self, n: DVec3, v: DVec3, ctx: &EvalContext, object_rotation: DQuat) -> [f64; 4] {
-        let omega = key_direction(self.keys.source, v, ctx, object_rotation);
+    /// The reference value at normal `n`, view `v` (world space), for `object` (its rotation,
+    /// and its proximity target if the keys read one).
+    pub fn eval(
+        &self,
+        n: DVec3,
+        v: DVec3,
+        ctx: &EvalContext,
+        object: impl Into<KeyObject>,
+    ) -> [f64; 4] {
+        let omega = key_direction(self.keys.source, v, ctx, object);
         self.at(omega).eval(n, v, ctx)
     }
 }

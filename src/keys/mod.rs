@@ -2,12 +2,14 @@
 //! weights w_k(ω) that interpolate layer parameters between them, p(ω) = Σ_k w_k(ω) p^k.
 //!
 //! [`KeySphere`]: the tessellated sphere and O(1) point location; [`solve`]: the
-//! least-squares biharmonic solve; [`KeyWeights`]: clamping, renormalisation and evaluation.
+//! least-squares biharmonic solve; [`KeyWeights`]: clamping, renormalisation and evaluation;
+//! [`proximity`]: the targets of [`KeySource::Proximity`](crate::model::KeySource::Proximity).
 
 mod biharmonic;
 mod error;
 mod gpu;
 mod keyed;
+pub mod proximity;
 mod sphere;
 mod weights;
 
@@ -15,6 +17,7 @@ pub use biharmonic::{BiharmonicWeights, solve};
 pub use error::KeyError;
 pub(crate) use gpu::pack_weights;
 pub(crate) use gpu::register_shader;
-pub use keyed::{KeyedBadf, key_direction};
+pub use keyed::{KeyObject, KeyedBadf, key_direction};
+pub use proximity::{BadfProximity, BadfProximityTarget};
 pub use sphere::{KeySphere, Location};
 pub use weights::{KeyWeights, smooth_step};

@@ -116,8 +116,8 @@ fn entity_key_error(keys: &Keys, material: &BadfMaterial) -> Result<(), String> 
     if keys.source.per_pixel() {
         return Err(format!(
             "source: {:?} varies per pixel, and an entity's keys are blended once per view × \
-             draw (allowed: LightInView, ViewInWorld, ViewInObject; per-pixel keys belong on \
-             the material, BadfMaterial::keys)",
+             draw (allowed: LightInView, ViewInWorld, ViewInObject, Proximity; per-pixel keys \
+             belong on the material, BadfMaterial::keys)",
             keys.source
         ));
     }

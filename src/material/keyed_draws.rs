@@ -4,7 +4,8 @@
 //! entity with such keys — its own ([`BadfKeys`](super::BadfKeys)) or its material's — by the
 //! f64 reference's own blend ([`Keys::interpolate`]) at the weights of ω ([`KeyWeights::eval`]),
 //! and the fragment reads the blended values from the entity's keyed slot in the scene table
-//! instead of blending per pixel.
+//! instead of blending per pixel. For [`KeySource::Proximity`] ω is the direction to the
+//! entity's target ([`crate::keys::proximity`]), found here each frame.
 //!
 //! An entity's slot holds a header (how many views, and which values of each layer its keys
 //! change) and one entry per view ([`KEYED_VIEWS`]): the view's rotation (as the view uniform
@@ -25,8 +26,9 @@ use super::key_table::key_fields;
 use super::keyed::KeySetId;
 use super::keyed_slots::{KeyedEntity, KeyedSlots, LookKey};
 use super::uniform::prepare_layer;
-use crate::keys::{KeyWeights, key_direction};
-use crate::model::{Badf, EvalContext, FrameSpace, IlluminationFrame, Keys, MAX_LAYERS};
+use crate::keys::proximity::proximity_vector;
+use crate::keys::{BadfProximity, BadfProximityTarget, KeyObject, KeyWeights, key_direction};
+use crate::model::{Badf, EvalContext, FrameSpace, IlluminationFrame, KeySource, Keys, MAX_LAYERS};
 use crate::scene_table::{
     DRAW_TAG, DrawSlots, ENTITY_FRAME_TEXELS, EntityFrameTexels, KEYED_ENTRY_TEXELS,
     KEYED_LAYER_TEXELS, KEYED_VIEWS, KeyedDrawTexels,
@@ -154,7 +156,7 @@ struct KeyedDraw<'a> {
     look: LookKey,
     weights: &'a KeyWeights,
     frame: IlluminationFrame,
-    object: DQuat,
+    object: KeyObject,
 }
 
 impl KeyedDraw<'_> {
@@ -231,7 +233,12 @@ pub fn publish_keyed_draws(
         &MeshMaterial3d<BadfMaterial>,
         &GlobalTransform,
         Option<&MeshTag>,
+        Option<&BadfProximityTarget>,
     )>,
+    (marked, positions): (
+        Query<(Entity, &GlobalTransform), With<BadfProximity>>,
+        Query<&GlobalTransform>,
+    ),
     (keyed, own): (Res<PerDrawKeyedMaterials>, Res<EntityKeySets>),
     materials: Res<Assets<BadfMaterial>>,
     weights: Res<SolvedKeyWeights>,
@@ -247,7 +254,7 @@ pub fn publish_keyed_draws(
     let mut written = false;
     let views = key_views(&cameras, &mut slots);
     let mut seen = HashSet::new();
-    for (entity, material, transform, tag) in &draws {
+    for (entity, material, transform, tag, named) in &draws {
         let id = material.id();
         let checked = own.checked(entity);
         let generation = keyed.0.get(&id).copied();
@@ -279,13 +286,31 @@ pub fn publish_keyed_draws(
             .frame(entity)
             .and_then(|slot| entity_frame(&frames.0, slot))
             .unwrap_or(m.frame);
+        let mut object = KeyObject::from(transform.rotation().as_dquat());
+        if keys.source == KeySource::Proximity {
+            object.to_target = proximity_vector(
+                entity,
+                transform.translation().as_dvec3(),
+                named.map(|t| t.0),
+                |e| positions.get(e).ok().map(|t| t.translation().as_dvec3()),
+                marked.iter().map(|(e, t)| (e, t.translation().as_dvec3())),
+            );
+            if object.to_target.is_none() && !slots.warned_targets {
+                slots.warned_targets = true;
+                warn!(
+                    "{entity}'s keys follow its proximity target, and it has none (no entity \
+                     marked BadfProximity, or its BadfProximityTarget is gone): its key \
+                     direction is its front (+Z) until one appears"
+                );
+            }
+        }
         let draw = KeyedDraw {
             material: m,
             keys,
             look,
             weights: w,
             frame,
-            object: transform.rotation().as_dquat(),
+            object,
         };
         let range = slots.slots.texel_range(slot);
         let entry = slots.entities.get_mut(&entity).expect("slot taken above");

@@ -17,6 +17,8 @@ pub struct KeyedSlots {
     pub(super) entities: HashMap<Entity, KeyedEntity>,
     warned: HashSet<Entity>,
     pub(super) warned_views: bool,
+    /// Whether an object keyed by proximity was found without a target (warned once).
+    pub(super) warned_targets: bool,
 }
 
 /// What a look was blended from: the material, its change count (per-draw keyed materials),
@@ -45,6 +47,7 @@ impl Default for KeyedSlots {
             entities: HashMap::default(),
             warned: HashSet::default(),
             warned_views: false,
+            warned_targets: false,
         }
     }
 }

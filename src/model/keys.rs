@@ -134,16 +134,24 @@ pub enum KeySource {
     ViewInWorldPerPixel = 3,
     /// The view vector in the object's own space, per pixel.
     ViewInObjectPerPixel = 4,
+    /// The direction from the object's origin to its proximity target, in the object's own
+    /// space, per draw (the report's "objects proximity relations"): its
+    /// `BadfProximityTarget` if it names one, else the nearest entity marked `BadfProximity`
+    /// (`crate::keys::proximity`). Without a target (none marked, a named one gone, or one at
+    /// the object's origin) ω is the object's +Z, its front, with one warning: the look of an
+    /// object whose target is in front of it.
+    Proximity = 5,
 }
 
 impl KeySource {
     /// Every key source, in declaration order (the discriminant is the shader's code).
-    pub const ALL: [KeySource; 5] = [
+    pub const ALL: [KeySource; 6] = [
         Self::LightInView,
         Self::ViewInWorld,
         Self::ViewInObject,
         Self::ViewInWorldPerPixel,
         Self::ViewInObjectPerPixel,
+        Self::Proximity,
     ];
 
     /// Whether ω varies per pixel (else it is constant per draw).

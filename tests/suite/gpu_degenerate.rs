@@ -144,7 +144,7 @@ fn degenerate_meshes_and_extreme_layer_counts() {
         KeySource::LightInView,
         DVec3::Z,
         &EvalContext::default(),
-        Default::default(),
+        bevy::math::DQuat::IDENTITY,
     );
     let refs = [max.clone(), none.clone(), keyed_ref.at(omega)];
     let cmp =

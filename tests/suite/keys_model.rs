@@ -121,6 +121,69 @@ fn key_direction_per_source() {
     let o = key_direction(KeySource::ViewInObjectPerPixel, v, &ctx, obj);
     assert!((obj * o - v).length() < 1e-12);
     assert!(KeySource::ViewInObjectPerPixel.per_pixel() && !KeySource::ViewInObject.per_pixel());
+    // Proximity: the direction to the target in the object's space, whatever the camera and
+    // the view; +Z (the object's front) without a target or with one at its origin.
+    assert!(!KeySource::Proximity.per_pixel());
+    let to_target = DVec3::new(3.0, 0.0, -4.0);
+    let object = bevy_badf::keys::KeyObject {
+        rotation: obj,
+        to_target: Some(to_target),
+    };
+    let o = key_direction(KeySource::Proximity, v, &ctx, object);
+    assert!((obj * o - to_target / 5.0).length() < 1e-12, "{o}");
+    for none in [None, Some(DVec3::ZERO), Some(DVec3::NAN)] {
+        let object = bevy_badf::keys::KeyObject {
+            rotation: obj,
+            to_target: none,
+        };
+        assert_eq!(
+            key_direction(KeySource::Proximity, v, &ctx, object),
+            DVec3::Z
+        );
+    }
+}
+
+/// The proximity target of an object: the named one if it names one (none if that entity has
+/// no position), else the nearest marked entity other than itself and not at its origin, the
+/// first of equally near ones.
+#[test]
+fn the_proximity_target_is_the_named_else_the_nearest_marked_entity() {
+    use bevy::ecs::entity::Entity;
+    use bevy_badf::keys::proximity::proximity_vector;
+    let mut world = bevy::ecs::world::World::new();
+    let [me, a, b, c, named, gone] = [(); 6].map(|_| world.spawn_empty().id());
+    world.despawn(gone);
+    let at = DVec3::new(1.0, 0.0, 0.0);
+    let marked = [
+        (me, at),
+        (a, DVec3::new(1.0, 0.0, 5.0)),
+        (b, DVec3::new(-1.0, 0.0, 0.0)),
+        (c, DVec3::new(1.0, 2.0, 0.0)),
+    ];
+    let position = |e: Entity| (e == named).then_some(DVec3::new(1.0, 0.0, -3.0));
+    // b and c are both 2 away: b comes first; the object itself is skipped.
+    assert_eq!(
+        proximity_vector(me, at, None, position, marked),
+        Some(DVec3::new(-2.0, 0.0, 0.0))
+    );
+    let mut reversed = marked;
+    reversed.reverse();
+    assert_eq!(
+        proximity_vector(me, at, None, position, reversed),
+        Some(DVec3::new(0.0, 2.0, 0.0))
+    );
+    assert_eq!(
+        proximity_vector(me, at, Some(named), position, marked),
+        Some(DVec3::new(0.0, 0.0, -3.0))
+    );
+    assert_eq!(proximity_vector(me, at, Some(gone), position, marked), None);
+    assert_eq!(proximity_vector(me, at, None, position, [(me, at)]), None);
+    assert_eq!(
+        proximity_vector(me, at, None, position, [(a, at)]),
+        None,
+        "at the origin"
+    );
+    assert_eq!(proximity_vector(me, at, None, position, []), None);
 }
 
 #[test]

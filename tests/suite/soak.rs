@@ -186,7 +186,7 @@ fn animating_everything_for_many_frames_stays_correct_and_bounded() {
                 m.keys.source,
                 camera * DVec3::Z,
                 &ctx,
-                Default::default(),
+                bevy::math::DQuat::IDENTITY,
             );
             let reference = keyed.at(omega);
             let cmp = common::compare_sheet_with_curvature(

@@ -113,7 +113,7 @@ mod gpu {
                 keys.source,
                 bevy::math::DVec3::Z,
                 &ctx,
-                Default::default(),
+                bevy::math::DQuat::IDENTITY,
             );
             (keyed.at(omega), ctx)
         };
