@@ -291,7 +291,7 @@ fn spawn(
         },
         Transform::from_xyz(-1.0, 2.0, 3.0).looking_at(Vec3::ZERO, Vec3::Y),
     ));
-    if lights == Lights::SunShadowsPoints {
+    if lights.has_points() {
         // 8 coloured point lights on a ring in front of the grid, each reaching all of it.
         let radius = cols as f32 * 0.6;
         for k in 0..8 {

@@ -18,17 +18,27 @@ pub enum Lights {
     /// receiving shadows).
     SunShadows,
     /// That sun and 8 point lights (no shadows) over the grid; the BADF's last layer is
-    /// applied per light (`source: AllLights`).
-    SunShadowsPoints,
+    /// applied per light (`source: AllLights`), the lights combined by `combine`.
+    SunShadowsPoints(LightCombine),
 }
 
 impl Lights {
-    pub fn label(self) -> &'static str {
+    pub fn label(self) -> String {
         match self {
-            Lights::Sun => "",
-            Lights::SunShadows => " + sun with shadows",
-            Lights::SunShadowsPoints => " + sun with shadows + 8 point lights",
+            Lights::Sun => String::new(),
+            Lights::SunShadows => " + sun with shadows".into(),
+            Lights::SunShadowsPoints(LightCombine::Sum) => {
+                " + sun with shadows + 8 point lights".into()
+            }
+            Lights::SunShadowsPoints(c) => {
+                format!(" + sun with shadows + 8 point lights ({})", c.name())
+            }
         }
+    }
+
+    /// Whether the scene has the point lights.
+    pub fn has_points(self) -> bool {
+        matches!(self, Lights::SunShadowsPoints(_))
     }
 }
 
@@ -243,9 +253,21 @@ pub fn variants() -> Vec<Variant> {
             textured,
         });
     }
-    for lights in [Lights::SunShadows, Lights::SunShadowsPoints] {
+    for lights in [
+        Lights::SunShadows,
+        Lights::SunShadowsPoints(LightCombine::Sum),
+    ] {
         v.push(Variant::Standard(lights));
         v.push(badf(4, false, KeyMode::Off, lights));
+    }
+    // The per-light layer's other combinations, against the same baseline (the row above).
+    for combine in [LightCombine::Max, LightCombine::Dominant] {
+        v.push(badf(
+            4,
+            false,
+            KeyMode::Off,
+            Lights::SunShadowsPoints(combine),
+        ));
     }
     // HDR cameras: the authored output's inverse per tonemapper family, against
     // StandardMaterial on the same camera (the tonemapping pass is the same for both).
@@ -301,9 +323,10 @@ pub fn badf(n: usize, shape: bool, lights: Lights) -> Badf {
                 _ if i < 2 => layer.lit_by(LightSource::Sun),
                 // The point lights cast no shadows: the layer does not ask for them
                 // (`LIGHT_SHADOWS` would compile Bevy's point and spot lookups into the loop).
-                Lights::SunShadowsPoints if i + 1 == n => {
+                Lights::SunShadowsPoints(combine) if i + 1 == n => {
                     let mut layer = layer.lit_by(LightSource::AllLights);
                     layer.scene.shadows = false;
+                    layer.scene.combine = combine;
                     layer
                 }
                 _ => layer,

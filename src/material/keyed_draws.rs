@@ -216,6 +216,20 @@ impl KeyedDraw<'_> {
     }
 }
 
+/// What a BADF draw is read with: its entity, material, transform, draw tag and named
+/// proximity target.
+type DrawItem = (
+    Entity,
+    &'static MeshMaterial3d<BadfMaterial>,
+    &'static GlobalTransform,
+    Option<&'static MeshTag>,
+    Option<&'static BadfProximityTarget>,
+);
+
+/// The entities marked as proximity targets, with their transforms.
+type ProximityTargets<'w, 's> =
+    Query<'w, 's, (Entity, &'static GlobalTransform), With<BadfProximity>>;
+
 /// Blends the keyed layers of every entity with per-draw keys — its own valid
 /// [`BadfKeys`](super::BadfKeys) ([`EntityKeySets`]), else its material's where they have a
 /// per-draw source — once per view ([`KeyedDrawTexels`], marked changed when an entry was
@@ -228,17 +242,8 @@ impl KeyedDraw<'_> {
 #[allow(clippy::too_many_arguments)]
 pub fn publish_keyed_draws(
     cameras: Query<(Entity, &Camera, &GlobalTransform), With<Camera3d>>,
-    draws: Query<(
-        Entity,
-        &MeshMaterial3d<BadfMaterial>,
-        &GlobalTransform,
-        Option<&MeshTag>,
-        Option<&BadfProximityTarget>,
-    )>,
-    (marked, positions): (
-        Query<(Entity, &GlobalTransform), With<BadfProximity>>,
-        Query<&GlobalTransform>,
-    ),
+    draws: Query<DrawItem>,
+    (marked, positions): (ProximityTargets, Query<&GlobalTransform>),
     (keyed, own): (Res<PerDrawKeyedMaterials>, Res<EntityKeySets>),
     materials: Res<Assets<BadfMaterial>>,
     weights: Res<SolvedKeyWeights>,

@@ -68,7 +68,7 @@ fn bench_frame_smoke() {
         "{out}"
     );
     assert!(out.contains("prepass → curvature → main"), "{out}");
-    assert_eq!(out.matches("\n| BADF ").count(), 24, "{out}");
+    assert_eq!(out.matches("\n| BADF ").count(), 26, "{out}");
     // The lit and textured rows: a baseline with the same lights (or texture), and the
     // scene-light (or texture) defs; and the unlit floor.
     assert_eq!(out.matches("\n| StandardMaterial").count(), 8, "{out}");
@@ -105,10 +105,10 @@ fn bench_frame_smoke() {
         lit("| BADF 4 layers + sun with shadows |").contains("SUN SHADOWS"),
         "{out}"
     );
-    assert!(
-        lit("| BADF 4 layers + sun with shadows + 8 point lights |").contains("PER_LIGHT"),
-        "{out}"
-    );
+    for combine in ["", " (Max)", " (Dominant)"] {
+        let row = format!("| BADF 4 layers + sun with shadows + 8 point lights{combine} |");
+        assert!(lit(&row).contains("PER_LIGHT"), "{out}");
+    }
     assert!(!lit("| BADF 4 layers |").contains("LIT"), "{out}");
     // Keys per draw (the vertex stage) and per pixel; the pass at radii 1–4.
     assert!(
