@@ -230,6 +230,37 @@ type DrawItem = (
 type ProximityTargets<'w, 's> =
     Query<'w, 's, (Entity, &'static GlobalTransform), With<BadfProximity>>;
 
+/// Entity `entity` (with its transform and named target) as keys of `source` read it: its
+/// rotation and, for [`KeySource::Proximity`], the vector to its target (one warning, through
+/// `warned`, the first time an object has none).
+fn key_object(
+    (entity, transform, named): (Entity, &GlobalTransform, Option<&BadfProximityTarget>),
+    source: KeySource,
+    (marked, positions): (&ProximityTargets, &Query<&GlobalTransform>),
+    warned: &mut bool,
+) -> KeyObject {
+    let mut object = KeyObject::from(transform.rotation().as_dquat());
+    if source != KeySource::Proximity {
+        return object;
+    }
+    object.to_target = proximity_vector(
+        entity,
+        transform.translation().as_dvec3(),
+        named.map(|t| t.0),
+        |e| positions.get(e).ok().map(|t| t.translation().as_dvec3()),
+        marked.iter().map(|(e, t)| (e, t.translation().as_dvec3())),
+    );
+    if object.to_target.is_none() && !*warned {
+        *warned = true;
+        warn!(
+            "{entity}'s keys follow its proximity target, and it has none (no entity marked \
+             BadfProximity, or its BadfProximityTarget is gone): its key direction is its front \
+             (+Z) until one appears"
+        );
+    }
+    object
+}
+
 /// Blends the keyed layers of every entity with per-draw keys — its own valid
 /// [`BadfKeys`](super::BadfKeys) ([`EntityKeySets`]), else its material's where they have a
 /// per-draw source — once per view ([`KeyedDrawTexels`], marked changed when an entry was
@@ -291,24 +322,12 @@ pub fn publish_keyed_draws(
             .frame(entity)
             .and_then(|slot| entity_frame(&frames.0, slot))
             .unwrap_or(m.frame);
-        let mut object = KeyObject::from(transform.rotation().as_dquat());
-        if keys.source == KeySource::Proximity {
-            object.to_target = proximity_vector(
-                entity,
-                transform.translation().as_dvec3(),
-                named.map(|t| t.0),
-                |e| positions.get(e).ok().map(|t| t.translation().as_dvec3()),
-                marked.iter().map(|(e, t)| (e, t.translation().as_dvec3())),
-            );
-            if object.to_target.is_none() && !slots.warned_targets {
-                slots.warned_targets = true;
-                warn!(
-                    "{entity}'s keys follow its proximity target, and it has none (no entity \
-                     marked BadfProximity, or its BadfProximityTarget is gone): its key \
-                     direction is its front (+Z) until one appears"
-                );
-            }
-        }
+        let object = key_object(
+            (entity, transform, named),
+            keys.source,
+            (&marked, &positions),
+            &mut slots.warned_targets,
+        );
         let draw = KeyedDraw {
             material: m,
             keys,
