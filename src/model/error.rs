@@ -25,11 +25,13 @@ pub enum Unit {
 }
 
 impl Unit {
-    /// `value` written in this unit: `100°`, `π rad` is written by [`Range`], plain numbers
-    /// as Rust prints them.
+    /// `value` written in this unit: `100°`, `π rad` is written by [`Range`], illuminances of
+    /// 10⁶ lux and more in exponent form (`1e12`), plain numbers as Rust prints them.
     pub fn show(self, value: f64) -> String {
         match self {
             Unit::Degree => format!("{}°", round(value)),
+            // Illuminances span many decades: 1e12 rather than 1000000000000.
+            Unit::Lux if value.abs() >= 1e6 => format!("{value:e}"),
             _ => format!("{value}"),
         }
     }

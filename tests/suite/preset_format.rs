@@ -211,7 +211,7 @@ const MALFORMED: &[(&str, &str, usize, usize, &str, &str)] = &[
         3,
         36,
         "layers[0].max_intensity",
-        "0 is out of range (allowed: (0, 1000000000000] lux)",
+        "0 is out of range (allowed: (0, 1e12] lux)",
     ),
     (
         "NaN illuminance limit",
