@@ -97,9 +97,11 @@ impl Badf {
 
     /// The reference value with scene lights: as [`Badf::eval_with_curvature`], with each
     /// layer bound to a scene light lit by what `lit` says the shading point receives (see
-    /// [`SceneLight`](super::SceneLight)): a layer bound to the sun or a channel is applied once, unlit (ρ = 0)
-    /// when that light is absent; a per-light layer once per light of its kind in range, the
-    /// changes added (`C + Σ_j (C_j − C)`, clamped; not at all when there is none). Layers with a fixed direction are as in the paper.
+    /// [`SceneLight`](super::SceneLight)): a layer bound to the sun or a channel is applied
+    /// once, unlit (ρ = 0) when that light is absent; a per-light layer once per light of its
+    /// kind that holds the point, combined by its [`LightCombine`](super::LightCombine) (by
+    /// default the changes added, `C + Σ_j (C_j − C)` clamped; not at all when there is none).
+    /// Layers with a fixed direction are as in the paper.
     pub fn eval_lit(
         &self,
         n: DVec3,

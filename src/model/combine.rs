@@ -4,9 +4,10 @@
 use bevy::reflect::Reflect;
 use serde::{Deserialize, Serialize};
 
-/// How the lights of a per-light layer ([`LightSource::per_light`](super::LightSource::per_light)) make one result at a
-/// point, from C (the colour below the layer) and C_j (what the layer gives over C lit by
-/// light j alone), over the lights that hold the point. With no such light every mode leaves
+/// How the lights of a per-light layer
+/// ([`LightSource::per_light`](super::LightSource::per_light)) make one result at a point,
+/// from C (the colour below the layer) and C_j (what the layer gives over C lit by light j
+/// alone), over the lights that hold the point. With no such light every mode leaves
 /// C as it is; with one, every mode gives C_j.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Reflect, Serialize, Deserialize)]
 #[repr(u32)]

@@ -84,10 +84,11 @@ impl LightSource {
 /// * **Shadow.** A shadowed point faces away from that light: u is moved towards π by
 ///   1 − V, `u' = u + (1 − V)(π − u)`, before the shape warp; a cartoon band stays a hard step
 ///   in shadow, and a penumbra moves it smoothly.
-/// * **Intensity.** α is scaled by `k = clamp(E / E_ref, 0, 1)`, E the illuminance the light
-///   gives the point (lux: Bevy's intensity with its own distance and cone falloff), E_ref the
-///   [`LitPoint::reference_illuminance`] (by default `DirectionalLight::default()`'s 10 000
-///   lux). Without intensity, k is 1 inside the light's range and 0 outside.
+/// * **Intensity.** α is scaled by `k = clamp(min(E, E_max) / E_ref, 0, 1)`, E the
+///   illuminance the light gives the point (lux: Bevy's intensity with its own distance and
+///   cone falloff), E_max the layer's [`SceneLight::max_intensity`] (none by default), E_ref
+///   the [`LitPoint::reference_illuminance`] (by default `DirectionalLight::default()`'s
+///   10 000 lux). Without intensity, k is 1 where the light holds the point and 0 elsewhere.
 /// * **Tint.** The layer's colour (display-referred) is multiplied by the light's colour
 ///   (linear, its brightest channel 1) encoded as sRGB.
 ///
