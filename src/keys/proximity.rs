@@ -1,5 +1,5 @@
-//! The targets of [`KeySource::Proximity`](crate::model::KeySource::Proximity): an object keyed by proximity takes its key
-//! direction ω from the vector to its target — the entity its [`BadfProximityTarget`] names,
+//! The targets of [`KeySource::Proximity`](crate::model::KeySource::Proximity): an object
+//! keyed by proximity takes its key direction ω from the vector to its target — the entity its [`BadfProximityTarget`] names,
 //! else the nearest entity marked [`BadfProximity`] — in its own space, once per frame and
 //! draw (`material::publish_keyed_draws`), so a character can glow on the side that faces a
 //! torch or an enemy.
@@ -8,7 +8,8 @@ use bevy::math::DVec3;
 use bevy::prelude::*;
 
 /// Marks an entity (with a `GlobalTransform`) as a proximity target: objects whose keys use
-/// [`KeySource::Proximity`](crate::model::KeySource::Proximity) and name no target of their own follow the nearest one.
+/// [`KeySource::Proximity`](crate::model::KeySource::Proximity) and name no target of their
+/// own follow the nearest one.
 #[derive(Component, Reflect, Clone, Copy, Debug, Default, PartialEq, Eq)]
 #[reflect(Component, Default)]
 pub struct BadfProximity;
@@ -21,8 +22,8 @@ pub struct BadfProximity;
 pub struct BadfProximityTarget(pub Entity);
 
 /// The world-space vector from `at` (an object's origin) to its target: the position of
-/// `named` (its [`BadfProximityTarget`]) when given — `None` if that entity has no position
-/// in `positions` — else to the nearest of `marked` (the [`BadfProximity`] entities'
+/// `named` (its [`BadfProximityTarget`]) when given — `None` if `position_of` gives that
+/// entity none — else to the nearest of `marked` (the [`BadfProximity`] entities'
 /// positions, with their entities; `object` itself is skipped, and so is a target at `at`).
 /// Ties go to the first in `marked`'s order. A linear scan: O(marked) per object.
 pub fn proximity_vector(

@@ -33,6 +33,8 @@ mod gpu_degenerate;
 #[cfg(feature = "headless")]
 mod gpu_entity_keys;
 #[cfg(feature = "headless")]
+mod gpu_key_proximity;
+#[cfg(feature = "headless")]
 mod gpu_keys;
 #[cfg(feature = "headless")]
 mod gpu_lights;
@@ -60,6 +62,7 @@ mod keys_weights;
 mod meshes;
 #[cfg(feature = "headless")]
 mod model_badf;
+mod model_combine;
 mod model_profile;
 mod model_shape;
 mod model_validation;

@@ -106,21 +106,23 @@ fn apply_lit(c: vec4<f32>, layer: BadfLayer, g: Geometry) -> vec4<f32> {
     let combine = (layer.scene.z >> SCENE_COMBINE_SHIFT) & 3u;
     if combine == COMBINE_DOMINANT {
         // The light of largest E (before shadows; the first of equals), then the layer
-        // applied once, for it alone.
+        // applied once, for it alone: its shadow looked up for that light only.
         var best = end;
-        var best_e = 0.0;
+        var best_s: LightSample;
         for (var i = start; i < end; i += 1u) {
             let s = clustered_sample(get_clusterable_object_id(i), i >= first_spot, g.surface, false);
-            if s.found && s.in_range && (best == end || s.illuminance > best_e) {
+            if s.found && s.in_range && (best == end || s.illuminance > best_s.illuminance) {
                 best = i;
-                best_e = s.illuminance;
+                best_s = s;
             }
         }
         if best == end {
             return c;
         }
-        let s = clustered_sample(get_clusterable_object_id(best), best >= first_spot, g.surface, shadows);
-        return apply_sample(c, layer, g, lk, s);
+        if shadows {
+            best_s = clustered_sample(get_clusterable_object_id(best), best >= first_spot, g.surface, true);
+        }
+        return apply_sample(c, layer, g, lk, best_s);
     }
     // Sum: the changes each light makes over c, added; Max: per channel the change of
     // largest magnitude (the larger of two equal ones). Neither depends on the clusters'
