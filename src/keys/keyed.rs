@@ -3,7 +3,7 @@
 use bevy::math::{DQuat, DVec3};
 
 use super::{KeyError, KeyWeights};
-use crate::model::{Badf, EvalContext, FrameSpace, KeySource, Keys};
+use crate::model::{Badf, EvalContext, FrameSpace, KeySource, Keys, axis_weights};
 
 /// Where a drawn object is, for the key sources that read it: its rotation (the `…InObject`
 /// sources) and the direction to its proximity target ([`KeySource::Proximity`]).
@@ -14,6 +14,10 @@ pub struct KeyObject {
     /// World-space vector (any length) from the object's origin to its proximity target, if
     /// it has one.
     pub to_target: Option<DVec3>,
+    /// The input of a scalar key axis ([`crate::model::AxisSource`]): the point's distance
+    /// from the camera (`Depth`, world units), the clock (`Time`, seconds) or the entity's
+    /// [`BadfValue`](super::BadfValue) (`Value`). `None` (or not finite): the axis' first key.
+    pub axis: Option<f64>,
 }
 
 impl Default for KeyObject {
@@ -28,6 +32,7 @@ impl From<DQuat> for KeyObject {
         Self {
             rotation,
             to_target: None,
+            axis: None,
         }
     }
 }
@@ -97,13 +102,33 @@ impl KeyedBadf {
         })
     }
 
-    /// The BADF in effect at key direction `omega`.
+    /// The BADF in effect at key direction `omega`, the axis (if any) at its first key.
     pub fn at(&self, omega: DVec3) -> Badf {
-        self.keys.interpolate(&self.badf, &self.weights.eval(omega))
+        self.at_axis(omega, None)
+    }
+
+    /// The BADF in effect at key direction `omega` and axis input `input` ([`KeyObject::axis`]):
+    /// the tensor product of the key directions' and the axis keys' weights ([`Keys::blend`]).
+    pub fn at_axis(&self, omega: DVec3, input: Option<f64>) -> Badf {
+        let w = self.weights.eval(omega);
+        let a = self.axis_weights(input);
+        self.keys.blend(&self.badf, &w, &a)
+    }
+
+    /// The axis weights w_m(s) at axis input `input` (`[1]` without an axis; the first key for
+    /// `None` or a non-finite input).
+    pub fn axis_weights(&self, input: Option<f64>) -> Vec<f64> {
+        match &self.keys.axis {
+            Some(axis) => {
+                let s = input.and_then(|x| axis.source.s(x)).unwrap_or(f64::NAN);
+                axis_weights(&axis.positions(), s)
+            }
+            None => vec![1.0],
+        }
     }
 
     /// The reference value at normal `n`, view `v` (world space), for `object` (its rotation,
-    /// and its proximity target if the keys read one).
+    /// its proximity target if the keys read one, and the axis input if they have an axis).
     pub fn eval(
         &self,
         n: DVec3,
@@ -111,7 +136,8 @@ impl KeyedBadf {
         ctx: &EvalContext,
         object: impl Into<KeyObject>,
     ) -> [f64; 4] {
+        let object = object.into();
         let omega = key_direction(self.keys.source, v, ctx, object);
-        self.at(omega).eval(n, v, ctx)
+        self.at_axis(omega, object.axis).eval(n, v, ctx)
     }
 }

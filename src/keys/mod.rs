@@ -3,7 +3,8 @@
 //!
 //! [`KeySphere`]: the tessellated sphere and O(1) point location; [`solve`]: the
 //! least-squares biharmonic solve; [`KeyWeights`]: clamping, renormalisation and evaluation;
-//! [`proximity`]: the targets of [`KeySource::Proximity`](crate::model::KeySource::Proximity).
+//! [`proximity`]: the targets of [`KeySource::Proximity`](crate::model::KeySource::Proximity);
+//! [`BadfValue`]: the game's number for a `Value` key axis.
 
 mod biharmonic;
 mod error;
@@ -11,6 +12,7 @@ mod gpu;
 mod keyed;
 pub mod proximity;
 mod sphere;
+mod value;
 mod weights;
 
 pub use biharmonic::{BiharmonicWeights, solve};
@@ -20,4 +22,5 @@ pub(crate) use gpu::register_shader;
 pub use keyed::{KeyObject, KeyedBadf, key_direction};
 pub use proximity::{BadfProximity, BadfProximityTarget};
 pub use sphere::{KeySphere, Location};
+pub use value::BadfValue;
 pub use weights::{KeyWeights, smooth_step};

@@ -192,7 +192,14 @@ impl From<&BadfMaterial> for BadfPipelineKey {
         BadfPipelineKey::new(&material.badf, &material.frame)
             .with_shape(material.uses_shape())
             .with_keys(!material.keys.is_empty())
-            .with_keys_per_pixel(material.keys.source.per_pixel())
+            .with_keys_per_pixel(material.keys.per_pixel())
+            .with_keys_depth(
+                material
+                    .keys
+                    .axis
+                    .as_ref()
+                    .is_some_and(|a| a.source.per_pixel()),
+            )
             .with_debug_curvature(material.debug_view == BadfDebugView::Curvature)
             .with_double_sided(material.double_sided)
             .with_surface(

@@ -113,7 +113,15 @@ impl EntityKeySets {
 /// pipeline does not compile them.
 fn entity_key_error(keys: &Keys, material: &BadfMaterial) -> Result<(), String> {
     crate::model::validate(&material.badf, keys).map_err(|e| e.to_string())?;
-    if keys.source.per_pixel() {
+    if let Some(axis) = keys.axis.as_ref().filter(|a| a.source.per_pixel()) {
+        return Err(format!(
+            "axis.source: {} varies per pixel, and an entity's keys are blended once per view \
+             × draw (allowed: Time, Value; a Depth axis belongs on the material, \
+             BadfMaterial::keys)",
+            axis.source.name()
+        ));
+    }
+    if keys.per_pixel() {
         return Err(format!(
             "source: {:?} varies per pixel, and an entity's keys are blended once per view × \
              draw (allowed: LightInView, ViewInWorld, ViewInObject, Proximity; per-pixel keys \
@@ -122,10 +130,22 @@ fn entity_key_error(keys: &Keys, material: &BadfMaterial) -> Result<(), String> 
         ));
     }
     if !material.uses_shape() {
-        for (k, key) in keys.keys.iter().enumerate() {
-            if let Some(i) = key.layers.iter().position(|l| l.keys_shape()) {
+        let axis_keys = keys.axis.iter().flat_map(|a| &a.keys);
+        let all = keys
+            .keys
+            .iter()
+            .map(|k| &k.layers)
+            .enumerate()
+            .map(|(k, l)| (format!("keys[{k}]"), l))
+            .chain(
+                axis_keys
+                    .enumerate()
+                    .map(|(m, key)| (format!("axis.keys[{m}]"), &key.layers)),
+            );
+        for (k, layers) in all {
+            if let Some(i) = layers.iter().position(|l| l.keys_shape()) {
                 return Err(format!(
-                    "keys[{k}].layers[{i}]: gives the layer shape features, which its material \
+                    "{k}.layers[{i}]: gives the layer shape features, which its material \
                      has none of, so its pipeline reads no curvature (give one of the material's \
                      layers or keys shape features)"
                 ));

@@ -15,7 +15,9 @@ use bevy::render::render_resource::{BufferUsages, ShaderType};
 use bevy::render::storage::ShaderBuffer;
 
 use super::uniform::{eval_space_light, rgba, sanitize_profile, sanitize_shape};
-use crate::model::{Badf, FrameSpace, IlluminationFrame, Keys, Layer, MAX_KEYS, MAX_LAYERS};
+use crate::model::{
+    AxisSource, Badf, FrameSpace, IlluminationFrame, Keys, Layer, MAX_KEYS, MAX_LAYERS,
+};
 
 /// One layer's values at one key on the GPU (80 bytes): the light in the layer's evaluation
 /// space (the frame applied, as for the base layer) and the raw (τ, f, c), from which the
@@ -72,9 +74,18 @@ pub(crate) struct BadfKeyTable {
     /// [`KEY_FIELD_CONCAVE`], [`KEY_FIELD_SHAPE`]. The shader blends only those (the others
     /// are the base layer's, exactly what blending equal values would give).
     pub fields: [UVec4; MAX_LAYERS / 4],
-    /// Layer i at key k is `layers[k * MAX_LAYERS + i]` (the first `count * MAX_LAYERS`
-    /// entries; the rest are zero).
+    /// Layer i at entry e is `layers[e * MAX_LAYERS + i]` (the first `count * MAX_LAYERS`
+    /// entries; the rest are zero). Entry e is key direction e, or, with a `Depth` axis, key
+    /// direction e % K at axis key e / K (K the number of key directions, at least 1:
+    /// [`Keys::grid_layer`]).
     pub layers: [KeyLayerUniform; MAX_KEYS * MAX_LAYERS],
+    /// A `Depth` axis: (1, its number of keys M, the number of key directions K (0: none), 0);
+    /// zero without one (the others are blended per draw, not from this table).
+    pub axis: UVec4,
+    /// A `Depth` axis: (near, far, 1 / ln(far / near), 0), world units.
+    pub axis_range: Vec4,
+    /// A `Depth` axis: its keys' positions s_m ∈ [0, 1], key m at `axis_at[m / 4][m % 4]`.
+    pub axis_at: [Vec4; 2],
 }
 
 impl Default for BadfKeyTable {
@@ -86,6 +97,9 @@ impl Default for BadfKeyTable {
             keyed_layers: 0,
             fields: [UVec4::ZERO; MAX_LAYERS / 4],
             layers: [KeyLayerUniform::default(); MAX_KEYS * MAX_LAYERS],
+            axis: UVec4::ZERO,
+            axis_range: Vec4::ZERO,
+            axis_at: [Vec4::ZERO; 2],
         }
     }
 }
@@ -117,7 +131,12 @@ fn entry(at: &Layer, frame: &IlluminationFrame) -> KeyLayerUniform {
 /// Prepares `keys` of `badf` under `frame` for the GPU; like [`super::prepare`], sanitises
 /// instead of trusting (at most `MAX_KEYS` keys and `MAX_LAYERS` layers).
 pub(crate) fn prepare_keys(badf: &Badf, keys: &Keys, frame: &IlluminationFrame) -> BadfKeyTable {
-    let count = keys.keys.len().min(MAX_KEYS);
+    let depth = keys.axis.as_ref().filter(|a| a.source.per_pixel());
+    let (k_count, m_count) = match depth {
+        Some(axis) => (keys.keys.len().max(1), axis.keys.len()),
+        None => (keys.keys.len(), 1),
+    };
+    let count = (k_count * m_count).min(MAX_KEYS);
     let main = frame.to_space(bevy::math::DVec3::Z).as_vec3();
     let mut table = BadfKeyTable {
         main_light: main.extend(f32::from(u8::from(frame.space == FrameSpace::View))),
@@ -125,10 +144,30 @@ pub(crate) fn prepare_keys(badf: &Badf, keys: &Keys, frame: &IlluminationFrame) 
         source: keys.source as u32,
         ..Default::default()
     };
+    if let Some(axis) = depth
+        && let AxisSource::Depth { near, far } = axis.source
+    {
+        table.axis = UVec4::new(
+            axis.source.code(),
+            m_count.min(MAX_KEYS) as u32,
+            keys.keys.len().min(MAX_KEYS) as u32,
+            0,
+        );
+        table.axis_range = Vec4::new(
+            near as f32,
+            far as f32,
+            (1.0 / (far / near).ln()) as f32,
+            0.0,
+        );
+        for (m, key) in axis.keys.iter().take(MAX_KEYS).enumerate() {
+            table.axis_at[m / 4][m % 4] = key.at as f32;
+        }
+    }
     let fields = key_fields(badf, keys, frame);
     for (i, base) in badf.layers.iter().take(MAX_LAYERS).enumerate() {
-        for (k, key) in keys.keys.iter().take(count).enumerate() {
-            table.layers[k * MAX_LAYERS + i] = entry(&key.layer(i, base), frame);
+        for e in 0..count {
+            let (k, m) = (e % k_count, e / k_count);
+            table.layers[e * MAX_LAYERS + i] = entry(&keys.grid_layer(k, m, i, base), frame);
         }
         table.fields[i / 4][i % 4] = fields[i];
         if fields[i] != 0 {
@@ -145,8 +184,10 @@ pub(crate) fn key_fields(badf: &Badf, keys: &Keys, frame: &IlluminationFrame) ->
     let mut out = [0; MAX_LAYERS];
     for (i, base) in badf.layers.iter().take(MAX_LAYERS).enumerate() {
         let unkeyed = entry(base, frame);
-        for key in keys.keys.iter().take(MAX_KEYS) {
-            let e = entry(&key.layer(i, base), frame);
+        let axis_keys = keys.axis.as_ref().map_or(1, |a| a.keys.len());
+        let grid = (0..axis_keys).flat_map(|m| (0..keys.keys.len().max(1)).map(move |k| (k, m)));
+        for (k, m) in grid {
+            let e = entry(&keys.grid_layer(k, m, i, base), frame);
             for (bit, changed) in [
                 (KEY_FIELD_LIGHT, e.light != unkeyed.light),
                 (KEY_FIELD_PROFILE, e.profile != unkeyed.profile),

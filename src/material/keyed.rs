@@ -33,9 +33,9 @@ impl KeySetId {
     pub fn of(keys: &Keys) -> Option<Self> {
         (!keys.is_empty()).then(|| {
             let dirs = keys
-                .keys
+                .directions()
                 .iter()
-                .map(|k| k.direction.normalize_or_zero().to_array().map(f64::to_bits))
+                .map(|d| d.normalize_or_zero().to_array().map(f64::to_bits))
                 .collect();
             Self(keys.level, dirs)
         })
@@ -119,10 +119,7 @@ pub fn update_key_weights(
         let Some(material) = materials.get(id) else {
             continue;
         };
-        per_draw.update(
-            id,
-            !material.keys.is_empty() && !material.keys.source.per_pixel(),
-        );
+        per_draw.update(id, !material.keys.is_empty() && !material.keys.per_pixel());
         let Some(set) = KeySetId::of(&material.keys) else {
             continue;
         };

@@ -27,8 +27,13 @@ use super::keyed::KeySetId;
 use super::keyed_slots::{KeyedEntity, KeyedSlots, LookKey};
 use super::uniform::prepare_layer;
 use crate::keys::proximity::proximity_vector;
-use crate::keys::{BadfProximity, BadfProximityTarget, KeyObject, KeyWeights, key_direction};
-use crate::model::{Badf, EvalContext, FrameSpace, IlluminationFrame, KeySource, Keys, MAX_LAYERS};
+use crate::keys::{
+    BadfProximity, BadfProximityTarget, BadfValue, KeyObject, KeyWeights, key_direction,
+};
+use crate::model::{
+    AxisSource, Badf, EvalContext, FrameSpace, IlluminationFrame, KeySource, Keys, MAX_LAYERS,
+    axis_weights,
+};
 use crate::scene_table::{
     DRAW_TAG, DrawSlots, ENTITY_FRAME_TEXELS, EntityFrameTexels, KEYED_ENTRY_TEXELS,
     KEYED_LAYER_TEXELS, KEYED_VIEWS, KeyedDrawTexels,
@@ -157,6 +162,8 @@ struct KeyedDraw<'a> {
     weights: &'a KeyWeights,
     frame: IlluminationFrame,
     object: KeyObject,
+    /// s on the keys' axis (NaN without one, or without an input: the first key).
+    s: f64,
 }
 
 impl KeyedDraw<'_> {
@@ -202,12 +209,17 @@ impl KeyedDraw<'_> {
             let key = (
                 [up[0], up[1], up[2], back[0], back[1], back[2]],
                 omega.to_array().map(f64::to_bits),
+                self.s.to_bits(),
                 self.look,
             );
             if *held == Some(key) {
                 continue;
             }
-            let blended = self.keys.interpolate(&m.badf, &self.weights.eval(omega));
+            let a = match &self.keys.axis {
+                Some(axis) => axis_weights(&axis.positions(), self.s),
+                None => Vec::new(),
+            };
+            let blended = self.keys.blend(&m.badf, &self.weights.eval(omega), &a);
             entry.copy_from_slice(&entry_texels(view, &blended.layers, m));
             *held = Some(key);
             written = true;
@@ -216,15 +228,48 @@ impl KeyedDraw<'_> {
     }
 }
 
-/// What a BADF draw is read with: its entity, material, transform, draw tag and named
-/// proximity target.
+/// What a BADF draw is read with: its entity, material, transform, draw tag, named
+/// proximity target and value for a `Value` axis.
 type DrawItem = (
     Entity,
     &'static MeshMaterial3d<BadfMaterial>,
     &'static GlobalTransform,
     Option<&'static MeshTag>,
-    Option<&'static BadfProximityTarget>,
+    (
+        Option<&'static BadfProximityTarget>,
+        Option<&'static BadfValue>,
+    ),
 );
+
+/// s on the per-draw axis of `keys` for `entity` (NaN without an axis or an input: the first
+/// key): the clock for `Time` (`seconds`), its [`BadfValue`] for `Value` (one warning, through
+/// `warned`, the first time an entity has none or a value that is not finite).
+fn axis_s(
+    keys: &Keys,
+    entity: Entity,
+    (seconds, value): (f64, Option<&BadfValue>),
+    warned: &mut HashSet<Entity>,
+) -> f64 {
+    let Some(axis) = &keys.axis else {
+        return f64::NAN;
+    };
+    let input = match axis.source {
+        AxisSource::Time { .. } => Some(seconds),
+        AxisSource::Value => {
+            let v = value.map(|v| f64::from(v.0)).filter(|v| v.is_finite());
+            if v.is_none() && warned.insert(entity) {
+                warn!(
+                    "{entity}'s look is keyed along a Value axis, and it has no finite BadfValue \
+                     ({value:?}): it draws the axis' first key until it has one"
+                );
+            }
+            v
+        }
+        // Per pixel: not blended here.
+        AxisSource::Depth { .. } => None,
+    };
+    input.and_then(|x| axis.source.s(x)).unwrap_or(f64::NAN)
+}
 
 /// The entities marked as proximity targets, with their transforms.
 type ProximityTargets<'w, 's> =
@@ -273,7 +318,7 @@ fn key_object(
 #[allow(clippy::too_many_arguments)]
 pub fn publish_keyed_draws(
     cameras: Query<(Entity, &Camera, &GlobalTransform), With<Camera3d>>,
-    draws: Query<DrawItem>,
+    (draws, time): (Query<DrawItem>, Res<Time>),
     (marked, positions): (ProximityTargets, Query<&GlobalTransform>),
     (keyed, own): (Res<PerDrawKeyedMaterials>, Res<EntityKeySets>),
     materials: Res<Assets<BadfMaterial>>,
@@ -290,7 +335,8 @@ pub fn publish_keyed_draws(
     let mut written = false;
     let views = key_views(&cameras, &mut slots);
     let mut seen = HashSet::new();
-    for (entity, material, transform, tag, named) in &draws {
+    let seconds = time.elapsed_secs_f64();
+    for (entity, material, transform, tag, (named, value)) in &draws {
         let id = material.id();
         let checked = own.checked(entity);
         let generation = keyed.0.get(&id).copied();
@@ -328,6 +374,7 @@ pub fn publish_keyed_draws(
             (&marked, &positions),
             &mut slots.warned_targets,
         );
+        let s = axis_s(keys, entity, (seconds, value), &mut slots.warned_values);
         let draw = KeyedDraw {
             material: m,
             keys,
@@ -335,6 +382,7 @@ pub fn publish_keyed_draws(
             weights: w,
             frame,
             object,
+            s,
         };
         let range = slots.slots.texel_range(slot);
         let entry = slots.entities.get_mut(&entity).expect("slot taken above");

@@ -19,14 +19,16 @@ pub struct KeyedSlots {
     pub(super) warned_views: bool,
     /// Whether an object keyed by proximity was found without a target (warned once).
     pub(super) warned_targets: bool,
+    /// Entities keyed along a `Value` axis found without a finite value (warned once each).
+    pub(super) warned_values: HashSet<Entity>,
 }
 
 /// What a look was blended from: the material, its change count (per-draw keyed materials),
 /// and the entity's own keys' change count (0: the material's keys).
 pub(super) type LookKey = (AssetId<BadfMaterial>, u64, u64);
 
-/// What an entry was written for: the view's axes, ω (bit patterns), and the look.
-pub(super) type EntryKey = ([u32; 6], [u64; 3], LookKey);
+/// What an entry was written for: the view's axes, ω and s (bit patterns), and the look.
+pub(super) type EntryKey = ([u32; 6], [u64; 3], u64, LookKey);
 
 /// One entity's keyed slot.
 #[derive(Debug)]
@@ -48,6 +50,7 @@ impl Default for KeyedSlots {
             warned: HashSet::default(),
             warned_views: false,
             warned_targets: false,
+            warned_values: HashSet::default(),
         }
     }
 }

@@ -77,6 +77,10 @@ bitflags::bitflags! {
         /// The composite is scene-referred radiance
         /// ([`BadfOutput::Scene`](crate::output::BadfOutput::Scene)), not the authored colour.
         const SCENE_OUTPUT = 1 << 25;
+        /// With `KEYS_PER_PIXEL`: the keys have a `Depth` axis, whose weights the fragment
+        /// finds from its distance to the camera (the key table holds key directions × axis
+        /// keys).
+        const KEYS_DEPTH = 1 << 26;
     }
 }
 
@@ -125,11 +129,24 @@ impl BadfPipelineKey {
                 Self::KEYS_PER_PIXEL,
                 keyed && self.contains(Self::KEYS_PER_PIXEL),
             )
+            .with_if(Self::KEYS_DEPTH, keyed && self.contains(Self::KEYS_DEPTH))
     }
 
     /// The same key with ω per pixel (when `per_pixel` and the key has `KEYS`).
     pub fn with_keys_per_pixel(self, per_pixel: bool) -> Self {
         self.with_if(Self::KEYS_PER_PIXEL, per_pixel && self.contains(Self::KEYS))
+            .with_if(
+                Self::KEYS_DEPTH,
+                per_pixel && self.contains(Self::KEYS | Self::KEYS_DEPTH),
+            )
+    }
+
+    /// The same key with a `Depth` key axis (when `depth` and the key has `KEYS_PER_PIXEL`).
+    pub fn with_keys_depth(self, depth: bool) -> Self {
+        self.with_if(
+            Self::KEYS_DEPTH,
+            depth && self.contains(Self::KEYS_PER_PIXEL),
+        )
     }
 
     /// Whether a draw's own illumination frame
@@ -255,10 +272,10 @@ impl BadfPipelineKey {
     /// background-only key, for layered BADFs lit by the illumination frame each non-empty set
     /// of shading types × each non-empty set of blends × (view space or not, where a screen
     /// layer does not force it) × (keys or not) × (shape features or not): 1 + (3·2 + 4)·15·2·2
-    /// = 601; with all four blends, keys per pixel too (`KEYS_PER_PIXEL`; the weights' code
-    /// does not depend on the blends): 20 more; the 128
-    /// [`BadfPipelineKey::lit_permutations`] and the 32
-    /// [`BadfPipelineKey::surface_permutations`]: 781.
+    /// = 601; with all four blends, keys per pixel too (`KEYS_PER_PIXEL`, and that with a
+    /// `Depth` axis, `KEYS_DEPTH`; the weights' code does not depend on the blends): 40 more;
+    /// the 128 [`BadfPipelineKey::lit_permutations`] and the 32
+    /// [`BadfPipelineKey::surface_permutations`]: 801.
     pub fn permutations() -> Vec<Self> {
         let mut keys = vec![Self::empty()];
         for shadings in 1u32..8 {
@@ -277,7 +294,9 @@ impl BadfPipelineKey {
                         keys.push(key);
                         keys.push(key.with_keys(true));
                         if blends == 0b1111 {
-                            keys.push(key.with_keys(true).with_keys_per_pixel(true));
+                            let per_pixel = key.with_keys(true).with_keys_per_pixel(true);
+                            keys.push(per_pixel);
+                            keys.push(per_pixel.with_keys_depth(true));
                         }
                     }
                 }

@@ -197,6 +197,12 @@ pub enum ErrorKind {
     /// A key set without keys where one is needed (solving weights).
     #[error("at least one key direction is needed")]
     NoKeys,
+    /// A scalar key axis without keys.
+    #[error("a key axis needs at least one key")]
+    NoAxisKeys,
+    /// Two kinds of keys that cannot be combined.
+    #[error("{0}")]
+    Unsupported(&'static str),
     /// Two key directions coincide or are closer than the key sphere resolves.
     #[error(
         "keys[{a}] and keys[{b}] are {angle_deg:.3}° apart, closer than the sphere's resolution \

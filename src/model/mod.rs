@@ -4,6 +4,7 @@
 //! one entry point every consumer uses; errors are typed values, [`BadfError`]). The f32
 //! preparation the GPU consumes is `material::prepare`.
 
+mod axis;
 mod badf;
 mod color;
 mod combine;
@@ -16,6 +17,9 @@ mod overrides;
 mod profile;
 mod shape;
 
+pub use axis::{
+    AxisKey, AxisSource, KeyAxis, MAX_AXIS_EXTENT, MAX_AXIS_KEYS, MAX_AXIS_VALUE, axis_weights,
+};
 pub use badf::{Badf, angle_between, validate};
 pub use color::{Rgba, linear_to_srgb, srgb_to_linear};
 pub use combine::LightCombine;

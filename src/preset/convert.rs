@@ -7,8 +7,8 @@ use super::error::{FieldError, PresetError, PresetProblem};
 use super::locate::{locate, offset_of, path_at};
 use super::schema::*;
 use crate::model::{
-    Badf, BadfError, ErrorKind, IlluminationFrame, Key, Keys, Layer, LayerKey, Profile, Rgba,
-    SceneLight, Shape,
+    AxisKey, Badf, BadfError, ErrorKind, IlluminationFrame, Key, KeyAxis, Keys, Layer, LayerKey,
+    Profile, Rgba, SceneLight, Shape,
 };
 
 /// RON as presets use it: `implicit_some`, so `name: "Toon"` needs no `Some(…)`.
@@ -128,6 +128,37 @@ impl LayerDef {
     }
 }
 
+impl LayerKeyDef {
+    fn to_layer_key(&self) -> LayerKey {
+        let l = self;
+        LayerKey {
+            light: l.light.map(vec3),
+            offset: l.offset.map(rad),
+            fall_off: l.fall_off.map(rad),
+            cut_off: l.cut_off.map(rad),
+            color: l.color.map(rgba),
+            slope: l.slope,
+            shape_offset: l.shape_offset.map(rad),
+            convex: l.convex.map(rgba),
+            concave: l.concave.map(rgba),
+        }
+    }
+
+    fn of(l: &LayerKey) -> Self {
+        LayerKeyDef {
+            light: l.light.map(Into::into),
+            offset: l.offset.map(deg),
+            fall_off: l.fall_off.map(deg),
+            cut_off: l.cut_off.map(deg),
+            color: l.color.map(color),
+            slope: l.slope,
+            shape_offset: l.shape_offset.map(deg),
+            convex: l.convex.map(color),
+            concave: l.concave.map(color),
+        }
+    }
+}
+
 impl KeysDef {
     fn to_keys(&self) -> Keys {
         Keys {
@@ -138,23 +169,20 @@ impl KeysDef {
                 .iter()
                 .map(|key| Key {
                     direction: vec3(key.direction),
-                    layers: key
-                        .layers
-                        .iter()
-                        .map(|l| LayerKey {
-                            light: l.light.map(vec3),
-                            offset: l.offset.map(rad),
-                            fall_off: l.fall_off.map(rad),
-                            cut_off: l.cut_off.map(rad),
-                            color: l.color.map(rgba),
-                            slope: l.slope,
-                            shape_offset: l.shape_offset.map(rad),
-                            convex: l.convex.map(rgba),
-                            concave: l.concave.map(rgba),
-                        })
-                        .collect(),
+                    layers: key.layers.iter().map(LayerKeyDef::to_layer_key).collect(),
                 })
                 .collect(),
+            axis: self.axis.as_ref().map(|axis| KeyAxis {
+                source: axis.source,
+                keys: axis
+                    .keys
+                    .iter()
+                    .map(|key| AxisKey {
+                        at: key.at,
+                        layers: key.layers.iter().map(LayerKeyDef::to_layer_key).collect(),
+                    })
+                    .collect(),
+            }),
         }
     }
 }
@@ -245,23 +273,20 @@ impl PresetFile {
                 .iter()
                 .map(|k| KeyDef {
                     direction: k.direction.into(),
-                    layers: k
-                        .layers
-                        .iter()
-                        .map(|l| LayerKeyDef {
-                            light: l.light.map(Into::into),
-                            offset: l.offset.map(deg),
-                            fall_off: l.fall_off.map(deg),
-                            cut_off: l.cut_off.map(deg),
-                            color: l.color.map(color),
-                            slope: l.slope,
-                            shape_offset: l.shape_offset.map(deg),
-                            convex: l.convex.map(color),
-                            concave: l.concave.map(color),
-                        })
-                        .collect(),
+                    layers: k.layers.iter().map(LayerKeyDef::of).collect(),
                 })
                 .collect(),
+            axis: p.keys.axis.as_ref().map(|axis| AxisDef {
+                source: axis.source,
+                keys: axis
+                    .keys
+                    .iter()
+                    .map(|k| AxisKeyDef {
+                        at: k.at,
+                        layers: k.layers.iter().map(LayerKeyDef::of).collect(),
+                    })
+                    .collect(),
+            }),
         });
         PresetFile {
             version: FORMAT_VERSION,

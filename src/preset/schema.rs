@@ -9,7 +9,7 @@ use serde::de::{self, SeqAccess, Visitor};
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 use crate::model::{
-    Blend, ColorSource, FrameSpace, KeySource, LightCombine, LightSource, ShadingType,
+    AxisSource, Blend, ColorSource, FrameSpace, KeySource, LightCombine, LightSource, ShadingType,
 };
 
 /// The format version this build reads and writes.
@@ -143,6 +143,33 @@ pub struct KeysDef {
     /// The keys.
     #[serde(default)]
     pub keys: Vec<KeyDef>,
+    /// Keys along a scalar axis (depth, time or a game value), combined with the key
+    /// directions.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub axis: Option<AxisDef>,
+}
+
+/// Keys along a scalar axis: `axis: (source: Depth(near: 2.0, far: 40.0), keys: [...])`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AxisDef {
+    /// Where s comes from: `Depth(near, far)` (world units), `Time(period)` (seconds, the
+    /// period optional) or `Value` (the entity's `BadfValue`).
+    pub source: AxisSource,
+    /// The keys, in increasing order of `at`.
+    #[serde(default)]
+    pub keys: Vec<AxisKeyDef>,
+}
+
+/// One key on a scalar axis and the layers' values there.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AxisKeyDef {
+    /// The key's position: s ∈ [0, 1] (Depth), seconds (Time), a value (Value).
+    pub at: f64,
+    /// Values per layer, in layer order; `()` keeps the values of the key direction.
+    #[serde(default)]
+    pub layers: Vec<LayerKeyDef>,
 }
 
 /// One key direction and the layers' values there.

@@ -65,6 +65,7 @@ fn proximity_keys_follow_the_nearest_or_the_named_target() {
                 let object = KeyObject {
                     rotation: rotation(i),
                     to_target,
+                    axis: None,
                 };
                 let ctx = EvalContext::default();
                 let omega =

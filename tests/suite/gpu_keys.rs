@@ -219,6 +219,7 @@ fn perspective_keys_per_draw_and_per_pixel_match_the_reference() {
                 }],
             },
         ],
+        axis: None,
     };
     let sources = [KeySource::ViewInWorld, KeySource::ViewInWorldPerPixel];
     let (w, h) = (320u32, 160u32);

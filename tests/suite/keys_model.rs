@@ -128,6 +128,7 @@ fn key_direction_per_source() {
     let object = bevy_badf::keys::KeyObject {
         rotation: obj,
         to_target: Some(to_target),
+        axis: None,
     };
     let o = key_direction(KeySource::Proximity, v, &ctx, object);
     assert!((obj * o - to_target / 5.0).length() < 1e-12, "{o}");
@@ -135,6 +136,7 @@ fn key_direction_per_source() {
         let object = bevy_badf::keys::KeyObject {
             rotation: obj,
             to_target: none,
+            axis: None,
         };
         assert_eq!(
             key_direction(KeySource::Proximity, v, &ctx, object),

@@ -33,6 +33,8 @@ mod gpu_degenerate;
 #[cfg(feature = "headless")]
 mod gpu_entity_keys;
 #[cfg(feature = "headless")]
+mod gpu_key_axes;
+#[cfg(feature = "headless")]
 mod gpu_key_proximity;
 #[cfg(feature = "headless")]
 mod gpu_keys;
@@ -61,6 +63,7 @@ mod keys_model;
 mod keys_weights;
 mod meshes;
 #[cfg(feature = "headless")]
+mod model_axis;
 mod model_badf;
 mod model_combine;
 mod model_profile;

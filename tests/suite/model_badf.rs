@@ -288,7 +288,7 @@ use crate::common::permutations;
 fn key_of_every_permutation_example_is_that_permutation() {
     use bevy_badf::material::BadfPipelineKey;
     let keys = BadfPipelineKey::permutations();
-    assert_eq!(keys.len(), 781);
+    assert_eq!(keys.len(), 801);
     let distinct: std::collections::HashSet<_> = keys.iter().collect();
     assert_eq!(distinct.len(), keys.len(), "permutations repeat");
     for key in &keys {
@@ -307,7 +307,8 @@ fn key_of_every_permutation_example_is_that_permutation() {
             BadfPipelineKey::new(&badf, &frame)
                 .with_shape(shaped)
                 .with_keys(!k.is_empty())
-                .with_keys_per_pixel(k.source.per_pixel())
+                .with_keys_per_pixel(k.per_pixel())
+                .with_keys_depth(k.axis.as_ref().is_some_and(|a| a.source.per_pixel()))
                 .with_surface(
                     m.reads_base_color(),
                     s.base_color_texture.is_some(),

@@ -245,6 +245,46 @@ const MALFORMED: &[(&str, &str, usize, usize, &str, &str)] = &[
         "keys.keys[0].layers[0].shape_offset",
         "-190° is out of range",
     ),
+    (
+        "depth axis with near beyond far",
+        "(version: 1, layers: [()], keys: (axis: (source: Depth(near: 5.0, far: 2.0), keys: [(at: 0.0)])))",
+        1,
+        67,
+        "keys.axis.source.far",
+        "2 is out of range (allowed: near (5) < value ≤ 1000000000)",
+    ),
+    (
+        "NaN axis key position",
+        "(version: 1, layers: [()], keys: (axis: (source: Value, keys: [(at: NaN)])))",
+        1,
+        65,
+        "keys.axis.keys[0].at",
+        "NaN is not a finite number",
+    ),
+    (
+        "two axis keys at the same s",
+        "(version: 1, layers: [()], keys: (axis: (source: Time(), keys: [(at: 0.5), (at: 0.5)])))",
+        1,
+        77,
+        "keys.axis.keys[1].at",
+        "0.5 is out of range (allowed: the previous key's at (0.5) < value",
+    ),
+    (
+        "depth axis with a per-draw key source",
+        "(version: 1, layers: [()], keys: (source: ViewInWorld, keys: [(direction: (0.0, 0.0, 1.0))], axis: (source: Depth(near: 1.0, far: 9.0), keys: [(at: 0.0)])))",
+        1,
+        101,
+        "keys.axis.source",
+        "a Depth axis combines with per-pixel key directions",
+    ),
+    (
+        "unknown axis source",
+        "(version: 1, layers: [()], keys: (axis: (source: Health, keys: [(at: 0.0)])))",
+        1,
+        50,
+        "keys.axis.source",
+        "Unexpected variant named `Health` in enum `AxisSource`",
+    ),
 ];
 
 #[test]

@@ -148,6 +148,7 @@ fn keys(layers: usize) -> impl Strategy<Value = Option<KeysDef>> {
                     layers: layer_keys.clone(),
                 })
                 .collect(),
+            axis: None,
         })
     })
 }

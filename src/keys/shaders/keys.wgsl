@@ -1,4 +1,5 @@
 // Mirrors src/keys (sphere.rs: O(1) location; weights.rs: smooth step and renormalisation;
+// model/axis.rs: a Depth axis' weights, tensor product with the key directions' weights;
 // material/keyed_draws.rs: the keyed entries of per-draw sources, a material's or an entity's own
 // keys) and src/model/keys.rs (Eq. 9: keyed parameters blended by the weights, per pixel for the
 // per-pixel sources).
@@ -233,6 +234,62 @@ fn key_weights_at(omega_in: vec3<f32>) -> array<f32, MAX_KEYS> {
     }
     return w;
 }
+
+#ifdef BADF_KEYS_DEPTH
+// The weights w_m(s) of a Depth axis' keys (model::axis_weights): the smooth step between the
+// two keys around s, the end key alone outside them.
+fn axis_weights(s: f32) -> array<f32, MAX_KEYS> {
+    var w: array<f32, MAX_KEYS>;
+    let m = min(badf_keys.axis.y, MAX_KEYS);
+    if m == 0u {
+        return w;
+    }
+    if s <= badf_keys.axis_at[0].x {
+        w[0] = 1.0;
+        return w;
+    }
+    for (var j = 0u; j + 1u < m; j += 1u) {
+        let a = badf_keys.axis_at[j / 4u][j % 4u];
+        let b = badf_keys.axis_at[(j + 1u) / 4u][(j + 1u) % 4u];
+        if s < b {
+            let x = clamp((s - a) / (b - a), 0.0, 1.0);
+            let t = x * x * (3.0 - 2.0 * x);
+            w[j] = 1.0 - t;
+            w[j + 1u] = t;
+            return w;
+        }
+    }
+    w[m - 1u] = 1.0;
+    return w;
+}
+
+// The weights of the key table's entries with a Depth axis: w_k(ω) · w_m(s) at entry m·K + k,
+// ω from the view vector v (a per-pixel key source; w = 1 without key directions) and
+// s = log(d / near) / log(far / near) clamped to [0, 1], d the point's distance from the
+// camera.
+fn depth_key_weights(v: vec3<f32>, position: vec3<f32>, instance_index: u32) -> array<f32, MAX_KEYS> {
+    var out: array<f32, MAX_KEYS>;
+    if badf_keys.count == 0u {
+        // Not solved yet: the base values are drawn.
+        return out;
+    }
+    var wd: array<f32, MAX_KEYS>;
+    wd[0] = 1.0;
+    let kd = badf_keys.axis.z;
+    if kd > 0u {
+        wd = key_weights_at(pixel_key_direction(v, instance_index));
+    }
+    let d = max(distance(position, view.world_position), 1e-30);
+    let range = badf_keys.axis_range;
+    let s = clamp(log(d / range.x) * range.z, 0.0, 1.0);
+    let wm = axis_weights(s);
+    let k_count = max(kd, 1u);
+    for (var e = 0u; e < min(badf_keys.count, MAX_KEYS); e += 1u) {
+        out[e] = wd[e % k_count] * wm[e / k_count];
+    }
+    return out;
+}
+#endif
 
 // The weights as two vec4s (w_0 … w_3, w_4 … w_7), the form the fragment blends with.
 fn weights_as_vec4s(w: array<f32, MAX_KEYS>) -> array<vec4<f32>, 2> {

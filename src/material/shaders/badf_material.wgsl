@@ -42,6 +42,9 @@
 #ifdef BADF_KEYS
 #ifndef BADF_KEYS_PER_DRAW
 #import bevy_badf::keys::{key_weights_at, pixel_key_direction, weights_as_vec4s}
+#ifdef BADF_KEYS_DEPTH
+#import bevy_badf::keys::depth_key_weights
+#endif
 #endif
 #endif
 #ifdef BADF_DEBUG_CURVATURE
@@ -166,8 +169,13 @@ fn shading_geometry(in: FragmentIn, is_front: bool, s: SurfaceSamples) -> Geomet
 #endif
 #ifdef BADF_KEYS
 #ifndef BADF_KEYS_PER_DRAW
+#ifdef BADF_KEYS_DEPTH
+    // ω from this pixel's view vector (if the keys have directions), s from its distance.
+    let w = weights_as_vec4s(depth_key_weights(v, in.world_position.xyz, in.instance_index));
+#else
     // ω from this pixel's view vector.
     let w = weights_as_vec4s(key_weights_at(pixel_key_direction(v, in.instance_index)));
+#endif
     g.key_weights_a = w[0];
     g.key_weights_b = w[1];
 #endif

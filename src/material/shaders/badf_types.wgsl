@@ -55,8 +55,9 @@ struct KeyLayer {
     shape: vec4<f32>,
 }
 
-// A keyed material's key table (a uniform); see material::BadfKeyTable. Layer i at key k is
-// layers[k * MAX_LAYERS + i].
+// A keyed material's key table (a uniform); see material::BadfKeyTable. Layer i at entry e is
+// layers[e * MAX_LAYERS + i]: key direction e, or with a Depth axis key direction e % K at axis
+// key e / K.
 struct BadfKeyTable {
     main_light: vec4<f32>,
     count: u32,
@@ -65,6 +66,12 @@ struct BadfKeyTable {
     // Per layer, which values some key changes (KEY_FIELD_*): layer i at fields[i / 4][i % 4].
     fields: array<vec4<u32>, 4>,
     layers: array<KeyLayer, MAX_KEY_ENTRIES>,
+    // A Depth axis: (1, its keys M, the key directions K (0: none), 0); zero without one.
+    axis: vec4<u32>,
+    // (near, far, 1 / ln(far / near), 0), world units.
+    axis_range: vec4<f32>,
+    // The axis keys' positions s_m: key m at axis_at[m / 4][m % 4].
+    axis_at: array<vec4<f32>, 2>,
 }
 
 // The surface inputs; see material::BadfSurfaceUniform.

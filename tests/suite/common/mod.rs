@@ -194,6 +194,7 @@ pub fn side_keys(source: KeySource) -> Keys {
                 layers: vec![],
             },
         ],
+        axis: None,
     }
 }
 
@@ -226,5 +227,6 @@ pub fn front_back(source: KeySource) -> Keys {
                 ],
             },
         ],
+        axis: None,
     }
 }

@@ -126,6 +126,31 @@ pub fn example(key: K) -> (Badf, IlluminationFrame, Keys) {
                 }],
             },
         ];
+        if key.contains(K::KEYS_DEPTH) {
+            // Every swatch is nearer than `near`: s = 0, the first axis key, whose values
+            // (over each key direction) the tensor product's code reads for every pixel. The
+            // blend along the axis is compared in gpu_key_axes.
+            keys.axis = Some(KeyAxis {
+                source: AxisSource::Depth {
+                    near: 1e6,
+                    far: 1e7,
+                },
+                keys: vec![
+                    AxisKey {
+                        at: 0.0,
+                        layers: vec![LayerKey {
+                            color: Some(Rgba::rgb(0.8, 0.2, 0.7)),
+                            cut_off: Some(2.6),
+                            ..Default::default()
+                        }],
+                    },
+                    AxisKey {
+                        at: 1.0,
+                        layers: vec![],
+                    },
+                ],
+            });
+        }
     }
     (badf, frame, keys)
 }
