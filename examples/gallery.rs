@@ -99,6 +99,8 @@ fn run() -> Result<(), String> {
         }
         None => (Headless::new(), None),
     };
+    // The clock at 0 s: Time-keyed presets show their first key, the same picture every run.
+    app.pause_clock();
     let meshes = {
         let mut m = app.world_mut().resource_mut::<Assets<Mesh>>();
         [

@@ -37,6 +37,8 @@ fn on_gl() -> bool {
 /// the Vulkan (Metal, DX12) device.
 fn webgl2_app() -> Headless {
     let mut app = Headless::quiet_webgl2();
+    // The clock at 0 s: a Time-keyed preset draws its first key, as its reference.
+    app.pause_clock();
     app.settle(1).unwrap();
     let render = app.app_mut().sub_app(bevy::render::RenderApp).world();
     let limits = render
@@ -102,7 +104,8 @@ fn permutations_render_like_the_reference_under_webgl2_limits() {
         .iter()
         .filter(|k| k.contains(K::KEYS_PER_PIXEL))
         .count();
-    assert_eq!((keys.len(), keyed, per_pixel), (117, 48, 20));
+    let depth = keys.iter().filter(|k| k.contains(K::KEYS_DEPTH)).count();
+    assert_eq!((keys.len(), keyed, per_pixel, depth), (137, 68, 40, 20));
     let mut app = webgl2_app();
     let mut shaped_pixels = 0;
     let done = common::permutation_sheet::PermutationSheet::render_in_batches(

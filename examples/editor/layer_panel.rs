@@ -35,9 +35,10 @@ pub fn layer_panel(ui: &mut egui::Ui, editor: &BadfEditor, out: &mut Vec<EditorA
     let Some(layer) = doc.layer_view(index) else {
         return;
     };
-    ui.heading(match doc.selected_key {
-        Some(k) => format!("Layer {index} at key {k}"),
-        None => format!("Layer {index}"),
+    ui.heading(match (doc.selected_axis_key, doc.selected_key) {
+        (Some(m), _) => format!("Layer {index} at axis key {m}"),
+        (None, Some(k)) => format!("Layer {index} at key {k}"),
+        (None, None) => format!("Layer {index}"),
     });
     let mut l = layer.clone();
     egui::ComboBox::from_label("shading d")

@@ -3,7 +3,7 @@
 use bevy::math::DVec3;
 use bevy::prelude::*;
 use bevy_badf::editor::{BadfEditor, EditorAction, EditorStatus, source_name};
-use bevy_badf::model::{Blend, KeySource, Layer, Profile, Rgba, ShadingType};
+use bevy_badf::model::{AxisSource, Blend, KeySource, Layer, Profile, Rgba, ShadingType};
 use bevy_egui::{EguiContexts, egui};
 
 use super::layer_panel;
@@ -313,7 +313,10 @@ fn document_panel(
         out.push(EditorAction::SetKeySource(source));
     }
     if ui
-        .selectable_label(doc.selected_key.is_none(), "base values")
+        .selectable_label(
+            doc.selected_key.is_none() && doc.selected_axis_key.is_none(),
+            "base values",
+        )
         .clicked()
     {
         out.push(EditorAction::SelectKey(None));
@@ -340,6 +343,7 @@ fn document_panel(
     {
         out.push(EditorAction::AddKeyHere);
     }
+    axis_panel(ui, editor, out);
 
     ui.separator();
     let mut curvature = editor.curvature_view;
@@ -347,4 +351,108 @@ fn document_panel(
         out.push(EditorAction::SetCurvatureView(curvature));
     }
     ui.label("Drag an isocurve to move it; drag elsewhere to turn the illumination frame; right-drag to orbit.");
+}
+
+/// The scalar key axis: its source and parameters, its keys (select one to edit the layers
+/// there), a key added at the current depth, time or value, and the preview value of a `Value`
+/// axis.
+fn axis_panel(ui: &mut egui::Ui, editor: &BadfEditor, out: &mut Vec<EditorAction>) {
+    let doc = &editor.document;
+    ui.separator();
+    ui.heading("Key axis");
+    let current = doc.axis_source();
+    let name = |s: Option<AxisSource>| s.map_or("none", |s| s.name());
+    let choices = [
+        None,
+        Some(AxisSource::Depth {
+            near: 2.0,
+            far: 40.0,
+        }),
+        Some(AxisSource::Time { period: Some(2.0) }),
+        Some(AxisSource::Value),
+    ];
+    egui::ComboBox::from_label("s follows")
+        .selected_text(name(current))
+        .show_ui(ui, |ui| {
+            for choice in choices {
+                let selected = name(choice) == name(current);
+                if ui.selectable_label(selected, name(choice)).clicked() && !selected {
+                    out.push(EditorAction::SetAxisSource(choice));
+                }
+            }
+        });
+    let Some(source) = current else {
+        return;
+    };
+    let mut changed = source;
+    match &mut changed {
+        AxisSource::Depth { near, far } => {
+            ui.horizontal(|ui| {
+                ui.add(egui::DragValue::new(near).speed(0.1).prefix("near "));
+                ui.add(egui::DragValue::new(far).speed(0.1).prefix("far "));
+            });
+        }
+        AxisSource::Time { period } => {
+            let mut looped = period.is_some();
+            let mut p = period.unwrap_or(2.0);
+            ui.horizontal(|ui| {
+                ui.checkbox(&mut looped, "loop every");
+                ui.add_enabled(
+                    looped,
+                    egui::DragValue::new(&mut p).speed(0.05).suffix(" s"),
+                );
+            });
+            *period = looped.then_some(p);
+        }
+        AxisSource::Value => {
+            let mut v = editor.axis_value;
+            if ui
+                .add(
+                    egui::DragValue::new(&mut v)
+                        .speed(0.01)
+                        .prefix("preview value "),
+                )
+                .changed()
+            {
+                out.push(EditorAction::SetAxisValue(v));
+            }
+        }
+    }
+    if changed != source {
+        out.push(EditorAction::SetAxisSource(Some(changed)));
+    }
+    let keys = doc
+        .preset()
+        .keys
+        .axis
+        .as_ref()
+        .map_or(&[][..], |a| &a.keys[..]);
+    for (m, key) in keys.iter().enumerate() {
+        ui.horizontal(|ui| {
+            let label = format!("axis key {m}: s = {:.3}", key.at);
+            if ui
+                .selectable_label(doc.selected_axis_key == Some(m), label)
+                .clicked()
+            {
+                out.push(EditorAction::SelectAxisKey(Some(m)));
+            }
+            if ui.button("✖").clicked() {
+                out.push(EditorAction::RemoveAxisKey(m));
+            }
+        });
+    }
+    let here = match source {
+        AxisSource::Depth { .. } => "Add key at the current depth",
+        AxisSource::Time { .. } => "Add key at the current time",
+        AxisSource::Value => "Add key at the preview value",
+    };
+    if ui
+        .button(here)
+        .on_hover_text(
+            "s now: the camera's distance to the model, Bevy's clock, or the preview value",
+        )
+        .clicked()
+    {
+        out.push(EditorAction::AddAxisKeyHere);
+    }
 }

@@ -264,13 +264,7 @@ fn spawn(
                     normal_map_texture: normal_map,
                     ..default()
                 });
-            let source = match keyed {
-                KeyMode::Off => None,
-                KeyMode::PerDraw => Some(KeySource::LightInView),
-                KeyMode::PerPixel => Some(KeySource::ViewInWorldPerPixel),
-            };
-            if let Some(source) = source {
-                let keys = Keys { source, ..keys() };
+            if let Some(keys) = keyed.keys() {
                 m = m.with_keys(keys).map_err(|e| e.to_string())?;
             }
             let material = world.resource_mut::<Assets<BadfMaterial>>().add(m);

@@ -52,6 +52,85 @@ pub enum KeyMode {
     /// The same keys on the per-pixel view vector (`ViewInWorldPerPixel`): weights looked up
     /// in every fragment.
     PerPixel,
+    /// A `Time` axis alone (two keys, a 2 s loop): blended once per view × draw each frame.
+    Time,
+    /// `PerDraw`'s key directions × that `Time` axis.
+    PerDrawTime,
+    /// A `Depth` axis alone (two keys, near 2, far 40): its weights in every fragment.
+    Depth,
+    /// `PerPixel`'s key directions × that `Depth` axis.
+    PerPixelDepth,
+}
+
+impl KeyMode {
+    /// The row label's suffix.
+    pub fn label(self) -> &'static str {
+        match self {
+            KeyMode::Off => "",
+            KeyMode::PerDraw => " + keys",
+            KeyMode::PerPixel => " + keys per pixel",
+            KeyMode::Time => " + time axis",
+            KeyMode::PerDrawTime => " + keys × time axis",
+            KeyMode::Depth => " + depth axis",
+            KeyMode::PerPixelDepth => " + keys per pixel × depth axis",
+        }
+    }
+
+    /// The keys of this mode (`None`: unkeyed).
+    pub fn keys(self) -> Option<Keys> {
+        let time = KeyAxis {
+            source: AxisSource::Time { period: Some(2.0) },
+            keys: axis_keys(&[0.0, 1.0]),
+        };
+        let depth = KeyAxis {
+            source: AxisSource::Depth {
+                near: 2.0,
+                far: 40.0,
+            },
+            keys: axis_keys(&[0.0, 1.0]),
+        };
+        let directions = |source| Keys { source, ..keys() };
+        Some(match self {
+            KeyMode::Off => return None,
+            KeyMode::PerDraw => directions(KeySource::LightInView),
+            KeyMode::PerPixel => directions(KeySource::ViewInWorldPerPixel),
+            KeyMode::Time => Keys {
+                axis: Some(time),
+                ..default()
+            },
+            KeyMode::PerDrawTime => Keys {
+                axis: Some(time),
+                ..directions(KeySource::LightInView)
+            },
+            KeyMode::Depth => Keys {
+                axis: Some(depth),
+                ..default()
+            },
+            KeyMode::PerPixelDepth => Keys {
+                axis: Some(depth),
+                ..directions(KeySource::ViewInWorldPerPixel)
+            },
+        })
+    }
+}
+
+/// Axis keys at `at`, the second one changing the first layer's colour and cut-off.
+fn axis_keys(at: &[f64]) -> Vec<AxisKey> {
+    at.iter()
+        .enumerate()
+        .map(|(m, &at)| AxisKey {
+            at,
+            layers: if m == 0 {
+                vec![]
+            } else {
+                vec![LayerKey {
+                    cut_off: Some(2.4),
+                    color: Some(Rgba::rgb(0.2, 0.5, 0.9)),
+                    ..default()
+                }]
+            },
+        })
+        .collect()
 }
 
 /// The textures both materials of a textured comparison get.
@@ -184,11 +263,7 @@ impl Variant {
                 if *layers == 1 { "" } else { "s" },
                 if *shape { " + shape" } else { "" },
                 radius.map_or(String::new(), |r| format!(" (radius {r})")),
-                match keys {
-                    KeyMode::Off => "",
-                    KeyMode::PerDraw => " + keys",
-                    KeyMode::PerPixel => " + keys per pixel",
-                },
+                keys.label(),
                 lights.label(),
                 textured.label()
             ),
@@ -229,6 +304,16 @@ pub fn variants() -> Vec<Variant> {
     v.push(badf(4, false, KeyMode::PerDraw, Lights::Sun));
     v.push(badf(4, false, KeyMode::PerPixel, Lights::Sun));
     v.push(badf(4, true, KeyMode::PerDraw, Lights::Sun));
+    // Scalar key axes, each after the same look without it: per draw (the target: ≤ 1.15×)
+    // and per pixel.
+    for keys in [
+        KeyMode::Time,
+        KeyMode::PerDrawTime,
+        KeyMode::Depth,
+        KeyMode::PerPixelDepth,
+    ] {
+        v.push(badf(4, false, keys, Lights::Sun));
+    }
     // The curvature pass's cost against its kernel: radii 1–4 (the GPU ms column has the pass
     // alone where the adapter has timestamps).
     for radius in 1..=4 {

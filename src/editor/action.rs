@@ -13,7 +13,7 @@ use super::error::EditError;
 use super::param::ProfileParam;
 use super::state::{BadfEditor, EditorCamera, EditorStatus, EditorTarget};
 use crate::keys::key_direction;
-use crate::model::{EvalContext, FrameSpace, KeySource, Layer, Rgba, SceneLight};
+use crate::model::{AxisSource, EvalContext, FrameSpace, KeySource, Layer, Rgba, SceneLight};
 
 /// One change to the edited preset or to the editor's view of it. Send it as a Bevy message;
 /// [`BadfEditor::status`] says how it went.
@@ -88,6 +88,20 @@ pub enum EditorAction {
     RemoveKey(usize),
     /// Chooses what selects the key weights.
     SetKeySource(KeySource),
+    /// Gives the keys a scalar axis of this source (`None`: removes the axis and its keys);
+    /// see [`EditorDocument::set_axis_source`].
+    SetAxisSource(Option<AxisSource>),
+    /// Adds an axis key at the current s: the editor camera's distance to the object for
+    /// `Depth`, Bevy's clock for `Time`, [`BadfEditor::axis_value`] for `Value`.
+    AddAxisKeyHere,
+    /// Adds an axis key at a given s (in the axis' unit).
+    AddAxisKey(f64),
+    /// Removes an axis key.
+    RemoveAxisKey(usize),
+    /// Selects the axis key that layer edits write to (`None`: none).
+    SelectAxisKey(Option<usize>),
+    /// Sets the preview value of a `Value` axis ([`BadfEditor::axis_value`]; finite).
+    SetAxisValue(f32),
     /// Shows the measured curvature instead of the shading.
     SetCurvatureView(bool),
     /// Renames the preset.
@@ -138,6 +152,24 @@ pub fn current_key_direction(
     key_direction(preset.keys.source, v, &ctx, obj_rot.as_dquat())
 }
 
+/// The current s on the document's axis (`None` without one): for `Depth` from the distance
+/// between `camera` and `object`, for `Time` from `seconds`, for `Value` the editor's
+/// [`BadfEditor::axis_value`].
+pub fn current_axis_s(
+    editor: &BadfEditor,
+    camera: &GlobalTransform,
+    object: &GlobalTransform,
+    seconds: f64,
+) -> Option<f64> {
+    let source = editor.document.axis_source()?;
+    let input = match source {
+        AxisSource::Depth { .. } => camera.translation().distance(object.translation()).into(),
+        AxisSource::Time { .. } => seconds,
+        AxisSource::Value => f64::from(editor.axis_value),
+    };
+    source.s(input)
+}
+
 /// The [`EditorCamera`], else the first 3D camera, else the identity.
 fn editor_camera(
     cameras: &Query<(&GlobalTransform, Has<EditorCamera>), With<Camera3d>>,
@@ -160,6 +192,7 @@ pub(crate) struct Scene<'w, 's> {
     cameras: Query<'w, 's, (&'static GlobalTransform, Has<EditorCamera>), With<Camera3d>>,
     targets: Query<'w, 's, &'static GlobalTransform, With<EditorTarget>>,
     exit: MessageWriter<'w, AppExit>,
+    time: Res<'w, Time>,
 }
 
 /// Applies this frame's [`EditorAction`]s in order.
@@ -196,6 +229,32 @@ fn apply(
                 "added key {k} at ({:.2}, {:.2}, {:.2})",
                 omega.x, omega.y, omega.z
             ))
+        }
+        EditorAction::AddAxisKeyHere => {
+            let camera = editor_camera(&scene.cameras);
+            let object = scene.targets.iter().next().copied().unwrap_or_default();
+            let seconds = scene.time.elapsed_secs_f64();
+            let Some(s) = current_axis_s(editor, &camera, &object, seconds) else {
+                return Err(EditError::NoSuch {
+                    what: "key axis",
+                    index: 0,
+                    count: 0,
+                });
+            };
+            let m = editor.document.add_axis_key(s)?;
+            Ok(format!("added axis key {m} at {s:.3}"))
+        }
+        EditorAction::SetAxisValue(v) => {
+            if !v.is_finite() {
+                return Err(EditError::Invalid(crate::preset::FieldError {
+                    path: "axis value".into(),
+                    problem: crate::preset::PresetProblem::Invalid(
+                        crate::model::ErrorKind::NotFinite { value: v.into() },
+                    ),
+                }));
+            }
+            editor.axis_value = v;
+            Ok(format!("previewing value {v}"))
         }
         EditorAction::SetCurvatureView(on) => {
             editor.curvature_view = on;
@@ -301,6 +360,28 @@ fn edit_document(doc: &mut EditorDocument, action: EditorAction) -> Result<Strin
         EditorAction::SetKeySource(source) => {
             doc.edit(|p| p.keys.source = source)?;
             format!("keys follow {source:?}")
+        }
+        EditorAction::SetAxisSource(source) => {
+            doc.set_axis_source(source)?;
+            match source {
+                Some(s) => format!("keys along a {} axis", s.name()),
+                None => "no key axis".into(),
+            }
+        }
+        EditorAction::AddAxisKey(at) => {
+            let m = doc.add_axis_key(at)?;
+            format!("added axis key {m} at {at}")
+        }
+        EditorAction::RemoveAxisKey(m) => {
+            doc.remove_axis_key(m)?;
+            format!("removed axis key {m}")
+        }
+        EditorAction::SelectAxisKey(m) => {
+            doc.select_axis_key(m)?;
+            match m {
+                Some(m) => format!("editing axis key {m}"),
+                None => "editing the base values".into(),
+            }
         }
         EditorAction::Rename(name) => {
             doc.rename(name)?;

@@ -12,6 +12,7 @@ use super::param::ProfileParam;
 use crate::model::{Badf, Blend, Layer, LayerKey, Profile, Rgba, SceneLight, ShadingType};
 use crate::preset::{FieldError, Preset, PresetFile, PresetProblem};
 
+mod axis;
 mod layers;
 
 /// The text a document was opened from or last saved as, and the preset that text stands for:
@@ -49,6 +50,9 @@ pub struct EditorDocument {
     pub selected_layer: Option<usize>,
     /// The key whose values layer edits write (`None`: the base values).
     pub selected_key: Option<usize>,
+    /// The axis key whose values layer edits write, instead of `selected_key`'s (`None`: the
+    /// key direction's or the base values).
+    pub selected_axis_key: Option<usize>,
 }
 
 impl EditorDocument {
@@ -67,6 +71,7 @@ impl EditorDocument {
             solo: None,
             selected_layer: (n > 0).then_some(0),
             selected_key: None,
+            selected_axis_key: None,
         }
     }
 
@@ -168,6 +173,7 @@ impl EditorDocument {
             self.check_key(k)?;
         }
         self.selected_key = index;
+        self.selected_axis_key = None;
         Ok(())
     }
 
@@ -208,8 +214,8 @@ impl EditorDocument {
             .collect();
         let mut p = self.preset.clone();
         retain_kept(&mut p.badf.layers, &keep);
-        for key in &mut p.keys.keys {
-            retain_kept(&mut key.layers, &keep);
+        for layers in p.keys.layer_values_mut() {
+            retain_kept(layers, &keep);
         }
         p
     }
@@ -218,6 +224,12 @@ impl EditorDocument {
     /// selected, the base values otherwise.
     pub fn layer_view(&self, index: usize) -> Option<Layer> {
         let base = self.preset.badf.layers.get(index)?;
+        let axis_key = self
+            .selected_axis_key
+            .and_then(|m| self.preset.keys.axis.as_ref()?.keys.get(m));
+        if let Some(key) = axis_key {
+            return Some(key.layer(index, base));
+        }
         Some(
             match self.selected_key.and_then(|k| self.preset.keys.keys.get(k)) {
                 Some(key) => key.layer(index, base),
@@ -226,37 +238,27 @@ impl EditorDocument {
         )
     }
 
-    /// Replaces layer `index` as the editor shows it: the base layer, or — with a key selected
-    /// — that key's values for the layer (only the values that differ from the base are
-    /// written to the key; shading type, blend and light binding always go to the base).
+    /// Replaces layer `index` as the editor shows it: the base layer, or — with a key or an
+    /// axis key selected — that key's values for the layer (only the values that differ from
+    /// the base are written to the key; shading type, blend and light binding always go to the
+    /// base).
     pub fn set_layer(&mut self, index: usize, layer: Layer) -> Result<(), EditError> {
         self.check_layer(index)?;
+        if let Some(m) = self.selected_axis_key {
+            self.check_axis_key(m)?;
+            return self.edit(|p| {
+                let base = set_unkeyed(&mut p.badf.layers[index], &layer);
+                let axis = p.keys.axis.as_mut().expect("a checked axis key");
+                write_key_values(&mut axis.keys[m].layers, index, &layer, &base);
+            });
+        }
         match self.selected_key {
             None => self.edit(|p| p.badf.layers[index] = layer),
             Some(k) => {
                 self.check_key(k)?;
                 self.edit(|p| {
-                    let base = p.badf.layers[index].clone();
-                    p.badf.layers[index].shading = layer.shading;
-                    p.badf.layers[index].blend = layer.blend;
-                    p.badf.layers[index].scene = layer.scene;
-                    let key = &mut p.keys.keys[k];
-                    if key.layers.len() <= index {
-                        key.layers.resize(index + 1, LayerKey::default());
-                    }
-                    let differs = |a: f64, b: f64| (a != b).then_some(a);
-                    let lk = &mut key.layers[index];
-                    lk.light = (layer.light != base.light).then_some(layer.light);
-                    lk.offset = differs(layer.profile.offset, base.profile.offset);
-                    lk.fall_off = differs(layer.profile.fall_off, base.profile.fall_off);
-                    lk.cut_off = differs(layer.profile.cut_off, base.profile.cut_off);
-                    lk.color = (layer.color != base.color).then_some(layer.color);
-                    let (s, b) = (layer.effective_shape(), base.effective_shape());
-                    let keyed_shape = layer.shape.is_some();
-                    lk.slope = (keyed_shape && s.slope != b.slope).then_some(s.slope);
-                    lk.shape_offset = (keyed_shape && s.offset != b.offset).then_some(s.offset);
-                    lk.convex = (keyed_shape && s.convex != b.convex).then_some(s.convex);
-                    lk.concave = (keyed_shape && s.concave != b.concave).then_some(s.concave);
+                    let base = set_unkeyed(&mut p.badf.layers[index], &layer);
+                    write_key_values(&mut p.keys.keys[k].layers, index, &layer, &base);
                 })
             }
         }
@@ -321,6 +323,37 @@ impl EditorDocument {
         let name = name.into();
         self.edit(|p| p.name = name)
     }
+}
+
+/// Gives `base` the values of `layer` that are never keyed (shading type, blend, light
+/// binding); returns `base` as it was.
+fn set_unkeyed(base: &mut Layer, layer: &Layer) -> Layer {
+    let before = base.clone();
+    base.shading = layer.shading;
+    base.blend = layer.blend;
+    base.scene = layer.scene;
+    before
+}
+
+/// Writes into a key's values per layer (`layers`) layer `index`'s values of `layer` that
+/// differ from `base` (the others are left out, so they follow the base).
+fn write_key_values(layers: &mut Vec<LayerKey>, index: usize, layer: &Layer, base: &Layer) {
+    if layers.len() <= index {
+        layers.resize(index + 1, LayerKey::default());
+    }
+    let differs = |a: f64, b: f64| (a != b).then_some(a);
+    let lk = &mut layers[index];
+    lk.light = (layer.light != base.light).then_some(layer.light);
+    lk.offset = differs(layer.profile.offset, base.profile.offset);
+    lk.fall_off = differs(layer.profile.fall_off, base.profile.fall_off);
+    lk.cut_off = differs(layer.profile.cut_off, base.profile.cut_off);
+    lk.color = (layer.color != base.color).then_some(layer.color);
+    let (s, b) = (layer.effective_shape(), base.effective_shape());
+    let keyed_shape = layer.shape.is_some();
+    lk.slope = (keyed_shape && s.slope != b.slope).then_some(s.slope);
+    lk.shape_offset = (keyed_shape && s.offset != b.offset).then_some(s.offset);
+    lk.convex = (keyed_shape && s.convex != b.convex).then_some(s.convex);
+    lk.concave = (keyed_shape && s.concave != b.concave).then_some(s.concave);
 }
 
 /// Keeps the items whose flag in `keep` is set (items past its end are kept): the layers shown,

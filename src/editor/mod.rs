@@ -26,7 +26,7 @@ mod light;
 mod param;
 mod state;
 
-pub use action::{EditorAction, current_key_direction};
+pub use action::{EditorAction, current_axis_s, current_key_direction};
 pub use document::EditorDocument;
 pub use error::EditError;
 pub use isocurve::{SurfaceMesh, SurfaceMeshError, nearest_isocurve, parameter_at};
@@ -75,14 +75,22 @@ fn close_requests(
 
 /// Writes the displayed preset (muted layers left out, or the soloed one alone) into the
 /// materials of [`EditorTarget`]s when the editor changed or a target appeared.
+/// Gives them the editor's preview value ([`BadfEditor::axis_value`]) as their
+/// [`BadfValue`](crate::keys::BadfValue), for a look keyed along a `Value` axis.
 fn show_document(
+    mut commands: Commands,
     editor: Res<BadfEditor>,
-    targets: Query<&MeshMaterial3d<BadfMaterial>, With<EditorTarget>>,
+    targets: Query<(Entity, &MeshMaterial3d<BadfMaterial>), With<EditorTarget>>,
     added: Query<(), Added<EditorTarget>>,
     mut materials: ResMut<Assets<BadfMaterial>>,
 ) {
     if !editor.is_changed() && added.is_empty() {
         return;
+    }
+    for (entity, _) in &targets {
+        commands
+            .entity(entity)
+            .insert(crate::keys::BadfValue(editor.axis_value));
     }
     let shown = editor.document.displayed();
     let debug_view = if editor.curvature_view {
@@ -90,7 +98,7 @@ fn show_document(
     } else {
         BadfDebugView::Off
     };
-    for handle in &targets {
+    for (_, handle) in &targets {
         let Some(m) = materials.get(&handle.0) else {
             continue;
         };

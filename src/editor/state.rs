@@ -30,6 +30,10 @@ pub struct BadfEditor {
     /// Draw the measured curvature ([`crate::material::BadfDebugView::Curvature`]) instead of
     /// the shading.
     pub curvature_view: bool,
+    /// The value the previewed objects take for a look keyed along a `Value` axis (their
+    /// [`BadfValue`](crate::keys::BadfValue)), and where
+    /// [`EditorAction::AddAxisKeyHere`] puts a key on such an axis.
+    pub axis_value: f32,
 }
 
 impl BadfEditor {
@@ -40,6 +44,7 @@ impl BadfEditor {
             status: None,
             pending: None,
             curvature_view: false,
+            axis_value: 0.0,
         }
     }
 }

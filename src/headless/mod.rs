@@ -196,6 +196,15 @@ impl Headless {
         self.app.world_mut()
     }
 
+    /// Pauses Bevy's virtual clock (`Time<Virtual>`, what `Time` reads in `Update` and
+    /// `PostUpdate`). Called before the first frame, every frame reads 0 s: looks keyed along a
+    /// `Time` axis draw their first key, the same picture on every run and machine.
+    pub fn pause_clock(&mut self) {
+        self.world_mut()
+            .resource_mut::<bevy::time::Time<bevy::time::Virtual>>()
+            .pause();
+    }
+
     /// Runs one frame.
     pub fn update(&mut self) {
         self.app.update();

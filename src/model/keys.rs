@@ -320,6 +320,16 @@ impl Keys {
         Ok(())
     }
 
+    /// Every key's values per layer, the key directions' then the axis keys': what a layer
+    /// added, removed or moved must keep in step.
+    pub fn layer_values_mut(&mut self) -> impl Iterator<Item = &mut Vec<LayerKey>> {
+        let axis = self.axis.iter_mut().flat_map(|a| a.keys.iter_mut());
+        self.keys
+            .iter_mut()
+            .map(|k| &mut k.layers)
+            .chain(axis.map(|k| &mut k.layers))
+    }
+
     /// Whether no key is set: no key direction and no axis.
     pub fn is_empty(&self) -> bool {
         self.keys.is_empty() && self.axis.is_none()

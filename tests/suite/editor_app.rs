@@ -460,3 +460,104 @@ fn a_layer_bound_to_the_sun_is_lit_by_it_and_a_bad_channel_is_refused() {
     assert_eq!(doc.light_binding(0), Some(LightSource::Sun.into()));
     std::fs::remove_dir_all(dir).ok();
 }
+
+/// A key axis edited as the UI does: a `Value` axis, a key added at the preview value, the
+/// layer's colour edited at that key alone, a layer added below (the axis key's values move
+/// with their layer); the swatch draws the reference at the preview value, and a changed
+/// preview value moves the look; a key where one already is, and a non-finite preview value,
+/// are refused and change nothing.
+#[test]
+fn an_axis_key_is_added_at_the_preview_value_and_edited_there() {
+    let (mut app, _sheet, scene) = editor_app(EditorDocument::starter());
+    let status = act(
+        &mut app,
+        EditorAction::SetAxisSource(Some(AxisSource::Value)),
+    );
+    assert!(matches!(status, EditorStatus::Done(_)), "{status:?}");
+    act(&mut app, EditorAction::SetAxisValue(2.0));
+    let status = act(&mut app, EditorAction::AddAxisKeyHere);
+    assert!(
+        matches!(&status, EditorStatus::Done(m) if m.starts_with("added axis key 1 at 2.000")),
+        "{status:?}"
+    );
+    let mut layer = editor(&app).document.layer_view(0).unwrap();
+    layer.color = Rgba::new(0.1, 0.4, 0.95, 1.0);
+    act(&mut app, EditorAction::SetLayer { index: 0, layer });
+    let axis = editor(&app).document.preset().keys.axis.clone().unwrap();
+    assert_eq!(axis.keys.len(), 2);
+    assert_eq!(axis.keys[1].at, 2.0);
+    assert_eq!(
+        axis.keys[1].layers[0].color,
+        Some(Rgba::new(0.1, 0.4, 0.95, 1.0))
+    );
+    assert_eq!(
+        axis.keys[1].layers[0].offset, None,
+        "only what changed is keyed"
+    );
+    assert_ne!(
+        editor(&app).document.preset().badf.layers[0].color,
+        Rgba::new(0.1, 0.4, 0.95, 1.0)
+    );
+    // A layer added below: the axis key's values stay with layer 0, now layer 1.
+    act(
+        &mut app,
+        EditorAction::AddLayer {
+            index: Some(0),
+            layer: highlight(),
+        },
+    );
+    let axis = editor(&app).document.preset().keys.axis.clone().unwrap();
+    assert_eq!(axis.keys[1].layers[0], LayerKey::default());
+    assert_eq!(
+        axis.keys[1].layers[1].color,
+        Some(Rgba::new(0.1, 0.4, 0.95, 1.0))
+    );
+    // Refused: a second key at s = 2, a NaN preview value.
+    let before = editor(&app).document.preset().clone();
+    let status = act(&mut app, EditorAction::AddAxisKeyHere);
+    assert!(
+        matches!(&status, EditorStatus::Failed(m) if m.contains("keys.axis.keys[2].at")),
+        "{status:?}"
+    );
+    let status = act(&mut app, EditorAction::SetAxisValue(f32::NAN));
+    assert!(matches!(status, EditorStatus::Failed(_)), "{status:?}");
+    assert_eq!(editor(&app).document.preset(), &before);
+    assert_eq!(editor(&app).axis_value, 2.0);
+    // The swatch centre at preview values 2 (the key) and 1 (halfway), as the reference.
+    for value in [2.0f32, 1.0] {
+        act(&mut app, EditorAction::SetAxisValue(value));
+        app.run_until("the key weights solved", |w| {
+            let keys = &w
+                .resource::<Assets<BadfMaterial>>()
+                .get(&scene.materials[0])
+                .unwrap()
+                .keys;
+            w.resource::<KeyWeightImages>().get(keys).is_some()
+        })
+        .unwrap();
+        let image = app.capture(&scene.target).unwrap();
+        let p = editor(&app).document.preset().clone();
+        let keyed = bevy_badf::keys::KeyedBadf::new(p.badf.clone(), p.keys.clone()).unwrap();
+        let ctx = EvalContext {
+            frame: p.frame,
+            world_from_view: DQuat::IDENTITY,
+        };
+        let object = bevy_badf::keys::KeyObject {
+            axis: Some(f64::from(value)),
+            ..Default::default()
+        };
+        let want = keyed.eval(DVec3::Z, DVec3::Z, &ctx, object);
+        let first = keyed.eval(DVec3::Z, DVec3::Z, &ctx, DQuat::IDENTITY);
+        assert!((want[2] - first[2]).abs() > 0.1, "the axis moves the look");
+        let centre = ((64 * 128 + 64) * 4) as usize;
+        let data = image.data.as_ref().unwrap();
+        for k in 0..3 {
+            let got = f64::from(data[centre + k]) / 255.0;
+            assert!(
+                (got - want[k]).abs() < 3.0 / 255.0,
+                "value {value}, channel {k}: {got} vs {}",
+                want[k]
+            );
+        }
+    }
+}

@@ -23,6 +23,8 @@ fn every_preset_renders_like_the_reference_and_all_differ() {
     assert!(presets.len() >= 16, "{} presets", presets.len());
     let sheet = SwatchSheet::for_count(presets.len(), 64);
     let mut app = Headless::quiet();
+    // The clock at 0 s: a Time-keyed preset draws its first key, as its reference.
+    app.pause_clock();
     let (materials, refs) = common::presets::materials_and_references(&presets);
     let scene = sheet.spawn(app.world_mut(), materials);
     // κ as on a full-frame sphere (2 per viewport height), whatever the sheet's rows.
@@ -144,6 +146,8 @@ fn every_tonemapper_shows_the_authored_presets() {
     let presets = common::presets::library();
     let sheet = SwatchSheet::for_count(presets.len(), 48);
     let mut app = Headless::quiet();
+    // The clock at 0 s: a Time-keyed preset draws its first key, as its reference.
+    app.pause_clock();
     let (materials, refs) = common::presets::materials_and_references(&presets);
     let scene = sheet.spawn(app.world_mut(), materials);
     let settings = CurvatureSettings {

@@ -21,9 +21,9 @@ impl EditorDocument {
         let index = index.min(self.preset.badf.layers.len());
         self.apply(|p| {
             p.badf.layers.insert(index, layer);
-            for key in &mut p.keys.keys {
-                if index < key.layers.len() {
-                    key.layers.insert(index, LayerKey::default());
+            for layers in p.keys.layer_values_mut() {
+                if index < layers.len() {
+                    layers.insert(index, LayerKey::default());
                 }
             }
         })?;
@@ -41,9 +41,9 @@ impl EditorDocument {
         let removed = self.preset.badf.layers[index].clone();
         self.apply(|p| {
             p.badf.layers.remove(index);
-            for key in &mut p.keys.keys {
-                if index < key.layers.len() {
-                    key.layers.remove(index);
+            for layers in p.keys.layer_values_mut() {
+                if index < layers.len() {
+                    layers.remove(index);
                 }
             }
         })?;
@@ -68,12 +68,12 @@ impl EditorDocument {
             let layer = p.badf.layers.remove(from);
             p.badf.layers.insert(to, layer);
             let n = p.badf.layers.len();
-            for key in &mut p.keys.keys {
-                key.layers.resize(n, LayerKey::default());
-                let k = key.layers.remove(from);
-                key.layers.insert(to, k);
-                while key.layers.last() == Some(&LayerKey::default()) {
-                    key.layers.pop();
+            for layers in p.keys.layer_values_mut() {
+                layers.resize(n, LayerKey::default());
+                let k = layers.remove(from);
+                layers.insert(to, k);
+                while layers.last() == Some(&LayerKey::default()) {
+                    layers.pop();
                 }
             }
         })?;
