@@ -13,7 +13,8 @@
 //! night (`combine: Max`: where the two torches' pools overlap, the brighter one's band, not
 //! two stacked). Five statues on plinths keep the paper's looks (Figure 1, cartoon, beetle sheen,
 //! Gooch, rim light) in an illumination frame that follows the sun, each with the per-light
-//! layer added on top. The statues and the toy have ink outlines (`bevy_mod_outline`). An orbit
+//! layer added on top. A pickup gem by the pedestal pulses (`pickup_pulse`, a `Time` key axis).
+//! The statues and the toy have ink outlines (`bevy_mod_outline`). An orbit
 //! camera, the time of day and the frame time are on screen.
 //!
 //! ```sh
@@ -93,6 +94,9 @@ struct Presets {
     game: Preset,
     /// The statues' looks, in the illumination frame.
     statues: Vec<Preset>,
+    /// `pickup_pulse`: the gem by the pedestal, whose rim pulses with the clock (a `Time`
+    /// key axis).
+    pickup: Preset,
 }
 
 /// The day/night cycle: the time of day and how fast it runs.
@@ -159,6 +163,7 @@ fn main() -> AppExit {
             Ok(Presets {
                 game: read("game_scene")?,
                 statues,
+                pickup: read("pickup_pulse")?,
             })
         });
     let presets = match presets {
@@ -443,6 +448,19 @@ fn setup(
             ink_outline(),
         ));
     }
+
+    // A pickup gem floating by the pedestal: its rim glow pulses in a 1.2 s loop of Bevy's
+    // clock (the preset's Time axis; blended once per frame on the CPU, keys.md).
+    let mut gem = BadfMaterial::from(presets.pickup.badf.clone());
+    gem.keys = presets.pickup.keys.clone();
+    commands.spawn((
+        part(
+            meshes::sphere(48, 24),
+            gem,
+            Transform::from_xyz(-1.3, 0.75, 2.4).with_scale(Vec3::splat(0.22)),
+        ),
+        NotShadowCaster,
+    ));
 
     // Two torches: a pole, a flame and a warm point light in it (the first casts shadows).
     let pole = lit.material_for_color(srgb(0.3, 0.2, 0.12));
