@@ -152,24 +152,6 @@ pub fn current_key_direction(
     key_direction(preset.keys.source, v, &ctx, obj_rot.as_dquat())
 }
 
-/// The current s on the document's axis (`None` without one): for `Depth` from the distance
-/// between `camera` and `object`, for `Time` from `seconds`, for `Value` the editor's
-/// [`BadfEditor::axis_value`].
-pub fn current_axis_s(
-    editor: &BadfEditor,
-    camera: &GlobalTransform,
-    object: &GlobalTransform,
-    seconds: f64,
-) -> Option<f64> {
-    let source = editor.document.axis_source()?;
-    let input = match source {
-        AxisSource::Depth { .. } => camera.translation().distance(object.translation()).into(),
-        AxisSource::Time { .. } => seconds,
-        AxisSource::Value => f64::from(editor.axis_value),
-    };
-    source.s(input)
-}
-
 /// The [`EditorCamera`], else the first 3D camera, else the identity.
 fn editor_camera(
     cameras: &Query<(&GlobalTransform, Has<EditorCamera>), With<Camera3d>>,
@@ -230,31 +212,11 @@ fn apply(
                 omega.x, omega.y, omega.z
             ))
         }
-        EditorAction::AddAxisKeyHere => {
+        EditorAction::AddAxisKeyHere | EditorAction::SetAxisValue(_) => {
             let camera = editor_camera(&scene.cameras);
             let object = scene.targets.iter().next().copied().unwrap_or_default();
             let seconds = scene.time.elapsed_secs_f64();
-            let Some(s) = current_axis_s(editor, &camera, &object, seconds) else {
-                return Err(EditError::NoSuch {
-                    what: "key axis",
-                    index: 0,
-                    count: 0,
-                });
-            };
-            let m = editor.document.add_axis_key(s)?;
-            Ok(format!("added axis key {m} at {s:.3}"))
-        }
-        EditorAction::SetAxisValue(v) => {
-            if !v.is_finite() {
-                return Err(EditError::Invalid(crate::preset::FieldError {
-                    path: "axis value".into(),
-                    problem: crate::preset::PresetProblem::Invalid(
-                        crate::model::ErrorKind::NotFinite { value: v.into() },
-                    ),
-                }));
-            }
-            editor.axis_value = v;
-            Ok(format!("previewing value {v}"))
+            super::axis_action::apply_axis_view(action, editor, (&camera, &object, seconds))
         }
         EditorAction::SetCurvatureView(on) => {
             editor.curvature_view = on;
@@ -361,28 +323,10 @@ fn edit_document(doc: &mut EditorDocument, action: EditorAction) -> Result<Strin
             doc.edit(|p| p.keys.source = source)?;
             format!("keys follow {source:?}")
         }
-        EditorAction::SetAxisSource(source) => {
-            doc.set_axis_source(source)?;
-            match source {
-                Some(s) => format!("keys along a {} axis", s.name()),
-                None => "no key axis".into(),
-            }
-        }
-        EditorAction::AddAxisKey(at) => {
-            let m = doc.add_axis_key(at)?;
-            format!("added axis key {m} at {at}")
-        }
-        EditorAction::RemoveAxisKey(m) => {
-            doc.remove_axis_key(m)?;
-            format!("removed axis key {m}")
-        }
-        EditorAction::SelectAxisKey(m) => {
-            doc.select_axis_key(m)?;
-            match m {
-                Some(m) => format!("editing axis key {m}"),
-                None => "editing the base values".into(),
-            }
-        }
+        EditorAction::SetAxisSource(_)
+        | EditorAction::AddAxisKey(_)
+        | EditorAction::RemoveAxisKey(_)
+        | EditorAction::SelectAxisKey(_) => super::axis_action::edit_axis(doc, action)?,
         EditorAction::Rename(name) => {
             doc.rename(name)?;
             String::new()

@@ -18,6 +18,7 @@
 //! ```
 
 mod action;
+mod axis_action;
 mod document;
 mod error;
 mod file;
@@ -26,7 +27,8 @@ mod light;
 mod param;
 mod state;
 
-pub use action::{EditorAction, current_axis_s, current_key_direction};
+pub use action::{EditorAction, current_key_direction};
+pub use axis_action::current_axis_s;
 pub use document::EditorDocument;
 pub use error::EditError;
 pub use isocurve::{SurfaceMesh, SurfaceMeshError, nearest_isocurve, parameter_at};

@@ -15,9 +15,9 @@
 use bevy::reflect::Reflect;
 use serde::{Deserialize, Serialize};
 
+use super::badf::Badf;
 use super::error::{BadfError, ErrorKind, Range, Unit, check};
-use super::keys::LayerKey;
-use super::keys::MAX_KEYS;
+use super::keys::{Keys, LayerKey, MAX_KEYS, key_field_error};
 use super::layer::Layer;
 
 /// The most keys on a scalar axis (with `Depth`, also the most key directions × axis keys:
@@ -231,4 +231,71 @@ pub fn axis_weights(positions: &[f64], s: f64) -> Vec<f64> {
     w[m] = 1.0 - t;
     w[m + 1] = t;
     w
+}
+
+impl Keys {
+    /// Checks the axis (its source, positions and order, [`KeyAxis::validate`]), its keys'
+    /// layer values (paths `axis.keys[m].layers[i].cut_off`), that it combines with the key
+    /// directions (a `Depth` axis with a per-pixel key source or none, and at most
+    /// [`MAX_KEYS`] entries in their tensor product; a `Time` or `Value` axis with a per-draw
+    /// source or none), and every entry of the product.
+    pub(super) fn validate_axis(&self, axis: &KeyAxis, badf: &Badf) -> Result<(), BadfError> {
+        axis.validate()?;
+        let directional = !self.keys.is_empty();
+        match axis.source {
+            AxisSource::Depth { .. } if directional && !self.source.per_pixel() => {
+                return Err(BadfError::new(
+                    "axis.source",
+                    ErrorKind::Unsupported(
+                        "a Depth axis combines with per-pixel key directions \
+                         (ViewInWorldPerPixel, ViewInObjectPerPixel) or none; this key source \
+                         is per draw",
+                    ),
+                ));
+            }
+            AxisSource::Depth { .. } if self.grid_len() > MAX_KEYS => {
+                return Err(BadfError::new(
+                    "axis.keys",
+                    ErrorKind::TooMany {
+                        what: "key directions × Depth axis keys",
+                        count: self.grid_len(),
+                        max: MAX_KEYS,
+                    },
+                ));
+            }
+            AxisSource::Time { .. } | AxisSource::Value
+                if directional && self.source.per_pixel() =>
+            {
+                return Err(BadfError::new(
+                    "axis.source",
+                    ErrorKind::Unsupported(
+                        "a Time or Value axis combines with per-draw key directions or none; \
+                         this key source is per pixel",
+                    ),
+                ));
+            }
+            _ => {}
+        }
+        for (m, key) in axis.keys.iter().enumerate() {
+            let path = format!("axis.keys[{m}]");
+            if key.layers.len() > badf.layers.len() {
+                return Err(BadfError::new(
+                    format!("{path}.layers"),
+                    ErrorKind::TooMany {
+                        what: "entries (one per layer)",
+                        count: key.layers.len(),
+                        max: badf.layers.len(),
+                    },
+                ));
+            }
+            for k in 0..self.keys.len().max(1) {
+                for (i, base) in badf.layers.iter().enumerate().take(key.layers.len()) {
+                    self.grid_layer(k, m, i, base)
+                        .validate()
+                        .map_err(|e| key_field_error(&path, i, e))?;
+                }
+            }
+        }
+        Ok(())
+    }
 }

@@ -11,7 +11,7 @@ use bevy::math::DVec3;
 use bevy::reflect::Reflect;
 use serde::{Deserialize, Serialize};
 
-use super::axis::{AxisSource, KeyAxis};
+use super::axis::KeyAxis;
 use super::badf::Badf;
 use super::badf::angle_between;
 use super::color::Rgba;
@@ -350,168 +350,11 @@ impl Keys {
         (!self.keys.is_empty() && self.source.per_pixel())
             || self.axis.as_ref().is_some_and(|a| a.source.per_pixel())
     }
-
-    /// How many entries the tensor product of key directions and axis keys has (key
-    /// directions, at least 1, × axis keys, at least 1).
-    pub fn grid_len(&self) -> usize {
-        let m = self.axis.as_ref().map_or(1, |a| a.keys.len());
-        self.keys.len().max(1) * m
-    }
-
-    /// Layer `i` at key direction `k` and axis key `m` (entry `m · K + k` of the grid, K the
-    /// number of key directions, at least 1): the axis key's values over the key direction's
-    /// over `base`.
-    pub fn grid_layer(&self, k: usize, m: usize, i: usize, base: &Layer) -> Layer {
-        let at_k = match self.keys.get(k) {
-            Some(key) => key.layer(i, base),
-            None => base.clone(),
-        };
-        match self.axis.as_ref().and_then(|a| a.keys.get(m)) {
-            Some(key) => key.layer(i, &at_k),
-            None => at_k,
-        }
-    }
-
-    /// Checks the axis (its source, positions and order, [`KeyAxis::validate`]), its keys'
-    /// layer values (paths `axis.keys[m].layers[i].cut_off`), that it combines with the key
-    /// directions (a `Depth` axis with a per-pixel key source or none, and at most
-    /// [`MAX_KEYS`] entries in their tensor product; a `Time` or `Value` axis with a per-draw
-    /// source or none), and every entry of the product.
-    fn validate_axis(&self, axis: &KeyAxis, badf: &Badf) -> Result<(), BadfError> {
-        axis.validate()?;
-        let directional = !self.keys.is_empty();
-        match axis.source {
-            AxisSource::Depth { .. } if directional && !self.source.per_pixel() => {
-                return Err(BadfError::new(
-                    "axis.source",
-                    ErrorKind::Unsupported(
-                        "a Depth axis combines with per-pixel key directions \
-                         (ViewInWorldPerPixel, ViewInObjectPerPixel) or none; this key source \
-                         is per draw",
-                    ),
-                ));
-            }
-            AxisSource::Depth { .. } if self.grid_len() > MAX_KEYS => {
-                return Err(BadfError::new(
-                    "axis.keys",
-                    ErrorKind::TooMany {
-                        what: "key directions × Depth axis keys",
-                        count: self.grid_len(),
-                        max: MAX_KEYS,
-                    },
-                ));
-            }
-            AxisSource::Time { .. } | AxisSource::Value
-                if directional && self.source.per_pixel() =>
-            {
-                return Err(BadfError::new(
-                    "axis.source",
-                    ErrorKind::Unsupported(
-                        "a Time or Value axis combines with per-draw key directions or none; \
-                         this key source is per pixel",
-                    ),
-                ));
-            }
-            _ => {}
-        }
-        for (m, key) in axis.keys.iter().enumerate() {
-            let path = format!("axis.keys[{m}]");
-            if key.layers.len() > badf.layers.len() {
-                return Err(BadfError::new(
-                    format!("{path}.layers"),
-                    ErrorKind::TooMany {
-                        what: "entries (one per layer)",
-                        count: key.layers.len(),
-                        max: badf.layers.len(),
-                    },
-                ));
-            }
-            for k in 0..self.keys.len().max(1) {
-                for (i, base) in badf.layers.iter().enumerate().take(key.layers.len()) {
-                    self.grid_layer(k, m, i, base)
-                        .validate()
-                        .map_err(|e| key_field_error(&path, i, e))?;
-                }
-            }
-        }
-        Ok(())
-    }
-
-    /// The BADF at weights `w` (one per key, summing to 1), ignoring any axis: every keyed
-    /// parameter is `Σ_k w_k p^k` (Eq. 9); light directions are blended as unit vectors and
-    /// renormalised (the base light if the blend cancels out). With no keys, `badf` itself.
-    pub fn interpolate(&self, badf: &Badf, w: &[f64]) -> Badf {
-        self.blend(badf, w, &[])
-    }
-
-    /// The BADF at key direction weights `w` (one per key direction, summing to 1; `[1]`
-    /// without key directions) and axis weights `a` ([`KeyAxis::weights`]; empty: the axis is
-    /// ignored): the tensor product `Σ_k Σ_m w_k a_m p^{k,m}` over [`Keys::grid_layer`], light
-    /// directions blended as unit vectors and renormalised. Without an axis this is Eq. 9.
-    pub fn blend(&self, badf: &Badf, w: &[f64], a: &[f64]) -> Badf {
-        let axis_keys = if a.is_empty() {
-            0
-        } else {
-            self.axis.as_ref().map_or(0, |x| x.keys.len())
-        };
-        if self.keys.is_empty() && axis_keys == 0 {
-            return badf.clone();
-        }
-        let (kn, mn) = (self.keys.len().max(1), axis_keys.max(1));
-        let grid: Vec<(usize, usize, f64)> = (0..mn)
-            .flat_map(|m| (0..kn).map(move |k| (k, m)))
-            .map(|(k, m)| {
-                let wk = w.get(k).copied().unwrap_or(0.0);
-                let am = if axis_keys == 0 {
-                    1.0
-                } else {
-                    a.get(m).copied().unwrap_or(0.0)
-                };
-                (k, if axis_keys == 0 { usize::MAX } else { m }, wk * am)
-            })
-            .collect();
-        let mut out = badf.clone();
-        for (i, (layer, base)) in out.layers.iter_mut().zip(&badf.layers).enumerate() {
-            let (mut light, mut t, mut f, mut c, mut color) =
-                (DVec3::ZERO, 0.0, 0.0, 0.0, [0.0; 4]);
-            let (mut slope, mut shape_offset, mut convex, mut concave) =
-                (0.0, 0.0, [0.0; 4], [0.0; 4]);
-            let mut shaped = false;
-            for &(k, m, wk) in &grid {
-                let at = self.grid_layer(k, m, i, base);
-                light += wk * at.light_dir();
-                t += wk * at.profile.offset;
-                f += wk * at.profile.fall_off;
-                c += wk * at.profile.cut_off;
-                add(&mut color, wk, at.color);
-                let s = at.effective_shape();
-                shaped |= at.shape.is_some();
-                slope += wk * s.slope;
-                shape_offset += wk * s.offset;
-                add(&mut convex, wk, s.convex);
-                add(&mut concave, wk, s.concave);
-            }
-            let rgba = |c: [f64; 4]| Rgba::new(c[0], c[1], c[2], c[3]).map(|x| x.clamp(0.0, 1.0));
-            layer.shape = shaped.then(|| super::Shape {
-                slope: slope.clamp(0.0, super::MAX_SLOPE),
-                offset: shape_offset.clamp(-core::f64::consts::PI, core::f64::consts::PI),
-                convex: rgba(convex),
-                concave: rgba(concave),
-            });
-            layer.light = light.normalize_or(base.light_dir());
-            // Convex combinations keep 0 ≤ τ ≤ f ≤ c ≤ π up to round-off; clamp that away.
-            layer.profile.offset = t.clamp(0.0, core::f64::consts::PI);
-            layer.profile.fall_off = f.clamp(layer.profile.offset, core::f64::consts::PI);
-            layer.profile.cut_off = c.clamp(layer.profile.fall_off, core::f64::consts::PI);
-            layer.color = rgba(color);
-        }
-        out
-    }
 }
 
 /// A layer's validation error at a key's layer `i` (`path.layers[i].field`), with the key's own
 /// field names (`cut_off`, not `profile.cut_off`; `shape_offset`, not `shape.offset`).
-fn key_field_error(path: &str, i: usize, e: BadfError) -> BadfError {
+pub(super) fn key_field_error(path: &str, i: usize, e: BadfError) -> BadfError {
     let field = e.path.strip_prefix("profile.").unwrap_or(&e.path);
     let field = match field.strip_prefix("shape.") {
         Some("offset") => "shape_offset".to_string(),
@@ -519,11 +362,4 @@ fn key_field_error(path: &str, i: usize, e: BadfError) -> BadfError {
         None => field.to_string(),
     };
     BadfError::new(format!("{path}.layers[{i}].{field}"), e.kind)
-}
-
-/// `acc += w · c`, per channel.
-fn add(acc: &mut [f64; 4], w: f64, c: Rgba) {
-    for (o, x) in acc.iter_mut().zip(c.to_array()) {
-        *o += w * x;
-    }
 }

@@ -10,6 +10,7 @@ mod color;
 mod combine;
 mod error;
 mod frame;
+mod key_blend;
 mod keys;
 mod layer;
 mod light;
