@@ -4,10 +4,12 @@
 use super::KeyWeights;
 
 /// Registers `shaders/keys.wgsl` (`bevy_badf::keys`: ω, its O(1) location and the weights, as
-/// `sphere.rs` and `weights.rs`; Eq. 9 as `model/keys.rs`) as an embedded shader library; the
-/// material plugin calls it.
+/// `sphere.rs` and `weights.rs`; Eq. 9 as `model/keys.rs`) as an embedded shader library, and
+/// the module's components for reflection ([`super::BadfValue`]); the material plugin calls
+/// it.
 pub(crate) fn register_shader(app: &mut bevy::app::App) {
     bevy::shader::load_shader_library!(app, "shaders/keys.wgsl");
+    app.register_type::<super::BadfValue>();
 }
 
 /// Packs `weights` as `f32`s: `[n, K, points per face, vertex count]`, then the grid table

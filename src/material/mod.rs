@@ -114,7 +114,6 @@ impl Plugin for BadfMaterialPlugin {
             .init_resource::<PrepareAgain>()
             .register_asset_reflect::<BadfMaterial>()
             .register_type::<BadfKeys>()
-            .register_type::<crate::keys::BadfValue>()
             .configure_sets(
                 PostUpdate,
                 BadfMaterialSystems::Maintain
