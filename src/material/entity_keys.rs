@@ -109,7 +109,7 @@ impl EntityKeySets {
 
 /// Why `keys` cannot be an entity's own on `material`, as a path and a message: the model's
 /// validation against the material's BADF ([`crate::model::validate`]), a per-pixel source
-/// (an entity's keys are blended per draw), or shape features a key gives a material whose
+/// (an entity's keys are blended per draw), a material with a `Depth` axis, or shape features a key gives a material whose
 /// pipeline does not compile them.
 fn entity_key_error(keys: &Keys, material: &BadfMaterial) -> Result<(), String> {
     crate::model::validate(&material.badf, keys).map_err(|e| e.to_string())?;
@@ -120,6 +120,19 @@ fn entity_key_error(keys: &Keys, material: &BadfMaterial) -> Result<(), String> 
              BadfMaterial::keys)",
             axis.source.name()
         ));
+    }
+    if material
+        .keys
+        .axis
+        .as_ref()
+        .is_some_and(|a| a.source.per_pixel())
+    {
+        return Err(
+            "an entity's own keys cannot replace its material's, which have a Depth axis (blended \
+             per pixel; the draw's keyed entry holds their key directions' weights): key the \
+             material, or give the entity a material of its own"
+                .to_string(),
+        );
     }
     if keys.per_pixel() {
         return Err(format!(

@@ -119,7 +119,7 @@ pub fn update_key_weights(
         let Some(material) = materials.get(id) else {
             continue;
         };
-        per_draw.update(id, !material.keys.is_empty() && !material.keys.per_pixel());
+        per_draw.update(id, material.keys.per_draw_entry());
         let Some(set) = KeySetId::of(&material.keys) else {
             continue;
         };

@@ -93,6 +93,18 @@ fn entry_texels(
     texels
 }
 
+/// The texels of one entry of a material with a `Depth` axis and per-draw key directions: the
+/// view's axes (as [`entry_texels`]), then the directions' weights w_0 … w_3, w_4 … w_7.
+fn weight_texels(view: &KeyView, w: &[f64]) -> Vec<Vec4> {
+    let mut texels = vec![Vec4::ZERO; KEYED_ENTRY_TEXELS];
+    texels[0] = view.back.extend(1.0);
+    texels[1] = view.up.extend(0.0);
+    for (k, wk) in w.iter().take(8).enumerate() {
+        texels[2 + k / 4][k % 4] = *wk as f32;
+    }
+    texels
+}
+
 /// A slot header's fields: which values of each layer `keys` change ([`key_fields`]), 5 bits a
 /// layer, four layers a component — (views + 8 × layers 0–3, layers 4–7, 8–11, 12–15), views
 /// added by the caller. Each component is below 2²³, so exact as an `f32`.
@@ -215,12 +227,21 @@ impl KeyedDraw<'_> {
             if *held == Some(key) {
                 continue;
             }
-            let a = match &self.keys.axis {
-                Some(axis) => axis_weights(&axis.positions(), self.s),
-                None => Vec::new(),
-            };
-            let blended = self.keys.blend(&m.badf, &self.weights.eval(omega), &a);
-            entry.copy_from_slice(&entry_texels(view, &blended.layers, m));
+            let w = self.weights.eval(omega);
+            match &self.keys.axis {
+                // Per pixel along the axis: the entry holds the directions' weights, and the
+                // fragment blends the material's key table with them (keys.wgsl).
+                Some(axis) if axis.source.per_pixel() => {
+                    entry.copy_from_slice(&weight_texels(view, &w));
+                }
+                axis => {
+                    let a = axis
+                        .as_ref()
+                        .map_or_else(Vec::new, |a| axis_weights(&a.positions(), self.s));
+                    let blended = self.keys.blend(&m.badf, &w, &a);
+                    entry.copy_from_slice(&entry_texels(view, &blended.layers, m));
+                }
+            }
             *held = Some(key);
             written = true;
         }

@@ -236,23 +236,13 @@ pub fn axis_weights(positions: &[f64], s: f64) -> Vec<f64> {
 impl Keys {
     /// Checks the axis (its source, positions and order, [`KeyAxis::validate`]), its keys'
     /// layer values (paths `axis.keys[m].layers[i].cut_off`), that it combines with the key
-    /// directions (a `Depth` axis with a per-pixel key source or none, and at most
-    /// [`MAX_KEYS`] entries in their tensor product; a `Time` or `Value` axis with a per-draw
-    /// source or none), and every entry of the product.
+    /// directions (a `Depth` axis with at most [`MAX_KEYS`] entries in their tensor product; a
+    /// `Time` or `Value` axis with a per-draw key source or none), and every entry of the
+    /// product.
     pub(super) fn validate_axis(&self, axis: &KeyAxis, badf: &Badf) -> Result<(), BadfError> {
         axis.validate()?;
         let directional = !self.keys.is_empty();
         match axis.source {
-            AxisSource::Depth { .. } if directional && !self.source.per_pixel() => {
-                return Err(BadfError::new(
-                    "axis.source",
-                    ErrorKind::Unsupported(
-                        "a Depth axis combines with per-pixel key directions \
-                         (ViewInWorldPerPixel, ViewInObjectPerPixel) or none; this key source \
-                         is per draw",
-                    ),
-                ));
-            }
             AxisSource::Depth { .. } if self.grid_len() > MAX_KEYS => {
                 return Err(BadfError::new(
                     "axis.keys",

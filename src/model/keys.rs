@@ -344,6 +344,20 @@ impl Keys {
         self.keys.iter().map(|k| k.direction).collect()
     }
 
+    /// Whether the key directions' ω is constant over a draw (there are key directions, and
+    /// their source is not a `…PerPixel` one): the weights w_k(ω) are then found once per view
+    /// × draw.
+    pub fn directions_per_draw(&self) -> bool {
+        !self.keys.is_empty() && !self.source.per_pixel()
+    }
+
+    /// Whether something is blended once per view × draw into the draw's keyed entry: the
+    /// whole look when nothing varies per pixel, else (a `Depth` axis with per-draw key
+    /// directions) the directions' weights.
+    pub fn per_draw_entry(&self) -> bool {
+        !self.is_empty() && (!self.per_pixel() || self.directions_per_draw())
+    }
+
     /// Whether the blend varies per pixel: a `…PerPixel` key source for key directions, or a
     /// `Depth` axis. Otherwise it is constant over a draw and blended once per view × draw.
     pub fn per_pixel(&self) -> bool {

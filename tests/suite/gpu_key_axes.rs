@@ -1,5 +1,6 @@
 //! Scalar key axes on the GPU against the f64 reference, pixel by pixel under a perspective
-//! camera: `Depth` (per pixel, alone and as a tensor product with per-pixel key directions),
+//! camera: `Depth` (per pixel, alone and as a tensor product with per-pixel or per-draw key
+//! directions),
 //! `Time` (per draw, at fixed timestamps, looped) and `Value` (per draw, one value per entity,
 //! with per-draw key directions).
 
@@ -47,8 +48,9 @@ fn two_layers() -> Badf {
     .unwrap()
 }
 
-/// An axis of `source` with keys at `at` giving the fill layer `colors` and the Lambert layer
-/// `cut_offs` (and half of each as its fall-off).
+/// An axis of `source` with keys at `at` giving the Lambert layer `colors` and `cut_offs` (and
+/// half of each as its fall-off); the key directions key the fill layer, so each part of the
+/// tensor product shows.
 fn axis(source: AxisSource, at: &[f64], colors: &[Rgba], cut_offs: &[f64]) -> KeyAxis {
     KeyAxis {
         source,
@@ -58,11 +60,9 @@ fn axis(source: AxisSource, at: &[f64], colors: &[Rgba], cut_offs: &[f64]) -> Ke
             .map(|(m, &at)| AxisKey {
                 at,
                 layers: vec![
+                    LayerKey::default(),
                     LayerKey {
                         color: Some(colors[m]),
-                        ..Default::default()
-                    },
-                    LayerKey {
                         fall_off: Some(cut_offs[m] * 0.5),
                         cut_off: Some(cut_offs[m]),
                         ..Default::default()
@@ -268,9 +268,71 @@ fn depth_keys_follow_each_pixels_distance() {
     for row in [0, 4] {
         assert!(moved[row] * 10 < compared[row], "{moved:?} of {compared:?}");
         for j in row + 1..row + 4 {
-            assert!(moved[j] * 10 > compared[j] * 9, "{moved:?} of {compared:?}");
+            assert!(moved[j] * 2 > compared[j], "{moved:?} of {compared:?}");
         }
     }
+}
+
+/// A `Depth` axis with per-draw key directions (`ViewInWorld`, the camera turned between the
+/// +Z and +X keys): the directions' weights are found once per view × draw on the CPU and read
+/// from the draw's keyed entry, the axis' weights per pixel; four balls along the view at 3 to
+/// 22 units, each pixel as the reference (ω the camera's direction, s its own distance).
+#[test]
+fn depth_keys_with_per_draw_directions_take_the_draws_weights() {
+    let colors = [Rgba::rgb(0.95, 0.2, 0.1), Rgba::rgb(0.1, 0.3, 0.95)];
+    let keys = Keys {
+        source: KeySource::ViewInWorld,
+        level: 4,
+        keys: directions(),
+        axis: Some(axis(
+            AxisSource::Depth {
+                near: 3.0,
+                far: 24.0,
+            },
+            &[0.0, 1.0],
+            &colors,
+            &[1.0, 2.6],
+        )),
+    };
+    let rotation = DQuat::from_rotation_y(0.5);
+    let eye = DVec3::ZERO;
+    let (forward, right) = (rotation * -DVec3::Z, rotation * DVec3::X);
+    let balls: Vec<Ball> = [2.6, 6.5, 12.0, 22.0]
+        .iter()
+        .enumerate()
+        .map(|(j, &z)| Ball {
+            centre: forward * z + right * ([-1.5, -0.5, 0.5, 1.5][j] * 0.38 * z),
+            radius: 0.17 * z,
+            keyed: KeyedBadf::new(two_layers(), keys.clone()).unwrap(),
+            input: Box::new(Some),
+        })
+        .collect();
+    // ω is the camera's direction, between the keys: both weigh in.
+    let omega = bevy_badf::keys::key_direction(
+        KeySource::ViewInWorld,
+        DVec3::Z,
+        &EvalContext {
+            world_from_view: rotation,
+            ..Default::default()
+        },
+        DQuat::IDENTITY,
+    );
+    let w = balls[0].keyed.weights.eval(omega);
+    assert!(w.iter().all(|&x| x > 0.1), "{w:?}");
+    let mut app = Headless::quiet();
+    let (target, _) = spawn_scene(&mut app, eye, rotation, &balls);
+    let image = app.capture(&target).unwrap();
+    let (compared, max_err, moved) = compare(&image, eye, rotation, &balls);
+    println!(
+        "depth × per-draw keys: {compared:?} pixels, max error {:.3}/255, moved {moved:?}",
+        max_err * 255.0
+    );
+    assert!(compared.iter().all(|&c| c >= 300), "{compared:?}");
+    assert!(max_err <= TOL, "max error {:.3}/255", max_err * 255.0);
+    assert!(
+        moved[0] * 10 < compared[0] && moved[3] * 2 > compared[3],
+        "{moved:?}"
+    );
 }
 
 /// A `Time` axis (period 2 s: a pulse from red to blue and back) at fixed timestamps of

@@ -179,15 +179,6 @@ fn validation_refuses_axes_that_cannot_be_drawn() {
             "keys.axis.source.far: 4 is out of range (allowed: near (4) < value",
         ),
         (
-            with(&|k| {
-                k.axis.as_mut().unwrap().source = AxisSource::Depth {
-                    near: 1.0,
-                    far: 4.0,
-                }
-            }),
-            "a Depth axis combines with per-pixel key directions",
-        ),
-        (
             with(&|k| k.source = KeySource::ViewInObjectPerPixel),
             "a Time or Value axis combines with per-draw key directions or none",
         ),
@@ -220,7 +211,15 @@ fn validation_refuses_axes_that_cannot_be_drawn() {
     for (got, want) in &cases {
         assert!(got.contains(want), "{got}\n  wants {want}");
     }
-    assert_eq!(cases.len(), 9);
+    assert_eq!(cases.len(), 8);
+    // A Depth axis takes per-draw key directions too (their weights found per draw).
+    let mut depth = keys.clone();
+    depth.axis.as_mut().unwrap().source = AxisSource::Depth {
+        near: 1.0,
+        far: 4.0,
+    };
+    validate(&badf, &depth).unwrap();
+    assert!(depth.per_pixel() && depth.directions_per_draw() && depth.per_draw_entry());
 }
 
 /// A preset with an axis reads, converts to the model and writes back exactly.

@@ -270,12 +270,12 @@ const MALFORMED: &[(&str, &str, usize, usize, &str, &str)] = &[
         "0.5 is out of range (allowed: the previous key's at (0.5) < value",
     ),
     (
-        "depth axis with a per-draw key source",
-        "(version: 1, layers: [()], keys: (source: ViewInWorld, keys: [(direction: (0.0, 0.0, 1.0))], axis: (source: Depth(near: 1.0, far: 9.0), keys: [(at: 0.0)])))",
+        "time axis with a per-pixel key source",
+        "(version: 1, layers: [()], keys: (source: ViewInWorldPerPixel, keys: [(direction: (0.0, 0.0, 1.0))], axis: (source: Time(), keys: [(at: 0.0)])))",
         1,
-        101,
+        109,
         "keys.axis.source",
-        "a Depth axis combines with per-pixel key directions",
+        "a Time or Value axis combines with per-draw key directions or none",
     ),
     (
         "unknown axis source",

@@ -7,7 +7,7 @@
 
 #import bevy_badf::codes::{
     KEY_FIELD_COLOR, KEY_FIELD_CONCAVE, KEY_FIELD_LIGHT, KEY_FIELD_PROFILE, KEY_FIELD_SHAPE,
-    KEY_SOURCE_VIEW_IN_OBJECT_PER_PIXEL, KEYED_BASE, KEYED_ENTRY_TEXELS, KEYED_LAYER_TEXELS,
+    KEY_SOURCE_VIEW_IN_OBJECT_PER_PIXEL, KEY_SOURCE_VIEW_IN_WORLD_PER_PIXEL, KEYED_BASE, KEYED_ENTRY_TEXELS, KEYED_LAYER_TEXELS,
     KEYED_TEXELS, KEYED_VIEWS, MAX_KEYS, MAX_LAYERS, PI,
 }
 #import bevy_badf::frame::safe_normalize
@@ -37,9 +37,11 @@ fn key_source() -> u32 {
 fn keyed_entry(row: vec3<u32>) -> KeyedEntry {
     var none: KeyedEntry;
 #ifndef BADF_KEYS_PER_DRAW
+#ifndef BADF_KEYS_DEPTH
     if !ENTITY_KEYS_COMPILED {
         return none;
     }
+#endif
 #endif
     if row.z == 0u {
         return none;
@@ -71,10 +73,12 @@ fn keyed_entry(row: vec3<u32>) -> KeyedEntry {
 // keys.
 fn draw_keyed_entry(instance_index: u32) -> KeyedEntry {
 #ifndef BADF_KEYS_PER_DRAW
+#ifndef BADF_KEYS_DEPTH
     if !ENTITY_KEYS_COMPILED {
         var none: KeyedEntry;
         return none;
     }
+#endif
 #endif
     return keyed_entry(draw_row(instance_index));
 }
@@ -264,10 +268,11 @@ fn axis_weights(s: f32) -> array<f32, MAX_KEYS> {
 }
 
 // The weights of the key table's entries with a Depth axis: w_k(ω) · w_m(s) at entry m·K + k,
-// ω from the view vector v (a per-pixel key source; w = 1 without key directions) and
-// s = log(d / near) / log(far / near) clamped to [0, 1], d the point's distance from the
-// camera.
-fn depth_key_weights(v: vec3<f32>, position: vec3<f32>, instance_index: u32) -> array<f32, MAX_KEYS> {
+// w = 1 without key directions; w_k(ω) looked up here for a per-pixel key source (ω from the view
+// vector v), else read from the draw's keyed entry, where material::keyed_draws wrote them once
+// per view × draw (none yet: the base values are drawn); s = log(d / near) / log(far / near)
+// clamped to [0, 1], d the point's distance from the camera.
+fn depth_key_weights(v: vec3<f32>, position: vec3<f32>, instance_index: u32, keyed: KeyedEntry) -> array<f32, MAX_KEYS> {
     var out: array<f32, MAX_KEYS>;
     if badf_keys.count == 0u {
         // Not solved yet: the base values are drawn.
@@ -276,8 +281,17 @@ fn depth_key_weights(v: vec3<f32>, position: vec3<f32>, instance_index: u32) -> 
     var wd: array<f32, MAX_KEYS>;
     wd[0] = 1.0;
     let kd = badf_keys.axis.z;
-    if kd > 0u {
+    let per_pixel = badf_keys.source == KEY_SOURCE_VIEW_IN_WORLD_PER_PIXEL
+        || badf_keys.source == KEY_SOURCE_VIEW_IN_OBJECT_PER_PIXEL;
+    if kd > 0u && per_pixel {
         wd = key_weights_at(pixel_key_direction(v, instance_index));
+    } else if kd > 0u {
+        if keyed.at == 0u {
+            return out;
+        }
+        let a = table_texel(keyed.at - 1u);
+        let b = table_texel(keyed.at);
+        wd = array<f32, MAX_KEYS>(a.x, a.y, a.z, a.w, b.x, b.y, b.z, b.w);
     }
     let d = max(distance(position, view.world_position), 1e-30);
     let range = badf_keys.axis_range;

@@ -163,10 +163,13 @@ fn composite(g: Geometry) -> vec4<f32> {
         var layer = badf.layers[i];
 #endif
         // An entity's own keys (BadfKeys) replace its material's; compiled out until some
-        // entity has them (material::BadfEntityKeysCompiled).
+        // entity has them (material::BadfEntityKeysCompiled). Not with a Depth axis, whose
+        // entries hold the key directions' weights (and which entity keys cannot replace).
+#ifndef BADF_KEYS_DEPTH
         if ENTITY_KEYS_COMPILED && g.keyed.at != 0u {
             layer = entry_layer(badf.layers[i], i, g.keyed);
         }
+#endif
 #endif
         // The entity's overrides of the layer (after keys, before shape and scene lights);
         // compiled out until some entity has overrides.

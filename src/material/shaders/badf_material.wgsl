@@ -171,7 +171,7 @@ fn shading_geometry(in: FragmentIn, is_front: bool, s: SurfaceSamples) -> Geomet
 #ifndef BADF_KEYS_PER_DRAW
 #ifdef BADF_KEYS_DEPTH
     // ω from this pixel's view vector (if the keys have directions), s from its distance.
-    let w = weights_as_vec4s(depth_key_weights(v, in.world_position.xyz, in.instance_index));
+    let w = weights_as_vec4s(depth_key_weights(v, in.world_position.xyz, in.instance_index, g.keyed));
 #else
     // ω from this pixel's view vector.
     let w = weights_as_vec4s(key_weights_at(pixel_key_direction(v, in.instance_index)));
