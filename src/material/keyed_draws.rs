@@ -2,15 +2,18 @@
 //! `ViewInWorld`, `ViewInObject`), ω is the same for every pixel of a draw in one view, so the
 //! keyed layers (Eq. 9) are blended here, on the CPU, once per frame for each view and each
 //! entity with such keys — its own ([`BadfKeys`](super::BadfKeys)) or its material's — by the
-//! f64 reference's own blend ([`Keys::interpolate`]) at the weights of ω ([`KeyWeights::eval`]),
-//! and the fragment reads the blended values from the entity's keyed slot in the scene table
-//! instead of blending per pixel. For [`KeySource::Proximity`] ω is the direction to the
-//! entity's target ([`crate::keys::proximity`]), found here each frame.
+//! f64 reference's own blend ([`Keys::blend`]) at the weights of ω ([`KeyWeights::eval`]) and,
+//! for a `Time` or `Value` axis, at the axis' weights of this frame's s, and the fragment reads
+//! the blended values from the entity's keyed slot in the scene table instead of blending per
+//! pixel. For [`KeySource::Proximity`] ω is the direction to the entity's target
+//! ([`crate::keys::proximity`]), found here each frame.
 //!
 //! An entity's slot holds a header (how many views, and which values of each layer its keys
 //! change) and one entry per view ([`KEYED_VIEWS`]): the view's rotation (as the view uniform
 //! holds it, bit for bit, which is how the vertex stage finds its entry) and the prepared
-//! values of each layer. An entry is written only when its ω or look changed. A material's
+//! values of each layer — or, for a material with a `Depth` axis and per-draw key directions,
+//! those directions' weights, which the fragment's per-pixel blend along the axis takes
+//! (`keyed_texels.rs`). An entry is written only when its ω, s or look changed. A material's
 //! per-pixel keys keep the per-fragment blend.
 
 use std::sync::Arc;
@@ -25,18 +28,17 @@ use super::entity_keys::{BadfEntityKeysCompiled, EntityKeySets};
 use super::key_table::key_fields;
 use super::keyed::KeySetId;
 use super::keyed_slots::{KeyedEntity, KeyedSlots, LookKey};
-use super::uniform::prepare_layer;
+use super::keyed_texels::{entry_texels, weight_texels};
 use crate::keys::proximity::proximity_vector;
 use crate::keys::{
     BadfProximity, BadfProximityTarget, BadfValue, KeyObject, KeyWeights, key_direction,
 };
 use crate::model::{
-    AxisSource, Badf, EvalContext, FrameSpace, IlluminationFrame, KeySource, Keys, MAX_LAYERS,
-    axis_weights,
+    AxisSource, Badf, EvalContext, FrameSpace, IlluminationFrame, KeySource, Keys, axis_weights,
 };
 use crate::scene_table::{
-    DRAW_TAG, DrawSlots, ENTITY_FRAME_TEXELS, EntityFrameTexels, KEYED_ENTRY_TEXELS,
-    KEYED_LAYER_TEXELS, KEYED_VIEWS, KeyedDrawTexels,
+    DRAW_TAG, DrawSlots, ENTITY_FRAME_TEXELS, EntityFrameTexels, KEYED_ENTRY_TEXELS, KEYED_VIEWS,
+    KeyedDrawTexels,
 };
 
 /// The solved key sets' weights in f64, for the CPU blend of per-draw keys (the same solves
@@ -64,45 +66,10 @@ impl PerDrawKeyedMaterials {
 /// A view the keyed layers are blended for: its rotation (f64, for ω) and the up and back axes
 /// of its `world_from_view` (f32, bit for bit as the vertex stage compares them).
 #[derive(Clone, Copy, Debug)]
-struct KeyView {
-    rotation: DQuat,
-    up: Vec3,
-    back: Vec3,
-}
-
-/// The texels of one entry: the view's axes (w = 1: written), then per layer its light,
-/// profile constants (γ = −1 for the hard step), colours and shape.
-fn entry_texels(
-    view: &KeyView,
-    layers: &[crate::model::Layer],
-    material: &BadfMaterial,
-) -> Vec<Vec4> {
-    let mut texels = vec![Vec4::ZERO; KEYED_ENTRY_TEXELS];
-    texels[0] = view.back.extend(1.0);
-    texels[1] = view.up.extend(0.0);
-    for (i, layer) in layers.iter().take(MAX_LAYERS).enumerate() {
-        let u = prepare_layer(layer, &material.frame);
-        let at = 2 + i * KEYED_LAYER_TEXELS;
-        let gamma = if u.mode.w != 0 { -1.0 } else { u.profile.w };
-        texels[at] = u.light;
-        texels[at + 1] = u.profile.truncate().extend(gamma);
-        texels[at + 2] = u.color;
-        texels[at + 3] = u.concave;
-        texels[at + 4] = u.shape;
-    }
-    texels
-}
-
-/// The texels of one entry of a material with a `Depth` axis and per-draw key directions: the
-/// view's axes (as [`entry_texels`]), then the directions' weights w_0 … w_3, w_4 … w_7.
-fn weight_texels(view: &KeyView, w: &[f64]) -> Vec<Vec4> {
-    let mut texels = vec![Vec4::ZERO; KEYED_ENTRY_TEXELS];
-    texels[0] = view.back.extend(1.0);
-    texels[1] = view.up.extend(0.0);
-    for (k, wk) in w.iter().take(8).enumerate() {
-        texels[2 + k / 4][k % 4] = *wk as f32;
-    }
-    texels
+pub(super) struct KeyView {
+    pub(super) rotation: DQuat,
+    pub(super) up: Vec3,
+    pub(super) back: Vec3,
 }
 
 /// A slot header's fields: which values of each layer `keys` change ([`key_fields`]), 5 bits a

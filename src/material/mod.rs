@@ -24,6 +24,7 @@ mod key_table;
 mod keyed;
 mod keyed_draws;
 mod keyed_slots;
+mod keyed_texels;
 mod mirror;
 mod output_use;
 mod pipeline_key;
