@@ -17,7 +17,7 @@ use serde::{Deserialize, Serialize};
 
 use super::badf::Badf;
 use super::error::{BadfError, ErrorKind, Range, Unit, check};
-use super::keys::{Keys, LayerKey, MAX_KEYS, key_field_error};
+use super::keys::{Keys, LayerKey, MAX_KEYS, check_key_layers};
 use super::layer::Layer;
 
 /// The most keys on a scalar axis (with `Depth`, also the most key directions × axis keys:
@@ -268,22 +268,10 @@ impl Keys {
         }
         for (m, key) in axis.keys.iter().enumerate() {
             let path = format!("axis.keys[{m}]");
-            if key.layers.len() > badf.layers.len() {
-                return Err(BadfError::new(
-                    format!("{path}.layers"),
-                    ErrorKind::TooMany {
-                        what: "entries (one per layer)",
-                        count: key.layers.len(),
-                        max: badf.layers.len(),
-                    },
-                ));
-            }
             for k in 0..self.keys.len().max(1) {
-                for (i, base) in badf.layers.iter().enumerate().take(key.layers.len()) {
+                check_key_layers(&path, &key.layers, badf, |i, base| {
                     self.grid_layer(k, m, i, base)
-                        .validate()
-                        .map_err(|e| key_field_error(&path, i, e))?;
-                }
+                })?;
             }
         }
         Ok(())

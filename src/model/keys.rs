@@ -300,22 +300,9 @@ impl Keys {
             self.validate_axis(axis, badf)?;
         }
         for (k, key) in self.keys.iter().enumerate() {
-            let path = format!("keys[{k}]");
-            if key.layers.len() > badf.layers.len() {
-                return Err(BadfError::new(
-                    format!("{path}.layers"),
-                    ErrorKind::TooMany {
-                        what: "entries (one per layer)",
-                        count: key.layers.len(),
-                        max: badf.layers.len(),
-                    },
-                ));
-            }
-            for (i, base) in badf.layers.iter().enumerate().take(key.layers.len()) {
+            check_key_layers(&format!("keys[{k}]"), &key.layers, badf, |i, base| {
                 key.layer(i, base)
-                    .validate()
-                    .map_err(|e| key_field_error(&path, i, e))?;
-            }
+            })?;
         }
         Ok(())
     }
@@ -366,9 +353,36 @@ impl Keys {
     }
 }
 
+/// Checks one key's values per layer (`values`, at `path`): no more entries than `badf` has
+/// layers, and each layer `at(i, base)` (the key's values put in) valid; paths
+/// `path.layers`, `path.layers[i].cut_off`.
+pub(super) fn check_key_layers(
+    path: &str,
+    values: &[LayerKey],
+    badf: &Badf,
+    at: impl Fn(usize, &Layer) -> Layer,
+) -> Result<(), BadfError> {
+    if values.len() > badf.layers.len() {
+        return Err(BadfError::new(
+            format!("{path}.layers"),
+            ErrorKind::TooMany {
+                what: "entries (one per layer)",
+                count: values.len(),
+                max: badf.layers.len(),
+            },
+        ));
+    }
+    for (i, base) in badf.layers.iter().enumerate().take(values.len()) {
+        at(i, base)
+            .validate()
+            .map_err(|e| key_field_error(path, i, e))?;
+    }
+    Ok(())
+}
+
 /// A layer's validation error at a key's layer `i` (`path.layers[i].field`), with the key's own
 /// field names (`cut_off`, not `profile.cut_off`; `shape_offset`, not `shape.offset`).
-pub(super) fn key_field_error(path: &str, i: usize, e: BadfError) -> BadfError {
+fn key_field_error(path: &str, i: usize, e: BadfError) -> BadfError {
     let field = e.path.strip_prefix("profile.").unwrap_or(&e.path);
     let field = match field.strip_prefix("shape.") {
         Some("offset") => "shape_offset".to_string(),

@@ -331,15 +331,7 @@ fn a_key_is_added_at_the_current_direction_and_edited_there() {
     // At ω = key 0 the keyed material draws key 0's colour (weights solved off-frame).
     let text = doc.to_ron();
     assert!(text.contains("keys"), "{text}");
-    app.run_until("the key weights solved", |w| {
-        let keys = &w
-            .resource::<Assets<BadfMaterial>>()
-            .get(&scene.materials[0])
-            .unwrap()
-            .keys;
-        w.resource::<KeyWeightImages>().get(keys).is_some()
-    })
-    .unwrap();
+    wait_for_weights(&mut app, &scene);
     let image = app.capture(&scene.target).unwrap();
     let centre = ((64 * 128 + 64) * 4) as usize;
     let data = image.data.as_ref().unwrap();
@@ -353,6 +345,19 @@ fn a_key_is_added_at_the_current_direction_and_edited_there() {
         );
     }
     let _ = sheet;
+}
+
+/// Runs frames until the key weights of the swatch's material are solved.
+fn wait_for_weights(app: &mut Headless, scene: &SwatchScene) {
+    app.run_until("the key weights solved", |w| {
+        let keys = &w
+            .resource::<Assets<BadfMaterial>>()
+            .get(&scene.materials[0])
+            .unwrap()
+            .keys;
+        w.resource::<KeyWeightImages>().get(keys).is_some()
+    })
+    .unwrap();
 }
 
 /// The reference colour at the swatch centre (n = v = +Z) of the keyed document at ω = +Z.
@@ -526,15 +531,7 @@ fn an_axis_key_is_added_at_the_preview_value_and_edited_there() {
     // The swatch centre at preview values 2 (the key) and 1 (halfway), as the reference.
     for value in [2.0f32, 1.0] {
         act(&mut app, EditorAction::SetAxisValue(value));
-        app.run_until("the key weights solved", |w| {
-            let keys = &w
-                .resource::<Assets<BadfMaterial>>()
-                .get(&scene.materials[0])
-                .unwrap()
-                .keys;
-            w.resource::<KeyWeightImages>().get(keys).is_some()
-        })
-        .unwrap();
+        wait_for_weights(&mut app, &scene);
         let image = app.capture(&scene.target).unwrap();
         let p = editor(&app).document.preset().clone();
         let keyed = bevy_badf::keys::KeyedBadf::new(p.badf.clone(), p.keys.clone()).unwrap();
