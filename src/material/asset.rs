@@ -193,13 +193,7 @@ impl From<&BadfMaterial> for BadfPipelineKey {
             .with_shape(material.uses_shape())
             .with_keys(!material.keys.is_empty())
             .with_keys_per_pixel(material.keys.per_pixel())
-            .with_keys_depth(
-                material
-                    .keys
-                    .axis
-                    .as_ref()
-                    .is_some_and(|a| a.source.per_pixel()),
-            )
+            .with_keys_depth(material.keys.depth_axis().is_some())
             .with_debug_curvature(material.debug_view == BadfDebugView::Curvature)
             .with_double_sided(material.double_sided)
             .with_surface(

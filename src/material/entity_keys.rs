@@ -109,11 +109,11 @@ impl EntityKeySets {
 
 /// Why `keys` cannot be an entity's own on `material`, as a path and a message: the model's
 /// validation against the material's BADF ([`crate::model::validate`]), a per-pixel source
-/// (an entity's keys are blended per draw), a material with a `Depth` axis, or shape features a key gives a material whose
-/// pipeline does not compile them.
+/// (an entity's keys are blended per draw), a material with a `Depth` axis, or shape features a
+/// key gives a material whose pipeline does not compile them.
 fn entity_key_error(keys: &Keys, material: &BadfMaterial) -> Result<(), String> {
     crate::model::validate(&material.badf, keys).map_err(|e| e.to_string())?;
-    if let Some(axis) = keys.axis.as_ref().filter(|a| a.source.per_pixel()) {
+    if let Some(axis) = keys.depth_axis() {
         return Err(format!(
             "axis.source: {} varies per pixel, and an entity's keys are blended once per view \
              × draw (allowed: Time, Value; a Depth axis belongs on the material, \
@@ -121,12 +121,7 @@ fn entity_key_error(keys: &Keys, material: &BadfMaterial) -> Result<(), String> 
             axis.source.name()
         ));
     }
-    if material
-        .keys
-        .axis
-        .as_ref()
-        .is_some_and(|a| a.source.per_pixel())
-    {
+    if material.keys.depth_axis().is_some() {
         return Err(
             "an entity's own keys cannot replace its material's, which have a Depth axis (blended \
              per pixel; the draw's keyed entry holds their key directions' weights): key the \

@@ -131,7 +131,7 @@ fn entry(at: &Layer, frame: &IlluminationFrame) -> KeyLayerUniform {
 /// Prepares `keys` of `badf` under `frame` for the GPU; like [`super::prepare`], sanitises
 /// instead of trusting (at most `MAX_KEYS` keys and `MAX_LAYERS` layers).
 pub(crate) fn prepare_keys(badf: &Badf, keys: &Keys, frame: &IlluminationFrame) -> BadfKeyTable {
-    let depth = keys.axis.as_ref().filter(|a| a.source.per_pixel());
+    let depth = keys.depth_axis();
     let (k_count, m_count) = match depth {
         Some(axis) => (keys.keys.len().max(1), axis.keys.len()),
         None => (keys.keys.len(), 1),

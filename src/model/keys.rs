@@ -345,11 +345,15 @@ impl Keys {
         !self.is_empty() && (!self.per_pixel() || self.directions_per_draw())
     }
 
+    /// The axis, if it is a `Depth` one (blended per pixel).
+    pub fn depth_axis(&self) -> Option<&KeyAxis> {
+        self.axis.as_ref().filter(|a| a.source.per_pixel())
+    }
+
     /// Whether the blend varies per pixel: a `…PerPixel` key source for key directions, or a
     /// `Depth` axis. Otherwise it is constant over a draw and blended once per view × draw.
     pub fn per_pixel(&self) -> bool {
-        (!self.keys.is_empty() && self.source.per_pixel())
-            || self.axis.as_ref().is_some_and(|a| a.source.per_pixel())
+        (!self.keys.is_empty() && self.source.per_pixel()) || self.depth_axis().is_some()
     }
 }
 

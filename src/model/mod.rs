@@ -1,5 +1,6 @@
 //! The paper's math, with no render types: profiles (Eq. 5, 10, 11), layers and blends
-//! (Eq. 2, 4), shape features (Eqs. 7–8), key directions (Eq. 9), the illumination frame, the
+//! (Eq. 2, 4), shape features (Eqs. 7–8), key directions (Eq. 9) and scalar key axes (depth,
+//! time, a game value; their tensor product with the directions), the illumination frame, the
 //! f64 reference evaluator [`Badf::eval_with_curvature`], and validation ([`validate`], the
 //! one entry point every consumer uses; errors are typed values, [`BadfError`]). The f32
 //! preparation the GPU consumes is `material::prepare`.

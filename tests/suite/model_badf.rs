@@ -308,7 +308,7 @@ fn key_of_every_permutation_example_is_that_permutation() {
                 .with_shape(shaped)
                 .with_keys(!k.is_empty())
                 .with_keys_per_pixel(k.per_pixel())
-                .with_keys_depth(k.axis.as_ref().is_some_and(|a| a.source.per_pixel()))
+                .with_keys_depth(k.depth_axis().is_some())
                 .with_surface(
                     m.reads_base_color(),
                     s.base_color_texture.is_some(),

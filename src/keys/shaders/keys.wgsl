@@ -7,8 +7,8 @@
 
 #import bevy_badf::codes::{
     KEY_FIELD_COLOR, KEY_FIELD_CONCAVE, KEY_FIELD_LIGHT, KEY_FIELD_PROFILE, KEY_FIELD_SHAPE,
-    KEY_SOURCE_VIEW_IN_OBJECT_PER_PIXEL, KEY_SOURCE_VIEW_IN_WORLD_PER_PIXEL, KEYED_BASE, KEYED_ENTRY_TEXELS, KEYED_LAYER_TEXELS,
-    KEYED_TEXELS, KEYED_VIEWS, MAX_KEYS, MAX_LAYERS, PI,
+    KEY_SOURCE_VIEW_IN_OBJECT_PER_PIXEL, KEY_SOURCE_VIEW_IN_WORLD_PER_PIXEL, KEYED_BASE,
+    KEYED_ENTRY_TEXELS, KEYED_LAYER_TEXELS, KEYED_TEXELS, KEYED_VIEWS, MAX_KEYS, MAX_LAYERS, PI,
 }
 #import bevy_badf::frame::safe_normalize
 #import bevy_pbr::mesh_functions::get_local_from_world
@@ -272,7 +272,12 @@ fn axis_weights(s: f32) -> array<f32, MAX_KEYS> {
 // vector v), else read from the draw's keyed entry, where material::keyed_draws wrote them once
 // per view × draw (none yet: the base values are drawn); s = log(d / near) / log(far / near)
 // clamped to [0, 1], d the point's distance from the camera.
-fn depth_key_weights(v: vec3<f32>, position: vec3<f32>, instance_index: u32, keyed: KeyedEntry) -> array<f32, MAX_KEYS> {
+fn depth_key_weights(
+    v: vec3<f32>,
+    position: vec3<f32>,
+    instance_index: u32,
+    keyed: KeyedEntry,
+) -> array<f32, MAX_KEYS> {
     var out: array<f32, MAX_KEYS>;
     if badf_keys.count == 0u {
         // Not solved yet: the base values are drawn.
