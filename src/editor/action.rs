@@ -174,7 +174,7 @@ pub(crate) struct Scene<'w, 's> {
     cameras: Query<'w, 's, (&'static GlobalTransform, Has<EditorCamera>), With<Camera3d>>,
     targets: Query<'w, 's, &'static GlobalTransform, With<EditorTarget>>,
     exit: MessageWriter<'w, AppExit>,
-    time: Res<'w, Time>,
+    time: Option<Res<'w, Time>>,
 }
 
 /// Applies this frame's [`EditorAction`]s in order.
@@ -215,7 +215,7 @@ fn apply(
         EditorAction::AddAxisKeyHere | EditorAction::SetAxisValue(_) => {
             let camera = editor_camera(&scene.cameras);
             let object = scene.targets.iter().next().copied().unwrap_or_default();
-            let seconds = scene.time.elapsed_secs_f64();
+            let seconds = scene.time.as_ref().map_or(0.0, |t| t.elapsed_secs_f64());
             super::axis_action::apply_axis_view(action, editor, (&camera, &object, seconds))
         }
         EditorAction::SetCurvatureView(on) => {

@@ -306,7 +306,7 @@ fn key_object(
 #[allow(clippy::too_many_arguments)]
 pub fn publish_keyed_draws(
     cameras: Query<(Entity, &Camera, &GlobalTransform), With<Camera3d>>,
-    (draws, time): (Query<DrawItem>, Res<Time>),
+    (draws, time): (Query<DrawItem>, Option<Res<Time>>),
     (marked, positions): (ProximityTargets, Query<&GlobalTransform>),
     (keyed, own): (Res<PerDrawKeyedMaterials>, Res<EntityKeySets>),
     materials: Res<Assets<BadfMaterial>>,
@@ -323,7 +323,8 @@ pub fn publish_keyed_draws(
     let mut written = false;
     let views = key_views(&cameras, &mut slots);
     let mut seen = HashSet::new();
-    let seconds = time.elapsed_secs_f64();
+    // An app without Bevy's TimePlugin: the clock stays at 0 s.
+    let seconds = time.map_or(0.0, |t| t.elapsed_secs_f64());
     for (entity, material, transform, tag, (named, value)) in &draws {
         let id = material.id();
         let checked = own.checked(entity);

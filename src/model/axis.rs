@@ -43,8 +43,9 @@ pub enum AxisSource {
         /// Distance where s = 1, world units, `(near, 1e9]`.
         far: f64,
     },
-    /// Seconds of Bevy's `Time` (virtual time, as systems in `Update` see it), per frame and
-    /// draw: s = t, or t modulo `period` when one is given (a loop). Keys are seconds.
+    /// Seconds of Bevy's `Time` (virtual time, as systems in `Update` see it; 0 s in an app
+    /// without Bevy's `TimePlugin`), per frame and draw: s = t, or t modulo `period` when one
+    /// is given (a loop). Keys are seconds.
     Time {
         /// Loop length in seconds, `(0, 1e9]`; `None`: s = t, the last key holding after it.
         #[serde(default)]
