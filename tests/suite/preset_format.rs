@@ -311,3 +311,15 @@ fn files_round_trip_exactly() {
     let again = PresetFile::from_ron(&doc.to_ron()).unwrap();
     assert_eq!(doc, again);
 }
+
+/// The field reference in docs/presets.md is a preset that loads, keys and axis included.
+#[test]
+fn the_documented_field_reference_is_a_valid_preset() {
+    let doc = std::fs::read_to_string("docs/presets.md").unwrap();
+    let start = doc.find("```ron\n").expect("a RON block") + "```ron\n".len();
+    let end = start + doc[start..].find("```").expect("its end");
+    let p = parse_preset(&doc[start..end], "docs/presets.md").unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(p.badf.layers.len(), 1);
+    assert_eq!(p.keys.keys.len(), 2);
+    assert_eq!(p.keys.axis.as_ref().map(|a| a.keys.len()), Some(2));
+}
