@@ -1,219 +1,19 @@
 //! Scalar key axes on the GPU against the f64 reference, pixel by pixel under a perspective
 //! camera: `Depth` (per pixel, alone and as a tensor product with per-pixel or per-draw key
-//! directions),
-//! `Time` (per draw, at fixed timestamps, looped) and `Value` (per draw, one value per entity,
-//! with per-draw key directions).
+//! directions), `Time` (per draw, at fixed timestamps, looped) and `Value` (per draw, one value
+//! per entity, with per-draw key directions). Fixtures: `common::axes`.
 
 use std::time::Duration;
 
-use bevy::camera::RenderTarget;
-use bevy::core_pipeline::tonemapping::{DebandDither, Tonemapping};
 use bevy::math::{DQuat, DVec3};
 use bevy::prelude::*;
-use bevy_badf::headless::{Headless, target_image};
-use bevy_badf::keys::{BadfValue, KeyObject, KeyedBadf};
+use bevy_badf::headless::Headless;
+use bevy_badf::keys::{BadfValue, KeyedBadf};
 use bevy_badf::material::BadfMaterial;
 use bevy_badf::model::*;
 use core::f64::consts::PI;
 
-const TOL: f64 = 2.0 / 255.0;
-const W: u32 = 320;
-const H: u32 = 160;
-const FOV: f64 = 0.9;
-
-/// A fill layer (ρ = 1 everywhere: its colour alone) under a Lambert layer lit from the
-/// camera's side.
-fn two_layers() -> Badf {
-    Badf::new(
-        Rgba::rgb(0.0, 0.0, 0.0),
-        vec![
-            Layer::new(
-                DVec3::Z,
-                ShadingType::Diffuse,
-                Profile::new(PI, PI, PI).unwrap(),
-                Rgba::rgb(0.9, 0.2, 0.1),
-                Blend::Alpha,
-            )
-            .unwrap(),
-            Layer::new(
-                DVec3::new(0.3, 0.4, 1.0),
-                ShadingType::Diffuse,
-                Profile::LAMBERT,
-                Rgba::new(1.0, 1.0, 0.8, 0.7),
-                Blend::Alpha,
-            )
-            .unwrap(),
-        ],
-    )
-    .unwrap()
-}
-
-/// An axis of `source` with keys at `at` giving the Lambert layer `colors` and `cut_offs` (and
-/// half of each as its fall-off); the key directions key the fill layer, so each part of the
-/// tensor product shows.
-fn axis(source: AxisSource, at: &[f64], colors: &[Rgba], cut_offs: &[f64]) -> KeyAxis {
-    KeyAxis {
-        source,
-        keys: at
-            .iter()
-            .enumerate()
-            .map(|(m, &at)| AxisKey {
-                at,
-                layers: vec![
-                    LayerKey::default(),
-                    LayerKey {
-                        color: Some(colors[m]),
-                        fall_off: Some(cut_offs[m] * 0.5),
-                        cut_off: Some(cut_offs[m]),
-                        ..Default::default()
-                    },
-                ],
-            })
-            .collect(),
-    }
-}
-
-/// Two key directions: +Z, and +X with a green fill and a wider offset.
-fn directions() -> Vec<Key> {
-    vec![
-        Key {
-            direction: DVec3::Z,
-            layers: vec![],
-        },
-        Key {
-            direction: DVec3::X,
-            layers: vec![LayerKey {
-                color: Some(Rgba::rgb(0.1, 0.8, 0.3)),
-                offset: Some(0.4),
-                ..Default::default()
-            }],
-        },
-    ]
-}
-
-/// One ball of a scene: its centre, radius, material, reference and what it reads on its axis.
-struct Ball {
-    centre: DVec3,
-    radius: f64,
-    keyed: KeyedBadf,
-    /// The axis input at a point at distance d from the eye (Depth: d; else a constant).
-    input: Box<dyn Fn(f64) -> Option<f64>>,
-}
-
-/// A perspective camera at `eye` turned by `rotation` into a `W`×`H` image, and the balls'
-/// entities (with their materials).
-fn spawn_scene(
-    app: &mut Headless,
-    eye: DVec3,
-    rotation: DQuat,
-    balls: &[Ball],
-) -> (Handle<Image>, Vec<Entity>) {
-    let world = app.world_mut();
-    let target = world
-        .resource_mut::<Assets<Image>>()
-        .add(target_image(W, H));
-    let mesh = world
-        .resource_mut::<Assets<Mesh>>()
-        .add(bevy_badf::meshes::sphere(96, 64));
-    let mut entities = Vec::new();
-    for ball in balls {
-        let material = BadfMaterial::new(ball.keyed.badf.clone())
-            .unwrap()
-            .with_keys(ball.keyed.keys.clone())
-            .unwrap();
-        let material = world.resource_mut::<Assets<BadfMaterial>>().add(material);
-        entities.push(
-            world
-                .spawn((
-                    Mesh3d(mesh.clone()),
-                    MeshMaterial3d(material),
-                    Transform::from_translation(ball.centre.as_vec3())
-                        .with_scale(Vec3::splat(ball.radius as f32)),
-                ))
-                .id(),
-        );
-    }
-    world.spawn((
-        Camera3d::default(),
-        Camera {
-            clear_color: ClearColorConfig::Custom(Color::BLACK),
-            ..default()
-        },
-        RenderTarget::Image(target.clone().into()),
-        Projection::from(PerspectiveProjection {
-            fov: FOV as f32,
-            far: 1000.0,
-            ..default()
-        }),
-        Transform::from_translation(eye.as_vec3()).with_rotation(rotation.as_quat()),
-        Tonemapping::None,
-        DebandDither::Disabled,
-        Msaa::Off,
-    ));
-    (target, entities)
-}
-
-/// Compares `image` with the balls' references, pixel by pixel (the ray through each pixel
-/// centre; silhouettes, n·v < 0.3, left out): pixels compared per ball, the max error, and
-/// per ball how many of its pixels the axis moves (the reference more than 10/255 from the
-/// axis' first key there: what a shader that ignored the axis would draw).
-fn compare(
-    image: &Image,
-    eye: DVec3,
-    rotation: DQuat,
-    balls: &[Ball],
-) -> (Vec<usize>, f64, Vec<usize>) {
-    let data = image.data.as_deref().unwrap();
-    let ctx = EvalContext {
-        world_from_view: rotation,
-        ..Default::default()
-    };
-    let (tan, aspect) = ((FOV / 2.0).tan(), f64::from(W) / f64::from(H));
-    let mut compared = vec![0usize; balls.len()];
-    let mut moved = vec![0usize; balls.len()];
-    let mut max_err = 0f64;
-    for py in 0..H {
-        for px in 0..W {
-            let x = ((f64::from(px) + 0.5) / f64::from(W) * 2.0 - 1.0) * tan * aspect;
-            let y = (1.0 - (f64::from(py) + 0.5) / f64::from(H) * 2.0) * tan;
-            let dir = (rotation * DVec3::new(x, y, -1.0)).normalize();
-            let hit = balls
-                .iter()
-                .enumerate()
-                .filter_map(|(i, b)| {
-                    let oc = eye - b.centre;
-                    let q = oc.dot(dir);
-                    let disc = q * q - (oc.length_squared() - b.radius * b.radius);
-                    (disc > 0.0).then(|| (i, -q - disc.sqrt()))
-                })
-                .min_by(|a, b| a.1.total_cmp(&b.1));
-            let Some((i, t)) = hit else { continue };
-            let ball = &balls[i];
-            let p = eye + dir * t;
-            let n = (p - ball.centre) / ball.radius;
-            let v = (eye - p).normalize();
-            if n.dot(v) < 0.3 {
-                continue;
-            }
-            let object = KeyObject {
-                axis: (ball.input)((p - eye).length()),
-                ..KeyObject::default()
-            };
-            let want = ball.keyed.eval(n, v, &ctx, object);
-            let o = ((py * W + px) * 4) as usize;
-            for ch in 0..3 {
-                let got = f64::from(data[o + ch]) / 255.0;
-                max_err = max_err.max((got - want[ch]).abs());
-            }
-            let first = ball.keyed.eval(n, v, &ctx, KeyObject::default());
-            if (0..3).any(|ch| (first[ch] - want[ch]).abs() > 10.0 / 255.0) {
-                moved[i] += 1;
-            }
-            compared[i] += 1;
-        }
-    }
-    (compared, max_err, moved)
-}
+use crate::common::axes::{Ball, H, W, axis, compare, directions, spawn_scene, two_layers};
 
 /// A `Depth` axis across a row of balls from 3 to 24 units away (near 3, far 24): alone (top
 /// row) and as a tensor product with two per-pixel key directions (bottom row). Each pixel's s
@@ -257,13 +57,9 @@ fn depth_keys_follow_each_pixels_distance() {
     let mut app = Headless::quiet();
     let (target, _) = spawn_scene(&mut app, eye, rotation, &balls);
     let image = app.capture(&target).unwrap();
-    let (compared, max_err, moved) = compare(&image, eye, rotation, &balls);
-    println!(
-        "depth keys: {compared:?} pixels, max error {:.3}/255, moved by the axis {moved:?}",
-        max_err * 255.0
-    );
-    assert!(compared.iter().all(|&c| c >= 300), "{compared:?}");
-    assert!(max_err <= TOL, "max error {:.3}/255", max_err * 255.0);
+    let m = compare(&image, eye, rotation, &balls);
+    m.assert_within("depth keys", 300);
+    let (compared, moved) = (&m.compared, &m.moved);
     // In each row the nearest ball is at the first key and the farther ones move away from it.
     for row in [0, 4] {
         assert!(moved[row] * 10 < compared[row], "{moved:?} of {compared:?}");
@@ -322,13 +118,9 @@ fn depth_keys_with_per_draw_directions_take_the_draws_weights() {
     let mut app = Headless::quiet();
     let (target, _) = spawn_scene(&mut app, eye, rotation, &balls);
     let image = app.capture(&target).unwrap();
-    let (compared, max_err, moved) = compare(&image, eye, rotation, &balls);
-    println!(
-        "depth × per-draw keys: {compared:?} pixels, max error {:.3}/255, moved {moved:?}",
-        max_err * 255.0
-    );
-    assert!(compared.iter().all(|&c| c >= 300), "{compared:?}");
-    assert!(max_err <= TOL, "max error {:.3}/255", max_err * 255.0);
+    let m = compare(&image, eye, rotation, &balls);
+    m.assert_within("depth × per-draw keys", 300);
+    let (compared, moved) = (&m.compared, &m.moved);
     assert!(
         moved[0] * 10 < compared[0] && moved[3] * 2 > compared[3],
         "{moved:?}"
@@ -383,18 +175,9 @@ fn time_keys_follow_the_clock_and_loop() {
         for b in &mut balls {
             b.input = Box::new(move |_| Some(seconds));
         }
-        let (compared, max_err, moved) = compare(&image, eye, rotation, &balls);
-        println!(
-            "time keys at {t} s: {compared:?} pixels, max error {:.3}/255, moved {moved:?}",
-            max_err * 255.0
-        );
-        assert!(moved.iter().all(|&m| m > 1000), "{moved:?}");
-        assert!(compared.iter().all(|&c| c >= 3000), "{compared:?}");
-        assert!(
-            max_err <= TOL,
-            "at {t} s: max error {:.3}/255",
-            max_err * 255.0
-        );
+        let m = compare(&image, eye, rotation, &balls);
+        m.assert_within(&format!("time keys at {t} s"), 3000);
+        assert!(m.moved.iter().all(|&n| n > 1000), "{:?}", m.moved);
         pictures.push(image.data.unwrap());
     }
     let differs = |a: &[u8], b: &[u8]| a.iter().zip(b).filter(|(x, y)| x.abs_diff(**y) > 1).count();
@@ -461,29 +244,19 @@ fn value_keys_follow_each_entitys_value() {
         }
     }
     let image = app.capture(&target).unwrap();
-    let (compared, max_err, moved) = compare(&image, eye, rotation, &balls);
-    println!(
-        "value keys: {compared:?} pixels, max error {:.3}/255, moved {moved:?}",
-        max_err * 255.0
-    );
+    let m = compare(&image, eye, rotation, &balls);
+    m.assert_within("value keys", 1500);
     // Balls 1 and 2 lie past the first key; ball 0 below it and ball 3 without a value take it.
+    let moved = &m.moved;
     assert!(moved[1] > 1000 && moved[2] > 1000, "{moved:?}");
     assert_eq!((moved[0], moved[3]), (0, 0));
-    assert!(compared.iter().all(|&c| c >= 1500), "{compared:?}");
-    assert!(max_err <= TOL, "max error {:.3}/255", max_err * 255.0);
     // Ball 1 (value 3) changes to 8: only its look moves.
     app.world_mut()
         .entity_mut(entities[1])
         .insert(BadfValue(8.0));
     balls[1].input = Box::new(|_| Some(8.0));
     let next = app.capture_next(&target).unwrap();
-    let (compared, max_err, _) = compare(&next, eye, rotation, &balls);
-    assert!(compared.iter().all(|&c| c >= 1500), "{compared:?}");
-    assert!(
-        max_err <= TOL,
-        "after the change: max error {:.3}/255",
-        max_err * 255.0
-    );
+    compare(&next, eye, rotation, &balls).assert_within("value keys after the change", 1500);
     let (a, b) = (image.data.unwrap(), next.data.unwrap());
     let changed: Vec<usize> = (0..W as usize)
         .filter(|&x| {

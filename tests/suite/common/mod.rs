@@ -4,6 +4,8 @@
 #![allow(dead_code)]
 
 #[cfg(feature = "headless")]
+pub mod axes;
+#[cfg(feature = "headless")]
 pub mod curvature;
 #[cfg(feature = "editor")]
 pub mod editor;
