@@ -3,7 +3,7 @@
 //! third-party asset or licence is involved.
 
 use bevy::asset::RenderAssetUsages;
-use bevy::math::Vec3;
+use bevy::math::{DVec3, DVec4, Vec3};
 use bevy::mesh::{Indices, Mesh, PrimitiveTopology};
 use bevy::prelude::*;
 
@@ -11,6 +11,30 @@ use bevy::prelude::*;
 /// normals match the analytic ones to ~1e-4 rad, which is what swatch tests need.
 pub fn sphere(sectors: u32, stacks: u32) -> Mesh {
     Sphere::new(1.0).mesh().uv(sectors.max(3), stacks.max(2))
+}
+
+/// The unit UV sphere of [`sphere`] turned so its poles lie on ±Y (the texture's u runs
+/// around +Y, its v from the north pole down), with tangents (`Mesh::generate_tangents`): the
+/// swatch of warped layers, whose tangent frame at the front faces the viewer horizontally.
+/// Its tangent at world normal `n` is [`sphere_y_tangent`].
+pub fn sphere_y(sectors: u32, stacks: u32) -> Mesh {
+    let mut mesh =
+        sphere(sectors, stacks).rotated_by(Quat::from_rotation_x(-core::f32::consts::FRAC_PI_2));
+    mesh.generate_tangents()
+        .expect("a UV sphere has positions, normals, UVs and indices");
+    mesh
+}
+
+/// The analytic tangent of [`sphere_y`] (placed without rotation) at unit normal `n`: the
+/// direction of increasing u, `Y × n` normalized, with handedness +1 (the bitangent `n × t`
+/// points north, as `generate_tangents` makes it for Bevy's flipped v), as the mesh has it
+/// away from the poles; +X at a pole.
+pub fn sphere_y_tangent(n: DVec3) -> DVec4 {
+    DVec3::Y
+        .cross(n)
+        .try_normalize()
+        .unwrap_or(DVec3::X)
+        .extend(1.0)
 }
 
 /// A torus of major radius 0.7 and minor radius 0.3 (fits the unit sphere's bounds).

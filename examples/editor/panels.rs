@@ -42,6 +42,7 @@ fn templates() -> [(&'static str, Layer); 6] {
         shape: None,
         scene: Default::default(),
         color_source: Default::default(),
+        warp: None,
     };
     let deg = f64::to_radians;
     [

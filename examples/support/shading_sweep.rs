@@ -87,6 +87,7 @@ fn cases() -> Vec<(&'static str, Badf)> {
             shape: None,
             scene: Default::default(),
             color_source: Default::default(),
+            warp: None,
         }],
     };
     let d = f64::to_radians;
@@ -143,6 +144,7 @@ fn cases() -> Vec<(&'static str, Badf)> {
                         shape: None,
                         scene: Default::default(),
                         color_source: Default::default(),
+                        warp: None,
                     };
                     MAX_LAYERS
                 ],

@@ -88,6 +88,7 @@ impl EditorDocument {
             shape: None,
             scene: Default::default(),
             color_source: Default::default(),
+            warp: None,
         };
         let mut doc = Self::new(Preset {
             name: "Untitled".into(),

@@ -2,11 +2,13 @@
 //! error report and users' own preset checks tell that the GPU draws the model.
 
 use bevy::image::Image;
-use bevy::math::DVec3;
+use bevy::math::{DVec3, DVec4};
 
 use super::{SheetLights, SwatchSheet};
 use crate::material::SurfaceSample;
-use crate::model::{Badf, EvalContext, LitPoint, linear_to_srgb, srgb_to_linear};
+use crate::model::{
+    Badf, EvalContext, LitPoint, Rgba, SurfacePoint, linear_to_srgb, srgb_to_linear,
+};
 
 /// At most this many failing pixels are described in [`Comparison::failures`] (all are
 /// counted in [`Comparison::outside`]).
@@ -175,9 +177,48 @@ pub fn compare_surfaces(
     reference: impl Fn(u32) -> Option<(Badf, EvalContext)>,
     surface: impl Fn(u32) -> SurfaceSample,
 ) -> Result<Comparison, CompareError> {
+    let scene = SheetScene {
+        lights,
+        tangent: None,
+        display: None,
+    };
     compare_all(
-        image, sheet, tolerance, kappa, include, lights, reference, surface, None,
+        image, sheet, tolerance, kappa, include, scene, reference, surface,
     )
+}
+
+/// [`compare_surfaces`] on swatches whose sphere has tangents: the reference at each pixel is
+/// [`Badf::eval_point`] with `tangent(world normal)` (the sphere's analytic tangent, e.g.
+/// [`crate::meshes::sphere_y_tangent`]), so warped layers are compared warped.
+#[allow(clippy::too_many_arguments)]
+pub fn compare_surfaces_with_tangents(
+    image: &Image,
+    sheet: &SwatchSheet,
+    tolerance: Tolerance,
+    kappa: &[f32],
+    include: impl Fn(u32, u32) -> bool,
+    lights: Option<&SheetLights>,
+    tangent: fn(DVec3) -> DVec4,
+    reference: impl Fn(u32) -> Option<(Badf, EvalContext)>,
+    surface: impl Fn(u32) -> SurfaceSample,
+) -> Result<Comparison, CompareError> {
+    let scene = SheetScene {
+        lights,
+        tangent: Some(tangent),
+        display: None,
+    };
+    compare_all(
+        image, sheet, tolerance, kappa, include, scene, reference, surface,
+    )
+}
+
+/// What a sheet's pixels see besides their BADF: the scene lights, the sphere's tangent (as a
+/// function of the world normal) and the camera's display transform (linear to linear).
+#[derive(Clone, Copy)]
+struct SheetScene<'a> {
+    lights: Option<&'a SheetLights>,
+    tangent: Option<fn(DVec3) -> DVec4>,
+    display: Option<&'a dyn Fn(DVec3) -> DVec3>,
 }
 
 /// [`compare_sheet_with_curvature`] through a camera's display transform: the reference at
@@ -192,16 +233,20 @@ pub fn compare_displayed(
     reference: impl Fn(u32) -> Option<(Badf, EvalContext)>,
 ) -> Result<Comparison, CompareError> {
     let plain = |_| SurfaceSample::PLAIN;
+    let scene = SheetScene {
+        lights: None,
+        tangent: None,
+        display: Some(display),
+    };
     compare_all(
         image,
         sheet,
         tolerance,
         kappa,
         |_, _| true,
-        None,
+        scene,
         reference,
         plain,
-        Some(display),
     )
 }
 
@@ -213,10 +258,9 @@ fn compare_all(
     tolerance: Tolerance,
     kappa: &[f32],
     include: impl Fn(u32, u32) -> bool,
-    lights: Option<&SheetLights>,
+    scene: SheetScene,
     reference: impl Fn(u32) -> Option<(Badf, EvalContext)>,
     surface: impl Fn(u32) -> SurfaceSample,
-    display: Option<&dyn Fn(DVec3) -> DVec3>,
 ) -> Result<Comparison, CompareError> {
     let (w, h) = sheet.size();
     let data = image.data.as_deref().unwrap_or_default();
@@ -262,11 +306,18 @@ fn compare_all(
                 .get((py * w + px) as usize)
                 .map_or(0.0, |&k| f64::from(k));
             let centre = sheet.center(i).as_dvec2().extend(0.0);
-            let lit = lights.map_or_else(LitPoint::default, |l| {
+            let lit = scene.lights.map_or_else(LitPoint::default, |l| {
                 l.at(centre + ctx.world_from_view * n)
             });
             let pixel = Pixel { px, py, i, n, k };
-            let look = (badf, ctx, &lit, &surfaces[i as usize], display);
+            let look = Look {
+                badf,
+                ctx,
+                lit: &lit,
+                surface: &surfaces[i as usize],
+                tangent: scene.tangent,
+                display: scene.display,
+            };
             cmp.add(&pixel, got, look, tolerance);
         }
     }
@@ -289,7 +340,7 @@ struct Pixel {
 
 impl Comparison {
     fn add(&mut self, p: &Pixel, got: [f64; 3], look: Look, t: Tolerance) {
-        let ctx = look.1;
+        let ctx = look.ctx;
         // The sheet's normal is in view space: into world space by the camera's rotation.
         let (n, v) = (ctx.world_from_view * p.n, ctx.world_from_view * DVec3::Z);
         let want = value(look, n, v, p.k);
@@ -319,20 +370,23 @@ impl Comparison {
 }
 
 /// What a pixel is compared with: the BADF, where it is evaluated, its scene lights, its
-/// surface and the camera's display transform (linear to linear; `None`: the identity).
-type Look<'a> = (
-    &'a Badf,
-    &'a EvalContext,
-    &'a LitPoint,
-    &'a SurfaceSample,
-    Option<&'a dyn Fn(DVec3) -> DVec3>,
-);
+/// surface, the mesh's tangent at a world normal (`None`: no tangents) and the camera's
+/// display transform (linear to linear; `None`: the identity).
+#[derive(Clone, Copy)]
+struct Look<'a> {
+    badf: &'a Badf,
+    ctx: &'a EvalContext,
+    lit: &'a LitPoint,
+    surface: &'a SurfaceSample,
+    tangent: Option<fn(DVec3) -> DVec4>,
+    display: Option<&'a dyn Fn(DVec3) -> DVec3>,
+}
 
 /// The sRGB value the target stores for `look` at normal `n`, view `v`, curvature `kappa`: the
 /// composite itself on a plain surface.
 fn value(look: Look, n: DVec3, v: DVec3, kappa: f64) -> [f64; 4] {
     let stored = stored_value(look, n, v, kappa);
-    let Some(display) = look.4 else {
+    let Some(display) = look.display else {
         return stored;
     };
     let linear = DVec3::new(stored[0], stored[1], stored[2])
@@ -345,11 +399,28 @@ fn value(look: Look, n: DVec3, v: DVec3, kappa: f64) -> [f64; 4] {
 
 /// [`value`] before the display transform.
 fn stored_value(look: Look, n: DVec3, v: DVec3, kappa: f64) -> [f64; 4] {
-    let (badf, ctx, lit, surface, _) = look;
-    if *surface == SurfaceSample::PLAIN {
-        return badf.eval_lit(n, v, kappa, ctx, lit);
+    let Look {
+        badf,
+        ctx,
+        lit,
+        surface,
+        ..
+    } = look;
+    let plain = *surface == SurfaceSample::PLAIN;
+    let point = SurfacePoint {
+        tangent: look.tangent.map(|t| t(n)),
+        kappa,
+        base: if plain {
+            Rgba::WHITE
+        } else {
+            surface.base_srgb()
+        },
+        ..SurfacePoint::new(n, v)
+    };
+    let c = badf.eval_point(&point, ctx, lit);
+    if plain {
+        return c;
     }
-    let c = badf.eval_surface(n, v, kappa, ctx, lit, surface.base_srgb());
     let out = surface.output_linear(c);
     [0, 1, 2]
         .map(|k| linear_to_srgb(out[k].clamp(0.0, 1.0)))

@@ -25,7 +25,7 @@ pub mod texture;
 mod wait;
 pub use compare::{
     CompareError, Comparison, MAX_DESCRIBED, Tolerance, compare, compare_displayed, compare_lit,
-    compare_sheet, compare_sheet_with_curvature, compare_surfaces,
+    compare_sheet, compare_sheet_with_curvature, compare_surfaces, compare_surfaces_with_tangents,
 };
 pub use lit::{LightRef, SheetLights, Visibility};
 pub use swatch::{SwatchScene, SwatchSheet};

@@ -143,6 +143,7 @@ impl EdgeBiased {
             shape: None,
             scene: Default::default(),
             color_source: Default::default(),
+            warp: None,
         }
     }
 

@@ -110,3 +110,54 @@ fn profile(u: f32, l: &BadfLayerUniform) -> f32 {
     }
     (exponent * base.min(1.0).log2()).exp2()
 }
+
+/// Mirror of `warped_angle` in `warp.wgsl` (with `tangent_frame` and `carry`), in f32: u' of a
+/// warped layer for unit `d` and `l`, the shaded unit normal `n` and the interpolated world
+/// tangent `tangent` (xyz, handedness w); `None` where the shader draws the layer unwarped
+/// (not warped, or no usable tangent). What the warp's f32 precision is measured with.
+pub fn warped_angle(
+    l: &BadfLayerUniform,
+    d: Vec3,
+    light: Vec3,
+    n: Vec3,
+    tangent: bevy::math::Vec4,
+) -> Option<f32> {
+    if l.warp_square.y == 0.0 {
+        return None;
+    }
+    let raw = tangent.truncate();
+    let t = raw - raw.dot(n) * n;
+    let len2 = t.dot(t);
+    if !(len2 >= 1e-12) {
+        return None;
+    }
+    let t = t * len2.max(1e-30).sqrt().recip();
+    let b = if tangent.w < 0.0 { -1.0 } else { 1.0 } * n.cross(t);
+    let carry = |x: Vec3| {
+        let c = n.dot(d);
+        let k = n.cross(d);
+        c * x + k.cross(x) + k * (k.dot(x) / (1.0 + c))
+    };
+    let (t, b) = if 1.0 + n.dot(d) > 1e-6 {
+        (carry(t), carry(b))
+    } else {
+        (t, -b)
+    };
+    let (x, y) = (light.dot(t), light.dot(b));
+    let rho = bevy::math::Vec2::new(x, y).length();
+    let u = rho.atan2(light.dot(d));
+    let q = if rho > 1e-30 {
+        bevy::math::Vec2::new(x, y) * (u / rho)
+    } else {
+        bevy::math::Vec2::new(u, 0.0)
+    };
+    let [tx, ty, cos, sin] = l.warp_move.to_array();
+    let q1 = q + bevy::math::Vec2::new(tx, ty);
+    let q2 = bevy::math::Vec2::new(cos * q1.x + sin * q1.y, cos * q1.y - sin * q1.x);
+    let sgn = |x: f32| if x < 0.0 { -1.0 } else { 1.0 };
+    let [sx, sy, mx, my] = l.warp_shape.to_array();
+    let q3 = bevy::math::Vec2::new((q2.x - sx * sgn(q2.x)) * mx, (q2.y - sy * sgn(q2.y)) * my);
+    let round = q3.length();
+    let square = q3.x.abs().max(q3.y.abs());
+    Some((round + (square - round) * l.warp_square.x).clamp(0.0, core::f32::consts::PI))
+}

@@ -33,6 +33,8 @@ mod surface;
 mod textures;
 mod uniform;
 mod validate;
+mod warp;
+mod warp_tangents;
 
 use bevy::asset::{AssetEventSystems, embedded_asset};
 use bevy::prelude::*;
@@ -50,7 +52,7 @@ pub(crate) use key_table::{BadfKeyTable, NO_KEY_TABLE};
 pub use keyed::{KeySetId, KeyWeightCache, KeyWeightImages, update_key_weights};
 pub use keyed_draws::{PerDrawKeyedMaterials, SolvedKeyWeights, publish_keyed_draws};
 pub use keyed_slots::KeyedSlots;
-pub use mirror::{eval_prepared, eval_prepared_with_curvature};
+pub use mirror::{eval_prepared, eval_prepared_with_curvature, warped_angle};
 pub use output_use::track_authored_output;
 pub use pipeline_key::BadfPipelineKey;
 pub use reprepare::{PrepareAgain, send_prepare_again};
@@ -60,6 +62,7 @@ pub use uniform::{
     BadfLayerUniform, BadfUniform, MAX_EXPONENT, MAX_TRANSITION_ARGUMENT, STEP_WIDTH, prepare,
 };
 pub use validate::{LastGoodBadfs, ValidatedState, keep_last_good_badf};
+pub use warp_tangents::{UnwarpedMeshes, check_warp_tangents};
 
 /// Ordering of the material's main-world systems (all in `PostUpdate`).
 #[derive(SystemSet, Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -105,6 +108,7 @@ impl Plugin for BadfMaterialPlugin {
         ));
         app.init_resource::<LastGoodBadfs>()
             .init_resource::<FailedSurfaceTextures>()
+            .init_resource::<UnwarpedMeshes>()
             .init_resource::<KeyWeightCache>()
             .init_resource::<KeyWeightImages>()
             .init_resource::<SolvedKeyWeights>()
@@ -148,6 +152,7 @@ impl Plugin for BadfMaterialPlugin {
                         mark_curvature_readers,
                         warn_absent_lights,
                         check_surface_textures,
+                        check_warp_tangents,
                         send_prepare_again.run_if(|again: Res<PrepareAgain>| !again.is_empty()),
                     )
                         .chain()
@@ -166,6 +171,7 @@ fn register_shaders(app: &mut App) {
     load_shader_library!(app, "shaders/frame.wgsl");
     load_shader_library!(app, "shaders/color.wgsl");
     load_shader_library!(app, "shaders/profile.wgsl");
+    load_shader_library!(app, "shaders/warp.wgsl");
     load_shader_library!(app, "shaders/layer.wgsl");
     crate::keys::register_shader(app);
     crate::scene_table::insert_library(

@@ -81,6 +81,10 @@ bitflags::bitflags! {
         /// finds from its distance to the camera (the key table holds key directions × axis
         /// keys).
         const KEYS_DEPTH = 1 << 26;
+        /// A layer is warped ([`Layer::warp`](crate::model::Layer::warp)): the fragment builds
+        /// the tangent frame and warps u, where the mesh has tangents (Bevy's
+        /// `VERTEX_TANGENTS`; without them the layers are drawn unwarped).
+        const WARP = 1 << 27;
     }
 }
 
@@ -103,6 +107,9 @@ impl BadfPipelineKey {
             key |= Self::HAS_LAYERS | Self::shading(layer.shading) | Self::blend(layer.blend);
             if layer.shading == ShadingType::Screen || frame.space == FrameSpace::View {
                 key |= Self::VIEW_SPACE;
+            }
+            if layer.warp.is_some() {
+                key |= Self::WARP;
             }
             let scene = layer.scene;
             key |= match scene.source {
@@ -275,7 +282,8 @@ impl BadfPipelineKey {
     /// = 601; with all four blends, keys per pixel too (`KEYS_PER_PIXEL`, and that with a
     /// `Depth` axis, `KEYS_DEPTH`; the weights' code does not depend on the blends): 40 more;
     /// the 128 [`BadfPipelineKey::lit_permutations`] and the 32
-    /// [`BadfPipelineKey::surface_permutations`]: 801.
+    /// [`BadfPipelineKey::surface_permutations`], and the 10
+    /// [`BadfPipelineKey::warp_permutations`]: 811.
     pub fn permutations() -> Vec<Self> {
         let mut keys = vec![Self::empty()];
         for shadings in 1u32..8 {
@@ -304,6 +312,31 @@ impl BadfPipelineKey {
         }
         keys.extend(Self::lit_permutations());
         keys.extend(Self::surface_permutations());
+        keys.extend(Self::warp_permutations());
+        keys
+    }
+
+    /// The permutations with warped layers (on a mesh with tangents): each shading type alone
+    /// and all three (the warp code depends on which d it compares and in which space), each
+    /// unlit and lit by the sun, a channel and per light, with all four blends; diffuse and
+    /// specular with the frame following the camera; all three keyed and shaped: 10.
+    pub fn warp_permutations() -> Vec<Self> {
+        let lit = Self::SUN | Self::CHANNELS | Self::PER_LIGHT;
+        let mut keys = Vec::new();
+        for shadings in [1u32, 2, 4, 7] {
+            let screen = shadings & (1 << ShadingType::Screen as u32) != 0;
+            let key = (Self::HAS_LAYERS
+                | Self::WARP
+                | Self::from_bits_retain(shadings << SHADING_BIT)
+                | Self::from_bits_retain(0b1111 << BLEND_BIT))
+            .with_if(Self::VIEW_SPACE, screen);
+            keys.push(key);
+            keys.push(key | lit);
+        }
+        let all = keys[keys.len() - 2];
+        let diffuse_specular = Self::SCREEN.union(Self::VIEW_SPACE);
+        keys.push(all.difference(diffuse_specular) | Self::VIEW_SPACE);
+        keys.push(all.with_shape(true).with_keys(true));
         keys
     }
 

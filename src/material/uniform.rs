@@ -25,7 +25,7 @@ pub const MAX_EXPONENT: f64 = 1e30;
 /// `exp(2 · 40)` stays finite in f32.
 pub const MAX_TRANSITION_ARGUMENT: f32 = 40.0;
 
-/// One layer on the GPU (six 16-byte rows).
+/// One layer on the GPU (ten 16-byte rows).
 #[derive(Clone, Copy, Debug, Default, PartialEq, ShaderType)]
 pub struct BadfLayerUniform {
     /// xyz: unit direction towards the light in the layer's evaluation space (`mode.z`).
@@ -48,6 +48,12 @@ pub struct BadfLayerUniform {
     /// `SCENE_TINT | SCENE_INTENSITY | SCENE_SHADOWS` with the `LightCombine` code at
     /// `SCENE_COMBINE_SHIFT`, colour source code).
     pub scene: UVec4,
+    /// The warp ([`Layer::warp`]): (translation along t, b (rad), cos, sin of the rotation).
+    pub warp_move: Vec4,
+    /// (split along t, b (rad), scale along t, b).
+    pub warp_shape: Vec4,
+    /// (squareness σ, 1 for a warped layer (0: u unwarped), 0, 0).
+    pub warp_square: Vec4,
 }
 
 /// `BadfLayerUniform::scene.z`: multiply the colour by the light's.
@@ -147,6 +153,7 @@ pub(crate) fn prepare_layer(layer: &Layer, frame: &IlluminationFrame) -> BadfLay
             step as u32,
         ),
         scene: scene_row(&layer.scene).with_w(layer.color_source as u32),
+        ..super::warp::warp_rows(layer.warp.as_ref())
     }
 }
 

@@ -1,7 +1,7 @@
 //! The layered BADF (Eqs. 1–2): a background colour C0 and a stack of layers, composited
 //! bottom to top; and the f64 reference evaluator `eval(n, v, …)`.
 
-use bevy::math::{DQuat, DVec3};
+use bevy::math::{DQuat, DVec3, DVec4};
 use bevy::reflect::Reflect;
 use serde::{Deserialize, Serialize};
 
@@ -12,6 +12,7 @@ use super::frame::{EvalContext, FrameSpace};
 use super::keys::Keys;
 use super::layer::{Layer, ShadingType};
 use super::light::{LightSample, LightSource, LitPoint};
+use super::warp::tangent_frame;
 
 /// A layered Bidirectional Appearance Distribution Function: `ρ_A(n, v) = C_L(n, v)` with
 /// `C_i = (ρ_i c_i) ⊙_i C_{i−1}` over the background `C_0` (Eq. 2).
@@ -127,7 +128,21 @@ impl Badf {
         lit: &LitPoint,
         base: Rgba,
     ) -> [f64; 4] {
-        let geo = Geometry::new(n, v, ctx);
+        let point = SurfacePoint {
+            kappa,
+            base,
+            ..SurfacePoint::new(n, v)
+        };
+        self.eval_point(&point, ctx, lit)
+    }
+
+    /// The reference value at a surface point with everything the shader knows of it: as
+    /// [`Badf::eval_surface`], and with the mesh's tangent where it has one, so that warped
+    /// layers ([`Layer::warp`](super::Layer::warp)) are warped; without a tangent they are
+    /// drawn unwarped, as on the GPU.
+    pub fn eval_point(&self, p: &SurfacePoint, ctx: &EvalContext, lit: &LitPoint) -> [f64; 4] {
+        let (kappa, base) = (p.kappa, p.base);
+        let geo = Geometry::at(p, ctx);
         let mut c = self.background.to_array();
         for layer in &self.layers {
             let one = |c, s: Option<&LightSample>| geo.apply_lit(c, layer, kappa, s, lit, base);
@@ -162,8 +177,24 @@ impl Badf {
         v: DVec3,
         ctx: &EvalContext,
     ) -> Option<f64> {
+        self.layer_parameter_at(index, &SurfacePoint::new(n, v), ctx)
+    }
+
+    /// [`Badf::layer_parameter`] at a surface point: u' of a warped layer where `p` has a
+    /// tangent (what the isocurves of a warped layer follow).
+    pub fn layer_parameter_at(
+        &self,
+        index: usize,
+        p: &SurfacePoint,
+        ctx: &EvalContext,
+    ) -> Option<f64> {
         let layer = self.layers.get(index)?;
-        Some(Geometry::new(n, v, ctx).angle(layer, ctx))
+        Some(Geometry::at(p, ctx).angle(layer, ctx))
+    }
+
+    /// Whether some layer is warped (so the shader reads the mesh's tangents).
+    pub fn uses_warp(&self) -> bool {
+        self.layers.iter().any(|l| l.warp.is_some())
     }
 
     /// Whether some layer has shape features (so the BADF needs the curvature pass).
@@ -180,23 +211,72 @@ pub fn validate(badf: &Badf, keys: &Keys) -> Result<(), BadfError> {
     keys.validate(badf).map_err(|e| e.within("keys"))
 }
 
-/// Normal and view of one shading point, in world and in view space.
+/// A shading point as the reference takes it: the world normal and view direction (any
+/// length; the fall-backs of [`Badf::eval`]), the mesh's tangent, the curvature and the
+/// surface's base colour.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SurfacePoint {
+    /// World-space normal, as shaded (flipped on back faces).
+    pub n: DVec3,
+    /// World-space direction towards the eye.
+    pub v: DVec3,
+    /// The mesh's interpolated world tangent (xyz, handedness w: the bitangent is
+    /// `w · n × t`), as Bevy's vertex stage gives it; `None` for a mesh without tangents.
+    pub tangent: Option<DVec4>,
+    /// View-centred mean curvature κ (0: flat).
+    pub kappa: f64,
+    /// Base colour (display-referred sRGB, straight alpha; white: a plain surface).
+    pub base: Rgba,
+}
+
+impl SurfacePoint {
+    /// A flat, white point without a tangent.
+    pub fn new(n: DVec3, v: DVec3) -> Self {
+        Self {
+            n,
+            v,
+            tangent: None,
+            kappa: 0.0,
+            base: Rgba::WHITE,
+        }
+    }
+
+    /// The same point with the mesh's world tangent `tangent` (xyz, handedness w).
+    pub fn with_tangent(mut self, tangent: DVec4) -> Self {
+        self.tangent = Some(tangent);
+        self
+    }
+}
+
+/// Normal and view of one shading point, in world and in view space, and its tangent frame.
 struct Geometry {
     n: DVec3,
     v: DVec3,
     view_from_world: DQuat,
+    world_from_view: DQuat,
+    /// The warps' tangent frame (t, b) in world space, where the mesh has tangents.
+    tangents: Option<(DVec3, DVec3)>,
 }
 
 impl Geometry {
-    fn new(n: DVec3, v: DVec3, ctx: &EvalContext) -> Self {
+    fn at(p: &SurfacePoint, ctx: &EvalContext) -> Self {
         let world_from_view = ctx.world_from_view.normalize();
-        let v = v.normalize_or(world_from_view * DVec3::Z);
-        let n = n.normalize_or(v);
+        let v = p.v.normalize_or(world_from_view * DVec3::Z);
+        let n = p.n.normalize_or(v);
         Self {
             n,
             v,
             view_from_world: world_from_view.inverse(),
+            world_from_view,
+            tangents: p.tangent.and_then(|t| tangent_frame(n, t)),
         }
+    }
+
+    /// The warped u' of `layer` for world-space shading direction `d` and light `l`, if the
+    /// layer is warped and the point has a tangent frame.
+    fn warped(&self, layer: &Layer, d: DVec3, l: DVec3) -> Option<f64> {
+        let (warp, frame) = (layer.warp?, self.tangents?);
+        Some(warp.warped_angle(d.normalize_or(self.n), l.normalize_or(d), self.n, frame))
     }
 
     /// u = angle(d_i, l_i) ∈ [0, π] of Eq. 4 for `layer`.
@@ -214,6 +294,15 @@ impl Geometry {
             ),
             ShadingType::Screen => (self.n, layer.light_dir(), FrameSpace::View),
         };
+        if layer.warp.is_some() {
+            let light_world = match space {
+                FrameSpace::World => light,
+                FrameSpace::View => self.world_from_view * light,
+            };
+            if let Some(u) = self.warped(layer, d_world, light_world) {
+                return u;
+            }
+        }
         let d = match space {
             FrameSpace::World => d_world,
             FrameSpace::View => self.view_from_world * d_world,
@@ -226,6 +315,15 @@ impl Geometry {
     /// u = angle(d_i, l) for a scene light's world direction `l` (in view space for a screen
     /// layer, which compares the view-space normal).
     fn angle_to(&self, layer: &Layer, l: DVec3) -> f64 {
+        if layer.warp.is_some() {
+            let d = match layer.shading {
+                ShadingType::Specular => 2.0 * self.n.dot(self.v) * self.n - self.v,
+                _ => self.n,
+            };
+            if let Some(u) = self.warped(layer, d, l) {
+                return u;
+            }
+        }
         match layer.shading {
             ShadingType::Diffuse => angle_between(self.n, l),
             ShadingType::Specular => angle_between(2.0 * self.n.dot(self.v) * self.n - self.v, l),

@@ -11,6 +11,7 @@ use super::error::{BadfError, ErrorKind, check_finite};
 use super::light::SceneLight;
 use super::profile::Profile;
 use super::shape::Shape;
+use super::warp::Warp;
 
 /// The parametrization d of Eq. 4: which direction is compared with the layer's light.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Reflect, Serialize, Deserialize)]
@@ -184,6 +185,11 @@ pub struct Layer {
     /// Where the colour comes from: the layer's own (default) or × the surface's base colour.
     #[serde(default, skip_serializing_if = "is_own")]
     pub color_source: ColorSource,
+    /// A warp of the parametrization in the surface's tangent frame (shaped and anisotropic
+    /// layers: a square or split highlight, a hair sheen; see [`Warp`]). It needs the mesh's
+    /// tangents: on a mesh without them the layer is drawn unwarped (with one warning).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub warp: Option<Warp>,
 }
 
 fn is_own(source: &ColorSource) -> bool {
@@ -208,6 +214,7 @@ impl Layer {
             shape: None,
             scene: SceneLight::default(),
             color_source: ColorSource::Own,
+            warp: None,
         };
         layer.validate()?;
         Ok(layer)
@@ -224,6 +231,7 @@ impl Layer {
             shape: None,
             scene: SceneLight::default(),
             color_source: ColorSource::Own,
+            warp: None,
         }
     }
 
@@ -248,6 +256,12 @@ impl Layer {
     /// The colour c_i(κ) at curvature `kappa` (Eq. 7); the plain colour without shape features.
     pub fn color_at(&self, kappa: f64) -> Rgba {
         self.shape.map_or(self.color, |s| s.color(kappa))
+    }
+
+    /// The same layer with its parametrization warped by `warp`.
+    pub fn with_warp(mut self, warp: Warp) -> Self {
+        self.warp = Some(warp);
+        self
     }
 
     /// The same layer taking its colour from `source`.
@@ -283,6 +297,9 @@ impl Layer {
             shape.validate().map_err(|e| e.within("shape"))?;
         }
         self.scene.validate().map_err(|e| e.within("scene"))?;
+        if let Some(warp) = &self.warp {
+            warp.validate().map_err(|e| e.within("warp"))?;
+        }
         Ok(())
     }
 

@@ -18,11 +18,12 @@ mod light;
 mod overrides;
 mod profile;
 mod shape;
+mod warp;
 
 pub use axis::{
     AxisKey, AxisSource, KeyAxis, MAX_AXIS_EXTENT, MAX_AXIS_KEYS, MAX_AXIS_VALUE, axis_weights,
 };
-pub use badf::{Badf, angle_between, validate};
+pub use badf::{Badf, SurfacePoint, angle_between, validate};
 pub use color::{Rgba, linear_to_srgb, srgb_to_linear};
 pub use combine::LightCombine;
 pub use error::{BadfError, ErrorKind, Range, Unit, check};
@@ -39,6 +40,7 @@ pub use light::{
 pub use overrides::{LayerOverride, MAX_COLOR_SCALE, validate_overrides};
 pub use profile::{Profile, ProfileConstants, bias, exponent};
 pub use shape::{MAX_SLOPE, Shape};
+pub use warp::{MAX_WARP_SCALE, MIN_TANGENT_SQUARED, Warp, carry, tangent_frame};
 
 /// The most layers one BADF may have: the size of the GPU layer array.
 pub const MAX_LAYERS: usize = 16;

@@ -1,14 +1,14 @@
 //! Preset file ↔ model: degrees ↔ radians, Euler angles ↔ the frame's rotation, file defaults,
 //! and validation in the file's own units with paths into the file.
 
-use bevy::math::{DQuat, DVec3, EulerRot};
+use bevy::math::{DQuat, DVec2, DVec3, EulerRot};
 
 use super::error::{FieldError, PresetError, PresetProblem};
 use super::locate::{locate, offset_of, path_at};
 use super::schema::*;
 use crate::model::{
     AxisKey, Badf, BadfError, ErrorKind, IlluminationFrame, Key, KeyAxis, Keys, Layer, LayerKey,
-    Profile, Rgba, SceneLight, Shape,
+    Profile, Rgba, SceneLight, Shape, Warp,
 };
 
 /// RON as presets use it: `implicit_some`, so `name: "Toon"` needs no `Some(…)`.
@@ -124,6 +124,31 @@ impl LayerDef {
                 max_intensity: self.max_intensity,
             },
             color_source: self.color_source,
+            warp: self.warp.as_ref().map(WarpDef::to_warp),
+        }
+    }
+}
+
+impl WarpDef {
+    fn to_warp(&self) -> Warp {
+        let pair = |(x, y): (f64, f64)| DVec2::new(x, y);
+        let angles = |(x, y): (f64, f64)| DVec2::new(rad(x), rad(y));
+        Warp {
+            translation: angles(self.translation),
+            rotation: rad(self.rotation),
+            split: angles(self.split),
+            scale: pair(self.scale),
+            squareness: self.squareness,
+        }
+    }
+
+    fn of(w: &Warp) -> Self {
+        Self {
+            translation: (deg(w.translation.x), deg(w.translation.y)),
+            rotation: deg(w.rotation),
+            split: (deg(w.split.x), deg(w.split.y)),
+            scale: (w.scale.x, w.scale.y),
+            squareness: w.squareness,
         }
     }
 }
@@ -262,6 +287,7 @@ impl PresetFile {
                 combine: l.scene.combine,
                 max_intensity: l.scene.max_intensity,
                 color_source: l.color_source,
+                warp: l.warp.as_ref().map(WarpDef::of),
             })
             .collect();
         let keys = (!p.keys.is_empty()).then(|| KeysDef {

@@ -109,6 +109,41 @@ pub struct LayerDef {
     /// surface's base colour: a textured model's factor × texture × vertex colour).
     #[serde(default, skip_serializing_if = "is_default")]
     pub color_source: ColorSource,
+    /// A warp of the layer's parametrization in the surface's tangent frame (a square or split
+    /// highlight, a hair sheen); none by default. Needs the mesh's tangents.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub warp: Option<WarpDef>,
+}
+
+/// A layer's warp (`model::Warp`), angles in degrees; every field's default changes nothing.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct WarpDef {
+    /// Moves the shape's centre along the tangent and bitangent, degrees (each `[−180, 180]`).
+    pub translation: (f64, f64),
+    /// Turns the shape about its centre, from the tangent towards the bitangent, degrees
+    /// (`[−180, 180]`).
+    pub rotation: f64,
+    /// Splits the shape in two along each axis: the halves' centres this far either side,
+    /// degrees (each `[0, 180]`).
+    pub split: (f64, f64),
+    /// Multiplies the distance from the centre along each axis (each `[0, 100]`): 2 halves the
+    /// shape, 0 stretches it into a band along that axis.
+    pub scale: (f64, f64),
+    /// 0 round (default) … 1 square isocurves.
+    pub squareness: f64,
+}
+
+impl Default for WarpDef {
+    fn default() -> Self {
+        Self {
+            translation: (0.0, 0.0),
+            rotation: 0.0,
+            split: (0.0, 0.0),
+            scale: (1.0, 1.0),
+            squareness: 0.0,
+        }
+    }
 }
 
 /// A layer's shape features (Eqs. 7–8): colour and shading extent follow the curvature κ.

@@ -134,6 +134,7 @@ fn isocurves_on_a_sphere_lie_where_u_equals_the_parameter() {
             shape: None,
             scene: Default::default(),
             color_source: Default::default(),
+            warp: None,
         }],
     };
     let ctx = EvalContext::default();

@@ -57,6 +57,8 @@ mod gpu_sweep;
 #[cfg(all(feature = "headless", feature = "gltf"))]
 mod gpu_textured;
 #[cfg(feature = "headless")]
+mod gpu_warp;
+#[cfg(feature = "headless")]
 mod headless_wait;
 mod keyed_draws;
 mod keys_model;
@@ -69,6 +71,7 @@ mod model_combine;
 mod model_profile;
 mod model_shape;
 mod model_validation;
+mod model_warp;
 mod overrides;
 mod preset_format;
 mod preset_fuzz;

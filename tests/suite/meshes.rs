@@ -49,3 +49,33 @@ fn generated_meshes_face_outwards() {
     check("torus", &meshes::torus());
     check("blob", &meshes::blob(96, 48));
 }
+
+/// The warp swatch's tangents (Mesh::generate_tangents on the sphere turned to ±Y poles) are
+/// `meshes::sphere_y_tangent`, the reference's, away from the poles (|n_y| ≤ 0.9): direction
+/// within 0.03 rad (mikktspace averages the triangles around a vertex) and the same
+/// handedness, at every such vertex.
+#[test]
+fn the_y_sphere_has_the_analytic_tangents() {
+    let mesh = meshes::sphere_y(128, 64);
+    check("sphere_y", &mesh);
+    let Some(VertexAttributeValues::Float32x3(n)) = mesh.attribute(Mesh::ATTRIBUTE_NORMAL) else {
+        panic!("normals")
+    };
+    let Some(VertexAttributeValues::Float32x4(t)) = mesh.attribute(Mesh::ATTRIBUTE_TANGENT) else {
+        panic!("tangents")
+    };
+    let mut compared = 0;
+    for (n, t) in n.iter().zip(t) {
+        let n = Vec3::from(*n).as_dvec3();
+        if n.y.abs() > 0.9 {
+            continue;
+        }
+        let want = meshes::sphere_y_tangent(n);
+        let got = bevy::math::Vec4::from(*t).as_dvec4();
+        let angle = got.truncate().angle_between(want.truncate());
+        assert!(angle < 0.03, "tangent at {n:?}: {got:?} vs {want:?}");
+        assert_eq!(got.w, want.w, "handedness at {n:?}");
+        compared += 1;
+    }
+    assert!(compared > 5000, "{compared} vertices compared");
+}

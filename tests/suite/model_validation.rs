@@ -15,6 +15,7 @@ fn layer(profile: Profile) -> Layer {
         shape: None,
         scene: Default::default(),
         color_source: Default::default(),
+        warp: None,
     }
 }
 

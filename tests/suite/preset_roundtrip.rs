@@ -51,6 +51,28 @@ fn shape() -> impl Strategy<Value = Option<ShapeDef>> {
     })
 }
 
+fn warp() -> impl Strategy<Value = Option<WarpDef>> {
+    let angle = || prop_oneof![Just(-180.0), Just(180.0), -180.0..=180.0f64];
+    let split = || prop_oneof![Just(0.0), Just(180.0), 0.0..=180.0f64];
+    let scale = || prop_oneof![Just(0.0), Just(100.0), 0.0..=100.0f64];
+    proptest::option::of((
+        (angle(), angle(), angle()),
+        (split(), split(), scale(), scale()),
+        prop_oneof![Just(0.0), Just(1.0), 0.0..=1.0f64],
+    ))
+    .prop_map(|w| {
+        w.map(
+            |((tx, ty, rotation), (sx, sy, mx, my), squareness)| WarpDef {
+                translation: (tx, ty),
+                rotation,
+                split: (sx, sy),
+                scale: (mx, my),
+                squareness,
+            },
+        )
+    })
+}
+
 fn source() -> impl Strategy<Value = LightSource> {
     prop_oneof![
         Just(LightSource::Frame),
@@ -71,6 +93,7 @@ fn layer() -> impl Strategy<Value = LayerDef> {
             color(),
             0..4usize,
             shape(),
+            warp(),
         ),
         (
             source(),
@@ -82,7 +105,7 @@ fn layer() -> impl Strategy<Value = LayerDef> {
     )
         .prop_map(
             |(
-                (s, light, (offset, fall_off, cut_off), color, b, shape),
+                (s, light, (offset, fall_off, cut_off), color, b, shape, warp),
                 (source, [tint, intensity, shadows], color_source, combine, max_intensity),
             )| {
                 LayerDef {
@@ -101,6 +124,7 @@ fn layer() -> impl Strategy<Value = LayerDef> {
                     combine: LightCombine::ALL[combine],
                     max_intensity,
                     color_source: ColorSource::ALL[color_source],
+                    warp,
                 }
             },
         )

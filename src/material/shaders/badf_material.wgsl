@@ -39,6 +39,11 @@
 #ifdef BADF_ENTITY_FRAMES
 #import bevy_badf::entity_frame::in_draw_frame
 #endif
+#ifdef BADF_WARP
+#ifdef VERTEX_TANGENTS
+#import bevy_badf::warp::{TangentFrame, tangent_frame}
+#endif
+#endif
 #ifdef BADF_KEYS
 #ifndef BADF_KEYS_PER_DRAW
 #import bevy_badf::keys::{key_weights_at, pixel_key_direction, weights_as_vec4s}
@@ -160,6 +165,16 @@ fn shading_geometry(in: FragmentIn, is_front: bool, s: SurfaceSamples) -> Geomet
     let framed = in_draw_frame(in.draw_frame, n, v);
     g.frame_n = framed[0];
     g.frame_v = framed[1];
+#endif
+#ifdef BADF_WARP
+#ifdef VERTEX_TANGENTS
+    // The warps' tangent frame at the shaded normal, and carried into the draw frame's space.
+    g.tangents = tangent_frame(n, in.world_tangent);
+#ifdef BADF_ENTITY_FRAMES
+    let framed_tangents = in_draw_frame(in.draw_frame, g.tangents.t, g.tangents.b);
+    g.frame_tangents = TangentFrame(framed_tangents[0], framed_tangents[1], g.tangents.valid);
+#endif
+#endif
 #endif
 #ifdef BADF_VERTEX
     // The draw's keyed layers at this view, found in the vertex stage.

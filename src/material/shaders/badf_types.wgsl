@@ -34,6 +34,12 @@ struct BadfLayer {
     // (light source code LIGHT_SOURCE_*, channel, SCENE_* response flags, colour source code
     // COLOR_SOURCE_*).
     scene: vec4<u32>,
+    // The warp (warp.wgsl): (translation along t, b, cos, sin of the rotation).
+    warp_move: vec4<f32>,
+    // (split along t, b, scale along t, b).
+    warp_shape: vec4<f32>,
+    // (squareness, 1 for a warped layer, 0, 0).
+    warp_square: vec4<f32>,
 }
 
 // The material's uniform; see material::BadfUniform.

@@ -7,6 +7,11 @@
     BLEND_ADD, BLEND_ALPHA, BLEND_MULTIPLY, BLEND_SUBTRACT, MAX_TRANSITION_ARGUMENT,
     SHADING_SCREEN, SHADING_SPECULAR,
 }
+#ifdef BADF_WARP
+#ifdef VERTEX_TANGENTS
+#import bevy_badf::warp::{TangentFrame, warped_angle}
+#endif
+#endif
 #ifdef BADF_LIT
 #import bevy_badf::scene_lights::{LightSample, Surface}
 #import bevy_pbr::clustered_forward::ClusterableObjectIndexRanges
@@ -51,6 +56,16 @@ struct Geometry {
     frame_n: vec3<f32>,
     frame_v: vec3<f32>,
 #endif
+#ifdef BADF_WARP
+#ifdef VERTEX_TANGENTS
+    // The warps' tangent frame in world space, and in the draw frame's space (carried as n
+    // and v are).
+    tangents: TangentFrame,
+#ifdef BADF_ENTITY_FRAMES
+    frame_tangents: TangentFrame,
+#endif
+#endif
+#endif
     // The view-centred mean curvature κ from the curvature pass (only with BADF_SHAPE).
     kappa: f32,
     // The draw's layer overrides (overrides::draw_overrides; 0: none).
@@ -68,8 +83,40 @@ struct Geometry {
 #endif
 }
 
-// u ∈ [0, π]: the angle between the layer's d and its light, atan2(|d × l|, d · l).
+#ifdef BADF_WARP
+#ifdef VERTEX_TANGENTS
+// u' of a warped frame-lit layer (Warp::warped_angle): in the draw frame's space for a
+// diffuse or specular layer, in world space for a screen one (its view-space light carried
+// back; any screen layer turns BADF_VIEW_SPACE on).
+fn warped_layer_angle(layer: BadfLayer, g: Geometry) -> f32 {
+#ifdef BADF_ENTITY_FRAMES
+    if layer.mode.x != SHADING_SCREEN {
+        var d = g.frame_n;
+        if layer.mode.x == SHADING_SPECULAR {
+            d = 2.0 * dot(g.frame_n, g.frame_v) * g.frame_n - g.frame_v;
+        }
+        return warped_angle(layer, d, layer.light.xyz, g.frame_n, g.frame_tangents);
+    }
+#endif
+#ifdef BADF_VIEW_SPACE
+    return warped_angle(layer, g.n, transpose(g.view_from_world) * layer.light.xyz, g.n, g.tangents);
+#else
+    return 0.0;
+#endif
+}
+#endif
+#endif
+
+// u ∈ [0, π]: the angle between the layer's d and its light, atan2(|d × l|, d · l); a warped
+// layer's u' where the mesh has tangents.
 fn layer_angle(layer: BadfLayer, g: Geometry) -> f32 {
+#ifdef BADF_WARP
+#ifdef VERTEX_TANGENTS
+    if layer.warp_square.y != 0.0 && g.tangents.valid {
+        return warped_layer_angle(layer, g);
+    }
+#endif
+#endif
     // A screen layer (the only kind without BADF_ENTITY_FRAMES, which any diffuse or
     // specular layer turns on): d is the view-space normal, l in view space.
     var d = g.n_view;
@@ -95,6 +142,14 @@ fn layer_angle_to(layer: BadfLayer, g: Geometry, l: vec3<f32>) -> f32 {
     if layer.mode.x == SHADING_SPECULAR {
         d = 2.0 * dot(g.n, g.v) * g.n - g.v;
     }
+#endif
+#ifdef BADF_WARP
+#ifdef VERTEX_TANGENTS
+    if layer.warp_square.y != 0.0 && g.tangents.valid {
+        // Every kind in world space (a screen layer's d is the normal).
+        return warped_angle(layer, d, l, g.n, g.tangents);
+    }
+#endif
 #endif
 #ifdef BADF_SCREEN
     if layer.mode.x == SHADING_SCREEN {

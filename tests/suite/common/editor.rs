@@ -25,5 +25,6 @@ pub fn highlight() -> Layer {
         shape: None,
         scene: Default::default(),
         color_source: Default::default(),
+        warp: None,
     }
 }

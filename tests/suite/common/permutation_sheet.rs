@@ -5,6 +5,7 @@
 use bevy::prelude::*;
 use bevy_badf::headless::{
     Headless, SheetLights, SwatchScene, SwatchSheet, Tolerance, compare_surfaces,
+    compare_surfaces_with_tangents,
 };
 use bevy_badf::lights::BadfLightChannel;
 use bevy_badf::model::*;
@@ -154,6 +155,9 @@ pub struct PermutationSheet {
     pub references: Vec<(Badf, EvalContext)>,
     /// Each swatch's surface (`permutations::with_surface`).
     pub surfaces: Vec<bevy_badf::material::SurfaceSample>,
+    /// The sheet's sphere is `meshes::sphere_y`, with tangents (a `WARP` permutation is on
+    /// it): the references take its analytic tangent.
+    pub warped: bool,
 }
 
 /// What [`PermutationSheet::render_in_batches`] compared, over every batch.
@@ -230,7 +234,18 @@ impl PermutationSheet {
             .get_mut(&scene.mesh)
             .expect("the sheet's sphere") =
             bevy_badf::meshes::sphere(PERMUTATION_SECTORS, PERMUTATION_SECTORS / 2);
-        if keys
+        let warped = keys
+            .iter()
+            .any(|k| k.contains(bevy_badf::material::BadfPipelineKey::WARP));
+        if warped {
+            // The sphere with its poles on ±Y and tangents, whose analytic tangent the
+            // references take (the normal-mapped permutations' flat maps do not mind).
+            *app.world_mut()
+                .resource_mut::<Assets<Mesh>>()
+                .get_mut(&scene.mesh)
+                .expect("the sheet's sphere") =
+                bevy_badf::meshes::sphere_y(PERMUTATION_SECTORS, PERMUTATION_SECTORS / 2);
+        } else if keys
             .iter()
             .any(|k| k.contains(bevy_badf::material::BadfPipelineKey::NORMAL_MAP))
         {
@@ -252,6 +267,7 @@ impl PermutationSheet {
             light_entities,
             references,
             surfaces,
+            warped,
         }
     }
 
@@ -290,16 +306,34 @@ impl PermutationSheet {
             delta: 6e-3,
             color: TOL,
         };
-        let cmp = compare_surfaces(
-            image,
-            &self.sheet,
-            tolerance,
-            kappa,
-            |_, _| true,
-            Some(&self.lights),
-            |i| self.references.get(i as usize).cloned(),
-            |i| self.surfaces[i as usize],
-        )
+        let reference = |i: u32| self.references.get(i as usize).cloned();
+        let surface = |i: u32| self.surfaces[i as usize];
+        let lights = Some(&self.lights);
+        let cmp = if self.warped {
+            let tangent = bevy_badf::meshes::sphere_y_tangent;
+            compare_surfaces_with_tangents(
+                image,
+                &self.sheet,
+                tolerance,
+                kappa,
+                |_, _| true,
+                lights,
+                tangent,
+                reference,
+                surface,
+            )
+        } else {
+            compare_surfaces(
+                image,
+                &self.sheet,
+                tolerance,
+                kappa,
+                |_, _| true,
+                lights,
+                reference,
+                surface,
+            )
+        }
         .unwrap();
         cmp.assert_clean(self.keys.len() * self.sheet.interior_pixels(0.9));
         assert!(cmp.max_err <= 2.0, "max error {}/255", cmp.max_err);

@@ -33,6 +33,18 @@ fn scene_light(key: K, i: usize, n: usize) -> SceneLight {
     }
 }
 
+/// The warp of layer `i` in the `WARP` permutations: every step in use (a small split, whose
+/// edge the comparison's normal tolerance covers), differing per layer.
+fn permutation_warp(i: usize) -> Warp {
+    Warp {
+        translation: bevy::math::DVec2::new(0.1, -0.15),
+        rotation: [0.4, -0.9, 1.3, 0.0][i % 4],
+        split: bevy::math::DVec2::new([0.0, 0.15, 0.1, 0.0][i % 4], 0.0),
+        scale: bevy::math::DVec2::new([1.5, 0.5, 1.0, 2.0][i % 4], [0.7, 1.0, 0.0, 1.2][i % 4]),
+        squareness: [0.0, 1.0, 0.5, 0.3][i % 4],
+    }
+}
+
 /// A BADF, frame and keys whose pipeline key is `key`: one layer per used shading type and
 /// blend, with `SHAPE` shape features on every layer, with `KEYS` a front and a back key
 /// that change the first layer (and its shape features), and scene lights as
@@ -90,6 +102,7 @@ pub fn example(key: K) -> (Badf, IlluminationFrame, Keys) {
             } else {
                 ColorSource::Own
             },
+            warp: key.contains(K::WARP).then(|| permutation_warp(i)),
         })
         .collect();
     let badf = Badf {
