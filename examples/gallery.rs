@@ -103,10 +103,15 @@ fn run() -> Result<(), String> {
     app.pause_clock();
     let meshes = {
         let mut m = app.world_mut().resource_mut::<Assets<Mesh>>();
+        // With tangents, for the warped presets.
+        let tangents = |mesh: Mesh| {
+            mesh.with_generated_tangents()
+                .expect("the generated meshes have UVs")
+        };
         [
-            m.add(bevy_badf::meshes::sphere(128, 64)),
-            m.add(bevy_badf::meshes::torus()),
-            m.add(bevy_badf::meshes::blob(192, 96)),
+            m.add(bevy_badf::meshes::sphere_y(128, 64)),
+            m.add(tangents(bevy_badf::meshes::torus())),
+            m.add(tangents(bevy_badf::meshes::blob(192, 96))),
         ]
     };
     // Scene lights for the presets bound to them (fixed-direction layers ignore them): Bevy's

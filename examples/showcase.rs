@@ -12,8 +12,8 @@
 //! shadows) and a band from the point and spot lights, so the torches light the square at
 //! night (`combine: Max`: where the two torches' pools overlap, the brighter one's band, not
 //! two stacked). Five statues on plinths keep the paper's looks (Figure 1, cartoon, beetle sheen,
-//! Gooch, rim light) in an illumination frame that follows the sun, each with the per-light
-//! layer added on top. A pickup gem by the pedestal pulses (`pickup_pulse`, a `Time` key axis).
+//! a hair sheen — warped, anisotropic highlights on a head-like sphere —, rim light) in an
+//! illumination frame that follows the sun, each with the per-light layer added on top. A pickup gem by the pedestal pulses (`pickup_pulse`, a `Time` key axis).
 //! The statues and the toy have ink outlines (`bevy_mod_outline`). An orbit
 //! camera, the time of day and the frame time are on screen.
 //!
@@ -155,17 +155,23 @@ fn main() -> AppExit {
         let text = std::fs::read_to_string(&path).map_err(|e| format!("{path}: {e}"))?;
         parse_preset(&text, &path).map_err(|e| e.to_string())
     };
-    let presets = ["figure1", "cartoon", "beetle_sheen", "gooch", "rim_light"]
-        .into_iter()
-        .map(read)
-        .collect::<Result<Vec<_>, _>>()
-        .and_then(|statues| {
-            Ok(Presets {
-                game: read("game_scene")?,
-                statues,
-                pickup: read("pickup_pulse")?,
-            })
-        });
+    let presets = [
+        "figure1",
+        "cartoon",
+        "beetle_sheen",
+        "hair_sheen",
+        "rim_light",
+    ]
+    .into_iter()
+    .map(read)
+    .collect::<Result<Vec<_>, _>>()
+    .and_then(|statues| {
+        Ok(Presets {
+            game: read("game_scene")?,
+            statues,
+            pickup: read("pickup_pulse")?,
+        })
+    });
     let presets = match presets {
         Ok(p) => p,
         Err(e) => {
@@ -411,7 +417,8 @@ fn setup(
             Vec3::splat(0.6),
         ),
         (meshes::blob(96, 64), Quat::IDENTITY, Vec3::splat(0.5)),
-        (meshes::sphere(96, 64), Quat::IDENTITY, Vec3::splat(0.55)),
+        // The hair sheen's: poles on ±Y and tangents, its strands from the crown down.
+        (meshes::sphere_y(96, 64), Quat::IDENTITY, Vec3::splat(0.55)),
         (
             meshes::cylinder(64),
             Quat::IDENTITY,

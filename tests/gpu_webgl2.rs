@@ -23,8 +23,6 @@ use bevy_badf::headless::{Headless, SwatchSheet};
 use bevy_badf::material::{BadfMaterial, BadfPipelineKey as K};
 use bevy_badf::model::*;
 
-const TOL: f64 = 2.0 / 255.0;
-
 /// Whether this process was started on wgpu's GL back end by
 /// `the_webgl2_tests_pass_on_the_gl_back_end`.
 fn on_gl() -> bool {
@@ -130,22 +128,20 @@ fn presets_render_like_the_reference_under_webgl2_limits() {
     let (materials, refs) = common::presets::materials_and_references(&presets);
     let sheet = SwatchSheet::for_count(presets.len(), 64);
     let mut app = webgl2_app();
-    let scene = sheet.spawn(app.world_mut(), materials);
+    let scene = common::presets::spawn_on_tangent_spheres(&mut app, &sheet, materials);
     // κ as on a full-frame sphere (2 per viewport height), whatever the sheet's rows.
     let settings = CurvatureSettings {
         scale: 1.0 / sheet.rows as f32,
         ..Default::default()
     };
     let (image, kappa) = capture_with_kappa(&mut app, &sheet, &scene, settings);
-    let cmp = common::compare_sheet_with_curvature(&image, &sheet, 0.95, 3e-3, TOL, &kappa, |i| {
-        refs.get(i as usize).cloned()
-    })
-    .unwrap();
+    let cmp = common::presets::compare(&image, &sheet, &kappa, &refs);
     println!(
-        "webgl2 presets: {} swatches ({} keyed, {} shaped), {} pixels, max error {:.3}/255",
+        "webgl2 presets: {} swatches ({} keyed, {} shaped, {} warped), {} pixels, max error {:.3}/255",
         presets.len(),
         presets.iter().filter(|(_, p)| !p.keys.is_empty()).count(),
         presets.iter().filter(|(_, p)| p.badf.uses_shape()).count(),
+        presets.iter().filter(|(_, p)| p.badf.uses_warp()).count(),
         cmp.pixels,
         cmp.max_err
     );

@@ -135,6 +135,7 @@ pub fn layer_panel(ui: &mut egui::Ui, editor: &BadfEditor, out: &mut Vec<EditorA
             });
         }
     }
+    super::warp_panel::warp_controls(ui, &mut l);
     if l != layer {
         // A change of the binding alone is its own action (bindings are never keyed).
         let same_but_binding = Layer {

@@ -36,6 +36,7 @@ mod layer_panel;
 mod lights;
 mod panels;
 mod viewport;
+mod warp_panel;
 
 use std::path::PathBuf;
 

@@ -56,10 +56,15 @@ impl MeshSource {
     /// A handle to the mesh.
     pub fn load(&self, meshes: &mut Assets<Mesh>, assets: &AssetServer) -> Handle<Mesh> {
         match self {
+            // With tangents, so warped layers are warped (and their isocurves follow).
             Self::Builtin(name) => meshes.add(match name.as_str() {
-                "torus" => meshes::torus(),
-                "blob" => meshes::blob(96, 64),
-                _ => meshes::sphere(96, 64),
+                "torus" => meshes::torus()
+                    .with_generated_tangents()
+                    .expect("the torus has UVs"),
+                "blob" => meshes::blob(96, 64)
+                    .with_generated_tangents()
+                    .expect("the blob has UVs"),
+                _ => meshes::sphere_y(96, 64),
             }),
             Self::Gltf(file) => assets.load(
                 GltfAssetLabel::Primitive {
@@ -200,10 +205,10 @@ pub fn pointer(
             let Some((_, _, surface)) = &state.surface else {
                 return;
             };
-            let Some((point, normal)) = surface.ray_hit(ray.origin, *ray.direction) else {
+            let Some(hit) = surface.ray_hit_point(ray.origin, *ray.direction) else {
                 return;
             };
-            if let Some(value) = parameter_at(&badf, 0, point, normal, cam_t.translation(), &ctx) {
+            if let Some(value) = parameter_at(&badf, 0, &hit, cam_t.translation(), &ctx) {
                 actions.write(EditorAction::DragIsocurve {
                     layer,
                     param,

@@ -174,7 +174,11 @@ fn spawn(
     } else {
         Sphere::new(0.45).mesh().uv(64, 32)
     };
-    if textures == Textures::BaseColorNormalMap {
+    let warp = match variant {
+        Variant::Badf { warp, .. } => warp,
+        _ => WarpMode::Off,
+    };
+    if textures == Textures::BaseColorNormalMap || warp != WarpMode::Off {
         sphere.generate_tangents().map_err(|e| e.to_string())?;
     }
     let mesh = world.resource_mut::<Assets<Mesh>>().add(sphere);
@@ -208,6 +212,7 @@ fn spawn(
             keys: KeyMode::Off,
             lights: Lights::Sun,
             textured: Textures::Off,
+            warp: WarpMode::Off,
         },
         Variant::Hdr { badf: false, .. } | Variant::Crowd(Crowd::Standard) => {
             Variant::Standard(Lights::Sun)
@@ -246,9 +251,17 @@ fn spawn(
             shape,
             keys: keyed,
             lights,
+            warp,
             ..
         } => {
             let mut b = badf(layers, shape, lights);
+            if warp == WarpMode::Warped {
+                for l in &mut b.layers {
+                    if l.shading == ShadingType::Specular {
+                        l.warp = Some(bench_warp());
+                    }
+                }
+            }
             if texture.is_some() {
                 // The diffuse layers take the base colour.
                 for l in &mut b.layers {

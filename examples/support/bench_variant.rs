@@ -154,6 +154,29 @@ impl Textures {
     }
 }
 
+/// Whether a BADF row's spheres have tangents and its layers are warped (`model::Warp`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum WarpMode {
+    /// No tangents, no warp.
+    Off,
+    /// The spheres have tangents (the vertex stream the warp needs), the layers no warp: the
+    /// warped row's baseline.
+    Tangents,
+    /// Tangents, and the specular layers warped: a square, split, turned highlight, every
+    /// step of the warp in use.
+    Warped,
+}
+
+impl WarpMode {
+    pub fn label(self) -> &'static str {
+        match self {
+            WarpMode::Off => "",
+            WarpMode::Tangents => " + tangents",
+            WarpMode::Warped => " + tangents + warped highlights",
+        }
+    }
+}
+
 /// What the spheres are drawn with.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Variant {
@@ -178,6 +201,8 @@ pub enum Variant {
         lights: Lights,
         /// With the textures of `StandardTextured` (its diffuse layers × the base colour).
         textured: Textures,
+        /// Tangents and warped layers.
+        warp: WarpMode,
     },
     /// On an HDR camera with this tonemapper (applied in Bevy's tonemapping pass): the
     /// 4-layer BADF under the sun in the authored output, whose fragment inverts the
@@ -258,14 +283,16 @@ impl Variant {
                 keys,
                 lights,
                 textured,
+                warp,
             } => format!(
-                "BADF {layers} layer{}{}{}{}{}{}",
+                "BADF {layers} layer{}{}{}{}{}{}{}",
                 if *layers == 1 { "" } else { "s" },
                 if *shape { " + shape" } else { "" },
                 radius.map_or(String::new(), |r| format!(" (radius {r})")),
                 keys.label(),
                 lights.label(),
-                textured.label()
+                textured.label(),
+                warp.label()
             ),
         }
     }
@@ -295,6 +322,7 @@ pub fn variants() -> Vec<Variant> {
         keys,
         lights,
         textured: Textures::Off,
+        warp: WarpMode::Off,
     };
     let mut v = vec![Variant::Standard(Lights::Sun), Variant::StandardUnlit];
     for layers in [1, 2, 4, 8, 16] {
@@ -324,6 +352,19 @@ pub fn variants() -> Vec<Variant> {
             keys: KeyMode::Off,
             lights: Lights::Sun,
             textured: Textures::Off,
+            warp: WarpMode::Off,
+        });
+    }
+    // A warped highlight against the same look on the same spheres (with tangents).
+    for warp in [WarpMode::Tangents, WarpMode::Warped] {
+        v.push(Variant::Badf {
+            layers: 4,
+            shape: false,
+            radius: None,
+            keys: KeyMode::Off,
+            lights: Lights::Sun,
+            textured: Textures::Off,
+            warp,
         });
     }
     // Textures: the same textures for both.
@@ -336,6 +377,7 @@ pub fn variants() -> Vec<Variant> {
             keys: KeyMode::Off,
             lights: Lights::Sun,
             textured,
+            warp: WarpMode::Off,
         });
     }
     for lights in [
@@ -448,5 +490,17 @@ pub fn keys() -> Keys {
             },
         ],
         ..default()
+    }
+}
+
+/// The warp of the warped row's specular layers: every step in use (a turned, split, squared,
+/// stretched highlight moved off centre).
+pub fn bench_warp() -> Warp {
+    Warp {
+        translation: bevy::math::DVec2::new(0.1, -0.05),
+        rotation: 0.4,
+        split: bevy::math::DVec2::new(0.15, 0.0),
+        scale: bevy::math::DVec2::new(1.5, 0.6),
+        squareness: 0.7,
     }
 }

@@ -327,12 +327,13 @@ impl EditorDocument {
 }
 
 /// Gives `base` the values of `layer` that are never keyed (shading type, blend, light
-/// binding); returns `base` as it was.
+/// binding, warp); returns `base` as it was.
 fn set_unkeyed(base: &mut Layer, layer: &Layer) -> Layer {
     let before = base.clone();
     base.shading = layer.shading;
     base.blend = layer.blend;
     base.scene = layer.scene;
+    base.warp = layer.warp;
     before
 }
 

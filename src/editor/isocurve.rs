@@ -2,13 +2,13 @@
 //! offset, fall-off or cut-off, as world-space line segments (marching triangles over the
 //! mesh's vertex normals), and the surface point under a pointer ray, so a drag can read u there.
 
-use bevy::math::{Affine3A, DVec3, Dir3, Ray3d, Vec2, Vec3};
+use bevy::math::{Affine3A, DVec3, Dir3, Ray3d, Vec2, Vec3, Vec4};
 use bevy::mesh::{Indices, Mesh, VertexAttributeValues};
 use bevy::picking::mesh_picking::ray_cast::{Backfaces, ray_mesh_intersection};
 use bevy::transform::components::GlobalTransform;
 
 use super::param::ProfileParam;
-use crate::model::{Badf, EvalContext};
+use crate::model::{Badf, EvalContext, SurfacePoint};
 
 /// A mesh's triangles in world space, with vertex normals: what the isocurves and the picking
 /// work on. Build it once per mesh and transform change.
@@ -18,6 +18,9 @@ pub struct SurfaceMesh {
     pub positions: Vec<Vec3>,
     /// World-space unit vertex normals.
     pub normals: Vec<Vec3>,
+    /// World-space unit vertex tangents (w the handedness), where the mesh has them: a warped
+    /// layer's isocurves follow its warp there.
+    pub tangents: Option<Vec<Vec4>>,
     /// Triangles, three vertex indices each.
     pub triangles: Vec<[u32; 3]>,
 }
@@ -73,11 +76,38 @@ impl SurfaceMesh {
             .map(|t| [t[0], t[1], t[2]])
             .filter(|t| t.iter().all(|&i| (i as usize) < p.len()))
             .collect();
+        // As Bevy's `mesh_tangent_local_to_world`: xyz by the transform, w × its handedness.
+        let handedness = affine.matrix3.determinant().signum();
+        let tangents = match mesh.attribute(Mesh::ATTRIBUTE_TANGENT) {
+            Some(VertexAttributeValues::Float32x4(t)) => Some(
+                t.iter()
+                    .map(|&[x, y, z, w]| {
+                        let t = Vec3::from(affine.matrix3 * bevy::math::Vec3A::new(x, y, z));
+                        t.normalize_or_zero().extend(w * handedness)
+                    })
+                    .collect(),
+            ),
+            _ => None,
+        };
         Ok(Self {
             positions,
             normals,
+            tangents,
             triangles,
         })
+    }
+
+    /// The reference's view of vertex `i` seen from `eye`: its normal, view direction and
+    /// tangent (where the mesh has them).
+    fn point(&self, i: usize, eye: Vec3) -> SurfacePoint {
+        let p = SurfacePoint::new(
+            self.normals[i].as_dvec3(),
+            (eye - self.positions[i]).as_dvec3(),
+        );
+        match &self.tangents {
+            Some(t) => p.with_tangent(t[i].as_dvec4()),
+            None => p,
+        }
     }
 
     /// u (rad) of layer `layer` at every vertex, seen from `eye` (world position of the camera;
@@ -89,10 +119,8 @@ impl SurfaceMesh {
         eye: Vec3,
         ctx: &EvalContext,
     ) -> Option<Vec<f64>> {
-        self.positions
-            .iter()
-            .zip(&self.normals)
-            .map(|(&p, &n)| badf.layer_parameter(layer, n.as_dvec3(), (eye - p).as_dvec3(), ctx))
+        (0..self.positions.len())
+            .map(|i| badf.layer_parameter_at(layer, &self.point(i, eye), ctx))
             .collect()
     }
 
@@ -150,6 +178,12 @@ impl SurfaceMesh {
     /// position and the interpolated unit normal there, front or back faces (Bevy's mesh
     /// picking intersection). `None` when the ray misses.
     pub fn ray_hit(&self, origin: Vec3, dir: Vec3) -> Option<(Vec3, Vec3)> {
+        self.ray_hit_point(origin, dir).map(|h| (h.point, h.normal))
+    }
+
+    /// As [`SurfaceMesh::ray_hit`], with the interpolated tangent there (where the mesh has
+    /// tangents), for [`parameter_at`].
+    pub fn ray_hit_point(&self, origin: Vec3, dir: Vec3) -> Option<SurfaceHit> {
         let ray = Ray3d::new(origin, Dir3::new(dir).ok()?);
         let hit = ray_mesh_intersection(
             ray,
@@ -160,8 +194,31 @@ impl SurfaceMesh {
             None,
             Backfaces::Include,
         )?;
-        Some((hit.point, hit.normal.normalize_or_zero()))
+        let tangent = match (&self.tangents, hit.triangle_index) {
+            (Some(t), Some(k)) => self.triangles.get(k).map(|tri| {
+                let b = hit.barycentric_coords;
+                let [x, y, z] = tri.map(|i| t[i as usize]);
+                (x * b.x + y * b.y + z * b.z).truncate().extend(x.w)
+            }),
+            _ => None,
+        };
+        Some(SurfaceHit {
+            point: hit.point,
+            normal: hit.normal.normalize_or_zero(),
+            tangent,
+        })
     }
+}
+
+/// A surface point under a pointer ray ([`SurfaceMesh::ray_hit_point`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SurfaceHit {
+    /// World position.
+    pub point: Vec3,
+    /// Interpolated unit normal.
+    pub normal: Vec3,
+    /// Interpolated world tangent (w the handedness), where the mesh has tangents.
+    pub tangent: Option<Vec4>,
 }
 
 /// The isocurve nearest to `cursor` (viewport pixels) and its distance in pixels, with
@@ -188,15 +245,19 @@ pub fn nearest_isocurve(
     best
 }
 
-/// The value u (rad) of layer `layer` at a surface point with world normal `normal`, seen from
-/// `eye`: what an isocurve dragged onto that point is set to.
+/// The value u (rad) of layer `layer` at a surface point `hit`, seen from `eye` (u' of a warped
+/// layer where the hit has a tangent): what an isocurve dragged onto that point is set to.
 pub fn parameter_at(
     badf: &Badf,
     layer: usize,
-    point: Vec3,
-    normal: Vec3,
+    hit: &SurfaceHit,
     eye: Vec3,
     ctx: &EvalContext,
 ) -> Option<f64> {
-    badf.layer_parameter(layer, normal.as_dvec3(), DVec3::from(eye - point), ctx)
+    let p = SurfacePoint::new(hit.normal.as_dvec3(), DVec3::from(eye - hit.point));
+    let p = match hit.tangent {
+        Some(t) => p.with_tangent(t.as_dvec4()),
+        None => p,
+    };
+    badf.layer_parameter_at(layer, &p, ctx)
 }

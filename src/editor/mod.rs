@@ -31,7 +31,7 @@ pub use action::{EditorAction, current_key_direction};
 pub use axis_action::current_axis_s;
 pub use document::EditorDocument;
 pub use error::EditError;
-pub use isocurve::{SurfaceMesh, SurfaceMeshError, nearest_isocurve, parameter_at};
+pub use isocurve::{SurfaceHit, SurfaceMesh, SurfaceMeshError, nearest_isocurve, parameter_at};
 pub use light::{binding_name, fixed_light_equivalent, light_sources, source_name};
 pub use param::ProfileParam;
 pub use state::{BadfEditor, EditorCamera, EditorStatus, EditorTarget};

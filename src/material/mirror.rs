@@ -132,17 +132,15 @@ pub fn warped_angle(
         return None;
     }
     let t = t * len2.max(1e-30).sqrt().recip();
-    let b = if tangent.w < 0.0 { -1.0 } else { 1.0 } * n.cross(t);
-    let carry = |x: Vec3| {
-        let c = n.dot(d);
-        let k = n.cross(d);
-        c * x + k.cross(x) + k * (k.dot(x) / (1.0 + c))
-    };
-    let (t, b) = if 1.0 + n.dot(d) > 1e-6 {
-        (carry(t), carry(b))
+    let w = if tangent.w < 0.0 { -1.0 } else { 1.0 };
+    let t = if 1.0 + n.dot(d) > 1e-6 {
+        let (c, k) = (n.dot(d), n.cross(d));
+        c * t + k.cross(t) + k * (k.dot(t) / (1.0 + c))
     } else {
-        (t, -b)
+        t
     };
+    // The carried bitangent, w · d × t_d (as the shader finds it).
+    let b = w * d.cross(t);
     let (x, y) = (light.dot(t), light.dot(b));
     let rho = bevy::math::Vec2::new(x, y).length();
     let u = rho.atan2(light.dot(d));

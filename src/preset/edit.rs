@@ -12,7 +12,7 @@ mod text;
 
 use super::convert::Preset;
 use super::ron_tree::{Entry, Node, parse};
-use super::schema::{FrameDef, KeysDef, LayerDef, PresetFile, ShapeDef};
+use super::schema::{FrameDef, KeysDef, LayerDef, PresetFile, ShapeDef, WarpDef};
 use check::reloads_as;
 use render::{Defaults, New};
 use text::{Layout, Out, column};
@@ -123,6 +123,7 @@ fn defaults() -> Defaults {
         (&["frame"], text::<FrameDef>()),
         (&["layers"], text::<LayerDef>()),
         (&["layers", "shape"], text::<ShapeDef>()),
+        (&["layers", "warp"], text::<WarpDef>()),
         (&["keys"], text::<KeysDef>()),
         // A key's direction has no default: only its values per layer do.
         (&["keys", "keys"], "(layers:[])".to_string()),

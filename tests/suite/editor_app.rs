@@ -113,7 +113,8 @@ fn the_editor_drags_an_isocurve_saves_and_reloads() {
         1.0 - (py as f32 + 0.5) / 64.0,
         5.0,
     );
-    let (point, normal) = surface.ray_hit(origin, -Vec3::Z).unwrap();
+    let hit = surface.ray_hit_point(origin, -Vec3::Z).unwrap();
+    let (point, normal) = (hit.point, hit.normal);
     let (_, analytic) = sheet.normal_at(px, py, 1.0).unwrap();
     assert!(normal.as_dvec3().distance(analytic) < 2e-3);
     let doc = &editor(&app).document;
@@ -125,15 +126,7 @@ fn the_editor_drags_an_isocurve_saves_and_reloads() {
         background: Rgba::BLACK,
         layers: vec![doc.layer_view(0).unwrap()],
     };
-    let tau = parameter_at(
-        &one,
-        0,
-        point,
-        normal,
-        Vec3::new(point.x, point.y, 5.0),
-        &ctx,
-    )
-    .unwrap();
+    let tau = parameter_at(&one, 0, &hit, Vec3::new(point.x, point.y, 5.0), &ctx).unwrap();
     let want_tau = angle_between(analytic, ctx.frame.to_space(one.layers[0].light_dir()));
     assert!((tau - want_tau).abs() < 2e-3, "{tau} vs {want_tau}");
     act(

@@ -663,3 +663,57 @@ fn a_turned_frame_is_saved_to_a_hundredth_of_a_degree_and_loads_back_the_same() 
     let reopened = EditorDocument::open(dir.join("turned.badf.ron")).unwrap();
     assert_eq!(reopened.to_ron(), text);
 }
+
+/// A warped layer's isocurves follow its warp (on a mesh with tangents): every point of every
+/// curve has u' (the reference at the sphere's analytic tangent) at the curve's level, and the
+/// warp moves them (a square shape: the offset's curve is longer than the unwarped circle).
+#[test]
+fn a_warped_layers_isocurves_follow_the_warp() {
+    let mesh = meshes::sphere_y(128, 64);
+    let surface = SurfaceMesh::new(&mesh, &GlobalTransform::IDENTITY).unwrap();
+    assert!(surface.tangents.is_some());
+    let light = DVec3::new(0.2, 0.3, 1.0).normalize();
+    let layer = Layer::new(
+        light,
+        ShadingType::Diffuse,
+        Profile::new(0.3, 0.5, 0.7).unwrap(),
+        Rgba::WHITE,
+        Blend::Add,
+    )
+    .unwrap();
+    let warp = Warp {
+        squareness: 1.0,
+        rotation: 0.3,
+        ..Warp::IDENTITY
+    };
+    let warped = Badf::new(Rgba::BLACK, vec![layer.clone().with_warp(warp)]).unwrap();
+    let plain = Badf::new(Rgba::BLACK, vec![layer]).unwrap();
+    let ctx = EvalContext::default();
+    let eye = Vec3::new(0.0, 0.0, 5.0);
+    let curves = surface.isocurves(&warped, 0, eye, &ctx, 0.0);
+    let plain_curves = surface.isocurves(&plain, 0, eye, &ctx, 0.0);
+    let (mut checked, mut close) = (0, 0);
+    for ((param, segments), (_, round)) in curves.iter().zip(&plain_curves) {
+        let want = param.get(&warped.layers[0].profile);
+        for p in segments.iter().flatten() {
+            let n = p.as_dvec3().normalize();
+            let point = SurfacePoint::new(n, (eye - *p).as_dvec3())
+                .with_tangent(meshes::sphere_y_tangent(n));
+            let u = warped.layer_parameter_at(0, &point, &ctx).unwrap();
+            // Crossings are interpolated linearly along the mesh's edges (0.05 rad long), and
+            // the square's corners are kinks of u': close there, exact on the sides.
+            assert!((u - want).abs() < 0.03, "{param:?}: u' = {u} vs {want}");
+            close += usize::from((u - want).abs() < 2e-3);
+            checked += 1;
+        }
+        let length = |s: &[[Vec3; 2]]| s.iter().map(|[a, b]| a.distance(*b)).sum::<f32>();
+        // A square of half-width r is 4/π times as long as the circle of radius r.
+        let ratio = length(segments) / length(round);
+        assert!((ratio - 4.0 / PI as f32).abs() < 0.05, "{param:?}: {ratio}");
+    }
+    assert!(checked > 300, "{checked} points checked");
+    assert!(
+        close * 10 >= checked * 8,
+        "{close} of {checked} within 2e-3 rad"
+    );
+}

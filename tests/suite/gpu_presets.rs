@@ -26,7 +26,7 @@ fn every_preset_renders_like_the_reference_and_all_differ() {
     // The clock at 0 s: a Time-keyed preset draws its first key, as its reference.
     app.pause_clock();
     let (materials, refs) = common::presets::materials_and_references(&presets);
-    let scene = sheet.spawn(app.world_mut(), materials);
+    let scene = common::presets::spawn_on_tangent_spheres(&mut app, &sheet, materials);
     // κ as on a full-frame sphere (2 per viewport height), whatever the sheet's rows.
     let (image, kappa) = common::capture_with_curvature(
         &mut app,
@@ -37,16 +37,7 @@ fn every_preset_renders_like_the_reference_and_all_differ() {
             ..Default::default()
         },
     );
-    let cmp = common::compare_sheet_with_curvature(
-        &image,
-        &sheet,
-        0.95,
-        3e-3,
-        2.0 / 255.0,
-        &kappa,
-        |i| refs.get(i as usize).cloned(),
-    )
-    .unwrap();
+    let cmp = common::presets::compare(&image, &sheet, &kappa, &refs);
     println!(
         "presets: {} swatches, {} pixels, max error {:.3}/255",
         presets.len(),

@@ -285,6 +285,46 @@ const MALFORMED: &[(&str, &str, usize, usize, &str, &str)] = &[
         "keys.axis.source",
         "Unexpected variant named `Health` in enum `AxisSource`",
     ),
+    (
+        "warp squareness out of range",
+        "(version: 1, layers: [(shading: Specular, warp: (squareness: 1.5))])",
+        1,
+        50,
+        "layers[0].warp.squareness",
+        "1.5 is out of range (allowed: [0, 1])",
+    ),
+    (
+        "warp split below zero",
+        "(version: 1, layers: [(warp: (split: (-10.0, 0.0)))])",
+        1,
+        31,
+        "layers[0].warp.split",
+        "-10° is out of range",
+    ),
+    (
+        "warp scale past its largest",
+        "(version: 1, layers: [(warp: (scale: (1.0, 250.0)))])",
+        1,
+        31,
+        "layers[0].warp.scale",
+        "250 is out of range (allowed: [0, 100])",
+    ),
+    (
+        "NaN warp rotation",
+        "(version: 1, layers: [(warp: (rotation: NaN))])",
+        1,
+        31,
+        "layers[0].warp.rotation",
+        "NaN is not a finite number",
+    ),
+    (
+        "unknown warp field",
+        "(version: 1, layers: [(warp: (shear: 0.5))])",
+        1,
+        31,
+        "layers[0].warp.shear",
+        "Unexpected field named `shear`",
+    ),
 ];
 
 #[test]

@@ -37,7 +37,7 @@
 #import bevy_badf::vertex_io::BadfVertexOutput
 #endif
 #ifdef BADF_ENTITY_FRAMES
-#import bevy_badf::entity_frame::in_draw_frame
+#import bevy_badf::entity_frame::{in_draw_frame, in_draw_frame_dir}
 #endif
 #ifdef BADF_WARP
 #ifdef VERTEX_TANGENTS
@@ -171,8 +171,8 @@ fn shading_geometry(in: FragmentIn, is_front: bool, s: SurfaceSamples) -> Geomet
     // The warps' tangent frame at the shaded normal, and carried into the draw frame's space.
     g.tangents = tangent_frame(n, in.world_tangent);
 #ifdef BADF_ENTITY_FRAMES
-    let framed_tangents = in_draw_frame(in.draw_frame, g.tangents.t, g.tangents.b);
-    g.frame_tangents = TangentFrame(framed_tangents[0], framed_tangents[1], g.tangents.valid);
+    let framed_tangent = in_draw_frame_dir(in.draw_frame, g.tangents.t);
+    g.frame_tangents = TangentFrame(framed_tangent, g.tangents.w, g.tangents.valid);
 #endif
 #endif
 #endif

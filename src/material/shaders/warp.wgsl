@@ -5,10 +5,11 @@
 #import bevy_badf::codes::PI
 #import bevy_badf::types::BadfLayer
 
-// The surface's tangent frame: t made orthogonal to the shaded normal, b = w · n × t.
+// The surface's tangent frame: t made orthogonal to the shaded normal n, and the handedness
+// w of b = w · n × t (b is found where it is needed: carried to d it is w · d × t_d).
 struct TangentFrame {
     t: vec3<f32>,
-    b: vec3<f32>,
+    w: f32,
     // False for a zero tangent or one along n (model::MIN_TANGENT_SQUARED): drawn unwarped.
     valid: bool,
 }
@@ -21,7 +22,7 @@ fn tangent_frame(n: vec3<f32>, tangent: vec4<f32>) -> TangentFrame {
     var f: TangentFrame;
     f.valid = len2 >= 1e-12;
     f.t = t * inverseSqrt(max(len2, 1e-30));
-    f.b = select(1.0, -1.0, tangent.w < 0.0) * cross(n, f.t);
+    f.w = select(1.0, -1.0, tangent.w < 0.0);
     return f;
 }
 
@@ -45,14 +46,15 @@ fn warp_point(layer: BadfLayer, q0: vec2<f32>) -> f32 {
     return clamp(round + (square - round) * layer.warp_square.x, 0.0, PI);
 }
 
-// Mirrors Warp::warped_angle: u' for unit d and l, the unit normal n and its frame.
+// Mirrors Warp::warped_angle: u' for unit d and l, the unit normal n and its frame. The carried
+// bitangent is w · d × t_d (the rotation keeps the frame right-handed; at d = −n, where t stays,
+// it is −b, the half turn about t, as model::carry gives).
 fn warped_angle(layer: BadfLayer, d: vec3<f32>, l: vec3<f32>, n: vec3<f32>, f: TangentFrame) -> f32 {
     var t = f.t;
-    var b = -f.b;
     if 1.0 + dot(n, d) > 1e-6 {
         t = carry(n, d, f.t);
-        b = carry(n, d, f.b);
     }
+    let b = f.w * cross(d, t);
     let x = dot(l, t);
     let y = dot(l, b);
     let rho = length(vec2<f32>(x, y));

@@ -67,18 +67,22 @@ fn draw_frame(row: vec3<u32>, material_space: u32, material_q: vec4<f32>) -> vec
 // `n` and `v` (world space) carried by the packed `frame` (draw_frame) into the space of the
 // material's prepared lights.
 fn in_draw_frame(frame: vec4<f32>, n: vec3<f32>, v: vec3<f32>) -> array<vec3<f32>, 2> {
+    return array<vec3<f32>, 2>(in_draw_frame_dir(frame, n), in_draw_frame_dir(frame, v));
+}
+
+// One world-space direction `x` in the draw frame's space, as `in_draw_frame` carries n and v
+// (a warp's tangent).
+fn in_draw_frame_dir(frame: vec4<f32>, x: vec3<f32>) -> vec3<f32> {
     let to_view = frame.w > 1.5;
     let q = vec4<f32>(frame.xyz, frame.w - select(0.0, 2.0, to_view));
-    var nf = n;
-    var vf = v;
+    var xf = x;
     if to_view {
         let view_from_world = mat3x3<f32>(
             view.view_from_world[0].xyz,
             view.view_from_world[1].xyz,
             view.view_from_world[2].xyz,
         );
-        nf = view_from_world * n;
-        vf = view_from_world * v;
+        xf = view_from_world * x;
     }
-    return array<vec3<f32>, 2>(quat_rotate(q, nf), quat_rotate(q, vf));
+    return quat_rotate(q, xf);
 }

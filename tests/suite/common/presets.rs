@@ -34,3 +34,50 @@ pub fn materials_and_references(
         .map(|(_, p)| super::swatch_case(&p.badf, p.frame, &p.keys))
         .unzip()
 }
+
+/// Spawns `materials` on `sheet` in `app` with the sheet's sphere swapped for
+/// `meshes::sphere_y` (with tangents), so that the warped presets are drawn warped.
+#[cfg(feature = "headless")]
+pub fn spawn_on_tangent_spheres(
+    app: &mut bevy_badf::headless::Headless,
+    sheet: &bevy_badf::headless::SwatchSheet,
+    materials: Vec<BadfMaterial>,
+) -> bevy_badf::headless::SwatchScene {
+    use bevy::prelude::{Assets, Mesh};
+    let scene = sheet.spawn(app.world_mut(), materials);
+    let (sectors, stacks) = sheet.tessellation();
+    *app.world_mut()
+        .resource_mut::<Assets<Mesh>>()
+        .get_mut(&scene.mesh)
+        .expect("the sheet's sphere") = bevy_badf::meshes::sphere_y(sectors, stacks);
+    scene
+}
+
+/// Compares a sheet spawned by [`spawn_on_tangent_spheres`] with `refs` at each pixel's κ and
+/// the sphere's analytic tangent: every pixel within radius 0.95, normal tolerance 3 × 10⁻³
+/// rad, 2/255.
+#[cfg(feature = "headless")]
+pub fn compare(
+    image: &bevy::image::Image,
+    sheet: &bevy_badf::headless::SwatchSheet,
+    kappa: &[f32],
+    refs: &[(Badf, EvalContext)],
+) -> bevy_badf::headless::Comparison {
+    let tolerance = bevy_badf::headless::Tolerance {
+        max_r: 0.95,
+        delta: 3e-3,
+        color: 2.0 / 255.0,
+    };
+    bevy_badf::headless::compare_surfaces_with_tangents(
+        image,
+        sheet,
+        tolerance,
+        kappa,
+        |_, _| true,
+        None,
+        bevy_badf::meshes::sphere_y_tangent,
+        |i| refs.get(i as usize).cloned(),
+        |_| bevy_badf::material::SurfaceSample::PLAIN,
+    )
+    .expect("pixels compared")
+}
