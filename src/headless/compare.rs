@@ -4,11 +4,10 @@
 use bevy::image::Image;
 use bevy::math::{DVec3, DVec4};
 
+use super::look::{Look, range, value};
 use super::{SheetLights, SwatchSheet};
 use crate::material::SurfaceSample;
-use crate::model::{
-    Badf, EvalContext, LitPoint, Rgba, SurfacePoint, linear_to_srgb, srgb_to_linear,
-};
+use crate::model::{Badf, EvalContext, LitPoint};
 
 /// At most this many failing pixels are described in [`Comparison::failures`] (all are
 /// counted in [`Comparison::outside`]).
@@ -367,88 +366,4 @@ impl Comparison {
         self.outside += usize::from(bad);
         self.outside_per_swatch[p.i as usize] += usize::from(bad);
     }
-}
-
-/// What a pixel is compared with: the BADF, where it is evaluated, its scene lights, its
-/// surface, the mesh's tangent at a world normal (`None`: no tangents) and the camera's
-/// display transform (linear to linear; `None`: the identity).
-#[derive(Clone, Copy)]
-struct Look<'a> {
-    badf: &'a Badf,
-    ctx: &'a EvalContext,
-    lit: &'a LitPoint,
-    surface: &'a SurfaceSample,
-    tangent: Option<fn(DVec3) -> DVec4>,
-    display: Option<&'a dyn Fn(DVec3) -> DVec3>,
-}
-
-/// The sRGB value the target stores for `look` at normal `n`, view `v`, curvature `kappa`: the
-/// composite itself on a plain surface.
-fn value(look: Look, n: DVec3, v: DVec3, kappa: f64) -> [f64; 4] {
-    let stored = stored_value(look, n, v, kappa);
-    let Some(display) = look.display else {
-        return stored;
-    };
-    let linear = DVec3::new(stored[0], stored[1], stored[2])
-        .to_array()
-        .map(srgb_to_linear);
-    let shown = display(DVec3::from(linear)).clamp(DVec3::ZERO, DVec3::ONE);
-    let [r, g, b] = shown.to_array().map(linear_to_srgb);
-    [r, g, b, stored[3]]
-}
-
-/// [`value`] before the display transform.
-fn stored_value(look: Look, n: DVec3, v: DVec3, kappa: f64) -> [f64; 4] {
-    let Look {
-        badf,
-        ctx,
-        lit,
-        surface,
-        ..
-    } = look;
-    let plain = *surface == SurfaceSample::PLAIN;
-    let point = SurfacePoint {
-        tangent: look.tangent.map(|t| t(n)),
-        kappa,
-        base: if plain {
-            Rgba::WHITE
-        } else {
-            surface.base_srgb()
-        },
-        ..SurfacePoint::new(n, v)
-    };
-    let c = badf.eval_point(&point, ctx, lit);
-    if plain {
-        return c;
-    }
-    let out = surface.output_linear(c);
-    [0, 1, 2]
-        .map(|k| linear_to_srgb(out[k].clamp(0.0, 1.0)))
-        .into_iter()
-        .chain([out[3]])
-        .collect::<Vec<_>>()
-        .try_into()
-        .expect("four channels")
-}
-
-/// The reference's range over normals within `delta` rad of `n`, at curvature `kappa`.
-fn range(look: Look, n: DVec3, v: DVec3, kappa: f64, delta: f64) -> ([f64; 3], [f64; 3]) {
-    let mut lo = [f64::MAX; 3];
-    let mut hi = [f64::MIN; 3];
-    let t1 = n.any_orthonormal_vector();
-    let t2 = n.cross(t1);
-    for k in 0..9 {
-        let m = if k == 0 {
-            n
-        } else {
-            let a = core::f64::consts::TAU * (k - 1) as f64 / 8.0;
-            n + delta * (a.cos() * t1 + a.sin() * t2)
-        };
-        let c = value(look, m, v, kappa);
-        for j in 0..3 {
-            lo[j] = lo[j].min(c[j]);
-            hi[j] = hi[j].max(c[j]);
-        }
-    }
-    (lo, hi)
 }

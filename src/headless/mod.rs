@@ -17,6 +17,7 @@ use crate::BadfPlugin;
 
 mod compare;
 mod lit;
+mod look;
 pub mod random;
 pub mod raster;
 mod readback;

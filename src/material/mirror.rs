@@ -128,7 +128,8 @@ pub fn warped_angle(
     let raw = tangent.truncate();
     let t = raw - raw.dot(n) * n;
     let len2 = t.dot(t);
-    if !(len2 >= 1e-12) {
+    // As the shader's `len2 >= 1e-12` (false for NaN).
+    if len2.partial_cmp(&1e-12).is_none_or(|o| o.is_lt()) {
         return None;
     }
     let t = t * len2.max(1e-30).sqrt().recip();

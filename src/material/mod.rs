@@ -27,6 +27,7 @@ mod keyed_slots;
 mod keyed_texels;
 mod mirror;
 mod output_use;
+mod permutations;
 mod pipeline_key;
 mod reprepare;
 mod surface;
@@ -106,18 +107,8 @@ impl Plugin for BadfMaterialPlugin {
             ),
             bevy::render::extract_resource::ExtractResourcePlugin::<KeyWeightImages>::default(),
         ));
-        app.init_resource::<LastGoodBadfs>()
-            .init_resource::<FailedSurfaceTextures>()
-            .init_resource::<UnwarpedMeshes>()
-            .init_resource::<KeyWeightCache>()
-            .init_resource::<KeyWeightImages>()
-            .init_resource::<SolvedKeyWeights>()
-            .init_resource::<PerDrawKeyedMaterials>()
-            .init_resource::<KeyedSlots>()
-            .init_resource::<EntityKeySets>()
-            .init_resource::<BadfEntityKeysCompiled>()
-            .init_resource::<PrepareAgain>()
-            .register_asset_reflect::<BadfMaterial>()
+        init_resources(app);
+        app.register_asset_reflect::<BadfMaterial>()
             .register_type::<BadfKeys>()
             .configure_sets(
                 PostUpdate,
@@ -195,4 +186,19 @@ fn register_shaders(app: &mut App) {
             ),
         )
         .expect("a uuid handle can always be inserted");
+}
+
+/// The main-world resources of [`BadfMaterialPlugin`].
+fn init_resources(app: &mut App) {
+    app.init_resource::<LastGoodBadfs>()
+        .init_resource::<FailedSurfaceTextures>()
+        .init_resource::<UnwarpedMeshes>()
+        .init_resource::<KeyWeightCache>()
+        .init_resource::<KeyWeightImages>()
+        .init_resource::<SolvedKeyWeights>()
+        .init_resource::<PerDrawKeyedMaterials>()
+        .init_resource::<KeyedSlots>()
+        .init_resource::<EntityKeySets>()
+        .init_resource::<BadfEntityKeysCompiled>()
+        .init_resource::<PrepareAgain>();
 }

@@ -717,3 +717,57 @@ fn a_warped_layers_isocurves_follow_the_warp() {
         "{close} of {checked} within 2e-3 rad"
     );
 }
+
+/// A warp set in the editor: kept on the base layer even with a key selected (warps are not
+/// keyed), saved as only its non-default steps on the layer's own line (the rest of the file
+/// kept), read back the same, and an out-of-range step refused with its field and range.
+#[test]
+fn a_warp_is_edited_on_the_base_layer_and_saved_on_its_line() {
+    let dir = temp_dir("warp");
+    let (mut doc, original) = open("backlit_keys");
+    let keys = doc.preset().keys.clone();
+    doc.select_key(Some(1)).unwrap();
+    let mut layer = doc.layer_view(1).unwrap();
+    let warp = Warp {
+        squareness: 1.0,
+        rotation: 30f64.to_radians(),
+        ..Warp::IDENTITY
+    };
+    layer.warp = Some(warp);
+    doc.set_layer(1, layer.clone()).unwrap();
+    assert_eq!(doc.preset().badf.layers[1].warp, Some(warp));
+    assert_eq!(doc.preset().keys, keys, "a warp is not keyed");
+    let text = save(&mut doc, &dir, "warped.badf.ron");
+    let (o, t): (Vec<&str>, Vec<&str>) = (original.lines().collect(), text.lines().collect());
+    assert_eq!(t.len(), o.len(), "{text}");
+    let changed: Vec<usize> = (0..o.len()).filter(|&i| o[i] != t[i]).collect();
+    assert_eq!(changed.len(), 1, "{text}");
+    let line = t[changed[0]];
+    // Only the steps set (the angle in degrees, to the last bits of the conversion).
+    let warp_text = &line[line.find("warp: (").expect("the warp on the layer's line")..];
+    assert!(
+        warp_text.starts_with("warp: (rotation: 29.99")
+            || warp_text.starts_with("warp: (rotation: 30"),
+        "{line}"
+    );
+    assert!(warp_text.ends_with(", squareness: 1.0)),"), "{line}");
+    let back = parse_preset(&text, "warped.badf.ron").unwrap();
+    let got = back.badf.layers[1].warp.unwrap();
+    assert!((got.rotation - warp.rotation).abs() < 1e-12);
+    assert_eq!(
+        (got.squareness, got.scale, got.split),
+        (1.0, warp.scale, warp.split)
+    );
+
+    layer.warp = Some(Warp {
+        scale: bevy::math::DVec2::new(1.0, -1.0),
+        ..warp
+    });
+    let before = doc.preset().clone();
+    let err = doc.set_layer(1, layer).unwrap_err().to_string();
+    assert!(
+        err.contains("layers[1].warp.scale") && err.contains("[0, 100]"),
+        "{err}"
+    );
+    assert_eq!(doc.preset(), &before);
+}

@@ -166,16 +166,7 @@ fn shading_geometry(in: FragmentIn, is_front: bool, s: SurfaceSamples) -> Geomet
     g.frame_n = framed[0];
     g.frame_v = framed[1];
 #endif
-#ifdef BADF_WARP
-#ifdef VERTEX_TANGENTS
-    // The warps' tangent frame at the shaded normal, and carried into the draw frame's space.
-    g.tangents = tangent_frame(n, in.world_tangent);
-#ifdef BADF_ENTITY_FRAMES
-    let framed_tangent = in_draw_frame_dir(in.draw_frame, g.tangents.t);
-    g.frame_tangents = TangentFrame(framed_tangent, g.tangents.w, g.tangents.valid);
-#endif
-#endif
-#endif
+    set_tangents(&g, in);
 #ifdef BADF_VERTEX
     // The draw's keyed layers at this view, found in the vertex stage.
     g.keyed = KeyedEntry(in.keyed_at, in.keyed_fields);
@@ -202,6 +193,20 @@ fn shading_geometry(in: FragmentIn, is_front: bool, s: SurfaceSamples) -> Geomet
     set_scene_point(&g, in);
 #endif
     return g;
+}
+
+// Stage 1b′: with warped layers on a mesh with tangents, the warps' tangent frame at the
+// shaded normal, and carried into the draw frame's space (else nothing).
+fn set_tangents(g: ptr<function, Geometry>, in: FragmentIn) {
+#ifdef BADF_WARP
+#ifdef VERTEX_TANGENTS
+    (*g).tangents = tangent_frame((*g).n, in.world_tangent);
+#ifdef BADF_ENTITY_FRAMES
+    let framed_tangent = in_draw_frame_dir(in.draw_frame, (*g).tangents.t);
+    (*g).frame_tangents = TangentFrame(framed_tangent, (*g).tangents.w, (*g).tangents.valid);
+#endif
+#endif
+#endif
 }
 
 #ifdef BADF_LIT
