@@ -141,6 +141,10 @@ fn every_tonemapper_shows_the_authored_presets() {
     app.pause_clock();
     let (materials, refs) = common::presets::materials_and_references(&presets);
     let scene = sheet.spawn(app.world_mut(), materials);
+    // 128 sectors: 36 captures of 26 swatches, and the software renderer's vertex stage is
+    // single-threaded (184 s at the sheet's 256, 67 s at 128; the normals stay within the
+    // comparison's 3e-3 rad at r = 0.95, which every pixel is checked against).
+    common::use_coarse_sphere(&mut app, &scene);
     let settings = CurvatureSettings {
         scale: 1.0 / sheet.rows as f32,
         ..Default::default()

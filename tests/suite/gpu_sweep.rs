@@ -32,6 +32,10 @@ fn random_edge_biased_badfs_match_the_reference() {
         let sheet = SwatchSheet::for_count(badfs.len(), 32);
         let mut app = Headless::quiet();
         let scene = sheet.spawn_badfs(app.world_mut(), &badfs).unwrap();
+        // 128 sectors, as the permutation sheets (the software renderer's single-threaded
+        // vertex stage is most of this test's time): within 1.2e-3 rad of the analytic normal
+        // at r = 0.97, a fifth of the comparison's normal tolerance (6e-3).
+        common::use_coarse_sphere(&mut app, &scene);
         let (image, kappa) = common::capture_with_curvature(
             &mut app,
             &sheet,

@@ -120,6 +120,9 @@ fn animating_everything_for_many_frames_stays_correct_and_bounded() {
         .with_keys(keys.clone())
         .unwrap();
     let scene = sheet.spawn(h.world_mut(), vec![material]);
+    // The permutation sheets' 128 sectors: the soak is about frames, not vertices (the
+    // comparisons' r = 0.9 and 6e-3 rad allow it, as theirs do).
+    common::use_coarse_sphere(&mut h, &scene);
     let world = h.world_mut();
     let aov = CurvatureAov::new(&mut world.resource_mut::<Assets<Image>>(), CELL, CELL);
     world

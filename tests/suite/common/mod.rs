@@ -122,6 +122,17 @@ mod gpu {
         (material, reference)
     }
 
+    /// Swaps the sphere of `scene` for one of the permutation sheets' 128 sectors
+    /// (`permutation_sheet::PERMUTATION_SECTORS`): a quarter of the sheet's default vertices
+    /// at cells of 32 pixels and more, for the tests whose normal tolerance allows it.
+    pub fn use_coarse_sphere(app: &mut Headless, scene: &SwatchScene) {
+        let sectors = super::permutation_sheet::PERMUTATION_SECTORS;
+        *app.world_mut()
+            .resource_mut::<Assets<bevy::prelude::Mesh>>()
+            .get_mut(&scene.mesh)
+            .expect("the sheet's sphere") = bevy_badf::meshes::sphere(sectors, sectors / 2);
+    }
+
     /// Captures `scene` with its camera asking for the curvature pass's output under `settings`:
     /// the image and the κ the pass measured per pixel, for [`compare_sheet_with_curvature`].
     /// The κ image starts as NaN and every pixel must come back written: the pass ran.
