@@ -50,7 +50,11 @@ fn a_wait_that_keeps_advancing_outlives_the_stall_limit() {
             start.elapsed() > 3 * stall
         })
         .expect("progress keeps the wait going");
-    assert!(frames >= 25, "{frames} frames");
+    // It outlived the stall limit three times over, on progress made frame after frame. (How
+    // many frames that took depends on the machine: at most 31, fewer where a frame takes
+    // longer than its sleep.)
+    assert!(start.elapsed() > 3 * stall);
+    assert!((4..=31).contains(&frames), "{frames} frames");
 }
 
 #[test]
