@@ -2,6 +2,7 @@
 //! layer unwarped (it needs Bevy's `VERTEX_TANGENTS`), and the user is told which mesh, which
 //! material and what to do.
 
+use bevy::asset::UntypedAssetId;
 use bevy::platform::collections::HashSet;
 use bevy::prelude::*;
 
@@ -14,21 +15,39 @@ use super::BadfMaterial;
 #[derive(Resource, Clone, Debug, Default)]
 pub struct UnwarpedMeshes(pub HashSet<(AssetId<Mesh>, AssetId<BadfMaterial>)>);
 
-/// Warns once per mesh–material pair in [`UnwarpedMeshes`]. A
-/// [`BadfMaterialPlugin`](super::BadfMaterialPlugin) system in `PostUpdate`; it looks at the
-/// drawn entities only in frames where one of them, a mesh or a material changed.
+/// An entity drawn with a BADF material: its mesh and material.
+type Drawn = (&'static Mesh3d, &'static MeshMaterial3d<BadfMaterial>);
+/// A drawn entity whose mesh or material changed (or that was spawned).
+type ChangedDrawn = (
+    With<Mesh3d>,
+    With<MeshMaterial3d<BadfMaterial>>,
+    Or<(Changed<Mesh3d>, Changed<MeshMaterial3d<BadfMaterial>>)>,
+);
+
+/// Warns once per mesh–material pair in [`UnwarpedMeshes`], naming the mesh and material by
+/// their asset paths where they have them. A [`BadfMaterialPlugin`](super::BadfMaterialPlugin)
+/// system in `PostUpdate`; it looks at the drawn entities only in frames where one of them, a
+/// mesh or a material changed.
+#[allow(clippy::too_many_arguments)]
 pub fn check_warp_tangents(
-    drawn: Query<(Ref<Mesh3d>, Ref<MeshMaterial3d<BadfMaterial>>)>,
+    drawn: Query<Drawn>,
+    changed: Query<(), ChangedDrawn>,
     mut mesh_events: MessageReader<AssetEvent<Mesh>>,
     mut material_events: MessageReader<AssetEvent<BadfMaterial>>,
     meshes: Res<Assets<Mesh>>,
     materials: Res<Assets<BadfMaterial>>,
+    server: Res<AssetServer>,
     mut unwarped: ResMut<UnwarpedMeshes>,
 ) {
     let assets_changed = mesh_events.read().count() + material_events.read().count() > 0;
-    if !assets_changed && !drawn.iter().any(|(m, b)| m.is_changed() || b.is_changed()) {
+    if !assets_changed && changed.is_empty() {
         return;
     }
+    let name = |id: UntypedAssetId| {
+        server
+            .get_path(id)
+            .map_or_else(|| format!("{id:?}"), |p| p.to_string())
+    };
     let mut now = HashSet::default();
     for (mesh, material) in &drawn {
         let (Some(m), Some(b)) = (meshes.get(&mesh.0), materials.get(&material.0)) else {
@@ -40,10 +59,11 @@ pub fn check_warp_tangents(
         let pair = (mesh.0.id(), material.0.id());
         if now.insert(pair) && !unwarped.0.contains(&pair) {
             warn!(
-                "BadfMaterial {:?}: a warped layer on mesh {:?}, which has no tangents \
+                "BadfMaterial {}: a warped layer on mesh {}, which has no tangents \
                  (Mesh::ATTRIBUTE_TANGENT); drawing it unwarped. Call Mesh::generate_tangents \
                  (the mesh needs UVs), or export the model with tangents.",
-                pair.1, pair.0
+                name(pair.1.untyped()),
+                name(pair.0.untyped())
             );
         }
     }
