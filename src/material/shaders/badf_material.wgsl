@@ -196,7 +196,7 @@ fn shading_geometry(in: FragmentIn, is_front: bool, s: SurfaceSamples) -> Geomet
 }
 
 // Stage 1b′: with warped layers on a mesh with tangents, the warps' tangent frame at the
-// shaded normal, and carried into the draw frame's space (else nothing).
+// shaded normal, and carried into the draw frame's space and view space (else nothing).
 fn set_tangents(g: ptr<function, Geometry>, in: FragmentIn) {
 #ifdef BADF_WARP
 #ifdef VERTEX_TANGENTS
@@ -204,6 +204,10 @@ fn set_tangents(g: ptr<function, Geometry>, in: FragmentIn) {
 #ifdef BADF_ENTITY_FRAMES
     let framed_tangent = in_draw_frame_dir(in.draw_frame, (*g).tangents.t);
     (*g).frame_tangents = TangentFrame(framed_tangent, (*g).tangents.w, (*g).tangents.valid);
+#endif
+#ifdef BADF_VIEW_SPACE
+    let view_tangent = (*g).view_from_world * (*g).tangents.t;
+    (*g).view_tangents = TangentFrame(view_tangent, (*g).tangents.w, (*g).tangents.valid);
 #endif
 #endif
 #endif

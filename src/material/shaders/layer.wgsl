@@ -64,6 +64,10 @@ struct Geometry {
 #ifdef BADF_ENTITY_FRAMES
     frame_tangents: TangentFrame,
 #endif
+#ifdef BADF_VIEW_SPACE
+    // In view space, for warped screen layers (whose light is in view space).
+    view_tangents: TangentFrame,
+#endif
 #endif
 #endif
     // The view-centred mean curvature κ from the curvature pass (only with BADF_SHAPE).
@@ -86,8 +90,8 @@ struct Geometry {
 #ifdef BADF_WARP
 #ifdef VERTEX_TANGENTS
 // u' of a warped frame-lit layer (Warp::warped_angle): in the draw frame's space for a
-// diffuse or specular layer, in world space for a screen one (its view-space light carried
-// back; any screen layer turns BADF_VIEW_SPACE on).
+// diffuse or specular layer, in view space for a screen one (with the view-space normal and
+// tangent; any screen layer turns BADF_VIEW_SPACE on).
 fn warped_layer_angle(layer: BadfLayer, g: Geometry) -> f32 {
 #ifdef BADF_ENTITY_FRAMES
     if layer.mode.x != SHADING_SCREEN {
@@ -99,7 +103,7 @@ fn warped_layer_angle(layer: BadfLayer, g: Geometry) -> f32 {
     }
 #endif
 #ifdef BADF_VIEW_SPACE
-    return warped_angle(layer, g.n, transpose(g.view_from_world) * layer.light.xyz, g.n, g.tangents);
+    return warped_angle(layer, g.n_view, layer.light.xyz, g.n_view, g.view_tangents);
 #else
     return 0.0;
 #endif
