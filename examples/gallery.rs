@@ -232,6 +232,20 @@ fn render_row(
             ..default()
         });
     }
+    // The layer textures (ramps, MatCaps, maps) from the asset folder, loaded before the
+    // picture is taken (one that fails is drawn as absent, with a warning).
+    let server = app.world().resource::<AssetServer>().clone();
+    material.load_layer_images(|path, settings| {
+        server.load_builder().with_settings(settings).load(path)
+    });
+    let images: Vec<_> = material.layer_images.values().cloned().collect();
+    app.run_until("the preset's layer textures", |world| {
+        let server = world.resource::<AssetServer>();
+        images
+            .iter()
+            .all(|h| server.is_loaded(h) || server.load_state(h).is_failed())
+    })
+    .map_err(|e| e.to_string())?;
     // The swatch sheet's layout and camera (three 2-unit cells seen from +Z), with a grey
     // background and MSAA for the picture.
     let sheet = SwatchSheet {

@@ -55,6 +55,12 @@ impl AssetLoader for BadfPresetLoader {
         let preset = parse_preset(&text, &file)?;
         let mut material = BadfMaterial::from(preset.badf.clone()).with_frame(preset.frame);
         material.keys = preset.keys.clone();
+        material.load_layer_images(|path, settings| {
+            load_context
+                .load_builder()
+                .with_settings(settings)
+                .load(path)
+        });
         let material = load_context.add_labeled_asset("material".to_string(), material);
         Ok(BadfPreset { preset, material })
     }

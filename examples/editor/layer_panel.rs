@@ -12,6 +12,7 @@ use bevy_egui::egui;
 
 use super::lights::{POINT_CHANNEL, SUN_CHANNEL};
 use super::panels::{rgba_f32, rgba_f64};
+use super::texture_panel::{TextureLibrary, Thumbnails};
 
 fn degrees(ui: &mut egui::Ui, label: &str, rad: f64) -> Option<f64> {
     let mut d = rad.to_degrees();
@@ -26,7 +27,12 @@ fn degrees(ui: &mut egui::Ui, label: &str, rad: f64) -> Option<f64> {
 }
 
 /// The selected layer: every parameter in its unit, and the profile plot.
-pub fn layer_panel(ui: &mut egui::Ui, editor: &BadfEditor, out: &mut Vec<EditorAction>) {
+pub fn layer_panel(
+    ui: &mut egui::Ui,
+    editor: &BadfEditor,
+    textures: (&TextureLibrary, &Thumbnails),
+    out: &mut Vec<EditorAction>,
+) {
     let doc = &editor.document;
     let Some(index) = doc.selected_layer else {
         ui.label("Select a layer.");
@@ -136,6 +142,9 @@ pub fn layer_panel(ui: &mut egui::Ui, editor: &BadfEditor, out: &mut Vec<EditorA
         }
     }
     super::warp_panel::warp_controls(ui, &mut l);
+    ui.collapsing("textures (ramp, MatCap, maps)", |ui| {
+        super::texture_panel::texture_controls(ui, &mut l, textures.0, textures.1);
+    });
     if l != layer {
         // A change of the binding alone is its own action (bindings are never keyed).
         let same_but_binding = Layer {

@@ -19,7 +19,8 @@
 //!   profile α(u) with offset τ, fall-off f and cut-off c marked (drag them in the plot). Its
 //!   light comes from the frame (a fixed direction l) or from the scene (the sun, a channel,
 //!   the point, spot or all lights, with tint, intensity and shadows); a bound layer's l is
-//!   unused and greyed out.
+//!   unused and greyed out. Its warp, and its textures: a ramp, a MatCap, a shift or mask map
+//!   picked from `assets/textures` with a thumbnail of each.
 //! * Viewport: the isocurves u = τ (yellow), u = f (orange), u = c (red) of the selected layer
 //!   are drawn on the surface (a layer bound to the sun: the sun's; bound to point lights:
 //!   none); drag one to move it; drag anywhere else to turn the illumination frame;
@@ -35,6 +36,7 @@ mod windowed;
 mod layer_panel;
 mod lights;
 mod panels;
+mod texture_panel;
 mod viewport;
 mod warp_panel;
 
@@ -111,7 +113,10 @@ fn main() -> AppExit {
         .insert_resource(panels::UiState::new(args.preset.as_deref()))
         .init_resource::<viewport::ViewportState>()
         .init_resource::<lights::PreviewLights>()
-        .add_systems(Startup, (setup, lights::update_lights))
+        .add_systems(
+            Startup,
+            (setup, lights::update_lights, texture_panel::load_library),
+        )
         .add_systems(EguiPrimaryContextPass, panels::panels)
         .add_systems(
             Update,

@@ -4,7 +4,9 @@ use bevy::math::DVec3;
 use bevy::prelude::*;
 use bevy_badf::editor::{BadfEditor, EditorAction, EditorStatus, source_name};
 use bevy_badf::model::{AxisSource, Blend, KeySource, Layer, Profile, Rgba, ShadingType};
-use bevy_egui::{EguiContexts, egui};
+use bevy_egui::{EguiContexts, EguiTextureHandle, egui};
+
+use super::texture_panel::{TextureLibrary, Thumbnails};
 
 use super::layer_panel;
 use super::lights::{PreviewLights, lights_panel};
@@ -43,6 +45,7 @@ fn templates() -> [(&'static str, Layer); 6] {
         scene: Default::default(),
         color_source: Default::default(),
         warp: None,
+        textures: Default::default(),
     };
     let deg = f64::to_radians;
     [
@@ -129,7 +132,18 @@ pub fn panels(
     mut ui_state: ResMut<UiState>,
     mut lights: ResMut<PreviewLights>,
     mut actions: MessageWriter<EditorAction>,
+    library: Res<TextureLibrary>,
 ) -> Result {
+    let thumbs: Thumbnails = library
+        .handles
+        .iter()
+        .map(|(p, h)| {
+            (
+                p.clone(),
+                contexts.add_image(EguiTextureHandle::Weak(h.id())),
+            )
+        })
+        .collect();
     let ctx = contexts.ctx_mut()?;
     let mut root = egui::Ui::new(
         ctx.clone(),
@@ -151,8 +165,9 @@ pub fn panels(
     egui::Panel::right("layer")
         .default_size(330.0)
         .show(&mut root, |ui| {
-            egui::ScrollArea::vertical()
-                .show(ui, |ui| layer_panel::layer_panel(ui, &editor, &mut out));
+            egui::ScrollArea::vertical().show(ui, |ui| {
+                layer_panel::layer_panel(ui, &editor, (&library, &thumbs), &mut out)
+            });
         });
     if let Some(pending) = &editor.pending {
         let what = match pending {

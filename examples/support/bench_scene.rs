@@ -3,7 +3,7 @@
 //! keys), each drawn on a grid of spheres under one directional light — and, with the same
 //! lights for both, under a shadow-casting sun and under that sun with 8 point lights, where
 //! the BADF's layers are bound to the scene's lights; and both with the same base colour
-//! texture, and with it and the same normal map.
+//! texture, and with it and the same normal map (and on the BADF a ramp or a MatCap layer).
 
 use bevy::camera::{Hdr, RenderTarget};
 use bevy::core_pipeline::prepass::NormalPrepass;
@@ -39,6 +39,69 @@ fn checker_texture() -> Image {
         n,
         data,
         bevy::render::render_resource::TextureFormat::Rgba8UnormSrgb,
+    )
+}
+
+/// The layer texture of a `BaseColorRamp` or `BaseColorMatCap` row, put on `badf`'s first
+/// diffuse layer: its name and image (`None` for the other rows).
+fn layer_texture(badf: &mut Badf, textures: Textures) -> Option<(&'static str, Image)> {
+    let layer = badf
+        .layers
+        .iter_mut()
+        .find(|l| l.shading == ShadingType::Diffuse)?;
+    let (name, image) = match textures {
+        Textures::BaseColorRamp => {
+            layer.textures.ramp = Some(Ramp {
+                image: "bench/ramp.png".into(),
+                filter: TextureFilter::Linear,
+                target: RampTarget::Color,
+                axis: RampAxis::Orientation { exponent: 1.5 },
+            });
+            let (w, h) = (256u32, 4u32);
+            let data = (0..w * h)
+                .flat_map(|i| {
+                    let (x, y) = (i % w, i / w);
+                    [
+                        255 - (x as u8 / 2),
+                        200 - (x as u8 / 3),
+                        120 + 30 * y as u8,
+                        255,
+                    ]
+                })
+                .collect();
+            ("bench/ramp.png", image_of(w, h, data))
+        }
+        Textures::BaseColorMatCap => {
+            layer.textures.matcap = Some(MatCap {
+                image: "bench/matcap.png".into(),
+                filter: TextureFilter::Linear,
+            });
+            let n = 128u32;
+            let data = (0..n * n)
+                .flat_map(|i| {
+                    let (x, y) = (i % n, i / n);
+                    [(x * 2) as u8, (y * 2) as u8, 180, 255]
+                })
+                .collect();
+            ("bench/matcap.png", image_of(n, n, data))
+        }
+        _ => return None,
+    };
+    Some((name, image))
+}
+
+/// A `w` × `h` RGBA8 image, texels as stored (a layer texture).
+fn image_of(w: u32, h: u32, data: Vec<u8>) -> Image {
+    Image::new(
+        bevy::render::render_resource::Extent3d {
+            width: w,
+            height: h,
+            depth_or_array_layers: 1,
+        },
+        bevy::render::render_resource::TextureDimension::D2,
+        data,
+        bevy::render::render_resource::TextureFormat::Rgba8Unorm,
+        bevy::asset::RenderAssetUsages::RENDER_WORLD,
     )
 }
 
@@ -270,6 +333,8 @@ fn spawn(
                     }
                 }
             }
+            let layer_image = layer_texture(&mut b, textures)
+                .map(|(name, image)| (name, world.resource_mut::<Assets<Image>>().add(image)));
             let mut m = BadfMaterial::new(b)
                 .map_err(|e| e.to_string())?
                 .with_surface(BadfSurface {
@@ -277,6 +342,9 @@ fn spawn(
                     normal_map_texture: normal_map,
                     ..default()
                 });
+            if let Some((name, image)) = layer_image {
+                m = m.with_layer_image(name, image);
+            }
             if let Some(keys) = keyed.keys() {
                 m = m.with_keys(keys).map_err(|e| e.to_string())?;
             }

@@ -142,6 +142,13 @@ pub enum Textures {
     BaseColor,
     /// That and a tangent-space normal map (256×256, bumps; the spheres get tangents).
     BaseColorNormalMap,
+    /// The base colour texture (StandardMaterial's), and on the BADF's first diffuse layer a
+    /// colour ramp (256×4, linear, on X-Toon's orientation axis): a layer texture read per
+    /// fragment at u.
+    BaseColorRamp,
+    /// The base colour texture, and on the BADF's first diffuse layer a MatCap (128×128,
+    /// linear).
+    BaseColorMatCap,
 }
 
 impl Textures {
@@ -150,6 +157,8 @@ impl Textures {
             Textures::Off => "",
             Textures::BaseColor => " + base colour texture",
             Textures::BaseColorNormalMap => " + base colour texture + normal map",
+            Textures::BaseColorRamp => " + base colour texture + ramp layer",
+            Textures::BaseColorMatCap => " + base colour texture + MatCap layer",
         }
     }
 }
@@ -367,19 +376,27 @@ pub fn variants() -> Vec<Variant> {
             warp,
         });
     }
-    // Textures: the same textures for both.
-    for textured in [Textures::BaseColor, Textures::BaseColorNormalMap] {
-        v.push(Variant::StandardTextured(textured));
-        v.push(Variant::Badf {
-            layers: 4,
-            shape: false,
-            radius: None,
-            keys: KeyMode::Off,
-            lights: Lights::Sun,
-            textured,
-            warp: WarpMode::Off,
-        });
+    // Textures: the same textures for both; a ramp and a MatCap layer on the base colour
+    // texture's BADF, against the same baseline.
+    let textured_badf = |textured| Variant::Badf {
+        layers: 4,
+        shape: false,
+        radius: None,
+        keys: KeyMode::Off,
+        lights: Lights::Sun,
+        textured,
+        warp: WarpMode::Off,
+    };
+    v.push(Variant::StandardTextured(Textures::BaseColor));
+    for textured in [
+        Textures::BaseColor,
+        Textures::BaseColorRamp,
+        Textures::BaseColorMatCap,
+    ] {
+        v.push(textured_badf(textured));
     }
+    v.push(Variant::StandardTextured(Textures::BaseColorNormalMap));
+    v.push(textured_badf(Textures::BaseColorNormalMap));
     for lights in [
         Lights::SunShadows,
         Lights::SunShadowsPoints(LightCombine::Sum),

@@ -88,6 +88,7 @@ fn cases() -> Vec<(&'static str, Badf)> {
             scene: Default::default(),
             color_source: Default::default(),
             warp: None,
+            textures: Default::default(),
         }],
     };
     let d = f64::to_radians;
@@ -145,6 +146,7 @@ fn cases() -> Vec<(&'static str, Badf)> {
                         scene: Default::default(),
                         color_source: Default::default(),
                         warp: None,
+                        textures: Default::default(),
                     };
                     MAX_LAYERS
                 ],

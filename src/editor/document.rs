@@ -89,6 +89,7 @@ impl EditorDocument {
             scene: Default::default(),
             color_source: Default::default(),
             warp: None,
+            textures: Default::default(),
         };
         let mut doc = Self::new(Preset {
             name: "Untitled".into(),
@@ -327,13 +328,14 @@ impl EditorDocument {
 }
 
 /// Gives `base` the values of `layer` that are never keyed (shading type, blend, light
-/// binding, warp); returns `base` as it was.
+/// binding, warp, textures); returns `base` as it was.
 fn set_unkeyed(base: &mut Layer, layer: &Layer) -> Layer {
     let before = base.clone();
     base.shading = layer.shading;
     base.blend = layer.blend;
     base.scene = layer.scene;
     base.warp = layer.warp;
+    base.textures = layer.textures.clone();
     before
 }
 

@@ -76,7 +76,8 @@ fn close_requests(
 }
 
 /// Writes the displayed preset (muted layers left out, or the soloed one alone) into the
-/// materials of [`EditorTarget`]s when the editor changed or a target appeared.
+/// materials of [`EditorTarget`]s when the editor changed or a target appeared, loading the
+/// layer textures it names for the first time.
 /// Gives them the editor's preview value ([`BadfEditor::axis_value`]) as their
 /// [`BadfValue`](crate::keys::BadfValue), for a look keyed along a `Value` axis.
 fn show_document(
@@ -85,6 +86,7 @@ fn show_document(
     targets: Query<(Entity, &MeshMaterial3d<BadfMaterial>), With<EditorTarget>>,
     added: Query<(), Added<EditorTarget>>,
     mut materials: ResMut<Assets<BadfMaterial>>,
+    server: Res<AssetServer>,
 ) {
     if !editor.is_changed() && added.is_empty() {
         return;
@@ -113,6 +115,10 @@ fn show_document(
         }
         if let Some(mut m) = materials.get_mut(&handle.0) {
             m.badf = shown.badf.clone();
+            // A texture the edit names for the first time loads from the asset folder.
+            m.load_layer_images(|path, settings| {
+                server.load_builder().with_settings(settings).load(path)
+            });
             m.frame = shown.frame;
             m.keys = shown.keys.clone();
             m.debug_view = debug_view;

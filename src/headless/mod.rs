@@ -16,6 +16,7 @@ use bevy::window::ExitCondition;
 use crate::BadfPlugin;
 
 mod compare;
+pub mod layer_texels;
 mod lit;
 mod look;
 pub mod random;

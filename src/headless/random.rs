@@ -144,6 +144,7 @@ impl EdgeBiased {
             scene: Default::default(),
             color_source: Default::default(),
             warp: None,
+            textures: Default::default(),
         }
     }
 

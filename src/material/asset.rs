@@ -3,7 +3,10 @@
 //! uniforms, the key table, the bound key weights, κ and the scene table) is made in the render
 //! world when the material is prepared (`bind_group.rs`), never written back into the asset.
 
+use std::collections::BTreeMap;
+
 use bevy::asset::{embedded_path, uuid_handle};
+use bevy::image::ImageLoaderSettings;
 use bevy::mesh::MeshVertexBufferLayoutRef;
 use bevy::pbr::{MaterialPipeline, MaterialPipelineKey};
 use bevy::prelude::*;
@@ -80,6 +83,13 @@ pub struct BadfMaterial {
     pub keys: Keys,
     /// Draw a debug view instead of the BADF.
     pub debug_view: BadfDebugView,
+    /// The images of the layers' textures ([`Layer::textures`](crate::model::Layer::textures):
+    /// ramps, MatCaps, parameter maps) by the asset path the BADF names them with. The preset
+    /// loader fills it ([`BadfMaterial::load_layer_images`]); a material made in code adds
+    /// its own ([`BadfMaterial::with_layer_image`]). A named image missing here, failing to
+    /// load or not a 2D colour texture is drawn as absent (the layer without that texture),
+    /// with one warning naming it.
+    pub layer_images: BTreeMap<String, Handle<Image>>,
 }
 
 /// What a [`BadfMaterial`] draws instead of its BADF, for debugging.
@@ -163,11 +173,41 @@ impl BadfMaterial {
         Ok(self)
     }
 
+    /// The same material with `image` as the layer texture named `path`.
+    pub fn with_layer_image(mut self, path: impl Into<String>, image: Handle<Image>) -> Self {
+        self.layer_images.insert(path.into(), image);
+        self
+    }
+
+    /// Loads every layer texture the BADF names that [`BadfMaterial::layer_images`] lacks, as
+    /// stored (no sRGB decoding: ramp and MatCap texels are the display-referred colours the
+    /// BADF composites; the maps are data), through `load` (e.g. `|path, settings|
+    /// server.load_builder().with_settings(settings).load(path)`, or a loader's
+    /// `load_builder`).
+    pub fn load_layer_images(
+        &mut self,
+        mut load: impl FnMut(String, fn(&mut ImageLoaderSettings)) -> Handle<Image>,
+    ) {
+        for key in self.badf.texture_keys() {
+            if let std::collections::btree_map::Entry::Vacant(e) =
+                self.layer_images.entry(key.image)
+            {
+                let handle = load(e.key().clone(), as_stored);
+                e.insert(handle);
+            }
+        }
+    }
+
     /// The same material with another illumination frame.
     pub fn with_frame(mut self, frame: IlluminationFrame) -> Self {
         self.frame = frame;
         self
     }
+}
+
+/// Layer textures load as stored: no sRGB decoding.
+fn as_stored(settings: &mut ImageLoaderSettings) {
+    settings.is_srgb = false;
 }
 
 impl From<Badf> for BadfMaterial {
@@ -183,6 +223,7 @@ impl From<Badf> for BadfMaterial {
             output: crate::output::BadfOutput::Authored,
             keys: Keys::default(),
             debug_view: BadfDebugView::Off,
+            layer_images: BTreeMap::new(),
         }
     }
 }
@@ -204,6 +245,7 @@ impl From<&BadfMaterial> for BadfPipelineKey {
                 matches!(material.alpha_mode, AlphaMode::Mask(_)),
             )
             .with_normal_map(material.surface.normal_map_texture.is_some())
+            .with_layer_textures(&material.badf)
             .with_if(
                 BadfPipelineKey::SCENE_OUTPUT,
                 material.output == crate::output::BadfOutput::Scene,

@@ -18,6 +18,7 @@
 //! | 8, 9 | the emissive texture and its sampler (the same fallback) | fragment |
 //! | 10, 11 | the normal map and its sampler (the same fallback, never read) | fragment |
 //! | 12 | the inverse-tonemapping table (3D data texture, shared; [`INVERSE_TONEMAPPING`]) | fragment |
+//! | 13 + 2i, 14 + 2i | layer texture slot i < 4 (ramps, MatCaps, parameter maps; `layer_textures.rs`) and a sampler of its key's filter and addressing (the fallback where the slot is empty or its image missing) | fragment |
 
 use core::num::NonZeroU64;
 
@@ -38,11 +39,13 @@ use bevy::render::texture::{FallbackImage, GpuImage};
 use super::BadfMaterial;
 use super::key_table::{BadfKeyTable, NO_KEY_TABLE, prepare_keys};
 use super::keyed::KeyWeightImages;
+use super::layer_textures::{FIRST_LAYER_TEXTURE_BINDING, TextureSlots, key_sampler};
 use super::pipeline_key::BadfPipelineKey;
 use super::surface::BadfSurfaceUniform;
 use super::textures::{FailedSurfaceTextures, is_surface_texture};
-use super::uniform::{BadfUniform, prepare};
+use super::uniform::{BadfUniform, prepare_bound};
 use crate::curvature::CURVATURE_TEXTURE;
+use crate::model::MAX_LAYER_TEXTURES;
 use crate::output::INVERSE_TONEMAPPING;
 use crate::scene_table::SCENE_TABLE;
 
@@ -70,6 +73,21 @@ struct Textures<'a> {
 }
 
 impl Textures<'_> {
+    /// A layer texture's image on the GPU: `None` for no handle, one that failed or is not a
+    /// 2D colour texture (drawn as absent); not there yet: try again next frame.
+    fn layer(&self, handle: Option<&Handle<Image>>) -> Result<Option<&GpuImage>, AsBindGroupError> {
+        let Some(h) = handle else { return Ok(None) };
+        if self.failed.is_some_and(|f| f.0.contains(&h.id())) {
+            return Ok(None);
+        }
+        let gpu = self.gpu(h)?;
+        let view = gpu
+            .texture_view_descriptor
+            .as_ref()
+            .and_then(|v| v.dimension);
+        Ok(is_surface_texture(&gpu.texture_descriptor, view).then_some(gpu))
+    }
+
     /// The image on the GPU; not there yet: try again next frame (as the derive does).
     fn gpu(&self, handle: &Handle<Image>) -> Result<&GpuImage, AsBindGroupError> {
         self.images
@@ -132,6 +150,46 @@ fn read(
 }
 
 impl BadfMaterial {
+    /// The layer texture slots (which are bound) and their bindings: slot i's image view (the
+    /// 2D fallback for an empty or absent one) and a sampler of its key.
+    fn layer_bindings(
+        &self,
+        textures: &Textures,
+        render_device: &RenderDevice,
+    ) -> Result<(TextureSlots, Vec<(u32, OwnedBindingResource)>), AsBindGroupError> {
+        let mut images = Vec::new();
+        for key in self.badf.texture_keys().iter().take(MAX_LAYER_TEXTURES) {
+            images.push(textures.layer(self.layer_images.get(&key.image))?.is_some());
+        }
+        let slots = TextureSlots::new(&self.badf, |k| {
+            let i = self.badf.texture_keys().iter().position(|x| x == k);
+            i.is_some_and(|i| images[i])
+        });
+        let mut bindings = Vec::new();
+        for i in 0..MAX_LAYER_TEXTURES {
+            let key = slots.keys().get(i);
+            let image = match key {
+                Some((k, true)) => textures.layer(self.layer_images.get(&k.image))?,
+                _ => None,
+            };
+            let view = image.map_or(&textures.fallback.d2.texture_view, |g| &g.texture_view);
+            let sampler = match key {
+                Some((k, true)) => key_sampler(render_device, k),
+                _ => textures.fallback.d2.sampler.clone(),
+            };
+            let binding = FIRST_LAYER_TEXTURE_BINDING + 2 * i as u32;
+            bindings.push((
+                binding,
+                OwnedBindingResource::TextureView(TextureViewDimension::D2, view.clone()),
+            ));
+            bindings.push((
+                binding + 1,
+                OwnedBindingResource::Sampler(SamplerBindingType::Filtering, sampler),
+            ));
+        }
+        Ok((slots, bindings))
+    }
+
     /// The key table and weights, once the weights of the material's key set are solved
     /// (`KeyWeightImages`); before that, and without keys, the zeroed table: the base values.
     fn key_bindings(
@@ -223,10 +281,11 @@ impl AsBindGroup for BadfMaterial {
             TextureViewDimension::D3,
             textures.gpu(&INVERSE_TONEMAPPING)?.texture_view.clone(),
         );
+        let (slots, layer_textures) = self.layer_bindings(&textures, render_device)?;
         let uniform = uniform_buffer(
             render_device,
             "badf_uniform",
-            &prepare(&self.badf, &self.frame),
+            &prepare_bound(&self.badf, &self.frame, &slots),
         );
         let surface = uniform_buffer(
             render_device,
@@ -234,21 +293,26 @@ impl AsBindGroup for BadfMaterial {
             &BadfSurfaceUniform::new(&self.surface, self.alpha_mode, self.fog_enabled),
         );
         Ok(UnpreparedBindGroup {
-            bindings: BindingResources(vec![
-                (0, OwnedBindingResource::Buffer(uniform)),
-                (1, OwnedBindingResource::Buffer(key_table)),
-                (2, weights),
-                (3, curvature),
-                (4, scene_table),
-                (5, OwnedBindingResource::Buffer(surface)),
-                (6, base_texture),
-                (7, base_sampler),
-                (8, emissive_texture),
-                (9, emissive_sampler),
-                (10, normal_map),
-                (11, normal_map_sampler),
-                (12, inverse_tonemapping),
-            ]),
+            bindings: BindingResources(
+                vec![
+                    (0, OwnedBindingResource::Buffer(uniform)),
+                    (1, OwnedBindingResource::Buffer(key_table)),
+                    (2, weights),
+                    (3, curvature),
+                    (4, scene_table),
+                    (5, OwnedBindingResource::Buffer(surface)),
+                    (6, base_texture),
+                    (7, base_sampler),
+                    (8, emissive_texture),
+                    (9, emissive_sampler),
+                    (10, normal_map),
+                    (11, normal_map_sampler),
+                    (12, inverse_tonemapping),
+                ]
+                .into_iter()
+                .chain(layer_textures)
+                .collect(),
+            ),
         })
     }
 
@@ -286,7 +350,11 @@ impl AsBindGroup for BadfMaterial {
         let fragment = ShaderStages::FRAGMENT;
         let mut surface = uniform(5, BadfSurfaceUniform::min_size());
         surface.visibility = fragment;
-        vec![
+        let layer_textures = (0..MAX_LAYER_TEXTURES as u32).flat_map(|i| {
+            let binding = FIRST_LAYER_TEXTURE_BINDING + 2 * i;
+            [texture(binding, fragment, true), sampler(binding + 1)]
+        });
+        let mut entries = vec![
             uniform(0, BadfUniform::min_size()),
             uniform(1, BadfKeyTable::min_size()),
             texture(2, both, false),
@@ -309,6 +377,8 @@ impl AsBindGroup for BadfMaterial {
                 },
                 count: None,
             },
-        ]
+        ];
+        entries.extend(layer_textures);
+        entries
     }
 }

@@ -25,6 +25,7 @@ mod keyed;
 mod keyed_draws;
 mod keyed_slots;
 mod keyed_texels;
+mod layer_textures;
 mod mirror;
 mod output_use;
 mod permutations;
@@ -163,6 +164,7 @@ fn register_shaders(app: &mut App) {
     load_shader_library!(app, "shaders/color.wgsl");
     load_shader_library!(app, "shaders/profile.wgsl");
     load_shader_library!(app, "shaders/warp.wgsl");
+    load_shader_library!(app, "shaders/layer_textures.wgsl");
     load_shader_library!(app, "shaders/layer.wgsl");
     crate::keys::register_shader(app);
     crate::scene_table::insert_library(

@@ -12,8 +12,9 @@ impl BadfPipelineKey {
     /// = 601; with all four blends, keys per pixel too (`KEYS_PER_PIXEL`, and that with a
     /// `Depth` axis, `KEYS_DEPTH`; the weights' code does not depend on the blends): 40 more;
     /// the 128 [`BadfPipelineKey::lit_permutations`] and the 32
-    /// [`BadfPipelineKey::surface_permutations`], and the 10
-    /// [`BadfPipelineKey::warp_permutations`]: 811.
+    /// [`BadfPipelineKey::surface_permutations`], the 10
+    /// [`BadfPipelineKey::warp_permutations`] and the 13
+    /// [`BadfPipelineKey::texture_permutations`]: 824.
     pub fn permutations() -> Vec<Self> {
         let mut keys = vec![Self::empty()];
         for shadings in 1u32..8 {
@@ -43,6 +44,36 @@ impl BadfPipelineKey {
         keys.extend(Self::lit_permutations());
         keys.extend(Self::surface_permutations());
         keys.extend(Self::warp_permutations());
+        keys.extend(Self::texture_permutations());
+        keys
+    }
+
+    /// The permutations with layer textures: `RAMP`, `MATCAP`, `PARAMETER_MAPS` and all three
+    /// × 3 BADFs (every shading type and blend unlit; the same keyed and shaped; lit by the
+    /// sun, a channel and per light with shadows: the texture code sits in the look and the
+    /// profile every light path shares); and all three on a warped, textured surface: 13.
+    pub fn texture_permutations() -> Vec<Self> {
+        let all = Self::HAS_LAYERS
+            | Self::from_bits_retain(0b111 << SHADING_BIT)
+            | Self::from_bits_retain(0b1111 << BLEND_BIT)
+            | Self::VIEW_SPACE;
+        let bases = [
+            all,
+            all.with_shape(true).with_keys(true),
+            all | Self::SUN
+                | Self::CHANNELS
+                | Self::PER_LIGHT
+                | Self::SHADOWS
+                | Self::LIGHT_SHADOWS,
+        ];
+        let every = Self::RAMP | Self::MATCAP | Self::PARAMETER_MAPS;
+        let mut keys: Vec<Self> = bases
+            .into_iter()
+            .flat_map(|base| {
+                [Self::RAMP, Self::MATCAP, Self::PARAMETER_MAPS, every].map(|t| base | t)
+            })
+            .collect();
+        keys.push(all | every | Self::WARP | Self::BASE_COLOR | Self::BASE_COLOR_TEXTURE);
         keys
     }
 

@@ -85,6 +85,13 @@ bitflags::bitflags! {
         /// the tangent frame and warps u, where the mesh has tangents (Bevy's
         /// `VERTEX_TANGENTS`; without them the layers are drawn unwarped).
         const WARP = 1 << 27;
+        /// A layer reads a ramp ([`Ramp`](crate::model::Ramp)): α or its colour from
+        /// T(u/π, y).
+        const RAMP = 1 << 28;
+        /// A layer's colour is × a MatCap ([`MatCap`](crate::model::MatCap)).
+        const MATCAP = 1 << 29;
+        /// A layer reads a shift or mask map at the mesh's UVs (without UVs: none).
+        const PARAMETER_MAPS = 1 << 30;
     }
 }
 
@@ -214,6 +221,22 @@ impl BadfPipelineKey {
         )
     }
 
+    /// The same key with the layer textures `badf` reads (ramps, MatCaps, parameter maps),
+    /// where the key has layers.
+    pub fn with_layer_textures(self, badf: &Badf) -> Self {
+        let on = self.contains(Self::HAS_LAYERS);
+        let layers = &badf.layers[..badf.layers.len().min(crate::model::MAX_LAYERS)];
+        let any = |f: fn(&crate::model::LayerTextures) -> bool| {
+            on && layers.iter().any(|l| f(&l.textures))
+        };
+        self.with_if(Self::RAMP, any(|t| t.ramp.is_some()))
+            .with_if(Self::MATCAP, any(|t| t.matcap.is_some()))
+            .with_if(
+                Self::PARAMETER_MAPS,
+                any(|t| t.shift_map.is_some() || t.mask_map.is_some()),
+            )
+    }
+
     /// The same key for a double-sided material (when `double_sided`).
     pub fn with_double_sided(self, double_sided: bool) -> Self {
         self.with_if(Self::DOUBLE_SIDED, double_sided)
@@ -237,8 +260,9 @@ impl BadfPipelineKey {
     /// `BADF_ANY_SHADOWS` with either shadow flag, `BADF_KEYS_PER_DRAW` for keys without
     /// `KEYS_PER_PIXEL`, `BADF_ENTITY_FRAMES` where a draw's own illumination frame may
     /// change the shading ([`BadfPipelineKey::entity_frames`]), `BADF_VERTEX` where the crate's
-    /// vertex stage runs ([`BadfPipelineKey::custom_vertex`]), and `BADF_SURFACE` where the surface is read (`BASE_COLOR`,
-    /// `EMISSIVE` or `NORMAL_MAP`).
+    /// vertex stage runs ([`BadfPipelineKey::custom_vertex`]), `BADF_SURFACE` where the
+    /// surface is read (`BASE_COLOR`, `EMISSIVE` or `NORMAL_MAP`), and `BADF_LAYER_TEXTURES`
+    /// where a layer reads a texture (`RAMP`, `MATCAP` or `PARAMETER_MAPS`).
     pub fn shader_defs(&self) -> Vec<ShaderDefVal> {
         let mut defs: Vec<ShaderDefVal> = self
             .difference(Self::DOUBLE_SIDED)
@@ -271,6 +295,9 @@ impl BadfPipelineKey {
         }
         if self.intersects(Self::BASE_COLOR | Self::EMISSIVE | Self::NORMAL_MAP) {
             defs.push("BADF_SURFACE".into());
+        }
+        if self.intersects(Self::RAMP | Self::MATCAP | Self::PARAMETER_MAPS) {
+            defs.push("BADF_LAYER_TEXTURES".into());
         }
         defs
     }

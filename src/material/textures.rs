@@ -35,7 +35,7 @@ pub(crate) fn is_surface_texture(
         && view.is_none_or(|dim| dim == TextureViewDimension::D2)
 }
 
-/// The surface textures of `m`, with what each is.
+/// The surface and layer textures of `m`, with what each is.
 fn textures(m: &BadfMaterial) -> impl Iterator<Item = (&'static str, AssetId<Image>)> + '_ {
     [
         ("base colour texture", &m.surface.base_color_texture),
@@ -44,6 +44,40 @@ fn textures(m: &BadfMaterial) -> impl Iterator<Item = (&'static str, AssetId<Ima
     ]
     .into_iter()
     .filter_map(|(what, h)| h.as_ref().map(|h| (what, h.id())))
+    .chain(m.layer_images.values().map(|h| ("layer texture", h.id())))
+}
+
+/// One warning for each layer texture `m` names without an image in its
+/// [`BadfMaterial::layer_images`] (drawn as absent).
+fn warn_unnamed_layer_images(
+    id: AssetId<BadfMaterial>,
+    m: &BadfMaterial,
+    checks: &mut TextureChecks,
+) {
+    for key in m.badf.texture_keys() {
+        if !m.layer_images.contains_key(&key.image)
+            && checks.unnamed.insert((id, key.image.clone()))
+        {
+            warn!(
+                "BadfMaterial {id}: its BADF reads the layer texture \"{}\", which is not in its \
+                 layer_images (BadfMaterial::load_layer_images loads it); drawing the layers \
+                 without it",
+                key.image
+            );
+        }
+    }
+}
+
+/// The textures of `m` read at the mesh's UVs (the surface's and the parameter maps).
+fn uv_textures(m: &BadfMaterial) -> impl Iterator<Item = (&'static str, ())> + '_ {
+    let maps = m.badf.layers.iter().filter_map(|l| {
+        (l.textures.shift_map.is_some() || l.textures.mask_map.is_some())
+            .then_some(("parameter map", ()))
+    });
+    textures(m)
+        .filter(|(what, _)| *what != "layer texture")
+        .map(|(what, _)| (what, ()))
+        .chain(maps)
 }
 
 /// An asset's name for a warning: its path, or its id for one made in code.
@@ -68,6 +102,8 @@ pub struct TextureChecks {
     /// Mesh–material pairs whose UVs were checked (or are waiting for the mesh to load).
     meshes_checked: HashSet<(AssetId<Mesh>, AssetId<BadfMaterial>)>,
     meshes_pending: Vec<(AssetId<Mesh>, AssetId<BadfMaterial>)>,
+    /// Layer textures named without an image, already warned about.
+    unnamed: HashSet<(AssetId<BadfMaterial>, String)>,
 }
 
 /// Finds the surface textures that failed to load or cannot be sampled as colour textures,
@@ -93,6 +129,7 @@ pub fn check_surface_textures(
             for (what, texture) in textures(m) {
                 checks.pending.entry(texture).or_insert(what);
             }
+            warn_unnamed_layer_images(id, m, &mut checks);
         }
     }
     // A texture that failed and has now loaded (a fixed file): the materials using it are
@@ -177,8 +214,13 @@ impl TextureChecks {
             if let Some(problem) = problem
                 && self.warned.insert(id)
             {
+                let drawn = if what == "layer texture" {
+                    "drawing its layers without it"
+                } else {
+                    "drawing the factor alone"
+                };
                 warn!(
-                    "BadfMaterial: {what} {} {problem}; drawing the factor alone",
+                    "BadfMaterial: {what} {} {problem}; {drawn}",
                     name(server, id)
                 );
             }
@@ -201,11 +243,12 @@ impl TextureChecks {
                 continue;
             };
             if !mesh.contains_attribute(Mesh::ATTRIBUTE_UV_0)
-                && let Some((what, _)) = textures(m).next()
+                && let Some((what, _)) = uv_textures(m).next()
             {
                 warn!(
                     "BadfMaterial: mesh {} has no UVs (ATTRIBUTE_UV_0) for its material's {what}; \
-                     drawing the factor alone (the geometric normal for a normal map)",
+                     drawing without it (the factor alone for a colour texture, the geometric \
+                     normal for a normal map, the unmapped layer for a parameter map)",
                     name(server, mesh_id)
                 );
             } else if m.surface.normal_map_texture.is_some()

@@ -10,6 +10,7 @@ use core::f64::consts::PI;
 use bevy::math::{DVec3, UVec4, Vec4};
 use bevy::render::render_resource::ShaderType;
 
+use super::layer_textures::{TextureSlots, texture_rows};
 use crate::model::{Badf, FrameSpace, IlluminationFrame, Layer, MAX_LAYERS, MAX_SLOPE, Profile};
 use crate::model::{LightSource, MAX_CHANNELS, SceneLight, ShadingType, Shape};
 
@@ -25,7 +26,7 @@ pub const MAX_EXPONENT: f64 = 1e30;
 /// `exp(2 · 40)` stays finite in f32.
 pub const MAX_TRANSITION_ARGUMENT: f32 = 40.0;
 
-/// One layer on the GPU (ten 16-byte rows).
+/// One layer on the GPU (twelve 16-byte rows).
 #[derive(Clone, Copy, Debug, Default, PartialEq, ShaderType)]
 pub struct BadfLayerUniform {
     /// xyz: unit direction towards the light in the layer's evaluation space (`mode.z`).
@@ -54,6 +55,12 @@ pub struct BadfLayerUniform {
     pub warp_shape: Vec4,
     /// (squareness σ, 1 for a warped layer (0: u unwarped), 0, 0).
     pub warp_square: Vec4,
+    /// The layer's textures (`material::layer_textures`): (ramp slot + 1 with its target and
+    /// axis codes, MatCap slot + 1, shift map slot + 1, mask map slot + 1); 0: none.
+    pub textures: UVec4,
+    /// (depth axis near (world units), 1 / ln(far / near), orientation exponent r, shift
+    /// amount s (rad)).
+    pub texture_params: Vec4,
 }
 
 /// `BadfLayerUniform::scene.z`: multiply the colour by the light's.
@@ -104,10 +111,27 @@ fn sanitize_rotation(rotation: bevy::math::DQuat) -> bevy::math::DQuat {
 /// Prepares `badf` under `frame` for the GPU. An invalid BADF (see [`Badf::validate`]) is
 /// sanitised rather than trusted: ranges are clamped, a zero light becomes +Z, and only the
 /// first [`MAX_LAYERS`] layers are kept, so no NaN ever reaches a shader.
+///
+/// Every layer texture reads as bound; see [`prepare_bound`].
 pub fn prepare(badf: &Badf, frame: &IlluminationFrame) -> BadfUniform {
+    prepare_bound(badf, frame, &TextureSlots::new(badf, |_| true))
+}
+
+/// [`prepare`] with the layer textures bound as `slots` says (one that is not reads as
+/// absent: the layer is drawn without it).
+pub(crate) fn prepare_bound(
+    badf: &Badf,
+    frame: &IlluminationFrame,
+    slots: &TextureSlots,
+) -> BadfUniform {
     let mut layers = [BadfLayerUniform::default(); MAX_LAYERS];
     for (out, layer) in layers.iter_mut().zip(&badf.layers) {
-        *out = prepare_layer(layer, frame);
+        let rows = texture_rows(layer, slots);
+        *out = BadfLayerUniform {
+            textures: rows.textures,
+            texture_params: rows.texture_params,
+            ..prepare_layer(layer, frame)
+        };
     }
     BadfUniform {
         background: rgba(badf.background.to_array()),

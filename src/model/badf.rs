@@ -1,18 +1,20 @@
 //! The layered BADF (Eqs. 1–2): a background colour C0 and a stack of layers, composited
 //! bottom to top; and the f64 reference evaluator `eval(n, v, …)`.
 
-use bevy::math::{DQuat, DVec3, DVec4};
+use bevy::math::DVec3;
 use bevy::reflect::Reflect;
 use serde::{Deserialize, Serialize};
 
 use super::MAX_LAYERS;
 use super::color::Rgba;
 use super::error::{BadfError, ErrorKind};
-use super::frame::{EvalContext, FrameSpace};
+use super::frame::EvalContext;
 use super::keys::Keys;
-use super::layer::{Layer, ShadingType};
+use super::layer::Layer;
 use super::light::{LightSample, LightSource, LitPoint};
-use super::warp::tangent_frame;
+use super::point::{Geometry, SurfacePoint};
+use super::texture::MAX_LAYER_TEXTURES;
+use super::texture::{NoTexels, TexelSource, TextureKey};
 
 /// A layered Bidirectional Appearance Distribution Function: `ρ_A(n, v) = C_L(n, v)` with
 /// `C_i = (ρ_i c_i) ⊙_i C_{i−1}` over the background `C_0` (Eq. 2).
@@ -68,6 +70,31 @@ impl Badf {
             layer
                 .validate()
                 .map_err(|e| e.within(&format!("layers[{i}]")))?;
+        }
+        self.validate_texture_count()
+    }
+
+    /// At most [`MAX_LAYER_TEXTURES`] distinct textures; the error names the first use past
+    /// the limit (`layers[3].ramp.image`).
+    fn validate_texture_count(&self) -> Result<(), BadfError> {
+        let mut keys: Vec<TextureKey> = Vec::new();
+        for (i, layer) in self.layers.iter().enumerate() {
+            for (field, k) in layer.textures.keys() {
+                if keys.contains(&k) {
+                    continue;
+                }
+                keys.push(k);
+                if keys.len() > MAX_LAYER_TEXTURES {
+                    return Err(BadfError::new(
+                        format!("layers[{i}].{field}.image"),
+                        ErrorKind::TooMany {
+                            what: "distinct layer textures (image, filter, addressing)",
+                            count: keys.len(),
+                            max: MAX_LAYER_TEXTURES,
+                        },
+                    ));
+                }
+            }
         }
         Ok(())
     }
@@ -141,15 +168,29 @@ impl Badf {
     /// layers ([`Layer::warp`](super::Layer::warp)) are warped; without a tangent they are
     /// drawn unwarped, as on the GPU.
     pub fn eval_point(&self, p: &SurfacePoint, ctx: &EvalContext, lit: &LitPoint) -> [f64; 4] {
+        self.eval_textured(p, ctx, lit, &NoTexels)
+    }
+
+    /// The reference value with the layers' textures ([`Layer::textures`]) read from
+    /// `textures`: as [`Badf::eval_point`], with ramps, MatCaps and parameter maps where the
+    /// source has their images (a layer is drawn without a texture the source lacks, as the
+    /// GPU draws one that is missing or failed to load).
+    pub fn eval_textured(
+        &self,
+        p: &SurfacePoint,
+        ctx: &EvalContext,
+        lit: &LitPoint,
+        textures: &dyn TexelSource,
+    ) -> [f64; 4] {
         let (kappa, base) = (p.kappa, p.base);
-        let geo = Geometry::at(p, ctx);
+        let geo = Geometry::at(p, ctx, textures);
         let mut c = self.background.to_array();
         for layer in &self.layers {
             let one = |c, s: Option<&LightSample>| geo.apply_lit(c, layer, kappa, s, lit, base);
             c = match layer.scene.source {
                 LightSource::Frame => {
-                    let rho = layer.rho(geo.angle(layer, ctx), kappa);
-                    let color = layer.color_source.apply(layer.color_at(kappa), base);
+                    let lk = geo.look(layer, kappa, base);
+                    let (rho, color) = geo.shade(layer, &lk, geo.angle(layer, ctx));
                     layer.blend.apply(c, color, rho)
                 }
                 LightSource::Sun => one(c, lit.sun.as_ref()),
@@ -189,12 +230,24 @@ impl Badf {
         ctx: &EvalContext,
     ) -> Option<f64> {
         let layer = self.layers.get(index)?;
-        Some(Geometry::at(p, ctx).angle(layer, ctx))
+        Some(Geometry::at(p, ctx, &NoTexels).angle(layer, ctx))
     }
 
     /// Whether some layer is warped (so the shader reads the mesh's tangents).
     pub fn uses_warp(&self) -> bool {
         self.layers.iter().any(|l| l.warp.is_some())
+    }
+
+    /// The distinct textures the layers read, in the order of first use (the material's
+    /// texture slots).
+    pub fn texture_keys(&self) -> Vec<TextureKey> {
+        let mut keys: Vec<TextureKey> = Vec::new();
+        for (_, k) in self.layers.iter().flat_map(|l| l.textures.keys()) {
+            if !keys.contains(&k) {
+                keys.push(k);
+            }
+        }
+        keys
     }
 
     /// Whether some layer has shape features (so the BADF needs the curvature pass).
@@ -209,154 +262,6 @@ impl Badf {
 pub fn validate(badf: &Badf, keys: &Keys) -> Result<(), BadfError> {
     badf.validate()?;
     keys.validate(badf).map_err(|e| e.within("keys"))
-}
-
-/// A shading point as the reference takes it: the world normal and view direction (any
-/// length; the fall-backs of [`Badf::eval`]), the mesh's tangent, the curvature and the
-/// surface's base colour.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct SurfacePoint {
-    /// World-space normal, as shaded (flipped on back faces).
-    pub n: DVec3,
-    /// World-space direction towards the eye.
-    pub v: DVec3,
-    /// The mesh's interpolated world tangent (xyz, handedness w: the bitangent is
-    /// `w · n × t`), as Bevy's vertex stage gives it; `None` for a mesh without tangents.
-    pub tangent: Option<DVec4>,
-    /// View-centred mean curvature κ (0: flat).
-    pub kappa: f64,
-    /// Base colour (display-referred sRGB, straight alpha; white: a plain surface).
-    pub base: Rgba,
-}
-
-impl SurfacePoint {
-    /// A flat, white point without a tangent.
-    pub fn new(n: DVec3, v: DVec3) -> Self {
-        Self {
-            n,
-            v,
-            tangent: None,
-            kappa: 0.0,
-            base: Rgba::WHITE,
-        }
-    }
-
-    /// The same point with the mesh's world tangent `tangent` (xyz, handedness w).
-    pub fn with_tangent(mut self, tangent: DVec4) -> Self {
-        self.tangent = Some(tangent);
-        self
-    }
-}
-
-/// Normal and view of one shading point, in world and in view space, and its tangent frame.
-struct Geometry {
-    n: DVec3,
-    v: DVec3,
-    view_from_world: DQuat,
-    world_from_view: DQuat,
-    /// The warps' tangent frame (t, b) in world space, where the mesh has tangents.
-    tangents: Option<(DVec3, DVec3)>,
-}
-
-impl Geometry {
-    fn at(p: &SurfacePoint, ctx: &EvalContext) -> Self {
-        let world_from_view = ctx.world_from_view.normalize();
-        let v = p.v.normalize_or(world_from_view * DVec3::Z);
-        let n = p.n.normalize_or(v);
-        Self {
-            n,
-            v,
-            view_from_world: world_from_view.inverse(),
-            world_from_view,
-            tangents: p.tangent.and_then(|t| tangent_frame(n, t)),
-        }
-    }
-
-    /// The warped u' of `layer` for world-space shading direction `d` and light `l`, if the
-    /// layer is warped and the point has a tangent frame.
-    fn warped(&self, layer: &Layer, d: DVec3, l: DVec3) -> Option<f64> {
-        let (warp, frame) = (layer.warp?, self.tangents?);
-        Some(warp.warped_angle(d.normalize_or(self.n), l.normalize_or(d), self.n, frame))
-    }
-
-    /// u = angle(d_i, l_i) ∈ [0, π] of Eq. 4 for `layer`.
-    fn angle(&self, layer: &Layer, ctx: &EvalContext) -> f64 {
-        let (d_world, light, space) = match layer.shading {
-            ShadingType::Diffuse => (
-                self.n,
-                ctx.frame.to_space(layer.light_dir()),
-                ctx.frame.space,
-            ),
-            ShadingType::Specular => (
-                2.0 * self.n.dot(self.v) * self.n - self.v,
-                ctx.frame.to_space(layer.light_dir()),
-                ctx.frame.space,
-            ),
-            ShadingType::Screen => (self.n, layer.light_dir(), FrameSpace::View),
-        };
-        if layer.warp.is_some() {
-            let light_world = match space {
-                FrameSpace::World => light,
-                FrameSpace::View => self.world_from_view * light,
-            };
-            if let Some(u) = self.warped(layer, d_world, light_world) {
-                return u;
-            }
-        }
-        let d = match space {
-            FrameSpace::World => d_world,
-            FrameSpace::View => self.view_from_world * d_world,
-        };
-        angle_between(d, light)
-    }
-}
-
-impl Geometry {
-    /// u = angle(d_i, l) for a scene light's world direction `l` (in view space for a screen
-    /// layer, which compares the view-space normal).
-    fn angle_to(&self, layer: &Layer, l: DVec3) -> f64 {
-        if layer.warp.is_some() {
-            let d = match layer.shading {
-                ShadingType::Specular => 2.0 * self.n.dot(self.v) * self.n - self.v,
-                _ => self.n,
-            };
-            if let Some(u) = self.warped(layer, d, l) {
-                return u;
-            }
-        }
-        match layer.shading {
-            ShadingType::Diffuse => angle_between(self.n, l),
-            ShadingType::Specular => angle_between(2.0 * self.n.dot(self.v) * self.n - self.v, l),
-            ShadingType::Screen => {
-                angle_between(self.view_from_world * self.n, self.view_from_world * l)
-            }
-        }
-    }
-
-    /// `C` with `layer` applied under the scene light `sample` (unlit without one).
-    fn apply_lit(
-        &self,
-        c: [f64; 4],
-        layer: &Layer,
-        kappa: f64,
-        sample: Option<&LightSample>,
-        lit: &LitPoint,
-        base: Rgba,
-    ) -> [f64; 4] {
-        let color = layer.color_source.apply(layer.color_at(kappa), base);
-        let Some(s) = sample else {
-            return layer.blend.apply(c, color, 0.0);
-        };
-        let u = s.shadowed(self.angle_to(layer, s.direction), layer.scene.shadows);
-        let rho = layer.rho(u, kappa) * s.factor(&layer.scene, lit.reference_illuminance);
-        let color = if layer.scene.tint {
-            let t = s.tint();
-            Rgba::new(color.r * t[0], color.g * t[1], color.b * t[2], color.a)
-        } else {
-            color
-        };
-        layer.blend.apply(c, color, rho)
-    }
 }
 
 /// A per-light layer over `c`: the lights that hold the point, each applied alone over `c`,

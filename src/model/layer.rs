@@ -11,6 +11,7 @@ use super::error::{BadfError, ErrorKind, check_finite};
 use super::light::SceneLight;
 use super::profile::Profile;
 use super::shape::Shape;
+use super::texture::LayerTextures;
 use super::warp::Warp;
 
 /// The parametrization d of Eq. 4: which direction is compared with the layer's light.
@@ -190,6 +191,10 @@ pub struct Layer {
     /// tangents: on a mesh without them the layer is drawn unwarped (with one warning).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub warp: Option<Warp>,
+    /// Textures the layer reads: a ramp, a MatCap, a shift or mask map (see
+    /// [`LayerTextures`]); none by default.
+    #[serde(default, skip_serializing_if = "LayerTextures::is_empty")]
+    pub textures: LayerTextures,
 }
 
 fn is_own(source: &ColorSource) -> bool {
@@ -215,6 +220,7 @@ impl Layer {
             scene: SceneLight::default(),
             color_source: ColorSource::Own,
             warp: None,
+            textures: LayerTextures::default(),
         };
         layer.validate()?;
         Ok(layer)
@@ -232,6 +238,7 @@ impl Layer {
             scene: SceneLight::default(),
             color_source: ColorSource::Own,
             warp: None,
+            textures: LayerTextures::default(),
         }
     }
 
@@ -261,6 +268,12 @@ impl Layer {
     /// The same layer with its parametrization warped by `warp`.
     pub fn with_warp(mut self, warp: Warp) -> Self {
         self.warp = Some(warp);
+        self
+    }
+
+    /// The same layer reading `textures`.
+    pub fn with_textures(mut self, textures: LayerTextures) -> Self {
+        self.textures = textures;
         self
     }
 
@@ -300,6 +313,7 @@ impl Layer {
         if let Some(warp) = &self.warp {
             warp.validate().map_err(|e| e.within("warp"))?;
         }
+        self.textures.validate()?;
         Ok(())
     }
 

@@ -16,14 +16,16 @@ mod keys;
 mod layer;
 mod light;
 mod overrides;
+mod point;
 mod profile;
 mod shape;
+mod texture;
 mod warp;
 
 pub use axis::{
     AxisKey, AxisSource, KeyAxis, MAX_AXIS_EXTENT, MAX_AXIS_KEYS, MAX_AXIS_VALUE, axis_weights,
 };
-pub use badf::{Badf, SurfacePoint, angle_between, validate};
+pub use badf::{Badf, angle_between, validate};
 pub use color::{Rgba, linear_to_srgb, srgb_to_linear};
 pub use combine::LightCombine;
 pub use error::{BadfError, ErrorKind, Range, Unit, check};
@@ -38,8 +40,14 @@ pub use light::{
     MAX_ILLUMINANCE, ModelLight, SceneLight, distance_attenuation, spot_attenuation,
 };
 pub use overrides::{LayerOverride, MAX_COLOR_SCALE, validate_overrides};
+pub use point::SurfacePoint;
 pub use profile::{Profile, ProfileConstants, bias, exponent};
 pub use shape::{MAX_SLOPE, Shape};
+pub use texture::{
+    LayerTextures, MAX_LAYER_TEXTURES, MAX_RAMP_DISTANCE, MAX_RAMP_EXPONENT, MIN_RAMP_EXPONENT,
+    MaskMap, MatCap, NoTexels, Ramp, RampAxis, RampTarget, ShiftMap, TexelSource, TextureAddress,
+    TextureFilter, TextureKey, matcap_uv, ramp_uv,
+};
 pub use warp::{MAX_WARP_SCALE, MIN_TANGENT_SQUARED, Warp, carry, tangent_frame};
 
 /// The most layers one BADF may have: the size of the GPU layer array.

@@ -8,7 +8,7 @@ use super::locate::{locate, offset_of, path_at};
 use super::schema::*;
 use crate::model::{
     AxisKey, Badf, BadfError, ErrorKind, IlluminationFrame, Key, KeyAxis, Keys, Layer, LayerKey,
-    Profile, Rgba, SceneLight, Shape, Warp,
+    LayerTextures, Profile, Rgba, SceneLight, Shape, Warp,
 };
 
 /// RON as presets use it: `implicit_some`, so `name: "Toon"` needs no `Some(…)`.
@@ -125,6 +125,12 @@ impl LayerDef {
             },
             color_source: self.color_source,
             warp: self.warp.as_ref().map(WarpDef::to_warp),
+            textures: LayerTextures {
+                ramp: self.ramp.clone(),
+                matcap: self.matcap.clone(),
+                shift_map: self.shift_map.as_ref().map(ShiftMapDef::to_model),
+                mask_map: self.mask_map.clone(),
+            },
         }
     }
 }
@@ -288,6 +294,10 @@ impl PresetFile {
                 max_intensity: l.scene.max_intensity,
                 color_source: l.color_source,
                 warp: l.warp.as_ref().map(WarpDef::of),
+                ramp: l.textures.ramp.clone(),
+                matcap: l.textures.matcap.clone(),
+                shift_map: l.textures.shift_map.as_ref().map(ShiftMapDef::of),
+                mask_map: l.textures.mask_map.clone(),
             })
             .collect();
         let keys = (!p.keys.is_empty()).then(|| KeysDef {

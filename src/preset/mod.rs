@@ -16,5 +16,5 @@ pub use error::{FieldError, PresetError, PresetProblem};
 pub use locate::{Position, locate, offset_of, path_at, position};
 pub use schema::{
     FORMAT_VERSION, FileColor, FrameDef, KeyDef, KeysDef, LayerDef, LayerKeyDef, PresetFile,
-    ShapeDef, WarpDef,
+    ShapeDef, ShiftMapDef, WarpDef,
 };

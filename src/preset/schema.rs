@@ -9,7 +9,8 @@ use serde::de::{self, SeqAccess, Visitor};
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 use crate::model::{
-    AxisSource, Blend, ColorSource, FrameSpace, KeySource, LightCombine, LightSource, ShadingType,
+    AxisSource, Blend, ColorSource, FrameSpace, KeySource, LightCombine, LightSource, MaskMap,
+    MatCap, Ramp, ShadingType, ShiftMap, TextureFilter,
 };
 
 /// The format version this build reads and writes.
@@ -113,6 +114,56 @@ pub struct LayerDef {
     /// highlight, a hair sheen); none by default. Needs the mesh's tangents.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub warp: Option<WarpDef>,
+    /// A ramp: α(u) or the colour read from a texture at (u/π, y), e.g.
+    /// `ramp: (image: "ramps/toon.png", filter: Nearest, target: Profile, axis:
+    /// Depth(near: 2, far: 40))`; `target` is `Color` (default) or `Profile`, `axis` `Flat`
+    /// (default), `Depth(near, far)` (world units) or `Orientation(exponent)`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ramp: Option<Ramp>,
+    /// A MatCap: the colour × a texture indexed by the view-space normal, e.g.
+    /// `matcap: (image: "matcaps/clay.png")`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub matcap: Option<MatCap>,
+    /// A shift map read at the mesh's UVs: u − amount · (2m − 1), amount in degrees
+    /// (`[0, 180]`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shift_map: Option<ShiftMapDef>,
+    /// A mask map read at the mesh's UVs: ρ × m.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mask_map: Option<MaskMap>,
+}
+
+/// A layer's shift map (`model::ShiftMap`), its amount in degrees.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ShiftMapDef {
+    /// The map's asset path.
+    pub image: String,
+    /// Its filter (default `Linear`).
+    #[serde(default, skip_serializing_if = "is_default")]
+    pub filter: TextureFilter,
+    /// The most the map moves u, degrees (`[0, 180]`).
+    pub amount: f64,
+}
+
+impl ShiftMapDef {
+    /// The model's shift map (the amount in radians).
+    pub(crate) fn to_model(&self) -> ShiftMap {
+        ShiftMap {
+            image: self.image.clone(),
+            filter: self.filter,
+            amount: self.amount.to_radians(),
+        }
+    }
+
+    /// The file's shift map of the model's (the amount in degrees).
+    pub(crate) fn of(m: &ShiftMap) -> Self {
+        Self {
+            image: m.image.clone(),
+            filter: m.filter,
+            amount: m.amount.to_degrees(),
+        }
+    }
 }
 
 /// A layer's warp (`model::Warp`), angles in degrees; every field's default changes nothing.

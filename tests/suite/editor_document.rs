@@ -135,6 +135,7 @@ fn isocurves_on_a_sphere_lie_where_u_equals_the_parameter() {
             scene: Default::default(),
             color_source: Default::default(),
             warp: None,
+            textures: Default::default(),
         }],
     };
     let ctx = EvalContext::default();

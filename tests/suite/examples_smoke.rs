@@ -68,7 +68,7 @@ fn bench_frame_smoke() {
         "{out}"
     );
     assert!(out.contains("prepass → curvature → main"), "{out}");
-    assert_eq!(out.matches("\n| BADF ").count(), 32, "{out}");
+    assert_eq!(out.matches("\n| BADF ").count(), 34, "{out}");
     // The lit and textured rows: a baseline with the same lights (or texture), and the
     // scene-light (or texture) defs; and the unlit floor.
     assert_eq!(out.matches("\n| StandardMaterial").count(), 8, "{out}");

@@ -39,6 +39,8 @@ mod gpu_key_proximity;
 #[cfg(feature = "headless")]
 mod gpu_keys;
 #[cfg(feature = "headless")]
+mod gpu_layer_textures;
+#[cfg(feature = "headless")]
 mod gpu_lights;
 #[cfg(feature = "headless")]
 mod gpu_overrides;

@@ -288,7 +288,7 @@ use crate::common::permutations;
 fn key_of_every_permutation_example_is_that_permutation() {
     use bevy_badf::material::BadfPipelineKey;
     let keys = BadfPipelineKey::permutations();
-    assert_eq!(keys.len(), 811);
+    assert_eq!(keys.len(), 824);
     let distinct: std::collections::HashSet<_> = keys.iter().collect();
     assert_eq!(distinct.len(), keys.len(), "permutations repeat");
     for key in &keys {
@@ -316,7 +316,8 @@ fn key_of_every_permutation_example_is_that_permutation() {
                     s.emissive_texture.is_some(),
                     matches!(m.alpha_mode, bevy::prelude::AlphaMode::Mask(_)),
                 )
-                .with_normal_map(s.normal_map_texture.is_some()),
+                .with_normal_map(s.normal_map_texture.is_some())
+                .with_layer_textures(&badf),
             *key
         );
     }

@@ -16,6 +16,7 @@ fn layer(profile: Profile) -> Layer {
         scene: Default::default(),
         color_source: Default::default(),
         warp: None,
+        textures: Default::default(),
     }
 }
 

@@ -2,7 +2,8 @@
 //! and load into the model.
 
 use bevy_badf::model::{
-    Blend, ColorSource, FrameSpace, KeySource, LightCombine, LightSource, ShadingType,
+    Blend, ColorSource, FrameSpace, KeySource, LightCombine, LightSource, MaskMap, MatCap, Ramp,
+    RampAxis, RampTarget, ShadingType, TextureFilter,
 };
 use bevy_badf::preset::*;
 use bevy_badf::preset::{PresetFile, parse_preset};
@@ -73,6 +74,67 @@ fn warp() -> impl Strategy<Value = Option<WarpDef>> {
     })
 }
 
+fn filter() -> impl Strategy<Value = TextureFilter> {
+    prop_oneof![Just(TextureFilter::Linear), Just(TextureFilter::Nearest)]
+}
+
+/// Layer textures from two images (at most four distinct keys in any BADF: "r.png" clamped
+/// under two filters, "m.png" repeated under two), their ranges' ends on purpose.
+type Textures = (
+    Option<Ramp>,
+    Option<MatCap>,
+    Option<ShiftMapDef>,
+    Option<MaskMap>,
+);
+
+fn textures() -> impl Strategy<Value = Textures> {
+    let axis = prop_oneof![
+        Just(RampAxis::Flat),
+        (prop_oneof![Just(1e-3), 0.01..100.0f64], 1.5..4.0f64).prop_map(|(near, k)| {
+            RampAxis::Depth {
+                near,
+                far: near * k,
+            }
+        }),
+        prop_oneof![Just(0.01), Just(100.0), 0.01..=100.0f64]
+            .prop_map(|exponent| RampAxis::Orientation { exponent }),
+    ];
+    let target = prop_oneof![Just(RampTarget::Color), Just(RampTarget::Profile)];
+    (
+        proptest::option::of((filter(), target, axis)).prop_map(|r| {
+            r.map(|(filter, target, axis)| Ramp {
+                image: "r.png".into(),
+                filter,
+                target,
+                axis,
+            })
+        }),
+        proptest::option::of(filter()).prop_map(|f| {
+            f.map(|filter| MatCap {
+                image: "r.png".into(),
+                filter,
+            })
+        }),
+        proptest::option::of((
+            filter(),
+            prop_oneof![Just(0.0), Just(180.0), 0.0..=180.0f64],
+        ))
+        .prop_map(|m| {
+            m.map(|(filter, amount)| ShiftMapDef {
+                image: "m.png".into(),
+                filter,
+                amount,
+            })
+        }),
+        proptest::option::of(filter()).prop_map(|f| {
+            f.map(|filter| MaskMap {
+                image: "m.png".into(),
+                filter,
+            })
+        }),
+    )
+}
+
 fn source() -> impl Strategy<Value = LightSource> {
     prop_oneof![
         Just(LightSource::Frame),
@@ -102,11 +164,13 @@ fn layer() -> impl Strategy<Value = LayerDef> {
             0..3usize,
             prop::option::of(1e-3..1e12f64),
         ),
+        textures(),
     )
         .prop_map(
             |(
                 (s, light, (offset, fall_off, cut_off), color, b, shape, warp),
                 (source, [tint, intensity, shadows], color_source, combine, max_intensity),
+                (ramp, matcap, shift_map, mask_map),
             )| {
                 LayerDef {
                     shading: ShadingType::ALL[s],
@@ -125,6 +189,10 @@ fn layer() -> impl Strategy<Value = LayerDef> {
                     max_intensity,
                     color_source: ColorSource::ALL[color_source],
                     warp,
+                    ramp,
+                    matcap,
+                    shift_map,
+                    mask_map,
                 }
             },
         )

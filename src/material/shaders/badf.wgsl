@@ -14,6 +14,12 @@
 #import bevy_badf::overrides_compiled::OVERRIDES_COMPILED
 #import bevy_badf::keys::entry_layer
 #import bevy_badf::entity_keys_compiled::ENTITY_KEYS_COMPILED
+#ifdef BADF_LAYER_TEXTURES
+#import bevy_badf::layer_textures::{layer_texel, ramp_uv}
+#endif
+#ifdef BADF_RAMP
+#import bevy_badf::codes::{RAMP_TARGET_PROFILE, RAMP_TARGET_SHIFT}
+#endif
 #ifdef BADF_KEYS
 #import bevy_badf::keys::keyed_layer
 #endif
@@ -30,11 +36,13 @@
 #import bevy_pbr::clustered_forward::get_clusterable_object_id
 #endif
 
-// A layer's colour c(κ) and the warp T(κ) (Eqs. 7–8; the plain colour and 0 without shape
-// features), × the base colour for a TimesBase layer.
+// A layer's look before its light (model::point's Look): the colour c(κ) (the plain colour
+// without shape features), × the base colour for a TimesBase layer, × a MatCap's texel; the
+// warp T(κ) + s (2m − 1) of a shift map (rad); the mask (× ρ).
 struct Look {
     color: vec4<f32>,
     warp: f32,
+    mask: f32,
 }
 
 fn look(layer: BadfLayer, g: Geometry) -> Look {
@@ -52,6 +60,50 @@ fn look(layer: BadfLayer, g: Geometry) -> Look {
         out.color = vec4<f32>(out.color.rgb * g.base.rgb, out.color.a);
     }
 #endif
+    out.mask = 1.0;
+#ifdef BADF_MATCAP
+    if layer.textures.y != 0u {
+        out.color = out.color * layer_texel(layer.textures.y, g.textures.matcap_uv);
+    }
+#endif
+#ifdef BADF_PARAMETER_MAPS
+    if g.textures.has_uv {
+        if layer.textures.z != 0u {
+            let m = layer_texel(layer.textures.z, g.textures.uv).r;
+            out.warp = out.warp + layer.texture_params.w * (2.0 * m - 1.0);
+        }
+        if layer.textures.w != 0u {
+            out.mask = layer_texel(layer.textures.w, g.textures.uv).r;
+        }
+    }
+#endif
+    return out;
+}
+
+// ρ and the colour of a layer at parametrization u (model::point's Geometry::shade).
+struct Shaded {
+    rho: f32,
+    color: vec4<f32>,
+}
+
+// The profile at u − warp (or a Profile ramp's red channel there), × the mask; the colour × a
+// Color ramp's texel.
+fn shade(layer: BadfLayer, g: Geometry, lk: Look, u: f32) -> Shaded {
+    let x = u - lk.warp;
+    var out: Shaded;
+    out.color = lk.color;
+#ifdef BADF_RAMP
+    let slot = layer.textures.x & 15u;
+    if slot != 0u {
+        let t = layer_texel(slot, ramp_uv(x, layer, g.textures));
+        if ((layer.textures.x >> RAMP_TARGET_SHIFT) & 1u) == RAMP_TARGET_PROFILE {
+            out.rho = t.r * lk.mask;
+            return out;
+        }
+        out.color = out.color * t;
+    }
+#endif
+    out.rho = profile(x, layer.profile, layer.mode.w) * lk.mask;
     return out;
 }
 
@@ -74,8 +126,9 @@ fn apply_sample(c: vec4<f32>, layer: BadfLayer, g: Geometry, lk: Look, s: LightS
         let e = min(s.illuminance, layer.shape.z);
         k = clamp(e / max(g.surface.reference_illuminance, 1e-30), 0.0, 1.0);
     }
-    let rho = profile(u - lk.warp, layer.profile, layer.mode.w) * k;
-    var color = lk.color;
+    let shaded = shade(layer, g, lk, u);
+    let rho = shaded.rho * k;
+    var color = shaded.color;
     if (layer.scene.z & SCENE_TINT) != 0u {
         color = vec4<f32>(color.rgb * s.tint, color.a);
     }
@@ -185,9 +238,8 @@ fn composite(g: Geometry) -> vec4<f32> {
             continue;
         }
 #endif
-        let lk = look(layer, g);
-        let rho = profile(layer_angle(layer, g) - lk.warp, layer.profile, layer.mode.w);
-        c = blend(c, lk.color, layer.mode.y, rho);
+        let shaded = shade(layer, g, look(layer, g), layer_angle(layer, g));
+        c = blend(c, shaded.color, layer.mode.y, shaded.rho);
     }
 #endif
 #ifdef BADF_BASE_COLOR

@@ -65,6 +65,12 @@
 #ifdef BADF_READS_CURVATURE
 #import bevy_badf::bindings::curvature_texture
 #endif
+#ifdef BADF_LAYER_TEXTURES
+#import bevy_badf::surface::surface_uv
+#ifdef BADF_MATCAP
+#import bevy_badf::layer_textures::matcap_uv
+#endif
+#endif
 
 #ifdef BADF_VERTEX
 alias FragmentIn = BadfVertexOutput;
@@ -167,6 +173,7 @@ fn shading_geometry(in: FragmentIn, is_front: bool, s: SurfaceSamples) -> Geomet
     g.frame_v = framed[1];
 #endif
     set_tangents(&g, in);
+    set_texture_point(&g, in);
 #ifdef BADF_VERTEX
     // The draw's keyed layers at this view, found in the vertex stage.
     g.keyed = KeyedEntry(in.keyed_at, in.keyed_fields);
@@ -209,6 +216,27 @@ fn set_tangents(g: ptr<function, Geometry>, in: FragmentIn) {
     let view_tangent = (*g).view_from_world * (*g).tangents.t;
     (*g).view_tangents = TangentFrame(view_tangent, (*g).tangents.w, (*g).tangents.valid);
 #endif
+#endif
+#endif
+}
+
+// Stage 1b″: with layer textures, where they are read — the UVs, the distance to the camera,
+// n · v and the MatCap's view-space coordinates (else nothing).
+fn set_texture_point(g: ptr<function, Geometry>, in: FragmentIn) {
+#ifdef BADF_LAYER_TEXTURES
+#ifdef VERTEX_UVS_A
+    (*g).textures.uv = surface_uv(in.uv);
+    (*g).textures.has_uv = true;
+#endif
+    (*g).textures.distance = distance(in.world_position.xyz, view.world_position);
+    (*g).textures.n_dot_v = dot((*g).n, (*g).v);
+#ifdef BADF_MATCAP
+    let view_from_world = mat3x3<f32>(
+        view.view_from_world[0].xyz,
+        view.view_from_world[1].xyz,
+        view.view_from_world[2].xyz,
+    );
+    (*g).textures.matcap_uv = matcap_uv(view_from_world * (*g).n, view_from_world * (*g).v);
 #endif
 #endif
 }

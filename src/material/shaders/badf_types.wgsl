@@ -40,6 +40,11 @@ struct BadfLayer {
     warp_shape: vec4<f32>,
     // (squareness, 1 for a warped layer, 0, 0).
     warp_square: vec4<f32>,
+    // The layer's textures (layer_textures.wgsl): (ramp slot + 1 | target << RAMP_TARGET_SHIFT
+    // | axis << RAMP_AXIS_SHIFT, MatCap slot + 1, shift map slot + 1, mask map slot + 1).
+    textures: vec4<u32>,
+    // (depth axis near, 1 / ln(far / near), orientation exponent, shift amount (rad)).
+    texture_params: vec4<f32>,
 }
 
 // The material's uniform; see material::BadfUniform.

@@ -12,6 +12,9 @@
 #import bevy_badf::warp::{TangentFrame, warped_angle}
 #endif
 #endif
+#ifdef BADF_LAYER_TEXTURES
+#import bevy_badf::layer_textures::TexturePoint
+#endif
 #ifdef BADF_LIT
 #import bevy_badf::scene_lights::{LightSample, Surface}
 #import bevy_pbr::clustered_forward::ClusterableObjectIndexRanges
@@ -72,6 +75,10 @@ struct Geometry {
 #endif
     // The view-centred mean curvature κ from the curvature pass (only with BADF_SHAPE).
     kappa: f32,
+#ifdef BADF_LAYER_TEXTURES
+    // Where the layers' textures are read.
+    textures: TexturePoint,
+#endif
     // The draw's layer overrides (overrides::draw_overrides; 0: none).
     overrides: u32,
 #ifdef BADF_BASE_COLOR

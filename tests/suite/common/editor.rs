@@ -26,5 +26,6 @@ pub fn highlight() -> Layer {
         scene: Default::default(),
         color_source: Default::default(),
         warp: None,
+        textures: Default::default(),
     }
 }

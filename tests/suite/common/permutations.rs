@@ -49,6 +49,47 @@ fn permutation_warp(i: usize) -> Warp {
 /// blend, with `SHAPE` shape features on every layer, with `KEYS` a front and a back key
 /// that change the first layer (and its shape features), and scene lights as
 /// `scene_light` gives them.
+/// The image every texture of the texture permutations reads: one white texel, under which
+/// a colour ramp, a MatCap and a mask change nothing (and the shift map moves u by 0), so the
+/// reference without textures holds; what the textures do is compared in gpu_layer_textures.
+pub const WHITE_TEXTURE: &str = "permutations/white.png";
+
+/// The textures of layer `i` in the `RAMP`, `MATCAP` and `PARAMETER_MAPS` permutations: a
+/// colour ramp on each axis in turn, a MatCap, a zero shift map and a mask.
+fn permutation_textures(key: K, i: usize) -> LayerTextures {
+    let image = || WHITE_TEXTURE.to_string();
+    let axis = [
+        RampAxis::Flat,
+        RampAxis::Depth {
+            near: 0.5,
+            far: 8.0,
+        },
+        RampAxis::Orientation { exponent: 2.0 },
+    ][i % 3];
+    let maps = key.contains(K::PARAMETER_MAPS);
+    LayerTextures {
+        ramp: key.contains(K::RAMP).then(|| Ramp {
+            image: image(),
+            filter: TextureFilter::Linear,
+            target: RampTarget::Color,
+            axis,
+        }),
+        matcap: key.contains(K::MATCAP).then(|| MatCap {
+            image: image(),
+            filter: TextureFilter::Nearest,
+        }),
+        shift_map: maps.then(|| ShiftMap {
+            image: image(),
+            filter: TextureFilter::Linear,
+            amount: 0.0,
+        }),
+        mask_map: maps.then(|| MaskMap {
+            image: image(),
+            filter: TextureFilter::Linear,
+        }),
+    }
+}
+
 pub fn example(key: K) -> (Badf, IlluminationFrame, Keys) {
     let shadings: Vec<ShadingType> = ShadingType::ALL
         .into_iter()
@@ -103,6 +144,7 @@ pub fn example(key: K) -> (Badf, IlluminationFrame, Keys) {
                 ColorSource::Own
             },
             warp: key.contains(K::WARP).then(|| permutation_warp(i)),
+            textures: permutation_textures(key, i),
         })
         .collect();
     let badf = Badf {
@@ -245,6 +287,16 @@ pub fn with_surface(
         );
         image.sampler = ImageSampler::nearest();
         surface.normal_map_texture = Some(images.add(image));
+    }
+    if key.intersects(K::RAMP | K::MATCAP | K::PARAMETER_MAPS) {
+        let white = Image::new(
+            Extent3d::default(),
+            TextureDimension::D2,
+            vec![255; 4],
+            TextureFormat::Rgba8Unorm,
+            RenderAssetUsages::default(),
+        );
+        material = material.with_layer_image(WHITE_TEXTURE, images.add(white));
     }
     let reference = surface.reference(texel, None, emissive_texel);
     (material.with_surface(surface), reference)
