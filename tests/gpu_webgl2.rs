@@ -103,7 +103,7 @@ fn permutations_render_like_the_reference_under_webgl2_limits() {
         .filter(|k| k.contains(K::KEYS_PER_PIXEL))
         .count();
     let depth = keys.iter().filter(|k| k.contains(K::KEYS_DEPTH)).count();
-    assert_eq!((keys.len(), keyed, per_pixel, depth), (160, 73, 40, 20));
+    assert_eq!((keys.len(), keyed, per_pixel, depth), (163, 74, 40, 20));
     let mut app = webgl2_app();
     let mut shaped_pixels = 0;
     let done = common::permutation_sheet::PermutationSheet::render_in_batches(

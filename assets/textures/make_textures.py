@@ -66,7 +66,7 @@ def matcap_clay(x, y, n=64):
     d = max(0.0, nx * lx + ny * ly + nz * lz)
     rim = (1 - nz) ** 3
     spec = max(0.0, d) ** 24
-    c = [40 + 180 * d + 60 * spec, 30 + 120 * d + 60 * spec, 30 + 90 * d + 60 * spec]
+    c = [90 + 160 * d + 80 * spec, 60 + 130 * d + 80 * spec, 55 + 100 * d + 80 * spec]
     c = [c[0] + 40 * rim, c[1] + 70 * rim, c[2] + 120 * rim]
     return tuple(clamp(v) for v in c) + (255,)
 
@@ -78,8 +78,22 @@ def brush_shift(x, y, w=64, h=32):
     return (clamp(255 * m), clamp(255 * m), clamp(255 * m), 255)
 
 
+def face_shadow(x, y, w=128, h=64):
+    """A face shadow's thresholds (an SDF face map, painted for light from the face's right):
+    m is the light's angle / 180 deg at which the painted shadow edge reaches a texel. On a UV
+    sphere with its poles on +-Y the face (+Z) is at u = 0.75 and its right (-X) at u = 0.5:
+    the edge sweeps across from the right cheek to the left, bowing around a nose-like bump."""
+    u, v = (x + 0.5) / w, (y + 0.5) / h
+    across = (0.75 - u) * 2.0  # -0.5 .. 1.5 across the face, 0 at its centre, 1 at its right
+    nose = 0.12 * math.exp(-(((u - 0.75) / 0.03) ** 2 + ((v - 0.5) / 0.08) ** 2))
+    m = 0.3 + 0.55 * across + 0.04 * math.sin(2 * math.pi * v * 2) + nose
+    m = max(0.0, min(1.0, m))
+    return (clamp(255 * m), clamp(255 * m), clamp(255 * m), 255)
+
+
 if __name__ == "__main__":
     png("ramps/toon_bands.png", 16, 1, toon_bands)
     png("ramps/xtoon_orientation.png", 32, 16, xtoon_orientation)
     png("matcaps/clay.png", 64, 64, matcap_clay)
     png("maps/brush_shift.png", 64, 32, brush_shift)
+    png("maps/face_shadow.png", 128, 64, face_shadow)

@@ -1,13 +1,13 @@
 //! The selected layer's textures (model::LayerTextures): a ramp, a MatCap, a shift and a mask
-//! map, each picked from the images of `assets/textures` (ramps, matcaps, maps) and shown as
+//! map, a face shadow (diffuse and specular layers), each picked from the images of `assets/textures` (ramps, matcaps, maps) and shown as
 //! a thumbnail, with its filter and parameters in their units.
 
 use bevy::image::ImageLoaderSettings;
 use bevy::platform::collections::HashMap;
 use bevy::prelude::*;
 use bevy_badf::model::{
-    Layer, MAX_RAMP_EXPONENT, MIN_RAMP_EXPONENT, MaskMap, MatCap, Ramp, RampAxis, RampTarget,
-    ShiftMap, TextureFilter,
+    FaceShadow, Layer, MAX_RAMP_EXPONENT, MIN_RAMP_EXPONENT, MaskMap, MatCap, Ramp, RampAxis,
+    RampTarget, ShadingType, ShiftMap, TextureFilter,
 };
 use bevy_egui::egui;
 
@@ -246,5 +246,23 @@ pub fn texture_controls(
     });
     if let Some(m) = &mut t.mask_map {
         pick(ui, "mask map image", &mut m.image, &lib.maps, thumbs);
+    }
+    if l.shading == ShadingType::Screen {
+        return;
+    }
+    let t = &mut l.textures;
+    toggle(
+        ui,
+        "face shadow: u from the light around +Y, lit while θ ≤ 180°·m",
+        &mut t.face_shadow,
+        || {
+            first(&lib.maps).map(|image| FaceShadow {
+                image,
+                filter: TextureFilter::Linear,
+            })
+        },
+    );
+    if let Some(m) = &mut t.face_shadow {
+        pick(ui, "face shadow map", &mut m.image, &lib.maps, thumbs);
     }
 }

@@ -11,7 +11,7 @@ use bevy::mesh::MeshVertexBufferLayoutRef;
 use bevy::pbr::{MaterialPipeline, MaterialPipelineKey};
 use bevy::prelude::*;
 use bevy::render::render_resource::{Face, RenderPipelineDescriptor, SpecializedMeshPipelineError};
-use bevy::shader::ShaderRef;
+use bevy::shader::{ShaderDefVal, ShaderRef};
 
 use super::pipeline_key::BadfPipelineKey;
 use super::surface::BadfSurface;
@@ -279,6 +279,10 @@ impl Material for BadfMaterial {
         key: MaterialPipelineKey<Self>,
     ) -> Result<(), SpecializedMeshPipelineError> {
         let mut defs = key.bind_group_data.shader_defs();
+        defs.push(ShaderDefVal::UInt(
+            "BADF_LAYER_TEXTURE_SLOTS".into(),
+            super::layer_textures::bound_slots(&descriptor.layout),
+        ));
         defs.extend(crate::output::shader_defs(
             key.bind_group_data.contains(BadfPipelineKey::SCENE_OUTPUT),
             key.bind_group_data.contains(BadfPipelineKey::EMISSIVE),

@@ -18,7 +18,7 @@
 //! | 8, 9 | the emissive texture and its sampler (the same fallback) | fragment |
 //! | 10, 11 | the normal map and its sampler (the same fallback, never read) | fragment |
 //! | 12 | the inverse-tonemapping table (3D data texture, shared; [`INVERSE_TONEMAPPING`]) | fragment |
-//! | 13 + 2i, 14 + 2i | layer texture slot i < 4 (ramps, MatCaps, parameter maps; `layer_textures.rs`) and a sampler of its key's filter and addressing (the fallback where the slot is empty or its image missing) | fragment |
+//! | 13 + 2i, 14 + 2i | layer texture slot i < 4 (3 on a device of 16 fragment textures: `layer_textures::slot_count`; ramps, MatCaps, parameter maps; `layer_textures.rs`) and a sampler of its key's filter and addressing (the fallback where the slot is empty or its image missing) | fragment |
 
 use core::num::NonZeroU64;
 
@@ -39,13 +39,12 @@ use bevy::render::texture::{FallbackImage, GpuImage};
 use super::BadfMaterial;
 use super::key_table::{BadfKeyTable, NO_KEY_TABLE, prepare_keys};
 use super::keyed::KeyWeightImages;
-use super::layer_textures::{FIRST_LAYER_TEXTURE_BINDING, TextureSlots, key_sampler};
+use super::layer_textures::{FIRST_LAYER_TEXTURE_BINDING, TextureSlots, key_sampler, slot_count};
 use super::pipeline_key::BadfPipelineKey;
 use super::surface::BadfSurfaceUniform;
 use super::textures::{FailedSurfaceTextures, is_surface_texture};
 use super::uniform::{BadfUniform, prepare_bound};
 use crate::curvature::CURVATURE_TEXTURE;
-use crate::model::MAX_LAYER_TEXTURES;
 use crate::output::INVERSE_TONEMAPPING;
 use crate::scene_table::SCENE_TABLE;
 
@@ -157,35 +156,29 @@ impl BadfMaterial {
         textures: &Textures,
         render_device: &RenderDevice,
     ) -> Result<(TextureSlots, Vec<(u32, OwnedBindingResource)>), AsBindGroupError> {
+        let count = slot_count(render_device);
+        let keys = self.badf.texture_keys();
         let mut images = Vec::new();
-        for key in self.badf.texture_keys().iter().take(MAX_LAYER_TEXTURES) {
-            images.push(textures.layer(self.layer_images.get(&key.image))?.is_some());
+        for key in keys.iter().take(count) {
+            images.push(textures.layer(self.layer_images.get(&key.image))?);
         }
-        let slots = TextureSlots::new(&self.badf, |k| {
-            let i = self.badf.texture_keys().iter().position(|x| x == k);
-            i.is_some_and(|i| images[i])
+        let slots = TextureSlots::new(&self.badf, count, |k| {
+            let i = keys.iter().position(|x| x == k);
+            i.is_some_and(|i| images[i].is_some())
         });
         let mut bindings = Vec::new();
-        for i in 0..MAX_LAYER_TEXTURES {
-            let key = slots.keys().get(i);
-            let image = match key {
-                Some((k, true)) => textures.layer(self.layer_images.get(&k.image))?,
-                _ => None,
-            };
+        for i in 0..count {
+            let bound = slots.keys().get(i).filter(|(_, on)| *on);
+            let image = bound.and(images.get(i).copied().flatten());
             let view = image.map_or(&textures.fallback.d2.texture_view, |g| &g.texture_view);
-            let sampler = match key {
-                Some((k, true)) => key_sampler(render_device, k),
-                _ => textures.fallback.d2.sampler.clone(),
+            let sampler = match bound {
+                Some((k, _)) => key_sampler(render_device, k),
+                None => textures.fallback.d2.sampler.clone(),
             };
             let binding = FIRST_LAYER_TEXTURE_BINDING + 2 * i as u32;
-            bindings.push((
-                binding,
-                OwnedBindingResource::TextureView(TextureViewDimension::D2, view.clone()),
-            ));
-            bindings.push((
-                binding + 1,
-                OwnedBindingResource::Sampler(SamplerBindingType::Filtering, sampler),
-            ));
+            let view = OwnedBindingResource::TextureView(TextureViewDimension::D2, view.clone());
+            let sampler = OwnedBindingResource::Sampler(SamplerBindingType::Filtering, sampler);
+            bindings.extend([(binding, view), (binding + 1, sampler)]);
         }
         Ok((slots, bindings))
     }
@@ -317,7 +310,7 @@ impl AsBindGroup for BadfMaterial {
     }
 
     fn bind_group_layout_entries(
-        _render_device: &RenderDevice,
+        render_device: &RenderDevice,
         _force_no_bindless: bool,
     ) -> Vec<BindGroupLayoutEntry> {
         let both = ShaderStages::VERTEX | ShaderStages::FRAGMENT;
@@ -350,7 +343,7 @@ impl AsBindGroup for BadfMaterial {
         let fragment = ShaderStages::FRAGMENT;
         let mut surface = uniform(5, BadfSurfaceUniform::min_size());
         surface.visibility = fragment;
-        let layer_textures = (0..MAX_LAYER_TEXTURES as u32).flat_map(|i| {
+        let layer_textures = (0..slot_count(render_device) as u32).flat_map(|i| {
             let binding = FIRST_LAYER_TEXTURE_BINDING + 2 * i;
             [texture(binding, fragment, true), sampler(binding + 1)]
         });

@@ -89,7 +89,7 @@ pub fn wgsl() -> String {
         s.push_str(&format!("const {name}: u32 = {bit}u;\n"));
     }
     use super::layer_textures::{
-        RAMP_AXIS_CODES, RAMP_AXIS_SHIFT, RAMP_TARGET_CODES, RAMP_TARGET_SHIFT,
+        FACE_SLOT_SHIFT, RAMP_AXIS_CODES, RAMP_AXIS_SHIFT, RAMP_TARGET_CODES, RAMP_TARGET_SHIFT,
     };
     for (name, code) in RAMP_TARGET_CODES {
         s.push_str(&format!("const RAMP_TARGET_{name}: u32 = {code}u;\n"));
@@ -98,7 +98,7 @@ pub fn wgsl() -> String {
         s.push_str(&format!("const RAMP_AXIS_{name}: u32 = {code}u;\n"));
     }
     s.push_str(&format!(
-        "const RAMP_TARGET_SHIFT: u32 = {RAMP_TARGET_SHIFT}u;\nconst RAMP_AXIS_SHIFT: u32 = {RAMP_AXIS_SHIFT}u;\n"
+        "const RAMP_TARGET_SHIFT: u32 = {RAMP_TARGET_SHIFT}u;\nconst RAMP_AXIS_SHIFT: u32 = {RAMP_AXIS_SHIFT}u;\nconst FACE_SLOT_SHIFT: u32 = {FACE_SLOT_SHIFT}u;\n"
     ));
     s.push_str(&crate::output::codes_wgsl());
     for (name, value) in layout_codes() {

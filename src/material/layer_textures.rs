@@ -1,5 +1,5 @@
 //! Layer textures on the GPU ([`LayerTextures`](crate::model::LayerTextures): ramps, MatCaps,
-//! parameter maps). A BADF's distinct texture keys ([`Badf::texture_keys`]) are its slots, in
+//! parameter maps, face shadows). A BADF's distinct texture keys ([`Badf::texture_keys`]) are its slots, in
 //! order of first use, bound at 13 + 2i (texture) and 14 + 2i (a sampler made from the key's
 //! filter and addressing; level 0 is read). A layer's two uniform rows say which slot each of
 //! its textures reads (slot + 1; 0 where the layer has none, or its image is missing or
@@ -21,11 +21,45 @@ use crate::model::{
 /// The first binding of the layer texture slots: slot i's texture at `FIRST + 2i`, its
 /// sampler at `FIRST + 2i + 1`.
 pub(crate) const FIRST_LAYER_TEXTURE_BINDING: u32 = 13;
+/// The fragment-stage textures besides the layer texture slots in a BADF draw's pipeline: the
+/// material's seven (key weights, κ, scene table, base colour, emissive, normal map, inverse
+/// tonemapping) and the six of Bevy's view and mesh bind groups with the crate's features
+/// (measured: a 16-texture device fails with 17).
+pub(crate) const OTHER_FRAGMENT_TEXTURES: u32 = 13;
+
+/// The layer texture slots a device binds: [`MAX_LAYER_TEXTURES`], fewer where its
+/// `max_sampled_textures_per_shader_stage` leaves less room (WebGPU's and WebGL2's 16: 3). A
+/// BADF's keys past them are drawn as absent.
+pub(crate) fn slot_count(device: &RenderDevice) -> usize {
+    let limit = device.limits().max_sampled_textures_per_shader_stage;
+    (limit.saturating_sub(OTHER_FRAGMENT_TEXTURES) as usize).min(MAX_LAYER_TEXTURES)
+}
+
+/// The layer texture slots the pipeline's material bind group layout has (the
+/// `BADF_LAYER_TEXTURE_SLOTS` shader def: the shader declares and reads only those).
+pub(crate) fn bound_slots(layout: &[bevy::material::descriptor::BindGroupLayoutDescriptor]) -> u32 {
+    layout
+        .iter()
+        .filter(|l| l.label == "BadfMaterial")
+        .flat_map(|l| &l.entries)
+        .filter(|e| {
+            e.binding >= FIRST_LAYER_TEXTURE_BINDING
+                && (e.binding - FIRST_LAYER_TEXTURE_BINDING).is_multiple_of(2)
+                && matches!(
+                    e.ty,
+                    bevy::render::render_resource::BindingType::Texture { .. }
+                )
+        })
+        .count() as u32
+}
+
 /// `BadfLayerUniform::textures.x`: the ramp's target code (`RampTarget`) at this bit.
 pub(crate) const RAMP_TARGET_SHIFT: u32 = 4;
 /// `BadfLayerUniform::textures.x`: the ramp's axis code at this bit (0 flat, 1 depth, 2
 /// orientation).
 pub(crate) const RAMP_AXIS_SHIFT: u32 = 8;
+/// `BadfLayerUniform::textures.x`: the face shadow map's slot + 1 at this bit.
+pub(crate) const FACE_SLOT_SHIFT: u32 = 12;
 /// The ramp target codes, for `bevy_badf::codes`.
 pub(crate) const RAMP_TARGET_CODES: [(&str, u32); 2] = [("COLOR", 0), ("PROFILE", 1)];
 /// The ramp axis codes, for `bevy_badf::codes`.
@@ -47,13 +81,13 @@ pub(crate) struct TextureSlots {
 }
 
 impl TextureSlots {
-    /// The slots of `badf`, with `bound(key)` saying whether the key's image is bound (loaded,
-    /// usable); the others read as absent.
-    pub(crate) fn new(badf: &Badf, bound: impl Fn(&TextureKey) -> bool) -> Self {
+    /// The first `count` slots of `badf`, with `bound(key)` saying whether the key's image is
+    /// bound (loaded, usable); the others, and keys past `count`, read as absent.
+    pub(crate) fn new(badf: &Badf, count: usize, bound: impl Fn(&TextureKey) -> bool) -> Self {
         let keys = badf
             .texture_keys()
             .into_iter()
-            .take(MAX_LAYER_TEXTURES)
+            .take(count.min(MAX_LAYER_TEXTURES))
             .map(|k| {
                 let on = bound(&k);
                 (k, on)
@@ -97,6 +131,7 @@ pub(crate) fn texture_rows(layer: &Layer, slots: &TextureSlots) -> BadfLayerUnif
             }
         }
     }
+    ramp |= slots.code(t.face_key()) << FACE_SLOT_SHIFT;
     if let Some(s) = &t.shift_map {
         params.w = fin(s.amount, 0.0).clamp(0.0, core::f64::consts::PI) as f32;
     }

@@ -13,8 +13,8 @@ impl BadfPipelineKey {
     /// `Depth` axis, `KEYS_DEPTH`; the weights' code does not depend on the blends): 40 more;
     /// the 128 [`BadfPipelineKey::lit_permutations`] and the 32
     /// [`BadfPipelineKey::surface_permutations`], the 10
-    /// [`BadfPipelineKey::warp_permutations`] and the 13
-    /// [`BadfPipelineKey::texture_permutations`]: 824.
+    /// [`BadfPipelineKey::warp_permutations`] and the 16
+    /// [`BadfPipelineKey::texture_permutations`]: 827.
     pub fn permutations() -> Vec<Self> {
         let mut keys = vec![Self::empty()];
         for shadings in 1u32..8 {
@@ -48,10 +48,11 @@ impl BadfPipelineKey {
         keys
     }
 
-    /// The permutations with layer textures: `RAMP`, `MATCAP`, `PARAMETER_MAPS` and all three
-    /// × 3 BADFs (every shading type and blend unlit; the same keyed and shaped; lit by the
-    /// sun, a channel and per light with shadows: the texture code sits in the look and the
-    /// profile every light path shares); and all three on a warped, textured surface: 13.
+    /// The permutations with layer textures: `RAMP`, `MATCAP`, `PARAMETER_MAPS`,
+    /// `FACE_SHADOW` and all four × 3 BADFs (every shading type and blend unlit; the same
+    /// keyed and shaped; lit by the sun, a channel and per light with shadows: the texture
+    /// code sits in the look, the profile and u, which every light path shares); and all four
+    /// on a warped, textured surface: 16.
     pub fn texture_permutations() -> Vec<Self> {
         let all = Self::HAS_LAYERS
             | Self::from_bits_retain(0b111 << SHADING_BIT)
@@ -66,12 +67,17 @@ impl BadfPipelineKey {
                 | Self::SHADOWS
                 | Self::LIGHT_SHADOWS,
         ];
-        let every = Self::RAMP | Self::MATCAP | Self::PARAMETER_MAPS;
+        let every = Self::RAMP | Self::MATCAP | Self::PARAMETER_MAPS | Self::FACE_SHADOW;
+        let one = [
+            Self::RAMP,
+            Self::MATCAP,
+            Self::PARAMETER_MAPS,
+            Self::FACE_SHADOW,
+            every,
+        ];
         let mut keys: Vec<Self> = bases
             .into_iter()
-            .flat_map(|base| {
-                [Self::RAMP, Self::MATCAP, Self::PARAMETER_MAPS, every].map(|t| base | t)
-            })
+            .flat_map(|base| one.map(|t| base | t))
             .collect();
         keys.push(all | every | Self::WARP | Self::BASE_COLOR | Self::BASE_COLOR_TEXTURE);
         keys

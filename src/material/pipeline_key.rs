@@ -92,6 +92,9 @@ bitflags::bitflags! {
         const MATCAP = 1 << 29;
         /// A layer reads a shift or mask map at the mesh's UVs (without UVs: none).
         const PARAMETER_MAPS = 1 << 30;
+        /// A layer has an SDF face shadow ([`FaceShadow`](crate::model::FaceShadow)): the
+        /// vertex stage finds the mesh's face axes once per draw.
+        const FACE_SHADOW = 1 << 31;
     }
 }
 
@@ -235,6 +238,7 @@ impl BadfPipelineKey {
                 Self::PARAMETER_MAPS,
                 any(|t| t.shift_map.is_some() || t.mask_map.is_some()),
             )
+            .with_if(Self::FACE_SHADOW, any(|t| t.face_shadow.is_some()))
     }
 
     /// The same key for a double-sided material (when `double_sided`).
@@ -262,7 +266,7 @@ impl BadfPipelineKey {
     /// change the shading ([`BadfPipelineKey::entity_frames`]), `BADF_VERTEX` where the crate's
     /// vertex stage runs ([`BadfPipelineKey::custom_vertex`]), `BADF_SURFACE` where the
     /// surface is read (`BASE_COLOR`, `EMISSIVE` or `NORMAL_MAP`), and `BADF_LAYER_TEXTURES`
-    /// where a layer reads a texture (`RAMP`, `MATCAP` or `PARAMETER_MAPS`).
+    /// where a layer reads a texture (`RAMP`, `MATCAP`, `PARAMETER_MAPS` or `FACE_SHADOW`).
     pub fn shader_defs(&self) -> Vec<ShaderDefVal> {
         let mut defs: Vec<ShaderDefVal> = self
             .difference(Self::DOUBLE_SIDED)
@@ -296,7 +300,7 @@ impl BadfPipelineKey {
         if self.intersects(Self::BASE_COLOR | Self::EMISSIVE | Self::NORMAL_MAP) {
             defs.push("BADF_SURFACE".into());
         }
-        if self.intersects(Self::RAMP | Self::MATCAP | Self::PARAMETER_MAPS) {
+        if self.intersects(Self::RAMP | Self::MATCAP | Self::PARAMETER_MAPS | Self::FACE_SHADOW) {
             defs.push("BADF_LAYER_TEXTURES".into());
         }
         defs

@@ -114,7 +114,8 @@ fn sanitize_rotation(rotation: bevy::math::DQuat) -> bevy::math::DQuat {
 ///
 /// Every layer texture reads as bound; see [`prepare_bound`].
 pub fn prepare(badf: &Badf, frame: &IlluminationFrame) -> BadfUniform {
-    prepare_bound(badf, frame, &TextureSlots::new(badf, |_| true))
+    let slots = TextureSlots::new(badf, crate::model::MAX_LAYER_TEXTURES, |_| true);
+    prepare_bound(badf, frame, &slots)
 }
 
 /// [`prepare`] with the layer textures bound as `slots` says (one that is not reads as

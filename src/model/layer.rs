@@ -314,6 +314,15 @@ impl Layer {
             warp.validate().map_err(|e| e.within("warp"))?;
         }
         self.textures.validate()?;
+        if self.textures.face_shadow.is_some() && self.shading == ShadingType::Screen {
+            return Err(BadfError::new(
+                "face_shadow",
+                ErrorKind::Unsupported(
+                    "a face shadow replaces u with the light's angle around the object's up \
+                     axis: a diffuse or specular layer only, not a screen layer",
+                ),
+            ));
+        }
         Ok(())
     }
 

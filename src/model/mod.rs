@@ -44,9 +44,9 @@ pub use point::SurfacePoint;
 pub use profile::{Profile, ProfileConstants, bias, exponent};
 pub use shape::{MAX_SLOPE, Shape};
 pub use texture::{
-    LayerTextures, MAX_LAYER_TEXTURES, MAX_RAMP_DISTANCE, MAX_RAMP_EXPONENT, MIN_RAMP_EXPONENT,
-    MaskMap, MatCap, NoTexels, Ramp, RampAxis, RampTarget, ShiftMap, TexelSource, TextureAddress,
-    TextureFilter, TextureKey, matcap_uv, ramp_uv,
+    FaceShadow, LayerTextures, MAX_LAYER_TEXTURES, MAX_RAMP_DISTANCE, MAX_RAMP_EXPONENT,
+    MIN_RAMP_EXPONENT, MaskMap, MatCap, NoTexels, Ramp, RampAxis, RampTarget, ShiftMap,
+    TexelSource, TextureAddress, TextureFilter, TextureKey, face_angle, matcap_uv, ramp_uv,
 };
 pub use warp::{MAX_WARP_SCALE, MIN_TANGENT_SQUARED, Warp, carry, tangent_frame};
 

@@ -3,14 +3,16 @@
 //! colour c(κ), the base colour, a MatCap; the warp T(κ) and a shift map; a mask) and its
 //! profile value ρ (Eq. 5, or a ramp's texel).
 
-use bevy::math::{DQuat, DVec2, DVec3, DVec4};
+use core::f64::consts::PI;
+
+use bevy::math::{DMat3, DQuat, DVec2, DVec3, DVec4};
 
 use super::badf::angle_between;
 use super::color::Rgba;
 use super::frame::{EvalContext, FrameSpace};
 use super::layer::{Layer, ShadingType};
 use super::light::{LightSample, LitPoint};
-use super::texture::{RampTarget, TexelSource, TextureKey, matcap_uv, ramp_uv};
+use super::texture::{RampTarget, TexelSource, TextureKey, face_angle, matcap_uv, ramp_uv};
 use super::warp::tangent_frame;
 
 /// A shading point as the reference takes it: the world normal and view direction (any
@@ -30,6 +32,9 @@ pub struct SurfacePoint {
     pub uv: Option<DVec2>,
     /// Distance from the camera, world units (a ramp's depth axis); 1 by default.
     pub distance: f64,
+    /// The mesh's world-from-local rotation and scale (its transform's linear part): a face
+    /// shadow's up (+Y) and forward (+Z) axes; the identity by default.
+    pub object: DMat3,
     /// View-centred mean curvature κ (0: flat).
     pub kappa: f64,
     /// Base colour (display-referred sRGB, straight alpha; white: a plain surface).
@@ -45,6 +50,7 @@ impl SurfacePoint {
             tangent: None,
             uv: None,
             distance: 1.0,
+            object: DMat3::IDENTITY,
             kappa: 0.0,
             base: Rgba::WHITE,
         }
@@ -74,6 +80,8 @@ pub(super) struct Geometry<'a> {
     tangents: Option<(DVec3, DVec3)>,
     uv: Option<DVec2>,
     distance: f64,
+    /// A face shadow's world up and forward axes (the object's +Y, +Z).
+    face: (DVec3, DVec3),
     textures: &'a dyn TexelSource,
 }
 
@@ -98,6 +106,7 @@ impl<'a> Geometry<'a> {
             tangents: p.tangent.and_then(|t| tangent_frame(n, t)),
             uv: p.uv,
             distance: p.distance,
+            face: (p.object * DVec3::Y, p.object * DVec3::Z),
             textures,
         }
     }
@@ -109,8 +118,39 @@ impl<'a> Geometry<'a> {
         Some(warp.warped_angle(d.normalize_or(self.n), l.normalize_or(d), self.n, frame))
     }
 
-    /// u = angle(d_i, l_i) ∈ [0, π] of Eq. 4 for `layer`.
+    /// A face-shadow layer's u' = θ − π m + τ ([`FaceShadow`](super::FaceShadow)) for the
+    /// light `l` in `space`, where the point has UVs and the map is there.
+    fn face_u(&self, layer: &Layer, l: DVec3, space: FrameSpace) -> Option<f64> {
+        let key = layer.textures.face_key()?;
+        let uv = self.uv?;
+        let (up, forward) = match space {
+            FrameSpace::World => self.face,
+            FrameSpace::View => (
+                self.view_from_world * self.face.0,
+                self.view_from_world * self.face.1,
+            ),
+        };
+        let (theta, mirrored) = face_angle(l, up, forward);
+        let at = if mirrored {
+            DVec2::new(1.0 - uv.x, uv.y)
+        } else {
+            uv
+        };
+        let m = self.textures.texel(&key, at)?[0].clamp(0.0, 1.0);
+        Some(theta - PI * m + layer.profile.offset)
+    }
+
+    /// u = angle(d_i, l_i) ∈ [0, π] of Eq. 4 for `layer` (a face shadow's u').
     pub(super) fn angle(&self, layer: &Layer, ctx: &EvalContext) -> f64 {
+        if layer.shading != ShadingType::Screen
+            && let Some(u) = self.face_u(
+                layer,
+                ctx.frame.to_space(layer.light_dir()),
+                ctx.frame.space,
+            )
+        {
+            return u;
+        }
         let (d_world, light, space) = match layer.shading {
             ShadingType::Diffuse => (
                 self.n,
@@ -143,6 +183,11 @@ impl<'a> Geometry<'a> {
     /// u = angle(d_i, l) for a scene light's world direction `l` (in view space for a screen
     /// layer, which compares the view-space normal).
     pub(super) fn angle_to(&self, layer: &Layer, l: DVec3) -> f64 {
+        if layer.shading != ShadingType::Screen
+            && let Some(u) = self.face_u(layer, l, FrameSpace::World)
+        {
+            return u;
+        }
         if layer.warp.is_some() {
             let d = match layer.shading {
                 ShadingType::Specular => 2.0 * self.n.dot(self.v) * self.n - self.v,

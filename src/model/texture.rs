@@ -179,6 +179,42 @@ pub struct MaskMap {
     pub filter: TextureFilter,
 }
 
+/// An SDF face shadow (the face maps of anime characters): the layer's u becomes the light's
+/// angle around the object's up axis, and the lit region ends where the map says.
+///
+/// With the mesh's +Y as up and +Z as forward (VRM's and glTF's front) in world space, l_h the
+/// light direction in the object's horizontal plane and θ = angle(forward, l_h) ∈ [0, π] (0:
+/// the light in front; π/2 for a light straight above or below), u' = θ − π m + τ, with m the
+/// map's red channel at the UVs and τ the profile's offset: the texel is lit (u' ≤ τ) while
+/// θ ≤ π m, so m is the light angle (÷ π) at which the painted shadow reaches it. The map is
+/// painted for light from the object's right (forward × up, −X of a mesh facing +Z) and read
+/// mirrored, at (1 − u, v), for light from its left. The shape warp and a shift map still
+/// move u'. A diffuse or specular layer only (its d is not used).
+#[derive(Clone, Debug, PartialEq, Reflect, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FaceShadow {
+    /// The map's asset path.
+    pub image: String,
+    /// Its filter (default linear).
+    #[serde(default, skip_serializing_if = "is_default")]
+    pub filter: TextureFilter,
+}
+
+/// θ of [`FaceShadow`] for light direction `l` and the object's `up` and `forward` axes (all
+/// in one space; any length), and whether the light is on the object's left (the map is read
+/// mirrored).
+pub fn face_angle(l: DVec3, up: DVec3, forward: DVec3) -> (f64, bool) {
+    let up = up.normalize_or(DVec3::Y);
+    let forward = (forward - forward.dot(up) * up).normalize_or(up.any_orthonormal_vector());
+    let l = l.normalize_or(forward);
+    let h = l - l.dot(up) * up;
+    if h.length_squared() < 1e-24 {
+        return (PI / 2.0, false);
+    }
+    let theta = forward.cross(h).length().atan2(forward.dot(h));
+    (theta, h.dot(forward.cross(up)) < 0.0)
+}
+
 /// Everything a layer reads from textures; all optional (none by default).
 #[derive(Clone, Debug, Default, PartialEq, Reflect, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -195,6 +231,9 @@ pub struct LayerTextures {
     /// A mask map ([`MaskMap`]), read at the mesh's UVs.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub mask_map: Option<MaskMap>,
+    /// An SDF face shadow ([`FaceShadow`]), read at the mesh's UVs.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub face_shadow: Option<FaceShadow>,
 }
 
 fn is_default<T: Default + PartialEq>(x: &T) -> bool {
@@ -216,6 +255,7 @@ impl LayerTextures {
             && self.matcap.is_none()
             && self.shift_map.is_none()
             && self.mask_map.is_none()
+            && self.face_shadow.is_none()
     }
 
     /// The ramp's texture key.
@@ -242,6 +282,12 @@ impl LayerTextures {
         Some(key(&m.image, m.filter, TextureAddress::Repeat))
     }
 
+    /// The face shadow map's texture key.
+    pub fn face_key(&self) -> Option<TextureKey> {
+        let m = self.face_shadow.as_ref()?;
+        Some(key(&m.image, m.filter, TextureAddress::ClampToEdge))
+    }
+
     /// Every texture the layer reads, with its field's name.
     pub fn keys(&self) -> impl Iterator<Item = (&'static str, TextureKey)> {
         [
@@ -249,6 +295,7 @@ impl LayerTextures {
             ("matcap", self.matcap_key()),
             ("shift_map", self.shift_key()),
             ("mask_map", self.mask_key()),
+            ("face_shadow", self.face_key()),
         ]
         .into_iter()
         .filter_map(|(f, k)| k.map(|k| (f, k)))

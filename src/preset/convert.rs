@@ -130,6 +130,7 @@ impl LayerDef {
                 matcap: self.matcap.clone(),
                 shift_map: self.shift_map.as_ref().map(ShiftMapDef::to_model),
                 mask_map: self.mask_map.clone(),
+                face_shadow: self.face_shadow.clone(),
             },
         }
     }
@@ -298,6 +299,7 @@ impl PresetFile {
                 matcap: l.textures.matcap.clone(),
                 shift_map: l.textures.shift_map.as_ref().map(ShiftMapDef::of),
                 mask_map: l.textures.mask_map.clone(),
+                face_shadow: l.textures.face_shadow.clone(),
             })
             .collect();
         let keys = (!p.keys.is_empty()).then(|| KeysDef {

@@ -9,8 +9,8 @@ use serde::de::{self, SeqAccess, Visitor};
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 use crate::model::{
-    AxisSource, Blend, ColorSource, FrameSpace, KeySource, LightCombine, LightSource, MaskMap,
-    MatCap, Ramp, ShadingType, ShiftMap, TextureFilter,
+    AxisSource, Blend, ColorSource, FaceShadow, FrameSpace, KeySource, LightCombine, LightSource,
+    MaskMap, MatCap, Ramp, ShadingType, ShiftMap, TextureFilter,
 };
 
 /// The format version this build reads and writes.
@@ -131,6 +131,11 @@ pub struct LayerDef {
     /// A mask map read at the mesh's UVs: ρ × m.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub mask_map: Option<MaskMap>,
+    /// An SDF face shadow: u becomes the light's angle around the mesh's up axis and the lit
+    /// region ends where the map (at the UVs, mirrored for light from the left) says, e.g.
+    /// `face_shadow: (image: "maps/face_sdf.png")`. Diffuse or specular layers.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub face_shadow: Option<FaceShadow>,
 }
 
 /// A layer's shift map (`model::ShiftMap`), its amount in degrees.

@@ -20,11 +20,11 @@ use bevy_badf::material::BadfMaterial;
 use bevy_badf::meshes::sphere_y;
 use bevy_badf::model::*;
 
-/// Four spheres a row, two rows; 100 pixels per unit.
+/// Four spheres a row, three rows; 100 pixels per unit.
 const VIEW: OrthoView = OrthoView {
     width: 400,
-    height: 200,
-    center: DVec2::new(1.5, 0.5),
+    height: 300,
+    center: DVec2::new(1.5, 0.0),
     pixels_per_unit: 100.0,
 };
 const CAMERA_Z: f64 = 5.0;
@@ -122,6 +122,16 @@ fn images() -> Vec<(&'static str, Image)> {
                 }
             }),
         ),
+        // A face shadow's thresholds: the painted shadow reaches a texel when the light is
+        // π m from the front, m growing across the face with a wavy edge.
+        (
+            "maps/face.png",
+            image(64, 64, |x, y| {
+                let m = 0.15 + 0.7 * x as f64 / 63.0 + 0.1 * (y as f64 * 0.3).sin();
+                let v = (255.0 * m.clamp(0.0, 1.0)) as u8;
+                [v, v, v, 255]
+            }),
+        ),
         // A soft checker.
         (
             "maps/checker.png",
@@ -149,6 +159,24 @@ fn ramp(image: &str, filter: TextureFilter, target: RampTarget, axis: RampAxis) 
         }),
         ..default()
     }
+}
+
+/// The case whose sphere is turned 40° about +Y (its face axes follow).
+const TURNED: &str = "face shadow, object turned";
+
+/// A face-shadow case lit by the frame from `light`: the lit colour over the shade.
+fn face(name: &'static str, light: DVec3) -> (&'static str, Badf) {
+    let shade = Layer::fill(Rgba::rgb(0.55, 0.38, 0.45));
+    let t = LayerTextures {
+        face_shadow: Some(FaceShadow {
+            image: "maps/face.png".into(),
+            filter: TextureFilter::Linear,
+        }),
+        ..default()
+    };
+    let profile = Profile::new(1.0, 1.05, 1.15).unwrap();
+    let lit = layer(light, profile, Rgba::rgb(1.0, 0.86, 0.76), Blend::Alpha, t);
+    (name, Badf::new(Rgba::BLACK, vec![shade, lit]).unwrap())
 }
 
 /// (name, BADF): one per sphere.
@@ -268,6 +296,15 @@ fn cases() -> Vec<(&'static str, Badf)> {
                 },
             )),
         ),
+        face(
+            "face shadow, light from the right",
+            DVec3::new(-0.8, 0.3, 0.5),
+        ),
+        face(
+            "face shadow, from the left (mirrored)",
+            DVec3::new(0.8, 0.3, 0.5),
+        ),
+        face(TURNED, DVec3::new(-0.8, 0.3, 0.5)),
         (
             "missing image",
             over_fill(layer(
@@ -289,6 +326,15 @@ fn cases() -> Vec<(&'static str, Badf)> {
 /// The sphere of case `i`: its centre (world x, y; z = 0) and radius.
 fn place(i: usize) -> (Vec2, f32) {
     (Vec2::new((i % 4) as f32, 1.0 - (i / 4) as f32), 0.45)
+}
+
+/// The sphere of case `i`'s rotation.
+fn turn(i: usize) -> Quat {
+    if cases().get(i).is_some_and(|(n, _)| *n == TURNED) {
+        Quat::from_rotation_y(40f32.to_radians())
+    } else {
+        Quat::IDENTITY
+    }
 }
 
 struct Scene {
@@ -333,7 +379,9 @@ fn render(mut app: Headless, materials: Vec<BadfMaterial>) -> Scene {
         world.spawn((
             Mesh3d(mesh.clone()),
             MeshMaterial3d(handle),
-            Transform::from_translation(at.extend(0.0)).with_scale(Vec3::splat(r)),
+            Transform::from_translation(at.extend(0.0))
+                .with_rotation(turn(i))
+                .with_scale(Vec3::splat(r)),
         ));
     }
     let target = world
@@ -483,6 +531,7 @@ fn compare(scene: Scene) -> Vec<Tally> {
         let mut p = SurfacePoint::new(f.normal, DVec3::Z);
         p.uv = f.uv;
         p.distance = f.position.distance(camera);
+        p.object = meshes[f.mesh].transform.matrix3;
         texels.take_nearest_edge();
         let want = badf.eval_textured(&p, &ctx, &LitPoint::default(), &texels);
         if texels.take_nearest_edge() < EDGE_TEXELS || on_a_step(badf, &p, &ctx, &texels, want) {
@@ -552,6 +601,7 @@ fn the_shipped_textured_presets_match_the_reference() {
         "xtoon_orientation",
         "matcap_clay",
         "painted_shift",
+        "face_shadow",
     ];
     let mut app = Headless::quiet_with_asset_root("assets");
     let server = app.world().resource::<AssetServer>().clone();

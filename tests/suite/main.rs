@@ -72,6 +72,7 @@ mod model_badf;
 mod model_combine;
 mod model_profile;
 mod model_shape;
+mod model_textures;
 mod model_validation;
 mod model_warp;
 mod overrides;

@@ -288,7 +288,7 @@ use crate::common::permutations;
 fn key_of_every_permutation_example_is_that_permutation() {
     use bevy_badf::material::BadfPipelineKey;
     let keys = BadfPipelineKey::permutations();
-    assert_eq!(keys.len(), 824);
+    assert_eq!(keys.len(), 827);
     let distinct: std::collections::HashSet<_> = keys.iter().collect();
     assert_eq!(distinct.len(), keys.len(), "permutations repeat");
     for key in &keys {

@@ -2,8 +2,8 @@
 //! and load into the model.
 
 use bevy_badf::model::{
-    Blend, ColorSource, FrameSpace, KeySource, LightCombine, LightSource, MaskMap, MatCap, Ramp,
-    RampAxis, RampTarget, ShadingType, TextureFilter,
+    Blend, ColorSource, FaceShadow, FrameSpace, KeySource, LightCombine, LightSource, MaskMap,
+    MatCap, Ramp, RampAxis, RampTarget, ShadingType, TextureFilter,
 };
 use bevy_badf::preset::*;
 use bevy_badf::preset::{PresetFile, parse_preset};
@@ -85,6 +85,7 @@ type Textures = (
     Option<MatCap>,
     Option<ShiftMapDef>,
     Option<MaskMap>,
+    Option<FaceShadow>,
 );
 
 fn textures() -> impl Strategy<Value = Textures> {
@@ -132,6 +133,13 @@ fn textures() -> impl Strategy<Value = Textures> {
                 filter,
             })
         }),
+        // Clamped, as a ramp: "r.png" under either filter keeps the keys at four.
+        proptest::option::of(filter()).prop_map(|f| {
+            f.map(|filter| FaceShadow {
+                image: "r.png".into(),
+                filter,
+            })
+        }),
     )
 }
 
@@ -170,7 +178,7 @@ fn layer() -> impl Strategy<Value = LayerDef> {
             |(
                 (s, light, (offset, fall_off, cut_off), color, b, shape, warp),
                 (source, [tint, intensity, shadows], color_source, combine, max_intensity),
-                (ramp, matcap, shift_map, mask_map),
+                (ramp, matcap, shift_map, mask_map, face_shadow),
             )| {
                 LayerDef {
                     shading: ShadingType::ALL[s],
@@ -193,6 +201,8 @@ fn layer() -> impl Strategy<Value = LayerDef> {
                     matcap,
                     shift_map,
                     mask_map,
+                    // A face shadow on a diffuse or specular layer only.
+                    face_shadow: face_shadow.filter(|_| s != 2),
                 }
             },
         )

@@ -37,13 +37,22 @@
 @group(#{MATERIAL_BIND_GROUP}) @binding(12) var badf_inverse_tonemapping: texture_3d<f32>;
 #ifdef BADF_LAYER_TEXTURES
 // The layer texture slots (material::layer_textures): ramps, MatCaps, parameter maps, each
-// with a sampler of its key's filter and addressing.
+// with a sampler of its key's filter and addressing; BADF_LAYER_TEXTURE_SLOTS of them (4, or
+// fewer on a device with few fragment textures).
+#if BADF_LAYER_TEXTURE_SLOTS > 0
 @group(#{MATERIAL_BIND_GROUP}) @binding(13) var layer_texture_0: texture_2d<f32>;
 @group(#{MATERIAL_BIND_GROUP}) @binding(14) var layer_sampler_0: sampler;
+#endif
+#if BADF_LAYER_TEXTURE_SLOTS > 1
 @group(#{MATERIAL_BIND_GROUP}) @binding(15) var layer_texture_1: texture_2d<f32>;
 @group(#{MATERIAL_BIND_GROUP}) @binding(16) var layer_sampler_1: sampler;
+#endif
+#if BADF_LAYER_TEXTURE_SLOTS > 2
 @group(#{MATERIAL_BIND_GROUP}) @binding(17) var layer_texture_2: texture_2d<f32>;
 @group(#{MATERIAL_BIND_GROUP}) @binding(18) var layer_sampler_2: sampler;
+#endif
+#if BADF_LAYER_TEXTURE_SLOTS > 3
 @group(#{MATERIAL_BIND_GROUP}) @binding(19) var layer_texture_3: texture_2d<f32>;
 @group(#{MATERIAL_BIND_GROUP}) @binding(20) var layer_sampler_3: sampler;
+#endif
 #endif

@@ -70,6 +70,9 @@
 #ifdef BADF_MATCAP
 #import bevy_badf::layer_textures::matcap_uv
 #endif
+#ifdef BADF_FACE_SHADOW
+#import bevy_badf::layer_textures::oct_decode
+#endif
 #endif
 
 #ifdef BADF_VERTEX
@@ -237,6 +240,12 @@ fn set_texture_point(g: ptr<function, Geometry>, in: FragmentIn) {
         view.view_from_world[2].xyz,
     );
     (*g).textures.matcap_uv = matcap_uv(view_from_world * (*g).n, view_from_world * (*g).v);
+#endif
+#ifdef BADF_FACE_SHADOW
+    (*g).textures.face_up = oct_decode(in.face_world.xy);
+    (*g).textures.face_forward = oct_decode(in.face_world.zw);
+    (*g).textures.face_up_frame = oct_decode(in.face_frame.xy);
+    (*g).textures.face_forward_frame = oct_decode(in.face_frame.zw);
 #endif
 #endif
 }

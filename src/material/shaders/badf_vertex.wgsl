@@ -1,8 +1,9 @@
 // The vertex shader of BadfMaterials with per-draw values (BADF_VERTEX: keys whose direction ω
 // is constant per draw, BADF_KEYS_PER_DRAW; frame-lit layers, BADF_ENTITY_FRAMES): Bevy's mesh
 // vertex stage (bevy_pbr's mesh.wgsl, through Bevy's own mesh functions: skinning, morph
-// targets, the same outputs), plus the draw's keyed layers, frame and overrides — found here,
-// once per vertex, identical for every vertex of the draw, instead of once per fragment.
+// targets, the same outputs), plus the draw's keyed layers, frame and overrides, and the face
+// shadows' axes — found here, once per vertex, identical for every vertex of the draw, instead
+// of once per fragment.
 
 #import bevy_pbr::{
     mesh_bindings::mesh,
@@ -16,6 +17,10 @@
 #ifdef BADF_ENTITY_FRAMES
 #import bevy_badf::bindings::badf
 #import bevy_badf::entity_frame::draw_frame
+#endif
+#ifdef BADF_FACE_SHADOW
+#import bevy_badf::entity_frame::in_draw_frame_dir
+#import bevy_badf::layer_textures::oct_encode
 #endif
 #import bevy_badf::vertex_io::BadfVertexOutput
 #import bevy_badf::overrides::row_overrides
@@ -105,5 +110,23 @@ fn vertex(vertex_no_morph: Vertex) -> BadfVertexOutput {
     out.draw_frame = draw_frame(row, badf.frame_space, badf.frame_rotation);
 #endif
     out.draw_overrides = row_overrides(row);
+#ifdef BADF_FACE_SHADOW
+    set_face_axes(&out, mesh_world_from_local);
+#endif
     return out;
 }
+
+#ifdef BADF_FACE_SHADOW
+// The mesh's face axes (its +Y and +Z in world space, by the entity's transform), and carried
+// into the draw frame's space as n is (a face shadow layer lit by the frame).
+fn set_face_axes(out: ptr<function, BadfVertexOutput>, world_from_local: mat4x4<f32>) {
+    let up = normalize(world_from_local[1].xyz);
+    let forward = normalize(world_from_local[2].xyz);
+    (*out).face_world = vec4<f32>(oct_encode(up), oct_encode(forward));
+    let frame = (*out).draw_frame;
+    (*out).face_frame = vec4<f32>(
+        oct_encode(in_draw_frame_dir(frame, up)),
+        oct_encode(in_draw_frame_dir(frame, forward)),
+    );
+}
+#endif

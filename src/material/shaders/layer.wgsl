@@ -15,6 +15,10 @@
 #ifdef BADF_LAYER_TEXTURES
 #import bevy_badf::layer_textures::TexturePoint
 #endif
+#ifdef BADF_FACE_SHADOW
+#import bevy_badf::layer_textures::face_u
+#import bevy_badf::codes::FACE_SLOT_SHIFT
+#endif
 #ifdef BADF_LIT
 #import bevy_badf::scene_lights::{LightSample, Surface}
 #import bevy_pbr::clustered_forward::ClusterableObjectIndexRanges
@@ -118,9 +122,23 @@ fn warped_layer_angle(layer: BadfLayer, g: Geometry) -> f32 {
 #endif
 #endif
 
+#ifdef BADF_FACE_SHADOW
+// Whether `layer` has a bound face shadow map and the fragment UVs (else its u is Eq. 4's).
+fn face_shadowed(layer: BadfLayer, g: Geometry) -> bool {
+    return ((layer.textures.x >> FACE_SLOT_SHIFT) & 15u) != 0u && g.textures.has_uv
+        && layer.mode.x != SHADING_SCREEN;
+}
+#endif
+
 // u ∈ [0, π]: the angle between the layer's d and its light, atan2(|d × l|, d · l); a warped
 // layer's u' where the mesh has tangents.
 fn layer_angle(layer: BadfLayer, g: Geometry) -> f32 {
+#ifdef BADF_FACE_SHADOW
+    if face_shadowed(layer, g) {
+        let t = g.textures;
+        return face_u(layer, layer.light.xyz, t.face_up_frame, t.face_forward_frame, t);
+    }
+#endif
 #ifdef BADF_WARP
 #ifdef VERTEX_TANGENTS
     if layer.warp_square.y != 0.0 && g.tangents.valid {
@@ -147,6 +165,11 @@ fn layer_angle(layer: BadfLayer, g: Geometry) -> f32 {
 // u ∈ [0, π] for a scene light's world-space direction `l`: d is the world normal (diffuse)
 // or reflected view (specular), or the view-space normal against `l` in view space (screen).
 fn layer_angle_to(layer: BadfLayer, g: Geometry, l: vec3<f32>) -> f32 {
+#ifdef BADF_FACE_SHADOW
+    if face_shadowed(layer, g) {
+        return face_u(layer, l, g.textures.face_up, g.textures.face_forward, g.textures);
+    }
+#endif
     var d = g.n;
     var light = l;
 #ifdef BADF_SPECULAR

@@ -38,4 +38,10 @@ struct BadfVertexOutput {
 #endif
     // This draw's layer overrides (overrides.wgsl, draw_overrides; 0: none).
     @location(11) @interpolate(flat) draw_overrides: u32,
+#ifdef BADF_FACE_SHADOW
+    // The mesh's face axes (+Y up, +Z forward) for the face shadows, octahedral-encoded (up.xy,
+    // forward.xy; layer_textures.wgsl): in world space, and in the draw frame's space.
+    @location(12) @interpolate(flat) face_world: vec4<f32>,
+    @location(13) @interpolate(flat) face_frame: vec4<f32>,
+#endif
 }

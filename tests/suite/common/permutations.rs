@@ -54,9 +54,15 @@ fn permutation_warp(i: usize) -> Warp {
 /// reference without textures holds; what the textures do is compared in gpu_layer_textures.
 pub const WHITE_TEXTURE: &str = "permutations/white.png";
 
-/// The textures of layer `i` in the `RAMP`, `MATCAP` and `PARAMETER_MAPS` permutations: a
-/// colour ramp on each axis in turn, a MatCap, a zero shift map and a mask.
-fn permutation_textures(key: K, i: usize) -> LayerTextures {
+/// A face shadow map the permutations name but do not bind: the face code is compiled and
+/// validated, and the layer drawn without it, as the reference draws it (what a face shadow
+/// does is compared in gpu_layer_textures).
+pub const ABSENT_FACE_MAP: &str = "permutations/absent-face.png";
+
+/// The textures of layer `i` (of shading type `shading`) in the `RAMP`, `MATCAP`,
+/// `PARAMETER_MAPS` and `FACE_SHADOW` permutations: a colour ramp on each axis in turn, a
+/// MatCap, a zero shift map and a mask, an unbound face shadow on a diffuse or specular layer.
+fn permutation_textures(key: K, i: usize, shading: ShadingType) -> LayerTextures {
     let image = || WHITE_TEXTURE.to_string();
     let axis = [
         RampAxis::Flat,
@@ -86,6 +92,12 @@ fn permutation_textures(key: K, i: usize) -> LayerTextures {
         mask_map: maps.then(|| MaskMap {
             image: image(),
             filter: TextureFilter::Linear,
+        }),
+        face_shadow: (key.contains(K::FACE_SHADOW) && shading != ShadingType::Screen).then(|| {
+            FaceShadow {
+                image: ABSENT_FACE_MAP.into(),
+                filter: TextureFilter::Linear,
+            }
         }),
     }
 }
@@ -144,7 +156,7 @@ pub fn example(key: K) -> (Badf, IlluminationFrame, Keys) {
                 ColorSource::Own
             },
             warp: key.contains(K::WARP).then(|| permutation_warp(i)),
-            textures: permutation_textures(key, i),
+            textures: permutation_textures(key, i, shadings[i % shadings.len()]),
         })
         .collect();
     let badf = Badf {
