@@ -772,3 +772,59 @@ fn a_warp_is_edited_on_the_base_layer_and_saved_on_its_line() {
     );
     assert_eq!(doc.preset(), &before);
 }
+
+/// A texture picked at a key goes to the base layer (textures are never keyed) and is saved on
+/// the layer's line; a bad axis is refused with its field and range, the document unchanged.
+#[test]
+fn layer_textures_are_edited_on_the_base_layer_and_saved_on_its_line() {
+    let dir = temp_dir("textures");
+    let (mut doc, original) = open("backlit_keys");
+    let keys = doc.preset().keys.clone();
+    doc.select_key(Some(1)).unwrap();
+    let mut layer = doc.layer_view(0).unwrap();
+    layer.textures.ramp = Some(Ramp {
+        image: "textures/ramps/toon_bands.png".into(),
+        filter: TextureFilter::Nearest,
+        target: RampTarget::Color,
+        axis: RampAxis::Orientation { exponent: 2.0 },
+    });
+    layer.textures.matcap = Some(MatCap {
+        image: "textures/matcaps/clay.png".into(),
+        filter: TextureFilter::Linear,
+    });
+    doc.set_layer(0, layer.clone()).unwrap();
+    assert_eq!(doc.preset().badf.layers[0].textures, layer.textures);
+    assert_eq!(doc.preset().keys, keys, "textures are not keyed");
+    let text = save(&mut doc, &dir, "textured.badf.ron");
+    let (o, t): (Vec<&str>, Vec<&str>) = (original.lines().collect(), text.lines().collect());
+    // The layer's line, wrapped past 100 columns onto a second; every other line kept.
+    let at = (0..o.len())
+        .find(|&i| o[i] != t[i])
+        .expect("a changed line");
+    assert_eq!(t.len(), o.len() + 1, "{text}");
+    assert_eq!(o[..at], t[..at]);
+    assert_eq!(o[at + 1..], t[at + 2..], "{text}");
+    let line = format!("{} {}", t[at], t[at + 1].trim_start());
+    assert!(line.starts_with(o[at].trim_end_matches("),")), "{line}");
+    assert!(
+        line.contains(
+            "ramp: (image: \"textures/ramps/toon_bands.png\", filter: Nearest, axis: \
+             Orientation(exponent: 2.0))"
+        ) && line.contains("matcap: (image: \"textures/matcaps/clay.png\")"),
+        "only the set fields: {line}"
+    );
+    let back = parse_preset(&text, "textured.badf.ron").unwrap();
+    assert_eq!(back.badf.layers[0].textures, layer.textures);
+
+    layer.textures.ramp.as_mut().unwrap().axis = RampAxis::Depth {
+        near: 5.0,
+        far: 2.0,
+    };
+    let before = doc.preset().clone();
+    let err = doc.set_layer(0, layer).unwrap_err().to_string();
+    assert!(
+        err.contains("layers[0].ramp.axis.far") && err.contains("near (5)"),
+        "{err}"
+    );
+    assert_eq!(doc.preset(), &before);
+}

@@ -2,7 +2,7 @@
 //! tone), a painted profile ramp on the orientation axis, a colour ramp on the depth axis, a
 //! MatCap out to the silhouette, a MatCap under a Lambert profile, a shift map that moves a
 //! cartoon band, a mask map, and a layer naming an image its material lacks (drawn without
-//! it) — spheres under an orthographic camera, each pixel against the f64 reference on the
+//! it), a face shadow and a profile ramp bound to the sun — spheres under an orthographic camera, each pixel against the f64 reference on the
 //! CPU rasterizer's fragments (`headless::raster`) with the same texels read on the CPU
 //! (`headless::layer_texels`).
 
@@ -14,19 +14,23 @@ use bevy::prelude::*;
 use bevy::render::render_resource::{Extent3d, TextureDimension, TextureFormat};
 use bevy_badf::headless::layer_texels::ImageTexels;
 use bevy_badf::headless::raster::{OrthoView, RasterMesh, rasterize};
-use bevy_badf::headless::{Headless, target_image};
+use bevy_badf::headless::{Headless, SheetLights, target_image};
+use bevy_badf::lights::BadfSun;
 use bevy_badf::loader::BadfPreset;
 use bevy_badf::material::BadfMaterial;
 use bevy_badf::meshes::sphere_y;
 use bevy_badf::model::*;
 
-/// Four spheres a row, three rows; 100 pixels per unit.
+/// Four spheres a row, four rows; 100 pixels per unit.
 const VIEW: OrthoView = OrthoView {
     width: 400,
-    height: 300,
-    center: DVec2::new(1.5, 0.0),
+    height: 400,
+    center: DVec2::new(1.5, -0.5),
     pixels_per_unit: 100.0,
 };
+/// The scene's sun (Bevy's default directional light, E = E_ref, white, no shadow maps):
+/// direction towards it.
+const SUN: DVec3 = DVec3::new(0.6, 0.5, 0.62);
 const CAMERA_Z: f64 = 5.0;
 /// Pixels nearer than this to a silhouette are not compared.
 const EDGE_PIXELS: f64 = 1.5;
@@ -179,6 +183,30 @@ fn face(name: &'static str, light: DVec3) -> (&'static str, Badf) {
     (name, Badf::new(Rgba::BLACK, vec![shade, lit]).unwrap())
 }
 
+/// The case whose layers are lit by the sun.
+const SUN_LIT: &str = "sun: face shadow and profile ramp";
+
+/// A face shadow and a profile ramp on the orientation axis, both bound to the sun.
+fn sun_lit() -> Badf {
+    let (_, mut badf) = face("", DVec3::Z);
+    badf.layers[1] = badf.layers[1].clone().lit_by(LightSource::Sun);
+    let ramp = layer(
+        DVec3::Z,
+        Profile::HALF_LAMBERT,
+        Rgba::new(0.3, 0.5, 1.0, 0.7),
+        Blend::Add,
+        ramp(
+            "ramp/orientation.png",
+            TextureFilter::Linear,
+            RampTarget::Profile,
+            RampAxis::Orientation { exponent: 0.7 },
+        ),
+    )
+    .lit_by(LightSource::Sun);
+    badf.layers.push(ramp);
+    badf
+}
+
 /// (name, BADF): one per sphere.
 fn cases() -> Vec<(&'static str, Badf)> {
     let key = DVec3::new(-0.4, 0.5, 1.0);
@@ -305,6 +333,7 @@ fn cases() -> Vec<(&'static str, Badf)> {
             DVec3::new(0.8, 0.3, 0.5),
         ),
         face(TURNED, DVec3::new(-0.8, 0.3, 0.5)),
+        (SUN_LIT, sun_lit()),
         (
             "missing image",
             over_fill(layer(
@@ -384,6 +413,11 @@ fn render(mut app: Headless, materials: Vec<BadfMaterial>) -> Scene {
                 .with_scale(Vec3::splat(r)),
         ));
     }
+    world.spawn((
+        DirectionalLight::default(),
+        BadfSun,
+        Transform::default().looking_to(-SUN.as_vec3(), Vec3::Y),
+    ));
     let target = world
         .resource_mut::<Assets<Image>>()
         .add(target_image(VIEW.width, VIEW.height));
@@ -462,6 +496,7 @@ fn on_a_step(
     badf: &Badf,
     p: &SurfacePoint,
     ctx: &EvalContext,
+    lit: &LitPoint,
     texels: &ImageTexels,
     want: [f64; 4],
 ) -> bool {
@@ -479,10 +514,10 @@ fn on_a_step(
     normals
         .iter()
         .chain(&uvs)
-        .any(|q| differs(badf.eval_textured(q, ctx, &LitPoint::default(), texels)))
+        .any(|q| differs(badf.eval_textured(q, ctx, lit, texels)))
         || [-1.0, 1.0].into_iter().any(|sign| {
             let off = Offset(texels, sign / 255.0);
-            differs(badf.eval_textured(p, ctx, &LitPoint::default(), &off))
+            differs(badf.eval_textured(p, ctx, lit, &off))
         })
 }
 
@@ -519,6 +554,16 @@ fn compare(scene: Scene) -> Vec<Tally> {
         world_from_view: DQuat::IDENTITY,
     };
     let camera = DVec3::new(VIEW.center.x, VIEW.center.y, CAMERA_Z);
+    let lights = SheetLights {
+        sun: Some(ModelLight {
+            kind: LightKind::Directional {
+                direction_to_light: SUN.normalize(),
+            },
+            color: [1.0; 3],
+            intensity: f64::from(DirectionalLight::default().illuminance),
+        }),
+        ..SheetLights::default()
+    };
     let mut tallies: Vec<Tally> = (0..materials.len()).map(|_| Tally::default()).collect();
     for (i, frags) in rasterize(&meshes, &VIEW).iter().enumerate() {
         let Some(f) = frags.first().filter(|f| f.front) else {
@@ -532,12 +577,15 @@ fn compare(scene: Scene) -> Vec<Tally> {
         p.uv = f.uv;
         p.distance = f.position.distance(camera);
         p.object = meshes[f.mesh].transform.matrix3;
+        let lit = lights.at(f.position);
         texels.take_nearest_edge();
-        let want = badf.eval_textured(&p, &ctx, &LitPoint::default(), &texels);
-        if texels.take_nearest_edge() < EDGE_TEXELS || on_a_step(badf, &p, &ctx, &texels, want) {
+        let want = badf.eval_textured(&p, &ctx, &lit, &texels);
+        if texels.take_nearest_edge() < EDGE_TEXELS
+            || on_a_step(badf, &p, &ctx, &lit, &texels, want)
+        {
             continue;
         }
-        let plain = badf.eval_point(&p, &ctx, &LitPoint::default());
+        let plain = badf.eval_point(&p, &ctx, &lit);
         let t = &mut tallies[f.mesh];
         t.compared += 1;
         let got = &data[4 * i..4 * i + 3];
