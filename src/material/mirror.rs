@@ -1,7 +1,10 @@
 //! The f32 mirror of the shader: [`eval_prepared_with_curvature`] evaluates a [`BadfUniform`]
 //! exactly as `badf.wgsl`, `layer.wgsl` and `profile.wgsl` do, operation for operation, so the
 //! precision of the GPU path is measured against the f64 reference ([`Badf::eval`]) on the
-//! CPU. The blends are the model's own ([`Blend::apply_in`]) in f32.
+//! CPU. The blends are the model's own ([`Blend::apply_in`]) in f32. The layer textures
+//! (`layer_textures.wgsl`) are not mirrored: they need the texels and the GPU's filtering,
+//! so they are compared on the GPU (`tests/suite/gpu_layer_textures.rs`); a layer's texture
+//! rows are read here as absent.
 //!
 //! [`Badf::eval`]: crate::model::Badf::eval
 

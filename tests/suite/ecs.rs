@@ -643,3 +643,57 @@ fn the_output_system_writes_the_hdr_tonemapper_and_warns_once_per_cause() {
     assert_eq!(count("Tonemapping::Reinhard cannot"), 0, "{warnings:#?}");
     assert_eq!(warnings.len(), 4, "{warnings:#?}");
 }
+
+/// A layer texture (a ramp's image) that is not there is known as failed — its layer is drawn
+/// without it — and recovers as a surface texture does: forgotten once the image arrives, the
+/// material prepared again without a write.
+#[test]
+fn a_failed_layer_texture_recovers_when_its_image_arrives() {
+    use bevy_badf::material::{FailedSurfaceTextures, check_surface_textures};
+    let mut app = bare_app();
+    app.init_asset::<Mesh>()
+        .init_resource::<FailedSurfaceTextures>()
+        .init_resource::<PrepareAgain>()
+        .add_systems(
+            PostUpdate,
+            (check_surface_textures, send_prepare_again)
+                .chain()
+                .after(AssetEventSystems),
+        );
+    let texture = app
+        .world_mut()
+        .resource_mut::<Assets<Image>>()
+        .reserve_handle();
+    let mut badf = common::base();
+    badf.layers[0].textures.ramp = Some(Ramp {
+        image: "ramps/r.png".into(),
+        filter: TextureFilter::Linear,
+        target: RampTarget::Profile,
+        axis: RampAxis::Flat,
+    });
+    let m = BadfMaterial::new(badf)
+        .unwrap()
+        .with_layer_image("ramps/r.png", texture.clone());
+    let handle = add(&mut app, m);
+    app.update();
+    app.update();
+    let failed = |app: &App| {
+        app.world()
+            .resource::<FailedSurfaceTextures>()
+            .0
+            .contains(&texture.id())
+    };
+    assert!(
+        failed(&app),
+        "a handle to no image is a failed layer texture"
+    );
+    app.world_mut()
+        .resource_mut::<Assets<Image>>()
+        .insert(&texture, Image::default())
+        .unwrap();
+    let before = material(&app, &handle);
+    app.update();
+    assert!(!failed(&app), "forgotten once the image is there");
+    assert_eq!(modified(&app, &handle), 1, "prepared again, once");
+    assert_eq!(material(&app, &handle), before);
+}
