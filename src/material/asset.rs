@@ -279,10 +279,10 @@ impl Material for BadfMaterial {
         key: MaterialPipelineKey<Self>,
     ) -> Result<(), SpecializedMeshPipelineError> {
         let mut defs = key.bind_group_data.shader_defs();
-        defs.push(ShaderDefVal::UInt(
-            "BADF_LAYER_TEXTURE_SLOTS".into(),
-            super::layer_textures::bound_slots(&descriptor.layout),
-        ));
+        // The slots the look reads, of those the device's layout has.
+        let slots = super::layer_textures::bound_slots(&descriptor.layout)
+            .min(key.bind_group_data.texture_slots());
+        defs.push(ShaderDefVal::UInt("BADF_LAYER_TEXTURE_SLOTS".into(), slots));
         defs.extend(crate::output::shader_defs(
             key.bind_group_data.contains(BadfPipelineKey::SCENE_OUTPUT),
             key.bind_group_data.contains(BadfPipelineKey::EMISSIVE),

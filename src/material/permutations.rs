@@ -25,8 +25,8 @@ impl BadfPipelineKey {
                         continue;
                     }
                     let key = Self::HAS_LAYERS
-                        | Self::from_bits_retain(shadings << SHADING_BIT)
-                        | Self::from_bits_retain(blends << BLEND_BIT);
+                        | Self::from_bits_retain(u64::from(shadings) << SHADING_BIT)
+                        | Self::from_bits_retain(u64::from(blends) << BLEND_BIT);
                     let key = key.with_if(Self::VIEW_SPACE, view);
                     for shaped in [false, true] {
                         let key = key.with_shape(shaped);
@@ -80,7 +80,11 @@ impl BadfPipelineKey {
             .flat_map(|base| one.map(|t| base | t))
             .collect();
         keys.push(all | every | Self::WARP | Self::BASE_COLOR | Self::BASE_COLOR_TEXTURE);
-        keys
+        // Each look reads one slot; all four textures four (the permutations' images: a white
+        // texel clamped under two filters, repeated, and the face map).
+        keys.into_iter()
+            .map(|k| k.with_texture_slots(if k.contains(every) { 4 } else { 1 }))
+            .collect()
     }
 
     /// The permutations with warped layers (on a mesh with tangents): each shading type alone
@@ -94,7 +98,7 @@ impl BadfPipelineKey {
             let screen = shadings & (1 << ShadingType::Screen as u32) != 0;
             let key = (Self::HAS_LAYERS
                 | Self::WARP
-                | Self::from_bits_retain(shadings << SHADING_BIT)
+                | Self::from_bits_retain(u64::from(shadings) << SHADING_BIT)
                 | Self::from_bits_retain(0b1111 << BLEND_BIT))
             .with_if(Self::VIEW_SPACE, screen);
             keys.push(key);
@@ -168,7 +172,7 @@ impl BadfPipelineKey {
                     let screen = shadings & (1 << ShadingType::Screen as u32) != 0;
                     let key = (Self::HAS_LAYERS
                         | light
-                        | Self::from_bits_retain(shadings << SHADING_BIT)
+                        | Self::from_bits_retain(u64::from(shadings) << SHADING_BIT)
                         | Self::from_bits_retain(0b1111 << BLEND_BIT))
                     .with_if(
                         Self::SHADOWS,

@@ -12,11 +12,15 @@ use crate::model::{Badf, Blend, FrameSpace, IlluminationFrame, LightSource, Shad
 pub(super) const SHADING_BIT: u32 = 1;
 /// First bit of the blend flags: flag `1 << (BLEND_BIT + code)`.
 pub(super) const BLEND_BIT: u32 = 4;
+/// The first of the two (unnamed) bits that hold how many layer texture slots a look reads,
+/// less one, where it reads any: the shader declares and samples only those (each sample site
+/// costs every fragment that reaches it on a software renderer).
+pub(super) const TEXTURE_SLOTS_BIT: u32 = 32;
 
 bitflags::bitflags! {
     /// Which features a material uses; one pipeline (and shader permutation) per value.
     #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
-    pub struct BadfPipelineKey: u32 {
+    pub struct BadfPipelineKey: u64 {
         /// The BADF has at least one layer (else only the background is drawn).
         const HAS_LAYERS = 1 << 0;
         /// A diffuse layer (d = n).
@@ -239,6 +243,33 @@ impl BadfPipelineKey {
                 any(|t| t.shift_map.is_some() || t.mask_map.is_some()),
             )
             .with_if(Self::FACE_SHADOW, any(|t| t.face_shadow.is_some()))
+            .with_texture_slots(badf.texture_keys().len())
+    }
+
+    /// The flags that read layer textures.
+    const LAYER_TEXTURES: Self = Self::RAMP
+        .union(Self::MATCAP)
+        .union(Self::PARAMETER_MAPS)
+        .union(Self::FACE_SHADOW);
+
+    /// The same key reading `slots` layer texture slots (1 ..= `MAX_LAYER_TEXTURES`), where it
+    /// reads any.
+    pub fn with_texture_slots(self, slots: usize) -> Self {
+        let mask = Self::from_bits_retain(3 << TEXTURE_SLOTS_BIT);
+        let key = self.difference(mask);
+        if !key.intersects(Self::LAYER_TEXTURES) {
+            return key;
+        }
+        let n = slots.clamp(1, crate::model::MAX_LAYER_TEXTURES) as u64 - 1;
+        key | Self::from_bits_retain(n << TEXTURE_SLOTS_BIT)
+    }
+
+    /// How many layer texture slots the look reads (0 without layer textures).
+    pub fn texture_slots(&self) -> u32 {
+        if !self.intersects(Self::LAYER_TEXTURES) {
+            return 0;
+        }
+        ((self.bits() >> TEXTURE_SLOTS_BIT) & 3) as u32 + 1
     }
 
     /// The same key for a double-sided material (when `double_sided`).
@@ -300,7 +331,7 @@ impl BadfPipelineKey {
         if self.intersects(Self::BASE_COLOR | Self::EMISSIVE | Self::NORMAL_MAP) {
             defs.push("BADF_SURFACE".into());
         }
-        if self.intersects(Self::RAMP | Self::MATCAP | Self::PARAMETER_MAPS | Self::FACE_SHADOW) {
+        if self.intersects(Self::LAYER_TEXTURES) {
             defs.push("BADF_LAYER_TEXTURES".into());
         }
         defs
