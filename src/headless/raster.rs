@@ -46,6 +46,36 @@ impl OrthoView {
     pub fn world_size(&self) -> DVec2 {
         DVec2::new(f64::from(self.width), f64::from(self.height)) / self.pixels_per_unit
     }
+
+    /// The camera of this view, rendering into `target` from height `z` (world units, above
+    /// everything drawn) over a black clear colour, without tonemapping, dither or MSAA, so
+    /// the target stores each fragment's value as the reference computes it.
+    pub fn camera(&self, target: Handle<Image>, z: f32) -> impl Bundle + use<> {
+        use bevy::camera::{RenderTarget, ScalingMode};
+        use bevy::core_pipeline::tonemapping::{DebandDither, Tonemapping};
+        let size = self.world_size().as_vec2();
+        (
+            Camera3d::default(),
+            Camera {
+                clear_color: ClearColorConfig::Custom(Color::BLACK),
+                ..default()
+            },
+            RenderTarget::Image(target.into()),
+            Projection::from(OrthographicProjection {
+                scaling_mode: ScalingMode::Fixed {
+                    width: size.x,
+                    height: size.y,
+                },
+                near: -2.0 * z,
+                far: 2.0 * z,
+                ..OrthographicProjection::default_3d()
+            }),
+            Transform::from_xyz(self.center.x as f32, self.center.y as f32, z),
+            Tonemapping::None,
+            DebandDither::Disabled,
+            Msaa::Off,
+        )
+    }
 }
 
 /// One mesh to rasterize: its vertex data (as the GPU gets it) and where it is.

@@ -48,16 +48,22 @@ impl BadfPipelineKey {
         keys
     }
 
+    /// Every shading type and blend, in view space: the BADF the surface and texture
+    /// permutations vary.
+    fn every_layer_kind() -> Self {
+        Self::HAS_LAYERS
+            | Self::from_bits_retain(0b111 << SHADING_BIT)
+            | Self::from_bits_retain(0b1111 << BLEND_BIT)
+            | Self::VIEW_SPACE
+    }
+
     /// The permutations with layer textures: `RAMP`, `MATCAP`, `PARAMETER_MAPS`,
     /// `FACE_SHADOW` and all four × 3 BADFs (every shading type and blend unlit; the same
     /// keyed and shaped; lit by the sun, a channel and per light with shadows: the texture
     /// code sits in the look, the profile and u, which every light path shares); and all four
     /// on a warped, textured surface: 16.
     pub fn texture_permutations() -> Vec<Self> {
-        let all = Self::HAS_LAYERS
-            | Self::from_bits_retain(0b111 << SHADING_BIT)
-            | Self::from_bits_retain(0b1111 << BLEND_BIT)
-            | Self::VIEW_SPACE;
+        let all = Self::every_layer_kind();
         let bases = [
             all,
             all.with_shape(true).with_keys(true),
@@ -118,10 +124,7 @@ impl BadfPipelineKey {
     /// does not depend on the layers' code but where the vertex stage (keys per draw) or the
     /// lights are.
     pub fn surface_permutations() -> Vec<Self> {
-        let all = Self::HAS_LAYERS
-            | Self::from_bits_retain(0b111 << SHADING_BIT)
-            | Self::from_bits_retain(0b1111 << BLEND_BIT)
-            | Self::VIEW_SPACE;
+        let all = Self::every_layer_kind();
         let bases = [
             all,
             all.with_shape(true).with_keys(true),

@@ -444,11 +444,8 @@ fn cameras_that_see_a_kappa_reader_run_the_pass_with_valid_settings() {
     assert_eq!(has(&app, own), (false, true, false));
 }
 
-/// A surface texture that is not there is known as failed (the factor alone is drawn); when
-/// the image arrives the failure is forgotten and the material is asked to be prepared again
-/// (one `Modified` event, no write), so it binds the texture.
-#[test]
-fn a_failed_surface_texture_recovers_when_its_image_arrives() {
+/// A bare app running the texture checks, and a handle to an image that is not there (yet).
+fn texture_check_app() -> (App, Handle<Image>) {
     use bevy_badf::material::{FailedSurfaceTextures, check_surface_textures};
     let mut app = bare_app();
     app.init_asset::<Mesh>()
@@ -464,6 +461,23 @@ fn a_failed_surface_texture_recovers_when_its_image_arrives() {
         .world_mut()
         .resource_mut::<Assets<Image>>()
         .reserve_handle();
+    (app, texture)
+}
+
+/// Whether `texture` is known as failed.
+fn failed_texture(app: &App, texture: &Handle<Image>) -> bool {
+    app.world()
+        .resource::<bevy_badf::material::FailedSurfaceTextures>()
+        .0
+        .contains(&texture.id())
+}
+
+/// A surface texture that is not there is known as failed (the factor alone is drawn); when
+/// the image arrives the failure is forgotten and the material is asked to be prepared again
+/// (one `Modified` event, no write), so it binds the texture.
+#[test]
+fn a_failed_surface_texture_recovers_when_its_image_arrives() {
+    let (mut app, texture) = texture_check_app();
     let m = BadfMaterial::new(common::base())
         .unwrap()
         .with_surface(BadfSurface {
@@ -473,12 +487,7 @@ fn a_failed_surface_texture_recovers_when_its_image_arrives() {
     let handle = add(&mut app, m);
     app.update();
     app.update();
-    let failed = |app: &App| {
-        app.world()
-            .resource::<FailedSurfaceTextures>()
-            .0
-            .contains(&texture.id())
-    };
+    let failed = |app: &App| failed_texture(app, &texture);
     assert!(failed(&app), "a handle to no image is a failed texture");
     app.world_mut()
         .resource_mut::<Assets<Image>>()
@@ -649,21 +658,7 @@ fn the_output_system_writes_the_hdr_tonemapper_and_warns_once_per_cause() {
 /// material prepared again without a write.
 #[test]
 fn a_failed_layer_texture_recovers_when_its_image_arrives() {
-    use bevy_badf::material::{FailedSurfaceTextures, check_surface_textures};
-    let mut app = bare_app();
-    app.init_asset::<Mesh>()
-        .init_resource::<FailedSurfaceTextures>()
-        .init_resource::<PrepareAgain>()
-        .add_systems(
-            PostUpdate,
-            (check_surface_textures, send_prepare_again)
-                .chain()
-                .after(AssetEventSystems),
-        );
-    let texture = app
-        .world_mut()
-        .resource_mut::<Assets<Image>>()
-        .reserve_handle();
+    let (mut app, texture) = texture_check_app();
     let mut badf = common::base();
     badf.layers[0].textures.ramp = Some(Ramp {
         image: "ramps/r.png".into(),
@@ -677,12 +672,7 @@ fn a_failed_layer_texture_recovers_when_its_image_arrives() {
     let handle = add(&mut app, m);
     app.update();
     app.update();
-    let failed = |app: &App| {
-        app.world()
-            .resource::<FailedSurfaceTextures>()
-            .0
-            .contains(&texture.id())
-    };
+    let failed = |app: &App| failed_texture(app, &texture);
     assert!(
         failed(&app),
         "a handle to no image is a failed layer texture"

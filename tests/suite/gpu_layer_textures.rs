@@ -6,12 +6,8 @@
 //! CPU rasterizer's fragments (`headless::raster`) with the same texels read on the CPU
 //! (`headless::layer_texels`).
 
-use bevy::asset::RenderAssetUsages;
-use bevy::camera::{RenderTarget, ScalingMode};
-use bevy::core_pipeline::tonemapping::{DebandDither, Tonemapping};
 use bevy::math::{DQuat, DVec2, DVec3};
 use bevy::prelude::*;
-use bevy::render::render_resource::{Extent3d, TextureDimension, TextureFormat};
 use bevy_badf::headless::layer_texels::ImageTexels;
 use bevy_badf::headless::raster::{OrthoView, RasterMesh, rasterize};
 use bevy_badf::headless::{Headless, SheetLights, target_image};
@@ -43,24 +39,7 @@ const NORMAL_DELTA: f64 = 2e-4;
 /// 64-texel map, with a margin).
 const UV_DELTA: f64 = 1e-4;
 
-/// A `w` × `h` RGBA8 (unorm: texels as stored) image from `f(x, y)`.
-fn image(w: u32, h: u32, f: impl Fn(u32, u32) -> [u8; 4]) -> Image {
-    let data = (0..h)
-        .flat_map(|y| (0..w).map(move |x| (x, y)))
-        .flat_map(|(x, y)| f(x, y))
-        .collect();
-    Image::new(
-        Extent3d {
-            width: w,
-            height: h,
-            depth_or_array_layers: 1,
-        },
-        TextureDimension::D2,
-        data,
-        TextureFormat::Rgba8Unorm,
-        RenderAssetUsages::all(),
-    )
-}
+use crate::common::rgba8_image as image;
 
 /// The test's images, by the names the layers use.
 fn images() -> Vec<(&'static str, Image)> {
@@ -421,28 +400,7 @@ fn render(mut app: Headless, materials: Vec<BadfMaterial>) -> Scene {
     let target = world
         .resource_mut::<Assets<Image>>()
         .add(target_image(VIEW.width, VIEW.height));
-    let size = VIEW.world_size().as_vec2();
-    world.spawn((
-        Camera3d::default(),
-        Camera {
-            clear_color: ClearColorConfig::Custom(Color::BLACK),
-            ..default()
-        },
-        RenderTarget::Image(target.clone().into()),
-        Projection::from(OrthographicProjection {
-            scaling_mode: ScalingMode::Fixed {
-                width: size.x,
-                height: size.y,
-            },
-            near: -10.0,
-            far: 10.0,
-            ..OrthographicProjection::default_3d()
-        }),
-        Transform::from_xyz(VIEW.center.x as f32, VIEW.center.y as f32, CAMERA_Z as f32),
-        Tonemapping::None,
-        DebandDither::Disabled,
-        Msaa::Off,
-    ));
+    world.spawn(VIEW.camera(target.clone(), CAMERA_Z as f32));
     app.update();
     let world = app.world_mut();
     let mut q = world.query::<(&Mesh3d, &GlobalTransform)>();

@@ -7,8 +7,6 @@
 //! which draw the factor alone.
 
 use bevy::asset::RenderAssetUsages;
-use bevy::camera::{RenderTarget, ScalingMode};
-use bevy::core_pipeline::tonemapping::{DebandDither, Tonemapping};
 use bevy::image::ImageSampler;
 use bevy::math::{DQuat, DVec2, DVec3};
 use bevy::prelude::*;
@@ -80,28 +78,7 @@ fn load() -> (Headless, Handle<Image>, Model) {
         .world_mut()
         .resource_mut::<Assets<Image>>()
         .add(target_image(VIEW.width, VIEW.height));
-    let size = VIEW.world_size().as_vec2();
-    app.world_mut().spawn((
-        Camera3d::default(),
-        Camera {
-            clear_color: ClearColorConfig::Custom(Color::BLACK),
-            ..default()
-        },
-        RenderTarget::Image(target.clone().into()),
-        Projection::from(OrthographicProjection {
-            scaling_mode: ScalingMode::Fixed {
-                width: size.x,
-                height: size.y,
-            },
-            near: -10.0,
-            far: 10.0,
-            ..OrthographicProjection::default_3d()
-        }),
-        Transform::from_xyz(VIEW.center.x as f32, VIEW.center.y as f32, 5.0),
-        Tonemapping::None,
-        DebandDither::Disabled,
-        Msaa::Off,
-    ));
+    app.world_mut().spawn(VIEW.camera(target.clone(), 5.0));
     app.run_until("the textured toy's conversion and textures", |world| {
         let converted = world
             .query::<&MeshMaterial3d<BadfMaterial>>()

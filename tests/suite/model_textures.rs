@@ -6,10 +6,8 @@
 
 use core::f64::consts::{FRAC_PI_2, PI};
 
-use bevy::asset::RenderAssetUsages;
 use bevy::math::{DMat3, DQuat, DVec2, DVec3};
 use bevy::prelude::*;
-use bevy::render::render_resource::{Extent3d, TextureDimension, TextureFormat};
 use bevy_badf::headless::layer_texels::{ImageTexels, sample_level0};
 use bevy_badf::model::*;
 
@@ -259,17 +257,7 @@ fn a_layer_is_drawn_without_a_texture_the_source_lacks() {
 }
 
 fn image(w: u32, h: u32, texels: &[[u8; 4]]) -> Image {
-    Image::new(
-        Extent3d {
-            width: w,
-            height: h,
-            depth_or_array_layers: 1,
-        },
-        TextureDimension::D2,
-        texels.iter().flatten().copied().collect(),
-        TextureFormat::Rgba8Unorm,
-        RenderAssetUsages::all(),
-    )
+    crate::common::rgba8_image(w, h, |x, y| texels[(y * w + x) as usize])
 }
 
 #[test]

@@ -162,6 +162,26 @@ mod gpu {
 }
 
 /// A two-layer BADF for the key tests: a half-Lambert diffuse and an alpha back-light.
+/// A `w` × `h` RGBA8 image (unorm: texels as stored) from `f(x, y)`.
+pub fn rgba8_image(w: u32, h: u32, f: impl Fn(u32, u32) -> [u8; 4]) -> bevy::prelude::Image {
+    use bevy::render::render_resource::{Extent3d, TextureDimension, TextureFormat};
+    let data = (0..h)
+        .flat_map(|y| (0..w).map(move |x| (x, y)))
+        .flat_map(|(x, y)| f(x, y))
+        .collect();
+    bevy::prelude::Image::new(
+        Extent3d {
+            width: w,
+            height: h,
+            depth_or_array_layers: 1,
+        },
+        TextureDimension::D2,
+        data,
+        TextureFormat::Rgba8Unorm,
+        bevy::asset::RenderAssetUsages::all(),
+    )
+}
+
 pub fn base() -> Badf {
     Badf::new(
         Rgba::rgb(0.1, 0.1, 0.15),
