@@ -5,6 +5,8 @@
 //! orthographic camera). Each pixel gets every fragment that covers it, nearest first, so a
 //! reference can look through masked or blended surfaces.
 
+use bevy::camera::{RenderTarget, ScalingMode};
+use bevy::core_pipeline::tonemapping::{DebandDither, Tonemapping};
 use bevy::math::{DAffine3, DMat3, DVec2, DVec3};
 use bevy::mesh::{Indices, VertexAttributeValues};
 use bevy::prelude::*;
@@ -51,8 +53,6 @@ impl OrthoView {
     /// everything drawn) over a black clear colour, without tonemapping, dither or MSAA, so
     /// the target stores each fragment's value as the reference computes it.
     pub fn camera(&self, target: Handle<Image>, z: f32) -> impl Bundle + use<> {
-        use bevy::camera::{RenderTarget, ScalingMode};
-        use bevy::core_pipeline::tonemapping::{DebandDither, Tonemapping};
         let size = self.world_size().as_vec2();
         (
             Camera3d::default(),

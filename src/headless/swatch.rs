@@ -1,8 +1,6 @@
 //! Swatch sheets: grids of unit spheres under an orthographic camera, whose every pixel has a
 //! known normal — the material-preview view and the GPU tests' fixture.
 
-use bevy::camera::{RenderTarget, ScalingMode};
-use bevy::core_pipeline::tonemapping::{DebandDither, Tonemapping};
 use bevy::math::DVec3;
 use bevy::prelude::*;
 
@@ -136,29 +134,17 @@ impl SwatchSheet {
     }
 
     /// The sheet's orthographic camera (at +Z looking down −Z), rendering into `target` with
-    /// no tonemapping, dithering or MSAA.
+    /// no tonemapping, dithering or MSAA: the [`OrthoView`](super::raster::OrthoView) camera
+    /// of its pixels.
     pub fn camera(&self, target: Handle<Image>) -> impl Bundle + use<> {
-        (
-            Camera3d::default(),
-            Camera {
-                clear_color: ClearColorConfig::Custom(Color::BLACK),
-                ..default()
-            },
-            RenderTarget::Image(target.into()),
-            Projection::from(OrthographicProjection {
-                scaling_mode: ScalingMode::Fixed {
-                    width: 2.0 * self.cols as f32,
-                    height: 2.0 * self.rows as f32,
-                },
-                near: -10.0,
-                far: 10.0,
-                ..OrthographicProjection::default_3d()
-            }),
-            Transform::from_xyz(0.0, 0.0, 5.0),
-            Tonemapping::None,
-            DebandDither::Disabled,
-            Msaa::Off,
-        )
+        let (width, height) = self.size();
+        let view = super::raster::OrthoView {
+            width,
+            height,
+            center: bevy::math::DVec2::ZERO,
+            pixels_per_unit: f64::from(self.cell) / 2.0,
+        };
+        view.camera(target, 5.0)
     }
 
     /// World-space centre of swatch `i` (the camera looks at the sheet's centre).
